@@ -1,0 +1,80 @@
+cmake_minimum_required(VERSION 3.25)
+project(zsm_pipeline VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(ZSM_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(ZSM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+set(ZSM_FIXTURES_DIR "${CMAKE_SOURCE_DIR}/../shared/fixtures" CACHE PATH
+    "Reference fixtures made outside this project (librosa, Kaldi, OpenPose)")
+
+# Warnings on for our code; dependencies' headers are included as SYSTEM so they stay quiet.
+set(ZSM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+find_package(TBB REQUIRED)
+find_package(SQLite3 REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C CXX)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET
+  libavformat libavcodec libavutil libswresample libswscale)
+pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
+pkg_check_modules(ESPEAK REQUIRED IMPORTED_TARGET espeak-ng)
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+find_package(Torch REQUIRED)
+
+# HDF5's CMake module gives variables, not a target: wrap them once.
+add_library(zsm_hdf5 INTERFACE)
+target_include_directories(zsm_hdf5 SYSTEM INTERFACE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(zsm_hdf5 INTERFACE ${HDF5_LIBRARIES} ${HDF5_CXX_LIBRARIES})
+target_compile_definitions(zsm_hdf5 INTERFACE ${HDF5_DEFINITIONS})
+
+# Torch's targets carry their include dirs as non-system: re-export them as SYSTEM.
+add_library(zsm_torch INTERFACE)
+target_include_directories(zsm_torch SYSTEM INTERFACE ${TORCH_INCLUDE_DIRS})
+target_link_libraries(zsm_torch INTERFACE ${TORCH_LIBRARIES})
+
+add_library(zsm_opencv INTERFACE)
+target_include_directories(zsm_opencv SYSTEM INTERFACE ${OpenCV_INCLUDE_DIRS})
+target_link_libraries(zsm_opencv INTERFACE ${OpenCV_LIBS})
+
+# zsm_add_library(NAME DIR LIBS...): one static library per folder, all its .cpp files.
+function(zsm_add_library name dir)
+  file(GLOB _srcs CONFIGURE_DEPENDS "${CMAKE_SOURCE_DIR}/${dir}/*.cpp")
+  if(NOT _srcs)  # a folder whose code has not landed yet
+    add_library(${name} INTERFACE)
+    target_include_directories(${name} INTERFACE ${CMAKE_SOURCE_DIR})
+    target_link_libraries(${name} INTERFACE ${ARGN})
+    return()
+  endif()
+  add_library(${name} STATIC ${_srcs})
+  target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR})
+  target_compile_options(${name} PRIVATE ${ZSM_WARNINGS})
+  target_link_libraries(${name} PUBLIC ${ARGN})
+endfunction()
+
+add_subdirectory(core)
+add_subdirectory(media)
+add_subdirectory(storage)
+add_subdirectory(synth)
+add_subdirectory(model)
+add_subdirectory(nodes)
+add_subdirectory(pipeline)
+add_subdirectory(cli)
+
+if(ZSM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(ZSM_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

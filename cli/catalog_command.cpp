@@ -1,0 +1,18 @@
+// Placeholder until the catalog subcommand lands; replaced by its own implementation.
+#include <CLI/CLI.hpp>
+
+#include "cli/commands.h"
+#include "core/error.h"
+#include "core/log.h"
+
+namespace zsm::cli {
+
+void add_catalog_command(CLI::App& app, int& exit_status) {
+  auto* cmd = app.add_subcommand("catalog", "(not built yet)");
+  cmd->callback([&exit_status] {
+    log_error("catalog: not implemented yet");
+    exit_status = kExitFailures;
+  });
+}
+
+}  // namespace zsm::cli

@@ -1,0 +1,39 @@
+#include "core/blas_check.h"
+
+#include <dlfcn.h>
+#include <link.h>
+
+#include <string>
+
+#include "core/log.h"
+
+namespace zsm {
+
+std::string detect_blas_implementation() {
+  void* handle = dlopen("libblas.so.3", RTLD_LAZY | RTLD_NOLOAD);
+  if (handle == nullptr) handle = dlopen("libblas.so.3", RTLD_LAZY);
+  if (handle == nullptr) return "none";
+  std::string resolved;
+  link_map* map = nullptr;
+  if (dlinfo(handle, RTLD_DI_LINKMAP, &map) == 0 && map != nullptr && map->l_name != nullptr) resolved = map->l_name;
+  // OpenBLAS exports openblas_get_config; the reference BLAS does not.
+  const bool is_openblas = dlsym(handle, "openblas_get_config") != nullptr;
+  const bool is_blis = dlsym(handle, "bli_info_get_version_str") != nullptr;
+  const bool is_mkl = dlsym(handle, "mkl_get_version") != nullptr;
+  dlclose(handle);
+  if (is_openblas) return "openblas";
+  if (is_blis) return "blis";
+  if (is_mkl) return "mkl";
+  if (resolved.find("atlas") != std::string::npos) return "atlas";
+  return "reference";
+}
+
+bool warn_if_reference_blas() {
+  const std::string blas = detect_blas_implementation();
+  if (blas != "reference") return false;
+  log_warn("libtorch is using the reference BLAS (libblas.so.3 is not OpenBLAS): training and "
+           "inference will be about 12x slower. Install libopenblas0-pthread (scripts/setup.sh does).");
+  return true;
+}
+
+}  // namespace zsm

@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Installs exactly the Debian (bookworm) packages zsm-pipeline needs to build, test and run.
+# Idempotent and non-interactive: packages already installed are left alone.
+set -euo pipefail
+
+PACKAGES=(
+  build-essential cmake pkg-config git
+  # model: libtorch (CPU) + a fast BLAS for it (reference BLAS is ~12x slower)
+  libtorch-dev libopenblas0-pthread
+  # dataflow
+  libtbb-dev
+  # media: decode/encode, resample, scale; drawing
+  libavformat-dev libavcodec-dev libavutil-dev libswresample-dev libswscale-dev ffmpeg
+  libopencv-dev
+  # DSP
+  libfftw3-dev
+  # storage
+  libsqlite3-dev sqlite3 libhdf5-dev
+  # content hashes of interval files and checkpoints
+  libxxhash-dev
+  # synthetic speech for the synthetic corpus
+  libespeak-ng-dev espeak-ng-data
+  # CLI, JSON
+  libcli11-dev nlohmann-json3-dev
+  # tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev libmatio-dev
+)
+
+missing=()
+for p in "${PACKAGES[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+
+if [ ${#missing[@]} -gt 0 ]; then
+  SUDO=""
+  [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  echo "setup: installing ${missing[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  $SUDO apt-get update -qq
+  $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+else
+  echo "setup: all ${#PACKAGES[@]} packages already installed"
+fi

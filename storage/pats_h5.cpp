@@ -1,0 +1,254 @@
+#include "storage/pats_h5.h"
+
+#include <H5Cpp.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <mutex>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace zsm {
+namespace {
+
+const std::vector<std::string>& all_keys() {
+  static const std::vector<std::string> keys = {
+      pats_key::kPoseData,  pats_key::kPoseNormalize, pats_key::kPoseConfidence,
+      pats_key::kLogMel400, pats_key::kLogMel512,     pats_key::kSilence,
+      pats_key::kTextBert,  pats_key::kTextTokens,    pats_key::kTextW2v};
+  return keys;
+}
+
+void quiet_hdf5() {
+  static std::once_flag once;
+  std::call_once(once, [] { H5::Exception::dontPrint(); });
+}
+
+std::string shape_text(const std::vector<hsize_t>& dims) {
+  std::ostringstream s;
+  s << "(";
+  for (std::size_t i = 0; i < dims.size(); ++i) s << (i ? ", " : "") << dims[i];
+  if (dims.size() == 1) s << ",";
+  s << ")";
+  return s.str();
+}
+
+bool link_exists(const H5::H5File& file, const std::string& key) {
+  // Check each path component: H5Lexists on "a/b" fails when "a" is absent.
+  std::size_t pos = 0;
+  while (true) {
+    pos = key.find('/', pos + 1);
+    const std::string prefix = key.substr(0, pos);
+    if (H5Lexists(file.getId(), prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+    if (pos == std::string::npos) return true;
+  }
+}
+
+H5::H5File open_for_reading(const std::string& path) {
+  quiet_hdf5();
+  if (!std::filesystem::exists(path)) throw InputError(path, "file does not exist");
+  htri_t is_h5 = -1;
+  {
+    H5::Exception::dontPrint();
+    is_h5 = H5Fis_hdf5(path.c_str());
+  }
+  if (is_h5 <= 0) throw InputError(path, "not an HDF5 file (truncated or another format); re-create or re-download it");
+  try {
+    return H5::H5File(path, H5F_ACC_RDONLY);
+  } catch (const H5::Exception& e) {
+    throw InputError(path, "cannot be opened as HDF5 (" + e.getDetailMsg() + "); the file may be truncated");
+  }
+}
+
+std::vector<hsize_t> dims_of(const H5::DataSet& ds) {
+  H5::DataSpace space = ds.getSpace();
+  const int rank = space.getSimpleExtentNdims();
+  std::vector<hsize_t> dims(static_cast<std::size_t>(rank));
+  if (rank > 0) space.getSimpleExtentDims(dims.data());
+  return dims;
+}
+
+template <typename T>
+const H5::PredType& native_type();
+template <>
+const H5::PredType& native_type<double>() { return H5::PredType::NATIVE_DOUBLE; }
+template <>
+const H5::PredType& native_type<float>() { return H5::PredType::NATIVE_FLOAT; }
+
+void require_numeric(const std::string& path, const std::string& key, const H5::DataSet& ds) {
+  const H5T_class_t cls = ds.getTypeClass();
+  if (cls != H5T_FLOAT && cls != H5T_INTEGER)
+    throw InputError(path, key + " is not numeric (HDF5 type class " + std::to_string(static_cast<int>(cls)) + ")");
+}
+
+template <typename T>
+Array2D<T> read_2d(const H5::H5File& file, const std::string& path, const std::string& key) {
+  H5::DataSet ds = file.openDataSet(key);
+  require_numeric(path, key, ds);
+  const auto dims = dims_of(ds);
+  if (dims.size() != 2) throw InputError(path, key + " has shape " + shape_text(dims) + ", expected 2 dimensions");
+  Array2D<T> out(dims[0], dims[1]);
+  if (!out.values.empty()) ds.read(out.values.data(), native_type<T>());
+  return out;
+}
+
+std::vector<std::int64_t> read_1d_int(const H5::H5File& file, const std::string& path, const std::string& key) {
+  H5::DataSet ds = file.openDataSet(key);
+  require_numeric(path, key, ds);
+  const auto dims = dims_of(ds);
+  // PATS stores some 1-D keys as (T, 1) in places: accept a trailing unit dimension.
+  if (dims.size() != 1 && !(dims.size() == 2 && dims[1] == 1))
+    throw InputError(path, key + " has shape " + shape_text(dims) + ", expected a 1-D array");
+  std::vector<std::int64_t> out(dims[0]);
+  if (!out.empty()) ds.read(out.data(), H5::PredType::NATIVE_INT64);
+  return out;
+}
+
+void read_attributes(const H5::H5File& file, std::map<std::string, std::string>& out) {
+  H5::Group root = file.openGroup("/");
+  const int n = root.getNumAttrs();
+  for (int i = 0; i < n; ++i) {
+    H5::Attribute attr = root.openAttribute(static_cast<unsigned>(i));
+    if (attr.getTypeClass() != H5T_STRING) continue;
+    std::string value;
+    attr.read(attr.getStrType(), value);
+    out[attr.getName()] = value;
+  }
+}
+
+H5::Group ensure_group(H5::H5File& file, const std::string& key) {
+  const std::string group = key.substr(0, key.rfind('/'));
+  if (H5Lexists(file.getId(), group.c_str(), H5P_DEFAULT) > 0) return file.openGroup(group);
+  return file.createGroup(group);
+}
+
+H5::DSetCreatPropList reproducible_props() {
+  H5::DSetCreatPropList props;
+  H5Pset_obj_track_times(props.getId(), false);
+  return props;
+}
+
+template <typename T>
+void write_2d(H5::H5File& file, const std::string& key, const Array2D<T>& a) {
+  ensure_group(file, key);
+  const hsize_t dims[2] = {a.rows, a.cols};
+  H5::DataSpace space(2, dims);
+  H5::DataSet ds = file.createDataSet(key, native_type<T>(), space, reproducible_props());
+  if (!a.values.empty()) ds.write(a.values.data(), native_type<T>());
+}
+
+void write_1d(H5::H5File& file, const std::string& key, const std::vector<std::int64_t>& v) {
+  ensure_group(file, key);
+  const hsize_t dims[1] = {v.size()};
+  H5::DataSpace space(1, dims);
+  H5::DataSet ds = file.createDataSet(key, H5::PredType::NATIVE_INT64, space, reproducible_props());
+  if (!v.empty()) ds.write(v.data(), H5::PredType::NATIVE_INT64);
+}
+
+}  // namespace
+
+PatsFileInfo probe_pats_file(const std::string& path) {
+  H5::H5File file = open_for_reading(path);
+  PatsFileInfo info;
+  try {
+    for (const auto& key : all_keys()) {
+      if (!link_exists(file, key)) continue;
+      H5::DataSet ds = file.openDataSet(key);
+      const auto dims = dims_of(ds);
+      info.datasets[key] = std::vector<std::uint64_t>(dims.begin(), dims.end());
+    }
+  } catch (const H5::Exception& e) {
+    throw InputError(path, "HDF5 structure is damaged (" + e.getDetailMsg() + ")");
+  }
+  return info;
+}
+
+PatsInterval read_pats_interval(const std::string& path, const std::set<std::string>& keys,
+                                std::vector<std::string>* missing) {
+  H5::H5File file = open_for_reading(path);
+  PatsInterval out;
+  const auto wanted = [&](const char* key) { return keys.empty() || keys.count(key) != 0; };
+  std::string current;
+  try {
+    for (const auto& key : all_keys()) {
+      if (!wanted(key.c_str())) continue;
+      current = key;
+      if (!link_exists(file, key)) {
+        if (missing) missing->push_back(key);
+        continue;
+      }
+      if (key == pats_key::kPoseData) out.pose_data = read_2d<double>(file, path, key);
+      else if (key == pats_key::kPoseNormalize) out.pose_normalize = read_2d<double>(file, path, key);
+      else if (key == pats_key::kPoseConfidence) out.pose_confidence = read_2d<double>(file, path, key);
+      else if (key == pats_key::kLogMel400) out.log_mel_400 = read_2d<float>(file, path, key);
+      else if (key == pats_key::kLogMel512) out.log_mel_512 = read_2d<float>(file, path, key);
+      else if (key == pats_key::kSilence) out.silence = read_1d_int(file, path, key);
+      else if (key == pats_key::kTextBert) out.text_bert = read_2d<float>(file, path, key);
+      else if (key == pats_key::kTextTokens) out.text_tokens = read_1d_int(file, path, key);
+      else if (key == pats_key::kTextW2v) out.text_w2v = read_2d<double>(file, path, key);
+    }
+    current = "root attributes";
+    read_attributes(file, out.attributes);
+  } catch (const H5::Exception& e) {
+    throw InputError(path, "cannot read " + current + " (" + e.getDetailMsg() + "); the file may be truncated");
+  }
+  return out;
+}
+
+Array2D<float> read_pats_rows(const std::string& path, const std::string& key, std::size_t first,
+                              std::size_t count) {
+  H5::H5File file = open_for_reading(path);
+  try {
+    if (!link_exists(file, key)) throw InputError(path, "missing key " + key);
+    H5::DataSet ds = file.openDataSet(key);
+    require_numeric(path, key, ds);
+    const auto dims = dims_of(ds);
+    if (dims.size() != 2) throw InputError(path, key + " has shape " + shape_text(dims) + ", expected 2 dimensions");
+    if (first + count > dims[0])
+      throw InputError(path, key + ": rows [" + std::to_string(first) + ", " + std::to_string(first + count) +
+                                 ") out of range, the dataset has " + std::to_string(dims[0]) + " rows");
+    Array2D<float> out(count, dims[1]);
+    if (count == 0) return out;
+    H5::DataSpace file_space = ds.getSpace();
+    const hsize_t start[2] = {first, 0};
+    const hsize_t extent[2] = {count, dims[1]};
+    file_space.selectHyperslab(H5S_SELECT_SET, extent, start);
+    H5::DataSpace mem_space(2, extent);
+    ds.read(out.values.data(), H5::PredType::NATIVE_FLOAT, mem_space, file_space);
+    return out;
+  } catch (const H5::Exception& e) {
+    throw InputError(path, "cannot read " + key + " (" + e.getDetailMsg() + ")");
+  }
+}
+
+void write_pats_interval(const std::string& path, const PatsInterval& interval) {
+  quiet_hdf5();
+  const std::string tmp = path + ".tmp";
+  std::filesystem::create_directories(std::filesystem::path(path).parent_path());
+  try {
+    H5::H5File file(tmp, H5F_ACC_TRUNC);
+    if (interval.pose_data) write_2d(file, pats_key::kPoseData, *interval.pose_data);
+    if (interval.pose_normalize) write_2d(file, pats_key::kPoseNormalize, *interval.pose_normalize);
+    if (interval.pose_confidence) write_2d(file, pats_key::kPoseConfidence, *interval.pose_confidence);
+    if (interval.log_mel_400) write_2d(file, pats_key::kLogMel400, *interval.log_mel_400);
+    if (interval.log_mel_512) write_2d(file, pats_key::kLogMel512, *interval.log_mel_512);
+    if (interval.silence) write_1d(file, pats_key::kSilence, *interval.silence);
+    if (interval.text_bert) write_2d(file, pats_key::kTextBert, *interval.text_bert);
+    if (interval.text_tokens) write_1d(file, pats_key::kTextTokens, *interval.text_tokens);
+    if (interval.text_w2v) write_2d(file, pats_key::kTextW2v, *interval.text_w2v);
+    H5::Group root = file.openGroup("/");
+    for (const auto& [name, value] : interval.attributes) {
+      H5::StrType type(H5::PredType::C_S1, H5T_VARIABLE);
+      H5::Attribute attr = root.createAttribute(name, type, H5::DataSpace(H5S_SCALAR));
+      attr.write(type, value);
+    }
+    file.close();
+  } catch (const H5::Exception& e) {
+    std::filesystem::remove(tmp);
+    throw InputError(path, "cannot write HDF5 (" + e.getDetailMsg() + ")");
+  }
+  std::filesystem::rename(tmp, path);
+}
+
+}  // namespace zsm

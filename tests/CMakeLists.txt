@@ -1,0 +1,38 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Test helpers shared by all suites (temporary dirs, small PATS-layout corpora written with HDF5).
+file(GLOB _support_srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp")
+add_library(zsm_test_support STATIC ${_support_srcs})
+target_include_directories(zsm_test_support PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_options(zsm_test_support PRIVATE ${ZSM_WARNINGS})
+target_link_libraries(zsm_test_support PUBLIC zsm_storage zsm_core zsm_hdf5 GTest::gtest)
+target_compile_definitions(zsm_test_support PUBLIC
+  ZSM_FIXTURES_DIR="${ZSM_FIXTURES_DIR}"
+  ZSM_BINARY="$<TARGET_FILE:zsm-pipeline>")
+
+# zsm_add_test_suite(AREA LIBS...): one executable per area, from tests/AREA/*_test.cpp.
+function(zsm_add_test_suite area)
+  file(GLOB _srcs CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${area}/*_test.cpp")
+  if(NOT _srcs)
+    return()
+  endif()
+  add_executable(zsm_${area}_tests ${_srcs})
+  target_compile_options(zsm_${area}_tests PRIVATE ${ZSM_WARNINGS})
+  target_link_libraries(zsm_${area}_tests PRIVATE zsm_test_support ${ARGN} GTest::gtest_main GTest::gmock)
+  gtest_discover_tests(zsm_${area}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${area})
+endfunction()
+
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+
+zsm_add_test_suite(core zsm_core)
+zsm_add_test_suite(media zsm_media PkgConfig::MATIO)
+zsm_add_test_suite(storage zsm_storage)
+zsm_add_test_suite(nodes zsm_nodes)
+zsm_add_test_suite(pipeline zsm_pipeline)
+zsm_add_test_suite(synth zsm_synth)
+zsm_add_test_suite(model zsm_model)
+zsm_add_test_suite(e2e zsm_storage)
+if(TARGET zsm_e2e_tests)
+  add_dependencies(zsm_e2e_tests zsm-pipeline)
+endif()
