@@ -1,0 +1,60 @@
+#include "pose/pose_normalization.h"
+
+#include <cmath>
+#include <vector>
+
+#include "pose/pats_skeleton.h"
+
+namespace zsm {
+
+Array2D<double> normalize_pats_pose(const Array2D<double>& pose_data) {
+  const std::size_t T = pose_data.rows;
+  std::vector<double> scale(T, 0.0);
+  const auto rx = static_cast<std::size_t>(pats_x_column(pats_joint::kRShoulder));
+  const auto ry = static_cast<std::size_t>(pats_y_column(pats_joint::kRShoulder));
+  for (std::size_t t = 0; t < T; ++t) {
+    const double len = std::hypot(pose_data.at(t, rx), pose_data.at(t, ry));  // relative to the neck
+    scale[t] = len > 1e-9 ? kPatsShoulderWidth / len : 0.0;
+  }
+  // Fill undetected frames from the nearest valid one.
+  int last = -1;
+  for (std::size_t t = 0; t < T; ++t) {
+    if (scale[t] > 0) {
+      if (last < 0)
+        for (std::size_t u = 0; u < t; ++u) scale[u] = scale[t];
+      last = static_cast<int>(t);
+    } else if (last >= 0) {
+      scale[t] = scale[static_cast<std::size_t>(last)];
+    }
+  }
+  if (last < 0) std::fill(scale.begin(), scale.end(), 1.0);
+  Array2D<double> out = pose_data;
+  const auto x0 = static_cast<std::size_t>(pats_x_column(0));
+  const auto y0 = static_cast<std::size_t>(pats_y_column(0));
+  for (std::size_t t = 0; t < T; ++t)
+    for (std::size_t c = 0; c < out.cols; ++c)
+      if (c != x0 && c != y0) out.at(t, c) *= scale[t];
+  return out;
+}
+
+Array2D<double> absolute_to_pats_relative(const Array2D<double>& absolute) {
+  Array2D<double> out = absolute;
+  for (std::size_t t = 0; t < out.rows; ++t)
+    for (int j = 1; j < kPatsSkeletonJoints; ++j) {
+      out.at(t, static_cast<std::size_t>(pats_x_column(j))) -= absolute.at(t, static_cast<std::size_t>(pats_x_column(0)));
+      out.at(t, static_cast<std::size_t>(pats_y_column(j))) -= absolute.at(t, static_cast<std::size_t>(pats_y_column(0)));
+    }
+  return out;
+}
+
+Array2D<double> pats_relative_to_absolute(const Array2D<double>& relative) {
+  Array2D<double> out = relative;
+  for (std::size_t t = 0; t < out.rows; ++t)
+    for (int j = 1; j < kPatsSkeletonJoints; ++j) {
+      out.at(t, static_cast<std::size_t>(pats_x_column(j))) += relative.at(t, static_cast<std::size_t>(pats_x_column(0)));
+      out.at(t, static_cast<std::size_t>(pats_y_column(j))) += relative.at(t, static_cast<std::size_t>(pats_y_column(0)));
+    }
+  return out;
+}
+
+}  // namespace zsm
