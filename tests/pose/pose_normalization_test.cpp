@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "pose/pats_skeleton.h"
 
 namespace zsm {
