@@ -1,0 +1,54 @@
+#pragma once
+// The one libav decode loop (FFmpeg doc/examples/demux_decode.c) behind a pull interface:
+// open input -> find stream info -> best stream of a type -> decoder from its parameters -> open;
+// then read packet -> send packet -> receive frames until EAGAIN, and at the end flush the decoder
+// with a null packet. The audio and video decoders both use this; nothing else talks to libavcodec.
+// Every failure a user can cause is a zsm::InputError naming the file.
+#include <string>
+
+#include "media/libav_raii.h"
+
+namespace zsm::media {
+
+struct StreamDecoderOptions {
+  int threads = 0;  // decoder threads; 0 = let FFmpeg choose (one per core)
+};
+
+class StreamDecoder {
+ public:
+  // Throws InputError: cannot open / not a media file, no stream of `type` ("has no audio stream"),
+  // codec not supported by this FFmpeg build.
+  StreamDecoder(const std::string& path, AVMediaType type, const StreamDecoderOptions& options = {});
+  StreamDecoder(const StreamDecoder&) = delete;
+  StreamDecoder& operator=(const StreamDecoder&) = delete;
+
+  // Fills `frame` with the next decoded frame (unreferencing what it held); false at the end.
+  // Throws InputError "is truncated or damaged" when the decoder or demuxer fails mid-stream.
+  bool next(AVFrame* frame);
+
+  const std::string& path() const { return path_; }
+  AVFormatContext* format() const { return format_.get(); }
+  AVCodecContext* codec() const { return codec_.get(); }
+  AVStream* stream() const { return stream_; }
+  // A frame's best-effort presentation time in seconds (stream time base, less nothing: absolute).
+  double frame_seconds(const AVFrame* frame) const;
+  // The stream's start time in seconds (0 when unknown).
+  double start_seconds() const;
+  // Count of packets the demuxer read for this stream that the decoder rejected.
+  int damaged_packets() const { return damaged_packets_; }
+
+ private:
+  bool read_and_send();  // false when there is nothing more to send
+
+  std::string path_;
+  FormatContextPtr format_;
+  CodecContextPtr codec_;
+  PacketPtr packet_;
+  AVStream* stream_ = nullptr;
+  int stream_index_ = -1;
+  bool input_done_ = false;   // demuxer at EOF and flush packet sent
+  bool decoder_done_ = false; // decoder returned AVERROR_EOF
+  int damaged_packets_ = 0;
+};
+
+}  // namespace zsm::media

@@ -1,0 +1,46 @@
+#pragma once
+// Decoding the video frames of any file FFmpeg handles, as BGR cv::Mat with presentation
+// timestamps (variable frame rates and late-starting streams are handled by timestamps).
+#include <memory>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+namespace zsm {
+
+struct VideoFrame {
+  cv::Mat bgr;             // CV_8UC3, height x width; empty when decoding without conversion
+  double pts_seconds = 0;  // presentation time in seconds, from the stream's time base
+};
+
+struct VideoDecoderOptions {
+  int threads = 0;          // decoder threads; 0 = one per core, as the ffmpeg CLI does
+  bool convert_to_bgr = true;  // false: decode only (frame.bgr left empty), for benchmarking
+};
+
+class VideoDecoder {
+ public:
+  // Throws zsm::InputError naming the file ("has no video stream", "is not a media file ...",
+  // "codec X is not supported by this FFmpeg build").
+  explicit VideoDecoder(const std::string& path);
+  VideoDecoder(const std::string& path, const VideoDecoderOptions& options);
+  ~VideoDecoder();
+  VideoDecoder(VideoDecoder&&) noexcept;
+  VideoDecoder& operator=(VideoDecoder&&) noexcept;
+
+  // The next frame in presentation order; false at the end. Throws InputError "is truncated or
+  // damaged" when decoding fails mid-stream.
+  bool next(VideoFrame& frame);
+
+  double nominal_fps() const;       // the stream's average (else real base) frame rate; 0 if unknown
+  int width() const;
+  int height() const;
+  double duration_seconds() const;  // stream duration, else container duration; 0 if unknown
+  const std::string& path() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace zsm
