@@ -12,9 +12,9 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <unordered_map>
+#include <unordered_set>
 #include <vector>
-
-struct sqlite3;
 
 namespace zsm {
 
@@ -59,21 +59,23 @@ struct CatalogFailure {
   std::string reason;
 };
 
-// File identity stored for an interval: what a rerun compares to skip unchanged files.
+// What a rerun compares to skip an unchanged interval: the file's identity (size, mtime, content
+// hash), its CSV row and the hop its segments were cut with.
 struct CatalogFileStamp {
-  std::string path;
+  std::string speaker, split, path;
+  double start_time = 0, end_time = 0;
   std::uint64_t size_bytes = 0;
   std::int64_t mtime_ns = 0;
   std::string content_hash;
-  std::size_t hop = 0;  // the hop its segments were cut with
+  std::size_t hop = 0;
 };
 
-// One transaction's worth of changes.
+// One transaction's worth of ingest results.
 struct CatalogBatch {
-  std::vector<CatalogInterval> intervals;  // upserted, with their segments re-cut at `hop`
-  std::vector<CatalogFailure> failures;    // upserted by (path, interval_id)
-  std::vector<std::string> clear_failures_for_paths;  // failures of these files are removed
-  std::vector<std::string> remove_interval_ids;       // intervals (and segments) removed
+  std::vector<CatalogInterval> intervals;          // upserted, with their segments re-cut at `hop`
+  std::vector<std::string> remove_interval_ids;    // intervals (and their segments) removed
+  std::vector<CatalogFailure> failures;            // upserted by (path, interval_id)
+  std::vector<std::string> clear_failures_of_ids;  // failures recorded for these interval ids removed
 };
 
 // First frames of the segments of an interval of `frames` frames: 0, hop, 2 hop, ... while a full
@@ -101,10 +103,18 @@ class Catalog {
   void set_meta(const std::string& key, const std::string& value);
 
   // interval_id -> stamp of every catalogued interval (for the rerun change check).
-  std::vector<std::pair<std::string, CatalogFileStamp>> file_stamps() const;
+  std::unordered_map<std::string, CatalogFileStamp> file_stamps() const;
+  std::size_t segment_count() const;
 
   // Applies one batch in one transaction, segments cut with `hop` (> 0).
   void write_batch(const CatalogBatch& batch, std::size_t hop);
+
+  // The last step of an ingest, one transaction: removes the intervals not in `keep_interval_ids`
+  // (gone from the corpus), replaces the failures table by `failures`, drops speakers without
+  // intervals and sets the given meta keys.
+  void finish_ingest(const std::unordered_set<std::string>& keep_interval_ids,
+                     const std::vector<CatalogFailure>& failures,
+                     const std::vector<std::pair<std::string, std::string>>& meta);
 
   // Number of write_batch() transactions committed by this object (for tests and logs).
   std::size_t batches_written() const { return batches_written_; }

@@ -1,0 +1,347 @@
+#include "storage/catalog.h"
+
+#include <filesystem>
+#include <sstream>
+
+#include "core/error.h"
+#include "storage/sqlite_db.h"
+
+namespace zsm {
+
+struct Catalog::Handle {
+  SqliteDb db;
+};
+
+namespace {
+
+// Version 1. Foreign keys tie segments to their interval (ON DELETE CASCADE), so removing or
+// re-writing an interval row takes its segments with it in the same transaction.
+constexpr const char* kSchemaV1 = R"sql(
+CREATE TABLE IF NOT EXISTS meta (
+  key TEXT PRIMARY KEY,
+  value TEXT NOT NULL
+);
+CREATE TABLE IF NOT EXISTS speakers (
+  speaker TEXT PRIMARY KEY
+);
+CREATE TABLE IF NOT EXISTS intervals (
+  interval_id TEXT PRIMARY KEY,
+  speaker TEXT NOT NULL REFERENCES speakers(speaker),
+  split TEXT NOT NULL,
+  start_time REAL NOT NULL,
+  end_time REAL NOT NULL,
+  frames INTEGER NOT NULL,
+  has_pose INTEGER NOT NULL,
+  has_log_mel_400 INTEGER NOT NULL,
+  has_log_mel_512 INTEGER NOT NULL,
+  has_bert INTEGER NOT NULL,
+  has_tokens INTEGER NOT NULL,
+  path TEXT NOT NULL,
+  size_bytes INTEGER NOT NULL,
+  mtime_ns INTEGER NOT NULL,
+  content_hash TEXT NOT NULL,
+  hop INTEGER NOT NULL,
+  notes TEXT NOT NULL DEFAULT ''
+);
+CREATE INDEX IF NOT EXISTS intervals_by_speaker ON intervals(speaker, split);
+CREATE TABLE IF NOT EXISTS segments (
+  segment_id INTEGER PRIMARY KEY,
+  interval_id TEXT NOT NULL REFERENCES intervals(interval_id) ON DELETE CASCADE,
+  first_frame INTEGER NOT NULL,
+  length INTEGER NOT NULL,
+  UNIQUE (interval_id, first_frame)
+);
+CREATE TABLE IF NOT EXISTS failures (
+  path TEXT NOT NULL,
+  interval_id TEXT NOT NULL,
+  speaker TEXT NOT NULL,
+  reason TEXT NOT NULL,
+  PRIMARY KEY (path, interval_id)
+);
+)sql";
+
+void configure(SqliteDb& db, bool writable) {
+  db.exec("PRAGMA foreign_keys = ON");
+  if (writable) {
+    // WAL + synchronous NORMAL: a killed process never leaves a half-applied transaction.
+    db.exec("PRAGMA journal_mode = WAL");
+    db.exec("PRAGMA synchronous = NORMAL");
+  }
+}
+
+bool has_meta_table(const SqliteDb& db) {
+  return db.query_int("SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = 'meta'") == 1;
+}
+
+// " WHERE i.split IN (?,..) AND i.speaker IN (?,..)", binding from index 1.
+struct FilterSql {
+  std::string where;
+  std::vector<std::string> values;
+};
+
+FilterSql filter_sql(const CatalogFilter& filter) {
+  FilterSql out;
+  std::vector<std::string> clauses;
+  const auto add = [&](const char* column, const std::vector<std::string>& list) {
+    if (list.empty()) return;
+    std::string c = std::string(column) + " IN (";
+    for (std::size_t i = 0; i < list.size(); ++i) c += i ? ",?" : "?";
+    clauses.push_back(c + ")");
+    out.values.insert(out.values.end(), list.begin(), list.end());
+  };
+  add("i.split", filter.splits);
+  add("i.speaker", filter.speakers);
+  for (std::size_t i = 0; i < clauses.size(); ++i) out.where += (i ? " AND " : " WHERE ") + clauses[i];
+  return out;
+}
+
+void bind_all(SqliteStatement& s, const FilterSql& f) {
+  for (std::size_t i = 0; i < f.values.size(); ++i) s.bind(static_cast<int>(i + 1), f.values[i]);
+}
+
+}  // namespace
+
+std::vector<std::size_t> segment_starts(std::size_t frames, std::size_t hop) {
+  if (hop == 0) throw Error("segment hop must be at least 1 frame");
+  std::vector<std::size_t> starts;
+  for (std::size_t first = 0; first + kSegmentFrames <= frames; first += hop) starts.push_back(first);
+  return starts;
+}
+
+Catalog::Catalog(std::string path, std::unique_ptr<Handle> handle)
+    : path_(std::move(path)), handle_(std::move(handle)) {}
+Catalog::Catalog(Catalog&&) noexcept = default;
+Catalog& Catalog::operator=(Catalog&&) noexcept = default;
+Catalog::~Catalog() = default;
+
+Catalog Catalog::open(const std::string& db_path) {
+  const auto parent = std::filesystem::path(db_path).parent_path();
+  if (!parent.empty() && !std::filesystem::is_directory(parent))
+    throw InputError(db_path, "the folder " + parent.string() + " does not exist; create it first");
+  auto handle = std::make_unique<Handle>(Handle{SqliteDb(db_path, SqliteDb::Mode::kReadWriteCreate)});
+  SqliteDb& db = handle->db;
+  const auto version = db.query_int("PRAGMA user_version");
+  if (version > kCatalogSchemaVersion)
+    throw InputError(db_path, "catalog schema version " + std::to_string(version) +
+                                  " is newer than this zsm-pipeline understands (" +
+                                  std::to_string(kCatalogSchemaVersion) + "); use a newer build");
+  if (version == 0 && db.query_int("SELECT count(*) FROM sqlite_master WHERE type = 'table'") > 0 &&
+      !has_meta_table(db))
+    throw InputError(db_path, "is an SQLite database but not a zsm-pipeline catalog; choose another --db path");
+  configure(db, true);
+  if (version < kCatalogSchemaVersion) {
+    SqliteTransaction tx(db);
+    db.exec(kSchemaV1);  // version 0 -> 1; later versions add their steps here
+    db.exec("PRAGMA user_version = " + std::to_string(kCatalogSchemaVersion));
+    db.prepare("INSERT OR REPLACE INTO meta(key, value) VALUES ('schema_version', ?)")
+        .bind(1, std::to_string(kCatalogSchemaVersion))
+        .run();
+    tx.commit();
+  }
+  return Catalog(db_path, std::move(handle));
+}
+
+Catalog Catalog::open_read_only(const std::string& db_path) {
+  if (!std::filesystem::exists(db_path))
+    throw InputError(db_path, "catalog does not exist; run `zsm-pipeline ingest ROOT --db " + db_path + "` first");
+  std::unique_ptr<Handle> handle;
+  try {
+    handle = std::make_unique<Handle>(Handle{SqliteDb(db_path, SqliteDb::Mode::kReadOnly)});
+    SqliteDb& db = handle->db;
+    configure(db, false);
+    const auto version = db.query_int("PRAGMA user_version");
+    if (version != kCatalogSchemaVersion || !has_meta_table(db))
+      throw InputError(db_path, "is not a zsm-pipeline catalog of schema version " +
+                                    std::to_string(kCatalogSchemaVersion) + " (found version " +
+                                    std::to_string(version) + "); re-run ingest");
+  } catch (const InputError&) {
+    throw;
+  } catch (const Error& e) {
+    throw InputError(db_path, std::string("is not a readable catalog (") + e.what() + ")");
+  }
+  return Catalog(db_path, std::move(handle));
+}
+
+std::vector<CatalogInterval> Catalog::intervals(const CatalogFilter& filter) const {
+  const auto f = filter_sql(filter);
+  auto s = handle_->db.prepare(
+      "SELECT i.interval_id, i.speaker, i.split, i.path, i.frames, i.start_time, i.end_time, i.has_pose, "
+      "i.has_log_mel_400, i.has_log_mel_512, i.has_bert, i.has_tokens, i.content_hash, i.size_bytes, "
+      "i.mtime_ns, i.notes FROM intervals i" +
+      f.where + " ORDER BY i.speaker, i.interval_id");
+  bind_all(s, f);
+  std::vector<CatalogInterval> out;
+  while (s.step()) {
+    CatalogInterval iv;
+    iv.interval_id = s.column_text(0);
+    iv.speaker = s.column_text(1);
+    iv.split = s.column_text(2);
+    iv.path = s.column_text(3);
+    iv.frames = static_cast<std::size_t>(s.column_int(4));
+    iv.start_time = s.column_double(5);
+    iv.end_time = s.column_double(6);
+    iv.has_pose = s.column_int(7) != 0;
+    iv.has_log_mel_400 = s.column_int(8) != 0;
+    iv.has_log_mel_512 = s.column_int(9) != 0;
+    iv.has_bert = s.column_int(10) != 0;
+    iv.has_tokens = s.column_int(11) != 0;
+    iv.content_hash = s.column_text(12);
+    iv.size_bytes = static_cast<std::uint64_t>(s.column_int(13));
+    iv.mtime_ns = s.column_int(14);
+    iv.notes = s.column_text(15);
+    out.push_back(std::move(iv));
+  }
+  return out;
+}
+
+std::vector<CatalogSegment> Catalog::segments(const CatalogFilter& filter) const {
+  const auto f = filter_sql(filter);
+  auto s = handle_->db.prepare(
+      "SELECT s.segment_id, s.interval_id, i.speaker, i.split, i.path, s.first_frame, s.length "
+      "FROM segments s JOIN intervals i ON i.interval_id = s.interval_id" +
+      f.where + " ORDER BY i.speaker, s.interval_id, s.first_frame");
+  bind_all(s, f);
+  std::vector<CatalogSegment> out;
+  while (s.step()) {
+    CatalogSegment seg;
+    seg.segment_id = s.column_int(0);
+    seg.interval_id = s.column_text(1);
+    seg.speaker = s.column_text(2);
+    seg.split = s.column_text(3);
+    seg.path = s.column_text(4);
+    seg.first_frame = static_cast<std::size_t>(s.column_int(5));
+    seg.length = static_cast<std::size_t>(s.column_int(6));
+    out.push_back(std::move(seg));
+  }
+  return out;
+}
+
+std::vector<std::string> Catalog::speakers() const {
+  auto s = handle_->db.prepare("SELECT speaker FROM speakers ORDER BY speaker");
+  std::vector<std::string> out;
+  while (s.step()) out.push_back(s.column_text(0));
+  return out;
+}
+
+std::vector<CatalogFailure> Catalog::failures() const {
+  auto s = handle_->db.prepare("SELECT interval_id, speaker, path, reason FROM failures ORDER BY path, interval_id");
+  std::vector<CatalogFailure> out;
+  while (s.step()) out.push_back({s.column_text(0), s.column_text(1), s.column_text(2), s.column_text(3)});
+  return out;
+}
+
+std::optional<std::string> Catalog::meta(const std::string& key) const {
+  auto s = handle_->db.prepare("SELECT value FROM meta WHERE key = ?");
+  s.bind(1, key);
+  if (!s.step()) return std::nullopt;
+  return s.column_text(0);
+}
+
+void Catalog::set_meta(const std::string& key, const std::string& value) {
+  handle_->db.prepare("INSERT OR REPLACE INTO meta(key, value) VALUES (?, ?)").bind(1, key).bind(2, value).run();
+}
+
+std::unordered_map<std::string, CatalogFileStamp> Catalog::file_stamps() const {
+  auto s = handle_->db.prepare(
+      "SELECT interval_id, speaker, split, path, start_time, end_time, size_bytes, mtime_ns, content_hash, hop "
+      "FROM intervals");
+  std::unordered_map<std::string, CatalogFileStamp> out;
+  while (s.step()) {
+    CatalogFileStamp st;
+    st.speaker = s.column_text(1);
+    st.split = s.column_text(2);
+    st.path = s.column_text(3);
+    st.start_time = s.column_double(4);
+    st.end_time = s.column_double(5);
+    st.size_bytes = static_cast<std::uint64_t>(s.column_int(6));
+    st.mtime_ns = s.column_int(7);
+    st.content_hash = s.column_text(8);
+    st.hop = static_cast<std::size_t>(s.column_int(9));
+    out.emplace(s.column_text(0), std::move(st));
+  }
+  return out;
+}
+
+std::size_t Catalog::segment_count() const {
+  return static_cast<std::size_t>(handle_->db.query_int("SELECT count(*) FROM segments"));
+}
+
+void Catalog::write_batch(const CatalogBatch& batch, std::size_t hop) {
+  if (hop == 0) throw Error("segment hop must be at least 1 frame");
+  SqliteDb& db = handle_->db;
+  SqliteTransaction tx(db);
+  auto remove_interval = db.prepare("DELETE FROM intervals WHERE interval_id = ?");
+  auto add_speaker = db.prepare("INSERT OR IGNORE INTO speakers(speaker) VALUES (?)");
+  auto add_interval = db.prepare(
+      "INSERT INTO intervals(interval_id, speaker, split, start_time, end_time, frames, has_pose, "
+      "has_log_mel_400, has_log_mel_512, has_bert, has_tokens, path, size_bytes, mtime_ns, content_hash, hop, "
+      "notes) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+  auto add_segment = db.prepare("INSERT INTO segments(interval_id, first_frame, length) VALUES (?,?,?)");
+  auto clear_failures = db.prepare("DELETE FROM failures WHERE interval_id = ?");
+  auto add_failure =
+      db.prepare("INSERT OR REPLACE INTO failures(path, interval_id, speaker, reason) VALUES (?,?,?,?)");
+
+  for (const auto& id : batch.remove_interval_ids) remove_interval.bind(1, id).run();
+  for (const auto& iv : batch.intervals) {
+    // Delete first: the cascade removes the old segments, so a re-cut with another hop is exact.
+    remove_interval.bind(1, iv.interval_id).run();
+    add_speaker.bind(1, iv.speaker).run();
+    add_interval.bind(1, iv.interval_id)
+        .bind(2, iv.speaker)
+        .bind(3, iv.split)
+        .bind(4, iv.start_time)
+        .bind(5, iv.end_time)
+        .bind(6, static_cast<std::int64_t>(iv.frames))
+        .bind(7, std::int64_t{iv.has_pose})
+        .bind(8, std::int64_t{iv.has_log_mel_400})
+        .bind(9, std::int64_t{iv.has_log_mel_512})
+        .bind(10, std::int64_t{iv.has_bert})
+        .bind(11, std::int64_t{iv.has_tokens})
+        .bind(12, iv.path)
+        .bind(13, static_cast<std::int64_t>(iv.size_bytes))
+        .bind(14, iv.mtime_ns)
+        .bind(15, iv.content_hash)
+        .bind(16, static_cast<std::int64_t>(hop))
+        .bind(17, iv.notes)
+        .run();
+    for (const auto first : segment_starts(iv.frames, hop))
+      add_segment.bind(1, iv.interval_id)
+          .bind(2, static_cast<std::int64_t>(first))
+          .bind(3, static_cast<std::int64_t>(kSegmentFrames))
+          .run();
+  }
+  for (const auto& id : batch.clear_failures_of_ids) clear_failures.bind(1, id).run();
+  for (const auto& f : batch.failures)
+    add_failure.bind(1, f.path).bind(2, f.interval_id).bind(3, f.speaker).bind(4, f.reason).run();
+  tx.commit();
+  ++batches_written_;
+}
+
+void Catalog::finish_ingest(const std::unordered_set<std::string>& keep_interval_ids,
+                            const std::vector<CatalogFailure>& failures,
+                            const std::vector<std::pair<std::string, std::string>>& meta) {
+  SqliteDb& db = handle_->db;
+  SqliteTransaction tx(db);
+  std::vector<std::string> stale;
+  {
+    auto ids = db.prepare("SELECT interval_id FROM intervals");
+    while (ids.step()) {
+      auto id = ids.column_text(0);
+      if (!keep_interval_ids.count(id)) stale.push_back(std::move(id));
+    }
+  }
+  auto remove_interval = db.prepare("DELETE FROM intervals WHERE interval_id = ?");
+  for (const auto& id : stale) remove_interval.bind(1, id).run();
+  db.exec("DELETE FROM speakers WHERE speaker NOT IN (SELECT DISTINCT speaker FROM intervals)");
+  db.exec("DELETE FROM failures");
+  auto add_failure =
+      db.prepare("INSERT OR REPLACE INTO failures(path, interval_id, speaker, reason) VALUES (?,?,?,?)");
+  for (const auto& f : failures)
+    add_failure.bind(1, f.path).bind(2, f.interval_id).bind(3, f.speaker).bind(4, f.reason).run();
+  auto set = db.prepare("INSERT OR REPLACE INTO meta(key, value) VALUES (?, ?)");
+  for (const auto& [key, value] : meta) set.bind(1, key).bind(2, value).run();
+  tx.commit();
+  ++batches_written_;
+}
+
+}  // namespace zsm

@@ -1,0 +1,117 @@
+#include "storage/sqlite_db.h"
+
+#include <sqlite3.h>
+
+#include "core/error.h"
+
+namespace zsm {
+
+void SqliteDb::Closer::operator()(sqlite3* db) const { sqlite3_close_v2(db); }
+void SqliteStatement::Finalizer::operator()(sqlite3_stmt* stmt) const { sqlite3_finalize(stmt); }
+
+SqliteDb::SqliteDb(const std::string& path, Mode mode) : path_(path) {
+  sqlite3* raw = nullptr;
+  const int flags = mode == Mode::kReadOnly ? SQLITE_OPEN_READONLY
+                                            : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+  const int rc = sqlite3_open_v2(path.c_str(), &raw, flags | SQLITE_OPEN_NOMUTEX, nullptr);
+  db_.reset(raw);
+  if (rc != SQLITE_OK) {
+    const std::string message = raw ? sqlite3_errmsg(raw) : sqlite3_errstr(rc);
+    throw InputError(path, "cannot open the SQLite database (" + message + ")");
+  }
+  sqlite3_busy_timeout(raw, 10000);
+  sqlite3_extended_result_codes(raw, 1);
+}
+
+void SqliteDb::fail(const std::string& what) const {
+  throw Error(path_ + ": SQLite error in " + what + ": " + sqlite3_errmsg(db_.get()));
+}
+
+void SqliteDb::exec(const std::string& sql) {
+  char* message = nullptr;
+  if (sqlite3_exec(db_.get(), sql.c_str(), nullptr, nullptr, &message) != SQLITE_OK) {
+    const std::string text = message ? message : "unknown error";
+    sqlite3_free(message);
+    throw Error(path_ + ": SQLite error in '" + sql.substr(0, 60) + "': " + text);
+  }
+}
+
+SqliteStatement SqliteDb::prepare(const std::string& sql) const { return SqliteStatement(*this, sql); }
+
+std::string SqliteDb::query_text(const std::string& sql) const {
+  SqliteStatement s(*this, sql);
+  return s.step() ? s.column_text(0) : std::string();
+}
+
+std::int64_t SqliteDb::query_int(const std::string& sql) const {
+  SqliteStatement s(*this, sql);
+  return s.step() ? s.column_int(0) : 0;
+}
+
+SqliteStatement::SqliteStatement(const SqliteDb& db, const std::string& sql) : db_(&db) {
+  sqlite3_stmt* raw = nullptr;
+  if (sqlite3_prepare_v2(db.get(), sql.c_str(), -1, &raw, nullptr) != SQLITE_OK)
+    db.fail("prepare '" + sql.substr(0, 60) + "'");
+  stmt_.reset(raw);
+}
+
+SqliteStatement& SqliteStatement::bind(int index, const std::string& value) {
+  if (sqlite3_bind_text(stmt_.get(), index, value.data(), static_cast<int>(value.size()), SQLITE_TRANSIENT) != SQLITE_OK)
+    db_->fail("bind");
+  return *this;
+}
+SqliteStatement& SqliteStatement::bind(int index, std::int64_t value) {
+  if (sqlite3_bind_int64(stmt_.get(), index, value) != SQLITE_OK) db_->fail("bind");
+  return *this;
+}
+SqliteStatement& SqliteStatement::bind(int index, double value) {
+  if (sqlite3_bind_double(stmt_.get(), index, value) != SQLITE_OK) db_->fail("bind");
+  return *this;
+}
+SqliteStatement& SqliteStatement::bind_null(int index) {
+  if (sqlite3_bind_null(stmt_.get(), index) != SQLITE_OK) db_->fail("bind");
+  return *this;
+}
+
+bool SqliteStatement::step() {
+  const int rc = sqlite3_step(stmt_.get());
+  if (rc == SQLITE_ROW) return true;
+  if (rc == SQLITE_DONE) return false;
+  db_->fail(std::string("step '") + sqlite3_sql(stmt_.get()) + "'");
+}
+
+void SqliteStatement::run() {
+  while (step()) {
+  }
+  reset();
+}
+
+void SqliteStatement::reset() {
+  sqlite3_reset(stmt_.get());
+  sqlite3_clear_bindings(stmt_.get());
+}
+
+std::string SqliteStatement::column_text(int column) const {
+  const auto* text = sqlite3_column_text(stmt_.get(), column);
+  if (text == nullptr) return {};
+  return std::string(reinterpret_cast<const char*>(text), static_cast<std::size_t>(sqlite3_column_bytes(stmt_.get(), column)));
+}
+std::int64_t SqliteStatement::column_int(int column) const { return sqlite3_column_int64(stmt_.get(), column); }
+double SqliteStatement::column_double(int column) const { return sqlite3_column_double(stmt_.get(), column); }
+bool SqliteStatement::column_is_null(int column) const { return sqlite3_column_type(stmt_.get(), column) == SQLITE_NULL; }
+
+SqliteTransaction::SqliteTransaction(SqliteDb& db) : db_(db) { db_.exec("BEGIN IMMEDIATE"); }
+SqliteTransaction::~SqliteTransaction() {
+  if (!done_) {
+    try {
+      db_.exec("ROLLBACK");
+    } catch (...) {
+    }
+  }
+}
+void SqliteTransaction::commit() {
+  db_.exec("COMMIT");
+  done_ = true;
+}
+
+}  // namespace zsm
