@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "cli/commands.h"
+#include "core/blas_check.h"
 #include "core/error.h"
 #include "core/log.h"
 
@@ -21,6 +22,8 @@ int main(int argc, char** argv) {
   app.add_flag("-v,--verbose", verbose, "Debug logging on stderr");
   app.parse_complete_callback([&] {
     zsm::set_log_level(quiet ? zsm::LogLevel::kQuiet : (verbose ? zsm::LogLevel::kDebug : zsm::LogLevel::kInfo));
+    // libtorch runs on whatever libblas.so.3 resolves to: say so when it is the slow reference one.
+    zsm::warn_if_reference_blas();
   });
 
   int exit_status = zsm::kExitOk;
