@@ -27,12 +27,18 @@ struct KaldiFbankOptions {
   bool round_to_power_of_two = true;
   bool use_power = true;       // power spectrum; false = magnitude
   bool use_log_fbank = true;
+  bool htk_mode = false;       // floor mel energies at 1.0 as HTK does (Kaldi's mel_opts.htk_mode)
   float input_scale = 32768.0f;  // multiply input samples by this (int16 range, as Kaldi reads wav)
 };
 
 // Output (frames, num_mel_bins [+1 with use_energy]).
 Array2D<float> kaldi_fbank(const std::vector<float>& samples, int sample_rate,
                            const KaldiFbankOptions& options = {});
+
+// The options Kaldi's own feature-fbank-test.cc sets to reproduce HTK HCopy (fbank1.conf /
+// fbank2.conf in the fixtures): 23 bins, Hamming, no pre-emphasis or DC removal, htk_mode, given
+// low frequency (0 resp. 25 Hz).
+KaldiFbankOptions htk_hcopy_fbank_options(double low_freq);
 
 // Number of frames for n samples (Kaldi's NumFrames).
 int kaldi_frame_count(long n_samples, int sample_rate, const KaldiFbankOptions& options);

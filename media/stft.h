@@ -5,6 +5,7 @@
 // thread-safe; executing a plan on new arrays is), so stft may run on many threads at once.
 #include <complex>
 #include <cstddef>
+#include <functional>
 #include <vector>
 
 #include "media/window.h"
@@ -31,6 +32,11 @@ Array2D<std::complex<float>> stft(const std::vector<float>& y, const StftParams&
 
 // |STFT|^power (power 1 = magnitude, 2 = power spectrum), (frames, 1 + n_fft / 2).
 Array2D<float> stft_magnitude(const std::vector<float>& y, const StftParams& params, float power = 1.0f);
+
+// Streaming STFT: calls on_frame(t, bins) for each frame t in order, with the 1 + n_fft / 2 bins
+// valid during the call only. Use it when the whole spectrogram would not fit in memory.
+void stft_for_each_frame(const std::vector<float>& y, const StftParams& params,
+                         const std::function<void(std::size_t, const std::complex<float>*)>& on_frame);
 
 // One real-input FFT of size n (any n; FFTW is fastest for small primes). Each object owns its
 // aligned buffers, so give each thread its own; the plan behind it is shared and cached.

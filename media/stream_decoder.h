@@ -4,6 +4,7 @@
 // then read packet -> send packet -> receive frames until EAGAIN, and at the end flush the decoder
 // with a null packet. The audio and video decoders both use this; nothing else talks to libavcodec.
 // Every failure a user can cause is a zsm::InputError naming the file.
+#include <cstdint>
 #include <string>
 
 #include "media/libav_raii.h"
@@ -30,15 +31,17 @@ class StreamDecoder {
   AVFormatContext* format() const { return format_.get(); }
   AVCodecContext* codec() const { return codec_.get(); }
   AVStream* stream() const { return stream_; }
-  // A frame's best-effort presentation time in seconds (stream time base, less nothing: absolute).
+  // A frame's best-effort presentation time in seconds, relative to the container's start time
+  // (as the ffmpeg CLI counts), so a stream that starts late has a first time > 0.
   double frame_seconds(const AVFrame* frame) const;
-  // The stream's start time in seconds (0 when unknown).
+  // The stream's start time in seconds, relative to the container's start (0 when unknown).
   double start_seconds() const;
   // Count of packets the demuxer read for this stream that the decoder rejected.
   int damaged_packets() const { return damaged_packets_; }
 
  private:
   bool read_and_send();  // false when there is nothing more to send
+  void check_complete() const;  // at the demuxer's end: throws when the file was cut off
 
   std::string path_;
   FormatContextPtr format_;
@@ -49,6 +52,8 @@ class StreamDecoder {
   bool input_done_ = false;   // demuxer at EOF and flush packet sent
   bool decoder_done_ = false; // decoder returned AVERROR_EOF
   int damaged_packets_ = 0;
+  int corrupt_packets_ = 0;
+  std::int64_t last_packet_end_ = AV_NOPTS_VALUE;  // max pts + duration read, stream time base
 };
 
 }  // namespace zsm::media

@@ -1,0 +1,190 @@
+#include "media/stream_decoder.h"
+
+#include <algorithm>
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <vector>
+
+#include "core/error.h"
+
+extern "C" {
+#include <libavutil/log.h>
+}
+
+namespace zsm::media {
+namespace {
+
+const char* type_name(AVMediaType type) {
+  switch (type) {
+    case AVMEDIA_TYPE_AUDIO: return "audio";
+    case AVMEDIA_TYPE_VIDEO: return "video";
+    case AVMEDIA_TYPE_SUBTITLE: return "subtitle";
+    default: return "media";
+  }
+}
+
+// Whether the first bytes of `path` look like a container FFmpeg knows (judged on content only):
+// tells a truncated or damaged media file from something that is not media at all.
+bool content_looks_like_media(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::vector<unsigned char> head(1 << 20, 0);
+  in.read(reinterpret_cast<char*>(head.data()), static_cast<std::streamsize>(head.size()));
+  const auto n = static_cast<int>(in.gcount());
+  if (n <= 0) return false;
+  head.resize(static_cast<std::size_t>(n) + AVPROBE_PADDING_SIZE, 0);
+  AVProbeData pd{};
+  pd.filename = "";
+  pd.buf = head.data();
+  pd.buf_size = n;
+  int score = 0;
+  const AVInputFormat* fmt = av_probe_input_format2(&pd, 1, &score);
+  return fmt != nullptr && score > AVPROBE_SCORE_EXTENSION;
+}
+
+void quiet_libav_once() {
+  // libav prints every recoverable glitch to stderr; our errors carry what the user needs.
+  static const bool done = [] {
+    if (av_log_get_level() > AV_LOG_ERROR) av_log_set_level(AV_LOG_FATAL);
+    return true;
+  }();
+  (void)done;
+}
+
+}  // namespace
+
+StreamDecoder::StreamDecoder(const std::string& path, AVMediaType type, const StreamDecoderOptions& options)
+    : path_(path), packet_(make_packet()) {
+  quiet_libav_once();
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw InputError(path, "does not exist");
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "is a directory, not a media file");
+
+  AVFormatContext* raw = nullptr;
+  int ret = avformat_open_input(&raw, path.c_str(), nullptr, nullptr);
+  if (ret < 0) {
+    if (content_looks_like_media(path))
+      throw InputError(path, "is truncated or damaged (" + av_error_text(ret) + "); re-fetch or re-encode it");
+    throw InputError(path, "is not a media file FFmpeg can open (" + av_error_text(ret) + ")");
+  }
+  format_.reset(raw);
+  ret = avformat_find_stream_info(format_.get(), nullptr);
+  if (ret < 0) throw InputError(path, "is truncated or damaged (" + av_error_text(ret) + "); re-fetch or re-encode it");
+
+  ret = av_find_best_stream(format_.get(), type, -1, -1, nullptr, 0);
+  if (ret < 0) throw InputError(path, std::string("has no ") + type_name(type) + " stream");
+  stream_index_ = ret;
+  stream_ = format_->streams[stream_index_];
+  // Drop the packets of every other stream at the demuxer.
+  for (unsigned i = 0; i < format_->nb_streams; ++i)
+    if (static_cast<int>(i) != stream_index_) format_->streams[i]->discard = AVDISCARD_ALL;
+
+  const AVCodecID id = stream_->codecpar->codec_id;
+  const AVCodec* decoder = avcodec_find_decoder(id);
+  if (decoder == nullptr)
+    throw InputError(path, std::string("codec ") + avcodec_get_name(id) + " is not supported by this FFmpeg build");
+  codec_.reset(avcodec_alloc_context3(decoder));
+  if (!codec_) throw std::bad_alloc();
+  ret = avcodec_parameters_to_context(codec_.get(), stream_->codecpar);
+  if (ret < 0) throw InputError(path, "has unusable codec parameters (" + av_error_text(ret) + ")");
+  codec_->pkt_timebase = stream_->time_base;
+  codec_->thread_count = options.threads;
+  if (type == AVMEDIA_TYPE_VIDEO) codec_->thread_type = FF_THREAD_FRAME | FF_THREAD_SLICE;
+  ret = avcodec_open2(codec_.get(), decoder, nullptr);
+  if (ret < 0)
+    throw InputError(path, std::string("codec ") + avcodec_get_name(id) + " cannot be opened (" +
+                               av_error_text(ret) + ")");
+}
+
+bool StreamDecoder::read_and_send() {
+  if (input_done_) return false;
+  for (;;) {
+    const int ret = av_read_frame(format_.get(), packet_.get());
+    if (ret < 0) {
+      if (ret != AVERROR_EOF)  // a read error before the end of the data: the file ends early
+        throw InputError(path_, "is truncated or damaged (" + av_error_text(ret) + ")");
+      check_complete();
+      avcodec_send_packet(codec_.get(), nullptr);  // enter draining mode
+      input_done_ = true;
+      return true;
+    }
+    if (packet_->stream_index != stream_index_) {
+      av_packet_unref(packet_.get());
+      continue;
+    }
+    if ((packet_->flags & AV_PKT_FLAG_CORRUPT) != 0) ++corrupt_packets_;
+    if (packet_->pts != AV_NOPTS_VALUE) {
+      const std::int64_t end = packet_->pts + std::max<std::int64_t>(packet_->duration, 0);
+      if (end > last_packet_end_) last_packet_end_ = end;
+    }
+    const int sent = avcodec_send_packet(codec_.get(), packet_.get());
+    av_packet_unref(packet_.get());
+    if (sent == AVERROR_INVALIDDATA) {  // one bad packet: skip it, as the ffmpeg CLI does
+      ++damaged_packets_;
+      continue;
+    }
+    if (sent < 0 && sent != AVERROR(EAGAIN))
+      throw InputError(path_, "cannot be decoded (" + av_error_text(sent) + ")");
+    return true;
+  }
+}
+
+void StreamDecoder::check_complete() const {
+  // The demuxer reached the end of the file. When the header states the stream's length exactly
+  // (not estimated from the bit rate) and the packets stop well short of it, or the last read was
+  // short, the file was cut off.
+  if (corrupt_packets_ > 0) throw InputError(path_, "is truncated or damaged (the data ends inside a packet)");
+  if (stream_->duration == AV_NOPTS_VALUE || stream_->duration <= 0) return;
+  if (format_->duration_estimation_method != AVFMT_DURATION_FROM_STREAM) return;
+  if (last_packet_end_ == AV_NOPTS_VALUE) return;
+  const double tb = av_q2d(stream_->time_base);
+  const std::int64_t start = stream_->start_time == AV_NOPTS_VALUE ? 0 : stream_->start_time;
+  const double declared = static_cast<double>(stream_->duration) * tb;
+  const double got = static_cast<double>(last_packet_end_ - start) * tb;
+  const double tolerance = std::max(0.5, 0.02 * declared);
+  if (got + tolerance < declared)
+    throw InputError(path_, "is truncated or damaged (its header says " + std::to_string(declared) +
+                                " s, the data ends at " + std::to_string(got) + " s)");
+}
+
+bool StreamDecoder::next(AVFrame* frame) {
+  if (decoder_done_) return false;
+  for (;;) {
+    const int ret = avcodec_receive_frame(codec_.get(), frame);
+    if (ret == 0) return true;
+    if (ret == AVERROR_EOF) {
+      decoder_done_ = true;
+      return false;
+    }
+    if (ret == AVERROR(EAGAIN)) {
+      if (!read_and_send()) {
+        decoder_done_ = true;
+        return false;
+      }
+      continue;
+    }
+    if (ret == AVERROR_INVALIDDATA) {
+      ++damaged_packets_;
+      continue;
+    }
+    throw InputError(path_, "is truncated or damaged (" + av_error_text(ret) + ")");
+  }
+}
+
+double StreamDecoder::frame_seconds(const AVFrame* frame) const {
+  std::int64_t ts = frame->best_effort_timestamp;
+  if (ts == AV_NOPTS_VALUE) ts = frame->pts;
+  if (ts == AV_NOPTS_VALUE) return 0.0;
+  double t = static_cast<double>(ts) * av_q2d(stream_->time_base);
+  if (format_->start_time != AV_NOPTS_VALUE) t -= static_cast<double>(format_->start_time) / AV_TIME_BASE;
+  return t;
+}
+
+double StreamDecoder::start_seconds() const {
+  if (stream_->start_time == AV_NOPTS_VALUE) return 0.0;
+  double t = static_cast<double>(stream_->start_time) * av_q2d(stream_->time_base);
+  if (format_->start_time != AV_NOPTS_VALUE) t -= static_cast<double>(format_->start_time) / AV_TIME_BASE;
+  return t;
+}
+
+}  // namespace zsm::media

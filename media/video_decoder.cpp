@@ -1,0 +1,81 @@
+#include "media/video_decoder.h"
+
+#include "core/error.h"
+#include "media/libav_raii.h"
+#include "media/stream_decoder.h"
+
+namespace zsm {
+
+struct VideoDecoder::Impl {
+  Impl(const std::string& p, const VideoDecoderOptions& o)
+      : options(o), decoder(p, AVMEDIA_TYPE_VIDEO, {.threads = o.threads}), frame(media::make_frame()) {}
+
+  VideoDecoderOptions options;
+  media::StreamDecoder decoder;
+  media::FramePtr frame;
+  media::SwsContextPtr sws;
+  int sws_width = 0;
+  int sws_height = 0;
+  int sws_format = -1;
+};
+
+VideoDecoder::VideoDecoder(const std::string& path) : VideoDecoder(path, VideoDecoderOptions{}) {}
+
+VideoDecoder::VideoDecoder(const std::string& path, const VideoDecoderOptions& options)
+    : impl_(std::make_unique<Impl>(path, options)) {}
+
+VideoDecoder::~VideoDecoder() = default;
+VideoDecoder::VideoDecoder(VideoDecoder&&) noexcept = default;
+VideoDecoder& VideoDecoder::operator=(VideoDecoder&&) noexcept = default;
+
+bool VideoDecoder::next(VideoFrame& out) {
+  Impl& d = *impl_;
+  if (!d.decoder.next(d.frame.get())) return false;
+  AVFrame* f = d.frame.get();
+  out.pts_seconds = d.decoder.frame_seconds(f);
+  if (!d.options.convert_to_bgr) {
+    out.bgr.release();
+    return true;
+  }
+  // The size or pixel format may change mid-stream: (re)build the converter when it does.
+  if (!d.sws || f->width != d.sws_width || f->height != d.sws_height || f->format != d.sws_format) {
+    d.sws.reset(sws_getContext(f->width, f->height, static_cast<AVPixelFormat>(f->format), f->width, f->height,
+                               AV_PIX_FMT_BGR24, SWS_BILINEAR, nullptr, nullptr, nullptr));
+    if (!d.sws)
+      throw InputError(d.decoder.path(), std::string("has video in pixel format ") +
+                                             (av_get_pix_fmt_name(static_cast<AVPixelFormat>(f->format))
+                                                  ? av_get_pix_fmt_name(static_cast<AVPixelFormat>(f->format))
+                                                  : "?") +
+                                             " that libswscale cannot convert");
+    d.sws_width = f->width;
+    d.sws_height = f->height;
+    d.sws_format = f->format;
+  }
+  out.bgr.create(f->height, f->width, CV_8UC3);
+  uint8_t* dst[4] = {out.bgr.data, nullptr, nullptr, nullptr};
+  int dst_stride[4] = {static_cast<int>(out.bgr.step[0]), 0, 0, 0};
+  sws_scale(d.sws.get(), f->data, f->linesize, 0, f->height, dst, dst_stride);
+  return true;
+}
+
+double VideoDecoder::nominal_fps() const {
+  const AVStream* s = impl_->decoder.stream();
+  if (s->avg_frame_rate.num > 0 && s->avg_frame_rate.den > 0) return av_q2d(s->avg_frame_rate);
+  if (s->r_frame_rate.num > 0 && s->r_frame_rate.den > 0) return av_q2d(s->r_frame_rate);
+  return 0.0;
+}
+
+int VideoDecoder::width() const { return impl_->decoder.codec()->width; }
+int VideoDecoder::height() const { return impl_->decoder.codec()->height; }
+
+double VideoDecoder::duration_seconds() const {
+  const AVStream* s = impl_->decoder.stream();
+  if (s->duration != AV_NOPTS_VALUE && s->duration > 0) return static_cast<double>(s->duration) * av_q2d(s->time_base);
+  const AVFormatContext* fmt = impl_->decoder.format();
+  if (fmt->duration != AV_NOPTS_VALUE && fmt->duration > 0) return static_cast<double>(fmt->duration) / AV_TIME_BASE;
+  return 0.0;
+}
+
+const std::string& VideoDecoder::path() const { return impl_->decoder.path(); }
+
+}  // namespace zsm
