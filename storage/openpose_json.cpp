@@ -1,0 +1,114 @@
+#include "storage/openpose_json.h"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <utility>
+
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+
+namespace zsm {
+namespace {
+
+using nlohmann::json;
+
+// Reads a flat keypoint array of `count` (x, y, c) triples. Absent or empty -> zeros.
+std::vector<float> read_keypoints(const json& person, const char* key, int count, const std::string& path,
+                                  std::size_t person_index) {
+  std::vector<float> out(static_cast<std::size_t>(count) * 3, 0.0f);
+  const auto it = person.find(key);
+  if (it == person.end() || it->is_null()) return out;
+  if (!it->is_array())
+    throw InputError(path, std::string("people[") + std::to_string(person_index) + "]." + key + " is not an array");
+  if (it->empty()) return out;
+  if (it->size() != out.size()) {
+    std::string problem = std::string("people[") + std::to_string(person_index) + "]." + key + " has " +
+                          std::to_string(it->size()) + " numbers, expected " + std::to_string(out.size());
+    if (std::string(key) == "pose_keypoints_2d" && it->size() == 54)
+      problem += " (this is the COCO-18 body model: rerun OpenPose with --model_pose BODY_25)";
+    else if (std::string(key) == "pose_keypoints_2d" && it->size() % 3 == 0)
+      problem += " (only the BODY_25 body model is supported)";
+    throw InputError(path, problem);
+  }
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const json& v = (*it)[i];
+    if (!v.is_number())
+      throw InputError(path, std::string("people[") + std::to_string(person_index) + "]." + key + "[" +
+                                 std::to_string(i) + "] is not a number");
+    out[i] = v.get<float>();
+  }
+  return out;
+}
+
+// Frame number in "<name>_000000000012_keypoints.json": the digit run before the suffix.
+long long frame_number(const std::string& filename) {
+  const std::string suffix = "_keypoints.json";
+  std::size_t end = filename.size() - suffix.size();
+  std::size_t begin = end;
+  while (begin > 0 && std::isdigit(static_cast<unsigned char>(filename[begin - 1]))) --begin;
+  if (begin == end) return -1;
+  return std::stoll(filename.substr(begin, std::min<std::size_t>(end - begin, 18)));
+}
+
+}  // namespace
+
+OpenPoseFrame parse_openpose_frame(const std::string& json_text, const std::string& path) {
+  json doc;
+  try {
+    doc = json::parse(json_text);
+  } catch (const json::parse_error& e) {
+    throw InputError(path, std::string("is not valid JSON (") + e.what() + "): rerun OpenPose with --write_json");
+  }
+  if (!doc.is_object() || !doc.contains("people") || !doc["people"].is_array())
+    throw InputError(path, "has no \"people\" array: not an OpenPose keypoints file");
+  OpenPoseFrame frame;
+  const json& people = doc["people"];
+  frame.people.reserve(people.size());
+  for (std::size_t i = 0; i < people.size(); ++i) {
+    const json& p = people[i];
+    if (!p.is_object()) throw InputError(path, "people[" + std::to_string(i) + "] is not an object");
+    OpenPosePerson person;
+    person.body = read_keypoints(p, "pose_keypoints_2d", kBody25Keypoints, path, i);
+    person.hand_left = read_keypoints(p, "hand_left_keypoints_2d", kOpenPoseHandKeypoints, path, i);
+    person.hand_right = read_keypoints(p, "hand_right_keypoints_2d", kOpenPoseHandKeypoints, path, i);
+    frame.people.push_back(std::move(person));
+  }
+  return frame;
+}
+
+OpenPoseFrame read_openpose_frame(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "cannot be read");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_openpose_frame(text.str(), path);
+}
+
+std::vector<std::string> list_openpose_frames(const std::string& folder) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec))
+    throw InputError(folder, "OpenPose JSON folder does not exist (run OpenPose with --write_json on the video)");
+  std::vector<std::pair<long long, std::string>> found;
+  const std::string suffix = "_keypoints.json";
+  for (const auto& entry : fs::directory_iterator(folder, ec)) {
+    if (!entry.is_regular_file()) continue;
+    const std::string name = entry.path().filename().string();
+    if (name.size() <= suffix.size() || name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
+      continue;
+    found.emplace_back(frame_number(name), entry.path().string());
+  }
+  if (ec) throw InputError(folder, "cannot be listed: " + ec.message());
+  if (found.empty()) throw InputError(folder, "holds no *_keypoints.json file");
+  std::sort(found.begin(), found.end());
+  std::vector<std::string> paths;
+  paths.reserve(found.size());
+  for (auto& [n, p] : found) paths.push_back(std::move(p));
+  return paths;
+}
+
+}  // namespace zsm
