@@ -1,0 +1,50 @@
+#include "pose/openpose_to_pats.h"
+
+#include <cassert>
+#include <stdexcept>
+
+#include "pose/pats_skeleton.h"
+
+namespace zsm {
+
+OpenPoseSource openpose_source_of_pats_joint(int j) {
+  if (j >= 0 && j <= 6) return {OpenPosePart::kBody, j + 1};
+  if (j == 7) return {OpenPosePart::kBody, 0};
+  if (j == 8) return {OpenPosePart::kBody, 15};
+  if (j == 9) return {OpenPosePart::kBody, 16};
+  if (j >= 10 && j <= 30) return {OpenPosePart::kHandLeft, j - 10};
+  if (j >= 31 && j <= 51) return {OpenPosePart::kHandRight, j - 31};
+  throw std::out_of_range("PATS joint index out of range");
+}
+
+void map_openpose_person(const OpenPosePerson& person, PoseSequence& sequence, std::size_t row) {
+  for (int j = 0; j < kPatsSkeletonJoints; ++j) {
+    const OpenPoseSource src = openpose_source_of_pats_joint(j);
+    const std::vector<float>& part = src.part == OpenPosePart::kBody       ? person.body
+                                     : src.part == OpenPosePart::kHandLeft ? person.hand_left
+                                                                           : person.hand_right;
+    const auto k = static_cast<std::size_t>(src.keypoint) * 3;
+    assert(k + 2 < part.size());
+    const double x = part[k], y = part[k + 1], c = part[k + 2];
+    const auto cx = static_cast<std::size_t>(pats_x_column(j)), cy = static_cast<std::size_t>(pats_y_column(j));
+    sequence.xy.at(row, cx) = x;
+    sequence.xy.at(row, cy) = y;
+    sequence.confidence.at(row, cx) = c;
+    sequence.confidence.at(row, cy) = c;
+    sequence.known.at(row, static_cast<std::size_t>(j)) = c > 0 ? 1 : 0;
+  }
+}
+
+PoseSequence map_openpose_track(const std::vector<OpenPoseFrame>& frames, const std::vector<int>& chosen,
+                                const std::vector<double>& times) {
+  assert(frames.size() == chosen.size() && frames.size() == times.size());
+  PoseSequence seq = make_pose_sequence(frames.size());
+  seq.times = times;
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    if (chosen[i] < 0) continue;
+    map_openpose_person(frames[i].people.at(static_cast<std::size_t>(chosen[i])), seq, i);
+  }
+  return seq;
+}
+
+}  // namespace zsm
