@@ -1,18 +1,90 @@
-// Placeholder until the catalog subcommand lands; replaced by its own implementation.
+// zsm-pipeline catalog stats --db PATH [--json]
+// Per speaker and split: intervals, segments and seconds (pose frames / 15); and the failures of
+// the last ingest.
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <memory>
 
 #include "cli/commands.h"
 #include "core/error.h"
 #include "core/log.h"
+#include "storage/catalog.h"
+#include "storage/pats_interval.h"
 
 namespace zsm::cli {
+namespace {
+
+struct StatsArgs {
+  std::string db_path;
+  bool json = false;
+};
+
+struct Counts {
+  std::size_t intervals = 0, segments = 0;
+  double seconds = 0;
+};
+
+void run_stats(const StatsArgs& args, int& exit_status) {
+  const Catalog catalog = Catalog::open_read_only(args.db_path);
+  std::map<std::pair<std::string, std::string>, Counts> by_group;
+  Counts total;
+  for (const auto& iv : catalog.intervals()) {
+    auto& c = by_group[{iv.speaker, iv.split}];
+    ++c.intervals;
+    c.seconds += static_cast<double>(iv.frames) / kPatsFps;
+    ++total.intervals;
+    total.seconds += static_cast<double>(iv.frames) / kPatsFps;
+  }
+  for (const auto& seg : catalog.segments()) {
+    ++by_group[{seg.speaker, seg.split}].segments;
+    ++total.segments;
+  }
+  const auto failures = catalog.failures();
+  if (args.json) {
+    nlohmann::json groups = nlohmann::json::array();
+    for (const auto& [key, c] : by_group)
+      groups.push_back({{"speaker", key.first}, {"split", key.second}, {"intervals", c.intervals},
+                        {"segments", c.segments}, {"seconds", c.seconds}});
+    nlohmann::json f = nlohmann::json::array();
+    for (const auto& x : failures)
+      f.push_back({{"interval_id", x.interval_id}, {"speaker", x.speaker}, {"path", x.path}, {"reason", x.reason}});
+    nlohmann::json out = {{"db", args.db_path},
+                          {"corpus_root", catalog.meta("corpus_root").value_or("")},
+                          {"hop", catalog.meta("hop").value_or("")},
+                          {"speakers", catalog.speakers().size()},
+                          {"intervals", total.intervals},
+                          {"segments", total.segments},
+                          {"seconds", total.seconds},
+                          {"groups", groups},
+                          {"failures", f}};
+    std::cout << out.dump() << std::endl;
+  } else {
+    std::printf("%-24s %-6s %10s %10s %10s\n", "speaker", "split", "intervals", "segments", "seconds");
+    for (const auto& [key, c] : by_group)
+      std::printf("%-24s %-6s %10zu %10zu %10.1f\n", key.first.c_str(), key.second.c_str(), c.intervals, c.segments,
+                  c.seconds);
+    std::printf("%-24s %-6s %10zu %10zu %10.1f\n", "total", "", total.intervals, total.segments, total.seconds);
+    std::printf("%zu failures\n", failures.size());
+    for (const auto& x : failures) std::printf("  %s: %s\n", x.path.c_str(), x.reason.c_str());
+  }
+  exit_status = kExitOk;
+}
+
+}  // namespace
 
 void add_catalog_command(CLI::App& app, int& exit_status) {
-  auto* cmd = app.add_subcommand("catalog", "(not built yet)");
-  cmd->callback([&exit_status] {
-    log_error("catalog: not implemented yet");
-    exit_status = kExitFailures;
-  });
+  auto* cmd = app.add_subcommand("catalog", "Inspect a catalog written by `zsm-pipeline ingest`");
+  cmd->require_subcommand(1);
+  auto args = std::make_shared<StatsArgs>();
+  auto* stats = cmd->add_subcommand(
+      "stats", "Per speaker and split: intervals, segments and seconds; and the failures of the last ingest");
+  stats->add_option("--db", args->db_path, "Catalog database")->required();
+  stats->add_flag("--json", args->json, "Print one JSON object on stdout");
+  stats->callback([args, &exit_status] { run_stats(*args, exit_status); });
 }
 
 }  // namespace zsm::cli

@@ -1,18 +1,105 @@
-// Placeholder until the ingest subcommand lands; replaced by its own implementation.
+// zsm-pipeline ingest ROOT --db PATH [--jobs N] [--hop FRAMES] [--batch-size N] [--json]
+// Catalogs a PATS-layout folder (pipeline/ingest_graph.h). One summary line on stderr, the first
+// failures with file and reason; --json prints the report as one JSON object on stdout.
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <iostream>
+#include <memory>
 
 #include "cli/commands.h"
 #include "core/error.h"
 #include "core/log.h"
+#include "pipeline/ingest_graph.h"
+#include "storage/pats_corpus_listing.h"
 
 namespace zsm::cli {
+namespace {
+
+struct IngestArgs {
+  IngestOptions options;
+  bool json = false;
+  std::size_t show_failures = 20;
+};
+
+nlohmann::json report_json(const IngestReport& r) {
+  nlohmann::json failures = nlohmann::json::array();
+  for (const auto& f : r.failures)
+    failures.push_back({{"interval_id", f.interval_id}, {"path", f.path}, {"reason", f.reason}});
+  nlohmann::json notes = nlohmann::json::array();
+  for (const auto& n : r.notes) notes.push_back({{"interval_id", n.interval_id}, {"path", n.path}, {"note", n.note}});
+  return {{"intervals_ok", r.intervals_ok},
+          {"intervals_failed", r.intervals_failed},
+          {"intervals_skipped", r.intervals_skipped},
+          {"intervals_unchanged", r.intervals_unchanged},
+          {"transform_rows_without_file", r.transform_rows_without_file},
+          {"segments", r.segments},
+          {"speakers", r.speakers},
+          {"jobs", r.jobs},
+          {"seconds", r.seconds},
+          {"failures", failures},
+          {"notes", notes}};
+}
+
+void run(const IngestArgs& args, int& exit_status) {
+  const auto& root = args.options.root;
+  if (!std::filesystem::exists(std::filesystem::path(root) / kIntervalsCsvName)) {
+    // A raw-speaker folder (videos) will be turned into a PATS folder here by run_raw_ingest.
+    log_error("ingest: ROOT has no " + std::string(kIntervalsCsvName) + ": not a PATS folder (" + root + ")");
+    exit_status = kExitUsage;
+    return;
+  }
+  const IngestReport report = run_pats_ingest(args.options);
+  char timing[64];
+  std::snprintf(timing, sizeof timing, "%.1f s", report.seconds);
+  log_info("ingest: " + std::to_string(report.intervals_ok) + " intervals ok (" +
+           std::to_string(report.intervals_unchanged) + " unchanged), " + std::to_string(report.intervals_failed) +
+           " failed, " + std::to_string(report.intervals_skipped) + " skipped; " + std::to_string(report.segments) +
+           " segments, " + std::to_string(report.speakers) + " speakers in " + args.options.db_path + " (" + timing + ")");
+  const std::size_t shown = std::min(args.show_failures, report.failures.size());
+  for (std::size_t i = 0; i < shown; ++i) {
+    const auto& f = report.failures[i];
+    log_warn("failed: " + f.path + (f.interval_id.empty() ? "" : " (interval " + f.interval_id + ")") + ": " + f.reason);
+  }
+  if (shown < report.failures.size())
+    log_warn("... and " + std::to_string(report.failures.size() - shown) +
+             " more failures (all are in the JSON report and in `zsm-pipeline catalog stats`)");
+  if (!report.notes.empty()) {
+    log_info("ingest: " + std::to_string(report.notes.size()) +
+             " optional keys absent (catalogued without them), first: " + report.notes.front().path + ": " +
+             report.notes.front().note);
+  }
+  if (args.json) std::cout << report_json(report).dump() << std::endl;
+  exit_status = report.intervals_failed ? kExitFailures : kExitOk;
+}
+
+}  // namespace
 
 void add_ingest_command(CLI::App& app, int& exit_status) {
-  auto* cmd = app.add_subcommand("ingest", "(not built yet)");
-  cmd->callback([&exit_status] {
-    log_error("ingest: not implemented yet");
-    exit_status = kExitFailures;
-  });
+  auto args = std::make_shared<IngestArgs>();
+  auto* cmd = app.add_subcommand(
+      "ingest",
+      "Catalog a PATS-layout folder: validate every processed/<speaker>/<id>.h5 against "
+      "cmu_intervals_df.csv, cut 64-frame segments, write speakers, intervals, segments and failures "
+      "to an SQLite catalog. Reruns skip unchanged files. Exit 0: all ok, 1: some intervals failed, 2: usage.");
+  cmd->add_option("root", args->options.root, "PATS folder (holds cmu_intervals_df.csv and processed/)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  cmd->add_option("--db", args->options.db_path, "Catalog database to create or update (SQLite)")->required();
+  cmd->add_option("--jobs,-j", args->options.jobs, "Intervals read and validated in parallel (0 = all cores)")
+      ->default_val(0)
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--hop", args->options.hop, "Frames between the starts of consecutive 64-frame segments")
+      ->default_val(kDefaultSegmentHop)
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--batch-size", args->options.batch_size, "Intervals per database transaction")
+      ->default_val(64)
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--show-failures", args->show_failures, "Failures listed on stderr (all are in --json)")
+      ->default_val(20);
+  cmd->add_flag("--json", args->json, "Print the report as one JSON object on stdout");
+  cmd->callback([args, &exit_status] { run(*args, exit_status); });
 }
 
 }  // namespace zsm::cli

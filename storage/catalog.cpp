@@ -55,9 +55,9 @@ CREATE TABLE IF NOT EXISTS failures (
   path TEXT NOT NULL,
   interval_id TEXT NOT NULL,
   speaker TEXT NOT NULL,
-  reason TEXT NOT NULL,
-  PRIMARY KEY (path, interval_id)
+  reason TEXT NOT NULL
 );
+CREATE INDEX IF NOT EXISTS failures_by_interval ON failures(interval_id);
 )sql";
 
 void configure(SqliteDb& db, bool writable) {
@@ -224,7 +224,7 @@ std::vector<std::string> Catalog::speakers() const {
 }
 
 std::vector<CatalogFailure> Catalog::failures() const {
-  auto s = handle_->db.prepare("SELECT interval_id, speaker, path, reason FROM failures ORDER BY path, interval_id");
+  auto s = handle_->db.prepare("SELECT interval_id, speaker, path, reason FROM failures ORDER BY path, interval_id, reason");
   std::vector<CatalogFailure> out;
   while (s.step()) out.push_back({s.column_text(0), s.column_text(1), s.column_text(2), s.column_text(3)});
   return out;
@@ -278,8 +278,8 @@ void Catalog::write_batch(const CatalogBatch& batch, std::size_t hop) {
       "notes) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
   auto add_segment = db.prepare("INSERT INTO segments(interval_id, first_frame, length) VALUES (?,?,?)");
   auto clear_failures = db.prepare("DELETE FROM failures WHERE interval_id = ?");
-  auto add_failure =
-      db.prepare("INSERT OR REPLACE INTO failures(path, interval_id, speaker, reason) VALUES (?,?,?,?)");
+  auto replace_failure = db.prepare("DELETE FROM failures WHERE path = ? AND interval_id = ?");
+  auto add_failure = db.prepare("INSERT INTO failures(path, interval_id, speaker, reason) VALUES (?,?,?,?)");
 
   for (const auto& id : batch.remove_interval_ids) remove_interval.bind(1, id).run();
   for (const auto& iv : batch.intervals) {
@@ -311,8 +311,10 @@ void Catalog::write_batch(const CatalogBatch& batch, std::size_t hop) {
           .run();
   }
   for (const auto& id : batch.clear_failures_of_ids) clear_failures.bind(1, id).run();
-  for (const auto& f : batch.failures)
+  for (const auto& f : batch.failures) {
+    replace_failure.bind(1, f.path).bind(2, f.interval_id).run();
     add_failure.bind(1, f.path).bind(2, f.interval_id).bind(3, f.speaker).bind(4, f.reason).run();
+  }
   tx.commit();
   ++batches_written_;
 }
@@ -334,8 +336,7 @@ void Catalog::finish_ingest(const std::unordered_set<std::string>& keep_interval
   for (const auto& id : stale) remove_interval.bind(1, id).run();
   db.exec("DELETE FROM speakers WHERE speaker NOT IN (SELECT DISTINCT speaker FROM intervals)");
   db.exec("DELETE FROM failures");
-  auto add_failure =
-      db.prepare("INSERT OR REPLACE INTO failures(path, interval_id, speaker, reason) VALUES (?,?,?,?)");
+  auto add_failure = db.prepare("INSERT INTO failures(path, interval_id, speaker, reason) VALUES (?,?,?,?)");
   for (const auto& f : failures)
     add_failure.bind(1, f.path).bind(2, f.interval_id).bind(3, f.speaker).bind(4, f.reason).run();
   auto set = db.prepare("INSERT OR REPLACE INTO meta(key, value) VALUES (?, ?)");

@@ -74,7 +74,7 @@ struct CatalogFileStamp {
 struct CatalogBatch {
   std::vector<CatalogInterval> intervals;          // upserted, with their segments re-cut at `hop`
   std::vector<std::string> remove_interval_ids;    // intervals (and their segments) removed
-  std::vector<CatalogFailure> failures;            // upserted by (path, interval_id)
+  std::vector<CatalogFailure> failures;            // replace those of the same (path, interval_id)
   std::vector<std::string> clear_failures_of_ids;  // failures recorded for these interval ids removed
 };
 

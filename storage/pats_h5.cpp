@@ -3,6 +3,7 @@
 #include <H5Cpp.h>
 
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <mutex>
 #include <sstream>
@@ -164,9 +165,10 @@ PatsFileInfo probe_pats_file(const std::string& path) {
   return info;
 }
 
-PatsInterval read_pats_interval(const std::string& path, const std::set<std::string>& keys,
+namespace {
+
+PatsInterval read_open_interval(const H5::H5File& file, const std::string& path, const std::set<std::string>& keys,
                                 std::vector<std::string>* missing) {
-  H5::H5File file = open_for_reading(path);
   PatsInterval out;
   const auto wanted = [&](const char* key) { return keys.empty() || keys.count(key) != 0; };
   std::string current;
@@ -194,6 +196,46 @@ PatsInterval read_pats_interval(const std::string& path, const std::set<std::str
     throw InputError(path, "cannot read " + current + " (" + e.getDetailMsg() + "); the file may be truncated");
   }
   return out;
+}
+
+bool has_hdf5_signature(const unsigned char* data, std::size_t size) {
+  static constexpr unsigned char kSignature[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
+  // The superblock sits at 0 or after a user block of 512, 1024, 2048, ... bytes.
+  for (std::size_t offset = 0; offset + 8 <= size; offset = offset == 0 ? 512 : 2 * offset)
+    if (std::memcmp(data + offset, kSignature, 8) == 0) return true;
+  return false;
+}
+
+}  // namespace
+
+PatsInterval read_pats_interval(const std::string& path, const std::set<std::string>& keys,
+                                std::vector<std::string>* missing) {
+  H5::H5File file = open_for_reading(path);
+  return read_open_interval(file, path, keys, missing);
+}
+
+PatsInterval read_pats_interval_image(const std::string& path, const void* data, std::size_t size,
+                                      const std::set<std::string>& keys, std::vector<std::string>* missing) {
+  quiet_hdf5();
+  if (size == 0) throw InputError(path, "is empty (0 bytes), not an HDF5 file; re-create or re-download it");
+  if (!has_hdf5_signature(static_cast<const unsigned char*>(data), size))
+    throw InputError(path, "not an HDF5 file (truncated or another format); re-create or re-download it");
+  const hid_t fapl = H5Pcreate(H5P_FILE_ACCESS);
+  if (fapl < 0) throw InputError(path, "cannot create HDF5 file access properties");
+  hid_t fid = -1;
+  {
+    H5::Exception::dontPrint();
+    if (H5Pset_fapl_core(fapl, 1 << 16, false) >= 0 && H5Pset_file_image(fapl, const_cast<void*>(data), size) >= 0) {
+      // The name only identifies the in-memory file; no file is opened.
+      const std::string name = "zsm-image:" + path;
+      fid = H5Fopen(name.c_str(), H5F_ACC_RDONLY, fapl);
+    }
+  }
+  H5Pclose(fapl);
+  if (fid < 0) throw InputError(path, "cannot be opened as HDF5; the file may be truncated or damaged");
+  H5::H5File file(fid);  // takes its own reference
+  H5Fclose(fid);
+  return read_open_interval(file, path, keys, missing);
 }
 
 Array2D<float> read_pats_rows(const std::string& path, const std::string& key, std::size_t first,

@@ -27,6 +27,13 @@ PatsFileInfo probe_pats_file(const std::string& path);
 PatsInterval read_pats_interval(const std::string& path, const std::set<std::string>& keys = {},
                                 std::vector<std::string>* missing = nullptr);
 
+// The same, from the bytes of a whole file already in memory (HDF5's core driver with a file image):
+// reading and hashing the bytes can then run in parallel outside HDF5's global lock. `path` names
+// the file in messages.
+PatsInterval read_pats_interval_image(const std::string& path, const void* data, std::size_t size,
+                                      const std::set<std::string>& keys = {},
+                                      std::vector<std::string>* missing = nullptr);
+
 // Rows [first, first + count) of a 2-D dataset, converted to float (for the data loader).
 Array2D<float> read_pats_rows(const std::string& path, const std::string& key, std::size_t first,
                               std::size_t count);

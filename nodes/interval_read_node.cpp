@@ -1,0 +1,92 @@
+#include "nodes/interval_read_node.h"
+
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <vector>
+
+#include "core/content_hash.h"
+#include "core/error.h"
+#include "storage/pats_h5.h"
+#include "storage/pats_validation.h"
+
+namespace zsm {
+namespace {
+
+// The whole file; throws InputError naming the OS's reason.
+std::vector<unsigned char> read_bytes(const std::string& path, std::size_t expected_size) {
+  std::unique_ptr<FILE, int (*)(FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
+  if (!f) throw InputError(path, std::string("cannot be opened for reading (") + std::strerror(errno) + "); check its permissions");
+  std::vector<unsigned char> bytes(expected_size);
+  const std::size_t n = expected_size ? std::fread(bytes.data(), 1, expected_size, f.get()) : 0;
+  if (std::ferror(f.get())) throw InputError(path, std::string("read error (") + std::strerror(errno) + ")");
+  bytes.resize(n);
+  return bytes;
+}
+
+bool same_stamp(const CatalogFileStamp& s, const PatsWorkItem& item, std::uint64_t size, std::int64_t mtime_ns,
+                const std::string& hash, std::size_t hop) {
+  return s.path == item.path && s.size_bytes == size && s.mtime_ns == mtime_ns && s.content_hash == hash &&
+         s.speaker == item.speaker && s.split == item.split && s.start_time == item.start_time &&
+         s.end_time == item.end_time && s.hop == hop;
+}
+
+}  // namespace
+
+IntervalOutcome IntervalReadNode::operator()(const PatsWorkItem& item) const {
+  IntervalOutcome out;
+  out.interval.interval_id = item.interval_id;
+  out.interval.speaker = item.speaker;
+  out.interval.split = item.split;
+  out.interval.path = item.path;
+  out.interval.start_time = item.start_time;
+  out.interval.end_time = item.end_time;
+  const auto fail = [&](const std::string& reason) {
+    out.kind = IntervalOutcome::Kind::kFailed;
+    out.failure = {item.interval_id, item.speaker, item.path, reason};
+    return out;
+  };
+  try {
+    struct stat st {};
+    if (::stat(item.path.c_str(), &st) != 0)
+      return fail(std::string("cannot be read (") + std::strerror(errno) + ")");
+    const auto size = static_cast<std::uint64_t>(st.st_size);
+    const std::int64_t mtime_ns = static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec;
+    const auto bytes = read_bytes(item.path, static_cast<std::size_t>(size));
+    if (bytes.size() != size) return fail("changed while being read (size " + std::to_string(size) + " then " +
+                                          std::to_string(bytes.size()) + " bytes); rerun ingest");
+    const std::string hash = hash_bytes(bytes.data(), bytes.size());
+    out.interval.size_bytes = size;
+    out.interval.mtime_ns = mtime_ns;
+    out.interval.content_hash = hash;
+    if (catalogued_) {
+      auto it = catalogued_->find(item.interval_id);
+      if (it != catalogued_->end() && same_stamp(it->second, item, size, mtime_ns, hash, hop_)) {
+        out.kind = IntervalOutcome::Kind::kUnchanged;
+        return out;
+      }
+    }
+    PatsInterval interval = read_pats_interval_image(item.path, bytes.data(), bytes.size());
+    const auto v = validate_pats_interval(interval, item.end_time - item.start_time);
+    if (!v.ok()) return fail(v.reason());
+    out.kind = IntervalOutcome::Kind::kCatalogued;
+    out.notes = v.notes;
+    out.interval.frames = v.frames;
+    out.interval.has_pose = v.has_pose;
+    out.interval.has_log_mel_400 = v.has_log_mel_400;
+    out.interval.has_log_mel_512 = v.has_log_mel_512;
+    out.interval.has_bert = v.has_bert;
+    out.interval.has_tokens = v.has_tokens;
+    for (std::size_t i = 0; i < v.notes.size(); ++i) out.interval.notes += (i ? ", " : "") + v.notes[i];
+    return out;
+  } catch (const InputError& e) {
+    return fail(e.problem());
+  } catch (const std::exception& e) {
+    return fail(std::string("cannot be read: ") + e.what());
+  }
+}
+
+}  // namespace zsm

@@ -1,0 +1,33 @@
+#pragma once
+// Flow-graph node "read_validate": PatsWorkItem -> IntervalOutcome. Reads one interval file's bytes,
+// hashes them, skips it when the catalog already has the same file, CSV row and hop, else parses the
+// bytes as HDF5 (file image: only that step holds HDF5's global lock) and validates the interval.
+// Never throws: every problem becomes a kFailed outcome naming the file and the reason.
+// Safe to run concurrently (const, shares only read-only state).
+#include <cstddef>
+#include <string>
+#include <unordered_map>
+
+#include "nodes/interval_outcome.h"
+#include "storage/catalog.h"
+#include "storage/pats_corpus_listing.h"
+
+namespace zsm {
+
+class IntervalReadNode {
+ public:
+  static constexpr const char* kName = "read_validate";
+
+  // `catalogued`: the catalog's stamps before this run (may be null: everything is new). Must
+  // outlive the node.
+  IntervalReadNode(const std::unordered_map<std::string, CatalogFileStamp>* catalogued, std::size_t hop)
+      : catalogued_(catalogued), hop_(hop) {}
+
+  IntervalOutcome operator()(const PatsWorkItem& item) const;
+
+ private:
+  const std::unordered_map<std::string, CatalogFileStamp>* catalogued_;
+  std::size_t hop_;
+};
+
+}  // namespace zsm

@@ -1,0 +1,50 @@
+#include "storage/missing_intervals.h"
+
+#include <H5Cpp.h>
+
+#include <filesystem>
+#include <vector>
+
+#include "core/error.h"
+
+namespace zsm {
+
+std::unordered_set<std::string> read_missing_intervals(const std::string& path) {
+  H5::Exception::dontPrint();
+  if (!std::filesystem::exists(path)) throw InputError(path, "file does not exist");
+  if (H5Fis_hdf5(path.c_str()) <= 0) throw InputError(path, "not an HDF5 file; re-download missing_intervals.h5 or remove it");
+  std::unordered_set<std::string> ids;
+  try {
+    H5::H5File file(path, H5F_ACC_RDONLY);
+    if (H5Lexists(file.getId(), "intervals", H5P_DEFAULT) <= 0)
+      throw InputError(path, "has no dataset 'intervals' (expected the ids of missing intervals)");
+    H5::DataSet ds = file.openDataSet("intervals");
+    if (ds.getTypeClass() != H5T_STRING) throw InputError(path, "dataset 'intervals' does not hold strings");
+    H5::DataSpace space = ds.getSpace();
+    const auto n = static_cast<std::size_t>(space.getSimpleExtentNpoints());
+    H5::StrType type = ds.getStrType();
+    if (n == 0) return ids;
+    if (type.isVariableStr()) {
+      H5::StrType mem(H5::PredType::C_S1, H5T_VARIABLE);
+      std::vector<char*> raw(n, nullptr);
+      ds.read(raw.data(), mem);
+      for (char* s : raw)
+        if (s) ids.insert(s);
+      H5Dvlen_reclaim(mem.getId(), space.getId(), H5P_DEFAULT, raw.data());
+    } else {
+      const std::size_t width = type.getSize();
+      std::vector<char> buf(n * width);
+      ds.read(buf.data(), type);
+      for (std::size_t i = 0; i < n; ++i) {
+        std::string s(buf.data() + i * width, width);
+        s.erase(s.find_last_not_of(std::string("\0 ", 2)) + 1);
+        ids.insert(s);
+      }
+    }
+  } catch (const H5::Exception& e) {
+    throw InputError(path, "cannot read dataset 'intervals' (" + e.getDetailMsg() + ")");
+  }
+  return ids;
+}
+
+}  // namespace zsm

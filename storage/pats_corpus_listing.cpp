@@ -1,0 +1,147 @@
+#include "storage/pats_corpus_listing.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <tuple>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "core/error.h"
+#include "storage/intervals_csv.h"
+#include "storage/missing_intervals.h"
+
+namespace zsm {
+namespace fs = std::filesystem;
+
+namespace {
+
+// processed/<speaker>/<id>.h5 -> (speaker, id) for every interval file on disk.
+std::map<std::pair<std::string, std::string>, std::string> files_on_disk(const fs::path& root) {
+  std::map<std::pair<std::string, std::string>, std::string> out;
+  const fs::path processed = root / "processed";
+  std::error_code ec;
+  if (!fs::is_directory(processed, ec)) return out;
+  for (const auto& speaker_dir : fs::directory_iterator(processed, ec)) {
+    if (!speaker_dir.is_directory(ec)) continue;
+    const std::string speaker = speaker_dir.path().filename().string();
+    for (const auto& entry : fs::directory_iterator(speaker_dir.path(), ec)) {
+      if (entry.path().extension() != ".h5") continue;  // *.h5.tmp: a writer's unfinished file
+      if (entry.is_directory(ec)) continue;
+      out[{speaker, entry.path().stem().string()}] = entry.path().string();
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+PatsCorpusListing list_pats_corpus(const std::string& root_text) {
+  const fs::path root(root_text);
+  const fs::path csv_path = root / kIntervalsCsvName;
+  if (!fs::exists(csv_path)) throw InputError(root_text, std::string("has no ") + kIntervalsCsvName + ": not a PATS folder");
+  PatsCorpusListing out;
+
+  std::unordered_set<std::string> missing;
+  const fs::path missing_path = root / kMissingIntervalsName;
+  if (fs::exists(missing_path)) {
+    try {
+      missing = read_missing_intervals(missing_path.string());
+    } catch (const InputError& e) {
+      out.failures.push_back({"", "", e.path(), e.problem() + " (no interval is skipped because of it)"});
+    }
+  }
+
+  auto files = files_on_disk(root);
+  std::set<std::pair<std::string, std::string>> used_files;
+  std::unordered_map<std::string, std::size_t> line_of_id;  // id -> CSV line (main CSV)
+  std::set<std::string> skipped;
+
+  const auto bad_rows = [&](const IntervalsCsv& csv, const fs::path& path) {
+    for (const auto& bad : csv.bad_rows)
+      out.failures.push_back({"", "", path.string(), "line " + bad.substr(std::min(bad.size(), path.string().size() + 1)) +
+                                                         "; fix the row (PATS columns, times like '0 days 00:01:23.456000')"});
+  };
+
+  const IntervalsCsv main_csv = read_intervals_csv(csv_path.string());
+  bad_rows(main_csv, csv_path);
+  std::set<std::pair<std::string, std::string>> main_keys;
+  for (const auto& row : main_csv.rows) {
+    const auto key = std::make_pair(row.speaker, row.interval_id);
+    main_keys.insert(key);
+    if (auto it = line_of_id.find(row.interval_id); it != line_of_id.end()) {
+      out.failures.push_back({row.interval_id, row.speaker, csv_path.string(),
+                              "interval id listed twice (lines " + std::to_string(it->second) + " and " +
+                                  std::to_string(row.line) + "); the second row is ignored, remove one"});
+      continue;
+    }
+    line_of_id[row.interval_id] = row.line;
+    if (missing.count(row.interval_id)) {
+      skipped.insert(row.interval_id);
+      if (files.count(key)) used_files.insert(key);
+      continue;
+    }
+    auto file = files.find(key);
+    if (file == files.end()) {
+      const auto expected = (root / "processed" / row.speaker / (row.interval_id + ".h5")).string();
+      out.failures.push_back({row.interval_id, row.speaker, expected,
+                              "the CSV row (line " + std::to_string(row.line) +
+                                  ") has no file; restore the file, or list the id in missing_intervals.h5"});
+      continue;
+    }
+    used_files.insert(key);
+    out.items.push_back({row.interval_id, row.speaker, row.split, file->second, row.start_time, row.end_time});
+  }
+
+  const fs::path transforms_path = root / kTransformsCsvName;
+  if (fs::exists(transforms_path)) {
+    try {
+      const IntervalsCsv transforms = read_intervals_csv(transforms_path.string());
+      bad_rows(transforms, transforms_path);
+      for (const auto& row : transforms.rows) {
+        const auto key = std::make_pair(row.speaker, row.interval_id);
+        if (main_keys.count(key) || used_files.count(key)) continue;
+        auto file = files.find(key);
+        if (file == files.end()) {
+          ++out.transform_rows_without_file;
+          continue;
+        }
+        used_files.insert(key);
+        if (missing.count(row.interval_id)) {
+          skipped.insert(row.interval_id);
+          continue;
+        }
+        if (line_of_id.count(row.interval_id)) {
+          out.failures.push_back({row.interval_id, row.speaker, file->second,
+                                  "interval id is already used by another speaker in " + std::string(kIntervalsCsvName) +
+                                      "; ids must be unique, rename the file"});
+          continue;
+        }
+        line_of_id[row.interval_id] = row.line;
+        out.items.push_back({row.interval_id, row.speaker, row.split, file->second, row.start_time, row.end_time});
+      }
+    } catch (const InputError& e) {
+      out.failures.push_back({"", "", e.path(), e.problem()});
+    }
+  }
+
+  for (const auto& [key, path] : files) {
+    if (used_files.count(key)) continue;
+    if (missing.count(key.second)) {
+      skipped.insert(key.second);
+      continue;
+    }
+    out.failures.push_back({key.second, key.first, path,
+                            std::string("the file has no row in ") + kIntervalsCsvName +
+                                " (its split and times are unknown); add a row or remove the file"});
+  }
+
+  std::sort(out.items.begin(), out.items.end(), [](const PatsWorkItem& a, const PatsWorkItem& b) {
+    return std::tie(a.speaker, a.interval_id) < std::tie(b.speaker, b.interval_id);
+  });
+  out.skipped_ids.assign(skipped.begin(), skipped.end());
+  return out;
+}
+
+}  // namespace zsm
