@@ -70,6 +70,9 @@ SparseFilterbank kaldi_mel_banks(const FrameGeometry& g, const KaldiFbankOptions
         w.back() = static_cast<float>(weight);
       }
     }
+    // Kaldi replicates an HTK quirk in htk_mode: with a low cut-off above 0 Hz the first band's
+    // lowest FFT bin gets no weight.
+    if (o.htk_mode && b == 0 && mel_low != 0.0 && !w.empty()) w[0] = 0.0f;
     auto& band = bank.bands[static_cast<std::size_t>(b)];
     band.first_bin = first < 0 ? 0 : first;
     band.weights = std::move(w);
