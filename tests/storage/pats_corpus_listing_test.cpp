@@ -1,0 +1,87 @@
+#include "storage/pats_corpus_listing.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "core/error.h"
+#include "storage/intervals_csv.h"
+#include "storage/pats_h5.h"
+#include "tests/support/pats_corpus_writer.h"
+#include "tests/support/temp_dir.h"
+
+namespace zsm {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::CorpusInterval;
+
+bool has_failure(const PatsCorpusListing& l, const std::string& id, const std::string& text) {
+  for (const auto& f : l.failures)
+    if (f.interval_id == id && f.reason.find(text) != std::string::npos) return true;
+  return false;
+}
+
+TEST(PatsCorpusListing, JoinsRowsWithFilesAndRecordsBothKindsOfOrphans) {
+  testing::TempDir dir;
+  testing::write_pats_corpus(dir.str(), {{"10", "oliver", "train", 80}, {"11", "oliver", "dev", 80},
+                                         {"cmu0000000001", "bee", "test", 80}});
+  // A row with no file, a file with no row, and an id PATS lists as missing.
+  fs::remove(testing::pats_interval_path(dir.str(), "oliver", "11"));
+  write_pats_interval(testing::pats_interval_path(dir.str(), "bee", "orphan"), testing::make_pats_interval(70, 1));
+  testing::write_missing_intervals(dir.str(), {"10"});
+
+  const auto l = list_pats_corpus(dir.str());
+  ASSERT_EQ(l.items.size(), 1u);
+  EXPECT_EQ(l.items[0].interval_id, "cmu0000000001");
+  EXPECT_EQ(l.items[0].speaker, "bee");
+  EXPECT_EQ(l.items[0].split, "test");
+  EXPECT_NEAR(l.items[0].end_time - l.items[0].start_time, 80 / 15.0, 1e-6);
+  EXPECT_EQ(l.skipped_ids, (std::vector<std::string>{"10"}));
+  ASSERT_EQ(l.failures.size(), 2u);
+  EXPECT_TRUE(has_failure(l, "11", "has no file"));
+  EXPECT_TRUE(has_failure(l, "orphan", "has no row in cmu_intervals_df.csv"));
+}
+
+TEST(PatsCorpusListing, TransformRowsWithoutFilesAreCountedNotFailed) {
+  testing::TempDir dir;
+  testing::write_pats_corpus(dir.str(), {{"1", "lec_cosmic", "train", 80}});
+  std::vector<IntervalRow> rows(3);
+  rows[0] = {"1", "lec_cosmic", 0, 80 / 15.0, "", "", "train", 0};       // the original again
+  rows[1] = {"1001", "lec_cosmic|mirror", 0, 80 / 15.0, "", "", "train", 0};  // pseudo-speaker, no file
+  rows[2] = {"2", "lec_cosmic", 0, 80 / 15.0, "", "", "dev", 0};          // has a file
+  write_pats_interval(testing::pats_interval_path(dir.str(), "lec_cosmic", "2"), testing::make_pats_interval(80, 2));
+  write_intervals_csv((dir / kTransformsCsvName).string(), rows);
+  const auto l = list_pats_corpus(dir.str());
+  EXPECT_TRUE(l.failures.empty()) << l.failures[0].reason;
+  EXPECT_EQ(l.items.size(), 2u);
+  EXPECT_EQ(l.transform_rows_without_file, 1u);
+}
+
+TEST(PatsCorpusListing, BadCsvRowsAndDuplicatesAreFailures) {
+  testing::TempDir dir;
+  testing::write_pats_corpus(dir.str(), {{"1", "seth", "train", 80}});
+  {
+    std::ofstream csv(dir / "cmu_intervals_df.csv", std::ios::app);
+    csv << "1,seth,0 days 00:00:00.000000,0 days 00:00:05.333333,x,,1.mp4,train\n";
+    csv << "2,seth,yesterday,tomorrow,x,,2.mp4,train\n";
+  }
+  const auto l = list_pats_corpus(dir.str());
+  EXPECT_EQ(l.items.size(), 1u);
+  EXPECT_TRUE(has_failure(l, "1", "listed twice"));
+  EXPECT_TRUE(has_failure(l, "", "line 4: start_time or end_time is not a time"));
+}
+
+TEST(PatsCorpusListing, FolderWithoutCsvIsNotPats) {
+  testing::TempDir dir;
+  try {
+    list_pats_corpus(dir.str());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("has no cmu_intervals_df.csv: not a PATS folder"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace zsm

@@ -1,0 +1,124 @@
+#include "storage/pats_validation.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "tests/support/pats_corpus_writer.h"
+
+namespace zsm {
+namespace {
+
+using ::zsm::testing::make_pats_interval;
+
+bool mentions(const PatsValidation& v, const std::string& text) { return v.reason().find(text) != std::string::npos; }
+
+TEST(PatsValidation, AcceptsAConsistentInterval) {
+  const auto v = validate_pats_interval(make_pats_interval(200, 1), 200 / 15.0);
+  EXPECT_TRUE(v.ok()) << v.reason();
+  EXPECT_EQ(v.frames, 200u);
+  EXPECT_TRUE(v.has_pose && v.has_log_mel_400 && v.has_log_mel_512 && v.has_bert && v.has_tokens);
+  EXPECT_EQ(v.notes, (std::vector<std::string>{"missing key text/w2v"}));
+}
+
+TEST(PatsValidation, MissingOptionalKeyIsANoteNotAFailure) {
+  auto iv = make_pats_interval(100, 2);
+  iv.text_bert.reset();
+  const auto v = validate_pats_interval(iv);
+  EXPECT_TRUE(v.ok()) << v.reason();
+  EXPECT_FALSE(v.has_bert);
+  EXPECT_NE(std::find(v.notes.begin(), v.notes.end(), "missing key text/bert"), v.notes.end());
+}
+
+TEST(PatsValidation, MissingRequiredKeyFails) {
+  for (const char* key : {pats_key::kPoseData, pats_key::kPoseNormalize, pats_key::kLogMel400}) {
+    auto iv = make_pats_interval(100, 3);
+    if (std::string(key) == pats_key::kPoseData) iv.pose_data.reset();
+    if (std::string(key) == pats_key::kPoseNormalize) iv.pose_normalize.reset();
+    if (std::string(key) == pats_key::kLogMel400) iv.log_mel_400.reset();
+    const auto v = validate_pats_interval(iv);
+    EXPECT_FALSE(v.ok());
+    EXPECT_TRUE(mentions(v, std::string("missing key ") + key)) << v.reason();
+  }
+}
+
+TEST(PatsValidation, NonFiniteValuesFailWithTheirPlace) {
+  auto iv = make_pats_interval(100, 4);
+  iv.pose_normalize->at(10, 5) = std::numeric_limits<double>::quiet_NaN();
+  iv.log_mel_400->at(3, 1) = std::numeric_limits<float>::infinity();
+  const auto v = validate_pats_interval(iv);
+  EXPECT_FALSE(v.ok());
+  EXPECT_TRUE(mentions(v, "pose/normalize has 1 NaN or infinite value (first at row 10, column 5)")) << v.reason();
+  EXPECT_TRUE(mentions(v, "audio/log_mel_400 has 1 NaN")) << v.reason();
+}
+
+TEST(PatsValidation, TextMustHaveThePoseFrameCount) {
+  auto iv = make_pats_interval(100, 5);
+  iv.text_bert = Array2D<float>(99, kBertDim);
+  const auto v = validate_pats_interval(iv);
+  EXPECT_FALSE(v.ok());
+  EXPECT_TRUE(mentions(v, "text/bert has 99 rows but pose/data has 100 frames")) << v.reason();
+}
+
+TEST(PatsValidation, WrongColumnsFail) {
+  auto iv = make_pats_interval(100, 6);
+  iv.pose_data = Array2D<double>(100, 3);
+  const auto v = validate_pats_interval(iv);
+  EXPECT_FALSE(v.ok());
+  EXPECT_TRUE(mentions(v, "pose/data has 3 columns, expected 104")) << v.reason();
+}
+
+TEST(PatsValidation, LogMel400LengthIsCheckedByTime) {
+  auto iv = make_pats_interval(150, 7);  // 10 s: 1000 mel frames
+  iv.log_mel_400 = Array2D<float>(995, kLogMel400Bins);  // 0.05 s short: within tolerance
+  EXPECT_TRUE(validate_pats_interval(iv).ok());
+  iv.log_mel_400 = Array2D<float>(900, kLogMel400Bins);  // 1 s short
+  const auto v = validate_pats_interval(iv);
+  EXPECT_FALSE(v.ok());
+  EXPECT_TRUE(mentions(v, "audio/log_mel_400 covers 9.00 s")) << v.reason();
+}
+
+TEST(PatsValidation, LogMel512AcceptsAnyPlausibleNativeRate) {
+  auto iv = make_pats_interval(150, 8);  // 10 s
+  // librosa center=True frames: 1 + floor(sr * 10 / 512).
+  for (double sr : {8000.0, 16000.0, 22050.0, 44100.0, 48000.0}) {
+    iv.log_mel_512 = Array2D<float>(1 + static_cast<std::size_t>(sr * 10 / 512), kLogMel512Bins);
+    EXPECT_TRUE(validate_pats_interval(iv).ok()) << sr;
+  }
+  iv.log_mel_512 = Array2D<float>(1 + static_cast<std::size_t>(4000.0 * 10 / 512), kLogMel512Bins);
+  EXPECT_FALSE(validate_pats_interval(iv).ok());
+  iv.log_mel_512 = Array2D<float>(1 + static_cast<std::size_t>(96000.0 * 10 / 512), kLogMel512Bins);
+  EXPECT_FALSE(validate_pats_interval(iv).ok());
+}
+
+TEST(PatsValidation, CsvDurationMustAgree) {
+  const auto iv = make_pats_interval(150, 9);
+  EXPECT_TRUE(validate_pats_interval(iv, 10.1).ok());
+  const auto v = validate_pats_interval(iv, 12.0);
+  EXPECT_FALSE(v.ok());
+  EXPECT_TRUE(mentions(v, "the CSV row lasts 12.00 s but pose/data covers 10.00 s")) << v.reason();
+}
+
+TEST(PatsValidation, EmptyAndShortIntervalsFail) {
+  PatsInterval empty;
+  empty.pose_data = Array2D<double>(0, kPatsPoseColumns);
+  empty.pose_normalize = Array2D<double>(0, kPatsPoseColumns);
+  empty.log_mel_400 = Array2D<float>(0, kLogMel400Bins);
+  EXPECT_TRUE(mentions(validate_pats_interval(empty), "empty interval"));
+  const auto v = validate_pats_interval(make_pats_interval(40, 10));
+  EXPECT_FALSE(v.ok());
+  EXPECT_TRUE(mentions(v, "only 40 frames, fewer than one 64-frame segment")) << v.reason();
+}
+
+TEST(PatsValidation, CountNonFinite) {
+  const float f[] = {1, std::nanf(""), 2, -std::numeric_limits<float>::infinity()};
+  std::size_t first = 99;
+  EXPECT_EQ(count_non_finite(f, 4, &first), 2u);
+  EXPECT_EQ(first, 1u);
+  const double d[] = {1, 2, 3};
+  EXPECT_EQ(count_non_finite(d, 3), 0u);
+}
+
+}  // namespace
+}  // namespace zsm
