@@ -1,0 +1,154 @@
+// The audio decoder on the fixtures: PCM wav read sample-exact (checked against the wav's own
+// bytes), MP2 in MPEG-PS, stereo mixed to the channel mean, resampling on the way, and the errors
+// a user can cause (no audio stream, truncated file, not a media file, missing file).
+#include "media/audio_decoder.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include "core/error.h"
+#include "tests/support/temp_dir.h"
+
+namespace zsm {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path fixture(const std::string& rel) { return fs::path(testing::fixtures_dir()) / rel; }
+
+std::vector<char> read_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::uint32_t le32(const char* p) {
+  std::uint32_t v;
+  std::memcpy(&v, p, 4);
+  return v;
+}
+std::uint16_t le16(const char* p) {
+  std::uint16_t v;
+  std::memcpy(&v, p, 2);
+  return v;
+}
+
+// The PCM s16 samples of a RIFF/WAVE file, per channel interleaved, parsed from its chunks.
+struct WavPcm {
+  int channels = 0;
+  int rate = 0;
+  std::vector<std::int16_t> samples;
+};
+WavPcm parse_wav(const fs::path& p) {
+  const auto bytes = read_bytes(p);
+  WavPcm w;
+  std::size_t pos = 12;
+  while (pos + 8 <= bytes.size()) {
+    const std::string id(bytes.data() + pos, 4);
+    const std::uint32_t size = le32(bytes.data() + pos + 4);
+    if (id == "fmt ") {
+      EXPECT_EQ(le16(bytes.data() + pos + 8), 1) << "PCM";
+      w.channels = le16(bytes.data() + pos + 10);
+      w.rate = static_cast<int>(le32(bytes.data() + pos + 12));
+      EXPECT_EQ(le16(bytes.data() + pos + 22), 16) << "16-bit";
+    } else if (id == "data") {
+      const std::size_t n = std::min<std::size_t>(size, bytes.size() - pos - 8) / 2;
+      w.samples.resize(n);
+      std::memcpy(w.samples.data(), bytes.data() + pos + 8, n * 2);
+    }
+    pos += 8 + size + (size & 1);
+  }
+  return w;
+}
+
+TEST(AudioDecoder, MonoWavIsSampleExact) {
+  const fs::path path = fixture("audio/jfk.wav");
+  const WavPcm pcm = parse_wav(path);
+  ASSERT_EQ(pcm.channels, 1);
+  const DecodedAudio a = decode_audio(path.string());
+  EXPECT_EQ(a.sample_rate, pcm.rate);
+  ASSERT_EQ(a.samples.size(), pcm.samples.size());
+  for (std::size_t i = 0; i < pcm.samples.size(); ++i)
+    ASSERT_EQ(a.samples[i], static_cast<float>(pcm.samples[i]) / 32768.0f) << "sample " << i;
+  EXPECT_NEAR(a.duration_seconds(), 11.0, 0.01);
+  EXPECT_EQ(a.start_seconds, 0.0);
+}
+
+TEST(AudioDecoder, StereoIsMixedToTheChannelMean) {
+  const fs::path path = fixture("librosa/test1_22050.wav");
+  const WavPcm pcm = parse_wav(path);
+  ASSERT_EQ(pcm.channels, 2);
+  const DecodedAudio a = decode_audio(path.string());
+  EXPECT_EQ(a.sample_rate, 22050);
+  ASSERT_EQ(a.samples.size(), pcm.samples.size() / 2);
+  for (std::size_t i = 0; i < a.samples.size(); i += 97) {
+    const float expected = (static_cast<float>(pcm.samples[2 * i]) / 32768.0f +
+                            static_cast<float>(pcm.samples[2 * i + 1]) / 32768.0f) * 0.5f;
+    ASSERT_NEAR(a.samples[i], expected, 1e-7f) << "sample " << i;
+  }
+}
+
+TEST(AudioDecoder, Mp2InMpegProgramStream) {
+  const DecodedAudio a = decode_audio(fixture("video/grid-bbaf2n.mpg").string());
+  EXPECT_EQ(a.sample_rate, 44100);
+  EXPECT_NEAR(a.duration_seconds(), 2.95, 0.1);  // ffprobe: 2.951833 s
+  double energy = 0;
+  for (float v : a.samples) {
+    ASSERT_LE(std::abs(v), 1.0f);
+    energy += static_cast<double>(v) * v;
+  }
+  EXPECT_GT(energy / static_cast<double>(a.samples.size()), 1e-6) << "speech, not silence";
+}
+
+TEST(AudioDecoder, ResamplesToTheRequestedRate) {
+  const DecodedAudio native = decode_audio(fixture("video/grid-bbaf2n.mpg").string());
+  const DecodedAudio a = decode_audio(fixture("video/grid-bbaf2n.mpg").string(), 16000);
+  EXPECT_EQ(a.sample_rate, 16000);
+  EXPECT_NEAR(a.duration_seconds(), native.duration_seconds(), 0.01);
+}
+
+void expect_input_error(const std::string& path, const std::string& fragment) {
+  try {
+    decode_audio(path);
+    ADD_FAILURE() << "no error for " << path;
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), path);
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    EXPECT_NE(e.problem().find(fragment), std::string::npos) << e.what();
+  }
+}
+
+TEST(AudioDecoder, VideoWithoutAudioNamesTheFile) {
+  expect_input_error(fixture("video/signer-720p-9f.mp4").string(), "has no audio stream");
+}
+
+TEST(AudioDecoder, TruncatedFilesAreReported) {
+  testing::TempDir dir("zsm_media");
+  // An mp4 whose index (moov) sits at the end: cut in half, it cannot even be opened.
+  {
+    const auto bytes = read_bytes(fixture("video/signer-720p-9f.mp4"));
+    std::ofstream(dir / "cut.mp4", std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size() / 2));
+  }
+  expect_input_error((dir / "cut.mp4").string(), "truncated or damaged");
+  // A wav whose header promises 11 s of samples, cut at 40 %.
+  {
+    const auto bytes = read_bytes(fixture("audio/jfk.wav"));
+    std::ofstream(dir / "cut.wav", std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size() * 2 / 5));
+  }
+  expect_input_error((dir / "cut.wav").string(), "truncated or damaged");
+}
+
+TEST(AudioDecoder, NonMediaAndMissingFiles) {
+  testing::TempDir dir("zsm_media");
+  std::ofstream(dir / "notes.mp4") << "these are notes, not a video\n";
+  expect_input_error((dir / "notes.mp4").string(), "not a media file");
+  expect_input_error((dir / "missing.wav").string(), "does not exist");
+}
+
+}  // namespace
+}  // namespace zsm

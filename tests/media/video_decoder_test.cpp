@@ -1,0 +1,121 @@
+// The video decoder on the fixtures: H.264 in mp4 (9 frames, 24 fps), MPEG-1 in MPEG-PS, BGR
+// frames of the stated size, monotone presentation times, and the errors a user can cause.
+#include "media/video_decoder.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include "core/error.h"
+#include "tests/support/temp_dir.h"
+
+namespace zsm {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path fixture(const std::string& rel) { return fs::path(testing::fixtures_dir()) / rel; }
+
+TEST(VideoDecoder, SignerMp4HasNineBgrFramesAt24Fps) {
+  VideoDecoder dec(fixture("video/signer-720p-9f.mp4").string());
+  EXPECT_EQ(dec.width(), 1280);
+  EXPECT_EQ(dec.height(), 720);
+  EXPECT_DOUBLE_EQ(dec.nominal_fps(), 24.0);
+  EXPECT_NEAR(dec.duration_seconds(), 0.375, 1e-6);
+  VideoFrame f;
+  std::vector<double> pts;
+  while (dec.next(f)) {
+    ASSERT_EQ(f.bgr.type(), CV_8UC3);
+    ASSERT_EQ(f.bgr.cols, 1280);
+    ASSERT_EQ(f.bgr.rows, 720);
+    pts.push_back(f.pts_seconds);
+  }
+  ASSERT_EQ(pts.size(), 9u);
+  for (std::size_t i = 0; i < pts.size(); ++i) EXPECT_NEAR(pts[i], static_cast<double>(i) / 24.0, 1e-6);
+  EXPECT_FALSE(dec.next(f)) << "stays at the end";
+}
+
+TEST(VideoDecoder, FramesAreNotBlankAndDifferOverTime) {
+  VideoDecoder dec(fixture("video/signer-720p-9f.mp4").string());
+  VideoFrame first;
+  ASSERT_TRUE(dec.next(first));
+  cv::Mat a = first.bgr.clone();
+  VideoFrame f;
+  cv::Mat last;
+  while (dec.next(f)) last = f.bgr.clone();
+  cv::Scalar mean, stddev;
+  cv::meanStdDev(a, mean, stddev);
+  EXPECT_GT(stddev[0], 10.0) << "a real picture has contrast";
+  EXPECT_GT(cv::norm(a, last, cv::NORM_L1) / static_cast<double>(a.total()), 1.0) << "the man moves";
+}
+
+TEST(VideoDecoder, MpegProgramStreamTimestampsAreMonotone) {
+  VideoDecoder dec(fixture("video/grid-bbaf2n.mpg").string());
+  EXPECT_EQ(dec.width(), 360);
+  EXPECT_EQ(dec.height(), 288);
+  EXPECT_DOUBLE_EQ(dec.nominal_fps(), 25.0);
+  VideoFrame f;
+  int n = 0;
+  double previous = -1;
+  while (dec.next(f)) {
+    ASSERT_GT(f.pts_seconds, previous) << "frame " << n;
+    previous = f.pts_seconds;
+    ++n;
+  }
+  EXPECT_NEAR(n, 75, 1);  // 3 s at 25 fps
+  EXPECT_NEAR(previous, 3.0 - 1.0 / 25, 0.05);
+}
+
+TEST(VideoDecoder, DecodeOnlyModeLeavesFramesEmpty) {
+  VideoDecoderOptions o;
+  o.convert_to_bgr = false;
+  VideoDecoder dec(fixture("video/signer-720p-9f.mp4").string(), o);
+  VideoFrame f;
+  int n = 0;
+  while (dec.next(f)) {
+    EXPECT_TRUE(f.bgr.empty());
+    ++n;
+  }
+  EXPECT_EQ(n, 9);
+}
+
+void expect_input_error(const std::string& path, const std::string& fragment) {
+  try {
+    VideoDecoder dec(path);
+    VideoFrame f;
+    while (dec.next(f)) {
+    }
+    ADD_FAILURE() << "no error for " << path;
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), path);
+    EXPECT_NE(e.problem().find(fragment), std::string::npos) << e.what();
+  }
+}
+
+TEST(VideoDecoder, ErrorsNameTheFile) {
+  testing::TempDir dir("zsm_media");
+  std::ifstream in(fixture("video/signer-720p-9f.mp4"), std::ios::binary);
+  const std::vector<char> bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  std::ofstream(dir / "cut.mp4", std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size() * 3 / 4));
+  expect_input_error((dir / "cut.mp4").string(), "truncated or damaged");
+  std::ofstream(dir / "a.wav", std::ios::binary) << "RIFF";  // four bytes of a header, nothing else
+  expect_input_error((dir / "a.wav").string(), "");
+  expect_input_error(fixture("audio/jfk.wav").string(), "has no video stream");
+  expect_input_error((dir / "none.mp4").string(), "does not exist");
+}
+
+TEST(VideoDecoder, MovesKeepTheStream) {
+  VideoDecoder a(fixture("video/signer-720p-9f.mp4").string());
+  VideoFrame f;
+  ASSERT_TRUE(a.next(f));
+  VideoDecoder b(std::move(a));
+  int n = 1;
+  while (b.next(f)) ++n;
+  EXPECT_EQ(n, 9);
+  EXPECT_EQ(b.path(), fixture("video/signer-720p-9f.mp4").string());
+}
+
+}  // namespace
+}  // namespace zsm
