@@ -1,0 +1,39 @@
+#pragma once
+// Flow-graph node "raw_audio_mel": RawVideoJob -> RawAudio. Decodes the video's audio (native
+// rate, mono), puts it on the video's clock (sample 0 at the first video frame's presentation
+// time: audio that starts later is padded with silence, earlier audio is cut), cuts it to the
+// video's duration, and computes the two PATS log-mel features.
+// A video without an audio stream is not a failure: the audio keys are absent and `absent_reason`
+// says why. Never throws: any other problem is `error` ("<file>: is truncated or damaged ...").
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "nodes/raw_video_job.h"
+#include "storage/array2d.h"
+
+namespace zsm {
+
+struct RawAudio {
+  std::size_t index = 0;
+  std::optional<Array2D<float>> log_mel_400;
+  std::optional<Array2D<float>> log_mel_512;
+  int native_sample_rate = 0;
+  double seconds = 0;         // audio length after alignment and cutting
+  std::string absent_reason;  // set when the video has no audio
+  std::string error;          // set when the audio is unusable
+};
+
+// Aligns `samples` (first sample at `audio_start` s) to a clock starting at `video_start` s and
+// cuts it to `duration` s (no cut when duration <= 0). Plain kernel, exposed for tests.
+std::vector<float> align_audio_to_video(const std::vector<float>& samples, int sample_rate, double audio_start,
+                                        double video_start, double duration);
+
+class RawAudioNode {
+ public:
+  static constexpr const char* kName = "raw_audio_mel";
+  RawAudio operator()(const RawVideoJob& job) const;
+};
+
+}  // namespace zsm

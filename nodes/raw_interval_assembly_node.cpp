@@ -1,0 +1,76 @@
+#include "nodes/raw_interval_assembly_node.h"
+
+#include <exception>
+
+#include "text/word_piece_alignment.h"
+
+namespace zsm {
+
+RawAssembledInterval RawIntervalAssemblyNode::operator()(const RawVideoParts& parts) const {
+  const auto& [job, audio, pose, text] = parts;
+  RawAssembledInterval out;
+  RawVideoOutcome& o = out.outcome;
+  o.index = job.index;
+  o.speaker = job.speaker;
+  o.video_fn = job.video_fn;
+  o.video_path = job.video_path;
+  o.interval_id = job.interval_id;
+  o.split = job.split;
+  o.source_frames = pose.source_frames;
+  o.frames_without_speaker = pose.frames_without_speaker;
+  o.frames_filled = pose.frames_filled;
+  o.joints_filled = pose.joints_filled;
+
+  for (const std::string* e : {&pose.error, &audio.error, &text.error})
+    if (!e->empty()) o.reason += (o.reason.empty() ? "" : "; ") + *e;
+  if (!o.reason.empty()) return out;
+  if (!pose.pose) {
+    o.reason = "pose: no pose computed";
+    return out;
+  }
+
+  try {
+    PatsInterval iv;
+    const PatsPoseArrays& p = *pose.pose;
+    o.frames = p.data.rows;
+    iv.pose_data = p.data;
+    iv.pose_normalize = p.normalize;
+    iv.pose_confidence = p.confidence;
+    auto absent = [&](const char* key, const std::string& why) {
+      o.absent.push_back(std::string(key) + ": " + why);
+      iv.attributes[std::string(key) + ":absent"] = why;
+    };
+    if (audio.log_mel_400) {
+      iv.log_mel_400 = audio.log_mel_400;
+      iv.log_mel_512 = audio.log_mel_512;
+    } else {
+      absent(pats_key::kLogMel400, audio.absent_reason);
+      absent(pats_key::kLogMel512, audio.absent_reason);
+    }
+    iv.attributes[std::string(pats_key::kSilence) + ":absent"] = "not computed by the raw ingest";
+    if (text.pieces) {
+      AlignedText a = align_word_pieces(text.words, *text.pieces, o.frames, kPatsFps);
+      iv.text_bert = std::move(a.bert);
+      iv.text_tokens = std::move(a.tokens);
+    } else {
+      absent(pats_key::kTextBert, text.absent_reason);
+      absent(pats_key::kTextTokens, text.absent_reason);
+    }
+    iv.attributes[std::string(pats_key::kTextW2v) + ":absent"] = "not computed by the raw ingest";
+    iv.attributes["generator"] = "zsm-pipeline raw ingest";
+    iv.attributes["source_video"] = job.video_fn;
+    iv.attributes["source_openpose"] = job.openpose_dir;
+    iv.attributes["source_fps"] = std::to_string(pose.source_fps);
+    iv.attributes["pose:source_frames"] = std::to_string(pose.source_frames);
+    iv.attributes["pose:frames_without_speaker"] = std::to_string(pose.frames_without_speaker);
+    iv.attributes["pose:frames_filled"] = std::to_string(pose.frames_filled);
+    if (audio.native_sample_rate > 0) iv.attributes["audio:native_sample_rate"] = std::to_string(audio.native_sample_rate);
+    out.interval = std::move(iv);
+    o.ok = true;
+  } catch (const std::exception& e) {
+    o.reason = std::string("assembly: ") + e.what();
+  }
+  return out;
+}
+
+}  // namespace zsm

@@ -1,0 +1,32 @@
+#pragma once
+// Flow-graph node "raw_interval_assembly": (job, audio, pose, text) of one video, joined ->
+// RawAssembledInterval. Puts the modalities into one PATS interval: pose/* from the pose node,
+// audio/log_mel_* from the audio node, text/bert and text/tokens aligned to the T pose frames by the
+// PATS rule (text/word_piece_alignment); every absent key is listed with its reason, both in the
+// outcome and as a "<key>:absent" attribute of the file. Any stage's error fails the video.
+#include <optional>
+#include <tuple>
+
+#include "nodes/raw_audio_node.h"
+#include "nodes/raw_pose_node.h"
+#include "nodes/raw_text_node.h"
+#include "nodes/raw_video_job.h"
+#include "nodes/raw_video_outcome.h"
+#include "storage/pats_interval.h"
+
+namespace zsm {
+
+using RawVideoParts = std::tuple<RawVideoJob, RawAudio, RawPose, RawText>;
+
+struct RawAssembledInterval {
+  RawVideoOutcome outcome;
+  std::optional<PatsInterval> interval;  // set when outcome.ok
+};
+
+class RawIntervalAssemblyNode {
+ public:
+  static constexpr const char* kName = "raw_interval_assembly";
+  RawAssembledInterval operator()(const RawVideoParts& parts) const;
+};
+
+}  // namespace zsm

@@ -1,0 +1,76 @@
+#include "nodes/raw_pose_node.h"
+
+#include <exception>
+
+#include "core/error.h"
+#include "media/video_decoder.h"
+#include "pose/main_speaker_tracking.h"
+#include "pose/openpose_to_pats.h"
+#include "pose/pose_gap_filling.h"
+#include "pose/pose_resampling.h"
+#include "storage/openpose_json.h"
+
+namespace zsm {
+
+std::vector<double> timestamps_from_fps(std::size_t n, double fps) {
+  std::vector<double> t(n);
+  for (std::size_t i = 0; i < n; ++i) t[i] = static_cast<double>(i) / fps;
+  return t;
+}
+
+RawPose RawPoseNode::operator()(const RawVideoJob& job) const {
+  RawPose r;
+  r.index = job.index;
+  try {
+    // Video timestamps, relative to the first frame.
+    std::vector<double> times;
+    {
+      VideoDecoderOptions o;
+      o.threads = 1;
+      o.convert_to_bgr = false;
+      VideoDecoder video(job.video_path, o);
+      r.source_fps = video.nominal_fps();
+      r.width = video.width();
+      r.height = video.height();
+      VideoFrame f;
+      while (video.next(f)) times.push_back(f.pts_seconds);
+    }
+    if (times.empty()) throw InputError(job.video_path, "has no decodable video frame");
+    for (std::size_t i = 1; i < times.size(); ++i)
+      if (!(times[i] > times[i - 1]))
+        throw InputError(job.video_path, "has video timestamps that do not increase (frame " + std::to_string(i) +
+                                             "): remux it, e.g. ffmpeg -i in -c copy out.mp4");
+    const double t0 = times.front();
+    for (double& t : times) t -= t0;
+
+    const auto files = list_openpose_frames(job.openpose_dir);
+    if (files.size() != times.size())
+      throw InputError(job.openpose_dir, "has " + std::to_string(files.size()) + " *_keypoints.json files but " +
+                                             job.video_path + " has " + std::to_string(times.size()) +
+                                             " frames: rerun OpenPose on this video");
+    std::vector<OpenPoseFrame> frames;
+    frames.reserve(files.size());
+    for (const auto& f : files) frames.push_back(read_openpose_frame(f));
+    r.source_frames = frames.size();
+
+    SpeakerTrackingOptions track;
+    track.image_width = r.width;
+    track.image_height = r.height;
+    const std::vector<int> chosen = track_main_speaker(frames, track);
+    for (int c : chosen) r.frames_without_speaker += c < 0 ? 1 : 0;
+    if (r.frames_without_speaker == frames.size())
+      throw InputError(job.openpose_dir, "detects no person in any of its " + std::to_string(frames.size()) +
+                                             " frames");
+
+    PoseSequence seq = map_openpose_track(frames, chosen, times);
+    const GapFillReport filled = fill_pose_gaps(seq, GapFillOptions{options_.max_gap_seconds});
+    r.frames_filled = filled.frames_filled;
+    r.joints_filled = filled.joints_filled;
+    r.pose = pose_sequence_to_pats(resample_pose_sequence(seq, options_.fps));
+  } catch (const std::exception& e) {
+    r.error = std::string("pose: ") + e.what();
+  }
+  return r;
+}
+
+}  // namespace zsm

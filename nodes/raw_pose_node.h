@@ -1,0 +1,49 @@
+#pragma once
+// Flow-graph node "raw_pose": RawVideoJob -> RawPose. Reads the video's presentation timestamps
+// (decoding without pixel conversion) and its OpenPose JSON folder, checks there is one JSON per
+// video frame, follows the main speaker (pose/main_speaker_tracking), maps BODY_25 + hands to the 52
+// PATS joints, fills short detection gaps (pose/pose_gap_filling), resamples to 15 fps by timestamp
+// and applies the PATS conventions (pose/data, pose/normalize, pose/confidence).
+// Never throws: a missing or corrupt JSON folder, an undecodable video, mismatched frame counts or
+// nobody detected become `error`, naming the file.
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "nodes/raw_video_job.h"
+#include "pose/pose_sequence.h"
+
+namespace zsm {
+
+struct RawPoseOptions {
+  double max_gap_seconds = 0.5;  // longer detection gaps stay unfilled (joints on the neck, confidence 0)
+  double fps = 15.0;
+};
+
+struct RawPose {
+  std::size_t index = 0;
+  std::optional<PatsPoseArrays> pose;  // (T, 104) each
+  std::size_t source_frames = 0;       // video frames = JSON files
+  std::size_t frames_without_speaker = 0;  // source frames where the speaker was not found
+  std::size_t frames_filled = 0;       // of those, filled by interpolation (confidence 0)
+  std::size_t joints_filled = 0;
+  double source_fps = 0;               // the video's nominal rate
+  int width = 0, height = 0;
+  std::string error;
+};
+
+// The timestamps of `n` frames at a fixed rate, for sources with no decodable video: i / fps.
+std::vector<double> timestamps_from_fps(std::size_t n, double fps);
+
+class RawPoseNode {
+ public:
+  static constexpr const char* kName = "raw_pose";
+  explicit RawPoseNode(RawPoseOptions options = {}) : options_(options) {}
+  RawPose operator()(const RawVideoJob& job) const;
+
+ private:
+  RawPoseOptions options_;
+};
+
+}  // namespace zsm

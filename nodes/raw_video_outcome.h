@@ -1,0 +1,24 @@
+#pragma once
+// What the raw ingest did with one video: the message the assembly and writer nodes pass on, and one
+// row of RawIngestReport.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace zsm {
+
+struct RawVideoOutcome {
+  std::size_t index = 0;
+  std::string speaker, video_fn, video_path, interval_id, split;
+  std::string h5_path;  // set once written
+  bool ok = false;
+  std::string reason;               // why it failed ("; "-joined problems, each naming its file)
+  std::vector<std::string> absent;  // "audio/log_mel_400: the video has no audio stream", ...
+  std::size_t frames = 0;           // T, pose frames at 15 fps
+  std::size_t source_frames = 0;    // video frames (= OpenPose JSON files)
+  std::size_t frames_without_speaker = 0;
+  std::size_t frames_filled = 0;    // of those, filled by interpolation
+  std::size_t joints_filled = 0;
+};
+
+}  // namespace zsm

@@ -1,0 +1,141 @@
+#include "nodes/raw_video_source.h"
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "core/content_hash.h"
+#include "core/error.h"
+#include "storage/intervals_csv.h"
+
+namespace zsm {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string lower(std::string s) {
+  for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+std::string trim(const std::string& s) {
+  std::size_t b = 0, e = s.size();
+  while (b < e && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
+  while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1]))) --e;
+  return s.substr(b, e - b);
+}
+
+std::string existing_file(const fs::path& p) {
+  std::error_code ec;
+  return fs::is_regular_file(p, ec) ? p.string() : std::string();
+}
+
+// <root>/splits.csv: video -> split.
+std::map<std::string, std::string> read_splits(const fs::path& path, std::vector<std::string>& problems) {
+  std::map<std::string, std::string> splits;
+  std::ifstream in(path);
+  if (!in) return splits;
+  std::string line;
+  std::size_t n = 0;
+  int c_video = -1, c_split = -1;
+  while (std::getline(in, line)) {
+    ++n;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (trim(line).empty()) continue;
+    const auto f = split_csv_line(line);
+    if (c_video < 0) {
+      for (std::size_t i = 0; i < f.size(); ++i) {
+        const std::string h = lower(trim(f[i]));
+        if (h == "video") c_video = static_cast<int>(i);
+        if (h == "dataset" || h == "split") c_split = static_cast<int>(i);
+      }
+      if (c_video < 0 || c_split < 0) {
+        problems.push_back(path.string() + ":" + std::to_string(n) +
+                           ": the header must name the columns video and dataset; every video is train");
+        return {};
+      }
+      continue;
+    }
+    const auto need = static_cast<std::size_t>(std::max(c_video, c_split));
+    if (f.size() <= need) {
+      problems.push_back(path.string() + ":" + std::to_string(n) + ": too few fields");
+      continue;
+    }
+    const std::string video = trim(f[static_cast<std::size_t>(c_video)]);
+    const std::string split = lower(trim(f[static_cast<std::size_t>(c_split)]));
+    if (split != "train" && split != "dev" && split != "test") {
+      problems.push_back(path.string() + ":" + std::to_string(n) + ": split '" + split +
+                         "' is not train, dev or test; " + video + " stays train");
+      continue;
+    }
+    splits[video] = split;
+  }
+  return splits;
+}
+
+}  // namespace
+
+bool is_raw_video_file(const std::string& filename) {
+  const auto dot = filename.rfind('.');
+  if (dot == std::string::npos || dot == 0) return false;
+  static const char* kExt[] = {".mp4", ".mkv", ".mov", ".avi", ".webm", ".mpg", ".mpeg", ".m4v", ".flv", ".ts"};
+  const std::string ext = lower(filename.substr(dot));
+  return std::any_of(std::begin(kExt), std::end(kExt), [&](const char* e) { return ext == e; });
+}
+
+std::string raw_interval_id(const std::string& speaker, const std::string& filename) {
+  const std::string key = speaker + "/" + filename;
+  return "raw" + hash_bytes(key.data(), key.size()).substr(0, 16);
+}
+
+RawVideoListing list_raw_videos(const std::string& root) {
+  std::error_code ec;
+  if (!fs::is_directory(root, ec)) throw InputError(root, "is not a folder");
+  RawVideoListing listing;
+  const auto splits = read_splits(fs::path(root) / "splits.csv", listing.problems);
+  std::vector<fs::path> speakers;
+  for (const auto& e : fs::directory_iterator(root, ec))
+    if (e.is_directory()) speakers.push_back(e.path());
+  std::sort(speakers.begin(), speakers.end());
+  for (const auto& dir : speakers) {
+    const std::string speaker = dir.filename().string();
+    std::vector<fs::path> videos;
+    for (const auto& e : fs::directory_iterator(dir, ec))
+      if (e.is_regular_file() && is_raw_video_file(e.path().filename().string())) videos.push_back(e.path());
+    std::sort(videos.begin(), videos.end());
+    for (const auto& v : videos) {
+      RawVideoJob job;
+      job.index = listing.jobs.size();
+      job.speaker = speaker;
+      job.video_path = v.string();
+      const std::string name = v.filename().string();
+      job.video_fn = speaker + "/" + name;
+      job.interval_id = raw_interval_id(speaker, name);
+      if (auto it = splits.find(job.video_fn); it != splits.end()) job.split = it->second;
+      const std::string stem = v.stem().string();
+      const fs::path base = dir / stem;
+      job.openpose_dir = (base.string() + "_openpose");
+      if (!fs::is_directory(job.openpose_dir, ec) && fs::is_directory(base, ec)) job.openpose_dir = base.string();
+      job.word_timings_path = existing_file(base.string() + ".words.json");
+      if (job.word_timings_path.empty()) job.word_timings_path = existing_file(base.string() + ".words.csv");
+      job.bert_path = existing_file(base.string() + ".bert.npy");
+      job.tokens_path = existing_file(base.string() + ".tokens.npy");
+      job.word_pieces_path = existing_file(base.string() + ".word_pieces.csv");
+      listing.jobs.push_back(std::move(job));
+    }
+  }
+  if (ec) throw InputError(root, "cannot be listed: " + ec.message());
+  if (listing.jobs.empty())
+    throw InputError(root, "holds no video in a speaker folder (expected <root>/<speaker>/<video>.mp4 with the "
+                           "OpenPose JSON folder <video>_openpose/ beside it)");
+  return listing;
+}
+
+std::optional<RawVideoJob> RawVideoSource::next() {
+  if (next_ >= jobs_.size()) return std::nullopt;
+  return jobs_[next_++];
+}
+
+}  // namespace zsm

@@ -1,0 +1,46 @@
+#pragma once
+// Source of the raw ingest graph: the videos of a raw speaker folder (<root>/<speaker>/<video>,
+// see nodes/raw_video_job.h for the files beside each video), in speaker, file name order, each
+// with its interval id and split.
+//
+// Splits come from an optional <root>/splits.csv with a header naming the columns video (the
+// video's path relative to the root, "<speaker>/<file name>") and dataset (or split): train, dev
+// or test. Videos it does not list are train.
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "nodes/raw_video_job.h"
+
+namespace zsm {
+
+// File extensions taken as videos (lower case, with the dot).
+bool is_raw_video_file(const std::string& filename);
+
+// Deterministic PATS-style interval id of a raw video: "raw" + the first 16 hex digits of the
+// XXH3-128 hash of "<speaker>/<file name>". The same video always gets the same id.
+std::string raw_interval_id(const std::string& speaker, const std::string& filename);
+
+struct RawVideoListing {
+  std::vector<RawVideoJob> jobs;
+  std::vector<std::string> problems;  // "<root>/splits.csv:3: unknown split 'val'" etc.
+};
+
+// Throws InputError when `root` is not a folder or holds no video in any speaker folder.
+RawVideoListing list_raw_videos(const std::string& root);
+
+// Flow-graph node "raw_video_source": hands out the listing's jobs one by one.
+class RawVideoSource {
+ public:
+  static constexpr const char* kName = "raw_video_source";
+  explicit RawVideoSource(std::vector<RawVideoJob> jobs) : jobs_(std::move(jobs)) {}
+  std::optional<RawVideoJob> next();
+  std::size_t size() const { return jobs_.size(); }
+
+ private:
+  std::vector<RawVideoJob> jobs_;
+  std::size_t next_ = 0;
+};
+
+}  // namespace zsm

@@ -1,0 +1,119 @@
+#include "nodes/raw_pose_node.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "pose/pats_skeleton.h"
+#include "tests/support/raw_speaker_folder.h"
+#include "tests/support/temp_dir.h"
+
+namespace zsm {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace zsm::testing;
+
+RawVideoJob signer_job(const fs::path& root) {
+  RawVideoJob j;
+  j.index = 3;
+  j.video_path = add_signer_video(root, "signer", "clip").string();
+  j.openpose_dir = (root / "signer" / "clip_openpose").string();
+  return j;
+}
+
+TEST(RawPoseNode, SignerFixtureGivesSixFramesAt15Fps) {
+  TempDir tmp;
+  const RawPose p = RawPoseNode{}(signer_job(tmp.path()));
+  ASSERT_TRUE(p.error.empty()) << p.error;
+  EXPECT_EQ(p.index, 3u);
+  EXPECT_EQ(p.source_frames, 9u);
+  EXPECT_NEAR(p.source_fps, 24.0, 1e-6);
+  EXPECT_EQ(p.width, 1280);
+  EXPECT_EQ(p.frames_without_speaker, 0u);
+  ASSERT_TRUE(p.pose.has_value());
+  EXPECT_EQ(p.pose->data.rows, 6u);  // 9 frames at 24 fps span 1/3 s: t/15 for t = 0..5
+  EXPECT_EQ(p.pose->data.cols, 104u);
+  EXPECT_EQ(p.pose->normalize.rows, 6u);
+  EXPECT_EQ(p.pose->confidence.rows, 6u);
+  // Frame 0 is the first JSON frame exactly: its neck is BODY_25 keypoint 1 (633.285, 362.953).
+  EXPECT_NEAR(p.pose->data.at(0, pats_x_column(0)), 633.285, 1e-3);
+  EXPECT_NEAR(p.pose->data.at(0, pats_y_column(0)), 362.953, 1e-3);
+  // Nose (BODY_25 0: 627.385, 245.392) relative to the neck.
+  EXPECT_NEAR(p.pose->data.at(0, pats_x_column(7)), 627.385 - 633.285, 1e-3);
+  EXPECT_NEAR(p.pose->confidence.at(0, pats_x_column(7)), 0.816087, 1e-5);
+}
+
+TEST(RawPoseNode, BystanderIsIgnoredAndAMissingFrameIsFilled) {
+  TempDir tmp;
+  const fs::path dir = tmp / "spk";
+  fs::create_directories(dir);
+  fs::copy_file(fixtures_dir() + "/video/signer-720p-9f.mp4", dir / "v.mp4");
+  write_synthetic_openpose(dir / "v_openpose", "v", 9, /*bystander=*/true);
+  // Frame 4: the speaker is not detected, only the bystander.
+  write_text_file(dir / "v_openpose" / "v_000000000004_keypoints.json",
+                  R"({"people":[{"pose_keypoints_2d":[)" + [] {
+                    std::string s;
+                    for (int k = 0; k < 25; ++k) s += std::string(k ? "," : "") + "30,30,0.9";
+                    return s;
+                  }() + "]}]}");
+  RawVideoJob j;
+  j.video_path = (dir / "v.mp4").string();
+  j.openpose_dir = (dir / "v_openpose").string();
+  const RawPose p = RawPoseNode{}(j);
+  ASSERT_TRUE(p.error.empty()) << p.error;
+  EXPECT_EQ(p.frames_without_speaker, 1u);
+  EXPECT_EQ(p.frames_filled, 1u);
+  ASSERT_TRUE(p.pose.has_value());
+  // The speaker's neck is at x = 180 + 0.5 i in source frame i (i / 24 s): at output frame t,
+  // time t / 15, x = 180 + 0.5 * 24 t / 15, whether or not the frame around it was filled.
+  for (std::size_t t = 0; t < p.pose->data.rows; ++t)
+    EXPECT_NEAR(p.pose->data.at(t, pats_x_column(0)), 180.0 + 0.5 * 24.0 * static_cast<double>(t) / 15.0, 1e-6) << t;
+  // Output frame 2 (2/15 s = source 3.2) lies between source frames 3 and 4 (filled): confidence 0.
+  EXPECT_EQ(p.pose->confidence.at(2, pats_x_column(3)), 0.0);
+  EXPECT_GT(p.pose->confidence.at(1, pats_x_column(3)), 0.0);
+}
+
+TEST(RawPoseNode, BadInputBecomesAnErrorNamingTheFile) {
+  TempDir tmp;
+  {
+    RawVideoJob j = signer_job(tmp / "a");
+    fs::remove(fs::path(j.openpose_dir) / "clip_000000000008_keypoints.json");
+    const RawPose p = RawPoseNode{}(j);
+    EXPECT_NE(p.error.find("has 8 *_keypoints.json files"), std::string::npos) << p.error;
+    EXPECT_NE(p.error.find("has 9 frames"), std::string::npos) << p.error;
+    EXPECT_FALSE(p.pose.has_value());
+  }
+  {
+    RawVideoJob j = signer_job(tmp / "b");
+    const std::string bad = (fs::path(j.openpose_dir) / "clip_000000000002_keypoints.json").string();
+    write_text_file(bad, "{\"people\": [ {");
+    const RawPose p = RawPoseNode{}(j);
+    EXPECT_NE(p.error.find(bad), std::string::npos) << p.error;
+  }
+  {
+    RawVideoJob j = signer_job(tmp / "c");
+    j.openpose_dir += "_absent";
+    EXPECT_NE(RawPoseNode{}(j).error.find("does not exist"), std::string::npos);
+  }
+  {
+    RawVideoJob j = signer_job(tmp / "d");
+    for (int i = 0; i < 9; ++i)
+      write_text_file(fs::path(j.openpose_dir) / ("clip_00000000000" + std::to_string(i) + "_keypoints.json"),
+                      R"({"version":1.3,"people":[]})");
+    EXPECT_NE(RawPoseNode{}(j).error.find("detects no person"), std::string::npos);
+  }
+  {
+    RawVideoJob j = signer_job(tmp / "e");
+    write_text_file(j.video_path, "garbage, not a video");
+    const RawPose p = RawPoseNode{}(j);
+    EXPECT_NE(p.error.find(j.video_path), std::string::npos) << p.error;
+  }
+}
+
+TEST(RawPoseNode, TimestampsFromFps) {
+  EXPECT_EQ(timestamps_from_fps(3, 25.0), (std::vector<double>{0.0, 0.04, 0.08}));
+}
+
+}  // namespace
+}  // namespace zsm

@@ -1,0 +1,98 @@
+#include "nodes/raw_text_node.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "tests/support/raw_speaker_folder.h"
+#include "tests/support/temp_dir.h"
+
+namespace zsm {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace zsm::testing;
+
+// A job whose word timings are the librivox-0870 alignment (22 words) and, when `pieces` > 0,
+// word-piece files of that many pieces (piece p belongs to word p / 2, so 44 pieces fit).
+RawVideoJob librivox_job(const TempDir& tmp, std::size_t pieces) {
+  RawVideoJob j;
+  j.video_path = (tmp / "reader.mp4").string();
+  j.word_timings_path = (tmp / "reader.words.json").string();
+  fs::copy_file(fixtures_dir() + "/audio/librivox-0870.json", j.word_timings_path, fs::copy_options::overwrite_existing);
+  if (pieces == 0) return j;
+  j.bert_path = (tmp / "reader.bert.npy").string();
+  j.tokens_path = (tmp / "reader.tokens.npy").string();
+  j.word_pieces_path = (tmp / "reader.word_pieces.csv").string();
+  std::vector<float> v(pieces * 768);
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = static_cast<float>(i % 997) / 997.0f;
+  write_npy_f32(j.bert_path, pieces, 768, v);
+  std::vector<std::int64_t> ids;
+  std::string csv = "piece,word_index\n";
+  for (std::size_t p = 0; p < pieces; ++p) {
+    ids.push_back(static_cast<std::int64_t>(2000 + p));
+    csv += "p" + std::to_string(p) + "," + std::to_string(p / 2) + "\n";
+  }
+  write_npy_int64(j.tokens_path, ids);
+  write_text_file(j.word_pieces_path, csv);
+  return j;
+}
+
+TEST(RawTextNode, ReadsWordTimingsAndWordPiecesThatFit) {
+  TempDir tmp;
+  const RawText t = RawTextNode{}(librivox_job(tmp, 44));
+  ASSERT_TRUE(t.error.empty()) << t.error;
+  EXPECT_EQ(t.words.size(), 22u);
+  ASSERT_TRUE(t.pieces.has_value());
+  EXPECT_EQ(t.pieces->vectors.rows, 44u);
+  EXPECT_EQ(t.pieces->vectors.cols, 768u);
+  EXPECT_EQ(t.pieces->token_ids[43], 2043);
+  EXPECT_EQ(t.pieces->word_index[43], 21);
+  EXPECT_FLOAT_EQ(t.pieces->vectors.at(1, 0), static_cast<float>(768 % 997) / 997.0f);
+}
+
+TEST(RawTextNode, AbsentTextIsNotAnError) {
+  TempDir tmp;
+  RawVideoJob none;
+  none.video_path = (tmp / "v.mp4").string();
+  const RawText a = RawTextNode{}(none);
+  EXPECT_TRUE(a.error.empty());
+  EXPECT_NE(a.absent_reason.find("no word timings"), std::string::npos);
+  const RawText b = RawTextNode{}(librivox_job(tmp, 0));
+  EXPECT_TRUE(b.error.empty());
+  EXPECT_EQ(b.words.size(), 22u);
+  EXPECT_NE(b.absent_reason.find("no word pieces"), std::string::npos);
+  EXPECT_FALSE(b.pieces.has_value());
+}
+
+TEST(RawTextNode, PiecesThatDoNotFitOrAreIncompleteAreErrors) {
+  TempDir tmp;
+  RawVideoJob j = librivox_job(tmp, 46);  // pieces 44, 45 point at word 22: there are 22 words
+  RawText t = RawTextNode{}(j);
+  EXPECT_NE(t.error.find("the word timings have 22 words"), std::string::npos) << t.error;
+  EXPECT_NE(t.error.find(j.word_pieces_path), std::string::npos) << t.error;
+
+  j = librivox_job(tmp, 44);
+  write_npy_int64(j.tokens_path, {1, 2, 3});
+  t = RawTextNode{}(j);
+  EXPECT_NE(t.error.find("token ids have 3 entries but the vectors have 44 rows"), std::string::npos) << t.error;
+
+  j = librivox_job(tmp, 44);
+  write_npy_f32(j.bert_path, 2, 3, {1, 2, 3, 4, 5, 6});
+  EXPECT_NE(RawTextNode{}(j).error.find("expected 768"), std::string::npos);
+
+  j = librivox_job(tmp, 44);
+  j.tokens_path.clear();
+  EXPECT_NE(RawTextNode{}(j).error.find("reader.tokens.npy"), std::string::npos);
+
+  j = librivox_job(tmp, 44);
+  j.word_timings_path.clear();
+  EXPECT_NE(RawTextNode{}(j).error.find("no word timings to align"), std::string::npos);
+
+  j = librivox_job(tmp, 0);
+  write_text_file(j.word_timings_path, "{\"w\": [");
+  EXPECT_NE(RawTextNode{}(j).error.find(j.word_timings_path), std::string::npos);
+}
+
+}  // namespace
+}  // namespace zsm

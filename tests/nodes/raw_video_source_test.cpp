@@ -1,0 +1,76 @@
+#include "nodes/raw_video_source.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "core/error.h"
+#include "tests/support/raw_speaker_folder.h"
+#include "tests/support/temp_dir.h"
+
+namespace zsm {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace zsm::testing;
+
+TEST(RawVideoSource, ListsVideosPerSpeakerWithTheFilesBesideThem) {
+  TempDir tmp;
+  const fs::path root = tmp / "raw";
+  add_signer_video(root, "signer", "clip");
+  fs::create_directories(root / "bob" / "talk2");  // OpenPose folder named like the video
+  write_text_file(root / "bob" / "talk2.mkv", "not really a video");
+  write_text_file(root / "bob" / "talk1.webm", "x");
+  write_text_file(root / "bob" / "talk1.words.csv", "word,start,end\n");
+  write_text_file(root / "bob" / "talk1.bert.npy", "x");
+  write_text_file(root / "bob" / "notes.txt", "not a video");
+  write_text_file(root / "splits.csv", "video,dataset\nbob/talk2.mkv,test\nsigner/clip.mp4,valid\n");
+
+  const RawVideoListing listing = list_raw_videos(root.string());
+  ASSERT_EQ(listing.jobs.size(), 3u);
+  EXPECT_EQ(listing.jobs[0].video_fn, "bob/talk1.webm");
+  EXPECT_EQ(listing.jobs[1].video_fn, "bob/talk2.mkv");
+  EXPECT_EQ(listing.jobs[2].video_fn, "signer/clip.mp4");
+  for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(listing.jobs[i].index, i);
+  EXPECT_EQ(listing.jobs[0].split, "train");
+  EXPECT_EQ(listing.jobs[1].split, "test");
+  EXPECT_EQ(listing.jobs[2].split, "train");  // "valid" is refused, with a problem recorded
+  ASSERT_EQ(listing.problems.size(), 1u);
+  EXPECT_NE(listing.problems[0].find("splits.csv:3"), std::string::npos) << listing.problems[0];
+
+  EXPECT_EQ(listing.jobs[0].word_timings_path, (root / "bob" / "talk1.words.csv").string());
+  EXPECT_EQ(listing.jobs[0].bert_path, (root / "bob" / "talk1.bert.npy").string());
+  EXPECT_TRUE(listing.jobs[0].tokens_path.empty());
+  EXPECT_EQ(listing.jobs[0].openpose_dir, (root / "bob" / "talk1_openpose").string());  // expected, absent
+  EXPECT_EQ(listing.jobs[1].openpose_dir, (root / "bob" / "talk2").string());
+  EXPECT_EQ(listing.jobs[2].openpose_dir, (root / "signer" / "clip_openpose").string());
+  EXPECT_TRUE(listing.jobs[2].word_timings_path.empty());
+
+  RawVideoSource source(listing.jobs);
+  EXPECT_EQ(source.next()->video_fn, "bob/talk1.webm");
+  source.next();
+  source.next();
+  EXPECT_FALSE(source.next().has_value());
+}
+
+TEST(RawVideoSource, IntervalIdsAreDeterministicAndDistinct) {
+  const std::string a = raw_interval_id("signer", "clip.mp4");
+  EXPECT_EQ(a, raw_interval_id("signer", "clip.mp4"));
+  EXPECT_NE(a, raw_interval_id("signer", "clip2.mp4"));
+  EXPECT_NE(a, raw_interval_id("other", "clip.mp4"));
+  EXPECT_EQ(a.size(), 19u);
+  EXPECT_EQ(a.rfind("raw", 0), 0u);
+}
+
+TEST(RawVideoSource, AFolderWithoutVideosIsAnInputError) {
+  TempDir tmp;
+  fs::create_directories(tmp / "speaker");
+  write_text_file(tmp / "speaker" / "readme.txt", "x");
+  EXPECT_THROW(list_raw_videos(tmp.str()), InputError);
+  EXPECT_THROW(list_raw_videos((tmp / "absent").string()), InputError);
+  EXPECT_TRUE(is_raw_video_file("A.MP4"));
+  EXPECT_FALSE(is_raw_video_file("a.words.json"));
+}
+
+}  // namespace
+}  // namespace zsm
