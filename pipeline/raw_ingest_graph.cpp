@@ -1,0 +1,139 @@
+#include "pipeline/raw_ingest_graph.h"
+
+#include <oneapi/tbb/flow_graph.h>
+#include <oneapi/tbb/global_control.h>
+#include <oneapi/tbb/info.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <memory>
+
+#include "core/error.h"
+#include "core/log.h"
+#include "nodes/raw_audio_node.h"
+#include "nodes/raw_interval_assembly_node.h"
+#include "nodes/raw_interval_writer_node.h"
+#include "nodes/raw_pose_node.h"
+#include "nodes/raw_text_node.h"
+#include "nodes/raw_video_source.h"
+#include "storage/intervals_csv.h"
+#include "storage/pats_interval.h"
+
+namespace zsm {
+
+namespace fs = std::filesystem;
+
+std::string default_raw_pats_out(const std::string& raw_root) {
+  fs::path root = fs::absolute(raw_root).lexically_normal();
+  if (root.filename().empty()) root = root.parent_path();  // trailing slash
+  return (root.parent_path() / (root.filename().string() + "_pats")).string();
+}
+
+RawIngestReport run_raw_ingest(const RawIngestOptions& options) {
+  namespace flow = tbb::flow;
+  const auto start = std::chrono::steady_clock::now();
+  const std::size_t jobs =
+      options.jobs ? options.jobs : static_cast<std::size_t>(std::max(1, tbb::info::default_concurrency()));
+  RawVideoListing listing = list_raw_videos(options.raw_root);
+  std::error_code ec;
+  fs::create_directories(fs::path(options.pats_out) / "processed", ec);
+  if (ec) throw InputError(options.pats_out, "cannot be created: " + ec.message());
+
+  RawIngestReport report;
+  report.jobs = jobs;
+  report.problems = listing.problems;
+  for (const auto& p : listing.problems) log_warn(p);
+  log_info("raw ingest: " + std::to_string(listing.jobs.size()) + " videos in " + options.raw_root + " -> " +
+           options.pats_out + " (" + std::to_string(jobs) + " jobs)");
+
+  std::unique_ptr<ProgressBar> progress;
+  if (options.progress) progress = std::make_unique<ProgressBar>("raw ingest", listing.jobs.size());
+  RawVideoSource source_body(std::move(listing.jobs));
+  RawPoseOptions pose_options;
+  pose_options.max_gap_seconds = options.max_gap_seconds;
+  const RawAudioNode audio_body;
+  const RawPoseNode pose_body(pose_options);
+  const RawTextNode text_body;
+  const RawIntervalAssemblyNode assembly_body;
+  const RawIntervalWriterNode writer_body(options.pats_out);
+  std::vector<RawVideoOutcome> outcomes;
+
+  {
+    tbb::global_control threads(tbb::global_control::max_allowed_parallelism, jobs);
+    flow::graph g;
+    flow::input_node<RawVideoJob> source(g, [&](tbb::flow_control& fc) -> RawVideoJob {
+      auto job = source_body.next();
+      if (!job) {
+        fc.stop();
+        return {};
+      }
+      return std::move(*job);
+    });
+    flow::limiter_node<RawVideoJob> in_flight(g, kRawInFlightPerJob * jobs);
+    flow::broadcast_node<RawVideoJob> fan_out(g);
+    flow::function_node<RawVideoJob, RawAudio> audio(g, jobs, audio_body);
+    flow::function_node<RawVideoJob, RawPose> pose(g, jobs, pose_body);
+    flow::function_node<RawVideoJob, RawText> text(g, jobs, text_body);
+    flow::join_node<RawVideoParts, flow::key_matching<std::size_t>> join(
+        g, [](const RawVideoJob& j) { return j.index; }, [](const RawAudio& a) { return a.index; },
+        [](const RawPose& p) { return p.index; }, [](const RawText& t) { return t.index; });
+    flow::function_node<RawVideoParts, RawAssembledInterval> assembly(g, jobs, assembly_body);
+    flow::function_node<RawAssembledInterval, flow::continue_msg> writer(
+        g, flow::serial, [&](RawAssembledInterval a) {
+          RawVideoOutcome o = writer_body(std::move(a));
+          if (!o.ok) log_warn(o.video_path + ": not ingested: " + o.reason);
+          if (progress) progress->advance(1, o.ok ? "" : "failed: " + o.video_fn);
+          outcomes.push_back(std::move(o));
+          return flow::continue_msg{};
+        });
+    flow::make_edge(source, in_flight);
+    flow::make_edge(in_flight, fan_out);
+    flow::make_edge(fan_out, flow::input_port<0>(join));
+    flow::make_edge(fan_out, audio);
+    flow::make_edge(fan_out, pose);
+    flow::make_edge(fan_out, text);
+    flow::make_edge(audio, flow::input_port<1>(join));
+    flow::make_edge(pose, flow::input_port<2>(join));
+    flow::make_edge(text, flow::input_port<3>(join));
+    flow::make_edge(join, assembly);
+    flow::make_edge(assembly, writer);
+    flow::make_edge(writer, in_flight.decrementer());
+    source.activate();
+    g.wait_for_all();
+  }
+  if (progress) progress->finish();
+
+  std::sort(outcomes.begin(), outcomes.end(),
+            [](const RawVideoOutcome& a, const RawVideoOutcome& b) { return a.index < b.index; });
+  std::vector<IntervalRow> rows;
+  for (const auto& o : outcomes) {
+    report.frames_filled += o.frames_filled;
+    if (!o.ok) {
+      ++report.videos_failed;
+      continue;
+    }
+    ++report.videos_ok;
+    IntervalRow row;
+    row.interval_id = o.interval_id;
+    row.speaker = o.speaker;
+    row.start_time = 0;
+    row.end_time = static_cast<double>(o.frames) / kPatsFps;
+    row.video_fn = o.video_fn;
+    row.split = o.split;
+    rows.push_back(std::move(row));
+    if (o.frames_filled > 0)
+      log_info(o.video_fn + ": filled " + std::to_string(o.frames_filled) + " of " + std::to_string(o.source_frames) +
+               " frames where the speaker was not detected");
+  }
+  report.intervals_csv = (fs::path(options.pats_out) / "cmu_intervals_df.csv").string();
+  write_intervals_csv(report.intervals_csv, rows);
+  report.videos = std::move(outcomes);
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  log_info("raw ingest: " + std::to_string(report.videos_ok) + " videos written, " +
+           std::to_string(report.videos_failed) + " failed, " + std::to_string(report.frames_filled) +
+           " frames filled, in " + std::to_string(report.seconds) + " s");
+  return report;
+}
+
+}  // namespace zsm

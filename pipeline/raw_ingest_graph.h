@@ -1,0 +1,54 @@
+#pragma once
+// Raw speaker folders -> a PATS-layout folder, as a oneTBB flow graph:
+//
+//   raw_video_source (input_node: nodes/raw_video_source, <root>/<speaker>/<video>)
+//     -> in_flight_limit (limiter_node: at most kRawInFlightPerJob * jobs videos in the graph;
+//        the writer's completions decrement it)
+//     -> broadcast to, each with concurrency `jobs`:
+//          raw_audio_mel (decode audio, PATS log-mels)     nodes/raw_audio_node
+//          raw_pose      (OpenPose JSON -> 15 fps PATS pose) nodes/raw_pose_node
+//          raw_text      (word timings, word pieces)         nodes/raw_text_node
+//     -> join (key_matching on the job index, with the job itself)
+//     -> raw_interval_assembly (concurrency `jobs`)          nodes/raw_interval_assembly_node
+//     -> raw_interval_writer (serial: HDF5)                  nodes/raw_interval_writer_node
+//
+// Writes <pats_out>/processed/<speaker>/<interval_id>.h5 for every video that could be read, and
+// <pats_out>/cmu_intervals_df.csv listing exactly those (start 0, end T / 15 s, video_fn
+// "<speaker>/<file>", dataset from <root>/splits.csv, default train). Every problem with a video is
+// recorded in the report with its file and reason, and the batch goes on.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "nodes/raw_video_outcome.h"
+
+namespace zsm {
+
+struct RawIngestOptions {
+  std::string raw_root;  // <root>/<speaker>/<video> + OpenPose folders (nodes/raw_video_job.h)
+  std::string pats_out;  // PATS folder written: cmu_intervals_df.csv, processed/
+  std::size_t jobs = 0;  // concurrency of the decode/pose/text nodes (and TBB threads); 0 = all cores
+  double max_gap_seconds = 0.5;  // detection gaps up to this long are filled by interpolation
+  bool progress = true;          // progress bar (tty) or log lines on stderr
+};
+
+inline constexpr std::size_t kRawInFlightPerJob = 2;
+
+struct RawIngestReport {
+  std::vector<RawVideoOutcome> videos;  // in listing order (speaker, file name)
+  std::vector<std::string> problems;    // about the folder itself (splits.csv rows)
+  std::size_t videos_ok = 0, videos_failed = 0;
+  std::size_t frames_filled = 0;        // over all videos
+  std::string intervals_csv;            // path of the written cmu_intervals_df.csv
+  std::size_t jobs = 0;
+  double seconds = 0;
+};
+
+// Default PATS output folder for a raw root: "<parent of root>/<root name>_pats".
+std::string default_raw_pats_out(const std::string& raw_root);
+
+// Throws InputError when `raw_root` is not a folder or holds no video, or the output folder cannot
+// be written; problems with single videos are recorded in the report instead.
+RawIngestReport run_raw_ingest(const RawIngestOptions& options);
+
+}  // namespace zsm

@@ -1,0 +1,179 @@
+#include "pipeline/raw_ingest_graph.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "core/content_hash.h"
+#include "core/error.h"
+#include "storage/intervals_csv.h"
+#include "storage/pats_h5.h"
+#include "tests/support/raw_speaker_folder.h"
+#include "tests/support/temp_dir.h"
+
+namespace zsm {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace zsm::testing;
+
+// grid/bbaf2n.mpg (75 frames at 25 fps, 2.95 s of 44.1 kHz audio) with a synthetic OpenPose folder,
+// the librivox-0870 word timings, and two word pieces per word made up here.
+void add_grid_video_with_text(const fs::path& root) {
+  const fs::path dir = root / "grid";
+  fs::create_directories(dir);
+  fs::copy_file(fixtures_dir() + "/video/grid-bbaf2n.mpg", dir / "bbaf2n.mpg");
+  write_synthetic_openpose(dir / "bbaf2n_openpose", "bbaf2n", 75, /*bystander=*/true);
+  fs::copy_file(fixtures_dir() + "/audio/librivox-0870.json", dir / "bbaf2n.words.json");
+  const std::size_t pieces = 44;
+  std::vector<float> v(pieces * 768);
+  for (std::size_t p = 0; p < pieces; ++p)
+    for (std::size_t d = 0; d < 768; ++d) v[p * 768 + d] = static_cast<float>(p) + static_cast<float>(d) / 1000.0f;
+  write_npy_f32((dir / "bbaf2n.bert.npy").string(), pieces, 768, v);
+  std::vector<std::int64_t> ids;
+  std::string csv = "word_index,piece\n";
+  for (std::size_t p = 0; p < pieces; ++p) {
+    ids.push_back(static_cast<std::int64_t>(5000 + p));
+    csv += std::to_string(p / 2) + ",x\n";
+  }
+  write_npy_int64((dir / "bbaf2n.tokens.npy").string(), ids);
+  write_text_file(dir / "bbaf2n.word_pieces.csv", csv);
+}
+
+struct Batch {
+  TempDir tmp;
+  fs::path root = tmp / "raw";
+  fs::path out = tmp / "raw_pats";
+  Batch() {
+    add_signer_video(root, "signer", "clip");
+    add_signer_video(root, "signer", "nojson");
+    fs::remove_all(root / "signer" / "nojson_openpose");
+    add_signer_video(root, "zz", "corrupt");
+    write_text_file(root / "zz" / "corrupt_openpose" / "corrupt_000000000005_keypoints.json", "{ not json");
+    add_grid_video_with_text(root);
+    write_text_file(root / "splits.csv", "video,dataset\ngrid/bbaf2n.mpg,test\n");
+  }
+  RawIngestReport run(std::size_t jobs = 2) {
+    RawIngestOptions o;
+    o.raw_root = root.string();
+    o.pats_out = out.string();
+    o.jobs = jobs;
+    o.progress = false;
+    return run_raw_ingest(o);
+  }
+};
+
+const RawVideoOutcome& find(const RawIngestReport& r, const std::string& video_fn) {
+  for (const auto& v : r.videos)
+    if (v.video_fn == video_fn) return v;
+  throw std::runtime_error("no outcome for " + video_fn);
+}
+
+TEST(RawIngestGraph, WritesGoodVideosRecordsBadOnesAndCataloguesTheWritten) {
+  Batch b;
+  const RawIngestReport r = b.run();
+  ASSERT_EQ(r.videos.size(), 4u);
+  EXPECT_EQ(r.videos_ok, 2u);
+  EXPECT_EQ(r.videos_failed, 2u);
+
+  const auto& nojson = find(r, "signer/nojson.mp4");
+  EXPECT_FALSE(nojson.ok);
+  EXPECT_NE(nojson.reason.find((b.root / "signer" / "nojson_openpose").string()), std::string::npos) << nojson.reason;
+  EXPECT_NE(nojson.reason.find("does not exist"), std::string::npos) << nojson.reason;
+  const auto& corrupt = find(r, "zz/corrupt.mp4");
+  EXPECT_FALSE(corrupt.ok);
+  EXPECT_NE(corrupt.reason.find("corrupt_000000000005_keypoints.json"), std::string::npos) << corrupt.reason;
+  EXPECT_FALSE(fs::exists(b.out / "processed" / "zz" / (corrupt.interval_id + ".h5")));
+
+  const auto& clip = find(r, "signer/clip.mp4");
+  ASSERT_TRUE(clip.ok) << clip.reason;
+  EXPECT_EQ(clip.frames, 6u);
+  EXPECT_EQ(clip.split, "train");
+  ASSERT_TRUE(fs::exists(clip.h5_path));
+  EXPECT_EQ(clip.h5_path, (b.out / "processed" / "signer" / (clip.interval_id + ".h5")).string());
+  const PatsInterval ci = read_pats_interval(clip.h5_path);
+  EXPECT_TRUE(ci.pose_data && ci.pose_normalize && ci.pose_confidence);
+  EXPECT_FALSE(ci.log_mel_400.has_value());
+  EXPECT_EQ(ci.attributes.at("audio/log_mel_400:absent"), "the video has no audio stream");
+
+  const IntervalsCsv csv = read_intervals_csv(r.intervals_csv);
+  ASSERT_EQ(csv.rows.size(), 2u);
+  EXPECT_TRUE(csv.bad_rows.empty());
+  EXPECT_EQ(csv.rows[0].speaker, "grid");
+  EXPECT_EQ(csv.rows[0].split, "test");
+  EXPECT_EQ(csv.rows[0].video_fn, "grid/bbaf2n.mpg");
+  EXPECT_EQ(csv.rows[1].interval_id, clip.interval_id);
+  EXPECT_NEAR(csv.rows[1].end_time - csv.rows[1].start_time, 6.0 / 15.0, 1e-6);
+}
+
+TEST(RawIngestGraph, AudioAndTextPathOnTheGridVideo) {
+  Batch b;
+  const RawIngestReport r = b.run();
+  const auto& grid = find(r, "grid/bbaf2n.mpg");
+  ASSERT_TRUE(grid.ok) << grid.reason;
+  EXPECT_EQ(grid.frames, 45u);  // 75 frames at 25 fps span 2.96 s: t / 15 for t = 0..44
+  EXPECT_EQ(grid.frames_without_speaker, 0u);  // the bystander in the corner is never taken
+  const PatsInterval g = read_pats_interval(grid.h5_path);
+  ASSERT_TRUE(g.log_mel_400 && g.log_mel_512 && g.text_bert && g.text_tokens);
+  const double seconds = 45.0 / 15.0;
+  // 100 log_mel_400 frames per second; 44100 / 512 log_mel_512 frames per second. The audio is
+  // 2.95 s long (ffprobe), the pose 3 s: within the 0.1 s PATS ingest allows.
+  EXPECT_NEAR(static_cast<double>(g.log_mel_400->rows) / 100.0, seconds, 0.1);
+  EXPECT_NEAR(static_cast<double>(g.log_mel_512->rows) / (44100.0 / 512.0), seconds, 0.1);
+  EXPECT_EQ(g.attributes.at("audio:native_sample_rate"), "44100");
+
+  // Text: each word from floor(start * 15) to the next word's start frame, split over its two pieces
+  // (remainder to the second), read here from the alignment JSON itself.
+  ASSERT_EQ(g.text_tokens->size(), 45u);
+  ASSERT_EQ(g.text_bert->rows, 45u);
+  std::ifstream in(fixtures_dir() + "/audio/librivox-0870.json");
+  const auto doc = nlohmann::json::parse(in);
+  std::vector<double> starts;
+  for (const auto& w : doc["w"])
+    if (w["t"].get<std::string>() != "<sil>") starts.push_back(w["b"].get<double>());
+  std::vector<std::int64_t> expected(45, 0);
+  for (std::size_t w = 0; w + 1 < starts.size(); ++w) {
+    const auto first = static_cast<std::size_t>(std::floor(starts[w] * 15 + 1e-9));
+    const auto end = std::min<std::size_t>(45, static_cast<std::size_t>(std::floor(starts[w + 1] * 15 + 1e-9)));
+    if (first >= 45) break;
+    const std::size_t n = end - first;
+    for (std::size_t f = first; f < end; ++f)
+      expected[f] = static_cast<std::int64_t>(5000 + 2 * w + (f - first >= n / 2 ? 1 : 0));
+  }
+  EXPECT_EQ(*g.text_tokens, expected);
+  for (std::size_t f = 0; f < 45; ++f) {
+    const float piece = expected[f] == 0 ? 0.0f : static_cast<float>(expected[f] - 5000);
+    ASSERT_FLOAT_EQ(g.text_bert->at(f, 0), piece) << f;
+  }
+}
+
+TEST(RawIngestGraph, RerunsWriteIdenticalFilesWhateverTheConcurrency) {
+  Batch b;
+  const RawIngestReport one = b.run(1);
+  std::vector<std::string> hashes;
+  for (const auto& v : one.videos)
+    if (v.ok) hashes.push_back(hash_file(v.h5_path));
+  const RawIngestReport two = b.run(2);
+  std::vector<std::string> again;
+  for (const auto& v : two.videos)
+    if (v.ok) again.push_back(hash_file(v.h5_path));
+  EXPECT_EQ(hashes.size(), 2u);
+  EXPECT_EQ(hashes, again);
+}
+
+TEST(RawIngestGraph, DefaultOutputSitsBesideTheRoot) {
+  EXPECT_EQ(default_raw_pats_out("/data/raw"), "/data/raw_pats");
+  EXPECT_EQ(default_raw_pats_out("/data/raw/"), "/data/raw_pats");
+  TempDir tmp;
+  RawIngestOptions o;
+  o.raw_root = tmp.str();
+  o.pats_out = (tmp / "out").string();
+  EXPECT_THROW(run_raw_ingest(o), InputError);
+}
+
+}  // namespace
+}  // namespace zsm
