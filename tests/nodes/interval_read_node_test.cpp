@@ -1,0 +1,104 @@
+#include "nodes/interval_read_node.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include "storage/pats_h5.h"
+#include "tests/support/pats_corpus_writer.h"
+#include "tests/support/temp_dir.h"
+
+namespace zsm {
+namespace {
+
+namespace fs = std::filesystem;
+
+PatsWorkItem item_for(const std::string& path, std::size_t frames) {
+  return {"7", "oliver", "train", path, 2.0, 2.0 + static_cast<double>(frames) / 15.0};
+}
+
+TEST(IntervalReadNode, CataloguesAGoodFileWithItsModalitiesAndIdentity) {
+  testing::TempDir dir;
+  const auto path = (dir / "7.h5").string();
+  auto iv = testing::make_pats_interval(100, 1);
+  iv.text_bert.reset();
+  write_pats_interval(path, iv);
+  const IntervalReadNode node(nullptr, 10);
+  const auto out = node(item_for(path, 100));
+  ASSERT_EQ(out.kind, IntervalOutcome::Kind::kCatalogued) << out.failure.reason;
+  EXPECT_EQ(out.interval.frames, 100u);
+  EXPECT_TRUE(out.interval.has_pose && out.interval.has_log_mel_400 && out.interval.has_log_mel_512);
+  EXPECT_FALSE(out.interval.has_bert);
+  EXPECT_TRUE(out.interval.has_tokens);
+  EXPECT_EQ(out.interval.size_bytes, fs::file_size(path));
+  EXPECT_EQ(out.interval.content_hash.size(), 32u);
+  EXPECT_NE(std::find(out.notes.begin(), out.notes.end(), "missing key text/bert"), out.notes.end());
+  EXPECT_NE(out.interval.notes.find("text/bert"), std::string::npos);
+}
+
+TEST(IntervalReadNode, SkipsAFileTheCatalogAlreadyHasUnlessTheHopChanged) {
+  testing::TempDir dir;
+  const auto path = (dir / "7.h5").string();
+  write_pats_interval(path, testing::make_pats_interval(100, 2));
+  const auto first = IntervalReadNode(nullptr, 10)(item_for(path, 100));
+  ASSERT_EQ(first.kind, IntervalOutcome::Kind::kCatalogued);
+  const auto& i = first.interval;
+  std::unordered_map<std::string, CatalogFileStamp> stamps{
+      {"7", {i.speaker, i.split, i.path, i.start_time, i.end_time, i.size_bytes, i.mtime_ns, i.content_hash, 10}}};
+  EXPECT_EQ(IntervalReadNode(&stamps, 10)(item_for(path, 100)).kind, IntervalOutcome::Kind::kUnchanged);
+  EXPECT_EQ(IntervalReadNode(&stamps, 20)(item_for(path, 100)).kind, IntervalOutcome::Kind::kCatalogued);
+  auto moved = item_for(path, 100);
+  moved.split = "dev";  // the CSV row changed
+  EXPECT_EQ(IntervalReadNode(&stamps, 10)(moved).kind, IntervalOutcome::Kind::kCatalogued);
+  stamps["7"].content_hash = "0123";  // same size and mtime, other content
+  EXPECT_EQ(IntervalReadNode(&stamps, 10)(item_for(path, 100)).kind, IntervalOutcome::Kind::kCatalogued);
+}
+
+TEST(IntervalReadNode, EveryBadFileBecomesAFailureWithAReason) {
+  testing::TempDir dir;
+  const IntervalReadNode node(nullptr, 10);
+  const auto reason_for = [&](const std::string& path) {
+    const auto out = node(item_for(path, 100));
+    EXPECT_EQ(out.kind, IntervalOutcome::Kind::kFailed) << path;
+    EXPECT_EQ(out.failure.path, path);
+    EXPECT_EQ(out.failure.interval_id, "7");
+    return out.failure.reason;
+  };
+  const auto good = (dir / "good.h5").string();
+  write_pats_interval(good, testing::make_pats_interval(100, 3));
+
+  const auto truncated = (dir / "truncated.h5").string();
+  fs::copy_file(good, truncated);
+  fs::resize_file(truncated, fs::file_size(good) / 3);
+  EXPECT_NE(reason_for(truncated).find("truncated"), std::string::npos);
+
+  const auto text = (dir / "text.h5").string();
+  std::ofstream(text) << "interval_id,speaker\n";
+  EXPECT_NE(reason_for(text).find("not an HDF5 file"), std::string::npos);
+
+  const auto no_normalize = (dir / "no_normalize.h5").string();
+  auto iv = testing::make_pats_interval(100, 4);
+  iv.pose_normalize.reset();
+  write_pats_interval(no_normalize, iv);
+  EXPECT_EQ(reason_for(no_normalize), "missing key pose/normalize");
+
+  const auto nan = (dir / "nan.h5").string();
+  iv = testing::make_pats_interval(100, 5);
+  iv.pose_data->at(0, 0) = std::numeric_limits<double>::quiet_NaN();
+  write_pats_interval(nan, iv);
+  EXPECT_NE(reason_for(nan).find("NaN or infinite"), std::string::npos);
+
+  EXPECT_NE(reason_for((dir / "absent.h5").string()).find("cannot be read"), std::string::npos);
+  fs::create_directory(dir / "dir.h5");
+  EXPECT_FALSE(reason_for((dir / "dir.h5").string()).empty());
+
+  // The CSV row says 100 frames; the file holds 200.
+  const auto longer = (dir / "longer.h5").string();
+  write_pats_interval(longer, testing::make_pats_interval(200, 6));
+  EXPECT_NE(reason_for(longer).find("the CSV row lasts"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace zsm

@@ -1,0 +1,149 @@
+#include "pipeline/ingest_graph.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "core/error.h"
+#include "storage/pats_h5.h"
+#include "tests/support/pats_corpus_writer.h"
+#include "tests/support/temp_dir.h"
+
+namespace zsm {
+namespace {
+
+namespace fs = std::filesystem;
+
+// intervals + segments, in a canonical order, without row ids.
+std::string dump(const std::string& db) {
+  const Catalog c = Catalog::open_read_only(db);
+  std::ostringstream s;
+  for (const auto& i : c.intervals())
+    s << i.interval_id << ' ' << i.speaker << ' ' << i.split << ' ' << i.frames << ' ' << i.content_hash << ' '
+      << i.has_bert << '\n';
+  for (const auto& g : c.segments()) s << g.interval_id << ' ' << g.first_frame << ' ' << g.length << '\n';
+  return s.str();
+}
+
+IngestOptions options_for(const testing::TempDir& dir, std::size_t jobs, const std::string& db = "c.db") {
+  IngestOptions o;
+  o.root = (dir / "pats").string();
+  o.db_path = (dir / db).string();
+  o.jobs = jobs;
+  o.batch_size = 3;
+  o.progress = false;
+  return o;
+}
+
+// 8 good intervals over 3 speakers, then one of each kind of bad input.
+void write_mixed_corpus(const std::string& root) {
+  std::vector<testing::CorpusInterval> rows;
+  for (int i = 0; i < 8; ++i) {
+    std::string id = "g";
+    id += std::to_string(i);  // not "g" + ...: GCC 12 reports a false -Wrestrict there
+    rows.push_back({id, i < 3 ? "oliver" : (i < 6 ? "bee" : "seth"), i % 4 ? "train" : "dev",
+                    static_cast<std::size_t>(70 + 10 * i)});
+  }
+  rows.push_back({"nan", "seth", "train", 80});
+  rows.push_back({"truncated", "seth", "train", 80});
+  rows.push_back({"gone", "seth", "train", 80});
+  rows.push_back({"skipme", "seth", "train", 80});
+  testing::write_pats_corpus(root, rows);
+  auto bee = testing::make_pats_interval(100, 50);
+  bee.text_bert.reset();
+  write_pats_interval(testing::pats_interval_path(root, "bee", "g3"), bee);
+  auto nan = testing::make_pats_interval(80, 51);
+  nan.log_mel_400->at(5, 5) = std::numeric_limits<float>::quiet_NaN();
+  write_pats_interval(testing::pats_interval_path(root, "seth", "nan"), nan);
+  fs::resize_file(testing::pats_interval_path(root, "seth", "truncated"), 2000);
+  fs::remove(testing::pats_interval_path(root, "seth", "gone"));
+  write_pats_interval(testing::pats_interval_path(root, "seth", "orphan"), testing::make_pats_interval(80, 52));
+  testing::write_missing_intervals(root, {"skipme"});
+}
+
+TEST(IngestGraph, CataloguesGoodIntervalsAndRecordsEveryBadOne) {
+  testing::TempDir dir;
+  write_mixed_corpus((dir / "pats").string());
+  const auto r = run_pats_ingest(options_for(dir, 2));
+  EXPECT_EQ(r.intervals_ok, 8u);
+  EXPECT_EQ(r.intervals_unchanged, 0u);
+  EXPECT_EQ(r.intervals_skipped, 1u);
+  EXPECT_EQ(r.intervals_failed, 4u);  // nan, truncated, gone (row without file), orphan (file without row)
+  EXPECT_EQ(r.speakers, 3u);
+  std::size_t expected_segments = 0;
+  for (int i = 0; i < 8; ++i) expected_segments += segment_starts(i == 3 ? 100 : 70 + 10 * i, kDefaultSegmentHop).size();
+  EXPECT_EQ(r.segments, expected_segments);
+  std::set<std::string> failed;
+  for (const auto& f : r.failures) failed.insert(f.interval_id);
+  EXPECT_EQ(failed, (std::set<std::string>{"nan", "truncated", "gone", "orphan"}));
+  bool bert_note = false;
+  for (const auto& n : r.notes) bert_note |= n.interval_id == "g3" && n.note == "missing key text/bert";
+  EXPECT_TRUE(bert_note);
+
+  const Catalog c = Catalog::open_read_only(options_for(dir, 2).db_path);
+  EXPECT_EQ(c.failures().size(), 4u);
+  EXPECT_EQ(c.meta("corpus_root"), fs::absolute(dir / "pats").lexically_normal().string());
+  EXPECT_EQ(c.meta("hop"), "10");
+  const auto bee = c.intervals({{}, {"bee"}});
+  ASSERT_EQ(bee.size(), 3u);
+  EXPECT_FALSE(bee[0].has_bert);  // g3
+  EXPECT_TRUE(bee[1].has_bert);
+}
+
+TEST(IngestGraph, RerunSkipsUnchangedFilesAndRereadsChangedOnes) {
+  testing::TempDir dir;
+  write_mixed_corpus((dir / "pats").string());
+  const auto first = run_pats_ingest(options_for(dir, 2));
+  const auto before = dump(options_for(dir, 2).db_path);
+  const auto again = run_pats_ingest(options_for(dir, 2));
+  EXPECT_EQ(again.intervals_ok, first.intervals_ok);
+  EXPECT_EQ(again.intervals_unchanged, 8u);
+  EXPECT_EQ(again.intervals_failed, first.intervals_failed);
+  EXPECT_EQ(dump(options_for(dir, 2).db_path), before);
+
+  // Fix the NaN file and break a good one.
+  const auto root = (dir / "pats").string();
+  write_pats_interval(testing::pats_interval_path(root, "seth", "nan"), testing::make_pats_interval(80, 53));
+  auto broken = testing::make_pats_interval(70, 54);
+  broken.pose_normalize.reset();
+  write_pats_interval(testing::pats_interval_path(root, "oliver", "g0"), broken);
+  const auto third = run_pats_ingest(options_for(dir, 1));
+  EXPECT_EQ(third.intervals_ok, 8u);
+  EXPECT_EQ(third.intervals_unchanged, 7u);
+  bool g0_failed = false;
+  for (const auto& f : third.failures) g0_failed |= f.interval_id == "g0" && f.reason == "missing key pose/normalize";
+  EXPECT_TRUE(g0_failed);
+  const Catalog c = Catalog::open_read_only(options_for(dir, 1).db_path);
+  EXPECT_EQ(c.intervals({{}, {"oliver"}}).size(), 2u);
+  EXPECT_EQ(c.intervals({{}, {"seth"}}).size(), 3u);
+}
+
+TEST(IngestGraph, AnotherHopResegmentsAndJobsDoNotChangeTheContent) {
+  testing::TempDir dir;
+  write_mixed_corpus((dir / "pats").string());
+  auto serial = options_for(dir, 1, "serial.db");
+  auto parallel = options_for(dir, 2, "parallel.db");
+  run_pats_ingest(serial);
+  run_pats_ingest(parallel);
+  EXPECT_EQ(dump(serial.db_path), dump(parallel.db_path));
+
+  serial.hop = 32;
+  const auto r = run_pats_ingest(serial);
+  EXPECT_EQ(r.intervals_unchanged, 0u);
+  std::size_t expected = 0;
+  for (int i = 0; i < 8; ++i) expected += segment_starts(i == 3 ? 100 : 70 + 10 * i, 32).size();
+  EXPECT_EQ(r.segments, expected);
+  EXPECT_EQ(Catalog::open_read_only(serial.db_path).meta("hop"), "32");
+}
+
+TEST(IngestGraph, NotAPatsFolder) {
+  testing::TempDir dir;
+  fs::create_directories(dir / "pats");
+  EXPECT_THROW(run_pats_ingest(options_for(dir, 1)), InputError);
+}
+
+}  // namespace
+}  // namespace zsm
