@@ -6,8 +6,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <memory>
+
+#include <nlohmann/json.hpp>
 
 #include "core/error.h"
 #include "core/log.h"
@@ -36,16 +39,17 @@ RawIngestReport run_raw_ingest(const RawIngestOptions& options) {
   const std::size_t jobs =
       options.jobs ? options.jobs : static_cast<std::size_t>(std::max(1, tbb::info::default_concurrency()));
   RawVideoListing listing = list_raw_videos(options.raw_root);
+  const std::string pats_out = options.pats_out.empty() ? default_raw_pats_out(options.raw_root) : options.pats_out;
   std::error_code ec;
-  fs::create_directories(fs::path(options.pats_out) / "processed", ec);
-  if (ec) throw InputError(options.pats_out, "cannot be created: " + ec.message());
+  fs::create_directories(fs::path(pats_out) / "processed", ec);
+  if (ec) throw InputError(pats_out, "cannot be created: " + ec.message());
 
   RawIngestReport report;
   report.jobs = jobs;
   report.problems = listing.problems;
   for (const auto& p : listing.problems) log_warn(p);
   log_info("raw ingest: " + std::to_string(listing.jobs.size()) + " videos in " + options.raw_root + " -> " +
-           options.pats_out + " (" + std::to_string(jobs) + " jobs)");
+           pats_out + " (" + std::to_string(jobs) + " jobs)");
 
   std::unique_ptr<ProgressBar> progress;
   if (options.progress) progress = std::make_unique<ProgressBar>("raw ingest", listing.jobs.size());
@@ -56,7 +60,7 @@ RawIngestReport run_raw_ingest(const RawIngestOptions& options) {
   const RawPoseNode pose_body(pose_options);
   const RawTextNode text_body;
   const RawIntervalAssemblyNode assembly_body;
-  const RawIntervalWriterNode writer_body(options.pats_out);
+  const RawIntervalWriterNode writer_body(pats_out);
   std::vector<RawVideoOutcome> outcomes;
 
   {
@@ -126,14 +130,36 @@ RawIngestReport run_raw_ingest(const RawIngestOptions& options) {
       log_info(o.video_fn + ": filled " + std::to_string(o.frames_filled) + " of " + std::to_string(o.source_frames) +
                " frames where the speaker was not detected");
   }
-  report.intervals_csv = (fs::path(options.pats_out) / "cmu_intervals_df.csv").string();
+  report.pats_out = pats_out;
+  report.intervals_csv = (fs::path(pats_out) / "cmu_intervals_df.csv").string();
   write_intervals_csv(report.intervals_csv, rows);
   report.videos = std::move(outcomes);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  char timing[32];
+  std::snprintf(timing, sizeof timing, "%.1f s", report.seconds);
   log_info("raw ingest: " + std::to_string(report.videos_ok) + " videos written, " +
            std::to_string(report.videos_failed) + " failed, " + std::to_string(report.frames_filled) +
-           " frames filled, in " + std::to_string(report.seconds) + " s");
+           " frames filled by interpolation, in " + timing);
   return report;
+}
+
+nlohmann::json raw_ingest_report_json(const RawIngestReport& r) {
+  nlohmann::json videos = nlohmann::json::array();
+  for (const auto& v : r.videos)
+    videos.push_back({{"video", v.video_fn},
+                      {"interval_id", v.interval_id},
+                      {"split", v.split},
+                      {"ok", v.ok},
+                      {"reason", v.reason},
+                      {"h5", v.h5_path},
+                      {"frames", v.frames},
+                      {"source_frames", v.source_frames},
+                      {"frames_without_speaker", v.frames_without_speaker},
+                      {"frames_filled", v.frames_filled},
+                      {"absent", v.absent}});
+  return {{"pats_out", r.pats_out},         {"videos_ok", r.videos_ok}, {"videos_failed", r.videos_failed},
+          {"frames_filled", r.frames_filled}, {"problems", r.problems}, {"jobs", r.jobs},
+          {"seconds", r.seconds},            {"videos", videos}};
 }
 
 }  // namespace zsm

@@ -20,13 +20,15 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json_fwd.hpp>
+
 #include "nodes/raw_video_outcome.h"
 
 namespace zsm {
 
 struct RawIngestOptions {
   std::string raw_root;  // <root>/<speaker>/<video> + OpenPose folders (nodes/raw_video_job.h)
-  std::string pats_out;  // PATS folder written: cmu_intervals_df.csv, processed/
+  std::string pats_out;  // PATS folder written: cmu_intervals_df.csv, processed/; empty = default_raw_pats_out
   std::size_t jobs = 0;  // concurrency of the decode/pose/text nodes (and TBB threads); 0 = all cores
   double max_gap_seconds = 0.5;  // detection gaps up to this long are filled by interpolation
   bool progress = true;          // progress bar (tty) or log lines on stderr
@@ -39,6 +41,7 @@ struct RawIngestReport {
   std::vector<std::string> problems;    // about the folder itself (splits.csv rows)
   std::size_t videos_ok = 0, videos_failed = 0;
   std::size_t frames_filled = 0;        // over all videos
+  std::string pats_out;                 // the PATS folder written
   std::string intervals_csv;            // path of the written cmu_intervals_df.csv
   std::size_t jobs = 0;
   double seconds = 0;
@@ -50,5 +53,10 @@ std::string default_raw_pats_out(const std::string& raw_root);
 // Throws InputError when `raw_root` is not a folder or holds no video, or the output folder cannot
 // be written; problems with single videos are recorded in the report instead.
 RawIngestReport run_raw_ingest(const RawIngestOptions& options);
+
+// The report as JSON: {pats_out, videos_ok, videos_failed, frames_filled, problems, seconds,
+// videos: [{video, interval_id, split, ok, reason, h5, frames, source_frames, frames_without_speaker,
+// frames_filled, absent: [...]}]}.
+nlohmann::json raw_ingest_report_json(const RawIngestReport& report);
 
 }  // namespace zsm
