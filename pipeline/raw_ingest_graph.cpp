@@ -5,10 +5,12 @@
 #include <oneapi/tbb/info.h>
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <set>
 
 #include <nlohmann/json.hpp>
 
@@ -26,6 +28,39 @@
 namespace zsm {
 
 namespace fs = std::filesystem;
+
+namespace {
+
+// "raw" + 16 hex digits + ".h5": a file this ingest writes (nodes/raw_video_source raw_interval_id).
+bool is_raw_interval_file(const fs::path& p) {
+  const std::string name = p.filename().string();
+  if (name.size() != 3 + 16 + 3 || name.rfind("raw", 0) != 0 || p.extension() != ".h5") return false;
+  for (std::size_t i = 3; i < 19; ++i)
+    if (!std::isxdigit(static_cast<unsigned char>(name[i]))) return false;
+  return true;
+}
+
+// Removes interval files an earlier run wrote for videos that are gone or failed now, so the PATS
+// listing does not find files without a CSV row. Only raw-ingest file names are touched.
+std::size_t remove_stale_raw_intervals(const std::string& pats_out, const std::set<std::string>& written) {
+  std::size_t removed = 0;
+  std::error_code ec;
+  const fs::path processed = fs::path(pats_out) / "processed";
+  for (const auto& speaker : fs::directory_iterator(processed, ec)) {
+    if (!speaker.is_directory()) continue;
+    for (const auto& f : fs::directory_iterator(speaker.path(), ec)) {
+      if (!f.is_regular_file() || !is_raw_interval_file(f.path()) || written.count(f.path().string())) continue;
+      std::error_code rm;
+      if (fs::remove(f.path(), rm)) {
+        ++removed;
+        log_info("raw ingest: removed " + f.path().string() + " (its video is gone or failed in this run)");
+      }
+    }
+  }
+  return removed;
+}
+
+}  // namespace
 
 std::string default_raw_pats_out(const std::string& raw_root) {
   fs::path root = fs::absolute(raw_root).lexically_normal();
@@ -111,6 +146,10 @@ RawIngestReport run_raw_ingest(const RawIngestOptions& options) {
   std::sort(outcomes.begin(), outcomes.end(),
             [](const RawVideoOutcome& a, const RawVideoOutcome& b) { return a.index < b.index; });
   std::vector<IntervalRow> rows;
+  std::set<std::string> written;
+  for (const auto& o : outcomes)
+    if (o.ok) written.insert(o.h5_path);
+  remove_stale_raw_intervals(pats_out, written);
   for (const auto& o : outcomes) {
     report.frames_filled += o.frames_filled;
     if (!o.ok) {

@@ -165,6 +165,21 @@ TEST(RawIngestGraph, RerunsWriteIdenticalFilesWhateverTheConcurrency) {
   EXPECT_EQ(hashes, again);
 }
 
+TEST(RawIngestGraph, ARerunRemovesTheFilesOfVideosThatAreGoneButNoOtherFile) {
+  Batch b;
+  const RawIngestReport first = b.run();
+  const std::string clip_h5 = find(first, "signer/clip.mp4").h5_path;
+  ASSERT_TRUE(fs::exists(clip_h5));
+  const fs::path foreign = b.out / "processed" / "signer" / "120145.h5";
+  write_text_file(foreign, "not ours");
+  fs::remove(b.root / "signer" / "clip.mp4");
+  const RawIngestReport second = b.run();
+  EXPECT_EQ(second.videos_ok, 1u);
+  EXPECT_FALSE(fs::exists(clip_h5));
+  EXPECT_TRUE(fs::exists(foreign));
+  EXPECT_TRUE(fs::exists(find(second, "grid/bbaf2n.mpg").h5_path));
+}
+
 TEST(RawIngestGraph, DefaultOutputSitsBesideTheRoot) {
   EXPECT_EQ(default_raw_pats_out("/data/raw"), "/data/raw_pats");
   EXPECT_EQ(default_raw_pats_out("/data/raw/"), "/data/raw_pats");
