@@ -33,6 +33,18 @@ void map_openpose_person(const OpenPosePerson& person, PoseSequence& sequence, s
     sequence.confidence.at(row, cy) = c;
     sequence.known.at(row, static_cast<std::size_t>(j)) = c > 0 ? 1 : 0;
   }
+  // Neck undetected but both shoulders seen: BODY_25's neck is their midpoint; known, confidence 0.
+  const auto rs = static_cast<std::size_t>(pats_joint::kRShoulder), ls = static_cast<std::size_t>(pats_joint::kLShoulder);
+  if (!sequence.known.at(row, 0) && sequence.known.at(row, rs) && sequence.known.at(row, ls)) {
+    for (const int col : {pats_x_column(0), pats_y_column(0)}) {
+      const int off = col - pats_x_column(0);  // 0 for x, 52 for y
+      sequence.xy.at(row, static_cast<std::size_t>(col)) =
+          0.5 * (sequence.xy.at(row, static_cast<std::size_t>(off + pats_joint::kRShoulder)) +
+                 sequence.xy.at(row, static_cast<std::size_t>(off + pats_joint::kLShoulder)));
+      sequence.confidence.at(row, static_cast<std::size_t>(col)) = 0;
+    }
+    sequence.known.at(row, 0) = 1;
+  }
 }
 
 PoseSequence map_openpose_track(const std::vector<OpenPoseFrame>& frames, const std::vector<int>& chosen,

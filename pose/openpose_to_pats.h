@@ -18,7 +18,9 @@ struct OpenPoseSource {
 };
 OpenPoseSource openpose_source_of_pats_joint(int pats_joint);
 
-// One person into row `row` of `sequence` (xy, confidence, known = confidence > 0).
+// One person into row `row` of `sequence` (xy, confidence, known = confidence > 0). When the neck is
+// not detected but both shoulders are, the neck is put at their midpoint (as BODY_25 defines it),
+// known with confidence 0, so that the frame keeps its neck-relative joints.
 void map_openpose_person(const OpenPosePerson& person, PoseSequence& sequence, std::size_t row);
 
 // The chosen person of each frame (`chosen[i]` indexes frames[i].people, -1 = nobody) as a

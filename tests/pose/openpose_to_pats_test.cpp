@@ -64,5 +64,23 @@ TEST(OpenPoseToPats, TrackMapsTheChosenPersonAndLeavesEmptyFramesUnknown) {
   EXPECT_DOUBLE_EQ(seq.times[1], 0.04);
 }
 
+TEST(OpenPoseToPats, UndetectedNeckIsTheShouldersMidpointWithConfidenceZero) {
+  OpenPosePerson p;
+  p.body.assign(75, 0);
+  p.hand_left.assign(63, 0);
+  p.hand_right.assign(63, 0);
+  p.body[2 * 3] = 100; p.body[2 * 3 + 1] = 200; p.body[2 * 3 + 2] = 0.9f;  // RShoulder
+  p.body[5 * 3] = 300; p.body[5 * 3 + 1] = 220; p.body[5 * 3 + 2] = 0.8f;  // LShoulder
+  PoseSequence seq = make_pose_sequence(2);
+  map_openpose_person(p, seq, 0);
+  EXPECT_EQ(seq.known.at(0, 0), 1);
+  EXPECT_DOUBLE_EQ(seq.xy.at(0, pats_x_column(0)), 200);
+  EXPECT_DOUBLE_EQ(seq.xy.at(0, pats_y_column(0)), 210);
+  EXPECT_EQ(seq.confidence.at(0, pats_x_column(0)), 0.0);
+  p.body[5 * 3 + 2] = 0;  // one shoulder only: the neck stays unknown
+  map_openpose_person(p, seq, 1);
+  EXPECT_EQ(seq.known.at(1, 0), 0);
+}
+
 }  // namespace
 }  // namespace zsm
