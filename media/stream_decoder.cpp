@@ -1,6 +1,7 @@
 #include "media/stream_decoder.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -81,8 +82,16 @@ StreamDecoder::StreamDecoder(const std::string& path, AVMediaType type, const St
 
   const AVCodecID id = stream_->codecpar->codec_id;
   const AVCodec* decoder = avcodec_find_decoder(id);
-  if (decoder == nullptr)
-    throw InputError(path, std::string("codec ") + avcodec_get_name(id) + " is not supported by this FFmpeg build");
+  if (decoder == nullptr) {
+    std::string name = avcodec_get_name(id);
+    if (id == AV_CODEC_ID_NONE) {  // a tag the demuxer knows no codec for
+      char tag[32];
+      std::snprintf(tag, sizeof tag, "0x%04x", stream_->codecpar->codec_tag);
+      name = std::string("with tag ") + tag;
+    }
+    throw InputError(path, "codec " + name + " is not supported by this FFmpeg build; re-encode the " +
+                               type_name(type) + " (e.g. ffmpeg -i FILE -c:a pcm_s16le out.wav)");
+  }
   codec_.reset(avcodec_alloc_context3(decoder));
   if (!codec_) throw std::bad_alloc();
   ret = avcodec_parameters_to_context(codec_.get(), stream_->codecpar);

@@ -143,6 +143,21 @@ TEST(AudioDecoder, TruncatedFilesAreReported) {
   expect_input_error((dir / "cut.wav").string(), "truncated or damaged");
 }
 
+TEST(AudioDecoder, UnknownCodecNamesTheFile) {
+  testing::TempDir dir("zsm_media");
+  // A RIFF/WAVE header whose format tag 0x1234 no FFmpeg decoder handles, then 4 KiB of data.
+  const unsigned char header[] = {'R', 'I', 'F', 'F', 0x24, 0x10, 0, 0, 'W', 'A', 'V', 'E', 'f', 'm', 't', ' ',
+                                  16, 0, 0, 0, 0x34, 0x12, 1, 0, 0x80, 0x3e, 0, 0, 0, 0x7d, 0, 0,
+                                  2, 0, 16, 0, 'd', 'a', 't', 'a', 0, 0x10, 0, 0};
+  {
+    std::ofstream out(dir / "odd.wav", std::ios::binary);
+    out.write(reinterpret_cast<const char*>(header), sizeof header);
+    const std::vector<char> data(4096, 1);
+    out.write(data.data(), static_cast<std::streamsize>(data.size()));
+  }
+  expect_input_error((dir / "odd.wav").string(), "is not supported by this FFmpeg build");
+}
+
 TEST(AudioDecoder, NonMediaAndMissingFiles) {
   testing::TempDir dir("zsm_media");
   std::ofstream(dir / "notes.mp4") << "these are notes, not a video\n";

@@ -7,8 +7,10 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 
 #include "core/error.h"
+#include "media/audio_decoder.h"
 #include "tests/support/temp_dir.h"
 
 namespace zsm {
@@ -66,6 +68,40 @@ TEST(VideoDecoder, MpegProgramStreamTimestampsAreMonotone) {
   }
   EXPECT_NEAR(n, 75, 1);  // 3 s at 25 fps
   EXPECT_NEAR(previous, 3.0 - 1.0 / 25, 0.05);
+}
+
+// Variable frame rate and a video stream that starts 0.5 s after the audio: times come from the
+// timestamps. The file is made with the ffmpeg CLI and ffprobe's frame times are the reference.
+TEST(VideoDecoder, VariableFrameRateAndLateStartFollowTimestamps) {
+  std::string out;
+  if (testing::run_command("ffmpeg -version", &out, true) != 0 || testing::run_command("ffprobe -version", &out, true) != 0)
+    GTEST_SKIP() << "ffmpeg / ffprobe CLI not installed";
+  testing::TempDir dir("zsm_media");
+  const std::string file = (dir / "late_vfr.mkv").string();
+  const std::string make =
+      "ffmpeg -hide_banner -loglevel error -y -f lavfi -i testsrc=d=2:s=160x120:r=10 -f lavfi -i sine=d=3:r=16000 "
+      "-vf \"settb=1/1000,setpts='if(lt(N,5),0.5/TB+N*0.1/TB,1.0/TB+(N-5)*0.25/TB)'\" -fps_mode passthrough "
+      "-enc_time_base 1:1000 -c:v mpeg4 -bf 0 -c:a aac -t 3 '" + file + "'";
+  ASSERT_EQ(testing::run_command(make, &out, true), 0) << out;
+  std::string probe;
+  ASSERT_EQ(testing::run_command("ffprobe -v error -select_streams v -show_entries frame=pts_time -of csv=p=0 '" +
+                                     file + "'", &probe, false), 0);
+  std::vector<double> expected;
+  std::istringstream lines(probe);
+  for (std::string line; std::getline(lines, line);)
+    if (!line.empty()) expected.push_back(std::stod(line));
+  ASSERT_GE(expected.size(), 10u);
+
+  VideoDecoder dec(file);
+  VideoFrame f;
+  std::vector<double> pts;
+  while (dec.next(f)) pts.push_back(f.pts_seconds);
+  ASSERT_EQ(pts.size(), expected.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) EXPECT_NEAR(pts[i], expected[i], 1e-6) << "frame " << i;
+  EXPECT_GE(pts.front(), 0.5) << "the video starts late";
+  EXPECT_NEAR(pts[6] - pts[5], 0.25, 1e-6) << "frame spacing changes from 0.1 s to 0.25 s";
+  EXPECT_NEAR(pts[2] - pts[1], 0.1, 1e-6);
+  EXPECT_NEAR(decode_audio(file).start_seconds, 0.0, 0.03) << "while the audio starts at 0";
 }
 
 TEST(VideoDecoder, DecodeOnlyModeLeavesFramesEmpty) {
