@@ -27,8 +27,9 @@ std::map<std::pair<std::string, std::string>, std::string> files_on_disk(const f
     if (!speaker_dir.is_directory(ec)) continue;
     const std::string speaker = speaker_dir.path().filename().string();
     for (const auto& entry : fs::directory_iterator(speaker_dir.path(), ec)) {
-      if (entry.path().extension() != ".h5") continue;  // *.h5.tmp: a writer's unfinished file
-      if (entry.is_directory(ec)) continue;
+      // *.h5.tmp: a writer's unfinished file. Anything else named *.h5 (even a folder) is an
+      // interval file; reading it says what is wrong with it.
+      if (entry.path().extension() != ".h5") continue;
       out[{speaker, entry.path().stem().string()}] = entry.path().string();
     }
   }

@@ -1,0 +1,256 @@
+// End-to-end: the real zsm-pipeline binary on small PATS-layout corpora written with HDF5.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <thread>
+
+#include "storage/catalog.h"
+#include "storage/pats_h5.h"
+#include "tests/support/pats_corpus_writer.h"
+#include "tests/support/temp_dir.h"
+
+extern char** environ;
+
+namespace zsm {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::binary_path;
+using testing::run_command;
+
+std::string quote(const std::string& s) { return "'" + s + "'"; }
+
+// intervals + segments in a canonical order, without row ids: what "same content" means.
+std::string canonical_dump(const std::string& db) {
+  const Catalog c = Catalog::open_read_only(db);
+  std::ostringstream s;
+  for (const auto& i : c.intervals())
+    s << i.interval_id << ' ' << i.speaker << ' ' << i.split << ' ' << i.frames << ' ' << i.path << ' '
+      << i.content_hash << ' ' << i.size_bytes << ' ' << i.mtime_ns << ' ' << i.has_bert << '\n';
+  for (const auto& g : c.segments()) s << g.interval_id << ' ' << g.first_frame << ' ' << g.length << '\n';
+  return s.str();
+}
+
+// The corpus of the bad-input list, next to good intervals.
+void write_bad_corpus(const std::string& root) {
+  testing::write_pats_corpus(root, {{"100", "oliver", "train", 100},
+                                    {"101", "oliver", "dev", 90},
+                                    {"cmu0000000001", "bee", "train", 80},
+                                    {"cmu0000000002", "bee", "test", 80},
+                                    {"nokey", "bee", "train", 80},
+                                    {"nan", "bee", "train", 80},
+                                    {"inf", "bee", "train", 80},
+                                    {"truncated", "seth", "train", 80},
+                                    {"noth5", "seth", "train", 80},
+                                    {"mismatch", "seth", "train", 80},
+                                    {"empty", "seth", "train", 80},
+                                    {"norow_csv", "seth", "train", 80},
+                                    {"unreadable", "seth", "train", 80},
+                                    {"listed_missing", "seth", "train", 80}});
+  const auto path = [&](const std::string& spk, const std::string& id) { return testing::pats_interval_path(root, spk, id); };
+  auto bee = testing::make_pats_interval(80, 11);
+  bee.text_bert.reset();  // many real bee files: catalogued, with a note
+  write_pats_interval(path("bee", "cmu0000000002"), bee);
+  auto nokey = testing::make_pats_interval(80, 12);
+  nokey.pose_normalize.reset();
+  write_pats_interval(path("bee", "nokey"), nokey);
+  auto nan = testing::make_pats_interval(80, 13);
+  nan.pose_data->at(3, 7) = std::numeric_limits<double>::quiet_NaN();
+  write_pats_interval(path("bee", "nan"), nan);
+  auto inf = testing::make_pats_interval(80, 14);
+  inf.text_bert->at(1, 1) = std::numeric_limits<float>::infinity();
+  write_pats_interval(path("bee", "inf"), inf);
+  fs::resize_file(path("seth", "truncated"), fs::file_size(path("seth", "truncated")) / 2);
+  std::ofstream(path("seth", "noth5"), std::ios::trunc) << "this was never HDF5\n";
+  auto mismatch = testing::make_pats_interval(80, 15);
+  mismatch.text_tokens->resize(60);
+  write_pats_interval(path("seth", "mismatch"), mismatch);
+  PatsInterval empty;
+  empty.pose_data = Array2D<double>(0, kPatsPoseColumns);
+  empty.pose_normalize = Array2D<double>(0, kPatsPoseColumns);
+  empty.log_mel_400 = Array2D<float>(0, kLogMel400Bins);
+  write_pats_interval(path("seth", "empty"), empty);
+  fs::remove(path("seth", "norow_csv"));  // a CSV row with no file
+  write_pats_interval(path("seth", "nocsv"), testing::make_pats_interval(80, 16));  // a file with no row
+  // Unreadable even for root: a directory where the file should be.
+  fs::remove(path("seth", "unreadable"));
+  fs::create_directory(path("seth", "unreadable"));
+  testing::write_missing_intervals(root, {"listed_missing"});
+}
+
+TEST(IngestE2E, BadInputNeverStopsTheBatchAndEachFailureSaysWhy) {
+  testing::TempDir dir;
+  const auto root = (dir / "pats").string();
+  write_bad_corpus(root);
+  const auto db = (dir / "catalog.db").string();
+  std::string out;
+  const int rc = run_command(binary_path() + " ingest " + quote(root) + " --db " + quote(db) + " --jobs 2 --json", &out);
+  EXPECT_EQ(rc, 1);
+  const auto j = nlohmann::json::parse(out);
+  EXPECT_EQ(j["intervals_ok"], 4);
+  EXPECT_EQ(j["intervals_skipped"], 1);
+  EXPECT_EQ(j["speakers"], 2);
+  std::map<std::string, std::string> reasons;
+  for (const auto& f : j["failures"]) {
+    reasons[f["interval_id"]] = f["reason"];
+    EXPECT_FALSE(f["path"].get<std::string>().empty());
+  }
+  EXPECT_EQ(j["intervals_failed"], reasons.size());
+  const std::map<std::string, std::string> expected = {
+      {"nokey", "missing key pose/normalize"},
+      {"nan", "pose/data has 1 NaN or infinite value"},
+      {"inf", "text/bert has 1 NaN or infinite value"},
+      {"truncated", "truncated"},
+      {"noth5", "not an HDF5 file"},
+      {"mismatch", "text/tokens has 60 rows but pose/data has 80 frames"},
+      {"empty", "empty interval"},
+      {"norow_csv", "has no file"},
+      {"nocsv", "has no row in cmu_intervals_df.csv"},
+      {"unreadable", "read error"},
+  };
+  EXPECT_EQ(reasons.size(), expected.size());
+  for (const auto& [id, text] : expected) {
+    ASSERT_TRUE(reasons.count(id)) << id;
+    EXPECT_NE(reasons[id].find(text), std::string::npos) << id << ": " << reasons[id];
+  }
+  bool bert_note = false;
+  for (const auto& n : j["notes"]) bert_note |= n["interval_id"] == "cmu0000000002" && n["note"] == "missing key text/bert";
+  EXPECT_TRUE(bert_note);
+  // 100 frames: 4 segments at hop 10; 90: 3; 80: 2 each.
+  EXPECT_EQ(j["segments"], 4 + 3 + 2 + 2);
+
+  std::string stats;
+  ASSERT_EQ(run_command(binary_path() + " catalog stats --db " + quote(db) + " --json", &stats), 0);
+  const auto s = nlohmann::json::parse(stats);
+  EXPECT_EQ(s["intervals"], 4);
+  EXPECT_EQ(s["segments"], 11);
+  EXPECT_EQ(s["failures"].size(), expected.size());
+  EXPECT_EQ(s["corpus_root"], fs::absolute(root).lexically_normal().string());
+  bool oliver_dev = false;
+  for (const auto& g : s["groups"])
+    if (g["speaker"] == "oliver" && g["split"] == "dev") {
+      oliver_dev = true;
+      EXPECT_EQ(g["intervals"], 1);
+      EXPECT_EQ(g["segments"], 3);
+      EXPECT_NEAR(g["seconds"].get<double>(), 6.0, 1e-9);
+    }
+  EXPECT_TRUE(oliver_dev);
+}
+
+TEST(IngestE2E, ExitStatusesAndHumanOutput) {
+  testing::TempDir dir;
+  const auto root = (dir / "pats").string();
+  testing::write_pats_corpus(root, {{"1", "oliver", "train", 70}, {"2", "jon", "dev", 70}});
+  const auto db = (dir / "c.db").string();
+  std::string out;
+  EXPECT_EQ(run_command(binary_path() + " ingest " + quote(root) + " --db " + quote(db), &out, true), 0);
+  EXPECT_NE(out.find("2 intervals ok"), std::string::npos) << out;
+  out.clear();
+  // Unchanged on a rerun.
+  EXPECT_EQ(run_command(binary_path() + " ingest " + quote(root) + " --db " + quote(db) + " --json", &out), 0);
+  const auto j = nlohmann::json::parse(out);
+  EXPECT_EQ(j["intervals_unchanged"], 2);
+  EXPECT_EQ(j["intervals_ok"], 2);
+  EXPECT_TRUE(j["failures"].empty());
+
+  out.clear();
+  EXPECT_EQ(run_command(binary_path() + " ingest " + quote(dir.str()) + " --db " + quote(db), &out, true), 2);
+  EXPECT_NE(out.find("ROOT has no cmu_intervals_df.csv: not a PATS folder"), std::string::npos) << out;
+  EXPECT_EQ(run_command(binary_path() + " ingest " + quote(root) + " --db x --hop 0", &out, true), 2);  // bad hop
+  out.clear();
+  EXPECT_NE(run_command(binary_path() + " catalog stats --db " + quote((dir / "none.db").string()), &out, true), 0);
+  EXPECT_NE(out.find("does not exist"), std::string::npos) << out;
+}
+
+// A smaller file per interval (no BERT, no log_mel_512) so a corpus of many intervals stays small.
+void write_kill_corpus(const std::string& root, int n) {
+  std::vector<testing::CorpusInterval> rows;
+  for (int i = 0; i < n; ++i) {
+    std::string id = "k";
+    id += std::to_string(1000 + i);
+    rows.push_back({id, i % 3 == 0 ? "conan" : (i % 3 == 1 ? "fallon" : "maher"), "train", 64 + static_cast<std::size_t>(i % 40)});
+  }
+  testing::write_pats_corpus(root, rows);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    auto iv = testing::make_pats_interval(rows[i].frames, static_cast<std::uint32_t>(i + 1));
+    iv.text_bert.reset();
+    iv.log_mel_512.reset();
+    iv.pose_confidence.reset();
+    write_pats_interval(testing::pats_interval_path(root, rows[i].speaker, rows[i].interval_id), iv);
+  }
+}
+
+std::size_t catalogued_intervals(const std::string& db) {
+  try {
+    return Catalog::open_read_only(db).intervals().size();
+  } catch (const std::exception&) {
+    return 0;  // not created yet
+  }
+}
+
+TEST(IngestE2E, SigkillAtAnyMomentLeavesAConsistentCatalogThatARerunCompletes) {
+  testing::TempDir dir;
+  const auto root = (dir / "pats").string();
+  constexpr int kIntervals = 90;
+  write_kill_corpus(root, kIntervals);
+  const auto reference = (dir / "reference.db").string();
+  std::string out;
+  ASSERT_EQ(run_command(binary_path() + " -q ingest " + quote(root) + " --db " + quote(reference), &out), 0);
+  const auto expected = canonical_dump(reference);
+
+  int interrupted = 0;
+  for (const std::size_t kill_after : {std::size_t{1}, std::size_t{30}, std::size_t{60}}) {
+    std::string name = "killed";
+    name += std::to_string(kill_after);  // not "killed" + ...: GCC 12 reports a false -Wrestrict there
+    const auto db = (dir / (name + ".db")).string();
+    const std::string bin = binary_path();
+    std::vector<std::string> args = {bin, "-q", "ingest", root, "--db", db, "--jobs", "1", "--batch-size", "1"};
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    pid_t pid = 0;
+    ASSERT_EQ(posix_spawn(&pid, bin.c_str(), nullptr, nullptr, argv.data(), environ), 0);
+    int status = 0;
+    bool exited = false;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+    while (std::chrono::steady_clock::now() < deadline) {
+      if (waitpid(pid, &status, WNOHANG) == pid) {
+        exited = true;
+        break;
+      }
+      if (catalogued_intervals(db) >= kill_after) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    if (!exited) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      interrupted += WIFSIGNALED(status) ? 1 : 0;
+    }
+    // Whatever the moment, every catalogued interval has exactly its segments.
+    {
+      const Catalog c = Catalog::open_read_only(db);
+      std::map<std::string, std::size_t> per_interval;
+      for (const auto& s : c.segments()) ++per_interval[s.interval_id];
+      for (const auto& i : c.intervals())
+        EXPECT_EQ(per_interval[i.interval_id], segment_starts(i.frames, kDefaultSegmentHop).size()) << i.interval_id;
+    }
+    std::string rerun;
+    ASSERT_EQ(run_command(bin + " -q ingest " + quote(root) + " --db " + quote(db) + " --json", &rerun), 0);
+    EXPECT_EQ(nlohmann::json::parse(rerun)["intervals_ok"], kIntervals);
+    EXPECT_EQ(canonical_dump(db), expected) << "after a kill at >= " << kill_after << " intervals";
+  }
+  // The runs were really cut short (at least the first, which is killed after one interval).
+  EXPECT_GE(interrupted, 1);
+}
+
+}  // namespace
+}  // namespace zsm
