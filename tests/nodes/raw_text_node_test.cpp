@@ -31,7 +31,11 @@ RawVideoJob librivox_job(const TempDir& tmp, std::size_t pieces) {
   std::string csv = "piece,word_index\n";
   for (std::size_t p = 0; p < pieces; ++p) {
     ids.push_back(static_cast<std::int64_t>(2000 + p));
-    csv += "p" + std::to_string(p) + "," + std::to_string(p / 2) + "\n";
+    csv += 'p';
+    csv += std::to_string(p);
+    csv += ',';
+    csv += std::to_string(p / 2);
+    csv += '\n';
   }
   write_npy_int64(j.tokens_path, ids);
   write_text_file(j.word_pieces_path, csv);
