@@ -73,6 +73,9 @@ SparseFilterbank kaldi_mel_banks(const FrameGeometry& g, const KaldiFbankOptions
     // Kaldi replicates an HTK quirk in htk_mode: with a low cut-off above 0 Hz the first band's
     // lowest FFT bin gets no weight.
     if (o.htk_mode && b == 0 && mel_low != 0.0 && !w.empty()) w[0] = 0.0f;
+    // A band narrower than one FFT bin (128 bands at 16 kHz with a 512-point FFT has a few) covers
+    // no bin: Kaldi's binary refuses, torchaudio.compliance.kaldi.fbank (what AST models were
+    // trained on) keeps it with energy 0, i.e. log(epsilon). We do as torchaudio.
     auto& band = bank.bands[static_cast<std::size_t>(b)];
     band.first_bin = first < 0 ? 0 : first;
     band.weights = std::move(w);

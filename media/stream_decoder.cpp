@@ -16,6 +16,9 @@ extern "C" {
 namespace zsm::media {
 namespace {
 
+// Undecodable packets skipped before a file is given up as damaged.
+constexpr int kMaxDamagedPackets = 100;
+
 const char* type_name(AVMediaType type) {
   switch (type) {
     case AVMEDIA_TYPE_AUDIO: return "audio";
@@ -129,7 +132,8 @@ bool StreamDecoder::read_and_send() {
     const int sent = avcodec_send_packet(codec_.get(), packet_.get());
     av_packet_unref(packet_.get());
     if (sent == AVERROR_INVALIDDATA) {  // one bad packet: skip it, as the ffmpeg CLI does
-      ++damaged_packets_;
+      if (++damaged_packets_ > kMaxDamagedPackets)
+        throw InputError(path_, "is damaged (more than " + std::to_string(kMaxDamagedPackets) + " undecodable packets)");
       continue;
     }
     if (sent < 0 && sent != AVERROR(EAGAIN))
@@ -143,17 +147,31 @@ void StreamDecoder::check_complete() const {
   // (not estimated from the bit rate) and the packets stop well short of it, or the last read was
   // short, the file was cut off.
   if (corrupt_packets_ > 0) throw InputError(path_, "is truncated or damaged (the data ends inside a packet)");
-  if (stream_->duration == AV_NOPTS_VALUE || stream_->duration <= 0) return;
   if (format_->duration_estimation_method != AVFMT_DURATION_FROM_STREAM) return;
   if (last_packet_end_ == AV_NOPTS_VALUE) return;
   const double tb = av_q2d(stream_->time_base);
-  const std::int64_t start = stream_->start_time == AV_NOPTS_VALUE ? 0 : stream_->start_time;
-  const double declared = static_cast<double>(stream_->duration) * tb;
-  const double got = static_cast<double>(last_packet_end_ - start) * tb;
-  const double tolerance = std::max(0.5, 0.02 * declared);
-  if (got + tolerance < declared)
-    throw InputError(path_, "is truncated or damaged (its header says " + std::to_string(declared) +
-                                " s, the data ends at " + std::to_string(got) + " s)");
+  double declared_start = 0;
+  double declared_end = 0;
+  if (stream_->duration != AV_NOPTS_VALUE && stream_->duration > 0) {
+    const std::int64_t start = stream_->start_time == AV_NOPTS_VALUE ? 0 : stream_->start_time;
+    declared_start = static_cast<double>(start) * tb;
+    declared_end = static_cast<double>(start + stream_->duration) * tb;
+  } else if (format_->nb_streams == 1 && format_->duration != AV_NOPTS_VALUE && format_->duration > 0) {
+    // Containers such as Matroska state only the whole file's length; with one stream that is
+    // this stream's (with several, another stream may legitimately run longer).
+    declared_start = format_->start_time == AV_NOPTS_VALUE ? 0.0 : static_cast<double>(format_->start_time) / AV_TIME_BASE;
+    declared_end = declared_start + static_cast<double>(format_->duration) / AV_TIME_BASE;
+  } else {
+    return;
+  }
+  const double got_end = static_cast<double>(last_packet_end_) * tb;
+  const double tolerance = std::max(0.5, 0.02 * (declared_end - declared_start));
+  if (got_end + tolerance < declared_end) {
+    char detail[128];
+    std::snprintf(detail, sizeof detail, "its header says %.2f s, the data ends at %.2f s", declared_end - declared_start,
+                  got_end - declared_start);
+    throw InputError(path_, std::string("is truncated or damaged (") + detail + "); re-fetch or re-encode it");
+  }
 }
 
 bool StreamDecoder::next(AVFrame* frame) {
@@ -172,10 +190,7 @@ bool StreamDecoder::next(AVFrame* frame) {
       }
       continue;
     }
-    if (ret == AVERROR_INVALIDDATA) {
-      ++damaged_packets_;
-      continue;
-    }
+    if (ret == AVERROR_INVALIDDATA && ++damaged_packets_ <= kMaxDamagedPackets) continue;  // skip, as ffmpeg does
     throw InputError(path_, "is truncated or damaged (" + av_error_text(ret) + ")");
   }
 }

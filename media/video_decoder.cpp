@@ -40,13 +40,22 @@ bool VideoDecoder::next(VideoFrame& out) {
   // The size or pixel format may change mid-stream: (re)build the converter when it does.
   if (!d.sws || f->width != d.sws_width || f->height != d.sws_height || f->format != d.sws_format) {
     d.sws.reset(sws_getContext(f->width, f->height, static_cast<AVPixelFormat>(f->format), f->width, f->height,
-                               AV_PIX_FMT_BGR24, SWS_BILINEAR, nullptr, nullptr, nullptr));
+                               AV_PIX_FMT_BGR24, SWS_BICUBIC, nullptr, nullptr, nullptr));
     if (!d.sws)
       throw InputError(d.decoder.path(), std::string("has video in pixel format ") +
                                              (av_get_pix_fmt_name(static_cast<AVPixelFormat>(f->format))
                                                   ? av_get_pix_fmt_name(static_cast<AVPixelFormat>(f->format))
                                                   : "?") +
                                              " that libswscale cannot convert");
+    // Honour the stream's YUV matrix (BT.709 for most HD video) and range, as the ffmpeg CLI's
+    // scale filter does; when the stream leaves them unspecified, BT.601 limited range (FFmpeg's
+    // and OpenCV's default).
+    if (d.sws) {
+      const int matrix = f->colorspace == AVCOL_SPC_UNSPECIFIED ? SWS_CS_DEFAULT : static_cast<int>(f->colorspace);
+      const int src_full = f->color_range == AVCOL_RANGE_JPEG ? 1 : 0;
+      sws_setColorspaceDetails(d.sws.get(), sws_getCoefficients(matrix), src_full, sws_getCoefficients(SWS_CS_DEFAULT), 0,
+                               0, 1 << 16, 1 << 16);
+    }
     d.sws_width = f->width;
     d.sws_height = f->height;
     d.sws_format = f->format;
