@@ -1,6 +1,7 @@
 #include "media/audio_decoder.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <stdexcept>
 
@@ -90,7 +91,8 @@ DecodedAudio decode_audio(const std::string& path, int target_rate) {
     }
     av_channel_layout_uninit(&frame_layout);
     if (!have_start) {
-      result.start_seconds = decoder.frame_seconds(frame.get());
+      const double t = decoder.frame_seconds(frame.get());
+      result.start_seconds = std::isnan(t) ? 0.0 : t;
       have_start = true;
     }
     convert(const_cast<const uint8_t**>(frame->extended_data), frame->nb_samples);

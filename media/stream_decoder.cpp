@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <vector>
 
 #include "core/error.h"
@@ -198,7 +199,7 @@ bool StreamDecoder::next(AVFrame* frame) {
 double StreamDecoder::frame_seconds(const AVFrame* frame) const {
   std::int64_t ts = frame->best_effort_timestamp;
   if (ts == AV_NOPTS_VALUE) ts = frame->pts;
-  if (ts == AV_NOPTS_VALUE) return 0.0;
+  if (ts == AV_NOPTS_VALUE) return std::numeric_limits<double>::quiet_NaN();
   double t = static_cast<double>(ts) * av_q2d(stream_->time_base);
   if (format_->start_time != AV_NOPTS_VALUE) t -= static_cast<double>(format_->start_time) / AV_TIME_BASE;
   return t;

@@ -32,7 +32,8 @@ class StreamDecoder {
   AVCodecContext* codec() const { return codec_.get(); }
   AVStream* stream() const { return stream_; }
   // A frame's best-effort presentation time in seconds, relative to the container's start time
-  // (as the ffmpeg CLI counts), so a stream that starts late has a first time > 0.
+  // (as the ffmpeg CLI counts), so a stream that starts late has a first time > 0. NaN when the
+  // frame carries no timestamp at all.
   double frame_seconds(const AVFrame* frame) const;
   // The stream's start time in seconds, relative to the container's start (0 when unknown).
   double start_seconds() const;

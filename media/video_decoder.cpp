@@ -1,5 +1,7 @@
 #include "media/video_decoder.h"
 
+#include <cmath>
+
 #include "core/error.h"
 #include "media/libav_raii.h"
 #include "media/stream_decoder.h"
@@ -17,6 +19,8 @@ struct VideoDecoder::Impl {
   int sws_width = 0;
   int sws_height = 0;
   int sws_format = -1;
+  double last_pts = 0;
+  long frames = 0;
 };
 
 VideoDecoder::VideoDecoder(const std::string& path) : VideoDecoder(path, VideoDecoderOptions{}) {}
@@ -32,7 +36,14 @@ bool VideoDecoder::next(VideoFrame& out) {
   Impl& d = *impl_;
   if (!d.decoder.next(d.frame.get())) return false;
   AVFrame* f = d.frame.get();
-  out.pts_seconds = d.decoder.frame_seconds(f);
+  double t = d.decoder.frame_seconds(f);
+  if (std::isnan(t)) {  // no timestamp: one nominal frame after the previous frame
+    const double fps = nominal_fps();
+    t = d.frames == 0 ? 0.0 : d.last_pts + (fps > 0 ? 1.0 / fps : 0.0);
+  }
+  d.last_pts = t;
+  ++d.frames;
+  out.pts_seconds = t;
   if (!d.options.convert_to_bgr) {
     out.bgr.release();
     return true;

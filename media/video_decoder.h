@@ -10,7 +10,8 @@ namespace zsm {
 
 struct VideoFrame {
   cv::Mat bgr;             // CV_8UC3, height x width; empty when decoding without conversion
-  double pts_seconds = 0;  // presentation time in seconds, from the stream's time base
+  double pts_seconds = 0;  // presentation time in seconds, from the stream's time base, relative to
+                           // the container's start (as ffmpeg counts): > 0 when the video starts late
 };
 
 struct VideoDecoderOptions {
