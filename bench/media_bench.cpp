@@ -22,6 +22,7 @@
 #include "media/kaldi_fbank.h"
 #include "media/pats_features.h"
 #include "media/video_decoder.h"
+#include "media/video_frame_times.h"
 
 namespace {
 
@@ -124,6 +125,10 @@ int main(int argc, char** argv) {
       print_runs("VideoDecoder, decode only", tonly);
       const auto tbgr = time_runs(repeats, [&] { decode(true); });
       print_runs("VideoDecoder, decode + BGR cv::Mat", tbgr);
+      std::size_t times = 0;
+      const auto tpk = time_runs(repeats, [&] { times = zsm::video_frame_times(file).size(); });
+      print_runs("video_frame_times (packets only, no decode)", tpk);
+      std::printf("    %zu frame times\n", times);
       std::printf("    %d frames; ratio to ffmpeg (best of runs): decode only %.2fx (target <= 1.2x: %s), with BGR %.2fx\n",
                   frames, tonly.front() / tff.front(), tonly.front() / tff.front() <= 1.2 ? "MET" : "NOT MET",
                   tbgr.front() / tff.front());

@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "media/audio_decoder.h"
+#include "media/video_frame_times.h"
 #include "tests/support/temp_dir.h"
 
 namespace zsm {
@@ -102,6 +103,27 @@ TEST(VideoDecoder, VariableFrameRateAndLateStartFollowTimestamps) {
   EXPECT_NEAR(pts[6] - pts[5], 0.25, 1e-6) << "frame spacing changes from 0.1 s to 0.25 s";
   EXPECT_NEAR(pts[2] - pts[1], 0.1, 1e-6);
   EXPECT_NEAR(decode_audio(file).start_seconds, 0.0, 0.03) << "while the audio starts at 0";
+  const std::vector<double> fast = video_frame_times(file);
+  ASSERT_EQ(fast.size(), expected.size());
+  for (std::size_t i = 0; i < fast.size(); ++i) EXPECT_NEAR(fast[i], expected[i], 1e-6) << "frame " << i;
+}
+
+// Frame times from packets (no decoding) equal the decoder's, on both fixtures (mp4: packet
+// timestamps; MPEG-PS: some packets carry none, so it decodes).
+TEST(VideoFrameTimes, EqualTheDecodersTimes) {
+  for (const char* name : {"video/signer-720p-9f.mp4", "video/grid-bbaf2n.mpg"}) {
+    SCOPED_TRACE(name);
+    VideoDecoderOptions o;
+    o.convert_to_bgr = false;
+    VideoDecoder dec(fixture(name).string(), o);
+    std::vector<double> decoded;
+    VideoFrame f;
+    while (dec.next(f)) decoded.push_back(f.pts_seconds);
+    const std::vector<double> fast = video_frame_times(fixture(name).string());
+    ASSERT_EQ(fast.size(), decoded.size());
+    for (std::size_t i = 0; i < fast.size(); ++i) EXPECT_NEAR(fast[i], decoded[i], 1e-9) << "frame " << i;
+  }
+  EXPECT_THROW(video_frame_times(fixture("audio/jfk.wav").string()), InputError);
 }
 
 TEST(VideoDecoder, DecodeOnlyModeLeavesFramesEmpty) {
