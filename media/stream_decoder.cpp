@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/log.h"
 
 extern "C" {
 #include <libavutil/log.h>
@@ -48,9 +49,10 @@ bool content_looks_like_media(const std::string& path) {
 }
 
 void quiet_libav_once() {
-  // libav prints every recoverable glitch to stderr; our errors carry what the user needs.
+  // libav prints every recoverable glitch to stderr; our errors carry what the user needs. With
+  // -v (debug logging) its warnings are kept, for diagnosing odd files.
   static const bool done = [] {
-    if (av_log_get_level() > AV_LOG_ERROR) av_log_set_level(AV_LOG_FATAL);
+    av_log_set_level(log_level() == LogLevel::kDebug ? AV_LOG_WARNING : AV_LOG_FATAL);
     return true;
   }();
   (void)done;
