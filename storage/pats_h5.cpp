@@ -83,18 +83,48 @@ void require_numeric(const std::string& path, const std::string& key, const H5::
     throw InputError(path, key + " is not numeric (HDF5 type class " + std::to_string(static_cast<int>(cls)) + ")");
 }
 
+// The bytes of the whole file when it is read from memory (read_pats_interval_image), else empty.
+struct FileImage {
+  const unsigned char* data = nullptr;
+  std::size_t size = 0;
+};
+
+// Copies a contiguous, unfiltered dataset stored in exactly the memory type straight out of the
+// file image, so the copy runs outside HDF5's global lock. False when the layout does not allow
+// it (chunked, compressed, another byte order or width): the caller then lets HDF5 read it.
+bool copy_from_image(const H5::DataSet& ds, const H5::PredType& mem_type, const FileImage& image, void* out,
+                     std::size_t bytes) {
+  if (image.data == nullptr) return false;
+  const hid_t plist = H5Dget_create_plist(ds.getId());
+  const bool plain = plist >= 0 && H5Pget_layout(plist) == H5D_CONTIGUOUS && H5Pget_nfilters(plist) == 0;
+  if (plist >= 0) H5Pclose(plist);
+  if (!plain) return false;
+  const hid_t file_type = H5Dget_type(ds.getId());
+  const bool same_type = file_type >= 0 && H5Tequal(file_type, mem_type.getId()) > 0;
+  if (file_type >= 0) H5Tclose(file_type);
+  if (!same_type) return false;
+  const haddr_t offset = H5Dget_offset(ds.getId());
+  if (offset == HADDR_UNDEF || offset > image.size || bytes > image.size - offset) return false;
+  std::memcpy(out, image.data + offset, bytes);
+  return true;
+}
+
 template <typename T>
-Array2D<T> read_2d(const H5::H5File& file, const std::string& path, const std::string& key) {
+Array2D<T> read_2d(const H5::H5File& file, const std::string& path, const std::string& key,
+                   const FileImage& image = {}) {
   H5::DataSet ds = file.openDataSet(key);
   require_numeric(path, key, ds);
   const auto dims = dims_of(ds);
   if (dims.size() != 2) throw InputError(path, key + " has shape " + shape_text(dims) + ", expected 2 dimensions");
   Array2D<T> out(dims[0], dims[1]);
-  if (!out.values.empty()) ds.read(out.values.data(), native_type<T>());
+  if (!out.values.empty() &&
+      !copy_from_image(ds, native_type<T>(), image, out.values.data(), out.values.size() * sizeof(T)))
+    ds.read(out.values.data(), native_type<T>());
   return out;
 }
 
-std::vector<std::int64_t> read_1d_int(const H5::H5File& file, const std::string& path, const std::string& key) {
+std::vector<std::int64_t> read_1d_int(const H5::H5File& file, const std::string& path, const std::string& key,
+                                      const FileImage& image = {}) {
   H5::DataSet ds = file.openDataSet(key);
   require_numeric(path, key, ds);
   const auto dims = dims_of(ds);
@@ -102,7 +132,9 @@ std::vector<std::int64_t> read_1d_int(const H5::H5File& file, const std::string&
   if (dims.size() != 1 && !(dims.size() == 2 && dims[1] == 1))
     throw InputError(path, key + " has shape " + shape_text(dims) + ", expected a 1-D array");
   std::vector<std::int64_t> out(dims[0]);
-  if (!out.empty()) ds.read(out.data(), H5::PredType::NATIVE_INT64);
+  if (!out.empty() &&
+      !copy_from_image(ds, H5::PredType::NATIVE_INT64, image, out.data(), out.size() * sizeof(std::int64_t)))
+    ds.read(out.data(), H5::PredType::NATIVE_INT64);
   return out;
 }
 
@@ -168,7 +200,7 @@ PatsFileInfo probe_pats_file(const std::string& path) {
 namespace {
 
 PatsInterval read_open_interval(const H5::H5File& file, const std::string& path, const std::set<std::string>& keys,
-                                std::vector<std::string>* missing) {
+                                std::vector<std::string>* missing, const FileImage& image = {}) {
   PatsInterval out;
   const auto wanted = [&](const char* key) { return keys.empty() || keys.count(key) != 0; };
   std::string current;
@@ -180,15 +212,15 @@ PatsInterval read_open_interval(const H5::H5File& file, const std::string& path,
         if (missing) missing->push_back(key);
         continue;
       }
-      if (key == pats_key::kPoseData) out.pose_data = read_2d<double>(file, path, key);
-      else if (key == pats_key::kPoseNormalize) out.pose_normalize = read_2d<double>(file, path, key);
-      else if (key == pats_key::kPoseConfidence) out.pose_confidence = read_2d<double>(file, path, key);
-      else if (key == pats_key::kLogMel400) out.log_mel_400 = read_2d<float>(file, path, key);
-      else if (key == pats_key::kLogMel512) out.log_mel_512 = read_2d<float>(file, path, key);
-      else if (key == pats_key::kSilence) out.silence = read_1d_int(file, path, key);
-      else if (key == pats_key::kTextBert) out.text_bert = read_2d<float>(file, path, key);
-      else if (key == pats_key::kTextTokens) out.text_tokens = read_1d_int(file, path, key);
-      else if (key == pats_key::kTextW2v) out.text_w2v = read_2d<double>(file, path, key);
+      if (key == pats_key::kPoseData) out.pose_data = read_2d<double>(file, path, key, image);
+      else if (key == pats_key::kPoseNormalize) out.pose_normalize = read_2d<double>(file, path, key, image);
+      else if (key == pats_key::kPoseConfidence) out.pose_confidence = read_2d<double>(file, path, key, image);
+      else if (key == pats_key::kLogMel400) out.log_mel_400 = read_2d<float>(file, path, key, image);
+      else if (key == pats_key::kLogMel512) out.log_mel_512 = read_2d<float>(file, path, key, image);
+      else if (key == pats_key::kSilence) out.silence = read_1d_int(file, path, key, image);
+      else if (key == pats_key::kTextBert) out.text_bert = read_2d<float>(file, path, key, image);
+      else if (key == pats_key::kTextTokens) out.text_tokens = read_1d_int(file, path, key, image);
+      else if (key == pats_key::kTextW2v) out.text_w2v = read_2d<double>(file, path, key, image);
     }
     current = "root attributes";
     read_attributes(file, out.attributes);
@@ -205,6 +237,19 @@ bool has_hdf5_signature(const unsigned char* data, std::size_t size) {
     if (std::memcmp(data + offset, kSignature, 8) == 0) return true;
   return false;
 }
+
+// File-image callbacks that let HDF5 use the caller's buffer in place (read-only) instead of
+// copying it on every property-list set/copy and on open: the part of a read that holds HDF5's
+// global lock shrinks to parsing and copying out the datasets.
+void* image_in_place(std::size_t, H5FD_file_image_op_t, void* udata) { return udata; }
+void* image_copy_unless_same(void* dest, const void* src, std::size_t size, H5FD_file_image_op_t, void*) {
+  if (dest != src) std::memcpy(dest, src, size);
+  return dest;
+}
+void* image_no_realloc(void*, std::size_t, H5FD_file_image_op_t, void*) { return nullptr; }
+herr_t image_not_owned(void*, H5FD_file_image_op_t, void*) { return 0; }
+void* udata_same(void* udata) { return udata; }
+herr_t udata_not_owned(void*) { return 0; }
 
 }  // namespace
 
@@ -225,7 +270,10 @@ PatsInterval read_pats_interval_image(const std::string& path, const void* data,
   hid_t fid = -1;
   {
     H5::Exception::dontPrint();
-    if (H5Pset_fapl_core(fapl, 1 << 16, false) >= 0 && H5Pset_file_image(fapl, const_cast<void*>(data), size) >= 0) {
+    H5FD_file_image_callbacks_t callbacks{&image_in_place, &image_copy_unless_same, &image_no_realloc,
+                                          &image_not_owned, &udata_same, &udata_not_owned, const_cast<void*>(data)};
+    if (H5Pset_fapl_core(fapl, 1 << 16, false) >= 0 && H5Pset_file_image_callbacks(fapl, &callbacks) >= 0 &&
+        H5Pset_file_image(fapl, const_cast<void*>(data), size) >= 0) {
       // The name only identifies the in-memory file; no file is opened.
       const std::string name = "zsm-image:" + path;
       fid = H5Fopen(name.c_str(), H5F_ACC_RDONLY, fapl);
@@ -235,7 +283,7 @@ PatsInterval read_pats_interval_image(const std::string& path, const void* data,
   if (fid < 0) throw InputError(path, "cannot be opened as HDF5; the file may be truncated or damaged");
   H5::H5File file(fid);  // takes its own reference
   H5Fclose(fid);
-  return read_open_interval(file, path, keys, missing);
+  return read_open_interval(file, path, keys, missing, {static_cast<const unsigned char*>(data), size});
 }
 
 Array2D<float> read_pats_rows(const std::string& path, const std::string& key, std::size_t first,

@@ -29,7 +29,7 @@ PatsInterval read_pats_interval(const std::string& path, const std::set<std::str
 
 // The same, from the bytes of a whole file already in memory (HDF5's core driver with a file image):
 // reading and hashing the bytes can then run in parallel outside HDF5's global lock. `path` names
-// the file in messages.
+// the file in messages. HDF5 reads the buffer in place (no copy); it must stay valid during the call.
 PatsInterval read_pats_interval_image(const std::string& path, const void* data, std::size_t size,
                                       const std::set<std::string>& keys = {},
                                       std::vector<std::string>* missing = nullptr);

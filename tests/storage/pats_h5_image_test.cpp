@@ -1,4 +1,5 @@
 // read_pats_interval_image (added for ingest) against read_pats_interval on the same file.
+#include <H5Cpp.h>
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -38,6 +39,31 @@ TEST(PatsH5Image, ReadsTheSameAsFromTheFile) {
   // The same bytes opened twice at once (HDF5 must not mistake them for one open file).
   const auto again = read_pats_interval_image(path, bytes.data(), bytes.size());
   EXPECT_EQ(again.frames(), 90u);
+}
+
+// h5py-style files may be chunked, compressed or stored in another type: HDF5 reads those itself.
+TEST(PatsH5Image, ChunkedCompressedAndConvertedDatasetsAreReadByHdf5) {
+  testing::TempDir dir;
+  const auto path = (dir / "chunked.h5").string();
+  const std::size_t rows = 70;
+  std::vector<float> pose(rows * kPatsPoseColumns);
+  for (std::size_t i = 0; i < pose.size(); ++i) pose[i] = static_cast<float>(i % 977) * 0.5f;
+  {
+    H5::H5File file(path, H5F_ACC_TRUNC);
+    file.createGroup("pose");
+    const hsize_t dims[2] = {rows, static_cast<hsize_t>(kPatsPoseColumns)};
+    const hsize_t chunk[2] = {16, static_cast<hsize_t>(kPatsPoseColumns)};
+    H5::DSetCreatPropList props;
+    props.setChunk(2, chunk);
+    props.setDeflate(4);
+    H5::DataSet ds = file.createDataSet("pose/data", H5::PredType::IEEE_F32BE, H5::DataSpace(2, dims), props);
+    ds.write(pose.data(), H5::PredType::NATIVE_FLOAT);
+  }
+  const auto bytes = file_bytes(path);
+  const auto from_image = read_pats_interval_image(path, bytes.data(), bytes.size());
+  ASSERT_TRUE(from_image.pose_data);
+  ASSERT_EQ(from_image.pose_data->values.size(), pose.size());
+  for (std::size_t i = 0; i < pose.size(); ++i) ASSERT_EQ(from_image.pose_data->values[i], static_cast<double>(pose[i])) << i;
 }
 
 TEST(PatsH5Image, TruncatedOrForeignBytesAreInputErrors) {
