@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 
 #include "media/audio_decoder.h"
 #include "tests/media/mat_file.h"
@@ -40,9 +41,10 @@ void check_stft_fixture(const std::string& name) {
 
   // Our FFT runs in float32 (librosa's in float64 before storing complex64), so rounding errors
   // scale with each frame's energy, not with a bin's own value: we require np.allclose's rtol 1e-5
-  // with an atol of 1e-5 of the frame's largest magnitude, and report the worst relative error.
+  // with an atol of 1e-6 of the frame's largest magnitude, and report the worst relative error.
   double worst = 0;
   int bad = 0;
+  std::size_t strict_bad = 0;
   for (std::size_t t = 0; t < frames; ++t) {
     double frame_max = 0;
     for (std::size_t k = 0; k < bins; ++k) frame_max = std::max(frame_max, std::abs(reference[k + t * bins]));
@@ -50,13 +52,16 @@ void check_stft_fixture(const std::string& name) {
       const std::complex<double> expected = std::conj(reference[k + t * bins]);
       const std::complex<double> got(ours.at(t, k).real(), ours.at(t, k).imag());
       const double err = std::abs(got - expected);
-      const double tol = 1e-5 * frame_max + 1e-5 * std::abs(expected);
+      const double tol = 1e-6 * frame_max + 1e-5 * std::abs(expected);
       if (err > tol) ++bad;
+      if (err > 1e-8 + 1e-5 * std::abs(expected)) ++strict_bad;
       if (frame_max > 0) worst = std::max(worst, err / frame_max);
     }
   }
   EXPECT_EQ(bad, 0) << "worst error relative to the frame maximum: " << worst;
-  ::testing::Test::RecordProperty("worst_relative_error", std::to_string(worst));
+  std::ostringstream w;
+  w << std::scientific << worst << " (cells outside plain np.allclose: " << strict_bad << " of " << bins * frames << ")";
+  ::testing::Test::RecordProperty("worst_relative_error", w.str());
 }
 
 TEST(Stft, MatchesLibrosaFixture005) { check_stft_fixture("core-stft-005.mat"); }
