@@ -65,6 +65,7 @@ void compare_with_htk(const std::string& reference_name, double low_freq) {
         ADD_FAILURE() << "frame " << i << " bin " << j << ": ours " << ours.at(i, j) << ", HTK " << htk.at(i, j);
     }
   EXPECT_EQ(bad, 0) << "largest difference " << worst;
+  ::testing::Test::RecordProperty("largest_difference", std::to_string(worst));
 }
 
 TEST(KaldiFbank, MatchesHtkHCopyFbank1) { compare_with_htk("test.wav.fbank_htk.1", 0.0); }
