@@ -1,0 +1,98 @@
+// ZS-MSTM speed: samples per second of a training step (one discriminator + one generator
+// update) and milliseconds per 64-frame segment at inference (content + generator, one segment at
+// a time, style precomputed), for the cpu and paper configs at 1 and 2 threads. Plain main that
+// prints a table; inputs are random features of the right shapes (speed does not depend on them).
+//   model_bench [--quick] [--configs cpu,paper,toy-like-file.json]
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "model/interval_features.h"
+#include "model/model_config.h"
+#include "model/trainer.h"
+#include "model/zsmstm_runner.h"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::vector<zsm::IntervalFeatures> random_intervals(const zsm::ModelConfig& c, int count, std::size_t frames, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<float> n(0.f, 1.f);
+  std::vector<zsm::IntervalFeatures> out;
+  for (int i = 0; i < count; ++i) {
+    zsm::IntervalFeatures f;
+    f.speaker = "s" + std::to_string(i % 4);
+    f.interval_id = std::to_string(i);
+    f.text = zsm::Array2D<float>(frames, static_cast<std::size_t>(c.text_dim));
+    f.mel = zsm::Array2D<float>(frames, static_cast<std::size_t>(c.mel_window_frames * c.mel_bins));
+    f.pose = zsm::Array2D<float>(frames, static_cast<std::size_t>(c.pose_dim()));
+    for (auto* a : {&f.text, &f.mel, &f.pose})
+      for (auto& v : a->values) v = n(rng);
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool quick = false;
+  std::vector<std::string> configs = {"cpu", "paper"};
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--quick") quick = true;
+    if (a == "--configs" && i + 1 < argc) {
+      configs.clear();
+      std::string list = argv[++i], item;
+      for (char ch : list + ",") {
+        if (ch == ',') {
+          if (!item.empty()) configs.push_back(item);
+          item.clear();
+        } else {
+          item += ch;
+        }
+      }
+    }
+  }
+  const auto dir = std::filesystem::temp_directory_path() / "zsm_model_bench";
+  std::filesystem::create_directories(dir);
+  std::printf("%-8s %7s %6s %10s %14s %16s\n", "config", "threads", "batch", "steps", "train samp/s", "infer ms/segment");
+  for (const auto& name : configs) {
+    zsm::ModelConfig c = zsm::load_model_config(name);
+    const bool big = c.d_model >= 512;
+    const int steps = quick ? 2 : (big ? 3 : 20);
+    const int infer = quick ? 2 : (big ? 5 : 30);
+    if (big) c.batch_size = 4;  // the paper's batch (24) on 2 CPU cores takes minutes per step
+    for (int threads : {1, 2}) {
+      zsm::set_torch_threads(threads);
+      zsm::TrainerOptions o;
+      o.config = c;
+      zsm::Trainer trainer(o, random_intervals(c, 4, 64 * 3, 1), {});
+      trainer.step();  // warm-up (allocations, first-touch)
+      auto t0 = Clock::now();
+      for (int s = 0; s < steps; ++s) trainer.step();
+      const double train_rate = steps * c.batch_size / seconds_since(t0);
+
+      const std::string path = (dir / (c.name + ".zsm")).string();
+      trainer.save(path);
+      zsm::ZsmstmRunner runner(path);
+      const auto segs = random_intervals(c, 1, 64, 2);
+      const auto seg = zsm::slice_frames(segs[0], 0, 64);
+      const auto style = runner.style_embedding({seg});
+      runner.generate(seg, style);
+      t0 = Clock::now();
+      for (int s = 0; s < infer; ++s) runner.generate(seg, style);
+      const double ms = 1000.0 * seconds_since(t0) / infer;
+      std::printf("%-8s %7d %6d %10d %14.1f %16.2f\n", c.name.c_str(), threads, c.batch_size, steps, train_rate, ms);
+      std::fflush(stdout);
+    }
+  }
+  std::filesystem::remove_all(dir);
+  return 0;
+}

@@ -1,0 +1,140 @@
+#include "model/checkpoint_info.h"
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "core/content_hash.h"
+#include "core/error.h"
+
+namespace zsm {
+
+namespace {
+
+constexpr char kMagic[] = "ZSMSTM-CHECKPOINT\n";
+constexpr std::size_t kMagicSize = sizeof(kMagic) - 1;
+constexpr std::size_t kHashSize = 32;
+
+template <typename T>
+void put(std::string& out, T value) {
+  char bytes[sizeof(T)];
+  std::memcpy(bytes, &value, sizeof(T));
+  out.append(bytes, sizeof(T));
+}
+
+template <typename T>
+T get(const std::string& in, std::size_t& pos, const std::string& path) {
+  if (pos + sizeof(T) > in.size()) throw InputError(path, "checkpoint is truncated (re-copy it or retrain)");
+  T value;
+  std::memcpy(&value, in.data() + pos, sizeof(T));
+  pos += sizeof(T);
+  return value;
+}
+
+std::string combined_hash(const std::string& metadata, const std::string& weights) {
+  std::string all;
+  all.reserve(metadata.size() + weights.size());
+  all += metadata;
+  all += weights;
+  return hash_bytes(all.data(), all.size());
+}
+
+}  // namespace
+
+CheckpointFile read_checkpoint_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "cannot read checkpoint (does the file exist?)");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string data = ss.str();
+  if (data.size() < kMagicSize || data.compare(0, kMagicSize, kMagic) != 0)
+    throw InputError(path, "not a ZS-MSTM checkpoint (written by `zsm-pipeline train`)");
+  std::size_t pos = kMagicSize;
+  const auto version = get<std::uint32_t>(data, pos, path);
+  if (version != kCheckpointFormatVersion)
+    throw InputError(path, "checkpoint format version " + std::to_string(version) + ", this build reads version " +
+                               std::to_string(kCheckpointFormatVersion) + " (retrain with this build)");
+  CheckpointFile file;
+  const auto meta_size = get<std::uint64_t>(data, pos, path);
+  if (pos + meta_size > data.size()) throw InputError(path, "checkpoint is truncated (re-copy it or retrain)");
+  file.metadata_json = data.substr(pos, meta_size);
+  pos += meta_size;
+  const auto weights_size = get<std::uint64_t>(data, pos, path);
+  if (pos + weights_size + kHashSize != data.size())
+    throw InputError(path, "checkpoint is truncated or has trailing bytes (re-copy it or retrain)");
+  file.weights = data.substr(pos, weights_size);
+  pos += weights_size;
+  const std::string stored = data.substr(pos, kHashSize);
+  file.content_hash = combined_hash(file.metadata_json, file.weights);
+  if (stored != file.content_hash)
+    throw InputError(path, "checkpoint content hash mismatch (stored " + stored + ", computed " + file.content_hash +
+                               "): the file is corrupted; re-copy it or retrain");
+  return file;
+}
+
+std::string write_checkpoint_file(const std::string& path, const std::string& metadata_json, const std::string& weights) {
+  std::string out(kMagic, kMagicSize);
+  put<std::uint32_t>(out, kCheckpointFormatVersion);
+  put<std::uint64_t>(out, metadata_json.size());
+  out += metadata_json;
+  put<std::uint64_t>(out, weights.size());
+  out += weights;
+  const std::string hash = combined_hash(metadata_json, weights);
+  out += hash;
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) throw InputError(path, "cannot write checkpoint (is the folder writable?)");
+    f.write(out.data(), static_cast<std::streamsize>(out.size()));
+    if (!f) throw InputError(path, "cannot write checkpoint (disk full?)");
+  }
+  std::filesystem::rename(tmp, path);
+  return hash;
+}
+
+std::string feature_stats_to_json(const FeatureStats& s) {
+  nlohmann::ordered_json j;
+  j["text_mean"] = s.text_mean;
+  j["text_std"] = s.text_std;
+  j["mel_mean"] = s.mel_mean;
+  j["mel_std"] = s.mel_std;
+  j["pose_mean"] = s.pose_mean;
+  j["pose_std"] = s.pose_std;
+  return j.dump();
+}
+
+void parse_checkpoint_metadata(const std::string& metadata_json, const std::string& path, CheckpointInfo& info) {
+  try {
+    const auto j = nlohmann::json::parse(metadata_json);
+    info.config = model_config_from_json(j.at("config").dump(), path + " (config in checkpoint)");
+    info.joints = info.config.joints;
+    info.style_modalities = parse_style_modalities(j.at("style_modalities").get<std::string>());
+    const auto& s = j.at("normalization");
+    info.stats.text_mean = s.at("text_mean").get<std::vector<float>>();
+    info.stats.text_std = s.at("text_std").get<std::vector<float>>();
+    info.stats.mel_mean = s.at("mel_mean").get<std::vector<float>>();
+    info.stats.mel_std = s.at("mel_std").get<std::vector<float>>();
+    info.stats.pose_mean = s.at("pose_mean").get<std::vector<float>>();
+    info.stats.pose_std = s.at("pose_std").get<std::vector<float>>();
+    info.steps = j.at("training_state").at("steps").get<std::int64_t>();
+    info.epochs = j.at("training_state").at("epochs").get<int>();
+    info.metadata_json = metadata_json;
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(path, std::string("checkpoint metadata is invalid: ") + e.what());
+  }
+}
+
+CheckpointInfo read_checkpoint_info(const std::string& path) {
+  const CheckpointFile file = read_checkpoint_file(path);
+  CheckpointInfo info;
+  info.path = path;
+  info.content_hash = file.content_hash;
+  parse_checkpoint_metadata(file.metadata_json, path, info);
+  return info;
+}
+
+}  // namespace zsm

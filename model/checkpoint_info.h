@@ -1,0 +1,53 @@
+#pragma once
+// A ZS-MSTM checkpoint is one file:
+//   "ZSMSTM-CHECKPOINT\n" | u32 format version | u64 n | n bytes metadata JSON | u64 m |
+//   m bytes torch archive (weights, and the optimiser state for --resume) | 32 hex chars XXH3-128
+//   of metadata + archive.
+// The metadata holds the config, the joint subset, the style modalities, the normalisation
+// statistics, the training manifest (db, speakers, segment counts, seed, epochs) and the training
+// state. The content hash is what every later output (style bank, synthesis, evaluation) names.
+// Torch-free: reading the metadata does not need libtorch.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "model/interval_features.h"
+#include "model/model_config.h"
+#include "model/style_modalities.h"
+
+namespace zsm {
+
+inline constexpr std::uint32_t kCheckpointFormatVersion = 1;
+
+struct CheckpointInfo {
+  std::string path;
+  std::string content_hash;  // XXH3-128 hex over metadata + weights, verified on reading
+  ModelConfig config;
+  std::vector<int> joints;   // = config.joints
+  StyleModalities style_modalities;
+  FeatureStats stats;
+  std::string metadata_json;  // the whole metadata object (manifest, training state, ...)
+  std::int64_t steps = 0;     // training steps done
+  int epochs = 0;             // epochs done
+};
+
+// Reads and verifies a checkpoint (InputError naming the file: missing, not a checkpoint, other
+// format version, truncated, content hash mismatch, bad metadata).
+CheckpointInfo read_checkpoint_info(const std::string& path);
+
+// Low level, for model/*.cpp: the raw parts of a verified file, and the writer (tmp + rename).
+struct CheckpointFile {
+  std::string metadata_json;
+  std::string weights;
+  std::string content_hash;
+};
+CheckpointFile read_checkpoint_file(const std::string& path);
+// Returns the content hash.
+std::string write_checkpoint_file(const std::string& path, const std::string& metadata_json, const std::string& weights);
+
+// Parses the metadata part (config, joints, modalities, stats, state) into `info`.
+void parse_checkpoint_metadata(const std::string& metadata_json, const std::string& path, CheckpointInfo& info);
+// JSON of normalisation statistics (object with text_mean, text_std, mel_mean, ...).
+std::string feature_stats_to_json(const FeatureStats& stats);
+
+}  // namespace zsm

@@ -1,0 +1,86 @@
+#pragma once
+// Every size and training setting of ZS-MSTM in one object (docs/model-spec.md). Two named
+// configs ship: "paper" (the paper's sizes, for GPU users) and "cpu" (small enough for the main
+// job on 2 cores); configs/<name>.json holds the same values as a file users can copy and edit.
+// Torch-free: the CLI and later commands include it.
+#include <string>
+#include <vector>
+
+namespace zsm {
+
+struct ModelConfig {
+  std::string name = "cpu";
+
+  // Inputs per pose frame (PATS: 64-frame segments at 15 fps).
+  int segment_frames = 64;
+  int text_dim = 768;          // text/bert width
+  int mel_bins = 64;           // audio/log_mel_400 bins
+  int mel_window_frames = 7;   // mel frames (100/s) taken from the start of each pose frame's window
+  std::vector<int> joints;     // PATS joint subset; pose input is x of each joint, then y
+
+  // Speech encoder (AST-like: patch embedding, positional embedding, [CLS], transformer encoder).
+  int speech_dim = 128;
+  int speech_layers = 2;
+  int speech_heads = 4;
+  int speech_ff_dim = 256;
+  int speech_freq_patch = 64;  // mel bins per patch; tokens per pose frame = mel_bins / this
+
+  // Content encoder: concat(speech_t, text_t) -> self-attention.
+  int text_proj_dim = 64;      // 0: raw BERT (the paper); otherwise a Linear to this width first
+  int content_heads = 4;
+
+  // Style encoder: pose LSTM, [CLS] speech, pooled text -> attention -> concat pose again.
+  int style_lstm_layers = 2;
+  int style_lstm_hidden = 128;
+  int style_heads = 4;
+
+  // Generator: Dense(d_model) -> transformer decoder (causal) -> Linear(pose).
+  int d_model = 128;
+  int decoder_layers = 1;
+  int decoder_heads = 2;
+  int decoder_ff_dim = 256;
+
+  // Fader discriminator: MLP from pooled h_content to h_style.
+  int dis_hidden = 128;
+
+  double dropout = 0.0;
+
+  // Training.
+  int batch_size = 32;
+  int epochs = 20;
+  int train_hop = 10;          // frames between training segments (catalog segments are subsampled)
+  double lr = 1e-3;
+  int warmup_steps = 200;      // linear warm-up from 0 to lr, then constant
+  double adam_beta1 = 0.95;
+  double adam_beta2 = 0.999;
+  double dis_lr = 1e-3;
+  double lambda_step = 0.01;   // adversarial weight: 0, +lambda_step per step, up to lambda_max
+  double lambda_max = 0.1;
+  double grad_clip = 1.0;      // max global gradient norm
+  std::string rec_loss = "l1"; // l1 | smooth_l1
+
+  // Derived sizes.
+  int pose_dim() const { return 2 * static_cast<int>(joints.size()); }
+  int text_width() const { return text_proj_dim > 0 ? text_proj_dim : text_dim; }
+  int content_dim() const { return speech_dim + text_width(); }          // d_att
+  int style_dim() const { return content_dim() + style_lstm_hidden; }    // h_style width
+  int speech_tokens_per_frame() const { return mel_bins / speech_freq_patch; }
+
+  // Throws zsm::Error naming the setting when sizes do not fit together.
+  void validate(const std::string& origin) const;
+
+  static ModelConfig cpu();
+  static ModelConfig paper();
+};
+
+bool operator==(const ModelConfig& a, const ModelConfig& b);
+
+// JSON text of a config (every key, stable order) and back. Parse errors are InputError naming
+// `origin` (the file) and the key.
+std::string model_config_to_json(const ModelConfig& config);
+ModelConfig model_config_from_json(const std::string& json_text, const std::string& origin);
+
+// "cpu" or "paper" -> the named config; anything else is read as a JSON file.
+ModelConfig load_model_config(const std::string& name_or_path);
+
+}  // namespace zsm

@@ -1,0 +1,45 @@
+#include "model/module_checks.h"
+
+#include "model/zsmstm_modules.h"
+
+namespace zsm {
+
+namespace {
+std::vector<std::int64_t> shape(const torch::Tensor& t) { return t.sizes().vec(); }
+}  // namespace
+
+std::map<std::string, std::vector<std::int64_t>> module_output_shapes(const ModelConfig& c, StyleModalities m, std::int64_t batch) {
+  torch::NoGradGuard no_grad;
+  torch::manual_seed(1);
+  Zsmstm model(c, m);
+  FaderDiscriminator dis(c);
+  model->eval();
+  const std::int64_t s = c.segment_frames;
+  auto text = torch::randn({batch, s, c.text_dim});
+  auto mel = torch::randn({batch, s, c.mel_window_frames * c.mel_bins});
+  auto pose = torch::randn({batch, s, c.pose_dim()});
+  auto [frames, cls] = model->speech->forward(mel);
+  auto o = model->forward(text, mel, text, mel, pose);
+  return {{"speech_frames", shape(frames)}, {"speech_cls", shape(cls)},       {"h_content", shape(o.h_content)},
+          {"h_style", shape(o.h_style)},    {"poses", shape(o.poses)},        {"discriminator", shape(dis->forward(o.h_content.mean(1)))}};
+}
+
+CausalityProbe probe_generator_causality(const ModelConfig& c, int k, std::uint64_t seed) {
+  torch::NoGradGuard no_grad;
+  torch::manual_seed(seed);
+  Generator g(c);
+  g->eval();
+  auto h_content = torch::randn({2, c.segment_frames, c.content_dim()});
+  auto h_style = torch::randn({2, c.style_dim()});
+  auto before = g->forward(h_content, h_style);
+  auto changed = h_content.clone();
+  changed.select(1, k + 1).add_(torch::randn({2, c.content_dim()}) * 3.0);
+  auto after = g->forward(changed, h_style);
+  auto diff = (after - before).abs();
+  CausalityProbe r;
+  r.max_change_before = diff.slice(1, 0, k + 1).max().item<double>();
+  r.max_change_after = diff.slice(1, k + 1).max().item<double>();
+  return r;
+}
+
+}  // namespace zsm

@@ -1,0 +1,26 @@
+#pragma once
+// Structural checks of the ZS-MSTM modules through a torch-free interface (tests and benches do not
+// include torch headers): output shapes on random inputs, and how far the generator's output at
+// frame t moves when its input at a later frame changes (0 when the mask is really causal).
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "model/model_config.h"
+#include "model/style_modalities.h"
+
+namespace zsm {
+
+// "speech_frames", "speech_cls", "h_content", "h_style", "poses", "discriminator" -> shape.
+std::map<std::string, std::vector<std::int64_t>> module_output_shapes(const ModelConfig& config, StyleModalities modalities,
+                                                                      std::int64_t batch);
+
+struct CausalityProbe {
+  double max_change_before = 0;  // max |output change| at frames 0..k
+  double max_change_after = 0;   // max |output change| at frames k+1..S-1
+};
+// Perturbs the generator's input (h_content) at frame k + 1 only.
+CausalityProbe probe_generator_causality(const ModelConfig& config, int k, std::uint64_t seed = 1);
+
+}  // namespace zsm

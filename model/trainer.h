@@ -1,0 +1,84 @@
+#pragma once
+// ZS-MSTM training (torch-free facade; the torch code is in trainer.cpp). One step = one
+// discriminator update then one generator update: Adam (beta1, beta2 from the config), linear
+// warm-up of the learning rate, adversarial weight lambda = min(lambda_max, lambda_step * step),
+// global gradient-norm clipping. Everything that decides a step (batch order, style partners,
+// dropout) is a function of (seed, step), so a run resumed from a checkpoint continues exactly.
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "model/interval_features.h"
+#include "model/model_config.h"
+#include "model/style_modalities.h"
+
+namespace zsm {
+
+struct TrainerOptions {
+  ModelConfig config = ModelConfig::cpu();
+  StyleModalities style_modalities;
+  std::uint64_t seed = 1;
+  std::string device = "cpu";           // cpu | cuda
+  std::string manifest_json = "{}";     // stored in the checkpoint as "manifest"
+};
+
+struct StepLosses {
+  double l_rec = 0, l_adv = 0, l_dis = 0, lambda = 0, lr = 0;
+};
+
+// Fader check: ridge regressors fitted on half the probe segments to predict the speaker's style
+// (mean h_style of the speaker) from pooled h_content, and from h_style; R^2 on the other half.
+struct FaderProbeResult {
+  double r2_from_content = 0, r2_from_style = 0;
+  std::size_t segments = 0, speakers = 0;
+};
+
+// Throws zsm::Error with the fix when `device` is not usable with the libtorch in use.
+void check_torch_device(const std::string& device);
+// "libtorch 1.13.1, CUDA: no" (for start-up logs).
+std::string torch_build_summary();
+// Sets libtorch's intra-op threads.
+void set_torch_threads(int threads);
+
+class Trainer {
+ public:
+  // Fresh run: normalisation statistics from `train`; both sets are normalised with them.
+  Trainer(TrainerOptions options, std::vector<IntervalFeatures> train, std::vector<IntervalFeatures> dev);
+  // Continues the run saved in `checkpoint`: config, modalities, seed, statistics, weights,
+  // optimiser state and step come from the file. InputError when `expected_config` differs from
+  // the checkpoint's config (sizes or training settings).
+  static Trainer resume(const std::string& checkpoint, const ModelConfig& expected_config,
+                        std::vector<IntervalFeatures> train, std::vector<IntervalFeatures> dev,
+                        const std::string& device = "cpu");
+  ~Trainer();
+  Trainer(Trainer&&) noexcept;
+  Trainer& operator=(Trainer&&) noexcept;
+
+  StepLosses step();
+  std::int64_t steps_done() const;
+  std::size_t steps_per_epoch() const;
+  int epochs_done() const;  // full epochs covered by steps_done()
+  std::size_t train_segments() const;
+  std::size_t dev_segments() const;
+  const ModelConfig& config() const;
+  const FeatureStats& stats() const;
+
+  // Mean absolute error on the dev segments in pose/normalize units (style from another dev
+  // segment of the same speaker), and the same for the mean-pose baseline (the training mean).
+  double dev_l1();
+  double mean_pose_dev_l1() const;
+  FaderProbeResult fader_probe();  // on the dev segments (training ones when there are none)
+
+  // Writes the checkpoint (atomically); returns its content hash.
+  std::string save(const std::string& path);
+  // All generator-side and discriminator weights, flattened (for tests of exact resume).
+  std::vector<float> flat_parameters() const;
+
+ private:
+  struct Impl;
+  explicit Trainer(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace zsm

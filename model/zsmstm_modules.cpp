@@ -1,0 +1,167 @@
+#include "model/zsmstm_modules.h"
+
+#include <limits>
+
+namespace zsm {
+
+namespace {
+
+torch::Tensor self_attend(torch::nn::MultiheadAttention& attention, const torch::Tensor& seq_first) {
+  return std::get<0>(attention->forward(seq_first, seq_first, seq_first, {}, /*need_weights=*/false));
+}
+
+}  // namespace
+
+SpeechEncoderImpl::SpeechEncoderImpl(const ModelConfig& c)
+    : frames(c.segment_frames),
+      window(c.mel_window_frames),
+      bins(c.mel_bins),
+      freq_patch(c.speech_freq_patch),
+      patches(c.speech_tokens_per_frame()) {
+  patch_embed = register_module("patch_embed", torch::nn::Linear(window * freq_patch, c.speech_dim));
+  position = register_parameter("position", torch::randn({1, 1 + frames * patches, c.speech_dim}) * 0.02);
+  cls = register_parameter("cls", torch::zeros({1, 1, c.speech_dim}));
+  auto layer = torch::nn::TransformerEncoderLayer(torch::nn::TransformerEncoderLayerOptions(c.speech_dim, c.speech_heads)
+                                                      .dim_feedforward(c.speech_ff_dim)
+                                                      .dropout(c.dropout));
+  encoder = register_module("encoder", torch::nn::TransformerEncoder(torch::nn::TransformerEncoderOptions(layer, c.speech_layers)));
+}
+
+std::pair<torch::Tensor, torch::Tensor> SpeechEncoderImpl::forward(const torch::Tensor& mel) {
+  const auto b = mel.size(0), s = mel.size(1);
+  // (B, S, W*bins) -> (B, S, W, P, fp) -> (B, S, P, W*fp): one patch per (frame, frequency band).
+  auto x = mel.reshape({b, s, window, patches, freq_patch}).permute({0, 1, 3, 2, 4}).reshape({b, s * patches, window * freq_patch});
+  x = patch_embed->forward(x) + position.slice(1, 1, 1 + s * patches);
+  x = torch::cat({(cls + position.slice(1, 0, 1)).expand({b, 1, cls.size(2)}), x}, 1);
+  auto y = encoder->forward(x.transpose(0, 1)).transpose(0, 1);  // (B, 1 + S*P, D)
+  auto per_frame = y.slice(1, 1).reshape({b, s, patches, y.size(2)}).mean(2);
+  return {per_frame, y.select(1, 0)};
+}
+
+ContentEncoderImpl::ContentEncoderImpl(const ModelConfig& c) {
+  if (c.text_proj_dim > 0) text_proj = register_module("text_proj", torch::nn::Linear(c.text_dim, c.text_proj_dim));
+  attention = register_module("attention", torch::nn::MultiheadAttention(
+                                               torch::nn::MultiheadAttentionOptions(c.content_dim(), c.content_heads).dropout(c.dropout)));
+  norm = register_module("norm", torch::nn::LayerNorm(torch::nn::LayerNormOptions({c.content_dim()})));
+}
+
+torch::Tensor ContentEncoderImpl::forward(const torch::Tensor& speech, const torch::Tensor& text) {
+  auto t = text_proj ? text_proj->forward(text) : text;
+  auto x = torch::cat({speech, t}, 2).transpose(0, 1);  // (S, B, A)
+  return norm->forward(x + self_attend(attention, x)).transpose(0, 1);
+}
+
+StyleEncoderImpl::StyleEncoderImpl(const ModelConfig& c, StyleModalities m) : modalities(m), hidden(c.style_lstm_hidden) {
+  lstm = register_module("lstm", torch::nn::LSTM(torch::nn::LSTMOptions(c.pose_dim(), c.style_lstm_hidden)
+                                                     .num_layers(c.style_lstm_layers)
+                                                     .batch_first(true)));
+  if (c.text_proj_dim > 0) text_proj = register_module("text_proj", torch::nn::Linear(c.text_dim, c.text_proj_dim));
+  pose_token = register_module("pose_token", torch::nn::Linear(c.style_lstm_hidden, c.content_dim()));
+  speech_token = register_module("speech_token", torch::nn::Linear(c.speech_dim, c.content_dim()));
+  text_token = register_module("text_token", torch::nn::Linear(c.text_width(), c.content_dim()));
+  attention = register_module("attention", torch::nn::MultiheadAttention(
+                                               torch::nn::MultiheadAttentionOptions(c.content_dim(), c.style_heads).dropout(c.dropout)));
+}
+
+torch::Tensor StyleEncoderImpl::forward(const torch::Tensor& pose, const torch::Tensor& speech_cls, const torch::Tensor& text) {
+  const auto b = pose.size(0);
+  std::vector<torch::Tensor> tokens;
+  torch::Tensor pose_vector;
+  if (modalities.pose) {
+    auto state = std::get<1>(lstm->forward(pose));
+    pose_vector = std::get<0>(state).select(0, -1);  // last layer's last hidden state (B, H)
+    tokens.push_back(pose_token->forward(pose_vector));
+  } else {
+    pose_vector = torch::zeros({b, hidden}, pose.options());
+  }
+  if (modalities.speech) tokens.push_back(speech_token->forward(speech_cls));
+  if (modalities.text) {
+    auto t = text_proj ? text_proj->forward(text) : text;
+    tokens.push_back(text_token->forward(t.mean(1)));
+  }
+  auto x = torch::stack(tokens, 0);  // (n, B, A)
+  auto pooled = (x + self_attend(attention, x)).mean(0);
+  return torch::cat({pooled, pose_vector}, 1);
+}
+
+GeneratorImpl::GeneratorImpl(const ModelConfig& c) {
+  dense = register_module("dense", torch::nn::Linear(c.content_dim() + c.style_dim(), c.d_model));
+  position = register_parameter("position", torch::randn({1, c.segment_frames, c.d_model}) * 0.02);
+  causal_mask = register_buffer(
+      "causal_mask", torch::triu(torch::full({c.segment_frames, c.segment_frames}, -std::numeric_limits<float>::infinity()), 1));
+  auto layer = torch::nn::TransformerDecoderLayer(
+      torch::nn::TransformerDecoderLayerOptions(c.d_model, c.decoder_heads).dim_feedforward(c.decoder_ff_dim).dropout(c.dropout));
+  decoder = register_module("decoder", torch::nn::TransformerDecoder(torch::nn::TransformerDecoderOptions(layer, c.decoder_layers)));
+  out = register_module("out", torch::nn::Linear(c.d_model, c.pose_dim()));
+}
+
+torch::Tensor GeneratorImpl::forward(const torch::Tensor& h_content, const torch::Tensor& h_style) {
+  const auto b = h_content.size(0), s = h_content.size(1);
+  auto style = h_style.unsqueeze(1).expand({b, s, h_style.size(1)});
+  auto x = (dense->forward(torch::cat({h_content, style}, 2)) + position.slice(1, 0, s)).transpose(0, 1);
+  auto mask = causal_mask.slice(0, 0, s).slice(1, 0, s);
+  auto y = decoder->forward(x, x, mask, mask).transpose(0, 1);
+  return out->forward(y);
+}
+
+FaderDiscriminatorImpl::FaderDiscriminatorImpl(const ModelConfig& c) {
+  mlp = register_module("mlp", torch::nn::Sequential(torch::nn::Linear(c.content_dim(), c.dis_hidden), torch::nn::ReLU(),
+                                                     torch::nn::Linear(c.dis_hidden, c.dis_hidden), torch::nn::ReLU(),
+                                                     torch::nn::Linear(c.dis_hidden, c.style_dim())));
+}
+
+torch::Tensor FaderDiscriminatorImpl::forward(const torch::Tensor& pooled) { return mlp->forward(pooled); }
+
+ZsmstmImpl::ZsmstmImpl(const ModelConfig& c, StyleModalities m) {
+  speech = register_module("speech", SpeechEncoder(c));
+  content_encoder = register_module("content_encoder", ContentEncoder(c));
+  style_encoder = register_module("style_encoder", StyleEncoder(c, m));
+  generator = register_module("generator", Generator(c));
+}
+
+torch::Tensor ZsmstmImpl::content(const torch::Tensor& text, const torch::Tensor& mel) {
+  return content_encoder->forward(speech->forward(mel).first, text);
+}
+
+torch::Tensor ZsmstmImpl::style(const torch::Tensor& text, const torch::Tensor& mel, const torch::Tensor& pose) {
+  torch::Tensor cls;
+  if (style_encoder->modalities.speech) cls = speech->forward(mel).second;
+  return style_encoder->forward(pose, cls, text);
+}
+
+ZsmstmImpl::Output ZsmstmImpl::forward(const torch::Tensor& text, const torch::Tensor& mel, const torch::Tensor& style_text,
+                                       const torch::Tensor& style_mel, const torch::Tensor& style_pose) {
+  Output o;
+  o.h_content = content(text, mel);
+  o.h_style = style(style_text, style_mel, style_pose);
+  o.poses = generator->forward(o.h_content, o.h_style);
+  return o;
+}
+
+}  // namespace zsm
+
+#include "core/error.h"
+
+namespace zsm {
+
+void load_module_strict(torch::nn::Module& module, torch::serialize::InputArchive& archive, const std::string& path) {
+  std::vector<std::pair<std::string, std::vector<std::int64_t>>> expected;
+  for (const auto& p : module.named_parameters()) expected.emplace_back(p.key(), p.value().sizes().vec());
+  for (const auto& b : module.named_buffers()) expected.emplace_back(b.key(), b.value().sizes().vec());
+  try {
+    module.load(archive);
+  } catch (const c10::Error& e) {
+    throw InputError(path, std::string("checkpoint weights do not fit its config: ") + e.what_without_backtrace());
+  }
+  std::size_t k = 0;
+  auto check = [&](const std::string& name, const torch::Tensor& t) {
+    const auto& [want_name, want] = expected[k++];
+    if (name != want_name || t.sizes().vec() != want)
+      throw InputError(path, "checkpoint weights do not fit its config: " + name + " has shape " + c10::str(t.sizes()) +
+                                 ", the config gives " + c10::str(c10::IntArrayRef(want)));
+  };
+  for (const auto& p : module.named_parameters()) check(p.key(), p.value());
+  for (const auto& b : module.named_buffers()) check(b.key(), b.value());
+}
+
+}  // namespace zsm

@@ -1,0 +1,105 @@
+#pragma once
+// INTERNAL (includes torch): the ZS-MSTM modules, one TORCH_MODULE each (docs/model-spec.md).
+// Only model/*.cpp include this header. Tensors are batch-first (B, S, width) at every module
+// boundary; libtorch 1.13's transformer layers are sequence-first inside.
+#include <torch/torch.h>
+
+#include <array>
+
+#include "model/model_config.h"
+#include "model/style_modalities.h"
+
+namespace zsm {
+
+// E_speech: per-frame mel windows -> patches (mel_window_frames x speech_freq_patch) -> Linear
+// -> + positional embedding -> [CLS] prepended -> transformer encoder. Returns per-frame vectors
+// (mean of the frame's patch tokens) and the [CLS] vector.
+struct SpeechEncoderImpl : torch::nn::Module {
+  explicit SpeechEncoderImpl(const ModelConfig& config);
+  // mel (B, S, window * bins) -> {(B, S, speech_dim), (B, speech_dim)}
+  std::pair<torch::Tensor, torch::Tensor> forward(const torch::Tensor& mel);
+
+  int frames, window, bins, freq_patch, patches;
+  torch::nn::Linear patch_embed{nullptr};
+  torch::Tensor position, cls;
+  torch::nn::TransformerEncoder encoder{nullptr};
+};
+TORCH_MODULE(SpeechEncoder);
+
+// E_content: concat(speech_t, text_t) -> multi-head self-attention (residual + layer norm).
+struct ContentEncoderImpl : torch::nn::Module {
+  explicit ContentEncoderImpl(const ModelConfig& config);
+  // speech (B, S, speech_dim), text (B, S, text_dim) -> h_content (B, S, d_att)
+  torch::Tensor forward(const torch::Tensor& speech, const torch::Tensor& text);
+
+  torch::nn::Linear text_proj{nullptr};  // absent (identity) when text_proj_dim == 0
+  torch::nn::MultiheadAttention attention{nullptr};
+  torch::nn::LayerNorm norm{nullptr};
+};
+TORCH_MODULE(ContentEncoder);
+
+// E_style: pose -> LSTM -> last hidden state; with the speech [CLS] and pooled text, three tokens
+// -> multi-head self-attention -> mean of the used tokens -> concat the pose vector again.
+struct StyleEncoderImpl : torch::nn::Module {
+  StyleEncoderImpl(const ModelConfig& config, StyleModalities modalities);
+  // pose (B, S, 2J), speech_cls (B, speech_dim), text (B, S, text_dim) -> h_style (B, style_dim)
+  torch::Tensor forward(const torch::Tensor& pose, const torch::Tensor& speech_cls, const torch::Tensor& text);
+
+  StyleModalities modalities;
+  int hidden;
+  torch::nn::LSTM lstm{nullptr};
+  torch::nn::Linear text_proj{nullptr}, pose_token{nullptr}, speech_token{nullptr}, text_token{nullptr};
+  torch::nn::MultiheadAttention attention{nullptr};
+};
+TORCH_MODULE(StyleEncoder);
+
+// G: concat(h_content[t], h_style) -> Dense(d_model) -> + positional embedding -> transformer
+// decoder whose self- and cross-attention are both causal (output t sees inputs 0..t only) ->
+// Linear -> pose. Training and inference run the same non-autoregressive pass (our reading: no
+// pose feedback, so no exposure bias; see README).
+struct GeneratorImpl : torch::nn::Module {
+  explicit GeneratorImpl(const ModelConfig& config);
+  // h_content (B, S, d_att), h_style (B, style_dim) -> poses (B, S, 2J)
+  torch::Tensor forward(const torch::Tensor& h_content, const torch::Tensor& h_style);
+
+  torch::nn::Linear dense{nullptr}, out{nullptr};
+  torch::Tensor position, causal_mask;
+  torch::nn::TransformerDecoder decoder{nullptr};
+};
+TORCH_MODULE(Generator);
+
+// Dis: MLP regressing h_style from h_content pooled over time.
+struct FaderDiscriminatorImpl : torch::nn::Module {
+  explicit FaderDiscriminatorImpl(const ModelConfig& config);
+  torch::Tensor forward(const torch::Tensor& h_content_pooled);
+  torch::nn::Sequential mlp{nullptr};
+};
+TORCH_MODULE(FaderDiscriminator);
+
+// The whole generator side (everything but Dis), so that it saves and loads as one module.
+struct ZsmstmImpl : torch::nn::Module {
+  ZsmstmImpl(const ModelConfig& config, StyleModalities modalities);
+
+  struct Output {
+    torch::Tensor poses, h_content, h_style;
+  };
+  // Content from (text, mel) of the source segment; style from (text, mel, pose) of the target's.
+  Output forward(const torch::Tensor& text, const torch::Tensor& mel, const torch::Tensor& style_text,
+                 const torch::Tensor& style_mel, const torch::Tensor& style_pose);
+  torch::Tensor content(const torch::Tensor& text, const torch::Tensor& mel);
+  torch::Tensor style(const torch::Tensor& text, const torch::Tensor& mel, const torch::Tensor& pose);
+
+  SpeechEncoder speech{nullptr};
+  ContentEncoder content_encoder{nullptr};
+  StyleEncoder style_encoder{nullptr};
+  Generator generator{nullptr};
+};
+TORCH_MODULE(Zsmstm);
+
+}  // namespace zsm
+
+namespace zsm {
+// Module::load replaces tensors whatever their shape; this loads and then checks every parameter
+// and buffer kept the shape the config gave it. InputError naming `path` otherwise.
+void load_module_strict(torch::nn::Module& module, torch::serialize::InputArchive& archive, const std::string& path);
+}  // namespace zsm

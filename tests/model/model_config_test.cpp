@@ -1,0 +1,103 @@
+#include "model/model_config.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/error.h"
+#include "tests/support/temp_dir.h"
+
+namespace zsm {
+namespace {
+
+std::filesystem::path configs_dir() {
+  return std::filesystem::path(__FILE__).parent_path().parent_path().parent_path() / "configs";
+}
+
+std::string read_text(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+TEST(ModelConfig, ShippedFilesEqualTheNamedConfigs) {
+  EXPECT_EQ(load_model_config((configs_dir() / "cpu.json").string()), ModelConfig::cpu());
+  EXPECT_EQ(load_model_config((configs_dir() / "paper.json").string()), ModelConfig::paper());
+  EXPECT_EQ(load_model_config("cpu"), ModelConfig::cpu());
+  EXPECT_EQ(load_model_config("paper"), ModelConfig::paper());
+}
+
+TEST(ModelConfig, PaperSizesAreThePapers) {
+  const ModelConfig p = ModelConfig::paper();
+  EXPECT_EQ(p.d_model, 768);
+  EXPECT_EQ(p.speech_layers, 12);
+  EXPECT_EQ(p.speech_heads, 12);
+  EXPECT_EQ(p.style_lstm_layers, 3);
+  EXPECT_EQ(p.style_lstm_hidden, 768);
+  EXPECT_EQ(p.content_dim(), 768 + 768);  // d_att = d_model + 768
+  EXPECT_EQ(p.content_heads, 4);
+  EXPECT_EQ(p.decoder_layers, 1);
+  EXPECT_EQ(p.decoder_heads, 2);
+  EXPECT_EQ(p.batch_size, 24);
+  EXPECT_DOUBLE_EQ(p.adam_beta1, 0.95);
+  EXPECT_DOUBLE_EQ(p.lr, 1e-5);
+  EXPECT_EQ(p.warmup_steps, 20000);
+  EXPECT_EQ(p.pose_dim(), 22);
+}
+
+TEST(ModelConfig, JsonRoundTrip) {
+  ModelConfig c = ModelConfig::cpu();
+  c.name = "mine";
+  c.d_model = 64;
+  c.lambda_max = 0.25;
+  EXPECT_EQ(model_config_from_json(model_config_to_json(c), "x.json"), c);
+}
+
+TEST(ModelConfig, ParseErrorsNameTheFileAndTheKey) {
+  testing::TempDir dir;
+  const std::string text = read_text(configs_dir() / "cpu.json");
+  auto write = [&](const std::string& body) {
+    const std::string path = (dir / "c.json").string();
+    std::ofstream(path) << body;
+    return path;
+  };
+  auto message = [](const std::string& path) -> std::string {
+    try {
+      load_model_config(path);
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  std::string missing = text;
+  missing.erase(missing.find("  \"d_model\": 128,\n"), std::string("  \"d_model\": 128,\n").size());
+  auto path = write(missing);
+  EXPECT_NE(message(path).find(path), std::string::npos);
+  EXPECT_NE(message(path).find("missing key \"d_model\""), std::string::npos) << message(path);
+
+  std::string wrong = text;
+  wrong.replace(wrong.find("\"d_model\": 128"), std::string("\"d_model\": 128").size(), "\"d_model\": \"big\"");
+  path = write(wrong);
+  EXPECT_NE(message(path).find("key \"d_model\""), std::string::npos) << message(path);
+
+  std::string unknown = text;
+  unknown.replace(unknown.find("{"), 1, "{\n  \"d_modle\": 3,");
+  path = write(unknown);
+  EXPECT_NE(message(path).find("unknown key \"d_modle\""), std::string::npos) << message(path);
+
+  path = write("{ not json");
+  EXPECT_NE(message(path).find("not valid JSON"), std::string::npos) << message(path);
+
+  std::string bad_heads = text;
+  bad_heads.replace(bad_heads.find("\"decoder_heads\": 2"), std::string("\"decoder_heads\": 2").size(), "\"decoder_heads\": 5");
+  path = write(bad_heads);
+  EXPECT_NE(message(path).find("decoder_heads"), std::string::npos) << message(path);
+
+  EXPECT_NE(message((dir / "absent.json").string()).find("cannot read config"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace zsm
