@@ -89,6 +89,17 @@ int main(int argc, char** argv) {
     print_runs("Kaldi fbank (128 bins, 25/10 ms, povey)", tfb);
     std::printf("    %zu frames; per hour: %.3f s\n", frames, tfb.front() / hours);
 
+    {
+      // log_mel_512 at 44.1 kHz (a quarter hour, scaled to an hour: the work is linear in length).
+      const auto speech44 = zsm::decode_audio(std::string(ZSM_FIXTURES_DIR) + "/audio/jfk.wav", 44100);
+      const auto n44 = static_cast<std::size_t>(0.25 * hours * 3600.0 * 44100.0);
+      std::vector<float> audio44(n44);
+      for (std::size_t i = 0; i < n44; ++i) audio44[i] = speech44.samples[i % speech44.samples.size()];
+      const auto t512 = time_runs(repeats, [&] { frames = zsm::compute_log_mel_512(audio44, 44100).rows; });
+      print_runs("log_mel_512 of a quarter of it at 44.1 kHz", t512);
+      std::printf("    %zu frames; per hour of 44.1 kHz audio: %.3f s\n", frames, t512.front() * 4 / hours);
+    }
+
     cpu_set_t all;
     CPU_ZERO(&all);
     for (int c = 0; c < CPU_SETSIZE; ++c) CPU_SET(c, &all);
