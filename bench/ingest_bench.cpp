@@ -15,11 +15,14 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "core/content_hash.h"
 #include "core/log.h"
+#include "nodes/interval_read_node.h"
 #include "pipeline/ingest_graph.h"
+#include "storage/pats_corpus_listing.h"
 #include "storage/intervals_csv.h"
 #include "storage/pats_h5.h"
 #include "storage/pats_validation.h"
@@ -212,6 +215,26 @@ int main(int argc, char** argv) {
               "(metadata under HDF5's lock, data copied outside it), validate %.3f ms, catalog write (serial) %.3f ms; "
               "for comparison HDF5 read from the path %.3f ms\n",
               sample, t_read * per, t_hash * per, t_h5 * per, t_validate * per, t_write * per, t_h5_path * per);
+
+  // The read/validate node alone on plain threads (no graph, no writer): how far the work itself
+  // scales, HDF5's global lock included.
+  const auto listing = zsm::list_pats_corpus(root.string());
+  const zsm::IntervalReadNode node(nullptr, zsm::kDefaultSegmentHop);
+  for (std::size_t threads = 1; threads <= jobs_max; ++threads) {
+    double best_s = 1e30;
+    for (std::size_t r = 0; r < repeats; ++r) {
+      const auto t = Clock::now();
+      std::vector<std::thread> pool;
+      for (std::size_t w = 0; w < threads; ++w)
+        pool.emplace_back([&, w] {
+          for (std::size_t i = w; i < listing.items.size(); i += threads) (void)node(listing.items[i]);
+        });
+      for (auto& th : pool) th.join();
+      best_s = std::min(best_s, seconds_since(t));
+    }
+    std::printf("read_validate node alone on %zu thread(s): %.1f intervals/s (best of %zu)\n", threads,
+                static_cast<double>(listing.items.size()) / best_s, repeats);
+  }
   fs::remove_all(dir);
   return 0;
 }
