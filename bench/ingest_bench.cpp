@@ -95,6 +95,27 @@ void write_corpus(const fs::path& root, std::size_t n, std::size_t frames) {
   zsm::write_intervals_csv((root / "cmu_intervals_df.csv").string(), rows);
 }
 
+// Speed-up of a pure compute loop on 2 threads over 1: how many free cores this machine gave us
+// right now (other jobs on a shared machine take their share). Near 2.0 on an idle 2-core machine.
+double free_core_check() {
+  const auto work = [](std::size_t iters) {
+    volatile double sink = 0;
+    double x = 1;
+    for (std::size_t k = 0; k < iters; ++k) x = std::sqrt(x + static_cast<double>(k));
+    sink = x;
+    (void)sink;
+  };
+  constexpr std::size_t kIters = 40'000'000;
+  auto t = Clock::now();
+  work(2 * kIters);
+  const double one = seconds_since(t);
+  t = Clock::now();
+  std::thread a(work, kIters), b(work, kIters);
+  a.join();
+  b.join();
+  return one / seconds_since(t);
+}
+
 std::size_t arg(int argc, char** argv, const char* name, std::size_t fallback) {
   for (int i = 1; i + 1 < argc; ++i)
     if (std::strcmp(argv[i], name) == 0) return static_cast<std::size_t>(std::strtoull(argv[i + 1], nullptr, 10));
@@ -128,6 +149,8 @@ int main(int argc, char** argv) {
   for (const auto& e : fs::recursive_directory_iterator(root / "processed"))
     if (e.is_regular_file()) (void)zsm::hash_file(e.path().string());
 
+  std::printf("machine check: a compute loop on 2 threads runs %.2fx as fast as on 1 (2.0 = two free cores)\n",
+              free_core_check());
   std::vector<double> best(jobs_max + 1, 1e30);
   for (std::size_t r = 0; r < repeats; ++r) {
     for (std::size_t jobs = 1; jobs <= jobs_max; ++jobs) {
@@ -235,6 +258,7 @@ int main(int argc, char** argv) {
     std::printf("read_validate node alone on %zu thread(s): %.1f intervals/s (best of %zu)\n", threads,
                 static_cast<double>(listing.items.size()) / best_s, repeats);
   }
+  std::printf("machine check again: compute loop speed-up on 2 threads %.2fx\n", free_core_check());
   fs::remove_all(dir);
   return 0;
 }

@@ -18,6 +18,8 @@ void CatalogWriterNode::operator()(IntervalOutcome outcome) {
       break;
     case IntervalOutcome::Kind::kUnchanged:
       ++tally_.unchanged;
+      for (const auto& note : outcome.notes)
+        tally_.notes.push_back({outcome.interval.interval_id, outcome.interval.path, note});
       tally_.good_ids.insert(outcome.interval.interval_id);
       break;
     case IntervalOutcome::Kind::kFailed:

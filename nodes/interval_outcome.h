@@ -17,7 +17,7 @@ struct IntervalOutcome {
   Kind kind = Kind::kFailed;
   CatalogInterval interval;  // interval_id, speaker and path are set for every kind
   CatalogFailure failure;
-  std::vector<std::string> notes;  // "missing key text/bert": absent optional keys
+  std::vector<std::string> notes;  // "missing key text/bert": absent optional keys (also when unchanged)
 };
 
 }  // namespace zsm

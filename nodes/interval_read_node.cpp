@@ -4,6 +4,7 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <algorithm>
 #include <cstring>
 #include <memory>
 #include <vector>
@@ -26,6 +27,8 @@ std::vector<unsigned char> read_bytes(const std::string& path, std::size_t expec
   bytes.resize(n);
   return bytes;
 }
+
+constexpr const char* kNoteSeparator = "; ";
 
 bool same_stamp(const CatalogFileStamp& s, const PatsWorkItem& item, std::uint64_t size, std::int64_t mtime_ns,
                 const std::string& hash, std::size_t hop) {
@@ -66,6 +69,12 @@ IntervalOutcome IntervalReadNode::operator()(const PatsWorkItem& item) const {
       auto it = catalogued_->find(item.interval_id);
       if (it != catalogued_->end() && same_stamp(it->second, item, size, mtime_ns, hash, hop_)) {
         out.kind = IntervalOutcome::Kind::kUnchanged;
+        out.interval.notes = it->second.notes;
+        for (std::size_t pos = 0; pos < it->second.notes.size();) {
+          const std::size_t end = std::min(it->second.notes.find(kNoteSeparator, pos), it->second.notes.size());
+          out.notes.push_back(it->second.notes.substr(pos, end - pos));
+          pos = end + std::strlen(kNoteSeparator);
+        }
         return out;
       }
     }
@@ -80,7 +89,7 @@ IntervalOutcome IntervalReadNode::operator()(const PatsWorkItem& item) const {
     out.interval.has_log_mel_512 = v.has_log_mel_512;
     out.interval.has_bert = v.has_bert;
     out.interval.has_tokens = v.has_tokens;
-    for (std::size_t i = 0; i < v.notes.size(); ++i) out.interval.notes += (i ? ", " : "") + v.notes[i];
+    for (std::size_t i = 0; i < v.notes.size(); ++i) out.interval.notes += (i ? kNoteSeparator : "") + v.notes[i];
     return out;
   } catch (const InputError& e) {
     return fail(e.problem());

@@ -243,8 +243,8 @@ void Catalog::set_meta(const std::string& key, const std::string& value) {
 
 std::unordered_map<std::string, CatalogFileStamp> Catalog::file_stamps() const {
   auto s = handle_->db.prepare(
-      "SELECT interval_id, speaker, split, path, start_time, end_time, size_bytes, mtime_ns, content_hash, hop "
-      "FROM intervals");
+      "SELECT interval_id, speaker, split, path, start_time, end_time, size_bytes, mtime_ns, content_hash, hop, "
+      "notes FROM intervals");
   std::unordered_map<std::string, CatalogFileStamp> out;
   while (s.step()) {
     CatalogFileStamp st;
@@ -257,6 +257,7 @@ std::unordered_map<std::string, CatalogFileStamp> Catalog::file_stamps() const {
     st.mtime_ns = s.column_int(7);
     st.content_hash = s.column_text(8);
     st.hop = static_cast<std::size_t>(s.column_int(9));
+    st.notes = s.column_text(10);
     out.emplace(s.column_text(0), std::move(st));
   }
   return out;

@@ -32,7 +32,7 @@ struct CatalogInterval {
   // File identity for the change check of a rerun.
   std::uint64_t size_bytes = 0;
   std::int64_t mtime_ns = 0;
-  // Optional keys that are absent, e.g. "text/bert" (comma-separated notes are not failures).
+  // Absent optional keys, "; "-separated: "missing key text/bert; missing key text/w2v".
   std::string notes;
 };
 
@@ -68,6 +68,7 @@ struct CatalogFileStamp {
   std::int64_t mtime_ns = 0;
   std::string content_hash;
   std::size_t hop = 0;
+  std::string notes;  // as CatalogInterval::notes
 };
 
 // One transaction's worth of ingest results.

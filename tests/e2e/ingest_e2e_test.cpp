@@ -159,6 +159,7 @@ TEST(IngestE2E, ExitStatusesAndHumanOutput) {
   EXPECT_EQ(run_command(binary_path() + " ingest " + quote(root) + " --db " + quote(db) + " --json", &out), 0);
   const auto j = nlohmann::json::parse(out);
   EXPECT_EQ(j["intervals_unchanged"], 2);
+  EXPECT_EQ(j["notes"].size(), 2u);  // text/w2v absent from both, reported again on a rerun
   EXPECT_EQ(j["intervals_ok"], 2);
   EXPECT_TRUE(j["failures"].empty());
 

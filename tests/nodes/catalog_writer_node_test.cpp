@@ -50,7 +50,7 @@ TEST(CatalogWriterNode, WritesOneTransactionPerBatchAndKeepsTheTally) {
   EXPECT_EQ(t.unchanged, 1u);
   ASSERT_EQ(t.failures.size(), 1u);
   EXPECT_EQ(t.failures[0].interval_id, "3");
-  EXPECT_EQ(t.notes.size(), 2u);
+  EXPECT_EQ(t.notes.size(), 3u);  // the unchanged interval's notes are reported too
   EXPECT_EQ(t.good_ids, (std::unordered_set<std::string>{"1", "2", "4"}));
   ASSERT_EQ(catalog.failures().size(), 1u);
 }

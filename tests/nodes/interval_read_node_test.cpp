@@ -46,8 +46,11 @@ TEST(IntervalReadNode, SkipsAFileTheCatalogAlreadyHasUnlessTheHopChanged) {
   ASSERT_EQ(first.kind, IntervalOutcome::Kind::kCatalogued);
   const auto& i = first.interval;
   std::unordered_map<std::string, CatalogFileStamp> stamps{
-      {"7", {i.speaker, i.split, i.path, i.start_time, i.end_time, i.size_bytes, i.mtime_ns, i.content_hash, 10}}};
-  EXPECT_EQ(IntervalReadNode(&stamps, 10)(item_for(path, 100)).kind, IntervalOutcome::Kind::kUnchanged);
+      {"7", {i.speaker, i.split, i.path, i.start_time, i.end_time, i.size_bytes, i.mtime_ns, i.content_hash, 10,
+             "missing key text/bert; missing key text/w2v"}}};
+  const auto unchanged = IntervalReadNode(&stamps, 10)(item_for(path, 100));
+  EXPECT_EQ(unchanged.kind, IntervalOutcome::Kind::kUnchanged);
+  EXPECT_EQ(unchanged.notes, (std::vector<std::string>{"missing key text/bert", "missing key text/w2v"}));
   EXPECT_EQ(IntervalReadNode(&stamps, 20)(item_for(path, 100)).kind, IntervalOutcome::Kind::kCatalogued);
   auto moved = item_for(path, 100);
   moved.split = "dev";  // the CSV row changed
