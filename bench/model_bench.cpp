@@ -66,9 +66,9 @@ int main(int argc, char** argv) {
   for (const auto& name : configs) {
     zsm::ModelConfig c = zsm::load_model_config(name);
     const bool big = c.d_model >= 512;
-    const int steps = quick ? 2 : (big ? 3 : 20);
-    const int infer = quick ? 2 : (big ? 5 : 30);
-    if (big) c.batch_size = 4;  // the paper's batch (24) on 2 CPU cores takes minutes per step
+    const int steps = quick ? 2 : (big ? 2 : 20);
+    const int infer = quick ? 2 : (big ? 3 : 30);
+    if (big) c.batch_size = 2;  // the paper batch (24) on 2 CPU cores would take minutes per step
     for (int threads : {1, 2}) {
       zsm::set_torch_threads(threads);
       zsm::TrainerOptions o;

@@ -47,10 +47,10 @@ struct ModelConfig {
 
   // Training.
   int batch_size = 32;
-  int epochs = 20;
+  int epochs = 24;
   int train_hop = 10;          // frames between training segments (catalog segments are subsampled)
   double lr = 1e-3;
-  int warmup_steps = 200;      // linear warm-up from 0 to lr, then constant
+  int warmup_steps = 100;      // linear warm-up from 0 to lr, then constant
   double adam_beta1 = 0.95;
   double adam_beta2 = 0.999;
   double dis_lr = 1e-3;

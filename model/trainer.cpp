@@ -4,6 +4,7 @@
 #include <torch/cuda.h>
 
 #include <algorithm>
+#include <map>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <numeric>
@@ -242,8 +243,12 @@ struct Trainer::Impl {
     return sum / count;
   }
 
-  FaderProbeResult fader_probe() {
-    const SegmentDataset& data = dev.size() >= 8 ? dev : train;
+  struct ProbeSet {
+    torch::Tensor h_content, h_style;  // (n, d_att) pooled over time, (n, style_dim); float64 on the CPU
+    std::vector<std::string> speakers;
+  };
+  ProbeSet probe_set(const SegmentDataset& data) {
+    ProbeSet p;
     std::vector<torch::Tensor> contents, styles;
     over_segments(
         data,
@@ -252,22 +257,43 @@ struct Trainer::Impl {
           styles.push_back(o.h_style.to(torch::kCPU, torch::kFloat64));
         },
         /*self_style=*/true);
-    auto hc = torch::cat(contents, 0), hs = torch::cat(styles, 0);
-    // Target: the speaker's style, the mean h_style of the speaker's probe segments.
-    auto target = torch::zeros_like(hs);
-    FaderProbeResult r;
-    r.segments = data.size();
-    for (const auto& speaker : data.speakers()) {
-      const auto& segs = data.segments_of(speaker);
-      auto idx = torch::tensor(std::vector<std::int64_t>(segs.begin(), segs.end()));
-      auto mean = hs.index_select(0, idx).mean(0, true);
-      target.index_copy_(0, idx, mean.expand({idx.size(0), hs.size(1)}));
-      ++r.speakers;
+    p.h_content = torch::cat(contents, 0);
+    p.h_style = torch::cat(styles, 0);
+    for (std::size_t i = 0; i < data.size(); ++i) p.speakers.push_back(data.interval_of(i).speaker);
+    return p;
+  }
+
+  // Probes fitted on the training segments, scored on the dev segments (of the same speakers): the
+  // target of a segment is its speaker's style, the mean h_style of the speaker's training segments.
+  FaderProbeResult fader_probe() {
+    ProbeSet fit = probe_set(train);
+    ProbeSet eval = dev.size() > 0 ? probe_set(dev) : fit;
+    std::map<std::string, torch::Tensor> speaker_style;
+    for (std::size_t i = 0; i < fit.speakers.size(); ++i) {
+      auto& acc = speaker_style[fit.speakers[i]];
+      acc = acc.defined() ? acc + fit.h_style[static_cast<std::int64_t>(i)] : fit.h_style[static_cast<std::int64_t>(i)].clone();
     }
-    auto fit_idx = torch::arange(0, hs.size(0), 2), eval_idx = torch::arange(1, hs.size(0), 2);
-    auto r2 = [&](const torch::Tensor& x) {
-      auto xf = x.index_select(0, fit_idx), xe = x.index_select(0, eval_idx);
-      auto yf = target.index_select(0, fit_idx), ye = target.index_select(0, eval_idx);
+    std::map<std::string, double> counts;
+    for (const auto& s : fit.speakers) counts[s] += 1;
+    for (auto& [s, acc] : speaker_style) acc = acc / counts[s];
+    auto targets = [&](const ProbeSet& p, std::vector<std::int64_t>& keep) {
+      std::vector<torch::Tensor> rows;
+      for (std::size_t i = 0; i < p.speakers.size(); ++i) {
+        auto it = speaker_style.find(p.speakers[i]);
+        if (it == speaker_style.end()) continue;
+        keep.push_back(static_cast<std::int64_t>(i));
+        rows.push_back(it->second);
+      }
+      return torch::stack(rows, 0);
+    };
+    std::vector<std::int64_t> fit_keep, eval_keep;
+    auto yf = targets(fit, fit_keep), ye = targets(eval, eval_keep);
+    auto fi = torch::tensor(fit_keep), ei = torch::tensor(eval_keep);
+    FaderProbeResult r;
+    r.segments = eval_keep.size();
+    r.speakers = speaker_style.size();
+    auto r2 = [&](const torch::Tensor& xf_all, const torch::Tensor& xe_all) {
+      auto xf = xf_all.index_select(0, fi), xe = xe_all.index_select(0, ei);
       auto xm = xf.mean(0, true), xs = xf.std(0, true, true) + 1e-6, ym = yf.mean(0, true);
       auto w = ridge_fit((xf - xm) / xs, yf - ym, 1.0);
       auto pred = ((xe - xm) / xs).mm(w) + ym;
@@ -275,8 +301,8 @@ struct Trainer::Impl {
       auto sst = (ye - ye.mean(0, true)).pow(2).sum().item<double>();
       return sst > 0 ? 1.0 - sse / sst : std::nan("");
     };
-    r.r2_from_content = r2(hc);
-    r.r2_from_style = r2(hs);
+    r.r2_from_content = r2(fit.h_content, eval.h_content);
+    r.r2_from_style = r2(fit.h_style, eval.h_style);
     return r;
   }
 

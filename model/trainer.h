@@ -27,8 +27,9 @@ struct StepLosses {
   double l_rec = 0, l_adv = 0, l_dis = 0, lambda = 0, lr = 0;
 };
 
-// Fader check: ridge regressors fitted on half the probe segments to predict the speaker's style
-// (mean h_style of the speaker) from pooled h_content, and from h_style; R^2 on the other half.
+// Fader check: ridge regressors fitted on the training segments to predict the speaker's style
+// (the mean h_style of the speaker's training segments) from a segment's pooled h_content, and from
+// its h_style; R^2 on the dev segments (on the training ones when there is no dev split).
 struct FaderProbeResult {
   double r2_from_content = 0, r2_from_style = 0;
   std::size_t segments = 0, speakers = 0;
@@ -68,7 +69,7 @@ class Trainer {
   // segment of the same speaker), and the same for the mean-pose baseline (the training mean).
   double dev_l1();
   double mean_pose_dev_l1() const;
-  FaderProbeResult fader_probe();  // on the dev segments (training ones when there are none)
+  FaderProbeResult fader_probe();
 
   // Writes the checkpoint (atomically); returns its content hash.
   std::string save(const std::string& path);
