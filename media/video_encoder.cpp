@@ -47,6 +47,7 @@ struct Mp4Writer::Impl {
       const int ret = avcodec_receive_packet(video.get(), packet.get());
       if (ret == AVERROR(EAGAIN) || ret == AVERROR_EOF) return;
       check(ret, path, "video encoding failed");
+      if (packet->duration <= 0) packet->duration = 1;  // one frame, so the last frame has a length too
       av_packet_rescale_ts(packet.get(), video->time_base, video_stream->time_base);
       packet->stream_index = video_stream->index;
       check(av_interleaved_write_frame(muxer.get(), packet.get()), path, "writing a video packet failed");
@@ -88,6 +89,7 @@ Mp4Writer::Mp4Writer(const std::string& path, const Mp4Settings& settings) : imp
   check(avcodec_open2(m.video.get(), codec, nullptr), path, "cannot open the H.264 encoder");
   check(avcodec_parameters_from_context(m.video_stream->codecpar, m.video.get()), path, "video stream parameters");
   m.video_stream->time_base = m.video->time_base;
+  m.video_stream->avg_frame_rate = m.video->framerate;
 
   if (settings.audio_sample_rate > 0)
     m.audio.emplace(m.muxer.get(), "aac", settings.audio_sample_rate, settings.audio_bitrate, path);
