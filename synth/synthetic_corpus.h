@@ -1,0 +1,62 @@
+#pragma once
+// The synthetic PATS-layout corpus with known styles (docs/synthetic-corpus.md): speakers with
+// style parameters, intervals of espeak-ng speech with gestures made from content and style,
+// every PATS key, manifests for the later commands, and counterfactual ground truth for the
+// evaluation pairs. Speech synthesis runs on one thread (espeak-ng is process-global); features,
+// gestures and writing run in parallel (oneTBB parallel_pipeline with bounded tokens).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace zsm::synth {
+
+struct SynthCorpusOptions {
+  std::string out_dir;
+  int speakers = 10;
+  int unseen = 3;
+  double minutes_per_speaker = 3.0;
+  std::uint64_t seed = 1;
+  bool video = false;        // raw/<speaker>_cropped/<interval>.mp4: the figure with its speech
+  bool audio_files = true;   // raw/<speaker>_cropped/<interval>.mp3
+  int targets_per_condition = 1;  // per test interval: this many seen and this many unseen targets
+  double min_interval_seconds = 8.0;   // intervals are drawn between these lengths (they end after
+  double max_interval_seconds = 10.5;  // a sentence, so a little longer)
+  int threads = 0;           // 0: oneTBB's default
+  bool progress = true;      // a progress bar on stderr
+  // Only the manifests (the speech is still synthesized, to know each interval's length): no
+  // interval, audio, video or counterfactual files. Seconds for the default corpus.
+  bool manifests_only = false;
+};
+
+struct SynthCorpusReport {
+  std::size_t speakers = 0;
+  std::size_t unseen_speakers = 0;
+  std::size_t intervals = 0;
+  std::size_t frames = 0;
+  double audio_seconds = 0;
+  std::size_t counterfactuals = 0;
+  std::size_t videos = 0;
+  std::size_t audio_files = 0;
+  double wall_seconds = 0;
+  std::vector<std::string> manifests;  // paths written, relative to out_dir
+};
+
+// Throws zsm::Error on bad options or when the output folder cannot be written.
+SynthCorpusReport generate_synthetic_corpus(const SynthCorpusOptions& options);
+
+// Paths inside a synthetic corpus, relative to its root.
+inline constexpr const char* kSpeakersManifest = "manifests/speakers.csv";
+inline constexpr const char* kEvalPairsManifest = "manifests/eval_pairs.csv";
+inline constexpr const char* kTranscriptsManifest = "manifests/transcripts.csv";
+inline constexpr const char* kStyleParamsFile = "style_params.csv";
+inline constexpr const char* kCounterfactualsFile = "counterfactuals.csv";
+
+// Seed of interval `index` of speaker `speaker` in a corpus made with `seed`: everything about
+// that interval's content (words, pauses, per-word gesture draws, jitter) comes from it.
+std::uint64_t interval_content_seed(std::uint64_t seed, int speaker, int index);
+
+// The length the generator aims at for the interval with that content seed (it then ends after
+// the sentence that reaches it).
+double interval_target_seconds(const SynthCorpusOptions& options, std::uint64_t content_seed);
+
+}  // namespace zsm::synth
