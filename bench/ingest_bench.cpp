@@ -3,7 +3,7 @@
 // each time, the same code path as `zsm-pipeline ingest --jobs N`), and prints intervals per second
 // and the speed-up. Then a serial breakdown of where one interval's time goes.
 //
-//   ingest_bench [--intervals N] [--frames T] [--repeats R] [--jobs-max J] [--dir PATH]
+//   ingest_bench [--intervals N] [--frames T] [--repeats R] [--jobs-max J] [--dir PATH] [--keep]
 #include <sys/resource.h>
 
 #include <chrono>
@@ -259,6 +259,8 @@ int main(int argc, char** argv) {
                 static_cast<double>(listing.items.size()) / best_s, repeats);
   }
   std::printf("machine check again: compute loop speed-up on 2 threads %.2fx\n", free_core_check());
-  fs::remove_all(dir);
+  bool keep = false;
+  for (int i = 1; i < argc; ++i) keep |= std::strcmp(argv[i], "--keep") == 0;
+  if (!keep) fs::remove_all(dir);
   return 0;
 }

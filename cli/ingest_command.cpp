@@ -53,10 +53,14 @@ void run(const IngestArgs& args, int& exit_status) {
   const IngestReport report = run_pats_ingest(args.options);
   char timing[64];
   std::snprintf(timing, sizeof timing, "%.1f s", report.seconds);
-  log_info("ingest: " + std::to_string(report.intervals_ok) + " intervals ok (" +
-           std::to_string(report.intervals_unchanged) + " unchanged), " + std::to_string(report.intervals_failed) +
-           " failed, " + std::to_string(report.intervals_skipped) + " skipped; " + std::to_string(report.segments) +
-           " segments, " + std::to_string(report.speakers) + " speakers in " + args.options.db_path + " (" + timing + ")");
+  std::string summary = "ingest: " + std::to_string(report.intervals_ok) + " intervals ok (" +
+                        std::to_string(report.intervals_unchanged) + " unchanged), " +
+                        std::to_string(report.intervals_failed) + " failed, " + std::to_string(report.intervals_skipped) +
+                        " skipped; " + std::to_string(report.segments) + " segments, " +
+                        std::to_string(report.speakers) + " speakers in " + args.options.db_path + " (" + timing + ")";
+  if (!report.notes.empty())
+    summary += "; " + std::to_string(report.notes.size()) + " optional keys absent, catalogued without them (--json lists them)";
+  log_info(summary);
   const std::size_t shown = std::min(args.show_failures, report.failures.size());
   for (std::size_t i = 0; i < shown; ++i) {
     const auto& f = report.failures[i];
@@ -65,11 +69,6 @@ void run(const IngestArgs& args, int& exit_status) {
   if (shown < report.failures.size())
     log_warn("... and " + std::to_string(report.failures.size() - shown) +
              " more failures (all are in the JSON report and in `zsm-pipeline catalog stats`)");
-  if (!report.notes.empty()) {
-    log_info("ingest: " + std::to_string(report.notes.size()) +
-             " optional keys absent (catalogued without them), first: " + report.notes.front().path + ": " +
-             report.notes.front().note);
-  }
   if (args.json) std::cout << report_json(report).dump() << std::endl;
   exit_status = report.intervals_failed ? kExitFailures : kExitOk;
 }

@@ -24,7 +24,7 @@ IngestReport run_pats_ingest(const IngestOptions& options) {
   PatsCorpusListing listing = list_pats_corpus(options.root);
   Catalog catalog = Catalog::open(options.db_path);
   const auto catalogued = catalog.file_stamps();
-  log_info("ingest: " + std::to_string(listing.items.size()) + " interval files to check in " + options.root +
+  log_debug("ingest: " + std::to_string(listing.items.size()) + " interval files to check in " + options.root +
            " (" + std::to_string(catalogued.size()) + " already catalogued, " + std::to_string(jobs) + " jobs)");
 
   std::unique_ptr<ProgressBar> progress;
