@@ -5,7 +5,7 @@ foreach(_src ${_benches})
   get_filename_component(_name ${_src} NAME_WE)
   add_executable(${_name} ${_src})
   target_compile_options(${_name} PRIVATE ${ZSM_WARNINGS})
-  target_link_libraries(${_name} PRIVATE zsm_pipeline zsm_synth zsm_render zsm_model zsm_media zsm_storage zsm_core benchmark::benchmark)
+  target_link_libraries(${_name} PRIVATE zsm_pipeline zsm_synth zsm_render zsm_eval zsm_model zsm_media zsm_storage zsm_core benchmark::benchmark)
   target_compile_definitions(${_name} PRIVATE ZSM_BINARY="$<TARGET_FILE:zsm-pipeline>"
     ZSM_FIXTURES_DIR="${ZSM_FIXTURES_DIR}")
 endforeach()
