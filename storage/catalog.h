@@ -5,8 +5,8 @@
 // (schema_version, corpus_root, hop). `zsm-pipeline ingest` writes it; training, feature
 // extraction and `catalog stats` read it.
 //
-// Kill safety: every write goes through write_batch(), one transaction per batch, and an
-// interval's row and its segments are always in the same transaction.
+// Kill safety: each write_batch() and finish_ingest() is one transaction, and an interval's row and
+// its segments are always in the same one, so a killed writer leaves whole batches only.
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -37,7 +37,7 @@ struct CatalogInterval {
 };
 
 struct CatalogSegment {
-  std::int64_t segment_id = 0;
+  std::int64_t segment_id = 0;  // row id: stable while its interval is not re-written
   std::string interval_id;
   std::string speaker;
   std::string split;
