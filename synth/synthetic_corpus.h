@@ -4,6 +4,18 @@
 // every PATS key, manifests for the later commands, and counterfactual ground truth for the
 // evaluation pairs. Speech synthesis runs on one thread (espeak-ng is process-global); features,
 // gestures and writing run in parallel (oneTBB parallel_pipeline with bounded tokens).
+//
+// Choices (docs/synthetic-corpus.md leaves them open):
+// - Audio stays at espeak-ng's native 22050 Hz: log_mel_512 is computed at that rate (43 frames/s),
+//   log_mel_400 after resampling to 16 kHz; raw/*.mp3 are 22050 Hz mono.
+// - audio/silence is energy-based (a 1/30 s half-frame more than 35 dB below the loudest), not
+//   webrtcvad; text/bert is not BERT (see synthetic_text_features.h); text/w2v is not written.
+// - Each interval is its own "video": cmu_intervals_df.csv has start 0, end T / 15 s, video_fn
+//   <interval>.mp4. Ids are 100000 + 1000 * speaker + index.
+// - espeak-ng carries a little state from one utterance to the next (its pitch-flutter phase), so
+//   the same text spoken twice in one process is not sample-identical. The corpus is byte-for-byte
+//   reproducible because speech is synthesized in one fixed order from a fresh espeak-ng (the
+//   serial first stage); counterfactuals reuse the source's timeline in memory, so they are exact.
 #include <cstdint>
 #include <string>
 #include <vector>
