@@ -154,6 +154,15 @@ ModelConfig ModelConfig::paper() {
 
 bool operator==(const ModelConfig& a, const ModelConfig& b) { return to_json(a) == to_json(b); }
 
+std::vector<std::string> model_config_differences(const ModelConfig& a, const ModelConfig& b) {
+  std::vector<std::string> out;
+  for (const auto& f : fields()) {
+    const Json x = f.get(a), y = f.get(b);
+    if (x != y) out.push_back(std::string(f.key) + ": " + x.dump() + " vs " + y.dump());
+  }
+  return out;
+}
+
 std::string model_config_to_json(const ModelConfig& config) { return to_json(config).dump(2) + "\n"; }
 
 ModelConfig model_config_from_json(const std::string& json_text, const std::string& origin) {

@@ -74,6 +74,8 @@ struct ModelConfig {
 };
 
 bool operator==(const ModelConfig& a, const ModelConfig& b);
+// Keys whose values differ ("d_model: 128 vs 64"), in table order.
+std::vector<std::string> model_config_differences(const ModelConfig& a, const ModelConfig& b);
 
 // JSON text of a config (every key, stable order) and back. Parse errors are InputError naming
 // `origin` (the file) and the key.

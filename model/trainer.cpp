@@ -371,13 +371,21 @@ Trainer Trainer::resume(const std::string& checkpoint, const ModelConfig& expect
   const CheckpointFile file = read_checkpoint_file(checkpoint);
   CheckpointInfo info;
   parse_checkpoint_metadata(file.metadata_json, checkpoint, info);
-  if (!(info.config == expected_config))
-    throw InputError(checkpoint, "checkpoint was trained with config \"" + info.config.name +
-                                     "\" and its settings differ from the requested config \"" + expected_config.name +
-                                     "\": resume with the same --config (or train a new model with another --out)");
+  // The number of epochs is how long to run, not what is trained: a resume may extend it.
+  ModelConfig comparable = expected_config;
+  comparable.epochs = info.config.epochs;
+  const auto differences = model_config_differences(info.config, comparable);
+  if (!differences.empty()) {
+    std::string list;
+    for (const auto& d : differences) list += (list.empty() ? "" : "; ") + d;
+    throw InputError(checkpoint, "checkpoint was trained with config \"" + info.config.name + "\", which differs from the requested config \"" +
+                                     expected_config.name + "\" (" + list +
+                                     "): resume with the same --config, or train a new model with another --out");
+  }
   const auto meta = nlohmann::json::parse(file.metadata_json);
   TrainerOptions options;
   options.config = info.config;
+  options.config.epochs = expected_config.epochs;
   options.style_modalities = info.style_modalities;
   options.seed = meta.at("training_state").at("seed").get<std::uint64_t>();
   options.device = device;
