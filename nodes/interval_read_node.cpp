@@ -17,14 +17,19 @@
 namespace zsm {
 namespace {
 
-// The whole file; throws InputError naming the OS's reason.
-std::vector<unsigned char> read_bytes(const std::string& path, std::size_t expected_size) {
+// The whole file, in a buffer left uninitialised before the read (no zero-filling pass).
+struct FileBytes {
+  std::unique_ptr<unsigned char[]> data;
+  std::size_t size = 0;
+};
+
+// Throws InputError naming the OS's reason.
+FileBytes read_bytes(const std::string& path, std::size_t expected_size) {
   std::unique_ptr<FILE, int (*)(FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
   if (!f) throw InputError(path, std::string("cannot be opened for reading (") + std::strerror(errno) + "); check its permissions");
-  std::vector<unsigned char> bytes(expected_size);
-  const std::size_t n = expected_size ? std::fread(bytes.data(), 1, expected_size, f.get()) : 0;
+  FileBytes bytes{std::unique_ptr<unsigned char[]>(new unsigned char[expected_size ? expected_size : 1]), 0};
+  bytes.size = expected_size ? std::fread(bytes.data.get(), 1, expected_size, f.get()) : 0;
   if (std::ferror(f.get())) throw InputError(path, std::string("read error (") + std::strerror(errno) + ")");
-  bytes.resize(n);
   return bytes;
 }
 
@@ -59,9 +64,9 @@ IntervalOutcome IntervalReadNode::operator()(const PatsWorkItem& item) const {
     const auto size = static_cast<std::uint64_t>(st.st_size);
     const std::int64_t mtime_ns = static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec;
     const auto bytes = read_bytes(item.path, static_cast<std::size_t>(size));
-    if (bytes.size() != size) return fail("changed while being read (size " + std::to_string(size) + " then " +
-                                          std::to_string(bytes.size()) + " bytes); rerun ingest");
-    const std::string hash = hash_bytes(bytes.data(), bytes.size());
+    if (bytes.size != size) return fail("changed while being read (size " + std::to_string(size) + " then " +
+                                        std::to_string(bytes.size) + " bytes); rerun ingest");
+    const std::string hash = hash_bytes(bytes.data.get(), bytes.size);
     out.interval.size_bytes = size;
     out.interval.mtime_ns = mtime_ns;
     out.interval.content_hash = hash;
@@ -78,7 +83,7 @@ IntervalOutcome IntervalReadNode::operator()(const PatsWorkItem& item) const {
         return out;
       }
     }
-    PatsInterval interval = read_pats_interval_image(item.path, bytes.data(), bytes.size());
+    PatsInterval interval = read_pats_interval_image(item.path, bytes.data.get(), bytes.size);
     const auto v = validate_pats_interval(interval, item.end_time - item.start_time);
     if (!v.ok()) return fail(v.reason());
     out.kind = IntervalOutcome::Kind::kCatalogued;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 
 #include "storage/catalog.h"
@@ -11,6 +12,10 @@ namespace {
 
 template <typename T>
 std::size_t non_finite(const T* data, std::size_t count, std::size_t* first) {
+  // Fast pass (vectorizes): |x| <= max is false exactly for NaN and +-inf.
+  bool any = false;
+  for (std::size_t i = 0; i < count; ++i) any |= !(std::abs(data[i]) <= std::numeric_limits<T>::max());
+  if (!any) return 0;
   std::size_t n = 0;
   for (std::size_t i = 0; i < count; ++i) {
     if (!std::isfinite(data[i])) {
