@@ -266,6 +266,16 @@ SynthCorpusReport generate_synthetic_corpus(const SynthCorpusOptions& o) {
     pairs_csv << src.id << ',' << styles[static_cast<std::size_t>(src.speaker)].name << ',' << target.name << ','
               << (target.unseen ? "unseen" : "seen") << ',' << counterfactual_file(src.id, target.name) << '\n';
   }
+  std::ostringstream words_csv;
+  words_csv << "interval_id,speaker,word,start,end,word_class,stressed,energy\n";
+  words_csv.setf(std::ios::fixed);
+  words_csv.precision(4);
+  for (const IntervalRecord& r : records)
+    for (const TimedWord& w : r.timeline.words)
+      words_csv << r.id << ',' << styles[static_cast<std::size_t>(r.speaker)].name << ','
+                << vocabulary()[static_cast<std::size_t>(w.vocabulary_index)].text << ',' << w.start_s << ',' << w.end_s
+                << ',' << word_class_name(w.word_class) << ',' << (w.stressed ? 1 : 0) << ',' << w.energy << '\n';
+  write_text_file(root / kWordTimingsManifest, words_csv.str());
   transcripts_csv << "interval_id,speaker,transcript\n";
   for (const IntervalRecord& r : records)
     transcripts_csv << r.id << ',' << styles[static_cast<std::size_t>(r.speaker)].name << ',' << csv_quote(r.transcript) << '\n';
@@ -284,7 +294,7 @@ SynthCorpusReport generate_synthetic_corpus(const SynthCorpusOptions& o) {
   report.audio_files = o.audio_files && !o.manifests_only ? records.size() : 0;
   if (o.manifests_only) report.counterfactuals = 0;
   report.manifests = {"cmu_intervals_df.csv", kStyleParamsFile, kCounterfactualsFile, kSpeakersManifest,
-                      kEvalPairsManifest, kTranscriptsManifest};
+                      kEvalPairsManifest, kTranscriptsManifest, kWordTimingsManifest};
   report.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   return report;
 }

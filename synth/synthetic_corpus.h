@@ -60,6 +60,9 @@ SynthCorpusReport generate_synthetic_corpus(const SynthCorpusOptions& options);
 inline constexpr const char* kSpeakersManifest = "manifests/speakers.csv";
 inline constexpr const char* kEvalPairsManifest = "manifests/eval_pairs.csv";
 inline constexpr const char* kTranscriptsManifest = "manifests/transcripts.csv";
+// Ground-truth word timings from the synthesis events: interval_id,speaker,word,start,end,
+// word_class,stressed,energy (seconds from the interval's start).
+inline constexpr const char* kWordTimingsManifest = "manifests/word_timings.csv";
 inline constexpr const char* kStyleParamsFile = "style_params.csv";
 inline constexpr const char* kCounterfactualsFile = "counterfactuals.csv";
 

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -136,6 +137,28 @@ TEST_F(SyntheticCorpus, ManifestsNameSpeakersStylesAndPairs) {
   EXPECT_EQ(conditions, (std::set<std::string>{"seen", "unseen"}));
   EXPECT_EQ(slurp(dir_->path() / kEvalPairsManifest), slurp(dir_->path() / kCounterfactualsFile));
   EXPECT_EQ(report_->counterfactuals, pairs.size() - 1);
+}
+
+TEST_F(SyntheticCorpus, WordTimingsFollowTheTranscripts) {
+  const auto words = read_csv(dir_->path() / kWordTimingsManifest);
+  const auto transcripts = read_csv(dir_->path() / kTranscriptsManifest);
+  ASSERT_EQ(words[0], (std::vector<std::string>{"interval_id", "speaker", "word", "start", "end", "word_class", "stressed", "energy"}));
+  ASSERT_EQ(transcripts.size(), report_->intervals + 1);
+  // The words of the first interval, in order, spell its transcript (case and periods aside).
+  std::string spelled;
+  double last_start = -1;
+  for (std::size_t i = 1; i < words.size() && words[i][0] == transcripts[1][0]; ++i) {
+    spelled += (spelled.empty() ? "" : " ") + words[i][2];
+    EXPECT_GE(std::stod(words[i][3]), last_start);
+    EXPECT_GT(std::stod(words[i][4]), std::stod(words[i][3]));
+    last_start = std::stod(words[i][3]);
+  }
+  std::string plain;
+  for (char c : transcripts[1][2])
+    if (c != '.') plain += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  std::string lowered;
+  for (char c : spelled) lowered += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  EXPECT_EQ(lowered, plain);
 }
 
 TEST(SyntheticCorpusOptions, BadOptionsSayWhatToDo) {
