@@ -61,12 +61,14 @@ void run(const IngestArgs& args, int& exit_status) {
   if (!report.notes.empty())
     summary += "; " + std::to_string(report.notes.size()) + " optional keys absent, catalogued without them (--json lists them)";
   log_info(summary);
-  const std::size_t shown = std::min(args.show_failures, report.failures.size());
+  // -q: only errors on stderr; the failures are in --json and in `catalog stats`.
+  const std::size_t shown =
+      log_level() == LogLevel::kQuiet ? 0 : std::min(args.show_failures, report.failures.size());
   for (std::size_t i = 0; i < shown; ++i) {
     const auto& f = report.failures[i];
     log_warn("failed: " + f.path + (f.interval_id.empty() ? "" : " (interval " + f.interval_id + ")") + ": " + f.reason);
   }
-  if (shown < report.failures.size())
+  if (shown > 0 && shown < report.failures.size())
     log_warn("... and " + std::to_string(report.failures.size() - shown) +
              " more failures (all are in the JSON report and in `zsm-pipeline catalog stats`)");
   if (args.json) std::cout << report_json(report).dump() << std::endl;

@@ -2,8 +2,13 @@
 
 namespace zsm {
 
-CatalogWriterNode::CatalogWriterNode(Catalog& catalog, std::size_t hop, std::size_t batch_size, ProgressBar* progress)
-    : catalog_(catalog), hop_(hop), batch_size_(batch_size == 0 ? 1 : batch_size), progress_(progress) {}
+CatalogWriterNode::CatalogWriterNode(Catalog& catalog, std::size_t hop, std::size_t batch_size, ProgressBar* progress,
+                                     std::size_t earlier_failures)
+    : catalog_(catalog),
+      hop_(hop),
+      batch_size_(batch_size == 0 ? 1 : batch_size),
+      progress_(progress),
+      earlier_failures_(earlier_failures) {}
 
 void CatalogWriterNode::operator()(IntervalOutcome outcome) {
   switch (outcome.kind) {
@@ -30,7 +35,7 @@ void CatalogWriterNode::operator()(IntervalOutcome outcome) {
       ++buffered_;
       break;
   }
-  if (progress_) progress_->advance(1, std::to_string(tally_.failures.size()) + " failed");
+  if (progress_) progress_->advance(1, std::to_string(earlier_failures_ + tally_.failures.size()) + " failed");
   if (buffered_ >= batch_size_) flush();
 }
 

@@ -30,8 +30,10 @@ class CatalogWriterNode {
  public:
   static constexpr const char* kName = "catalog_writer";
 
-  // `progress` may be null. `catalog` and `progress` must outlive the node.
-  CatalogWriterNode(Catalog& catalog, std::size_t hop, std::size_t batch_size, ProgressBar* progress = nullptr);
+  // `progress` may be null. `catalog` and `progress` must outlive the node. `earlier_failures`
+  // (found before any file was read, e.g. CSV rows without a file) only add to the progress status.
+  CatalogWriterNode(Catalog& catalog, std::size_t hop, std::size_t batch_size, ProgressBar* progress = nullptr,
+                    std::size_t earlier_failures = 0);
 
   void operator()(IntervalOutcome outcome);
   // Writes what is buffered (call once the graph is done).
@@ -44,6 +46,7 @@ class CatalogWriterNode {
   std::size_t hop_;
   std::size_t batch_size_;
   ProgressBar* progress_;
+  std::size_t earlier_failures_;
   CatalogBatch batch_;
   std::size_t buffered_ = 0;
   IngestTally tally_;

@@ -29,7 +29,7 @@ IngestReport run_pats_ingest(const IngestOptions& options) {
 
   std::unique_ptr<ProgressBar> progress;
   if (options.progress) progress = std::make_unique<ProgressBar>("ingest", listing.items.size());
-  CatalogWriterNode writer(catalog, options.hop, options.batch_size, progress.get());
+  CatalogWriterNode writer(catalog, options.hop, options.batch_size, progress.get(), listing.failures.size());
   const IntervalReadNode reader(&catalogued, options.hop);
 
   {
