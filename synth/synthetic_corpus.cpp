@@ -75,7 +75,8 @@ std::map<std::string, std::string> common_attributes(const SynthCorpusOptions& o
           {"synthetic", "true"},
           {"corpus_seed", std::to_string(o.seed)},
           {"speaker", style.name},
-          {"text/bert:note", kSyntheticBertNote}};
+          {"text/bert:note", kSyntheticBertNote},
+          {"text/w2v:note", kSyntheticW2vNote}};
 }
 
 void write_interval(const SynthCorpusOptions& o, const SpeakerStyle& style, const IntervalJob& job) {
@@ -89,6 +90,7 @@ void write_interval(const SynthCorpusOptions& o, const SpeakerStyle& style, cons
   SyntheticTextFeatures text = synthetic_text_features(sp.timeline);
   iv.text_bert = std::move(text.bert);
   iv.text_tokens = std::move(text.tokens);
+  iv.text_w2v = std::move(text.w2v);
   iv.attributes = common_attributes(o, style);
   iv.attributes["interval_id"] = job.id;
   iv.attributes["content_seed"] = std::to_string(sp.timeline.content_seed);
@@ -226,6 +228,7 @@ SynthCorpusReport generate_synthetic_corpus(const SynthCorpusOptions& o) {
     iv.pose_confidence = std::move(pose.confidence);
     iv.attributes = common_attributes(o, target);
     iv.attributes.erase("text/bert:note");
+    iv.attributes.erase("text/w2v:note");
     iv.attributes["counterfactual"] = "the source interval's content (words, timing, audio energy, per-word draws) in "
                                       "the target speaker's gesture style";
     iv.attributes["source_interval"] = src.id;

@@ -9,7 +9,7 @@
 // - Audio stays at espeak-ng's native 22050 Hz: log_mel_512 is computed at that rate (43 frames/s),
 //   log_mel_400 after resampling to 16 kHz; raw/*.mp3 are 22050 Hz mono.
 // - audio/silence is energy-based (a 1/30 s half-frame more than 35 dB below the loudest), not
-//   webrtcvad; text/bert is not BERT (see synthetic_text_features.h); text/w2v is not written.
+//   webrtcvad; text/bert is not BERT and text/w2v not word2vec (see synthetic_text_features.h).
 // - Each interval is its own "video": cmu_intervals_df.csv has start 0, end T / 15 s, video_fn
 //   <interval>.mp4. Ids are 100000 + 1000 * speaker + index.
 // - espeak-ng carries a little state from one utterance to the next (its pitch-flutter phase), so

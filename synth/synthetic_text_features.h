@@ -17,14 +17,21 @@ inline constexpr const char* kSyntheticBertNote =
     "synthetic: not BERT. One word piece per word; vector = fixed pseudo-random vector of the word's class + "
     "0.5 x fixed pseudo-random vector of the word (zsm synth/synthetic_text_features.h)";
 
+inline constexpr const char* kSyntheticW2vNote =
+    "synthetic: not word2vec. 300-d fixed pseudo-random vector of the word's class + 0.5 x one of the word "
+    "(zsm synth/synthetic_text_features.h)";
+inline constexpr std::size_t kW2vDim = 300;
+
 struct SyntheticTextFeatures {
   std::vector<std::int64_t> tokens;  // (T,)
   Array2D<float> bert;               // (T, 768)
+  Array2D<double> w2v;               // (T, 300), the word behind each frame
 };
 
 SyntheticTextFeatures synthetic_text_features(const ContentTimeline& content);
 
-// The 768-d vector of one vocabulary word.
+// The 768-d "bert" and 300-d "w2v" vectors of one vocabulary word.
 const std::vector<float>& synthetic_word_vector(int vocabulary_index);
+const std::vector<double>& synthetic_w2v_vector(int vocabulary_index);
 
 }  // namespace zsm::synth

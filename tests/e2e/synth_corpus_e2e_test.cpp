@@ -43,8 +43,7 @@ TEST(SynthCorpusE2e, IngestCataloguesTheCorpusWithNoFailure) {
   EXPECT_EQ(report.at("intervals_ok").get<std::size_t>(), intervals);
   EXPECT_EQ(report.at("intervals_failed").get<int>(), 0);
   EXPECT_EQ(report.at("speakers").get<int>(), 3);
-  for (const auto& note : report.at("notes"))  // only the optional text/w2v is absent
-    EXPECT_NE(note.at("note").get<std::string>().find("text/w2v"), std::string::npos) << note.dump();
+  EXPECT_TRUE(report.at("notes").empty()) << report.at("notes").dump();  // every PATS key is there
 }
 
 TEST(SynthCorpusE2e, VideoFlagWritesAnMp4PerInterval) {
@@ -113,6 +112,7 @@ TEST(SynthCorpusE2e, SameSeedSameDatasetsAndManifests) {
       EXPECT_EQ(*x.silence, *y.silence) << e.path();
       EXPECT_EQ(x.text_bert->values, y.text_bert->values) << e.path();
       EXPECT_EQ(*x.text_tokens, *y.text_tokens) << e.path();
+      EXPECT_EQ(x.text_w2v->values, y.text_w2v->values) << e.path();
     }
     EXPECT_EQ(x.attributes, y.attributes);
     ++files;

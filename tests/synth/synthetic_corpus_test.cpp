@@ -80,8 +80,8 @@ TEST_F(SyntheticCorpus, PatsLayoutThatValidates) {
     const PatsInterval iv = read_pats_interval(h5.string());
     const PatsValidation v = validate_pats_interval(iv, row.end_time - row.start_time);
     EXPECT_TRUE(v.ok()) << h5 << ": " << v.reason();
-    // Every PATS key but the optional text/w2v.
-    for (const std::string& note : v.notes) EXPECT_NE(note.find("text/w2v"), std::string::npos) << h5 << ": " << note;
+    EXPECT_TRUE(v.notes.empty()) << h5 << " lacks a key: " << v.notes.front();  // every PATS key
+    EXPECT_NE(iv.attributes.at("text/w2v:note").find("not word2vec"), std::string::npos);
     const double seconds = static_cast<double>(iv.frames()) / 15.0;
     EXPECT_GE(seconds, 7.9);
     EXPECT_LE(seconds, 14.0);
