@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstring>
 #include <memory>
+#include <set>
 #include <vector>
 
 #include "core/content_hash.h"
@@ -40,6 +41,43 @@ bool same_stamp(const CatalogFileStamp& s, const PatsWorkItem& item, std::uint64
   return s.path == item.path && s.size_bytes == size && s.mtime_ns == mtime_ns && s.content_hash == hash &&
          s.speaker == item.speaker && s.split == item.split && s.start_time == item.start_time &&
          s.end_time == item.end_time && s.hop == hop;
+}
+
+// Moves one key's data from `from` into `into`.
+void take_key(PatsInterval& into, PatsInterval& from, const std::string& key) {
+  if (key == pats_key::kPoseData) into.pose_data = std::move(from.pose_data);
+  else if (key == pats_key::kPoseNormalize) into.pose_normalize = std::move(from.pose_normalize);
+  else if (key == pats_key::kPoseConfidence) into.pose_confidence = std::move(from.pose_confidence);
+  else if (key == pats_key::kLogMel400) into.log_mel_400 = std::move(from.log_mel_400);
+  else if (key == pats_key::kLogMel512) into.log_mel_512 = std::move(from.log_mel_512);
+  else if (key == pats_key::kSilence) into.silence = std::move(from.silence);
+  else if (key == pats_key::kTextBert) into.text_bert = std::move(from.text_bert);
+  else if (key == pats_key::kTextTokens) into.text_tokens = std::move(from.text_tokens);
+  else if (key == pats_key::kTextW2v) into.text_w2v = std::move(from.text_w2v);
+}
+
+// All keys in one pass. When that fails, the required keys (kPatsKeyRules) must still read (else
+// the InputError is the failure); an optional key that does not read (wrong rank or type) is left
+// out with a note "text/tokens unreadable, left out: ..." and the interval is kept.
+PatsInterval read_interval_lenient(const std::string& path, const FileBytes& bytes, std::vector<std::string>& unreadable) {
+  try {
+    return read_pats_interval_image(path, bytes.data.get(), bytes.size);
+  } catch (const InputError&) {
+  }
+  std::set<std::string> required;
+  for (const auto& rule : kPatsKeyRules)
+    if (rule.required) required.insert(rule.key);
+  PatsInterval out = read_pats_interval_image(path, bytes.data.get(), bytes.size, required);
+  for (const auto& rule : kPatsKeyRules) {
+    if (rule.required) continue;
+    try {
+      PatsInterval one = read_pats_interval_image(path, bytes.data.get(), bytes.size, {rule.key});
+      take_key(out, one, rule.key);
+    } catch (const InputError& e) {
+      unreadable.push_back(std::string(rule.key) + " unreadable, left out: " + e.problem());
+    }
+  }
+  return out;
 }
 
 }  // namespace
@@ -83,10 +121,15 @@ IntervalOutcome IntervalReadNode::operator()(const PatsWorkItem& item) const {
         return out;
       }
     }
-    PatsInterval interval = read_pats_interval_image(item.path, bytes.data.get(), bytes.size);
-    const auto v = validate_pats_interval(interval, item.end_time - item.start_time);
+    std::vector<std::string> unreadable;
+    PatsInterval interval = read_interval_lenient(item.path, bytes, unreadable);
+    auto v = validate_pats_interval(interval, item.end_time - item.start_time);
     if (!v.ok()) return fail(v.reason());
     out.kind = IntervalOutcome::Kind::kCatalogued;
+    for (const auto& key : unreadable) {  // said once, as unreadable rather than missing
+      std::erase(v.notes, "missing key " + key.substr(0, key.find(' ')));
+    }
+    v.notes.insert(v.notes.end(), unreadable.begin(), unreadable.end());
     out.notes = v.notes;
     out.interval.frames = v.frames;
     out.interval.has_pose = v.has_pose;

@@ -2,7 +2,9 @@
 // Flow-graph node "read_validate": PatsWorkItem -> IntervalOutcome. Reads one interval file's bytes,
 // hashes them, skips it when the catalog already has the same file, CSV row and hop, else parses the
 // bytes as HDF5 (file image: only that step holds HDF5's global lock) and validates the interval.
-// Never throws: every problem becomes a kFailed outcome naming the file and the reason.
+// An optional key that is present but unreadable (wrong rank or type) is left out with a note; the
+// same in a required key fails the interval. Never throws: every problem becomes a kFailed outcome
+// naming the file and the reason.
 // Safe to run concurrently (const, shares only read-only state).
 #include <cstddef>
 #include <string>

@@ -1,5 +1,6 @@
 #include "nodes/interval_read_node.h"
 
+#include <H5Cpp.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -101,6 +102,46 @@ TEST(IntervalReadNode, EveryBadFileBecomesAFailureWithAReason) {
   const auto longer = (dir / "longer.h5").string();
   write_pats_interval(longer, testing::make_pats_interval(200, 6));
   EXPECT_NE(reason_for(longer).find("the CSV row lasts"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace zsm
+
+namespace zsm {
+namespace {
+
+// An optional key that cannot be read as PATS says (here text/tokens holds strings) is left out
+// with a note; the same problem in a required key fails the interval.
+TEST(IntervalReadNode, AnUnreadableOptionalKeyIsLeftOutWithANote) {
+  testing::TempDir dir;
+  const auto write_with_text_key = [&](const std::string& name, bool drop_tokens, const char* key) {
+    const auto path = (dir / name).string();
+    auto iv = testing::make_pats_interval(100, 7);
+    if (drop_tokens) iv.text_tokens.reset();
+    if (std::string(key) == pats_key::kPoseNormalize) iv.pose_normalize.reset();
+    write_pats_interval(path, iv);
+    H5::H5File file(path, H5F_ACC_RDWR);
+    H5::StrType type(H5::PredType::C_S1, 8);
+    const hsize_t dims[1] = {100};
+    std::vector<char> text(800, 'a');
+    file.createDataSet(key, type, H5::DataSpace(1, dims)).write(text.data(), type);
+    return path;
+  };
+  const IntervalReadNode node(nullptr, 10);
+  const auto tokens = write_with_text_key("tokens.h5", true, pats_key::kTextTokens);
+  const auto out = node(item_for(tokens, 100));
+  ASSERT_EQ(out.kind, IntervalOutcome::Kind::kCatalogued) << out.failure.reason;
+  EXPECT_FALSE(out.interval.has_tokens);
+  EXPECT_TRUE(out.interval.has_bert);
+  ASSERT_EQ(out.notes.size(), 2u);  // w2v missing, tokens unreadable (not also "missing")
+  EXPECT_EQ(out.notes[0], "missing key text/w2v");
+  EXPECT_NE(out.notes[1].find("text/tokens unreadable, left out: text/tokens is not numeric"), std::string::npos)
+      << out.notes[1];
+
+  const auto normalize = write_with_text_key("normalize.h5", false, pats_key::kPoseNormalize);
+  const auto bad = node(item_for(normalize, 100));
+  ASSERT_EQ(bad.kind, IntervalOutcome::Kind::kFailed);
+  EXPECT_NE(bad.failure.reason.find("pose/normalize is not numeric"), std::string::npos) << bad.failure.reason;
 }
 
 }  // namespace
