@@ -44,7 +44,7 @@ BodyPoint rest_point(const SpeakerStyle& s) {
   const BodyPoint chest{0.45 + 0.2 * s.elbow_out, 1.3};
   const double h = std::clamp(s.rest_height, 0.0, 1.0);
   // Expansive speakers (large amplitude) also hold their arms wider at rest.
-  const double spread = std::clamp(0.5 * (s.amplitude - 1.0), -0.3, 0.6);
+  const double spread = std::clamp(0.6 * (s.amplitude - 1.0), -0.35, 0.7);
   return {low.x + (chest.x - low.x) * h + spread, low.y + (chest.y - low.y) * h};
 }
 
@@ -121,7 +121,7 @@ std::vector<Stroke> plan_strokes(const ContentTimeline& content, const SpeakerSt
     // Shaped gestures have their place (chest, above the shoulder, wide); how far the hand gets
     // there from rest follows the amplitude, as beats do.
     if (shaped) {
-      const double reach = std::clamp(0.3 + 0.55 * amp, 0.3, 1.6);
+      const double reach = std::clamp(0.1 + 0.75 * amp, 0.25, 1.8);
       target = {rest.x + (target.x - rest.x) * reach, rest.y + (target.y - rest.y) * reach};
     }
     s.shape.wrist_flex = s.wrist_flex;

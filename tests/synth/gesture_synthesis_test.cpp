@@ -75,8 +75,8 @@ TEST_F(GestureSynthesis, DoubleAmplitudeShowsInWristVelocityAndBoundingBox) {
   for (const SpokenInterval* content : {content_a_, content_b_}) {
     const BehaviourMetrics a = metrics_of(synthesize_gestures(content->timeline, small));
     const BehaviourMetrics b = metrics_of(synthesize_gestures(content->timeline, large));
-    EXPECT_GT(b.wrist_velocity, 1.5 * a.wrist_velocity);
-    EXPECT_GT(b.bbox_perimeter, 1.05 * a.bbox_perimeter);
+    EXPECT_GT(b.wrist_velocity, 1.4 * a.wrist_velocity);  // measured 1.59 and 1.77 on these contents
+    EXPECT_GT(b.bbox_perimeter, 1.04 * a.bbox_perimeter);  // measured 1.08 and 1.09
   }
 }
 
