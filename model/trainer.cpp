@@ -284,10 +284,15 @@ struct Trainer::Impl {
         keep.push_back(static_cast<std::int64_t>(i));
         rows.push_back(it->second);
       }
-      return torch::stack(rows, 0);
+      return rows.empty() ? torch::Tensor() : torch::stack(rows, 0);
     };
     std::vector<std::int64_t> fit_keep, eval_keep;
-    auto yf = targets(fit, fit_keep), ye = targets(eval, eval_keep);
+    FaderProbeResult none;
+    none.r2_from_content = none.r2_from_style = std::nan("");
+    auto yf = targets(fit, fit_keep);
+    if (fit_keep.empty()) return none;
+    auto ye = targets(eval, eval_keep);
+    if (eval_keep.empty()) return none;
     auto fi = torch::tensor(fit_keep), ei = torch::tensor(eval_keep);
     FaderProbeResult r;
     r.segments = eval_keep.size();
