@@ -1,6 +1,7 @@
 // Behaviour of a small trained model on the toy corpus (tests/model/toy_gesture_corpus.h), whose
 // styles are known numbers: the style input must move amplitude and speed toward the target
-// speaker, and the content input must matter. Trained once for the whole suite.
+// speaker, and the content input must matter. ctest runs every TEST in its own process, so the
+// checks that share the trained model are one TEST: the model is trained once.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -18,7 +19,7 @@ namespace {
 using testing::ToyStyle;
 
 constexpr std::size_t kFrames = 256;
-constexpr int kTrainSteps = 1000;
+constexpr int kTrainSteps = 800;
 constexpr std::size_t kSeg = 32;  // toy_config().segment_frames
 
 double amplitude(const Array2D<float>& pose) {  // mean over columns of the std over time
@@ -55,6 +56,14 @@ const ToyStyle& style_named(const std::string& name) {
   throw std::runtime_error("no toy style " + name);
 }
 
+// A held-out interval of `speaker` (content seed not seen in training) as 64-frame segments.
+std::vector<IntervalFeatures> held_out_segments(const std::string& speaker, std::uint32_t content_seed) {
+  const IntervalFeatures f = testing::toy_interval(style_named(speaker), kFrames, content_seed, "test");
+  std::vector<IntervalFeatures> out;
+  for (std::size_t first = 0; first + kSeg <= kFrames; first += kSeg) out.push_back(slice_frames(f, first, kSeg));
+  return out;
+}
+
 class TrainedToyModel : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
@@ -81,14 +90,6 @@ class TrainedToyModel : public ::testing::Test {
   }
   static void TearDownTestSuite() { dir_.reset(); }
 
-  // A held-out interval of `speaker` (content seed not seen in training) as 64-frame segments.
-  static std::vector<IntervalFeatures> held_out_segments(const std::string& speaker, std::uint32_t content_seed) {
-    const IntervalFeatures f = testing::toy_interval(style_named(speaker), kFrames, content_seed, "test");
-    std::vector<IntervalFeatures> out;
-    for (std::size_t first = 0; first + kSeg <= kFrames; first += kSeg) out.push_back(slice_frames(f, first, kSeg));
-    return out;
-  }
-
   static std::unique_ptr<testing::TempDir> dir_;
   static std::string path_;
   static double dev_l1_, baseline_l1_;
@@ -100,9 +101,7 @@ std::string TrainedToyModel::path_;
 double TrainedToyModel::dev_l1_ = 0, TrainedToyModel::baseline_l1_ = 0;
 FaderProbeResult TrainedToyModel::probe_;
 
-TEST_F(TrainedToyModel, LearnsWellBelowTheMeanPoseBaseline) { EXPECT_LT(dev_l1_, 0.6 * baseline_l1_); }
-
-TEST_F(TrainedToyModel, StyleSwapMovesAmplitudeAndSpeedTowardTheTarget) {
+void check_style_swap(const std::string& path_) {
   ZsmstmRunner runner(path_);
   const auto source = held_out_segments("small_slow", 5001);
   const auto own_style = runner.style_embedding(held_out_segments("small_slow", 5002));
@@ -134,7 +133,7 @@ TEST_F(TrainedToyModel, StyleSwapMovesAmplitudeAndSpeedTowardTheTarget) {
   EXPECT_LT(std::abs(speed_fast - gt_speed_fast), std::abs(speed_own - gt_speed_fast));
 }
 
-TEST_F(TrainedToyModel, ZeroedContentDegradesL1Clearly) {
+void check_zeroed_content(const std::string& path_) {
   ZsmstmRunner runner(path_);
   double with_content = 0, without = 0;
   for (const auto& speaker : {"small_fast", "large_slow"}) {
@@ -150,9 +149,24 @@ TEST_F(TrainedToyModel, ZeroedContentDegradesL1Clearly) {
   EXPECT_GT(without, 1.5 * with_content);
 }
 
-TEST_F(TrainedToyModel, FaderProbeFindsLessStyleInContentThanInStyle) {
-  EXPECT_GT(probe_.r2_from_style, 0.5);
-  EXPECT_LT(probe_.r2_from_content, probe_.r2_from_style - 0.2);
+TEST_F(TrainedToyModel, LearnsUsesStyleAndContentAndKeepsStyleOutOfContent) {
+  {
+    SCOPED_TRACE("dev L1 well below the mean-pose baseline");
+    EXPECT_LT(dev_l1_, 0.6 * baseline_l1_);
+  }
+  {
+    SCOPED_TRACE("style swap moves amplitude and speed toward the target speaker");
+    check_style_swap(path_);
+  }
+  {
+    SCOPED_TRACE("zeroed content degrades L1 clearly");
+    check_zeroed_content(path_);
+  }
+  {
+    SCOPED_TRACE("fader: a probe finds the speaker style in h_style, much less in h_content");
+    EXPECT_GT(probe_.r2_from_style, 0.5);
+    EXPECT_LT(probe_.r2_from_content, probe_.r2_from_style - 0.2);
+  }
 }
 
 }  // namespace
