@@ -33,12 +33,21 @@ T get(const std::string& in, std::size_t& pos, const std::string& path) {
   return value;
 }
 
-std::string combined_hash(const std::string& metadata, const std::string& weights) {
+std::string combined_hash(const std::string& metadata, const std::string& weights, const std::string* optimizer = nullptr) {
   std::string all;
-  all.reserve(metadata.size() + weights.size());
+  all.reserve(metadata.size() + weights.size() + (optimizer ? optimizer->size() : 0));
   all += metadata;
   all += weights;
+  if (optimizer) all += *optimizer;
   return hash_bytes(all.data(), all.size());
+}
+
+std::string get_blob(const std::string& data, std::size_t& pos, const std::string& path) {
+  const auto size = get<std::uint64_t>(data, pos, path);
+  if (size > data.size() || pos + size > data.size()) throw InputError(path, "checkpoint is truncated (re-copy it or retrain)");
+  std::string out = data.substr(pos, size);
+  pos += size;
+  return out;
 }
 
 }  // namespace
@@ -57,32 +66,33 @@ CheckpointFile read_checkpoint_file(const std::string& path) {
     throw InputError(path, "checkpoint format version " + std::to_string(version) + ", this build reads version " +
                                std::to_string(kCheckpointFormatVersion) + " (retrain with this build)");
   CheckpointFile file;
-  const auto meta_size = get<std::uint64_t>(data, pos, path);
-  if (pos + meta_size > data.size()) throw InputError(path, "checkpoint is truncated (re-copy it or retrain)");
-  file.metadata_json = data.substr(pos, meta_size);
-  pos += meta_size;
-  const auto weights_size = get<std::uint64_t>(data, pos, path);
-  if (pos + weights_size + kHashSize != data.size())
+  file.metadata_json = get_blob(data, pos, path);
+  file.weights = get_blob(data, pos, path);
+  file.optimizer_state = get_blob(data, pos, path);
+  if (pos + 2 * kHashSize != data.size())
     throw InputError(path, "checkpoint is truncated or has trailing bytes (re-copy it or retrain)");
-  file.weights = data.substr(pos, weights_size);
-  pos += weights_size;
-  const std::string stored = data.substr(pos, kHashSize);
+  const std::string stored_hash = data.substr(pos, kHashSize), stored_checksum = data.substr(pos + kHashSize, kHashSize);
   file.content_hash = combined_hash(file.metadata_json, file.weights);
-  if (stored != file.content_hash)
-    throw InputError(path, "checkpoint content hash mismatch (stored " + stored + ", computed " + file.content_hash +
-                               "): the file is corrupted; re-copy it or retrain");
+  const std::string checksum = combined_hash(file.metadata_json, file.weights, &file.optimizer_state);
+  if (stored_hash != file.content_hash || stored_checksum != checksum)
+    throw InputError(path, "checkpoint content hash mismatch (stored " + stored_hash + "/" + stored_checksum + ", computed " +
+                               file.content_hash + "/" + checksum + "): the file is corrupted; re-copy it or retrain");
   return file;
 }
 
-std::string write_checkpoint_file(const std::string& path, const std::string& metadata_json, const std::string& weights) {
+std::string write_checkpoint_file(const std::string& path, const std::string& metadata_json, const std::string& weights,
+                                  const std::string& optimizer_state) {
   std::string out(kMagic, kMagicSize);
   put<std::uint32_t>(out, kCheckpointFormatVersion);
   put<std::uint64_t>(out, metadata_json.size());
   out += metadata_json;
   put<std::uint64_t>(out, weights.size());
   out += weights;
+  put<std::uint64_t>(out, optimizer_state.size());
+  out += optimizer_state;
   const std::string hash = combined_hash(metadata_json, weights);
   out += hash;
+  out += combined_hash(metadata_json, weights, &optimizer_state);
   const std::string tmp = path + ".tmp";
   {
     std::ofstream f(tmp, std::ios::binary | std::ios::trunc);

@@ -1,8 +1,11 @@
 #pragma once
 // A ZS-MSTM checkpoint is one file:
 //   "ZSMSTM-CHECKPOINT\n" | u32 format version | u64 n | n bytes metadata JSON | u64 m |
-//   m bytes torch archive (weights, and the optimiser state for --resume) | 32 hex chars XXH3-128
-//   of metadata + archive.
+//   m bytes torch archive of the weights | u64 k | k bytes torch archive of the optimiser state (for
+//   --resume) | 32 hex chars: content hash, XXH3-128 of metadata + weights | 32 hex chars: file
+//   checksum, XXH3-128 of metadata + weights + optimiser state.
+// The content hash names the model (equal weights and metadata, equal hash; libtorch writes the
+// Adam state keyed by memory addresses, so that part is checked but not part of the model's name).
 // The metadata holds the config, the joint subset, the style modalities, the normalisation
 // statistics, the training manifest (db, speakers, segment counts, seed, epochs) and the training
 // state. The content hash is what every later output (style bank, synthesis, evaluation) names.
@@ -21,7 +24,7 @@ inline constexpr std::uint32_t kCheckpointFormatVersion = 1;
 
 struct CheckpointInfo {
   std::string path;
-  std::string content_hash;  // XXH3-128 hex over metadata + weights, verified on reading
+  std::string content_hash;  // XXH3-128 hex over metadata + weights, verified on reading (with the file checksum)
   ModelConfig config;
   std::vector<int> joints;   // = config.joints
   StyleModalities style_modalities;
@@ -39,11 +42,13 @@ CheckpointInfo read_checkpoint_info(const std::string& path);
 struct CheckpointFile {
   std::string metadata_json;
   std::string weights;
+  std::string optimizer_state;
   std::string content_hash;
 };
 CheckpointFile read_checkpoint_file(const std::string& path);
 // Returns the content hash.
-std::string write_checkpoint_file(const std::string& path, const std::string& metadata_json, const std::string& weights);
+std::string write_checkpoint_file(const std::string& path, const std::string& metadata_json, const std::string& weights,
+                                  const std::string& optimizer_state);
 
 // Parses the metadata part (config, joints, modalities, stats, state) into `info`.
 void parse_checkpoint_metadata(const std::string& metadata_json, const std::string& path, CheckpointInfo& info);

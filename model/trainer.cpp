@@ -326,36 +326,39 @@ struct Trainer::Impl {
     return j.dump(1);
   }
 
-  std::string weights() {
-    torch::serialize::OutputArchive root, m, d, og, od;
+  // {weights archive (model + discriminator), optimiser archive (both Adam states)}.
+  std::pair<std::string, std::string> archives() {
+    torch::serialize::OutputArchive weights, optimizers, m, d, og, od;
     model->to(torch::kCPU);
     dis->to(torch::kCPU);
     model->save(m);
     dis->save(d);
     opt_gen->save(og);
     opt_dis->save(od);
-    root.write("model", m);
-    root.write("discriminator", d);
-    root.write("adam_generator", og);
-    root.write("adam_discriminator", od);
-    std::ostringstream out;
-    root.save_to(out);
+    weights.write("model", m);
+    weights.write("discriminator", d);
+    optimizers.write("adam_generator", og);
+    optimizers.write("adam_discriminator", od);
+    std::ostringstream w, o;
+    weights.save_to(w);
+    optimizers.save_to(o);
     model->to(device);
     dis->to(device);
-    return out.str();
+    return {w.str(), o.str()};
   }
 
-  void load_weights(const std::string& bytes, const std::string& path) {
+  void load_weights(const std::string& bytes, const std::string& optimizer_bytes, const std::string& path) {
     try {
-      torch::serialize::InputArchive root, m, d, og, od;
+      torch::serialize::InputArchive root, optimizers, m, d, og, od;
       root.load_from(bytes.data(), bytes.size(), device);
+      optimizers.load_from(optimizer_bytes.data(), optimizer_bytes.size(), device);
       root.read("model", m);
       load_module_strict(*model, m, path);
       root.read("discriminator", d);
       load_module_strict(*dis, d, path);
-      root.read("adam_generator", og);
+      optimizers.read("adam_generator", og);
       opt_gen->load(og);
-      root.read("adam_discriminator", od);
+      optimizers.read("adam_discriminator", od);
       opt_dis->load(od);
     } catch (const c10::Error& e) {
       throw InputError(path, std::string("checkpoint weights do not fit this config: ") + e.what_without_backtrace());
@@ -387,7 +390,7 @@ Trainer Trainer::resume(const std::string& checkpoint, const ModelConfig& expect
                                      expected_config.name + "\" (" + list +
                                      "): resume with the same --config, or train a new model with another --out");
   }
-  const auto meta = nlohmann::json::parse(file.metadata_json);
+  const auto meta = nlohmann::ordered_json::parse(file.metadata_json);  // keeps key order: same state, same hash
   TrainerOptions options;
   options.config = info.config;
   options.config.epochs = expected_config.epochs;
@@ -396,7 +399,7 @@ Trainer Trainer::resume(const std::string& checkpoint, const ModelConfig& expect
   options.device = device;
   options.manifest_json = meta.at("manifest").dump();
   auto impl = std::make_unique<Impl>(std::move(options), info.stats, std::move(train), std::move(dev));
-  impl->load_weights(file.weights, checkpoint);
+  impl->load_weights(file.weights, file.optimizer_state, checkpoint);
   impl->step = info.steps;
   return Trainer(std::move(impl));
 }
@@ -418,7 +421,8 @@ double Trainer::mean_pose_dev_l1() const { return impl_->mean_pose_dev_l1(); }
 FaderProbeResult Trainer::fader_probe() { return impl_->fader_probe(); }
 
 std::string Trainer::save(const std::string& path) {
-  return write_checkpoint_file(path, impl_->metadata_json(), impl_->weights());
+  const auto [weights, optimizers] = impl_->archives();
+  return write_checkpoint_file(path, impl_->metadata_json(), weights, optimizers);
 }
 
 std::vector<float> Trainer::flat_parameters() const {

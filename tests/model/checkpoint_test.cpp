@@ -130,10 +130,20 @@ TEST_F(CheckpointTest, WeightsThatDoNotFitTheStoredConfigFail) {
   auto meta = nlohmann::json::parse(file.metadata_json);
   meta["config"]["d_model"] = 64;
   const std::string mixed = (dir / "mixed.zsm").string();
-  write_checkpoint_file(mixed, meta.dump(), file.weights);
+  write_checkpoint_file(mixed, meta.dump(), file.weights, file.optimizer_state);
   const std::string msg = message_of([&] { ZsmstmRunner r(mixed); });
   EXPECT_NE(msg.find(mixed), std::string::npos) << msg;
   EXPECT_NE(msg.find("do not fit"), std::string::npos) << msg;
+}
+
+TEST_F(CheckpointTest, SavingTheSameStateGivesTheSameHash) {
+  Trainer trainer(toy_options(), toy_split("train", 1, 2, 128), {});
+  trainer.step();
+  const std::string a = trainer.save((dir / "a.zsm").string());
+  Trainer resumed = Trainer::resume((dir / "a.zsm").string(), toy_options().config, toy_split("train", 1, 2, 128), {});
+  EXPECT_EQ(resumed.save((dir / "b.zsm").string()), a);
+  resumed.step();
+  EXPECT_NE(resumed.save((dir / "c.zsm").string()), a);
 }
 
 TEST_F(CheckpointTest, ResumeIsExact) {
