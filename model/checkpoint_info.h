@@ -20,7 +20,7 @@
 
 namespace zsm {
 
-inline constexpr std::uint32_t kCheckpointFormatVersion = 1;
+inline constexpr std::uint32_t kCheckpointFormatVersion = 2;  // 2: optimiser state apart from the weights
 
 struct CheckpointInfo {
   std::string path;
