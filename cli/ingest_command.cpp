@@ -7,11 +7,13 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "cli/commands.h"
 #include "core/error.h"
 #include "core/log.h"
 #include "pipeline/ingest_graph.h"
+#include "pipeline/raw_ingest_graph.h"
 #include "storage/pats_corpus_listing.h"
 
 namespace zsm::cli {
@@ -20,6 +22,8 @@ namespace {
 struct IngestArgs {
   IngestOptions options;
   bool json = false;
+  std::string pats_out;          // raw speaker folder only: where its PATS folder is written
+  double max_gap_seconds = 0.5;  // raw speaker folder only: detection gaps filled up to this
   std::size_t show_failures = 20;
 };
 
@@ -44,13 +48,27 @@ nlohmann::json report_json(const IngestReport& r) {
 
 void run(const IngestArgs& args, int& exit_status) {
   const auto& root = args.options.root;
+  IngestOptions options = args.options;
+  std::optional<RawIngestReport> raw;
   if (!std::filesystem::exists(std::filesystem::path(root) / kIntervalsCsvName)) {
-    // A raw-speaker folder (videos) will be turned into a PATS folder here by run_raw_ingest.
-    log_error("ingest: ROOT has no " + std::string(kIntervalsCsvName) + ": not a PATS folder (" + root + ")");
-    exit_status = kExitUsage;
-    return;
+    // A raw speaker folder (<root>/<speaker>/<video> + OpenPose JSON): write its PATS folder first.
+    RawIngestOptions raw_options;
+    raw_options.raw_root = root;
+    raw_options.pats_out = args.pats_out;
+    raw_options.jobs = options.jobs;
+    raw_options.max_gap_seconds = args.max_gap_seconds;
+    raw_options.progress = options.progress;
+    try {
+      raw = run_raw_ingest(raw_options);
+    } catch (const InputError& e) {
+      log_error("ingest: ROOT is neither a PATS folder (no " + std::string(kIntervalsCsvName) +
+                ") nor a raw speaker folder: " + e.what());
+      exit_status = kExitUsage;
+      return;
+    }
+    options.root = raw->pats_out;
   }
-  const IngestReport report = run_pats_ingest(args.options);
+  const IngestReport report = run_pats_ingest(options);
   char timing[64];
   std::snprintf(timing, sizeof timing, "%.1f s", report.seconds);
   std::string summary = "ingest: " + std::to_string(report.intervals_ok) + " intervals ok (" +
@@ -71,8 +89,12 @@ void run(const IngestArgs& args, int& exit_status) {
   if (shown > 0 && shown < report.failures.size())
     log_warn("... and " + std::to_string(report.failures.size() - shown) +
              " more failures (all are in the JSON report and in `zsm-pipeline catalog stats`)");
-  if (args.json) std::cout << report_json(report).dump() << std::endl;
-  exit_status = report.intervals_failed ? kExitFailures : kExitOk;
+  if (args.json) {
+    nlohmann::json j = report_json(report);
+    if (raw) j["raw_ingest"] = raw_ingest_report_json(*raw);
+    std::cout << j.dump() << std::endl;
+  }
+  exit_status = report.intervals_failed || (raw && raw->videos_failed) ? kExitFailures : kExitOk;
 }
 
 }  // namespace
@@ -100,6 +122,14 @@ void add_ingest_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--show-failures", args->show_failures, "Failures listed on stderr (all are in --json)")
       ->default_val(20);
   cmd->add_flag("--json", args->json, "Print the report as one JSON object on stdout");
+  cmd->add_option("--pats-out", args->pats_out,
+                  "ROOT without cmu_intervals_df.csv is a raw speaker folder (<ROOT>/<speaker>/<video> with its "
+                  "OpenPose JSON folder <video stem>_openpose/ beside it): the PATS folder written from it and "
+                  "then catalogued (default: <ROOT>/../<ROOT name>_pats)");
+  cmd->add_option("--max-gap", args->max_gap_seconds,
+                  "Raw speaker folder: fill detection gaps up to this many seconds by interpolation (confidence 0)")
+      ->default_val(0.5)
+      ->check(CLI::NonNegativeNumber);
   cmd->callback([args, &exit_status] { run(*args, exit_status); });
 }
 
