@@ -61,8 +61,8 @@ void run(const IngestArgs& args, int& exit_status) {
     try {
       raw = run_raw_ingest(raw_options);
     } catch (const InputError& e) {
-      log_error("ingest: ROOT is neither a PATS folder (no " + std::string(kIntervalsCsvName) +
-                ") nor a raw speaker folder: " + e.what());
+      log_error("ingest: ROOT has no " + std::string(kIntervalsCsvName) +
+                ": not a PATS folder, nor a raw speaker folder: " + e.what());
       exit_status = kExitUsage;
       return;
     }

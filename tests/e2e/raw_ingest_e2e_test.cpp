@@ -150,7 +150,7 @@ TEST(RawIngestE2E, FolderWithNeitherCsvNorVideosIsAUsageError) {
   TempDir tmp;
   fs::create_directories(tmp / "empty" / "speaker");
   std::string out;
-  EXPECT_NE(run_ingest((tmp / "empty").string() + " --db " + (tmp / "c.db").string(), &out), 0);
+  EXPECT_EQ(run_ingest((tmp / "empty").string() + " --db " + (tmp / "c.db").string(), &out), 2);
   EXPECT_NE(out.find("holds no video"), std::string::npos) << out;
 }
 
