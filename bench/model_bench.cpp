@@ -25,7 +25,7 @@ std::vector<zsm::IntervalFeatures> random_intervals(const zsm::ModelConfig& c, i
   std::vector<zsm::IntervalFeatures> out;
   for (int i = 0; i < count; ++i) {
     zsm::IntervalFeatures f;
-    f.speaker = "s" + std::to_string(i % 4);
+    f.speaker = std::string("s").append(std::to_string(i % 4));  // append: GCC 12 -Wrestrict false positive on "lit" + string
     f.interval_id = std::to_string(i);
     f.text = zsm::Array2D<float>(frames, static_cast<std::size_t>(c.text_dim));
     f.mel = zsm::Array2D<float>(frames, static_cast<std::size_t>(c.mel_window_frames * c.mel_bins));

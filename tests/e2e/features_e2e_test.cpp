@@ -37,7 +37,11 @@ Npy read_npy_bytes(const fs::path& p) {
   return n;
 }
 
-std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
+std::string quoted(const fs::path& p) {
+  std::string out = "'";  // appends: GCC 12 -Wrestrict false positive on "lit" + string
+  out.append(p.string()).append("'");
+  return out;
+}
 
 TEST(FeaturesCommand, FbankOfKaldiTestWav) {
   testing::TempDir dir("zsm_e2e");
