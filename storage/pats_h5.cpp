@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <limits>
+#include <type_traits>
 #include <mutex>
 #include <sstream>
 
@@ -259,8 +261,10 @@ PatsInterval read_pats_interval(const std::string& path, const std::set<std::str
   return read_open_interval(file, path, keys, missing);
 }
 
-PatsInterval read_pats_interval_image(const std::string& path, const void* data, std::size_t size,
-                                      const std::set<std::string>& keys, std::vector<std::string>* missing) {
+namespace {
+
+// Opens the bytes of a whole file as an HDF5 file image, read in place (see the callbacks above).
+H5::H5File open_image(const std::string& path, const void* data, std::size_t size) {
   quiet_hdf5();
   if (size == 0) throw InputError(path, "is empty (0 bytes), not an HDF5 file; re-create or re-download it");
   if (!has_hdf5_signature(static_cast<const unsigned char*>(data), size))
@@ -283,7 +287,153 @@ PatsInterval read_pats_interval_image(const std::string& path, const void* data,
   if (fid < 0) throw InputError(path, "cannot be opened as HDF5; the file may be truncated or damaged");
   H5::H5File file(fid);  // takes its own reference
   H5Fclose(fid);
+  return file;
+}
+
+// Non-finite values among `count` IEEE values of type T (Bits: the unsigned integer of its width)
+// at `bytes`, which need not be aligned. One pass over the bits (an exponent of all ones is NaN or
+// inf) that vectorizes; a second pass only when there is something to count.
+template <typename T, typename Bits>
+std::size_t non_finite_bits(const unsigned char* bytes, std::size_t count, std::uint64_t& first) {
+  static_assert(sizeof(T) == sizeof(Bits) && std::numeric_limits<T>::is_iec559);
+  constexpr Bits kExponent = sizeof(T) == 8 ? static_cast<Bits>(0x7ff0000000000000ULL) : static_cast<Bits>(0x7f800000U);
+  const auto at = [&](std::size_t i) {
+    Bits b;
+    std::memcpy(&b, bytes + i * sizeof(Bits), sizeof(Bits));
+    return (b & kExponent) == kExponent;
+  };
+  bool any = false;
+  for (std::size_t i = 0; i < count; ++i) any |= at(i);
+  if (!any) return 0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < count; ++i)
+    if (at(i)) {
+      if (n++ == 0) first = i;
+    }
+  return n;
+}
+
+// The bytes of a contiguous, unfiltered dataset inside the image, or null when HDF5 has to read it
+// (chunked, compressed, not allocated, or reaching past the end of a truncated image).
+const unsigned char* bytes_in_image(const H5::DataSet& ds, std::size_t stored_bytes, const FileImage& image) {
+  if (image.data == nullptr) return nullptr;
+  const hid_t plist = H5Dget_create_plist(ds.getId());
+  const bool plain = plist >= 0 && H5Pget_layout(plist) == H5D_CONTIGUOUS && H5Pget_nfilters(plist) == 0;
+  if (plist >= 0) H5Pclose(plist);
+  if (!plain) return nullptr;
+  const haddr_t offset = H5Dget_offset(ds.getId());
+  if (offset == HADDR_UNDEF || offset > image.size || stored_bytes > image.size - offset) return nullptr;
+  return image.data + offset;
+}
+
+enum class StoredAs { kDouble, kFloat, kInteger, kOther };
+
+StoredAs stored_as(const H5::DataSet& ds) {
+  const hid_t type = H5Dget_type(ds.getId());
+  if (type < 0) return StoredAs::kOther;
+  StoredAs as = StoredAs::kOther;
+  if (H5Tequal(type, H5T_NATIVE_DOUBLE) > 0) as = StoredAs::kDouble;
+  else if (H5Tequal(type, H5T_NATIVE_FLOAT) > 0) as = StoredAs::kFloat;
+  else if (H5Tget_class(type) == H5T_INTEGER) as = StoredAs::kInteger;
+  H5Tclose(type);
+  return as;
+}
+
+std::size_t stored_type_size(const H5::DataSet& ds) {
+  const hid_t type = H5Dget_type(ds.getId());
+  if (type < 0) return 0;
+  const std::size_t size = H5Tget_size(type);
+  H5Tclose(type);
+  return size;
+}
+
+// A 2-D key read as T (double for pose and w2v, float for the spectrograms and BERT): the checks of
+// read_2d, then finiteness in place where the layout allows (a float stored where double is read
+// converts exactly; integers are always finite), else through HDF5 into a scratch buffer.
+template <typename T>
+PatsDatasetFacts probe_2d(const H5::H5File& file, const std::string& path, const std::string& key,
+                          const FileImage& image) {
+  H5::DataSet ds = file.openDataSet(key);
+  require_numeric(path, key, ds);
+  const auto dims = dims_of(ds);
+  if (dims.size() != 2) throw InputError(path, key + " has shape " + shape_text(dims) + ", expected 2 dimensions");
+  PatsDatasetFacts facts;
+  facts.dims.assign(dims.begin(), dims.end());
+  const std::size_t count = dims[0] * dims[1];
+  if (count == 0) return facts;
+  const StoredAs as = stored_as(ds);
+  const bool exact = as == StoredAs::kInteger || as == StoredAs::kFloat ||
+                     (as == StoredAs::kDouble && std::is_same_v<T, double>);
+  if (exact) {
+    if (const unsigned char* bytes = bytes_in_image(ds, count * stored_type_size(ds), image)) {
+      facts.in_place = true;
+      if (as == StoredAs::kDouble) facts.non_finite = non_finite_bits<double, std::uint64_t>(bytes, count, facts.first_non_finite);
+      else if (as == StoredAs::kFloat) facts.non_finite = non_finite_bits<float, std::uint32_t>(bytes, count, facts.first_non_finite);
+      return facts;
+    }
+  }
+  std::vector<T> values(count);
+  ds.read(values.data(), native_type<T>());
+  facts.non_finite = non_finite_bits<T, std::conditional_t<sizeof(T) == 8, std::uint64_t, std::uint32_t>>(
+      reinterpret_cast<const unsigned char*>(values.data()), count, facts.first_non_finite);
+  return facts;
+}
+
+// A 1-D integer key: the checks of read_1d_int; its bytes need only lie inside the image.
+PatsDatasetFacts probe_1d_int(const H5::H5File& file, const std::string& path, const std::string& key,
+                              const FileImage& image) {
+  H5::DataSet ds = file.openDataSet(key);
+  require_numeric(path, key, ds);
+  const auto dims = dims_of(ds);
+  if (dims.size() != 1 && !(dims.size() == 2 && dims[1] == 1))
+    throw InputError(path, key + " has shape " + shape_text(dims) + ", expected a 1-D array");
+  PatsDatasetFacts facts;
+  facts.dims.assign(dims.begin(), dims.end());
+  const std::size_t count = dims[0];
+  if (count == 0) return facts;
+  if (stored_as(ds) == StoredAs::kInteger && bytes_in_image(ds, count * stored_type_size(ds), image)) {
+    facts.in_place = true;
+    return facts;
+  }
+  std::vector<std::int64_t> values(count);
+  ds.read(values.data(), H5::PredType::NATIVE_INT64);
+  return facts;
+}
+
+}  // namespace
+
+PatsInterval read_pats_interval_image(const std::string& path, const void* data, std::size_t size,
+                                      const std::set<std::string>& keys, std::vector<std::string>* missing) {
+  H5::H5File file = open_image(path, data, size);
   return read_open_interval(file, path, keys, missing, {static_cast<const unsigned char*>(data), size});
+}
+
+PatsImageFacts probe_pats_image(const std::string& path, const void* data, std::size_t size) {
+  H5::H5File file = open_image(path, data, size);
+  const FileImage image{static_cast<const unsigned char*>(data), size};
+  PatsImageFacts out;
+  for (const auto& key : all_keys()) {
+    try {
+      if (!link_exists(file, key)) continue;
+      const bool one_d = key == pats_key::kSilence || key == pats_key::kTextTokens;
+      const bool as_double = key == pats_key::kPoseData || key == pats_key::kPoseNormalize ||
+                             key == pats_key::kPoseConfidence || key == pats_key::kTextW2v;
+      out.datasets[key] = one_d       ? probe_1d_int(file, path, key, image)
+                          : as_double ? probe_2d<double>(file, path, key, image)
+                                      : probe_2d<float>(file, path, key, image);
+    } catch (const InputError& e) {
+      out.unreadable.emplace_back(key, e.problem());
+    } catch (const H5::Exception& e) {
+      out.unreadable.emplace_back(key, "cannot read " + key + " (" + e.getDetailMsg() + "); the file may be truncated");
+    }
+  }
+  try {
+    std::map<std::string, std::string> attributes;
+    read_attributes(file, attributes);
+  } catch (const H5::Exception& e) {
+    out.attributes_problem = "cannot read root attributes (" + e.getDetailMsg() + "); the file may be truncated";
+  }
+  return out;
 }
 
 Array2D<float> read_pats_rows(const std::string& path, const std::string& key, std::size_t first,

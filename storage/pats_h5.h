@@ -7,6 +7,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "storage/pats_interval.h"
@@ -33,6 +34,30 @@ PatsInterval read_pats_interval(const std::string& path, const std::set<std::str
 PatsInterval read_pats_interval_image(const std::string& path, const void* data, std::size_t size,
                                       const std::set<std::string>& keys = {},
                                       std::vector<std::string>* missing = nullptr);
+
+// What ingest needs of one dataset, found without keeping its data.
+struct PatsDatasetFacts {
+  std::vector<std::uint64_t> dims;     // as stored: {T, 104}; {T} or {T, 1} for the 1-D keys
+  std::size_t non_finite = 0;          // NaN or infinite values (2-D keys; the 1-D keys are integers)
+  std::uint64_t first_non_finite = 0;  // flat (row-major) index of the first one
+  bool in_place = false;               // checked on the image's bytes, HDF5 read no data
+};
+
+// The known keys of one file image: shapes, finiteness, and the keys that do not read.
+struct PatsImageFacts {
+  std::map<std::string, PatsDatasetFacts> datasets;              // present keys that read
+  std::vector<std::pair<std::string, std::string>> unreadable;  // (key, problem), in key order
+  std::string attributes_problem;  // non-empty when the root attributes do not read
+};
+
+// The checks of read_pats_interval_image (the same problems, the same messages) without copying
+// any data out: a contiguous, unfiltered dataset of a native float or double type is checked for
+// finiteness on the image's bytes in place (an integer one needs no check, only that its bytes lie
+// inside the image); chunked, compressed or non-native datasets are read through HDF5 and checked
+// alike. A key that is present but does not read (wrong rank or type, damaged) is listed in
+// `unreadable` with the problem read_pats_interval_image would have thrown. Throws InputError when
+// the image is not an HDF5 file or does not open. `data` must stay valid during the call.
+PatsImageFacts probe_pats_image(const std::string& path, const void* data, std::size_t size);
 
 // Rows [first, first + count) of a 2-D dataset, converted to float (for the data loader).
 Array2D<float> read_pats_rows(const std::string& path, const std::string& key, std::size_t first,

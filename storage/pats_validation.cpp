@@ -38,37 +38,24 @@ struct KeyShape {
   std::size_t columns = 0;  // 0 for 1-D
 };
 
-std::optional<KeyShape> shape_of(const PatsInterval& iv, const std::string& key) {
-  const auto two = [](const auto& a) -> std::optional<KeyShape> {
-    if (!a) return std::nullopt;
-    return KeyShape{a->rows, a->cols};
-  };
-  const auto one = [](const auto& v) -> std::optional<KeyShape> {
-    if (!v) return std::nullopt;
-    return KeyShape{v->size(), 0};
-  };
-  if (key == pats_key::kPoseData) return two(iv.pose_data);
-  if (key == pats_key::kPoseNormalize) return two(iv.pose_normalize);
-  if (key == pats_key::kPoseConfidence) return two(iv.pose_confidence);
-  if (key == pats_key::kLogMel400) return two(iv.log_mel_400);
-  if (key == pats_key::kLogMel512) return two(iv.log_mel_512);
-  if (key == pats_key::kSilence) return one(iv.silence);
-  if (key == pats_key::kTextBert) return two(iv.text_bert);
-  if (key == pats_key::kTextTokens) return one(iv.text_tokens);
-  if (key == pats_key::kTextW2v) return two(iv.text_w2v);
-  return std::nullopt;
+std::optional<KeyShape> shape_of(const PatsImageFacts& facts, const PatsKeyRule& rule) {
+  const auto it = facts.datasets.find(rule.key);
+  if (it == facts.datasets.end() || it->second.dims.empty()) return std::nullopt;
+  const auto& dims = it->second.dims;
+  if (rule.columns == 0) return KeyShape{static_cast<std::size_t>(dims[0]), 0};
+  return KeyShape{static_cast<std::size_t>(dims[0]), dims.size() > 1 ? static_cast<std::size_t>(dims[1]) : 0};
 }
 
 template <typename T>
-void check_finite(const std::optional<Array2D<T>>& a, const char* key, std::vector<std::string>& problems) {
-  if (!a || a->values.empty()) return;
-  std::size_t first = 0;
-  const std::size_t n = count_non_finite(a->values.data(), a->values.size(), &first);
-  if (n == 0) return;
-  std::ostringstream s;
-  s << key << " has " << n << " NaN or infinite value" << (n == 1 ? "" : "s") << " (first at row "
-    << first / a->cols << ", column " << first % a->cols << ")";
-  problems.push_back(s.str());
+void add_facts(PatsImageFacts& facts, const std::optional<Array2D<T>>& a, const char* key) {
+  if (!a) return;
+  PatsDatasetFacts& f = facts.datasets[key];
+  f.dims = {a->rows, a->cols};
+  if (!a->values.empty()) f.non_finite = count_non_finite(a->values.data(), a->values.size(), &f.first_non_finite);
+}
+
+void add_facts(PatsImageFacts& facts, const std::optional<std::vector<std::int64_t>>& v, const char* key) {
+  if (v) facts.datasets[key].dims = {v->size()};
 }
 
 }  // namespace
@@ -87,13 +74,29 @@ std::string PatsValidation::reason() const {
 }
 
 PatsValidation validate_pats_interval(const PatsInterval& iv, std::optional<double> csv_seconds) {
+  PatsImageFacts facts;
+  add_facts(facts, iv.pose_data, pats_key::kPoseData);
+  add_facts(facts, iv.pose_normalize, pats_key::kPoseNormalize);
+  add_facts(facts, iv.pose_confidence, pats_key::kPoseConfidence);
+  add_facts(facts, iv.log_mel_400, pats_key::kLogMel400);
+  add_facts(facts, iv.log_mel_512, pats_key::kLogMel512);
+  add_facts(facts, iv.silence, pats_key::kSilence);
+  add_facts(facts, iv.text_bert, pats_key::kTextBert);
+  add_facts(facts, iv.text_tokens, pats_key::kTextTokens);
+  add_facts(facts, iv.text_w2v, pats_key::kTextW2v);
+  return validate_pats_facts(facts, csv_seconds);
+}
+
+PatsValidation validate_pats_facts(const PatsImageFacts& facts, std::optional<double> csv_seconds) {
   PatsValidation v;
-  v.frames = iv.pose_data ? iv.pose_data->rows : 0;
+  const auto present = [&](const char* key) { return facts.datasets.count(key) != 0; };
+  const auto pose = facts.datasets.find(pats_key::kPoseData);
+  v.frames = pose != facts.datasets.end() && !pose->second.dims.empty() ? static_cast<std::size_t>(pose->second.dims[0]) : 0;
   const double pose_seconds = static_cast<double>(v.frames) / kPatsFps;
-  bool lengths_checkable = iv.pose_data.has_value();
+  bool lengths_checkable = present(pats_key::kPoseData);
 
   for (const auto& rule : kPatsKeyRules) {
-    const auto shape = shape_of(iv, rule.key);
+    const auto shape = shape_of(facts, rule);
     if (!shape) {
       if (rule.required) v.problems.push_back(std::string("missing key ") + rule.key);
       else v.notes.push_back(std::string("missing key ") + rule.key);
@@ -139,27 +142,31 @@ PatsValidation validate_pats_interval(const PatsInterval& iv, std::optional<doub
     }
   }
 
-  if (iv.pose_data && v.frames == 0) v.problems.push_back("empty interval: pose/data has 0 frames");
-  else if (iv.pose_data && v.frames < kSegmentFrames)
+  if (present(pats_key::kPoseData) && v.frames == 0) v.problems.push_back("empty interval: pose/data has 0 frames");
+  else if (present(pats_key::kPoseData) && v.frames < kSegmentFrames)
     v.problems.push_back("only " + std::to_string(v.frames) + " frames, fewer than one " +
                          std::to_string(kSegmentFrames) + "-frame segment (" + seconds_text(kSegmentFrames / kPatsFps) + ")");
   if (csv_seconds && lengths_checkable && v.frames > 0 && std::abs(*csv_seconds - pose_seconds) > kCsvToleranceSeconds)
     v.problems.push_back("the CSV row lasts " + seconds_text(*csv_seconds) + " but pose/data covers " +
                          seconds_text(pose_seconds) + " (" + std::to_string(v.frames) + " frames at 15/s)");
 
-  check_finite(iv.pose_data, pats_key::kPoseData, v.problems);
-  check_finite(iv.pose_normalize, pats_key::kPoseNormalize, v.problems);
-  check_finite(iv.pose_confidence, pats_key::kPoseConfidence, v.problems);
-  check_finite(iv.log_mel_400, pats_key::kLogMel400, v.problems);
-  check_finite(iv.log_mel_512, pats_key::kLogMel512, v.problems);
-  check_finite(iv.text_bert, pats_key::kTextBert, v.problems);
-  check_finite(iv.text_w2v, pats_key::kTextW2v, v.problems);
+  for (const auto& rule : kPatsKeyRules) {
+    if (rule.columns == 0) continue;  // the 1-D keys are integers
+    const auto it = facts.datasets.find(rule.key);
+    if (it == facts.datasets.end() || it->second.non_finite == 0) continue;
+    const auto& f = it->second;
+    const std::uint64_t cols = f.dims.size() > 1 && f.dims[1] > 0 ? f.dims[1] : 1;
+    std::ostringstream s;
+    s << rule.key << " has " << f.non_finite << " NaN or infinite value" << (f.non_finite == 1 ? "" : "s")
+      << " (first at row " << f.first_non_finite / cols << ", column " << f.first_non_finite % cols << ")";
+    v.problems.push_back(s.str());
+  }
 
-  v.has_pose = iv.pose_data.has_value() && iv.pose_normalize.has_value();
-  v.has_log_mel_400 = iv.log_mel_400.has_value();
-  v.has_log_mel_512 = iv.log_mel_512.has_value();
-  v.has_bert = iv.text_bert.has_value();
-  v.has_tokens = iv.text_tokens.has_value();
+  v.has_pose = present(pats_key::kPoseData) && present(pats_key::kPoseNormalize);
+  v.has_log_mel_400 = present(pats_key::kLogMel400);
+  v.has_log_mel_512 = present(pats_key::kLogMel512);
+  v.has_bert = present(pats_key::kTextBert);
+  v.has_tokens = present(pats_key::kTextTokens);
   return v;
 }
 

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "storage/pats_h5.h"
 #include "storage/pats_interval.h"
 
 namespace zsm {
@@ -68,6 +69,11 @@ struct PatsValidation {
 // `interval` as read with read_pats_interval (absent keys are empty optionals). `csv_seconds` is
 // end_time - start_time of the interval's CSV row, when there is one.
 PatsValidation validate_pats_interval(const PatsInterval& interval, std::optional<double> csv_seconds = std::nullopt);
+
+// The same checks and messages from what probe_pats_image found (shapes and non-finite counts):
+// ingest validates a file without copying its data. Keys in `facts.unreadable` count as absent
+// here; the caller decides what an unreadable key means.
+PatsValidation validate_pats_facts(const PatsImageFacts& facts, std::optional<double> csv_seconds = std::nullopt);
 
 // Number of NaN or infinite values in data[0, count); `first` gets the index of the first one.
 std::size_t count_non_finite(const float* data, std::size_t count, std::size_t* first = nullptr);

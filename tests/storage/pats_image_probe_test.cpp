@@ -1,0 +1,168 @@
+// probe_pats_image + validate_pats_facts (ingest's no-copy path) against read_pats_interval +
+// validate_pats_interval (HDF5 reads every value) on the same files.
+#include <H5Cpp.h>
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <vector>
+
+#include "core/error.h"
+#include "storage/pats_h5.h"
+#include "storage/pats_validation.h"
+#include "tests/support/pats_corpus_writer.h"
+#include "tests/support/temp_dir.h"
+
+namespace zsm {
+namespace {
+
+std::vector<char> file_bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+PatsImageFacts probe(const std::string& path) {
+  const auto bytes = file_bytes(path);
+  return probe_pats_image(path, bytes.data(), bytes.size());
+}
+
+// Replaces `key` by a chunked, deflate-compressed float dataset holding `values`.
+void rewrite_compressed(const std::string& path, const std::string& key, const Array2D<float>& values) {
+  H5::H5File file(path, H5F_ACC_RDWR);
+  ASSERT_GE(H5Ldelete(file.getId(), key.c_str(), H5P_DEFAULT), 0);
+  const hsize_t dims[2] = {values.rows, values.cols};
+  const hsize_t chunk[2] = {16, values.cols};
+  H5::DSetCreatPropList props;
+  props.setChunk(2, chunk);
+  props.setDeflate(6);
+  file.createDataSet(key, H5::PredType::NATIVE_FLOAT, H5::DataSpace(2, dims), props)
+      .write(values.values.data(), H5::PredType::NATIVE_FLOAT);
+}
+
+TEST(PatsImageProbe, AGoodFileIsCheckedInPlaceWithTheShapesHdf5Reads) {
+  testing::TempDir dir;
+  const auto path = (dir / "good.h5").string();
+  write_pats_interval(path, testing::make_pats_interval(100, 3));
+  const auto facts = probe(path);
+  const auto info = probe_pats_file(path);
+  EXPECT_TRUE(facts.unreadable.empty());
+  EXPECT_TRUE(facts.attributes_problem.empty());
+  ASSERT_EQ(facts.datasets.size(), info.datasets.size());
+  for (const auto& [key, dims] : info.datasets) {
+    ASSERT_TRUE(facts.datasets.count(key)) << key;
+    EXPECT_EQ(facts.datasets.at(key).dims, dims) << key;
+    EXPECT_TRUE(facts.datasets.at(key).in_place) << key;  // write_pats_interval: contiguous, native
+    EXPECT_EQ(facts.datasets.at(key).non_finite, 0u) << key;
+  }
+  const auto v = validate_pats_facts(facts, 100 / 15.0);
+  const auto reference = validate_pats_interval(read_pats_interval(path), 100 / 15.0);
+  EXPECT_TRUE(v.ok()) << v.reason();
+  EXPECT_EQ(v.notes, reference.notes);
+  EXPECT_EQ(v.frames, reference.frames);
+  EXPECT_EQ(v.has_bert, reference.has_bert);
+  EXPECT_EQ(v.has_tokens, reference.has_tokens);
+}
+
+TEST(PatsImageProbe, ANaNInAContiguousDatasetIsFoundInPlaceAndNamed) {
+  testing::TempDir dir;
+  const auto path = (dir / "nan.h5").string();
+  auto iv = testing::make_pats_interval(100, 5);
+  iv.pose_data->at(2, 3) = std::numeric_limits<double>::quiet_NaN();
+  iv.pose_data->at(7, 0) = std::numeric_limits<double>::infinity();
+  iv.log_mel_400->at(5, 1) = -std::numeric_limits<float>::infinity();
+  write_pats_interval(path, iv);
+  const auto facts = probe(path);
+  const auto& pose = facts.datasets.at(pats_key::kPoseData);
+  EXPECT_TRUE(pose.in_place);
+  EXPECT_EQ(pose.non_finite, 2u);
+  EXPECT_EQ(pose.first_non_finite, 2u * kPatsPoseColumns + 3);
+  EXPECT_TRUE(facts.datasets.at(pats_key::kLogMel400).in_place);
+  EXPECT_EQ(facts.datasets.at(pats_key::kLogMel400).non_finite, 1u);
+  const auto v = validate_pats_facts(facts);
+  EXPECT_NE(v.reason().find("pose/data has 2 NaN or infinite values (first at row 2, column 3)"), std::string::npos)
+      << v.reason();
+  EXPECT_NE(v.reason().find("audio/log_mel_400 has 1 NaN or infinite value (first at row 5, column 1)"),
+            std::string::npos)
+      << v.reason();
+  EXPECT_EQ(v.problems, validate_pats_interval(read_pats_interval(path)).problems);
+}
+
+TEST(PatsImageProbe, AChunkedCompressedDatasetGoesThroughHdf5AndIsValidatedTheSame) {
+  testing::TempDir dir;
+  const auto path = (dir / "chunked.h5").string();
+  auto iv = testing::make_pats_interval(100, 6);
+  write_pats_interval(path, iv);
+  ASSERT_TRUE(iv.text_bert.has_value());
+  Array2D<float> bert = *iv.text_bert;
+  bert.at(40, 9) = std::numeric_limits<float>::quiet_NaN();
+  rewrite_compressed(path, pats_key::kTextBert, bert);
+
+  const auto facts = probe(path);
+  const auto& f = facts.datasets.at(pats_key::kTextBert);
+  EXPECT_FALSE(f.in_place);
+  EXPECT_EQ(f.dims, (std::vector<std::uint64_t>{bert.rows, bert.cols}));
+  EXPECT_EQ(f.non_finite, 1u);
+  EXPECT_EQ(f.first_non_finite, 40u * bert.cols + 9);
+  EXPECT_TRUE(facts.datasets.at(pats_key::kPoseData).in_place);  // the others stay in place
+  const auto v = validate_pats_facts(facts);
+  EXPECT_NE(v.reason().find("text/bert has 1 NaN or infinite value (first at row 40, column 9)"), std::string::npos)
+      << v.reason();
+  EXPECT_EQ(v.problems, validate_pats_interval(read_pats_interval(path)).problems);
+
+  // The same file without the NaN validates clean through the same path.
+  rewrite_compressed(path, pats_key::kTextBert, *iv.text_bert);
+  const auto clean = probe(path);
+  EXPECT_FALSE(clean.datasets.at(pats_key::kTextBert).in_place);
+  EXPECT_TRUE(validate_pats_facts(clean).ok()) << validate_pats_facts(clean).reason();
+}
+
+TEST(PatsImageProbe, BadImagesFailAsReadPatsIntervalImageDoes) {
+  testing::TempDir dir;
+  const auto path = (dir / "1.h5").string();
+  write_pats_interval(path, testing::make_pats_interval(100, 7));
+  const auto bytes = file_bytes(path);
+  EXPECT_THROW(probe_pats_image(path, bytes.data(), 0), InputError);
+  const std::string text = "interval_id,speaker\n";
+  try {
+    probe_pats_image(path, text.data(), text.size());
+    ADD_FAILURE() << "a CSV file probed as HDF5";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.problem()).find("not an HDF5 file"), std::string::npos) << e.problem();
+  }
+  // A truncated image: either it does not open, or the keys whose bytes are cut off do not read.
+  try {
+    const auto facts = probe_pats_image(path, bytes.data(), bytes.size() / 3);
+    EXPECT_FALSE(facts.unreadable.empty() && facts.attributes_problem.empty());
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.problem()).find("truncated"), std::string::npos) << e.problem();
+  }
+}
+
+TEST(PatsImageProbe, AKeyOfTheWrongRankIsUnreadableWithReadPatsIntervalsMessage) {
+  testing::TempDir dir;
+  const auto path = (dir / "rank.h5").string();
+  auto iv = testing::make_pats_interval(100, 8);
+  iv.text_w2v.reset();
+  write_pats_interval(path, iv);
+  {
+    H5::H5File file(path, H5F_ACC_RDWR);
+    const hsize_t dims[1] = {100};
+    std::vector<double> w2v(100, 0.5);
+    file.createDataSet(pats_key::kTextW2v, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(1, dims))
+        .write(w2v.data(), H5::PredType::NATIVE_DOUBLE);
+  }
+  const auto facts = probe(path);
+  ASSERT_EQ(facts.unreadable.size(), 1u);
+  EXPECT_EQ(facts.unreadable[0].first, pats_key::kTextW2v);
+  EXPECT_FALSE(facts.datasets.count(pats_key::kTextW2v));
+  try {
+    read_pats_interval(path, {pats_key::kTextW2v});
+    ADD_FAILURE() << "read_pats_interval read a 1-D text/w2v";
+  } catch (const InputError& e) {
+    EXPECT_EQ(facts.unreadable[0].second, e.problem());
+  }
+}
+
+}  // namespace
+}  // namespace zsm
