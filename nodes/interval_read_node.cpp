@@ -1,13 +1,14 @@
 #include "nodes/interval_read_node.h"
 
+#include <fcntl.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
 #include <algorithm>
 #include <cstring>
 #include <memory>
-#include <set>
 #include <vector>
 
 #include "core/content_hash.h"
@@ -18,20 +19,40 @@
 namespace zsm {
 namespace {
 
-// The whole file, in a buffer left uninitialised before the read (no zero-filling pass).
+// The whole file's bytes, read() into a buffer that each thread keeps and reuses (grown, never
+// freed, left uninitialised). Measured on the 2-core VM (bench/ingest_bench): a fresh buffer per
+// file, or an mmap of the file, costs page faults on every call (about 1 ms per 1.6 MB file, more
+// than the copy read() makes), and glibc serves fresh large buffers with mmap too. Valid until the
+// same thread reads the next file.
 struct FileBytes {
-  std::unique_ptr<unsigned char[]> data;
+  const unsigned char* data = nullptr;
   std::size_t size = 0;
 };
 
-// Throws InputError naming the OS's reason.
+// Throws InputError naming the OS's reason. Reads at most `expected_size` bytes (the size stat
+// gave): fewer means the file changed while being read.
 FileBytes read_bytes(const std::string& path, std::size_t expected_size) {
-  std::unique_ptr<FILE, int (*)(FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
-  if (!f) throw InputError(path, std::string("cannot be opened for reading (") + std::strerror(errno) + "); check its permissions");
-  FileBytes bytes{std::unique_ptr<unsigned char[]>(new unsigned char[expected_size ? expected_size : 1]), 0};
-  bytes.size = expected_size ? std::fread(bytes.data.get(), 1, expected_size, f.get()) : 0;
-  if (std::ferror(f.get())) throw InputError(path, std::string("read error (") + std::strerror(errno) + ")");
-  return bytes;
+  thread_local std::unique_ptr<unsigned char[]> buffer;
+  thread_local std::size_t capacity = 0;
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) throw InputError(path, std::string("cannot be opened for reading (") + std::strerror(errno) + "); check its permissions");
+  struct Closer {
+    int fd;
+    ~Closer() { ::close(fd); }
+  } closer{fd};
+  if (capacity < expected_size || !buffer) {
+    buffer.reset(new unsigned char[expected_size ? expected_size : 1]);  // uninitialised: no zero-filling pass
+    capacity = expected_size;
+  }
+  std::size_t size = 0;
+  while (size < expected_size) {
+    const ssize_t n = ::read(fd, buffer.get() + size, expected_size - size);
+    if (n < 0 && errno == EINTR) continue;
+    if (n < 0) throw InputError(path, std::string("read error (") + std::strerror(errno) + ")");
+    if (n == 0) break;
+    size += static_cast<std::size_t>(n);
+  }
+  return {buffer.get(), size};
 }
 
 constexpr const char* kNoteSeparator = "; ";
@@ -41,43 +62,6 @@ bool same_stamp(const CatalogFileStamp& s, const PatsWorkItem& item, std::uint64
   return s.path == item.path && s.size_bytes == size && s.mtime_ns == mtime_ns && s.content_hash == hash &&
          s.speaker == item.speaker && s.split == item.split && s.start_time == item.start_time &&
          s.end_time == item.end_time && s.hop == hop;
-}
-
-// Moves one key's data from `from` into `into`.
-void take_key(PatsInterval& into, PatsInterval& from, const std::string& key) {
-  if (key == pats_key::kPoseData) into.pose_data = std::move(from.pose_data);
-  else if (key == pats_key::kPoseNormalize) into.pose_normalize = std::move(from.pose_normalize);
-  else if (key == pats_key::kPoseConfidence) into.pose_confidence = std::move(from.pose_confidence);
-  else if (key == pats_key::kLogMel400) into.log_mel_400 = std::move(from.log_mel_400);
-  else if (key == pats_key::kLogMel512) into.log_mel_512 = std::move(from.log_mel_512);
-  else if (key == pats_key::kSilence) into.silence = std::move(from.silence);
-  else if (key == pats_key::kTextBert) into.text_bert = std::move(from.text_bert);
-  else if (key == pats_key::kTextTokens) into.text_tokens = std::move(from.text_tokens);
-  else if (key == pats_key::kTextW2v) into.text_w2v = std::move(from.text_w2v);
-}
-
-// All keys in one pass. When that fails, the required keys (kPatsKeyRules) must still read (else
-// the InputError is the failure); an optional key that does not read (wrong rank or type) is left
-// out with a note "text/tokens unreadable, left out: ..." and the interval is kept.
-PatsInterval read_interval_lenient(const std::string& path, const FileBytes& bytes, std::vector<std::string>& unreadable) {
-  try {
-    return read_pats_interval_image(path, bytes.data.get(), bytes.size);
-  } catch (const InputError&) {
-  }
-  std::set<std::string> required;
-  for (const auto& rule : kPatsKeyRules)
-    if (rule.required) required.insert(rule.key);
-  PatsInterval out = read_pats_interval_image(path, bytes.data.get(), bytes.size, required);
-  for (const auto& rule : kPatsKeyRules) {
-    if (rule.required) continue;
-    try {
-      PatsInterval one = read_pats_interval_image(path, bytes.data.get(), bytes.size, {rule.key});
-      take_key(out, one, rule.key);
-    } catch (const InputError& e) {
-      unreadable.push_back(std::string(rule.key) + " unreadable, left out: " + e.problem());
-    }
-  }
-  return out;
 }
 
 }  // namespace
@@ -101,10 +85,10 @@ IntervalOutcome IntervalReadNode::operator()(const PatsWorkItem& item) const {
       return fail(std::string("cannot be read (") + std::strerror(errno) + ")");
     const auto size = static_cast<std::uint64_t>(st.st_size);
     const std::int64_t mtime_ns = static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000LL + st.st_mtim.tv_nsec;
-    const auto bytes = read_bytes(item.path, static_cast<std::size_t>(size));
+    const FileBytes bytes = read_bytes(item.path, static_cast<std::size_t>(size));
     if (bytes.size != size) return fail("changed while being read (size " + std::to_string(size) + " then " +
                                         std::to_string(bytes.size) + " bytes); rerun ingest");
-    const std::string hash = hash_bytes(bytes.data.get(), bytes.size);
+    const std::string hash = hash_bytes(bytes.data, bytes.size);
     out.interval.size_bytes = size;
     out.interval.mtime_ns = mtime_ns;
     out.interval.content_hash = hash;
@@ -121,9 +105,19 @@ IntervalOutcome IntervalReadNode::operator()(const PatsWorkItem& item) const {
         return out;
       }
     }
+    // Shapes and finiteness straight from the bytes (no data copied out). A required key that does
+    // not read fails the interval (the first, in key order; then damaged root attributes); an
+    // optional one is left out with a note "text/tokens unreadable, left out: ...".
+    const PatsImageFacts facts = probe_pats_image(item.path, bytes.data, bytes.size);
     std::vector<std::string> unreadable;
-    PatsInterval interval = read_interval_lenient(item.path, bytes, unreadable);
-    auto v = validate_pats_interval(interval, item.end_time - item.start_time);
+    for (const auto& rule : kPatsKeyRules)
+      for (const auto& [key, problem] : facts.unreadable)
+        if (key == rule.key) {
+          if (rule.required) return fail(problem);
+          unreadable.push_back(key + " unreadable, left out: " + problem);
+        }
+    if (!facts.attributes_problem.empty()) return fail(facts.attributes_problem);
+    auto v = validate_pats_facts(facts, item.end_time - item.start_time);
     if (!v.ok()) return fail(v.reason());
     out.kind = IntervalOutcome::Kind::kCatalogued;
     for (const auto& key : unreadable) {  // said once, as unreadable rather than missing

@@ -1,11 +1,12 @@
 #pragma once
 // Flow-graph node "read_validate": PatsWorkItem -> IntervalOutcome. Reads one interval file's bytes,
-// hashes them, skips it when the catalog already has the same file, CSV row and hop, else parses the
-// bytes as HDF5 (file image: only that step holds HDF5's global lock) and validates the interval.
+// hashes them, skips it when the catalog already has the same file, CSV row and hop, else probes
+// the bytes as an HDF5 file image (probe_pats_image: metadata under HDF5's global lock, finiteness
+// checked on the bytes in place, no dataset copied out) and validates the shapes and counts found.
 // An optional key that is present but unreadable (wrong rank or type) is left out with a note; the
 // same in a required key fails the interval. Never throws: every problem becomes a kFailed outcome
 // naming the file and the reason.
-// Safe to run concurrently (const, shares only read-only state).
+// Safe to run concurrently (const, shares only read-only state; the read buffer is per thread).
 #include <cstddef>
 #include <string>
 #include <unordered_map>
