@@ -1,7 +1,8 @@
 // Ingest throughput: generates a PATS-layout corpus (default 1000 intervals of 160 frames, the
 // PATS mean of 10.7 s, every key at PATS shapes), ingests it with jobs 1 and jobs 2 (fresh catalog
 // each time, the same code path as `zsm-pipeline ingest --jobs N`), and prints intervals per second
-// and the speed-up. Then a serial breakdown of where one interval's time goes.
+// and the speed-up. Then a serial breakdown of where one interval's time goes (the old path: HDF5
+// copies every dataset out, then validation; and ingest's path: probe_pats_image checks in place).
 //
 //   ingest_bench [--intervals N] [--frames T] [--repeats R] [--jobs-max J] [--dir PATH] [--keep]
 #include <sys/resource.h>
@@ -183,13 +184,14 @@ int main(int argc, char** argv) {
 
   // Where one interval's time goes (serial, the first 200 files).
   const std::size_t sample = std::min<std::size_t>(n, 200);
-  double t_read = 0, t_hash = 0, t_h5 = 0, t_validate = 0, t_h5_path = 0;
+  double t_read = 0, t_hash = 0, t_h5 = 0, t_validate = 0, t_h5_path = 0, t_probe = 0, t_validate_facts = 0;
   std::size_t k = 0;
+  std::vector<char> buf;  // reused, as the read/validate node reuses its per-thread buffer
   for (const auto& e : fs::recursive_directory_iterator(root / "processed")) {
     if (!e.is_regular_file() || k++ >= sample) continue;
     const std::string path = e.path().string();
     auto t = Clock::now();
-    std::vector<char> buf(static_cast<std::size_t>(e.file_size()));
+    buf.resize(static_cast<std::size_t>(e.file_size()));
     {
       std::unique_ptr<FILE, int (*)(FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
       buf.resize(f ? std::fread(buf.data(), 1, buf.size(), f.get()) : 0);
@@ -207,6 +209,12 @@ int main(int argc, char** argv) {
     t = Clock::now();
     (void)zsm::read_pats_interval(path);
     t_h5_path += seconds_since(t);
+    t = Clock::now();
+    const auto facts = zsm::probe_pats_image(path, buf.data(), buf.size());
+    t_probe += seconds_since(t);
+    t = Clock::now();
+    (void)zsm::validate_pats_facts(facts);
+    t_validate_facts += seconds_since(t);
   }
   // The serial writer's share: the same 200 intervals written as catalog batches of 64.
   double t_write = 0;
@@ -238,6 +246,9 @@ int main(int argc, char** argv) {
               "(metadata under HDF5's lock, data copied outside it), validate %.3f ms, catalog write (serial) %.3f ms; "
               "for comparison HDF5 read from the path %.3f ms\n",
               sample, t_read * per, t_hash * per, t_h5 * per, t_validate * per, t_write * per, t_h5_path * per);
+  std::printf("what ingest runs instead of the HDF5 parse + validate: probe of the image (shapes, finiteness checked "
+              "in place, no data copied) %.3f ms, validate the facts %.3f ms\n",
+              t_probe * per, t_validate_facts * per);
 
   // The read/validate node alone on plain threads (no graph, no writer): how far the work itself
   // scales, HDF5's global lock included.
