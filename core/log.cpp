@@ -80,10 +80,16 @@ void ProgressBar::draw_locked(bool force) {
                  total_, percent, elapsed, status_.c_str());
     std::fflush(stderr);
   } else {
-    // Plain logs: one line per 10 % step.
+    // Plain logs: a line per 10 % step, at most one every 5 s, and always the line at 100 %.
     const int step = percent / 10 * 10;
-    if (step <= last_logged_percent_ && !(force && done_ == total_ && last_logged_percent_ < 100)) return;
-    last_logged_percent_ = step;
+    const bool complete = done_ >= total_;
+    if (complete) {
+      if (last_logged_percent_ >= 100) return;
+    } else if (step <= last_logged_percent_ || now - last_draw_ < std::chrono::seconds(5)) {
+      return;
+    }
+    last_logged_percent_ = complete ? 100 : step;
+    last_draw_ = now;
     std::lock_guard out(g_stderr_mutex);
     std::fprintf(stderr, "zsm-pipeline: %s %zu/%zu (%d%%, %.1fs) %s\n", label_.c_str(), done_, total_,
                  step, elapsed, status_.c_str());
