@@ -6,11 +6,13 @@
 #include <iostream>
 
 #include "cli/commands.h"
+#include "cli/omp_wait_policy.h"
 #include "core/blas_check.h"
 #include "core/error.h"
 #include "core/log.h"
 
 int main(int argc, char** argv) {
+  zsm::cli::reexec_with_passive_omp_wait_policy_if_needed(argc, argv);
   CLI::App app{
       "zsm-pipeline: turn corpora of people speaking into stylized gesture animation (ZS-MSTM).\n"
       "Ingest PATS-layout corpora or raw speaker videos, train the model, transfer any speaker's style."};
