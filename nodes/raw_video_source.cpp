@@ -1,5 +1,7 @@
 #include "nodes/raw_video_source.h"
 
+#include "core/text_case.h"
+
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
@@ -14,18 +16,6 @@ namespace zsm {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string lower(std::string s) {
-  for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
-std::string trim(const std::string& s) {
-  std::size_t b = 0, e = s.size();
-  while (b < e && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
-  while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1]))) --e;
-  return s.substr(b, e - b);
-}
 
 std::string existing_file(const fs::path& p) {
   std::error_code ec;
@@ -43,11 +33,11 @@ std::map<std::string, std::string> read_splits(const fs::path& path, std::vector
   while (std::getline(in, line)) {
     ++n;
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (trim(line).empty()) continue;
+    if (trim_whitespace(line).empty()) continue;
     const auto f = split_csv_line(line);
     if (c_video < 0) {
       for (std::size_t i = 0; i < f.size(); ++i) {
-        const std::string h = lower(trim(f[i]));
+        const std::string h = to_lower_ascii(trim_whitespace(f[i]));
         if (h == "video") c_video = static_cast<int>(i);
         if (h == "dataset" || h == "split") c_split = static_cast<int>(i);
       }
@@ -63,8 +53,8 @@ std::map<std::string, std::string> read_splits(const fs::path& path, std::vector
       problems.push_back(path.string() + ":" + std::to_string(n) + ": too few fields");
       continue;
     }
-    const std::string video = trim(f[static_cast<std::size_t>(c_video)]);
-    const std::string split = lower(trim(f[static_cast<std::size_t>(c_split)]));
+    const std::string video = trim_whitespace(f[static_cast<std::size_t>(c_video)]);
+    const std::string split = to_lower_ascii(trim_whitespace(f[static_cast<std::size_t>(c_split)]));
     if (split != "train" && split != "dev" && split != "test") {
       problems.push_back(path.string() + ":" + std::to_string(n) + ": split '" + split +
                          "' is not train, dev or test; " + video + " stays train");
@@ -81,7 +71,7 @@ bool is_raw_video_file(const std::string& filename) {
   const auto dot = filename.rfind('.');
   if (dot == std::string::npos || dot == 0) return false;
   static const char* kExt[] = {".mp4", ".mkv", ".mov", ".avi", ".webm", ".mpg", ".mpeg", ".m4v", ".flv", ".ts"};
-  const std::string ext = lower(filename.substr(dot));
+  const std::string ext = to_lower_ascii(filename.substr(dot));
   return std::any_of(std::begin(kExt), std::end(kExt), [&](const char* e) { return ext == e; });
 }
 

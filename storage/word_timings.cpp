@@ -1,5 +1,7 @@
 #include "storage/word_timings.h"
 
+#include "core/text_case.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -24,20 +26,8 @@ std::string read_text(const std::string& path) {
   return text.str();
 }
 
-std::string lower(std::string s) {
-  for (auto& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
-std::string trim(const std::string& s) {
-  std::size_t b = 0, e = s.size();
-  while (b < e && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
-  while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1]))) --e;
-  return s.substr(b, e - b);
-}
-
 bool parse_seconds(const std::string& text, double& out) {
-  const std::string t = trim(text);
+  const std::string t = trim_whitespace(text);
   if (t.empty()) return false;
   std::size_t used = 0;
   try {
@@ -86,7 +76,7 @@ std::string strip_pronunciation_variant(const std::string& word) {
 
 bool is_silence_or_filler(const std::string& word) {
   if (word.empty()) return true;
-  const std::string w = lower(strip_pronunciation_variant(word));
+  const std::string w = to_lower_ascii(strip_pronunciation_variant(word));
   if (w == "<sil>" || w == "<s>" || w == "</s>" || w == "sil") return true;
   if (w.front() == '[' && w.back() == ']') return true;
   if (w.size() >= 4 && w.rfind("++", 0) == 0 && w.compare(w.size() - 2, 2, "++") == 0) return true;
@@ -109,7 +99,7 @@ std::vector<WordTiming> read_pocketsphinx_alignment(const std::string& path) {
     std::size_t n = 0;
     while (std::getline(lines, line)) {
       ++n;
-      if (trim(line).empty()) continue;
+      if (trim_whitespace(line).empty()) continue;
       json utt = json::parse(line, nullptr, false);
       if (utt.is_discarded())
         throw InputError(path, "line " + std::to_string(n) + " is not valid JSON (expected a pocketsphinx alignment)");
@@ -130,11 +120,11 @@ std::vector<WordTiming> read_word_timings_csv(const std::string& path) {
   while (std::getline(in, line)) {
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (trim(line).empty()) continue;
+    if (trim_whitespace(line).empty()) continue;
     const auto fields = split_csv_line(line);
     if (c_word < 0) {
       for (std::size_t i = 0; i < fields.size(); ++i) {
-        const std::string h = lower(trim(fields[i]));
+        const std::string h = to_lower_ascii(trim_whitespace(fields[i]));
         if (h == "word") c_word = static_cast<int>(i);
         if (h == "start") c_start = static_cast<int>(i);
         if (h == "end") c_end = static_cast<int>(i);
@@ -149,7 +139,7 @@ std::vector<WordTiming> read_word_timings_csv(const std::string& path) {
       throw InputError(path, "line " + std::to_string(line_no) + ": has " + std::to_string(fields.size()) +
                                  " fields, expected word, start, end");
     WordTiming w;
-    w.word = trim(fields[static_cast<std::size_t>(c_word)]);
+    w.word = trim_whitespace(fields[static_cast<std::size_t>(c_word)]);
     if (!parse_seconds(fields[static_cast<std::size_t>(c_start)], w.start) ||
         !parse_seconds(fields[static_cast<std::size_t>(c_end)], w.end) || w.start < 0 || w.end < w.start)
       throw InputError(path, "line " + std::to_string(line_no) +
@@ -164,7 +154,7 @@ std::vector<WordTiming> read_word_timings_csv(const std::string& path) {
 
 std::vector<WordTiming> read_word_timings(const std::string& path) {
   const auto dot = path.rfind('.');
-  const std::string ext = dot == std::string::npos ? "" : lower(path.substr(dot));
+  const std::string ext = dot == std::string::npos ? "" : to_lower_ascii(path.substr(dot));
   if (ext == ".json") return read_pocketsphinx_alignment(path);
   if (ext == ".csv") return read_word_timings_csv(path);
   throw InputError(path, "word timings must be a pocketsphinx .json alignment or a .csv with word,start,end");

@@ -1,5 +1,7 @@
 #include "synth/sentence_grammar.h"
 
+#include "core/text_case.h"
+
 #include <algorithm>
 #include <cctype>
 #include <map>
@@ -73,11 +75,6 @@ WordClass slot_class(const std::string& slot) {
   return it->second;
 }
 
-std::string lower(std::string s) {
-  for (char& ch : s) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-  return s;
-}
-
 }  // namespace
 
 const char* word_class_name(WordClass c) {
@@ -105,10 +102,10 @@ int vocabulary_index(const std::string& word) {
   static const std::map<std::string, int> index = [] {
     std::map<std::string, int> m;
     const auto& v = vocabulary();
-    for (std::size_t i = 0; i < v.size(); ++i) m.emplace(lower(v[i].text), static_cast<int>(i));
+    for (std::size_t i = 0; i < v.size(); ++i) m.emplace(to_lower_ascii(v[i].text), static_cast<int>(i));
     return m;
   }();
-  auto it = index.find(lower(word));
+  auto it = index.find(to_lower_ascii(word));
   return it == index.end() ? -1 : it->second;
 }
 

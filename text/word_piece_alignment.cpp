@@ -1,5 +1,7 @@
 #include "text/word_piece_alignment.h"
 
+#include "core/text_case.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -17,13 +19,6 @@ std::size_t frame_of(double seconds, double fps, bool round_up, std::size_t fram
   const double r = round_up ? std::ceil(f - 1e-9) : std::floor(f + 1e-9);
   if (!(r > 0)) return 0;
   return std::min(frames, static_cast<std::size_t>(r));
-}
-
-std::string trim(const std::string& s) {
-  std::size_t b = 0, e = s.size();
-  while (b < e && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
-  while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1]))) --e;
-  return s.substr(b, e - b);
 }
 
 }  // namespace
@@ -100,18 +95,18 @@ std::vector<std::int64_t> read_word_piece_word_index_csv(const std::string& path
   while (std::getline(in, line)) {
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (trim(line).empty()) continue;
+    if (trim_whitespace(line).empty()) continue;
     const auto fields = split_csv_line(line);
     if (col < 0) {
       for (std::size_t i = 0; i < fields.size(); ++i)
-        if (trim(fields[i]) == "word_index") col = static_cast<int>(i);
+        if (trim_whitespace(fields[i]) == "word_index") col = static_cast<int>(i);
       if (col < 0)
         throw InputError(path, "line " + std::to_string(line_no) +
                                    ": the header must name a column word_index (one row per word piece)");
       continue;
     }
     const auto c = static_cast<std::size_t>(col);
-    const std::string v = c < fields.size() ? trim(fields[c]) : "";
+    const std::string v = c < fields.size() ? trim_whitespace(fields[c]) : "";
     std::size_t used = 0;
     long long value = -1;
     try {
