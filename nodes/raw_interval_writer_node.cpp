@@ -1,11 +1,45 @@
 #include "nodes/raw_interval_writer_node.h"
 
+#include <algorithm>
 #include <exception>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 #include "storage/pats_h5.h"
 
 namespace zsm {
+
+namespace {
+
+bool same_bytes(const std::string& a, const std::string& b) {
+  std::error_code ea, eb;
+  const auto size_a = std::filesystem::file_size(a, ea), size_b = std::filesystem::file_size(b, eb);
+  if (ea || eb || size_a != size_b) return false;
+  std::ifstream fa(a, std::ios::binary), fb(b, std::ios::binary);
+  return fa && fb &&
+         std::equal(std::istreambuf_iterator<char>(fa), std::istreambuf_iterator<char>(),
+                    std::istreambuf_iterator<char>(fb), std::istreambuf_iterator<char>());
+}
+
+// The file is written reproducibly, so a rerun on an unchanged video produces the same bytes: keep
+// the existing file then (and its mtime), or the PATS ingest that follows would see a changed
+// file and re-catalogue every interval instead of skipping it as unchanged.
+void write_unless_identical(const std::string& path, const PatsInterval& interval) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) {
+    write_pats_interval(path, interval);
+    return;
+  }
+  const std::string fresh = path + ".new";
+  write_pats_interval(fresh, interval);
+  if (same_bytes(fresh, path))
+    std::filesystem::remove(fresh);
+  else
+    std::filesystem::rename(fresh, path);
+}
+
+}  // namespace
 
 std::string raw_interval_h5_path(const std::string& pats_out, const std::string& speaker,
                                  const std::string& interval_id) {
@@ -23,12 +57,13 @@ RawVideoOutcome RawIntervalWriterNode::operator()(RawAssembledInterval assembled
   }
   try {
     std::filesystem::create_directories(std::filesystem::path(path).parent_path());
-    write_pats_interval(path, *assembled.interval);
+    write_unless_identical(path, *assembled.interval);
     o.h5_path = path;
   } catch (const std::exception& e) {
     o.ok = false;
     o.reason = std::string("write: ") + e.what();
     std::filesystem::remove(path, ec);
+    std::filesystem::remove(path + ".new", ec);
   }
   return o;
 }

@@ -1,6 +1,7 @@
 #pragma once
 // Flow-graph node "raw_interval_writer": RawAssembledInterval -> RawVideoOutcome. Writes
-// <pats_out>/processed/<speaker>/<interval_id>.h5 (storage/pats_h5: temporary file, then rename).
+// <pats_out>/processed/<speaker>/<interval_id>.h5 (storage/pats_h5: temporary file, then rename);
+// an existing file with the same bytes is kept as it is (mtime too), so a rerun finds it unchanged.
 // A failed video leaves no file: a stale one from an earlier run is removed, so the PATS listing
 // never finds a file without a CSV row. Runs serially (HDF5). Never throws.
 #include <string>
