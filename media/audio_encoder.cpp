@@ -18,20 +18,6 @@ namespace zsm {
 namespace media {
 namespace {
 
-// An output muxer: closes its file and frees the context (avformat_close_input is for inputs).
-struct OutputContextDeleter {
-  void operator()(AVFormatContext* p) const {
-    if (!p) return;
-    if (p->pb && !(p->oformat->flags & AVFMT_NOFILE)) avio_closep(&p->pb);
-    avformat_free_context(p);
-  }
-};
-using OutputContextPtr = std::unique_ptr<AVFormatContext, OutputContextDeleter>;
-
-void check(int ret, const std::string& path, const std::string& what) {
-  if (ret < 0) throw Error(path + ": " + what + ": " + av_error_text(ret));
-}
-
 AVSampleFormat pick_sample_format(const AVCodec* codec) {
   if (!codec->sample_fmts) return AV_SAMPLE_FMT_FLTP;
   for (const AVSampleFormat* f = codec->sample_fmts; *f != AV_SAMPLE_FMT_NONE; ++f)
@@ -56,15 +42,15 @@ struct AudioStreamEncoder::Impl {
     while (true) {
       const int ret = avcodec_receive_packet(codec.get(), packet.get());
       if (ret == AVERROR(EAGAIN) || ret == AVERROR_EOF) return;
-      check(ret, path, "audio encoding failed");
+      check_av(ret, path, "audio encoding failed");
       av_packet_rescale_ts(packet.get(), codec->time_base, stream->time_base);
       packet->stream_index = stream->index;
-      check(av_interleaved_write_frame(muxer, packet.get()), path, "writing an audio packet failed");
+      check_av(av_interleaved_write_frame(muxer, packet.get()), path, "writing an audio packet failed");
     }
   }
 
   void encode_frame(std::size_t count) {
-    check(av_frame_make_writable(frame.get()), path, "audio frame not writable");
+    check_av(av_frame_make_writable(frame.get()), path, "audio frame not writable");
     frame->nb_samples = static_cast<int>(count);
     const auto fmt = static_cast<AVSampleFormat>(frame->format);
     for (std::size_t i = 0; i < count; ++i) {
@@ -87,7 +73,7 @@ struct AudioStreamEncoder::Impl {
     queue.erase(queue.begin(), queue.begin() + static_cast<std::ptrdiff_t>(count));
     frame->pts = next_pts;
     next_pts += static_cast<std::int64_t>(count);
-    check(avcodec_send_frame(codec.get(), frame.get()), path, "audio encoding failed");
+    check_av(avcodec_send_frame(codec.get(), frame.get()), path, "audio encoding failed");
     write_packets();
   }
 };
@@ -111,16 +97,16 @@ AudioStreamEncoder::AudioStreamEncoder(AVFormatContext* muxer, const std::string
   m.codec->bit_rate = bitrate;
   m.codec->time_base = AVRational{1, sample_rate};
   if (muxer->oformat->flags & AVFMT_GLOBALHEADER) m.codec->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
-  check(avcodec_open2(m.codec.get(), codec, nullptr), m.path, "cannot open the " + encoder + " encoder");
-  check(avcodec_parameters_from_context(m.stream->codecpar, m.codec.get()), m.path, "audio stream parameters");
+  check_av(avcodec_open2(m.codec.get(), codec, nullptr), m.path, "cannot open the " + encoder + " encoder");
+  check_av(avcodec_parameters_from_context(m.stream->codecpar, m.codec.get()), m.path, "audio stream parameters");
   m.stream->time_base = m.codec->time_base;
   m.frame_size = m.codec->frame_size > 0 ? m.codec->frame_size : 1024;
   m.frame = make_frame();
   m.frame->format = m.codec->sample_fmt;
   m.frame->sample_rate = sample_rate;
-  check(av_channel_layout_copy(&m.frame->ch_layout, &m.codec->ch_layout), m.path, "audio channel layout");
+  check_av(av_channel_layout_copy(&m.frame->ch_layout, &m.codec->ch_layout), m.path, "audio channel layout");
   m.frame->nb_samples = m.frame_size;
-  check(av_frame_get_buffer(m.frame.get(), 0), m.path, "audio frame buffer");
+  check_av(av_frame_get_buffer(m.frame.get(), 0), m.path, "audio frame buffer");
   m.packet = make_packet();
 }
 
@@ -154,7 +140,7 @@ void AudioStreamEncoder::finish() {
     if (!variable) m.queue.resize(fs, 0.0f);
     m.encode_frame(variable ? n : fs);
   }
-  check(avcodec_send_frame(m.codec.get(), nullptr), m.path, "flushing the audio encoder failed");
+  check_av(avcodec_send_frame(m.codec.get(), nullptr), m.path, "flushing the audio encoder failed");
   m.write_packets();
 }
 
@@ -174,16 +160,16 @@ void write_audio_file(const std::string& path, const std::vector<float>& samples
   const std::string tmp = path + ".tmp";
   {
     AVFormatContext* raw = nullptr;
-    media::check(avformat_alloc_output_context2(&raw, nullptr, format.c_str(), tmp.c_str()), path, "cannot create the muxer");
-    media::OutputContextPtr muxer(raw);
+    media::check_av(avformat_alloc_output_context2(&raw, nullptr, format.c_str(), tmp.c_str()), path, "cannot create the muxer");
+    media::OutputFormatContextPtr muxer(raw);
     media::AudioStreamEncoder audio(muxer.get(), encoder, sample_rate, bitrate, path);
     // Reproducible output: no encoder version or creation time in the file.
     muxer->flags |= AVFMT_FLAG_BITEXACT;
-    media::check(avio_open(&muxer->pb, tmp.c_str(), AVIO_FLAG_WRITE), path, "cannot open for writing");
-    media::check(avformat_write_header(muxer.get(), nullptr), path, "cannot write the header");
+    media::check_av(avio_open(&muxer->pb, tmp.c_str(), AVIO_FLAG_WRITE), path, "cannot open for writing");
+    media::check_av(avformat_write_header(muxer.get(), nullptr), path, "cannot write the header");
     audio.push(samples.data(), samples.size());
     audio.finish();
-    media::check(av_write_trailer(muxer.get()), path, "cannot write the trailer");
+    media::check_av(av_write_trailer(muxer.get()), path, "cannot write the trailer");
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);

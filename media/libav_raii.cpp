@@ -1,5 +1,7 @@
 #include "media/libav_raii.h"
 
+#include "core/error.h"
+
 #include <array>
 #include <new>
 
@@ -21,6 +23,10 @@ std::string av_error_text(int errnum) {
   std::array<char, AV_ERROR_MAX_STRING_SIZE> buf{};
   if (av_strerror(errnum, buf.data(), buf.size()) < 0) return "libav error " + std::to_string(errnum);
   return std::string(buf.data());
+}
+
+void check_av(int ret, const std::string& path, const std::string& what) {
+  if (ret < 0) throw Error(path + ": " + what + ": " + av_error_text(ret));
 }
 
 }  // namespace zsm::media

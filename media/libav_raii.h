@@ -35,7 +35,17 @@ struct SwsContextDeleter {
   void operator()(SwsContext* p) const { sws_freeContext(p); }
 };
 
+// An output muxer: closes its file and frees the context (avformat_close_input is for inputs).
+struct OutputFormatContextDeleter {
+  void operator()(AVFormatContext* p) const {
+    if (!p) return;
+    if (p->pb && !(p->oformat->flags & AVFMT_NOFILE)) avio_closep(&p->pb);
+    avformat_free_context(p);
+  }
+};
+
 using FormatContextPtr = std::unique_ptr<AVFormatContext, FormatContextDeleter>;
+using OutputFormatContextPtr = std::unique_ptr<AVFormatContext, OutputFormatContextDeleter>;
 using CodecContextPtr = std::unique_ptr<AVCodecContext, CodecContextDeleter>;
 using FramePtr = std::unique_ptr<AVFrame, FrameDeleter>;
 using PacketPtr = std::unique_ptr<AVPacket, PacketDeleter>;
@@ -48,5 +58,8 @@ PacketPtr make_packet();
 
 // The text av_strerror gives for a negative AVERROR code, e.g. "Invalid data found when processing input".
 std::string av_error_text(int errnum);
+
+// Encoders' error check: a negative AVERROR becomes zsm::Error "<path>: <what>: <libav's text>".
+void check_av(int ret, const std::string& path, const std::string& what);
 
 }  // namespace zsm::media

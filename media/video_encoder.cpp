@@ -12,27 +12,11 @@ extern "C" {
 }
 
 namespace zsm {
-namespace {
-
-struct OutputContextDeleter {
-  void operator()(AVFormatContext* p) const {
-    if (!p) return;
-    if (p->pb && !(p->oformat->flags & AVFMT_NOFILE)) avio_closep(&p->pb);
-    avformat_free_context(p);
-  }
-};
-using OutputContextPtr = std::unique_ptr<AVFormatContext, OutputContextDeleter>;
-
-void check(int ret, const std::string& path, const std::string& what) {
-  if (ret < 0) throw Error(path + ": " + what + ": " + media::av_error_text(ret));
-}
-
-}  // namespace
 
 struct Mp4Writer::Impl {
   std::string path, tmp;
   Mp4Settings settings;
-  OutputContextPtr muxer;
+  media::OutputFormatContextPtr muxer;
   AVStream* video_stream = nullptr;
   media::CodecContextPtr video;
   media::SwsContextPtr sws;
@@ -46,11 +30,11 @@ struct Mp4Writer::Impl {
     while (true) {
       const int ret = avcodec_receive_packet(video.get(), packet.get());
       if (ret == AVERROR(EAGAIN) || ret == AVERROR_EOF) return;
-      check(ret, path, "video encoding failed");
+      media::check_av(ret, path, "video encoding failed");
       if (packet->duration <= 0) packet->duration = 1;  // one frame, so the last frame has a length too
       av_packet_rescale_ts(packet.get(), video->time_base, video_stream->time_base);
       packet->stream_index = video_stream->index;
-      check(av_interleaved_write_frame(muxer.get(), packet.get()), path, "writing a video packet failed");
+      media::check_av(av_interleaved_write_frame(muxer.get(), packet.get()), path, "writing a video packet failed");
     }
   }
 };
@@ -66,7 +50,7 @@ Mp4Writer::Mp4Writer(const std::string& path, const Mp4Settings& settings) : imp
     throw Error(path + ": video size must be positive and even, got " + std::to_string(settings.width) + "x" +
                 std::to_string(settings.height));
   AVFormatContext* raw = nullptr;
-  check(avformat_alloc_output_context2(&raw, nullptr, "mp4", m.tmp.c_str()), path, "cannot create the mp4 muxer");
+  media::check_av(avformat_alloc_output_context2(&raw, nullptr, "mp4", m.tmp.c_str()), path, "cannot create the mp4 muxer");
   m.muxer.reset(raw);
   m.muxer->flags |= AVFMT_FLAG_BITEXACT;
 
@@ -86,8 +70,8 @@ Mp4Writer::Mp4Writer(const std::string& path, const Mp4Settings& settings) : imp
   if (m.muxer->oformat->flags & AVFMT_GLOBALHEADER) m.video->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
   av_opt_set(m.video->priv_data, "preset", settings.preset.c_str(), 0);
   av_opt_set(m.video->priv_data, "crf", std::to_string(settings.crf).c_str(), 0);
-  check(avcodec_open2(m.video.get(), codec, nullptr), path, "cannot open the H.264 encoder");
-  check(avcodec_parameters_from_context(m.video_stream->codecpar, m.video.get()), path, "video stream parameters");
+  media::check_av(avcodec_open2(m.video.get(), codec, nullptr), path, "cannot open the H.264 encoder");
+  media::check_av(avcodec_parameters_from_context(m.video_stream->codecpar, m.video.get()), path, "video stream parameters");
   m.video_stream->time_base = m.video->time_base;
   m.video_stream->avg_frame_rate = m.video->framerate;
 
@@ -101,11 +85,11 @@ Mp4Writer::Mp4Writer(const std::string& path, const Mp4Settings& settings) : imp
   m.frame->format = AV_PIX_FMT_YUV420P;
   m.frame->width = settings.width;
   m.frame->height = settings.height;
-  check(av_frame_get_buffer(m.frame.get(), 0), path, "video frame buffer");
+  media::check_av(av_frame_get_buffer(m.frame.get(), 0), path, "video frame buffer");
   m.packet = media::make_packet();
 
-  check(avio_open(&m.muxer->pb, m.tmp.c_str(), AVIO_FLAG_WRITE), path, "cannot open for writing");
-  check(avformat_write_header(m.muxer.get(), nullptr), path, "cannot write the mp4 header");
+  media::check_av(avio_open(&m.muxer->pb, m.tmp.c_str(), AVIO_FLAG_WRITE), path, "cannot open for writing");
+  media::check_av(avformat_write_header(m.muxer.get(), nullptr), path, "cannot write the mp4 header");
 }
 
 Mp4Writer::~Mp4Writer() {
@@ -127,12 +111,12 @@ void Mp4Writer::add_frame(const cv::Mat& bgr) {
   if (bgr.type() != CV_8UC3 || bgr.cols != m.settings.width || bgr.rows != m.settings.height)
     throw Error(m.path + ": video frame must be " + std::to_string(m.settings.width) + "x" +
                 std::to_string(m.settings.height) + " BGR");
-  check(av_frame_make_writable(m.frame.get()), m.path, "video frame not writable");
+  media::check_av(av_frame_make_writable(m.frame.get()), m.path, "video frame not writable");
   const uint8_t* src[1] = {bgr.data};
   const int stride[1] = {static_cast<int>(bgr.step[0])};
   sws_scale(m.sws.get(), src, stride, 0, bgr.rows, m.frame->data, m.frame->linesize);
   m.frame->pts = m.next_pts++;
-  check(avcodec_send_frame(m.video.get(), m.frame.get()), m.path, "video encoding failed");
+  media::check_av(avcodec_send_frame(m.video.get(), m.frame.get()), m.path, "video encoding failed");
   m.write_packets();
   if (m.audio) m.audio->encode_until(static_cast<double>(m.next_pts) / m.settings.fps);
 }
@@ -140,10 +124,10 @@ void Mp4Writer::add_frame(const cv::Mat& bgr) {
 void Mp4Writer::finish() {
   Impl& m = *impl_;
   if (m.finished) return;
-  check(avcodec_send_frame(m.video.get(), nullptr), m.path, "flushing the video encoder failed");
+  media::check_av(avcodec_send_frame(m.video.get(), nullptr), m.path, "flushing the video encoder failed");
   m.write_packets();
   if (m.audio) m.audio->finish();
-  check(av_write_trailer(m.muxer.get()), m.path, "cannot write the mp4 trailer");
+  media::check_av(av_write_trailer(m.muxer.get()), m.path, "cannot write the mp4 trailer");
   m.muxer.reset();
   std::error_code ec;
   std::filesystem::rename(m.tmp, m.path, ec);
