@@ -105,8 +105,10 @@ void add_ingest_command(CLI::App& app, int& exit_status) {
       "ingest",
       "Catalog a PATS-layout folder: validate every processed/<speaker>/<id>.h5 against "
       "cmu_intervals_df.csv, cut 64-frame segments, write speakers, intervals, segments and failures "
-      "to an SQLite catalog. Reruns skip unchanged files. Exit 0: all ok, 1: some intervals failed, 2: usage.");
-  cmd->add_option("root", args->options.root, "PATS folder (holds cmu_intervals_df.csv and processed/)")
+      "to an SQLite catalog. A raw speaker folder (videos + OpenPose JSON, see --pats-out) is first "
+      "converted to a PATS folder. Reruns skip unchanged files. Exit 0: all ok, 1: some intervals failed, 2: usage.");
+  cmd->add_option("root", args->options.root,
+                  "PATS folder (holds cmu_intervals_df.csv and processed/) or raw speaker folder (<speaker>/<video>)")
       ->required()
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--db", args->options.db_path, "Catalog database to create or update (SQLite)")->required();
