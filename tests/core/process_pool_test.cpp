@@ -1,0 +1,122 @@
+#include "core/process_pool.h"
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "core/error.h"
+
+namespace zsm {
+namespace {
+
+ProcessPool::Options fake_workers(std::size_t n, std::vector<std::string> args = {}) {
+  ProcessPool::Options o;
+  o.program = ZSM_FAKE_WORKER;
+  o.args = std::move(args);
+  o.workers = n;
+  o.hello = "fake hello";
+  o.start_timeout = std::chrono::milliseconds(10'000);
+  return o;
+}
+
+// Built with += rather than literal + string: GCC 12 reports a false -Wrestrict on the latter.
+std::string joined(const char* head, const std::string& tail) {
+  std::string s = head;
+  s += tail;
+  return s;
+}
+std::string request_name(int i) { return joined("r", std::to_string(i)); }
+std::string echo(const std::string& request) { return joined("echo:", request); }
+
+// Submits every request, waits for all replies; reply (or "error: ...") per request.
+std::map<std::string, std::string> run_all(ProcessPool& pool, const std::vector<std::string>& requests) {
+  std::mutex m;
+  std::map<std::string, std::string> replies;
+  for (const auto& r : requests)
+    pool.submit(r, [&, r](ProcessPool::Reply reply) {
+      std::lock_guard lock(m);
+      replies[r] = reply.ok ? reply.payload : joined("error: ", reply.error);
+    });
+  pool.drain();
+  return replies;
+}
+
+TEST(ProcessPool, EveryRequestGetsItsOwnReply) {
+  ProcessPool pool(fake_workers(3));
+  pool.wait_until_ready();
+  std::vector<std::string> requests;
+  for (int i = 0; i < 200; ++i) requests.push_back(request_name(i));
+  const auto replies = run_all(pool, requests);
+  ASSERT_EQ(replies.size(), requests.size());
+  for (const auto& r : requests) EXPECT_EQ(replies.at(r), echo(r));
+  EXPECT_EQ(pool.replacements(), 0u);
+}
+
+TEST(ProcessPool, AWorkerThatCrashesFailsOnlyItsRequestAndIsReplaced) {
+  ProcessPool pool(fake_workers(2));
+  pool.wait_until_ready();
+  std::vector<std::string> requests{"crash", "exit"};
+  for (int i = 0; i < 50; ++i) requests.push_back(request_name(i));
+  const auto replies = run_all(pool, requests);
+  EXPECT_NE(replies.at("crash").find("killed by signal 11"), std::string::npos) << replies.at("crash");
+  EXPECT_NE(replies.at("crash").find("ended before answering"), std::string::npos) << replies.at("crash");
+  EXPECT_NE(replies.at("exit").find("exited with status 3"), std::string::npos) << replies.at("exit");
+  for (int i = 0; i < 50; ++i) EXPECT_EQ(replies.at(request_name(i)), echo(request_name(i)));
+  EXPECT_EQ(pool.replacements(), 2u);
+}
+
+TEST(ProcessPool, AWorkerThatHangsIsStoppedAfterTheTimeout) {
+  auto options = fake_workers(1);
+  options.reply_timeout = std::chrono::milliseconds(300);
+  ProcessPool pool(options);
+  pool.wait_until_ready();
+  const auto replies = run_all(pool, {"hang", "after"});
+  EXPECT_NE(replies.at("hang").find("gave no answer within 0.3 s"), std::string::npos) << replies.at("hang");
+  EXPECT_EQ(replies.at("after"), "echo:after");  // sent again, to the replacement
+}
+
+TEST(ProcessPool, ABrokenAnswerOrAnAnswerToNothingReplacesTheWorker) {
+  ProcessPool pool(fake_workers(1));
+  pool.wait_until_ready();
+  const auto garbage = run_all(pool, {"garbage"});
+  EXPECT_NE(garbage.at("garbage").find("not our protocol"), std::string::npos) << garbage.at("garbage");
+  const auto twice = run_all(pool, {"twice"});
+  EXPECT_EQ(twice.at("twice"), "echo:twice");
+  const auto later = run_all(pool, {"later"});  // the extra answer was not taken for this one
+  EXPECT_EQ(later.at("later"), "echo:later");
+  EXPECT_EQ(pool.replacements(), 2u);
+}
+
+TEST(ProcessPool, AProgramThatIsNotAWorkerIsRefusedAtStart) {
+  for (const auto& args : std::vector<std::vector<std::string>>{{"--no-hello"}, {"other hello"}}) {
+    ProcessPool pool(fake_workers(2, args));
+    try {
+      pool.wait_until_ready();
+      FAIL() << "a worker without the expected hello was accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("is not a worker"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(ZSM_FAKE_WORKER), std::string::npos) << e.what();
+    }
+  }
+  auto missing = fake_workers(1);
+  missing.program = "/nonexistent/worker";
+  EXPECT_THROW(ProcessPool pool(missing), Error);
+}
+
+TEST(ProcessPool, RequestsQueuedBeforeAFailedStartAreAnsweredWithAnError) {
+  ProcessPool pool(fake_workers(1, {"--no-hello"}));
+  bool answered = false;
+  pool.submit("early", [&](ProcessPool::Reply reply) {
+    answered = true;
+    EXPECT_FALSE(reply.ok);
+  });
+  EXPECT_THROW(pool.wait_until_ready(), Error);
+  pool.drain();
+  EXPECT_TRUE(answered);
+}
+
+}  // namespace
+}  // namespace zsm

@@ -1,0 +1,39 @@
+// A worker for the process-pool tests: says hello (argv[1], or "fake hello"), then answers each
+// request frame "x" with "echo:x", except that "crash" raises SIGSEGV, "hang" waits forever, "exit"
+// exits with status 3, "garbage" answers with a frame header announcing 1 GB, "twice" answers
+// twice. With argv[1] == "--no-hello" it exits at once.
+#include <signal.h>
+#include <sys/resource.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <string>
+
+#include "core/message_frames.h"
+
+int main(int argc, char** argv) {
+  const rlimit no_core{0, 0};
+  setrlimit(RLIMIT_CORE, &no_core);  // the crashes are on purpose: no core files
+  if (argc > 1 && std::strcmp(argv[1], "--no-hello") == 0) return 4;
+  if (!zsm::write_frame(STDOUT_FILENO, argc > 1 ? argv[1] : "fake hello")) return 1;
+  zsm::FrameReader requests(STDIN_FILENO);
+  std::string request;
+  while (requests.next(request) == zsm::FrameRead::kFrame) {
+    if (request == "crash") raise(SIGSEGV);
+    if (request == "hang") pause();
+    if (request == "exit") _exit(3);
+    if (request == "garbage") {
+      const char header[4] = {0, 0, 0, 0x40};
+      (void)!write(STDOUT_FILENO, header, sizeof header);
+      continue;
+    }
+    if (request == "twice") {  // both answers in one write, so they arrive together
+      const std::string one("\x0a\0\0\0echo:twice", 14);
+      const std::string both = one + one;
+      (void)!write(STDOUT_FILENO, both.data(), both.size());
+      continue;
+    }
+    if (!zsm::write_frame(STDOUT_FILENO, "echo:" + request)) return 1;
+  }
+  return 0;
+}
