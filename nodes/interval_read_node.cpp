@@ -67,16 +67,9 @@ bool same_stamp(const CatalogFileStamp& s, const PatsWorkItem& item, std::uint64
 }  // namespace
 
 IntervalOutcome IntervalReadNode::operator()(const PatsWorkItem& item) const {
-  IntervalOutcome out;
-  out.interval.interval_id = item.interval_id;
-  out.interval.speaker = item.speaker;
-  out.interval.split = item.split;
-  out.interval.path = item.path;
-  out.interval.start_time = item.start_time;
-  out.interval.end_time = item.end_time;
+  IntervalOutcome out = outcome_for(item);
   const auto fail = [&](const std::string& reason) {
-    out.kind = IntervalOutcome::Kind::kFailed;
-    out.failure = {item.interval_id, item.speaker, item.path, reason};
+    mark_failed(out, item, reason);
     return out;
   };
   try {

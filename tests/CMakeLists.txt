@@ -7,16 +7,21 @@ add_library(zsm_test_support STATIC ${_support_srcs})
 target_include_directories(zsm_test_support PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(zsm_test_support PRIVATE ${ZSM_WARNINGS})
 target_link_libraries(zsm_test_support PUBLIC zsm_storage zsm_core zsm_hdf5 GTest::gtest)
-# Worker programs that misbehave on purpose, for the process-pool tests (tests/programs).
+# Worker programs that misbehave on purpose, for the process-pool and ingest tests (tests/programs).
 add_executable(zsm_fake_worker programs/fake_worker_main.cpp)
 target_compile_options(zsm_fake_worker PRIVATE ${ZSM_WARNINGS})
 target_link_libraries(zsm_fake_worker PRIVATE zsm_core)
+add_executable(zsm_crashing_ingest_worker programs/crashing_ingest_worker_main.cpp)
+target_compile_options(zsm_crashing_ingest_worker PRIVATE ${ZSM_WARNINGS})
+target_link_libraries(zsm_crashing_ingest_worker PRIVATE zsm_nodes zsm_storage zsm_core)
+target_link_options(zsm_crashing_ingest_worker PRIVATE LINKER:--as-needed)
 
 target_compile_definitions(zsm_test_support PUBLIC
   ZSM_FIXTURES_DIR="${ZSM_FIXTURES_DIR}"
   ZSM_BINARY="$<TARGET_FILE:zsm-pipeline>"
-  ZSM_FAKE_WORKER="$<TARGET_FILE:zsm_fake_worker>")
-add_dependencies(zsm_test_support zsm_fake_worker)
+  ZSM_FAKE_WORKER="$<TARGET_FILE:zsm_fake_worker>"
+  ZSM_CRASHING_INGEST_WORKER="$<TARGET_FILE:zsm_crashing_ingest_worker>")
+add_dependencies(zsm_test_support zsm_fake_worker zsm_crashing_ingest_worker)
 
 # zsm_add_test_suite(AREA LIBS...): one executable per area, from tests/AREA/*_test.cpp.
 function(zsm_add_test_suite area)

@@ -1,0 +1,29 @@
+// zsm-ingest-worker: the process `zsm-pipeline ingest` starts, one per job, to read and validate
+// PATS interval files (nodes/interval_read_service). Not for direct use: it speaks a binary
+// protocol on its standard input and output, which are a socket to the ingest that started it.
+// Each worker has its own HDF5 library instance and so its own HDF5 lock.
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "nodes/interval_read_service.h"
+
+int main(int argc, char** argv) {
+  if (argc > 1 && (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0)) {
+    std::printf(
+        "zsm-ingest-worker: reads and validates PATS interval files for `zsm-pipeline ingest`, which\n"
+        "starts one per job and talks to it over standard input and output. Not meant to be run by hand.\n");
+    return 0;
+  }
+  if (::isatty(STDIN_FILENO)) {
+    std::fprintf(stderr, "zsm-ingest-worker: started by `zsm-pipeline ingest`, not by hand (see --help)\n");
+    return 2;
+  }
+  const int status = zsm::serve_interval_reads(STDIN_FILENO, STDOUT_FILENO);
+  // Straight out: nothing is buffered (replies go out as whole frames, logs unbuffered on stderr)
+  // and the HDF5 files were read-only images, so the library's clean-up at exit (and every static
+  // destructor) would only delay ingest, which waits for its workers to end.
+  std::_Exit(status);
+}
