@@ -278,8 +278,10 @@ H5::H5File open_image(const std::string& path, const void* data, std::size_t siz
                                           &image_not_owned, &udata_same, &udata_not_owned, const_cast<void*>(data)};
     if (H5Pset_fapl_core(fapl, 1 << 16, false) >= 0 && H5Pset_file_image_callbacks(fapl, &callbacks) >= 0 &&
         H5Pset_file_image(fapl, const_cast<void*>(data), size) >= 0) {
-      // The name only identifies the in-memory file; no file is opened.
-      const std::string name = "zsm-image:" + path;
+      // The name only identifies the in-memory file. The core driver still tries to open a file of
+      // that name (there is none, which it accepts): an absolute name at least spares the getcwd()
+      // it makes for a relative one (system calls are dear on a VM).
+      const std::string name = "/zsm-image:" + path;
       fid = H5Fopen(name.c_str(), H5F_ACC_RDONLY, fapl);
     }
   }
