@@ -1,10 +1,12 @@
 // Ingest throughput: generates a PATS-layout corpus (default 1000 intervals of 160 frames, the
 // PATS mean of 10.7 s, every key at PATS shapes), ingests it with jobs 1 and jobs 2 (fresh catalog
-// each time, the same code path as `zsm-pipeline ingest --jobs N`), and prints intervals per second
-// and the speed-up. Then a serial breakdown of where one interval's time goes (the old path: HDF5
+// each time, the same code path as `zsm-pipeline ingest --jobs N`), reading in worker processes
+// (what ingest does) and, for comparison, in threads of this process, and prints intervals per
+// second and the speed-up. Then a serial breakdown of where one interval's time goes (the old path: HDF5
 // copies every dataset out, then validation; and ingest's path: probe_pats_image checks in place).
 //
 //   ingest_bench [--intervals N] [--frames T] [--repeats R] [--jobs-max J] [--dir PATH] [--keep]
+//                [--workers-only]
 #include <sys/resource.h>
 
 #include <chrono>
@@ -17,6 +19,7 @@
 #include <random>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "core/content_hash.h"
@@ -35,9 +38,11 @@ namespace {
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
-double cpu_seconds() {
+// CPU time of this process (RUSAGE_SELF) or of its reaped children (RUSAGE_CHILDREN: the ingest
+// worker processes, reaped at the end of each run).
+double cpu_seconds(int who = RUSAGE_SELF) {
   rusage u{};
-  getrusage(RUSAGE_SELF, &u);
+  getrusage(who, &u);
   return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
@@ -117,6 +122,26 @@ double free_core_check() {
   return one / seconds_since(t);
 }
 
+// The same for memory traffic: copying 64 MB buffers on 2 threads against 1. Reading files is
+// mostly moving bytes (the kernel's copy, the hash, the finiteness scan), so this bounds what
+// parallel reading can gain on this machine at this moment.
+double memory_bandwidth_check() {
+  constexpr std::size_t kBytes = 64u << 20;
+  std::vector<char> a(kBytes, 1), b(kBytes, 2), c(kBytes, 3), d(kBytes, 4);
+  const auto copy = [](std::vector<char>& to, const std::vector<char>& from) {
+    for (int k = 0; k < 4; ++k) std::memcpy(to.data(), from.data(), from.size());
+  };
+  auto t = Clock::now();
+  copy(b, a);
+  copy(d, c);
+  const double one = seconds_since(t);
+  t = Clock::now();
+  std::thread x([&] { copy(b, a); }), y([&] { copy(d, c); });
+  x.join();
+  y.join();
+  return one / seconds_since(t);
+}
+
 std::size_t arg(int argc, char** argv, const char* name, std::size_t fallback) {
   for (int i = 1; i + 1 < argc; ++i)
     if (std::strcmp(argv[i], name) == 0) return static_cast<std::size_t>(std::strtoull(argv[i + 1], nullptr, 10));
@@ -128,8 +153,10 @@ std::size_t arg(int argc, char** argv, const char* name, std::size_t fallback) {
 int main(int argc, char** argv) {
   const std::size_t n = arg(argc, argv, "--intervals", 1000);
   const std::size_t frames = arg(argc, argv, "--frames", 160);
-  const std::size_t repeats = arg(argc, argv, "--repeats", 3);
+  const std::size_t repeats = arg(argc, argv, "--repeats", 5);
   const std::size_t jobs_max = arg(argc, argv, "--jobs-max", 2);
+  bool only_workers = false;  // --workers-only: skip the in-process comparison and the breakdown
+  for (int i = 1; i < argc; ++i) only_workers |= std::strcmp(argv[i], "--workers-only") == 0;
   fs::path dir = fs::temp_directory_path() / ("zsm_ingest_bench_" + std::to_string(::getpid()));
   for (int i = 1; i + 1 < argc; ++i)
     if (std::strcmp(argv[i], "--dir") == 0) dir = argv[i + 1];
@@ -150,38 +177,59 @@ int main(int argc, char** argv) {
   for (const auto& e : fs::recursive_directory_iterator(root / "processed"))
     if (e.is_regular_file()) (void)zsm::hash_file(e.path().string());
 
-  std::printf("machine check: a compute loop on 2 threads runs %.2fx as fast as on 1 (2.0 = two free cores)\n",
-              free_core_check());
-  std::vector<double> best(jobs_max + 1, 1e30);
+  std::printf("machine check: a compute loop on 2 threads runs %.2fx as fast as on 1 (2.0 = two free cores); "
+              "memory copies %.2fx\n",
+              free_core_check(), memory_bandwidth_check());
+  // Each run: a fresh catalog, the same code as `zsm-pipeline ingest --jobs N`. Worker processes
+  // are what ingest uses; threads (reading in this process) are shown for comparison.
+  using ReadIn = zsm::IngestOptions::ReadIn;
+  const std::pair<ReadIn, const char*> modes[] = {{ReadIn::kWorkerProcesses, "worker processes"},
+                                                   {ReadIn::kThreads, "threads in-process"}};
+  std::vector<std::vector<double>> best(2, std::vector<double>(jobs_max + 1, 1e30));
   for (std::size_t r = 0; r < repeats; ++r) {
-    for (std::size_t jobs = 1; jobs <= jobs_max; ++jobs) {
-      zsm::IngestOptions o;
-      o.root = root.string();
-      o.db_path = (dir / ("bench_j" + std::to_string(jobs) + ".db")).string();
-      for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(o.db_path + suffix);
-      o.jobs = jobs;
-      o.progress = false;
-      const double load = load_average();
-      const double cpu0 = cpu_seconds();
-      const auto start = Clock::now();
-      const auto report = zsm::run_pats_ingest(o);
-      const double s = seconds_since(start);
-      const double cpu = cpu_seconds() - cpu0;
-      if (report.intervals_ok != n) {
-        std::fprintf(stderr, "ingest_bench: only %zu of %zu intervals ok\n", report.intervals_ok, n);
-        return 1;
+    for (std::size_t m = 0; m < 2; ++m) {
+      if (only_workers && m == 1) continue;
+      for (std::size_t jobs = 1; jobs <= jobs_max; ++jobs) {
+        zsm::IngestOptions o;
+        o.root = root.string();
+        o.db_path = (dir / ("bench_j" + std::to_string(jobs) + ".db")).string();
+        for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(o.db_path + suffix);
+        o.jobs = jobs;
+        o.progress = false;
+        o.read_in = modes[m].first;
+        const double load = load_average();
+        const double cpu0 = cpu_seconds(), child0 = cpu_seconds(RUSAGE_CHILDREN);
+        const auto start = Clock::now();
+        const auto report = zsm::run_pats_ingest(o);
+        const double s = seconds_since(start);
+        const double cpu = cpu_seconds() - cpu0, child = cpu_seconds(RUSAGE_CHILDREN) - child0;
+        if (report.intervals_ok != n) {
+          std::fprintf(stderr, "ingest_bench: only %zu of %zu intervals ok\n", report.intervals_ok, n);
+          return 1;
+        }
+        if (report.read_in_workers != (modes[m].first == ReadIn::kWorkerProcesses)) {
+          std::fprintf(stderr, "ingest_bench: asked for %s, but ingest read otherwise (see its warning)\n", modes[m].second);
+          return 1;
+        }
+        std::printf("run %zu, %s, jobs %zu: %.3f s, %.1f intervals/s, %zu segments; CPU: ingest %.2f s, workers "
+                    "%.2f s = %.2f cores busy (load average before: %.1f)\n",
+                    r + 1, modes[m].second, jobs, s, static_cast<double>(n) / s, report.segments, cpu, child,
+                    (cpu + child) / s, load);
+        best[m][jobs] = std::min(best[m][jobs], s);
       }
-      std::printf("run %zu jobs %zu: %.3f s, %.1f intervals/s, %zu segments; CPU %.2f s = %.2f cores busy "
-                  "(machine load average before: %.1f)\n",
-                  r + 1, jobs, s, static_cast<double>(n) / s, report.segments, cpu, cpu / s, load);
-      best[jobs] = std::min(best[jobs], s);
     }
   }
   std::printf("best of %zu runs:\n", repeats);
-  for (std::size_t jobs = 1; jobs <= jobs_max; ++jobs)
-    std::printf("  jobs %zu: %.1f intervals/s (%.1f MB/s), speed-up over jobs 1: %.2fx\n", jobs,
-                static_cast<double>(n) / best[jobs], static_cast<double>(bytes) / 1e6 / best[jobs], best[1] / best[jobs]);
+  for (std::size_t m = 0; m < (only_workers ? 1 : 2); ++m)
+    for (std::size_t jobs = 1; jobs <= jobs_max; ++jobs)
+      std::printf("  %s, jobs %zu: %.1f intervals/s (%.1f MB/s), speed-up over jobs 1: %.2fx\n", modes[m].second, jobs,
+                  static_cast<double>(n) / best[m][jobs], static_cast<double>(bytes) / 1e6 / best[m][jobs],
+                  best[m][1] / best[m][jobs]);
 
+  if (only_workers) {
+    fs::remove_all(dir);
+    return 0;
+  }
   // Where one interval's time goes (serial, the first 200 files).
   const std::size_t sample = std::min<std::size_t>(n, 200);
   double t_read = 0, t_hash = 0, t_h5 = 0, t_validate = 0, t_h5_path = 0, t_probe = 0, t_validate_facts = 0;
@@ -269,7 +317,8 @@ int main(int argc, char** argv) {
     std::printf("read_validate node alone on %zu thread(s): %.1f intervals/s (best of %zu)\n", threads,
                 static_cast<double>(listing.items.size()) / best_s, repeats);
   }
-  std::printf("machine check again: compute loop speed-up on 2 threads %.2fx\n", free_core_check());
+  std::printf("machine check again: compute loop speed-up on 2 threads %.2fx, memory copies %.2fx\n", free_core_check(),
+              memory_bandwidth_check());
   bool keep = false;
   for (int i = 1; i < argc; ++i) keep |= std::strcmp(argv[i], "--keep") == 0;
   if (!keep) fs::remove_all(dir);

@@ -1,4 +1,5 @@
-// zsm-pipeline ingest ROOT --db PATH [--jobs N] [--hop FRAMES] [--batch-size N] [--json]
+// zsm-pipeline ingest ROOT --db PATH [--jobs N] [--hop FRAMES] [--batch-size N] [--file-timeout S]
+//                      [--in-process] [--json]
 // Catalogs a PATS-layout folder (pipeline/ingest_graph.h). One summary line on stderr, the first
 // failures with file and reason; --json prints the report as one JSON object on stdout.
 #include <CLI/CLI.hpp>
@@ -25,6 +26,7 @@ struct IngestArgs {
   std::string pats_out;          // raw speaker folder only: where its PATS folder is written
   double max_gap_seconds = 0.5;  // raw speaker folder only: detection gaps filled up to this
   std::size_t show_failures = 20;
+  bool in_process = false;
 };
 
 nlohmann::json report_json(const IngestReport& r) {
@@ -41,6 +43,7 @@ nlohmann::json report_json(const IngestReport& r) {
           {"segments", r.segments},
           {"speakers", r.speakers},
           {"jobs", r.jobs},
+          {"read_in", r.read_in_workers ? "worker processes" : "this process"},
           {"seconds", r.seconds},
           {"failures", failures},
           {"notes", notes}};
@@ -49,6 +52,7 @@ nlohmann::json report_json(const IngestReport& r) {
 void run(const IngestArgs& args, int& exit_status) {
   const auto& root = args.options.root;
   IngestOptions options = args.options;
+  if (args.in_process) options.read_in = IngestOptions::ReadIn::kThreads;
   std::optional<RawIngestReport> raw;
   if (!std::filesystem::exists(std::filesystem::path(root) / kIntervalsCsvName)) {
     // A raw speaker folder (<root>/<speaker>/<video> + OpenPose JSON): write its PATS folder first.
@@ -106,15 +110,26 @@ void add_ingest_command(CLI::App& app, int& exit_status) {
       "Catalog a PATS-layout folder: validate every processed/<speaker>/<id>.h5 against "
       "cmu_intervals_df.csv, cut 64-frame segments, write speakers, intervals, segments and failures "
       "to an SQLite catalog. A raw speaker folder (videos + OpenPose JSON, see --pats-out) is first "
-      "converted to a PATS folder. Reruns skip unchanged files. Exit 0: all ok, 1: some intervals failed, 2: usage.");
+      "converted to a PATS folder. Reruns skip unchanged files. Files are read in zsm-ingest-worker processes "
+      "(one per job; $ZSM_INGEST_WORKER overrides where it is looked for). Exit 0: all ok, 1: some intervals "
+      "failed, 2: usage.");
   cmd->add_option("root", args->options.root,
                   "PATS folder (holds cmu_intervals_df.csv and processed/) or raw speaker folder (<speaker>/<video>)")
       ->required()
       ->check(CLI::ExistingDirectory);
   cmd->add_option("--db", args->options.db_path, "Catalog database to create or update (SQLite)")->required();
-  cmd->add_option("--jobs,-j", args->options.jobs, "Intervals read and validated in parallel (0 = all cores)")
+  cmd->add_option("--jobs,-j", args->options.jobs,
+                  "Intervals read and validated in parallel, each job a zsm-ingest-worker process (0 = all cores)")
       ->default_val(0)
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--file-timeout", args->options.worker_timeout_seconds,
+                  "Seconds a worker may take over one file; past it the worker is stopped and the file recorded "
+                  "as failed (a hung read on a damaged file or a stalled network share)")
+      ->default_val(600)
+      ->check(CLI::PositiveNumber);
+  cmd->add_flag("--in-process", args->in_process,
+                "Read the files in threads of this process instead of worker processes (for a debugger; HDF5's "
+                "one global lock then keeps --jobs from speeding it up, and a crash on a file ends the run)");
   cmd->add_option("--hop", args->options.hop, "Frames between the starts of consecutive 64-frame segments")
       ->default_val(kDefaultSegmentHop)
       ->check(CLI::PositiveNumber);

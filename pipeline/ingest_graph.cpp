@@ -4,16 +4,79 @@
 #include <oneapi/tbb/global_control.h>
 #include <oneapi/tbb/info.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
+#include <vector>
 
 #include "core/error.h"
 #include "core/log.h"
+#include "core/process_pool.h"
+#include "nodes/interval_read_messages.h"
 #include "nodes/interval_read_node.h"
+#include "pipeline/ingest_worker_program.h"
 #include "storage/pats_corpus_listing.h"
 
 namespace zsm {
+namespace {
+
+void warn_reading_in_process(const std::string& why) {
+  log_warn("ingest: " + why +
+           "; reading the files in this process instead (same catalog, but HDF5's one lock keeps --jobs from "
+           "speeding it up)");
+}
+
+// `jobs` zsm-ingest-worker processes, started (call ready_or_null before use), or null with a
+// warning saying why they cannot be: ingest then reads in this process, with the same results.
+std::unique_ptr<ProcessPool> start_read_workers(const IngestOptions& options, std::size_t jobs) {
+  if (options.read_in != IngestOptions::ReadIn::kWorkerProcesses) return nullptr;
+  try {
+    ProcessPool::Options p;
+    p.program = options.worker_program.empty() ? locate_ingest_worker() : options.worker_program;
+    p.workers = jobs;
+    p.hello = kIntervalReadHello;
+    p.reply_timeout = std::chrono::seconds(options.worker_timeout_seconds);
+    return std::make_unique<ProcessPool>(std::move(p));
+  } catch (const Error& e) {
+    warn_reading_in_process(e.what());
+    return nullptr;
+  }
+}
+
+// The pool once every worker has said hello, or null with the same warning.
+std::unique_ptr<ProcessPool> ready_or_null(std::unique_ptr<ProcessPool> pool) {
+  if (!pool) return nullptr;
+  try {
+    pool->wait_until_ready();
+    return pool;
+  } catch (const Error& e) {
+    warn_reading_in_process(e.what());
+    return nullptr;
+  }
+}
+
+// A message of the graph: the listing's items [begin, end).
+struct ItemRange {
+  std::size_t begin = 0, end = 0;
+};
+using Outcomes = std::vector<IntervalOutcome>;
+
+// What a worker's reply says, or why there is none: a crash or hang of the reader on this file.
+IntervalOutcome outcome_of(const PatsWorkItem& item, ProcessPool::Reply reply) {
+  if (!reply.ok)
+    return failed_outcome(item, "could not be read: " + reply.error +
+                                    "; the HDF5 reader crashed or hung on this file, which is probably damaged");
+  try {
+    return decode_outcome(reply.payload);
+  } catch (const Error& e) {
+    return failed_outcome(item, e.what());
+  }
+}
+
+}  // namespace
 
 IngestReport run_pats_ingest(const IngestOptions& options) {
   const auto start = std::chrono::steady_clock::now();
@@ -21,6 +84,8 @@ IngestReport run_pats_ingest(const IngestOptions& options) {
   const std::size_t jobs =
       options.jobs ? options.jobs : static_cast<std::size_t>(std::max(1, tbb::info::default_concurrency()));
 
+  // The workers load (about 20 ms each, mostly HDF5's shared libraries) while the corpus is listed.
+  std::unique_ptr<ProcessPool> workers = start_read_workers(options, jobs);
   PatsCorpusListing listing = list_pats_corpus(options.root);
   Catalog catalog = Catalog::open(options.db_path);
   const auto catalogued = catalog.file_stamps();
@@ -31,34 +96,99 @@ IngestReport run_pats_ingest(const IngestOptions& options) {
   if (options.progress) progress = std::make_unique<ProgressBar>("ingest", listing.items.size());
   CatalogWriterNode writer(catalog, options.hop, options.batch_size, progress.get(), listing.failures.size());
   const IntervalReadNode reader(&catalogued, options.hop);
+  workers = ready_or_null(std::move(workers));
+  const auto since_start = [&] {
+    char ms[32];
+    std::snprintf(ms, sizeof ms, "%.1f ms", 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    return std::string(ms);
+  };
+  log_debug("ingest: reading with " + std::to_string(jobs) + (workers ? " worker processes" : " threads in this process") +
+            ", ready after " + since_start());
 
+  // Messages carry a range of the listing's items, not one: each message costs the graph a task
+  // and often a thread wake-up, which on a 2-core VM measured as much as a tenth of a file's read
+  // time. Small corpora get single items, so every job still has work.
+  const std::size_t per_message =
+      std::clamp<std::size_t>(listing.items.size() / (jobs * kMessagesInFlightPerJob * 4), 1, kMaxItemsPerMessage);
   {
     tbb::global_control threads(tbb::global_control::max_allowed_parallelism, jobs);
     tbb::flow::graph g;
     std::size_t next = 0;
-    tbb::flow::input_node<PatsWorkItem> source(g, [&](tbb::flow_control& fc) -> PatsWorkItem {
+    tbb::flow::input_node<ItemRange> source(g, [&](tbb::flow_control& fc) -> ItemRange {
       if (next >= listing.items.size()) {
         fc.stop();
         return {};
       }
-      return listing.items[next++];
+      const ItemRange range{next, std::min(listing.items.size(), next + per_message)};
+      next = range.end;
+      return range;
     });
-    tbb::flow::limiter_node<PatsWorkItem> in_flight(g, kInFlightPerJob * jobs);
-    tbb::flow::function_node<PatsWorkItem, IntervalOutcome> read_validate(g, jobs, reader);
-    tbb::flow::function_node<IntervalOutcome, tbb::flow::continue_msg> catalog_writer(
-        g, tbb::flow::serial, [&writer](IntervalOutcome outcome) {
-          writer(std::move(outcome));
+    tbb::flow::limiter_node<ItemRange> in_flight(g, kMessagesInFlightPerJob * jobs);
+    // read_validate: in worker processes (an async_node: its body hands the items to the pool and
+    // returns; the pool's dispatcher thread puts the outcomes back once the last one is in), or in
+    // this process.
+    using AsyncRead = tbb::flow::async_node<ItemRange, Outcomes>;
+    using ThreadRead = tbb::flow::function_node<ItemRange, Outcomes>;
+    std::optional<AsyncRead> read_in_workers;
+    std::optional<ThreadRead> read_in_threads;
+    tbb::flow::receiver<ItemRange>* read_validate_in = nullptr;
+    tbb::flow::sender<Outcomes>* read_validate_out = nullptr;
+    if (workers) {
+      read_in_workers.emplace(g, tbb::flow::unlimited, [&](const ItemRange& range, AsyncRead::gateway_type& gateway) {
+        struct Pending {
+          Outcomes outcomes;
+          std::size_t left;
+        };
+        auto pending = std::make_shared<Pending>(Pending{Outcomes(range.end - range.begin), range.end - range.begin});
+        gateway.reserve_wait();
+        for (std::size_t i = range.begin; i < range.end; ++i) {
+          const PatsWorkItem& item = listing.items[i];
+          IntervalReadRequest request{item, std::nullopt, options.hop};
+          if (auto it = catalogued.find(item.interval_id); it != catalogued.end()) request.stamp = it->second;
+          // Callbacks run one at a time on the pool's dispatcher thread.
+          workers->submit(encode_request(request), [&gateway, &item, pending, k = i - range.begin](ProcessPool::Reply reply) {
+            pending->outcomes[k] = outcome_of(item, std::move(reply));
+            if (--pending->left == 0) {
+              gateway.try_put(std::move(pending->outcomes));
+              gateway.release_wait();
+            }
+          });
+        }
+      });
+      read_validate_in = &*read_in_workers;
+      read_validate_out = &tbb::flow::output_port<0>(*read_in_workers);  // async_node links by its port only
+    } else {
+      read_in_threads.emplace(g, jobs, [&](const ItemRange& range) {
+        Outcomes outcomes;
+        for (std::size_t i = range.begin; i < range.end; ++i) outcomes.push_back(reader(listing.items[i]));
+        return outcomes;
+      });
+      read_validate_in = &*read_in_threads;
+      read_validate_out = &*read_in_threads;
+    }
+    tbb::flow::function_node<Outcomes, tbb::flow::continue_msg> catalog_writer(
+        g, tbb::flow::serial, [&writer](Outcomes outcomes) {
+          for (auto& outcome : outcomes) writer(std::move(outcome));
           return tbb::flow::continue_msg{};
         });
+    // Leaving this scope by an exception (the writer's database failed) must not leave the pool's
+    // callbacks pointing at the destroyed nodes: wait for the replies first.
+    struct DrainFirst {
+      ProcessPool* pool;
+      ~DrainFirst() {
+        if (pool) pool->drain();
+      }
+    } drain_first{workers.get()};
     tbb::flow::make_edge(source, in_flight);
-    tbb::flow::make_edge(in_flight, read_validate);
-    tbb::flow::make_edge(read_validate, catalog_writer);
+    tbb::flow::make_edge(in_flight, *read_validate_in);
+    tbb::flow::make_edge(*read_validate_out, catalog_writer);
     tbb::flow::make_edge(catalog_writer, in_flight.decrementer());
     source.activate();
     g.wait_for_all();
   }
   writer.flush();
   if (progress) progress->finish();
+  log_debug("ingest: every file read and written after " + since_start());
 
   const IngestTally& tally = writer.tally();
   IngestReport report;
@@ -71,6 +201,7 @@ IngestReport run_pats_ingest(const IngestOptions& options) {
   report.intervals_skipped = listing.skipped_ids.size();
   report.transform_rows_without_file = listing.transform_rows_without_file;
   report.jobs = jobs;
+  report.read_in_workers = workers != nullptr;
 
   const std::string root_abs = std::filesystem::absolute(options.root).lexically_normal().string();
   catalog.finish_ingest(tally.good_ids, report.failures,

@@ -1,11 +1,21 @@
 #pragma once
 // `zsm-pipeline ingest` of a PATS-layout folder as a oneTBB flow graph:
 //
-//   interval_source (input_node: the CSV rows joined with the files, storage/pats_corpus_listing)
-//     -> in_flight_limit (limiter_node: at most kInFlightPerJob * jobs intervals between source
-//        and writer; the writer's completions decrement it: back-pressure)
-//     -> read_validate (function_node, concurrency `jobs`: nodes/interval_read_node)
+//   interval_source (input_node: the CSV rows joined with the files, storage/pats_corpus_listing,
+//        in messages of up to kMaxItemsPerMessage intervals)
+//     -> in_flight_limit (limiter_node: at most kMessagesInFlightPerJob * jobs messages between
+//        source and writer; the writer's completions decrement it: back-pressure)
+//     -> read_validate: `jobs` zsm-ingest-worker processes (async_node over core/process_pool; each
+//        worker runs nodes/interval_read_node, see nodes/interval_read_service), or, when
+//        `read_in` is kThreads or no worker program can be started, a function_node of
+//        concurrency `jobs` running nodes/interval_read_node in this process
 //     -> catalog_writer (function_node, serial: nodes/catalog_writer_node, one transaction per batch)
+//
+// Why processes: HDF5 (Debian's thread-safe build) runs every call under one global lock, and the
+// metadata parse of each file is about half of its read/validate time, so threads in one process
+// do not scale (bench/ingest_bench measured 0.97x on 2 threads); each worker process has its own
+// lock. A worker that crashes or hangs on a damaged file fails that interval only (the reason says
+// so) and is replaced. The catalog is the same either way (tested).
 //
 // The rawingest path calls run_pats_ingest on the PATS folder it writes.
 #include <cstddef>
@@ -20,13 +30,21 @@ namespace zsm {
 struct IngestOptions {
   std::string root;     // PATS folder: cmu_intervals_df.csv, processed/, missing_intervals.h5
   std::string db_path;  // catalog; created when missing
-  std::size_t jobs = 0;  // read/validate concurrency (and TBB threads); 0 = all cores
+  std::size_t jobs = 0;  // read/validate concurrency: worker processes (or threads); 0 = all cores
   std::size_t hop = kDefaultSegmentHop;  // frames between segment starts
   std::size_t batch_size = 64;           // outcomes per SQLite transaction
   bool progress = true;                  // progress bar (tty) or log lines on stderr
+  enum class ReadIn { kWorkerProcesses, kThreads };
+  ReadIn read_in = ReadIn::kWorkerProcesses;
+  std::string worker_program;            // empty: locate_ingest_worker() (pipeline/ingest_worker_program.h)
+  std::size_t worker_timeout_seconds = 600;  // per file; a worker past it is stopped, the file fails
 };
 
-inline constexpr std::size_t kInFlightPerJob = 4;
+
+// Messages between source and writer at a time, per job (the back-pressure bound), and the most
+// intervals one message carries.
+inline constexpr std::size_t kMessagesInFlightPerJob = 2;
+inline constexpr std::size_t kMaxItemsPerMessage = 32;
 
 struct IngestReport {
   std::size_t intervals_ok = 0;         // in the catalog after this run (read now or unchanged)
@@ -37,6 +55,7 @@ struct IngestReport {
   std::size_t segments = 0;             // in the catalog
   std::size_t speakers = 0;             // in the catalog
   std::size_t jobs = 0;                 // concurrency used
+  bool read_in_workers = false;         // whether worker processes did the reading
   double seconds = 0;                   // wall time of the run
   std::vector<CatalogFailure> failures;
   std::vector<IngestNote> notes;        // absent optional keys, per interval read this run

@@ -11,6 +11,8 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <string>
+#include <vector>
 #include <thread>
 
 #include "storage/catalog.h"
@@ -198,6 +200,72 @@ std::size_t catalogued_intervals(const std::string& db) {
   }
 }
 
+TEST(IngestE2E, WorkerProcessesReadByDefaultAndInProcessReadingGivesTheSameCatalog) {
+  testing::TempDir dir;
+  const auto root = (dir / "pats").string();
+  write_bad_corpus(root);
+  const auto workers_db = (dir / "workers.db").string(), threads_db = (dir / "threads.db").string(),
+             fallback_db = (dir / "fallback.db").string();
+  std::string out;
+  EXPECT_EQ(run_command(binary_path() + " -q ingest " + quote(root) + " --db " + quote(workers_db) + " --json", &out), 1);
+  auto j = nlohmann::json::parse(out);
+  EXPECT_EQ(j["read_in"], "worker processes");
+  const auto failed = j["intervals_failed"];
+  out.clear();
+  EXPECT_EQ(run_command(binary_path() + " -q ingest " + quote(root) + " --db " + quote(threads_db) +
+                            " --in-process --json", &out), 1);
+  j = nlohmann::json::parse(out);
+  EXPECT_EQ(j["read_in"], "this process");
+  EXPECT_EQ(j["intervals_failed"], failed);
+  EXPECT_EQ(canonical_dump(workers_db), canonical_dump(threads_db));
+  // A worker program that is not there: a warning that says so, and the same catalog all the same.
+  const std::string missing = (dir / "no-worker-here").string();
+  out.clear();
+  EXPECT_EQ(run_command("ZSM_INGEST_WORKER=" + quote(missing) + " " + binary_path() + " ingest " + quote(root) +
+                            " --db " + quote(fallback_db), &out, /*merge_stderr=*/true), 1);
+  EXPECT_NE(out.find("ZSM_INGEST_WORKER=" + missing + " is not an executable file"), std::string::npos) << out;
+  EXPECT_NE(out.find("reading the files in this process instead"), std::string::npos) << out;
+  EXPECT_EQ(canonical_dump(fallback_db), canonical_dump(workers_db));
+}
+
+// State letter and parent of a process from /proc/PID/stat ("pid (comm) S ppid ..."); false when
+// it is gone.
+bool process_state(pid_t pid, char& state, pid_t& parent) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(in, line)) return false;
+  const auto close = line.rfind(')');  // the command name may hold spaces and parentheses
+  if (close == std::string::npos) return false;
+  std::istringstream rest(line.substr(close + 1));
+  return static_cast<bool>(rest >> state >> parent);
+}
+
+// The processes whose parent is `pid`.
+std::vector<pid_t> child_pids(pid_t pid) {
+  std::vector<pid_t> out;
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    char state = 0;
+    pid_t parent = 0;
+    if (process_state(static_cast<pid_t>(std::stol(name)), state, parent) && parent == pid)
+      out.push_back(static_cast<pid_t>(std::stol(name)));
+  }
+  return out;
+}
+
+// Whether process `pid` has ended (gone, or a zombie waiting to be reaped) within `limit`.
+bool ends_within(pid_t pid, std::chrono::seconds limit) {
+  const auto deadline = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < deadline) {
+    char state = 0;
+    pid_t parent = 0;
+    if (!process_state(pid, state, parent) || state == 'Z' || state == 'X') return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
 TEST(IngestE2E, SigkillAtAnyMomentLeavesAConsistentCatalogThatARerunCompletes) {
   testing::TempDir dir;
   const auto root = (dir / "pats").string();
@@ -232,9 +300,13 @@ TEST(IngestE2E, SigkillAtAnyMomentLeavesAConsistentCatalogThatARerunCompletes) {
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
     if (!exited) {
+      const auto workers = child_pids(pid);
       kill(pid, SIGKILL);
       waitpid(pid, &status, 0);
       interrupted += WIFSIGNALED(status) ? 1 : 0;
+      // Its read/validate worker processes notice that their socket closed and end by themselves.
+      EXPECT_FALSE(workers.empty()) << "ingest started no worker process";
+      for (const pid_t w : workers) EXPECT_TRUE(ends_within(w, std::chrono::seconds(10))) << "worker " << w << " outlived ingest";
     }
     // Whatever the moment, every catalogued interval has exactly its segments.
     {

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <sstream>
 
 #include "core/error.h"
@@ -137,6 +138,66 @@ TEST(IngestGraph, AnotherHopResegmentsAndJobsDoNotChangeTheContent) {
   for (int i = 0; i < 8; ++i) expected += segment_starts(i == 3 ? 100 : 70 + 10 * i, 32).size();
   EXPECT_EQ(r.segments, expected);
   EXPECT_EQ(Catalog::open_read_only(serial.db_path).meta("hop"), "32");
+}
+
+// intervals, segments and failures (path, id, reason), canonical order.
+std::string dump_with_failures(const std::string& db) {
+  std::ostringstream s;
+  s << dump(db);
+  for (const auto& f : Catalog::open_read_only(db).failures()) s << f.interval_id << ' ' << f.path << ' ' << f.reason << '\n';
+  return s.str();
+}
+
+TEST(IngestGraph, WorkerProcessesAndInProcessThreadsWriteTheSameCatalog) {
+  testing::TempDir dir;
+  write_mixed_corpus((dir / "pats").string());
+  auto in_workers = options_for(dir, 2, "workers.db");
+  auto in_threads = options_for(dir, 2, "threads.db");
+  in_threads.read_in = IngestOptions::ReadIn::kThreads;
+  const auto w = run_pats_ingest(in_workers);
+  const auto t = run_pats_ingest(in_threads);
+  EXPECT_TRUE(w.read_in_workers);
+  EXPECT_FALSE(t.read_in_workers);
+  EXPECT_EQ(w.intervals_ok, 8u);
+  EXPECT_EQ(dump_with_failures(in_workers.db_path), dump_with_failures(in_threads.db_path));
+  ASSERT_EQ(w.notes.size(), t.notes.size());
+  for (std::size_t i = 0; i < w.notes.size(); ++i) EXPECT_EQ(w.notes[i].note, t.notes[i].note);
+  // And a rerun in workers finds everything unchanged, as in-process reading does.
+  EXPECT_EQ(run_pats_ingest(in_workers).intervals_unchanged, 8u);
+}
+
+TEST(IngestGraph, AReaderThatCrashesOrHangsOnAFileFailsThatIntervalOnly) {
+  testing::TempDir dir;
+  const auto root = (dir / "pats").string();
+  std::vector<testing::CorpusInterval> rows;
+  for (int i = 0; i < 6; ++i) rows.push_back({"ok" + std::to_string(i), "oliver", "train", 80});
+  rows.push_back({"crash-me", "oliver", "train", 80});
+  rows.push_back({"hang-me", "oliver", "train", 80});
+  testing::write_pats_corpus(root, rows);
+  auto o = options_for(dir, 2);
+  o.worker_program = ZSM_CRASHING_INGEST_WORKER;  // the real protocol and reader, but it dies on "crash-me"
+  o.worker_timeout_seconds = 1;
+  const auto r = run_pats_ingest(o);
+  EXPECT_TRUE(r.read_in_workers);
+  EXPECT_EQ(r.intervals_ok, 6u);
+  ASSERT_EQ(r.intervals_failed, 2u);
+  std::map<std::string, std::string> reason;
+  for (const auto& f : r.failures) reason[f.interval_id] = f.reason;
+  EXPECT_NE(reason["crash-me"].find("killed by signal 11"), std::string::npos) << reason["crash-me"];
+  EXPECT_NE(reason["crash-me"].find("probably damaged"), std::string::npos) << reason["crash-me"];
+  EXPECT_NE(reason["hang-me"].find("gave no answer within 1 s"), std::string::npos) << reason["hang-me"];
+  EXPECT_EQ(Catalog::open_read_only(o.db_path).intervals().size(), 6u);
+}
+
+TEST(IngestGraph, WithoutAWorkerProgramItWarnsAndReadsInProcess) {
+  testing::TempDir dir;
+  write_mixed_corpus((dir / "pats").string());
+  auto o = options_for(dir, 2);
+  o.worker_program = (dir / "no-such-worker").string();
+  const auto r = run_pats_ingest(o);
+  EXPECT_FALSE(r.read_in_workers);
+  EXPECT_EQ(r.intervals_ok, 8u);
+  EXPECT_EQ(r.intervals_failed, 4u);
 }
 
 TEST(IngestGraph, NotAPatsFolder) {
