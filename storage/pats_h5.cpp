@@ -302,14 +302,17 @@ std::size_t non_finite_bits(const unsigned char* bytes, std::size_t count, std::
   const auto at = [&](std::size_t i) {
     Bits b;
     std::memcpy(&b, bytes + i * sizeof(Bits), sizeof(Bits));
-    return (b & kExponent) == kExponent;
+    return b;
   };
-  bool any = false;
-  for (std::size_t i = 0; i < count; ++i) any |= at(i);
-  if (!any) return 0;
+  // (~b & E) - 1 has its top bit set exactly when b's exponent is all ones (~b & E is then 0),
+  // since ~b & E < 2^(bits-1) otherwise: an OR of and-not, subtract and OR, which baseline x86-64
+  // (SSE2, no 64-bit compare) vectorizes for doubles too.
+  Bits any = 0;
+  for (std::size_t i = 0; i < count; ++i) any |= static_cast<Bits>((~at(i) & kExponent) - 1);
+  if ((any >> (8 * sizeof(Bits) - 1)) == 0) return 0;
   std::size_t n = 0;
   for (std::size_t i = 0; i < count; ++i)
-    if (at(i)) {
+    if ((at(i) & kExponent) == kExponent) {
       if (n++ == 0) first = i;
     }
   return n;

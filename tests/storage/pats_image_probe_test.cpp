@@ -88,6 +88,31 @@ TEST(PatsImageProbe, ANaNInAContiguousDatasetIsFoundInPlaceAndNamed) {
   EXPECT_EQ(v.problems, validate_pats_interval(read_pats_interval(path)).problems);
 }
 
+TEST(PatsImageProbe, ExtremeFiniteValuesPassAndANaNInTheLastElementIsFound) {
+  testing::TempDir dir;
+  const auto path = (dir / "edges.h5").string();
+  auto iv = testing::make_pats_interval(100, 7);
+  // Finite values whose exponent is all ones but one bit, zero, or denormal: none is NaN or inf.
+  const double doubles[] = {std::numeric_limits<double>::max(), std::numeric_limits<double>::lowest(),
+                            std::numeric_limits<double>::denorm_min(), -0.0, -std::numeric_limits<double>::min()};
+  const float floats[] = {std::numeric_limits<float>::max(), std::numeric_limits<float>::lowest(),
+                          std::numeric_limits<float>::denorm_min(), -0.0f};
+  for (std::size_t i = 0; i < std::size(doubles); ++i) iv.pose_data->values[i] = doubles[i];
+  for (std::size_t i = 0; i < std::size(floats); ++i) iv.log_mel_400->values[i] = floats[i];
+  iv.pose_normalize->values.back() = std::numeric_limits<double>::quiet_NaN();  // past any vector width
+  iv.text_bert->values.back() = -std::numeric_limits<float>::infinity();
+  write_pats_interval(path, iv);
+  const auto facts = probe(path);
+  EXPECT_EQ(facts.datasets.at(pats_key::kPoseData).non_finite, 0u);
+  EXPECT_EQ(facts.datasets.at(pats_key::kLogMel400).non_finite, 0u);
+  const auto& normalize = facts.datasets.at(pats_key::kPoseNormalize);
+  EXPECT_TRUE(normalize.in_place);
+  EXPECT_EQ(normalize.non_finite, 1u);
+  EXPECT_EQ(normalize.first_non_finite, iv.pose_normalize->values.size() - 1);
+  EXPECT_EQ(facts.datasets.at(pats_key::kTextBert).non_finite, 1u);
+  EXPECT_EQ(validate_pats_facts(facts).problems, validate_pats_interval(read_pats_interval(path)).problems);
+}
+
 TEST(PatsImageProbe, AChunkedCompressedDatasetGoesThroughHdf5AndIsValidatedTheSame) {
   testing::TempDir dir;
   const auto path = (dir / "chunked.h5").string();
