@@ -50,6 +50,7 @@ ProcessPool::ProcessPool(Options options) : options_(std::move(options)) {
     for (auto& slot : slots_) {  // all start at once; each must then say hello (wait_until_ready)
       slot.child = ChildProcess::spawn(options_.program, options_.args);
       slot.reader = FrameReader(slot.child.fd());
+      slot.start_deadline = Clock::now() + options_.start_timeout;
     }
   } catch (...) {
     slots_.clear();  // stops the ones started
@@ -61,12 +62,38 @@ ProcessPool::ProcessPool(Options options) : options_(std::move(options)) {
 void ProcessPool::wait_until_ready() {
   if (dispatcher_.joinable()) return;
   try {
-    for (auto& slot : slots_) expect_hello(slot);
+    // The first to answer must be a worker of ours; workers load at the same time, each as fast as
+    // the machine lets it, so requests start with the first one ready.
+    std::vector<pollfd> fds;
+    for (auto& slot : slots_) fds.push_back(pollfd{slot.child.fd(), POLLIN, 0});
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(slots_.front().start_deadline - Clock::now());
+    int r;
+    do r = ::poll(fds.data(), fds.size(), static_cast<int>(std::max<std::int64_t>(0, left.count())));
+    while (r < 0 && errno == EINTR);
+    if (r <= 0)
+      throw Error(options_.program + ": no worker process started within " + seconds_text(options_.start_timeout));
+    for (std::size_t i = 0; i < fds.size(); ++i)
+      if (fds[i].revents != 0) {
+        expect_hello(slots_[i]);
+        slots_[i].greeted = true;
+        break;
+      }
   } catch (...) {
     slots_.clear();
     throw;
   }
   dispatcher_ = std::thread([this] { dispatch_loop(); });
+}
+
+bool ProcessPool::take_hello(Slot& slot) {
+  try {
+    expect_hello(slot);
+    slot.greeted = true;
+    return true;
+  } catch (const Error& e) {
+    log_error(std::string("worker pool: ") + e.what() + "; going on with one worker fewer");
+    return false;
+  }
 }
 
 ProcessPool::~ProcessPool() {
@@ -78,8 +105,12 @@ ProcessPool::~ProcessPool() {
   (void)!::write(wake_fd_, &one, sizeof one);
   if (dispatcher_.joinable()) dispatcher_.join();
   else drain();
-  // Every worker reads end of stream and exits, all at once; then each is reaped.
-  for (auto& slot : slots_) slot.child.close_socket();
+  // Every worker reads end of stream and exits, all at once; then each is reaped. One still
+  // loading has nothing to finish and is killed.
+  for (auto& slot : slots_) {
+    if (slot.greeted) slot.child.close_socket();
+    else if (slot.child.running()) slot.child.kill_and_reap();
+  }
   slots_.clear();
   ::close(wake_fd_);
 }
@@ -118,9 +149,11 @@ void ProcessPool::expect_hello(Slot& slot) const {
 }
 
 void ProcessPool::start_worker(Slot& slot) const {
+  slot.greeted = false;
   slot.child = ChildProcess::spawn(options_.program, options_.args);
   slot.reader = FrameReader(slot.child.fd());
   expect_hello(slot);
+  slot.greeted = true;
 }
 
 void ProcessPool::finish(Job& job, Reply reply) {
@@ -182,7 +215,7 @@ void ProcessPool::assign_queued() {
   const std::size_t low = options_.requests_per_worker / 2;
   std::string frames;
   for (auto& slot : slots_) {
-    if (!slot.child.running() || slot.sent.size() > low) continue;
+    if (!slot.child.running() || !slot.greeted || slot.sent.size() > low) continue;
     const std::size_t first_new = slot.sent.size();
     {
       std::lock_guard lock(mutex_);
@@ -224,10 +257,11 @@ void ProcessPool::dispatch_loop() {
     polled.clear();
     auto next_deadline = Clock::time_point::max();
     for (auto& slot : slots_) {
-      if (slot.sent.empty()) continue;
+      const bool starting = slot.child.running() && !slot.greeted;
+      if (slot.sent.empty() && !starting) continue;
       fds.push_back(pollfd{slot.child.fd(), POLLIN, 0});
       polled.push_back(&slot);
-      next_deadline = std::min(next_deadline, slot.deadline);
+      next_deadline = std::min(next_deadline, starting ? slot.start_deadline : slot.deadline);
     }
     int timeout_ms = -1;
     if (next_deadline != Clock::time_point::max()) {
@@ -247,6 +281,15 @@ void ProcessPool::dispatch_loop() {
     const auto now = Clock::now();
     for (std::size_t i = 0; i < polled.size(); ++i) {
       Slot& slot = *polled[i];
+      if (!slot.greeted) {  // still starting
+        if (fds[i + 1].revents != 0) take_hello(slot);
+        else if (now >= slot.start_deadline) {
+          log_error("worker pool: " + options_.program + ": a worker process did not start within " +
+                    seconds_text(options_.start_timeout) + " (it " + slot.child.kill_and_reap() +
+                    "); going on with one worker fewer");
+        }
+        continue;
+      }
       if (fds[i + 1].revents != 0) {
         // One read may have brought several replies: serve every buffered one.
         do {

@@ -52,9 +52,11 @@ class ProcessPool {
   // Starts every worker; they load while the caller does other work. Throws Error naming the
   // program when one cannot be started.
   explicit ProcessPool(Options options);
-  // Waits for every worker's hello, then starts handing out requests (submit() before this only
-  // queues). Throws Error naming the program and what went wrong when one does not say hello in
-  // time; the pool is then of no use.
+  // Waits for the first worker's hello, then starts handing out requests (submit() before this only
+  // queues); the others take requests as their hellos come in. Throws Error naming the program and
+  // what went wrong when the first to answer does not say hello (not our worker program, or it
+  // died) or none answers in time; the pool is then of no use. A later one that fails to start is
+  // logged and left out.
   void wait_until_ready();
   // Finishes every request already submitted (their callbacks run), then stops the workers.
   ~ProcessPool();
@@ -78,6 +80,8 @@ class ProcessPool {
   };
   struct Slot {
     ChildProcess child;
+    bool greeted = false;  // its hello has come: it takes requests
+    std::chrono::steady_clock::time_point start_deadline;  // for the hello
     FrameReader reader;    // of child.fd()
     std::deque<Job> sent;  // in the order the worker answers them; the front one is being worked on
     std::chrono::steady_clock::time_point deadline;  // of the front one
@@ -86,6 +90,9 @@ class ProcessPool {
   // Starts a worker into `slot` and waits for its hello. Throws Error when it does not say it.
   void start_worker(Slot& slot) const;
   void expect_hello(Slot& slot) const;
+  // Reads the hello of a started worker whose socket is readable; false (logged, the worker
+  // stopped) when it is not one.
+  bool take_hello(Slot& slot);
   // A new worker in the slot of one that has been stopped (logged, the slot left empty, when it fails).
   void replace_worker(Slot& slot);
   void dispatch_loop();

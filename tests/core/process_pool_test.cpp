@@ -5,9 +5,11 @@
 #include <map>
 #include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "core/error.h"
+#include "tests/support/temp_dir.h"
 
 namespace zsm {
 namespace {
@@ -88,6 +90,22 @@ TEST(ProcessPool, ABrokenAnswerOrAnAnswerToNothingReplacesTheWorker) {
   const auto later = run_all(pool, {"later"});  // the extra answer was not taken for this one
   EXPECT_EQ(later.at("later"), "echo:later");
   EXPECT_EQ(pool.replacements(), 2u);
+}
+
+TEST(ProcessPool, RequestsStartWithTheFirstWorkerReadyAndOnesThatNeverStartAreLeftOut) {
+  testing::TempDir dir;
+  auto options = fake_workers(3, {"--all-but-first-slow", (dir / "first").string()});
+  options.start_timeout = std::chrono::milliseconds(300);  // the two slow ones say hello after 30 s
+  ProcessPool pool(options);
+  pool.wait_until_ready();  // returns with the first: the others are still loading
+  std::vector<std::string> requests;
+  for (int i = 0; i < 20; ++i) requests.push_back(request_name(i));
+  for (const auto& [r, reply] : run_all(pool, requests)) EXPECT_EQ(reply, echo(r));
+  // Past their start deadline the slow two are stopped (logged); the first goes on alone.
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  requests.assign({"after1", "after2"});
+  for (const auto& [r, reply] : run_all(pool, requests)) EXPECT_EQ(reply, echo(r));
+  EXPECT_EQ(pool.replacements(), 0u);
 }
 
 TEST(ProcessPool, AProgramThatIsNotAWorkerIsRefusedAtStart) {

@@ -1,7 +1,9 @@
 // A worker for the process-pool tests: says hello (argv[1], or "fake hello"), then answers each
 // request frame "x" with "echo:x", except that "crash" raises SIGSEGV, "hang" waits forever, "exit"
 // exits with status 3, "garbage" answers with a frame header announcing 1 GB, "twice" answers
-// twice. With argv[1] == "--no-hello" it exits at once.
+// twice. With argv[1] == "--no-hello" it exits at once. With "--all-but-first-slow PATH" the first
+// of several started with the same PATH says hello at once, the others after 30 s.
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/resource.h>
 #include <unistd.h>
@@ -15,7 +17,13 @@ int main(int argc, char** argv) {
   const rlimit no_core{0, 0};
   setrlimit(RLIMIT_CORE, &no_core);  // the crashes are on purpose: no core files
   if (argc > 1 && std::strcmp(argv[1], "--no-hello") == 0) return 4;
-  if (!zsm::write_frame(STDOUT_FILENO, argc > 1 ? argv[1] : "fake hello")) return 1;
+  if (argc > 2 && std::strcmp(argv[1], "--all-but-first-slow") == 0) {
+    const int first = ::open(argv[2], O_CREAT | O_EXCL | O_WRONLY, 0644);  // only one can create it
+    if (first < 0) ::sleep(30);
+    else ::close(first);
+  }
+  const bool own_hello = argc > 1 && argv[1][0] != '-';
+  if (!zsm::write_frame(STDOUT_FILENO, own_hello ? argv[1] : "fake hello")) return 1;
   zsm::FrameReader requests(STDIN_FILENO);
   std::string request;
   while (requests.next(request) == zsm::FrameRead::kFrame) {
