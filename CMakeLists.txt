@@ -13,6 +13,10 @@ option(ZSM_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(ZSM_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 set(ZSM_FIXTURES_DIR "${CMAKE_SOURCE_DIR}/../shared/fixtures" CACHE PATH
     "Reference fixtures made outside this project (librosa, Kaldi, OpenPose)")
+if(ZSM_BUILD_TESTS AND NOT IS_DIRECTORY "${ZSM_FIXTURES_DIR}")
+  message(WARNING "ZSM_FIXTURES_DIR=${ZSM_FIXTURES_DIR} is not a folder: the tests that compare with the "
+                  "reference fixtures will fail saying so. Pass -DZSM_FIXTURES_DIR=<path to shared/fixtures>.")
+endif()
 
 # Warnings on for our code; dependencies' headers are included as SYSTEM so they stay quiet.
 set(ZSM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)

@@ -5,6 +5,8 @@
 
 #include <array>
 #include <cstdio>
+#include <filesystem>
+#include <stdexcept>
 #include <random>
 
 namespace zsm::testing {
@@ -40,6 +42,13 @@ int run_command(const std::string& command, std::string* output, bool merge_stde
 }
 
 std::string binary_path() { return ZSM_BINARY; }
-std::string fixtures_dir() { return ZSM_FIXTURES_DIR; }
+std::string fixtures_dir() {
+  // A test that reads a fixture fails with this reason rather than with whatever an absent file
+  // makes of its assertions.
+  if (!std::filesystem::is_directory(ZSM_FIXTURES_DIR))
+    throw std::runtime_error(std::string("the reference fixtures are not at ") + ZSM_FIXTURES_DIR +
+                             " (shared/fixtures beside the checkout); configure with -DZSM_FIXTURES_DIR=PATH");
+  return ZSM_FIXTURES_DIR;
+}
 
 }  // namespace zsm::testing
