@@ -1,13 +1,16 @@
 #include "nodes/interval_read_node.h"
 
 #include <fcntl.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstdio>
 #include <algorithm>
+#include <cstdlib>
 #include <cstring>
+#include <new>
 #include <memory>
 #include <vector>
 
@@ -19,8 +22,8 @@
 namespace zsm {
 namespace {
 
-// The whole file's bytes, read() into a buffer that each thread keeps and reuses (grown, never
-// freed, left uninitialised). Measured on the 2-core VM (bench/ingest_bench): a fresh buffer per
+// The whole file's bytes, read() into a buffer that each thread keeps and reuses (grown in whole
+// 2 MB transparent huge pages, never freed, left uninitialised). Measured on the 2-core VM (bench/ingest_bench): a fresh buffer per
 // file, or an mmap of the file, costs page faults on every call (about 1 ms per 1.6 MB file, more
 // than the copy read() makes), and glibc serves fresh large buffers with mmap too. Valid until the
 // same thread reads the next file.
@@ -32,7 +35,10 @@ struct FileBytes {
 // Throws InputError naming the OS's reason. Reads at most `expected_size` bytes (the size stat
 // gave): fewer means the file changed while being read.
 FileBytes read_bytes(const std::string& path, std::size_t expected_size) {
-  thread_local std::unique_ptr<unsigned char[]> buffer;
+  struct Free {
+    void operator()(unsigned char* p) const { std::free(p); }
+  };
+  thread_local std::unique_ptr<unsigned char, Free> buffer;
   thread_local std::size_t capacity = 0;
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) throw InputError(path, std::string("cannot be opened for reading (") + std::strerror(errno) + "); check its permissions");
@@ -41,8 +47,15 @@ FileBytes read_bytes(const std::string& path, std::size_t expected_size) {
     ~Closer() { ::close(fd); }
   } closer{fd};
   if (capacity < expected_size || !buffer) {
-    buffer.reset(new unsigned char[expected_size ? expected_size : 1]);  // uninitialised: no zero-filling pass
-    capacity = expected_size;
+    // Whole 2 MB pages, asked to be huge pages: the kernel's copy and the scans then walk one
+    // page-table entry per 2 MB instead of 512.
+    constexpr std::size_t kHuge = 2u << 20;
+    const std::size_t bytes = std::max<std::size_t>(kHuge, (expected_size + kHuge - 1) / kHuge * kHuge);
+    void* p = std::aligned_alloc(kHuge, bytes);
+    if (!p) throw std::bad_alloc();
+    ::madvise(p, bytes, MADV_HUGEPAGE);
+    buffer.reset(static_cast<unsigned char*>(p));
+    capacity = bytes;
   }
   std::size_t size = 0;
   while (size < expected_size) {
