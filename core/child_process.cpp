@@ -46,14 +46,6 @@ pid_t wait_for(pid_t pid, int& status, std::chrono::milliseconds grace) {
   return r;
 }
 
-std::string wait_blocking(pid_t pid) {
-  int status = 0;
-  pid_t r;
-  do r = ::waitpid(pid, &status, 0);
-  while (r < 0 && errno == EINTR);
-  return r == pid ? describe_exit(status) : "could not be reaped (" + std::string(std::strerror(errno)) + ")";
-}
-
 }  // namespace
 
 std::string describe_exit(int wait_status) {
@@ -72,9 +64,12 @@ ChildProcess ChildProcess::spawn(const std::string& program, const std::vector<s
     throw Error(program + ": cannot create a socket to the worker (" + std::strerror(errno) + ")");
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
-  // dup2 clears close-on-exec on the copies; every other descriptor of ours stays closed in the child.
+  // The socket becomes its standard input and output (dup2 clears close-on-exec on the copies);
+  // every other descriptor of ours above standard error is closed in the child, close-on-exec or
+  // not (a database, another worker's socket), so that it holds nothing of ours open.
   posix_spawn_file_actions_adddup2(&actions, sv[1], STDIN_FILENO);
   posix_spawn_file_actions_adddup2(&actions, sv[1], STDOUT_FILENO);
+  posix_spawn_file_actions_addclosefrom_np(&actions, STDERR_FILENO + 1);
   std::vector<std::string> argv_strings{program};
   argv_strings.insert(argv_strings.end(), args.begin(), args.end());
   std::vector<char*> argv;
@@ -110,11 +105,17 @@ ChildProcess::~ChildProcess() {
   if (running()) stop();
 }
 
-std::string ChildProcess::kill_and_reap() {
+std::string ChildProcess::kill_and_reap(std::chrono::milliseconds grace) {
   if (fd_ >= 0) ::close(std::exchange(fd_, -1));
   if (pid_ <= 0) return "was not running";
   ::kill(pid_, SIGKILL);
-  return wait_blocking(std::exchange(pid_, -1));
+  int status = 0;
+  const pid_t pid = std::exchange(pid_, -1);
+  if (wait_for(pid, status, grace) == pid) return describe_exit(status);
+  // Stuck in the kernel (a read from a stalled network file system): it ends when that returns,
+  // and stays our zombie until then or until we exit; nothing waits for it.
+  return "was killed but had not ended " + std::to_string(grace.count()) +
+         " ms later (stuck in the kernel, e.g. reading from a stalled file system)";
 }
 
 void ChildProcess::close_socket() {

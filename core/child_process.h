@@ -2,8 +2,8 @@
 // A program started as a child process and spoken to over one socket: the child's standard input
 // and output are both the far end of a Unix socket pair (standard error is inherited, so its log
 // lines reach ours). Closing our end is the child's signal to finish: it reads end of stream.
-// Move-only; the destructor closes the socket, gives the child a moment to exit, then kills it,
-// and always reaps it (no zombies).
+// Move-only; the destructor closes the socket, gives the child a moment to exit, then kills it
+// and reaps it (a child stuck in the kernel even after SIGKILL is left to end by itself).
 #include <sys/types.h>
 
 #include <chrono>
@@ -29,8 +29,9 @@ class ChildProcess {
   pid_t pid() const { return pid_; }
   int fd() const { return fd_; }  // our end of the socket; -1 once stopped
 
-  // Kills the child (SIGKILL) and reaps it. What ended it, as `describe_exit` says.
-  std::string kill_and_reap();
+  // Kills the child (SIGKILL) and reaps it, waiting at most `grace` (a process stuck in the kernel
+  // dies only when its system call returns). What ended it, as `describe_exit` says.
+  std::string kill_and_reap(std::chrono::milliseconds grace = std::chrono::milliseconds(2000));
   // Closes our end, waits up to `grace` for the child to exit by itself, else kills it; reaps.
   std::string stop(std::chrono::milliseconds grace = std::chrono::milliseconds(2000));
   // Closes our end only: the child reads end of stream and starts to exit (stop() then reaps it).

@@ -1,5 +1,6 @@
 #include "core/message_frames.h"
 
+#include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -22,6 +23,13 @@ bool write_all(int fd, const char* data, std::size_t size) {
   while (size > 0) {
     const ssize_t n = write_some(fd, data, size);
     if (n < 0 && errno == EINTR) continue;
+    if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) {  // non-blocking and full: wait for room
+      pollfd p{fd, POLLOUT, 0};
+      const int r = ::poll(&p, 1, 5000);
+      if (r == 0) errno = ETIMEDOUT;
+      if (r <= 0) return false;
+      continue;
+    }
     if (n <= 0) return false;
     data += n;
     size -= static_cast<std::size_t>(n);
@@ -99,6 +107,7 @@ FrameRead FrameReader::next(std::string& payload, std::string* problem) {
     // A peer that went away with our data unread resets the connection: between frames, that
     // is an end of the stream like any other.
     if (n < 0 && errno == ECONNRESET && end_ == 0) return FrameRead::kEndOfStream;
+    if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) return FrameRead::kIncomplete;
     if (n < 0) return broken(std::string("read failed (") + std::strerror(errno) + ")");
     if (n == 0) {
       if (end_ == 0) return FrameRead::kEndOfStream;

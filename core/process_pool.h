@@ -8,7 +8,9 @@
 // per process however many threads call it; N processes have N locks. A worker that crashes on a
 // damaged input, or hangs, takes only its own request down: that request gets an error reply that
 // says what happened, the worker is replaced, and the other requests go on (those it had been sent
-// but not started are sent again, to the replacement).
+// but not started are sent again, to the replacement). A worker that ends is blamed on the
+// request it was answering only when a second worker ends on it too: the first may have died of
+// something else (killed while idle, out of memory) before reading it.
 #include <chrono>
 #include <condition_variable>
 #include <cstddef>
@@ -40,9 +42,17 @@ class ProcessPool {
     std::size_t requests_per_worker = 4;
   };
 
+  // Why a request has no reply.
+  enum class Failure {
+    kNone,
+    kWorkerDied,    // its worker ended (crashed, exited, broke the protocol) while working on it
+    kTimedOut,      // its worker gave no answer within reply_timeout and was stopped
+    kNoWorker,      // no worker was left to send it to
+  };
   struct Reply {
     bool ok = false;
     std::string payload;  // the worker's reply frame (ok)
+    Failure failure = Failure::kNone;
     std::string error;    // what went wrong (not ok): "its worker process ended before answering (it was
                           // killed by signal 11 (Segmentation fault))"
   };
@@ -53,10 +63,9 @@ class ProcessPool {
   // program when one cannot be started.
   explicit ProcessPool(Options options);
   // Waits for the first worker's hello, then starts handing out requests (submit() before this only
-  // queues); the others take requests as their hellos come in. Throws Error naming the program and
-  // what went wrong when the first to answer does not say hello (not our worker program, or it
-  // died) or none answers in time; the pool is then of no use. A later one that fails to start is
-  // logged and left out.
+  // queues); the others take requests as their hellos come in, and one that fails to start is
+  // logged and left out. Throws Error naming the program and what went wrong (the first failure)
+  // when none says hello in time; the pool is then of no use.
   void wait_until_ready();
   // Finishes every request already submitted (their callbacks run), then stops the workers.
   ~ProcessPool();
@@ -70,35 +79,41 @@ class ProcessPool {
   void drain();
 
   std::size_t workers() const { return slots_.size(); }
-  // Workers replaced so far after a crash or a timeout.
+  // Workers replaced so far (after a crash, an exit, a timeout or a protocol error).
   std::size_t replacements() const;
+  // Workers that have said hello and are running now.
+  std::size_t ready_workers() const;
 
  private:
   struct Job {
     std::string request;
     Callback done;
+    bool retried = false;  // a worker already ended while it had this request
   };
   struct Slot {
-    ChildProcess child;
+    ChildProcess child;    // not running: the slot is empty
     bool greeted = false;  // its hello has come: it takes requests
     std::chrono::steady_clock::time_point start_deadline;  // for the hello
-    FrameReader reader;    // of child.fd()
+    FrameReader reader;    // of child.fd(), which is non-blocking on our side
     std::deque<Job> sent;  // in the order the worker answers them; the front one is being worked on
     std::chrono::steady_clock::time_point deadline;  // of the front one
   };
 
-  // Starts a worker into `slot` and waits for its hello. Throws Error when it does not say it.
-  void start_worker(Slot& slot) const;
-  void expect_hello(Slot& slot) const;
-  // Reads the hello of a started worker whose socket is readable; false (logged, the worker
-  // stopped) when it is not one.
-  bool take_hello(Slot& slot);
-  // A new worker in the slot of one that has been stopped (logged, the slot left empty, when it fails).
-  void replace_worker(Slot& slot);
+  // Spawns a worker into `slot`, to say hello by start_deadline. Logs and leaves the slot empty
+  // when it cannot be started.
+  void spawn_into(Slot& slot);
+  // Reads what a starting worker sent: kIncomplete while its hello is not complete; kFrame once
+  // it has said the right one; otherwise `problem` says what it did instead.
+  FrameRead read_hello(Slot& slot, std::string& problem);
+  // The worker in `slot` is gone or stopped (`what` happened, `ended` says how it ended): the
+  // request it was working on fails with `failure`, those it had not started are queued again,
+  // and a new worker is spawned into the slot.
+  void lose_worker(Slot& slot, Failure failure, const std::string& what, const std::string& ended);
   void dispatch_loop();
   void assign_queued();
-  void fail_and_replace(Slot& slot, const std::string& what, bool kill);
+  void serve_replies(Slot& slot);
   void finish(Job& job, Reply reply);
+  void count_ready();
 
   Options options_;
   std::vector<Slot> slots_;  // touched by the dispatcher thread only (after construction)
@@ -110,6 +125,7 @@ class ProcessPool {
   std::condition_variable answered_all_;
   bool stopping_ = false;
   std::size_t replacements_ = 0;
+  std::size_t ready_ = 0;
 
   std::thread dispatcher_;
 };

@@ -5,6 +5,7 @@
 #include <oneapi/tbb/info.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -64,13 +65,21 @@ struct ItemRange {
 };
 using Outcomes = std::vector<IntervalOutcome>;
 
-// What a worker's reply says, or why there is none: a crash or hang of the reader on this file.
+// What a worker's reply says, or why there is none.
 IntervalOutcome outcome_of(const PatsWorkItem& item, ProcessPool::Reply reply) {
-  if (!reply.ok)
-    return failed_outcome(item, "could not be read: " + reply.error +
-                                    "; the HDF5 reader crashed or hung on this file, which is probably damaged");
+  using Failure = ProcessPool::Failure;
+  if (!reply.ok) {
+    if (reply.failure == Failure::kWorkerDied || reply.failure == Failure::kTimedOut)
+      return failed_outcome(item, "could not be read: " + reply.error +
+                                      "; the HDF5 reader crashed or hung on this file, which is probably damaged");
+    return failed_outcome(item, "was not read: " + reply.error + "; rerun ingest (what is catalogued is kept)");
+  }
   try {
-    return decode_outcome(reply.payload);
+    IntervalOutcome out = decode_outcome(reply.payload);
+    if (out.interval.interval_id != item.interval_id || out.interval.path != item.path)
+      return failed_outcome(item, "ingest worker protocol: the answer was for " + out.interval.path +
+                                      ", not this file; rerun ingest");
+    return out;
   } catch (const Error& e) {
     return failed_outcome(item, e.what());
   }
@@ -135,28 +144,42 @@ IngestReport run_pats_ingest(const IngestOptions& options) {
     tbb::flow::sender<Outcomes>* read_validate_out = nullptr;
     if (workers) {
       read_in_workers.emplace(g, tbb::flow::unlimited, [&](const ItemRange& range, AsyncRead::gateway_type& gateway) {
+        // The outcomes of the range, filled by the dispatcher thread's callbacks (and by this body
+        // for items it could not hand over); whoever fills the last one passes them on.
         struct Pending {
           Outcomes outcomes;
-          std::size_t left;
-        };
-        auto pending = std::make_shared<Pending>(Pending{Outcomes(range.end - range.begin), range.end - range.begin});
-        gateway.reserve_wait();
-        for (std::size_t i = range.begin; i < range.end; ++i) {
-          const PatsWorkItem& item = listing.items[i];
-          IntervalReadRequest request{item, std::nullopt, options.hop};
-          if (auto it = catalogued.find(item.interval_id); it != catalogued.end()) request.stamp = it->second;
-          // Callbacks run one at a time on the pool's dispatcher thread.
-          workers->submit(encode_request(request), [&gateway, &item, pending, k = i - range.begin](ProcessPool::Reply reply) {
-            pending->outcomes[k] = outcome_of(item, std::move(reply));
-            if (--pending->left == 0) {
-              gateway.try_put(std::move(pending->outcomes));
+          std::atomic<std::size_t> left;
+          void fill(std::size_t k, IntervalOutcome outcome, AsyncRead::gateway_type& gateway) {
+            outcomes[k] = std::move(outcome);
+            if (left.fetch_sub(1, std::memory_order_acq_rel) == 1) {
+              gateway.try_put(outcomes);
               gateway.release_wait();
             }
-          });
+          }
+        };
+        const std::size_t n = range.end - range.begin;
+        auto pending = std::make_shared<Pending>();
+        pending->outcomes.resize(n);
+        pending->left = n;
+        gateway.reserve_wait();
+        std::size_t handed = 0;
+        try {
+          for (; handed < n; ++handed) {
+            const PatsWorkItem& item = listing.items[range.begin + handed];
+            IntervalReadRequest request{item, std::nullopt, options.hop};
+            if (auto it = catalogued.find(item.interval_id); it != catalogued.end()) request.stamp = it->second;
+            workers->submit(encode_request(request), [&gateway, &item, pending, k = handed](ProcessPool::Reply reply) {
+              pending->fill(k, outcome_of(item, std::move(reply)), gateway);
+            });
+          }
+        } catch (const std::exception& e) {  // out of memory: the rest fail, the graph is not left waiting
+          for (std::size_t k = handed; k < n; ++k)
+            pending->fill(k, failed_outcome(listing.items[range.begin + k], std::string("was not read: ") + e.what()),
+                          gateway);
         }
       });
       read_validate_in = &*read_in_workers;
-      read_validate_out = &tbb::flow::output_port<0>(*read_in_workers);  // async_node links by its port only
+      read_validate_out = &tbb::flow::output_port<0>(*read_in_workers);  // its successors hang on its port
     } else {
       read_in_threads.emplace(g, jobs, [&](const ItemRange& range) {
         Outcomes outcomes;

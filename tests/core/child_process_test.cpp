@@ -33,6 +33,20 @@ TEST(ChildProcess, SaysHowItEnded) {
   EXPECT_NE(stubborn.stop(std::chrono::milliseconds(50)).find("killed by signal 9"), std::string::npos);
 }
 
+TEST(ChildProcess, HoldsNoDescriptorOfOursButItsSocket) {
+  const int ours = ::dup(STDERR_FILENO);  // not close-on-exec
+  ASSERT_GE(ours, 3);
+  const std::string probe = "test -e /proc/self/fd/" + std::to_string(ours) + " && echo open || echo closed";
+  ChildProcess child = ChildProcess::spawn("/bin/sh", {"-c", probe});
+  std::string out(64, '\0');
+  ssize_t n = 0, got;
+  while ((got = ::read(child.fd(), out.data() + n, out.size() - static_cast<std::size_t>(n))) > 0) n += got;
+  out.resize(static_cast<std::size_t>(n));
+  ::close(ours);
+  EXPECT_EQ(out, "closed\n");
+  EXPECT_EQ(child.stop(), "exited with status 0");
+}
+
 TEST(ChildProcess, AProgramThatCannotBeStartedIsNamed) {
   try {
     ChildProcess::spawn("/nonexistent/zsm-worker", {});

@@ -1,6 +1,7 @@
 #include "core/process_pool.h"
 
 #include <gtest/gtest.h>
+#include <signal.h>
 
 #include <map>
 #include <mutex>
@@ -67,7 +68,9 @@ TEST(ProcessPool, AWorkerThatCrashesFailsOnlyItsRequestAndIsReplaced) {
   EXPECT_NE(replies.at("crash").find("ended before answering"), std::string::npos) << replies.at("crash");
   EXPECT_NE(replies.at("exit").find("exited with status 3"), std::string::npos) << replies.at("exit");
   for (int i = 0; i < 50; ++i) EXPECT_EQ(replies.at(request_name(i)), echo(request_name(i)));
-  EXPECT_EQ(pool.replacements(), 2u);
+  // Each is blamed once a second worker has ended on it too.
+  EXPECT_NE(replies.at("crash").find("as the one before it did"), std::string::npos) << replies.at("crash");
+  EXPECT_EQ(pool.replacements(), 4u);
 }
 
 TEST(ProcessPool, AWorkerThatHangsIsStoppedAfterTheTimeout) {
@@ -89,23 +92,53 @@ TEST(ProcessPool, ABrokenAnswerOrAnAnswerToNothingReplacesTheWorker) {
   EXPECT_EQ(twice.at("twice"), "echo:twice");
   const auto later = run_all(pool, {"later"});  // the extra answer was not taken for this one
   EXPECT_EQ(later.at("later"), "echo:later");
-  EXPECT_EQ(pool.replacements(), 2u);
+  EXPECT_EQ(pool.replacements(), 3u);  // garbage on two workers in turn, then the double answer
 }
 
 TEST(ProcessPool, RequestsStartWithTheFirstWorkerReadyAndOnesThatNeverStartAreLeftOut) {
   testing::TempDir dir;
   auto options = fake_workers(3, {"--all-but-first-slow", (dir / "first").string()});
-  options.start_timeout = std::chrono::milliseconds(300);  // the two slow ones say hello after 30 s
+  options.start_timeout = std::chrono::milliseconds(1000);  // the two slow ones say hello after 30 s
   ProcessPool pool(options);
   pool.wait_until_ready();  // returns with the first: the others are still loading
   std::vector<std::string> requests;
   for (int i = 0; i < 20; ++i) requests.push_back(request_name(i));
   for (const auto& [r, reply] : run_all(pool, requests)) EXPECT_EQ(reply, echo(r));
   // Past their start deadline the slow two are stopped (logged); the first goes on alone.
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  EXPECT_EQ(pool.ready_workers(), 1u);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1300));
+  EXPECT_EQ(pool.ready_workers(), 1u);
   requests.assign({"after1", "after2"});
   for (const auto& [r, reply] : run_all(pool, requests)) EXPECT_EQ(reply, echo(r));
   EXPECT_EQ(pool.replacements(), 0u);
+}
+
+TEST(ProcessPool, AWorkerThatDiesWhileIdleIsReplacedAndNoRequestIsLostOrBlamed) {
+  ProcessPool pool(fake_workers(1));
+  pool.wait_until_ready();
+  const auto pid = std::stoi(run_all(pool, {"pid"}).at("pid"));
+  ASSERT_EQ(::kill(pid, SIGKILL), 0);
+  // Submitted at once: the dispatcher may write to the dead worker before it sees it is gone.
+  std::vector<std::string> requests{"a", "b", "c"};
+  for (const auto& [r, reply] : run_all(pool, requests)) EXPECT_EQ(reply, echo(r));
+  EXPECT_EQ(pool.replacements(), 1u);
+  EXPECT_EQ(pool.ready_workers(), 1u);
+}
+
+TEST(ProcessPool, APartFrameThenSilenceIsATimeoutAndALateExtraAnswerIsCaught) {
+  auto options = fake_workers(1);
+  options.reply_timeout = std::chrono::milliseconds(300);
+  ProcessPool pool(options);
+  pool.wait_until_ready();
+  const auto partial = run_all(pool, {"partial", "after"});
+  EXPECT_NE(partial.at("partial").find("gave no answer within 0.3 s"), std::string::npos) << partial.at("partial");
+  EXPECT_EQ(partial.at("after"), "echo:after");
+  EXPECT_EQ(pool.replacements(), 1u);
+  // An answer that comes while the worker has nothing to answer is not kept for the next request.
+  EXPECT_EQ(run_all(pool, {"late-extra"}).at("late-extra"), "echo:late-extra");
+  for (int i = 0; i < 100 && pool.replacements() < 2; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_EQ(pool.replacements(), 2u);
+  EXPECT_EQ(run_all(pool, {"next"}).at("next"), "echo:next");
 }
 
 TEST(ProcessPool, AProgramThatIsNotAWorkerIsRefusedAtStart) {
@@ -115,8 +148,12 @@ TEST(ProcessPool, AProgramThatIsNotAWorkerIsRefusedAtStart) {
       pool.wait_until_ready();
       FAIL() << "a worker without the expected hello was accepted";
     } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find("is not a worker"), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find(ZSM_FAKE_WORKER), std::string::npos) << e.what();
+      const std::string what = e.what();
+      EXPECT_NE(what.find(ZSM_FAKE_WORKER), std::string::npos) << what;
+      if (args[0] == "--no-hello")
+        EXPECT_NE(what.find("ended before saying hello (it exited with status 4)"), std::string::npos) << what;
+      else
+        EXPECT_NE(what.find("greeted with \"other hello\" instead of \"fake hello\""), std::string::npos) << what;
     }
   }
   auto missing = fake_workers(1);

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "core/error.h"
@@ -160,8 +161,14 @@ TEST(IngestGraph, WorkerProcessesAndInProcessThreadsWriteTheSameCatalog) {
   EXPECT_FALSE(t.read_in_workers);
   EXPECT_EQ(w.intervals_ok, 8u);
   EXPECT_EQ(dump_with_failures(in_workers.db_path), dump_with_failures(in_threads.db_path));
-  ASSERT_EQ(w.notes.size(), t.notes.size());
-  for (std::size_t i = 0; i < w.notes.size(); ++i) EXPECT_EQ(w.notes[i].note, t.notes[i].note);
+  // The same notes (in the order outcomes arrived, which two jobs do not fix).
+  const auto notes_of = [](const IngestReport& r) {
+    std::multiset<std::string> out;
+    for (const auto& n : r.notes) out.insert(n.interval_id + ": " + n.note);
+    return out;
+  };
+  EXPECT_FALSE(w.notes.empty());
+  EXPECT_EQ(notes_of(w), notes_of(t));
   // And a rerun in workers finds everything unchanged, as in-process reading does.
   EXPECT_EQ(run_pats_ingest(in_workers).intervals_unchanged, 8u);
 }

@@ -1,7 +1,8 @@
 // A worker for the process-pool tests: says hello (argv[1], or "fake hello"), then answers each
 // request frame "x" with "echo:x", except that "crash" raises SIGSEGV, "hang" waits forever, "exit"
 // exits with status 3, "garbage" answers with a frame header announcing 1 GB, "twice" answers
-// twice. With argv[1] == "--no-hello" it exits at once. With "--all-but-first-slow PATH" the first
+// twice, "partial" sends part of a frame and then nothing, "late-extra" answers and 100 ms later
+// answers again, "pid" answers with its process id. With argv[1] == "--no-hello" it exits at once. With "--all-but-first-slow PATH" the first
 // of several started with the same PATH says hello at once, the others after 30 s.
 #include <fcntl.h>
 #include <signal.h>
@@ -33,6 +34,21 @@ int main(int argc, char** argv) {
     if (request == "garbage") {
       const char header[4] = {0, 0, 0, 0x40};
       (void)!write(STDOUT_FILENO, header, sizeof header);
+      continue;
+    }
+    if (request == "pid") {
+      if (!zsm::write_frame(STDOUT_FILENO, std::to_string(::getpid()))) return 1;
+      continue;
+    }
+    if (request == "partial") {  // a header announcing 100 bytes, 2 of them, then silence
+      const char bytes[6] = {100, 0, 0, 0, 'e', 'c'};
+      (void)!write(STDOUT_FILENO, bytes, sizeof bytes);
+      pause();
+    }
+    if (request == "late-extra") {  // the answer, then an answer to nothing 100 ms later
+      zsm::write_frame(STDOUT_FILENO, "echo:" + request);
+      ::usleep(100'000);
+      zsm::write_frame(STDOUT_FILENO, "echo:nothing");
       continue;
     }
     if (request == "twice") {  // both answers in one write, so they arrive together
