@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <tuple>
 #include <vector>
 
 #include "core/error.h"
@@ -218,6 +219,14 @@ IngestReport run_pats_ingest(const IngestOptions& options) {
   report.failures = listing.failures;
   report.failures.insert(report.failures.end(), tally.failures.begin(), tally.failures.end());
   report.notes = tally.notes;
+  // In file order, not in the order the jobs happened to finish: the same corpus gives the same
+  // report (--json, the failures listed on stderr) whatever --jobs.
+  std::sort(report.failures.begin(), report.failures.end(), [](const CatalogFailure& a, const CatalogFailure& b) {
+    return std::tie(a.path, a.interval_id, a.reason) < std::tie(b.path, b.interval_id, b.reason);
+  });
+  std::sort(report.notes.begin(), report.notes.end(), [](const IngestNote& a, const IngestNote& b) {
+    return std::tie(a.path, a.interval_id, a.note) < std::tie(b.path, b.interval_id, b.note);
+  });
   report.intervals_ok = tally.catalogued + tally.unchanged;
   report.intervals_unchanged = tally.unchanged;
   report.intervals_failed = report.failures.size();

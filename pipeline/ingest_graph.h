@@ -57,8 +57,8 @@ struct IngestReport {
   std::size_t jobs = 0;                 // concurrency used
   bool read_in_workers = false;         // whether worker processes did the reading
   double seconds = 0;                   // wall time of the run
-  std::vector<CatalogFailure> failures;
-  std::vector<IngestNote> notes;        // absent optional keys, per interval read this run
+  std::vector<CatalogFailure> failures;  // sorted by path, then interval id
+  std::vector<IngestNote> notes;        // absent optional keys, per interval read this run; by path
 };
 
 // Throws InputError when `root` is not a PATS folder (no cmu_intervals_df.csv) or the catalog

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <algorithm>
 #include <set>
 #include <sstream>
 
@@ -161,14 +162,18 @@ TEST(IngestGraph, WorkerProcessesAndInProcessThreadsWriteTheSameCatalog) {
   EXPECT_FALSE(t.read_in_workers);
   EXPECT_EQ(w.intervals_ok, 8u);
   EXPECT_EQ(dump_with_failures(in_workers.db_path), dump_with_failures(in_threads.db_path));
-  // The same notes (in the order outcomes arrived, which two jobs do not fix).
-  const auto notes_of = [](const IngestReport& r) {
-    std::multiset<std::string> out;
-    for (const auto& n : r.notes) out.insert(n.interval_id + ": " + n.note);
+  // The same report, in the same order (by file, whatever order the jobs finished in).
+  const auto listed = [](const IngestReport& r) {
+    std::string out;
+    for (const auto& f : r.failures) out += f.path + " " + f.interval_id + ": " + f.reason + "\n";
+    for (const auto& n : r.notes) out += n.path + " " + n.interval_id + ": " + n.note + "\n";
     return out;
   };
   EXPECT_FALSE(w.notes.empty());
-  EXPECT_EQ(notes_of(w), notes_of(t));
+  EXPECT_EQ(w.failures.size(), 4u);
+  EXPECT_EQ(listed(w), listed(t));
+  EXPECT_TRUE(std::is_sorted(w.failures.begin(), w.failures.end(),
+                             [](const CatalogFailure& a, const CatalogFailure& b) { return a.path < b.path; }));
   // And a rerun in workers finds everything unchanged, as in-process reading does.
   EXPECT_EQ(run_pats_ingest(in_workers).intervals_unchanged, 8u);
 }
