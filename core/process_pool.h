@@ -78,7 +78,6 @@ class ProcessPool {
   // Callers whose callbacks point into objects that are about to go away call this first.
   void drain();
 
-  std::size_t workers() const { return slots_.size(); }
   // Workers replaced so far (after a crash, an exit, a timeout or a protocol error).
   std::size_t replacements() const;
   // Workers that have said hello and are running now.

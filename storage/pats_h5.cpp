@@ -91,23 +91,32 @@ struct FileImage {
   std::size_t size = 0;
 };
 
+// The bytes of a contiguous, unfiltered dataset inside the image, or null when HDF5 has to read it
+// (chunked, compressed, not allocated, or reaching past the end of a truncated image).
+const unsigned char* bytes_in_image(const H5::DataSet& ds, std::size_t stored_bytes, const FileImage& image) {
+  if (image.data == nullptr) return nullptr;
+  const hid_t plist = H5Dget_create_plist(ds.getId());
+  const bool plain = plist >= 0 && H5Pget_layout(plist) == H5D_CONTIGUOUS && H5Pget_nfilters(plist) == 0;
+  if (plist >= 0) H5Pclose(plist);
+  if (!plain) return nullptr;
+  const haddr_t offset = H5Dget_offset(ds.getId());
+  if (offset == HADDR_UNDEF || offset > image.size || stored_bytes > image.size - offset) return nullptr;
+  return image.data + offset;
+}
+
 // Copies a contiguous, unfiltered dataset stored in exactly the memory type straight out of the
 // file image, so the copy runs outside HDF5's global lock. False when the layout does not allow
 // it (chunked, compressed, another byte order or width): the caller then lets HDF5 read it.
 bool copy_from_image(const H5::DataSet& ds, const H5::PredType& mem_type, const FileImage& image, void* out,
                      std::size_t bytes) {
   if (image.data == nullptr) return false;
-  const hid_t plist = H5Dget_create_plist(ds.getId());
-  const bool plain = plist >= 0 && H5Pget_layout(plist) == H5D_CONTIGUOUS && H5Pget_nfilters(plist) == 0;
-  if (plist >= 0) H5Pclose(plist);
-  if (!plain) return false;
   const hid_t file_type = H5Dget_type(ds.getId());
   const bool same_type = file_type >= 0 && H5Tequal(file_type, mem_type.getId()) > 0;
   if (file_type >= 0) H5Tclose(file_type);
   if (!same_type) return false;
-  const haddr_t offset = H5Dget_offset(ds.getId());
-  if (offset == HADDR_UNDEF || offset > image.size || bytes > image.size - offset) return false;
-  std::memcpy(out, image.data + offset, bytes);
+  const unsigned char* bytes_at = bytes_in_image(ds, bytes, image);
+  if (bytes_at == nullptr) return false;
+  std::memcpy(out, bytes_at, bytes);
   return true;
 }
 
@@ -316,19 +325,6 @@ std::size_t non_finite_bits(const unsigned char* bytes, std::size_t count, std::
       if (n++ == 0) first = i;
     }
   return n;
-}
-
-// The bytes of a contiguous, unfiltered dataset inside the image, or null when HDF5 has to read it
-// (chunked, compressed, not allocated, or reaching past the end of a truncated image).
-const unsigned char* bytes_in_image(const H5::DataSet& ds, std::size_t stored_bytes, const FileImage& image) {
-  if (image.data == nullptr) return nullptr;
-  const hid_t plist = H5Dget_create_plist(ds.getId());
-  const bool plain = plist >= 0 && H5Pget_layout(plist) == H5D_CONTIGUOUS && H5Pget_nfilters(plist) == 0;
-  if (plist >= 0) H5Pclose(plist);
-  if (!plain) return nullptr;
-  const haddr_t offset = H5Dget_offset(ds.getId());
-  if (offset == HADDR_UNDEF || offset > image.size || stored_bytes > image.size - offset) return nullptr;
-  return image.data + offset;
 }
 
 enum class StoredAs { kDouble, kFloat, kInteger, kOther };
