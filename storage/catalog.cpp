@@ -162,6 +162,13 @@ Catalog Catalog::open_read_only(const std::string& db_path) {
   return Catalog(db_path, std::move(handle));
 }
 
+std::string Catalog::resolve_path(const std::string& stored_path) const {
+  const std::filesystem::path p(stored_path);
+  if (p.is_absolute()) return stored_path;
+  const auto root = meta("corpus_root");
+  return root ? (std::filesystem::path(*root) / p).string() : stored_path;
+}
+
 std::vector<CatalogInterval> Catalog::intervals(const CatalogFilter& filter) const {
   const auto f = filter_sql(filter);
   auto s = handle_->db.prepare(

@@ -96,6 +96,10 @@ class Catalog {
 
   const std::string& path() const { return path_; }
 
+  // The file behind an interval's or segment's `path` column: every reader (train, style build,
+  // synthesize, evaluate, render) opens interval files through this one function.
+  std::string resolve_path(const std::string& stored_path) const;
+
   std::vector<CatalogInterval> intervals(const CatalogFilter& filter = {}) const;
   std::vector<CatalogSegment> segments(const CatalogFilter& filter = {}) const;
   std::vector<std::string> speakers() const;
