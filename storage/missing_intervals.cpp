@@ -24,8 +24,12 @@ std::unordered_set<std::string> read_missing_intervals(const std::string& path) 
     const auto n = static_cast<std::size_t>(space.getSimpleExtentNpoints());
     H5::StrType type = ds.getStrType();
     if (n == 0) return ids;
+    // HDF5 converts neither way between ASCII and UTF-8 strings: the memory type takes the file's
+    // character set (h5py writes UTF-8 by default, older tools ASCII).
+    const H5T_cset_t cset = type.getCset();
     if (type.isVariableStr()) {
       H5::StrType mem(H5::PredType::C_S1, H5T_VARIABLE);
+      mem.setCset(cset);
       std::vector<char*> raw(n, nullptr);
       ds.read(raw.data(), mem);
       for (char* s : raw)
@@ -33,8 +37,11 @@ std::unordered_set<std::string> read_missing_intervals(const std::string& path) 
       H5Dvlen_reclaim(mem.getId(), space.getId(), H5P_DEFAULT, raw.data());
     } else {
       const std::size_t width = type.getSize();
+      H5::StrType mem(H5::PredType::C_S1, width);
+      mem.setCset(cset);
+      mem.setStrpad(type.getStrpad());
       std::vector<char> buf(n * width);
-      ds.read(buf.data(), type);
+      ds.read(buf.data(), mem);
       for (std::size_t i = 0; i < n; ++i) {
         std::string s(buf.data() + i * width, width);
         s.erase(s.find_last_not_of(std::string("\0 ", 2)) + 1);

@@ -3,7 +3,9 @@
 #include <H5Cpp.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
+#include <vector>
 
 #include "core/error.h"
 #include "tests/support/pats_corpus_writer.h"
@@ -31,6 +33,49 @@ TEST(MissingIntervals, ReadsFixedLengthStrings) {
     ds.write(data, type);
   }
   EXPECT_EQ(read_missing_intervals(path), (std::unordered_set<std::string>{"123", "abcdefgh"}));
+}
+
+// missing_intervals.h5 as h5py and older tools write it: variable or fixed length, UTF-8 (h5py's
+// default, `h5py.string_dtype()`) or ASCII. HDF5 converts neither way between the two character
+// sets, so the reader must take the file's.
+void write_string_dataset(const std::string& path, bool variable, H5T_cset_t cset, const std::vector<std::string>& ids) {
+  const hid_t file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  ASSERT_GE(file, 0);
+  const hid_t type = H5Tcopy(H5T_C_S1);
+  std::size_t width = 1;
+  for (const auto& id : ids) width = std::max(width, id.size());
+  H5Tset_size(type, variable ? H5T_VARIABLE : width);
+  H5Tset_cset(type, cset);
+  if (!variable) H5Tset_strpad(type, H5T_STR_NULLPAD);
+  const hsize_t dims[1] = {ids.size()};
+  const hid_t space = H5Screate_simple(1, dims, nullptr);
+  const hid_t ds = H5Dcreate2(file, "intervals", type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  ASSERT_GE(ds, 0);
+  if (variable) {
+    std::vector<const char*> ptrs;
+    for (const auto& id : ids) ptrs.push_back(id.c_str());
+    ASSERT_GE(H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()), 0);
+  } else {
+    std::vector<char> buf(ids.size() * width, '\0');
+    for (std::size_t i = 0; i < ids.size(); ++i) std::copy(ids[i].begin(), ids[i].end(), buf.begin() + static_cast<std::ptrdiff_t>(i * width));
+    ASSERT_GE(H5Dwrite(ds, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()), 0);
+  }
+  H5Dclose(ds);
+  H5Sclose(space);
+  H5Tclose(type);
+  H5Fclose(file);
+}
+
+TEST(MissingIntervals, ReadsUtf8AndAsciiStringsVariableAndFixed) {
+  const std::vector<std::string> ids = {"120145", "cmu0000025735", "7"};
+  for (const bool variable : {true, false})
+    for (const H5T_cset_t cset : {H5T_CSET_UTF8, H5T_CSET_ASCII}) {
+      SCOPED_TRACE(std::string(variable ? "variable" : "fixed") + (cset == H5T_CSET_UTF8 ? " UTF-8" : " ASCII"));
+      testing::TempDir dir;
+      const auto path = (dir / "missing_intervals.h5").string();
+      write_string_dataset(path, variable, cset, ids);
+      EXPECT_EQ(read_missing_intervals(path), (std::unordered_set<std::string>(ids.begin(), ids.end())));
+    }
 }
 
 TEST(MissingIntervals, RejectsNonHdf5AndWrongLayout) {
