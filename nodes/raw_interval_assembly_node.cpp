@@ -20,6 +20,7 @@ RawAssembledInterval RawIntervalAssemblyNode::operator()(const RawVideoParts& pa
   o.frames_without_speaker = pose.frames_without_speaker;
   o.frames_filled = pose.frames_filled;
   o.joints_filled = pose.joints_filled;
+  o.unreadable_frames = pose.unreadable_frames;
 
   for (const std::string* e : {&pose.error, &audio.error, &text.error})
     if (!e->empty()) o.reason += (o.reason.empty() ? "" : "; ") + *e;

@@ -1,5 +1,6 @@
 #include "nodes/raw_pose_node.h"
 
+#include <cstdio>
 #include <exception>
 
 #include "core/error.h"
@@ -50,8 +51,23 @@ RawPose RawPoseNode::operator()(const RawVideoJob& job) const {
                                              " frames: rerun OpenPose on this video");
     std::vector<OpenPoseFrame> frames;
     frames.reserve(files.size());
-    for (const auto& f : files) frames.push_back(read_openpose_frame(f));
+    for (const auto& f : files) {
+      try {
+        frames.push_back(read_openpose_frame(f));
+      } catch (const InputError& e) {
+        frames.emplace_back();  // no detection: a gap, filled like one
+        r.unreadable_frames.push_back(e.what());
+      }
+    }
     r.source_frames = frames.size();
+    if (static_cast<double>(r.unreadable_frames.size()) > options_.max_unreadable_share * static_cast<double>(frames.size())) {
+      char share[32];
+      std::snprintf(share, sizeof share, "%.0f %%", 100.0 * options_.max_unreadable_share);
+      throw InputError(job.openpose_dir, std::to_string(r.unreadable_frames.size()) + " of its " +
+                                             std::to_string(frames.size()) + " *_keypoints.json files cannot be read (more than " +
+                                             share + ", --max-unreadable-frames; the first: " + r.unreadable_frames.front() +
+                                             "): rerun OpenPose on this video");
+    }
 
     SpeakerTrackingOptions track;
     track.image_width = r.width;

@@ -4,8 +4,12 @@
 // video frame, follows the main speaker (pose/main_speaker_tracking), maps BODY_25 + hands to the 52
 // PATS joints, fills short detection gaps (pose/pose_gap_filling), resamples to 15 fps by timestamp
 // and applies the PATS conventions (pose/data, pose/normalize, pose/confidence).
-// Never throws: a missing or corrupt JSON folder, an undecodable video, mismatched frame counts or
-// nobody detected become `error`, naming the file.
+// A frame whose JSON cannot be read (truncated by a full disk or a killed OpenPose run, garbage
+// bytes, keypoint lists of the wrong length or type) is a frame with no detection: filled within
+// max_gap_seconds like any gap, counted and named in `unreadable_frames`. The video fails only when
+// more than max_unreadable_share of its frames are unreadable.
+// Never throws: a missing JSON folder, an undecodable video, mismatched frame counts, too many
+// unreadable frames or nobody detected become `error`, naming the file.
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -19,6 +23,7 @@ namespace zsm {
 struct RawPoseOptions {
   double max_gap_seconds = 0.5;  // longer detection gaps stay unfilled (joints on the neck, confidence 0)
   double fps = 15.0;
+  double max_unreadable_share = 0.1;  // unreadable *_keypoints.json files tolerated, as a share of the frames
 };
 
 struct RawPose {
@@ -28,6 +33,7 @@ struct RawPose {
   std::size_t frames_without_speaker = 0;  // source frames where the speaker was not found
   std::size_t frames_filled = 0;       // of those, filled by interpolation (confidence 0)
   std::size_t joints_filled = 0;
+  std::vector<std::string> unreadable_frames;  // "<file>: <problem>" for each JSON that could not be read
   double source_fps = 0;               // the video's nominal rate
   int width = 0, height = 0;
   std::string error;

@@ -19,6 +19,7 @@ struct RawVideoOutcome {
   std::size_t frames_without_speaker = 0;
   std::size_t frames_filled = 0;    // of those, filled by interpolation
   std::size_t joints_filled = 0;
+  std::vector<std::string> unreadable_frames;  // OpenPose JSON files read as no detection, with why
 };
 
 }  // namespace zsm

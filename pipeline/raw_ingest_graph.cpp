@@ -91,6 +91,7 @@ RawIngestReport run_raw_ingest(const RawIngestOptions& options) {
   RawVideoSource source_body(std::move(listing.jobs));
   RawPoseOptions pose_options;
   pose_options.max_gap_seconds = options.max_gap_seconds;
+  pose_options.max_unreadable_share = options.max_unreadable_share;
   const RawAudioNode audio_body;
   const RawPoseNode pose_body(pose_options);
   const RawTextNode text_body;
@@ -156,6 +157,8 @@ RawIngestReport run_raw_ingest(const RawIngestOptions& options) {
       ++report.videos_failed;
       continue;
     }
+    report.unreadable_frames += o.unreadable_frames.size();
+    for (const auto& u : o.unreadable_frames) log_warn(o.video_fn + ": unreadable OpenPose frame, read as no detection: " + u);
     ++report.videos_ok;
     IntervalRow row;
     row.interval_id = o.interval_id;
@@ -178,7 +181,9 @@ RawIngestReport run_raw_ingest(const RawIngestOptions& options) {
   std::snprintf(timing, sizeof timing, "%.1f s", report.seconds);
   log_info("raw ingest: " + std::to_string(report.videos_ok) + " videos written, " +
            std::to_string(report.videos_failed) + " failed, " + std::to_string(report.frames_filled) +
-           " frames filled by interpolation, in " + timing);
+           " frames filled by interpolation" +
+           (report.unreadable_frames ? " (" + std::to_string(report.unreadable_frames) + " unreadable OpenPose frames among them)" : std::string()) +
+           ", in " + timing);
   return report;
 }
 
@@ -195,9 +200,10 @@ nlohmann::json raw_ingest_report_json(const RawIngestReport& r) {
                       {"source_frames", v.source_frames},
                       {"frames_without_speaker", v.frames_without_speaker},
                       {"frames_filled", v.frames_filled},
+                      {"unreadable_frames", v.unreadable_frames},
                       {"absent", v.absent}});
   return {{"pats_out", r.pats_out},         {"videos_ok", r.videos_ok}, {"videos_failed", r.videos_failed},
-          {"frames_filled", r.frames_filled}, {"problems", r.problems}, {"jobs", r.jobs},
+          {"frames_filled", r.frames_filled}, {"unreadable_frames", r.unreadable_frames}, {"problems", r.problems}, {"jobs", r.jobs},
           {"seconds", r.seconds},            {"videos", videos}};
 }
 

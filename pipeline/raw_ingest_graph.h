@@ -31,6 +31,7 @@ struct RawIngestOptions {
   std::string pats_out;  // PATS folder written: cmu_intervals_df.csv, processed/; empty = default_raw_pats_out
   std::size_t jobs = 0;  // concurrency of the decode/pose/text nodes (and TBB threads); 0 = all cores
   double max_gap_seconds = 0.5;  // detection gaps up to this long are filled by interpolation
+  double max_unreadable_share = 0.1;  // unreadable OpenPose JSON frames (read as gaps) tolerated per video
   bool progress = true;          // progress bar (tty) or log lines on stderr
 };
 
@@ -41,6 +42,7 @@ struct RawIngestReport {
   std::vector<std::string> problems;    // about the folder itself (splits.csv rows)
   std::size_t videos_ok = 0, videos_failed = 0;
   std::size_t frames_filled = 0;        // over all videos
+  std::size_t unreadable_frames = 0;    // OpenPose JSON files read as no detection, over all videos
   std::string pats_out;                 // the PATS folder written
   std::string intervals_csv;            // path of the written cmu_intervals_df.csv
   std::size_t jobs = 0;
@@ -56,7 +58,7 @@ RawIngestReport run_raw_ingest(const RawIngestOptions& options);
 
 // The report as JSON: {pats_out, videos_ok, videos_failed, frames_filled, problems, seconds,
 // videos: [{video, interval_id, split, ok, reason, h5, frames, source_frames, frames_without_speaker,
-// frames_filled, absent: [...]}]}.
+// frames_filled, unreadable_frames: [...], absent: [...]}]}.
 nlohmann::json raw_ingest_report_json(const RawIngestReport& report);
 
 }  // namespace zsm

@@ -111,6 +111,43 @@ TEST(RawPoseNode, BadInputBecomesAnErrorNamingTheFile) {
   }
 }
 
+// OpenPose runs over hours of video leave damaged files behind (a full disk, a killed job): each is
+// a frame with no detection, filled like a gap and named; too many fail the video.
+TEST(RawPoseNode, UnreadableJsonFramesAreGapsUpToAShare) {
+  TempDir tmp;
+  const fs::path dir = tmp / "spk";
+  fs::create_directories(dir);
+  fs::copy_file(fixtures_dir() + "/video/signer-720p-9f.mp4", dir / "v.mp4");
+  write_synthetic_openpose(dir / "v_openpose", "v", 9, /*bystander=*/false);
+  const auto frame = [&](int i) { return dir / "v_openpose" / ("v_00000000000" + std::to_string(i) + "_keypoints.json"); };
+  write_text_file(frame(3), R"({"people":[{"pose_keypoints_2d":[1,2)");  // truncated
+  write_text_file(frame(5), std::string("\x89\x00garbage\xff", 11));       // not text at all
+  RawVideoJob j;
+  j.video_path = (dir / "v.mp4").string();
+  j.openpose_dir = (dir / "v_openpose").string();
+  RawPoseOptions o;
+  o.max_unreadable_share = 0.25;
+  RawPose p = RawPoseNode{o}(j);
+  ASSERT_TRUE(p.error.empty()) << p.error;
+  ASSERT_EQ(p.unreadable_frames.size(), 2u);
+  EXPECT_NE(p.unreadable_frames[0].find(frame(3).string()), std::string::npos) << p.unreadable_frames[0];
+  EXPECT_NE(p.unreadable_frames[1].find(frame(5).string()), std::string::npos) << p.unreadable_frames[1];
+  EXPECT_EQ(p.frames_without_speaker, 2u);
+  EXPECT_EQ(p.frames_filled, 2u);
+  ASSERT_TRUE(p.pose.has_value());
+  // The neck is at x = 180 + 0.5 i in source frame i: interpolated through the damaged frames.
+  for (std::size_t t = 0; t < p.pose->data.rows; ++t)
+    EXPECT_NEAR(p.pose->data.at(t, pats_x_column(0)), 180.0 + 0.5 * 24.0 * static_cast<double>(t) / 15.0, 1e-6) << t;
+
+  // A keypoint list of the wrong length: a third unreadable frame, 3 of 9 > 25 %: the video fails.
+  std::string short_body = R"({"people":[{"pose_keypoints_2d":[1,2,0.5]}]})";
+  write_text_file(frame(7), short_body);
+  p = RawPoseNode{o}(j);
+  EXPECT_NE(p.error.find("3 of its 9 *_keypoints.json files cannot be read"), std::string::npos) << p.error;
+  EXPECT_NE(p.error.find("--max-unreadable-frames"), std::string::npos) << p.error;
+  EXPECT_FALSE(p.pose.has_value());
+}
+
 TEST(RawPoseNode, TimestampsFromFps) {
   EXPECT_EQ(timestamps_from_fps(3, 25.0), (std::vector<double>{0.0, 0.04, 0.08}));
 }
