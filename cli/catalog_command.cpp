@@ -24,7 +24,9 @@ struct StatsArgs {
 };
 
 struct Counts {
-  std::size_t intervals = 0, segments = 0;
+  std::size_t intervals = 0, segments = 0, segments_with_text = 0;
+  std::size_t intervals_with_notes = 0;  // absent optional keys or lengths that differ from the pose
+  std::size_t intervals_partly_covered = 0;  // a required key or text/bert covers fewer frames than the pose
   double seconds = 0;
 };
 
@@ -33,22 +35,28 @@ void run_stats(const StatsArgs& args, int& exit_status) {
   std::map<std::pair<std::string, std::string>, Counts> by_group;
   Counts total;
   for (const auto& iv : catalog.intervals()) {
-    auto& c = by_group[{iv.speaker, iv.split}];
-    ++c.intervals;
-    c.seconds += static_cast<double>(iv.frames) / kPatsFps;
-    ++total.intervals;
-    total.seconds += static_cast<double>(iv.frames) / kPatsFps;
+    const bool partly = iv.covered_frames < iv.frames || (iv.has_bert && iv.text_frames < iv.frames);
+    for (Counts* c : {&by_group[{iv.speaker, iv.split}], &total}) {
+      ++c->intervals;
+      c->seconds += static_cast<double>(iv.frames) / kPatsFps;
+      c->intervals_with_notes += !iv.notes.empty();
+      c->intervals_partly_covered += partly;
+    }
   }
   for (const auto& seg : catalog.segments()) {
-    ++by_group[{seg.speaker, seg.split}].segments;
-    ++total.segments;
+    for (Counts* c : {&by_group[{seg.speaker, seg.split}], &total}) {
+      ++c->segments;
+      c->segments_with_text += seg.text_covered;
+    }
   }
   const auto failures = catalog.failures();
   if (args.json) {
     nlohmann::json groups = nlohmann::json::array();
     for (const auto& [key, c] : by_group)
       groups.push_back({{"speaker", key.first}, {"split", key.second}, {"intervals", c.intervals},
-                        {"segments", c.segments}, {"seconds", c.seconds}});
+                        {"segments", c.segments}, {"segments_with_text", c.segments_with_text},
+                        {"intervals_with_notes", c.intervals_with_notes},
+                        {"intervals_partly_covered", c.intervals_partly_covered}, {"seconds", c.seconds}});
     nlohmann::json f = nlohmann::json::array();
     for (const auto& x : failures)
       f.push_back({{"interval_id", x.interval_id}, {"speaker", x.speaker}, {"path", x.path}, {"reason", x.reason}});
@@ -58,16 +66,25 @@ void run_stats(const StatsArgs& args, int& exit_status) {
                           {"speakers", catalog.speakers().size()},
                           {"intervals", total.intervals},
                           {"segments", total.segments},
+                          {"segments_with_text", total.segments_with_text},
+                          {"intervals_with_notes", total.intervals_with_notes},
+                          {"intervals_partly_covered", total.intervals_partly_covered},
                           {"seconds", total.seconds},
                           {"groups", groups},
                           {"failures", f}};
     std::cout << out.dump() << std::endl;
   } else {
-    std::printf("%-24s %-6s %10s %10s %10s\n", "speaker", "split", "intervals", "segments", "seconds");
-    for (const auto& [key, c] : by_group)
-      std::printf("%-24s %-6s %10zu %10zu %10.1f\n", key.first.c_str(), key.second.c_str(), c.intervals, c.segments,
-                  c.seconds);
-    std::printf("%-24s %-6s %10zu %10zu %10.1f\n", "total", "", total.intervals, total.segments, total.seconds);
+    std::printf("%-24s %-6s %10s %10s %10s %10s %10s\n", "speaker", "split", "intervals", "segments", "with text", "notes",
+                "seconds");
+    const auto row = [](const std::string& speaker, const std::string& split, const Counts& c) {
+      std::printf("%-24s %-6s %10zu %10zu %10zu %10zu %10.1f\n", speaker.c_str(), split.c_str(), c.intervals, c.segments,
+                  c.segments_with_text, c.intervals_with_notes, c.seconds);
+    };
+    for (const auto& [key, c] : by_group) row(key.first, key.second, c);
+    row("total", "", total);
+    if (total.intervals_partly_covered)
+      std::printf("%zu intervals whose text or audio covers fewer frames than the pose (segments cut where they do)\n",
+                  total.intervals_partly_covered);
     std::printf("%zu failures\n", failures.size());
     for (const auto& x : failures) std::printf("  %s: %s\n", x.path.c_str(), x.reason.c_str());
   }

@@ -25,6 +25,7 @@ struct IngestArgs {
   bool json = false;
   std::string pats_out;          // raw speaker folder only: where its PATS folder is written
   double max_gap_seconds = 0.5;  // raw speaker folder only: detection gaps filled up to this
+  double max_unreadable_share = 0.1;  // raw speaker folder only: unreadable OpenPose frames tolerated
   std::size_t show_failures = 20;
   bool in_process = false;
 };
@@ -61,6 +62,7 @@ void run(const IngestArgs& args, int& exit_status) {
     raw_options.pats_out = args.pats_out;
     raw_options.jobs = options.jobs;
     raw_options.max_gap_seconds = args.max_gap_seconds;
+    raw_options.max_unreadable_share = args.max_unreadable_share;
     raw_options.progress = options.progress;
     try {
       raw = run_raw_ingest(raw_options);
@@ -81,7 +83,9 @@ void run(const IngestArgs& args, int& exit_status) {
                         " skipped; " + std::to_string(report.segments) + " segments, " +
                         std::to_string(report.speakers) + " speakers in " + args.options.db_path + " (" + timing + ")";
   if (!report.notes.empty())
-    summary += "; " + std::to_string(report.notes.size()) + " optional keys absent, catalogued without them (--json lists them)";
+    summary += "; " + std::to_string(report.notes.size()) +
+               " notes (optional keys absent, or lengths that differ from the pose: catalogued, segments cut where the "
+               "modalities cover them; --json lists them)";
   log_info(summary);
   // -q: only errors on stderr; the failures are in --json and in `catalog stats`.
   const std::size_t shown =
@@ -147,6 +151,12 @@ void add_ingest_command(CLI::App& app, int& exit_status) {
                   "Raw speaker folder: fill detection gaps up to this many seconds by interpolation (confidence 0)")
       ->default_val(0.5)
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--max-unreadable-frames", args->max_unreadable_share,
+                  "Raw speaker folder: share of a video's *_keypoints.json files that may be unreadable (truncated, "
+                  "garbage, wrong keypoint lists); each is read as a frame with no detection, filled like a gap, and "
+                  "named in the report; more fails the video")
+      ->default_val(0.1)
+      ->check(CLI::Range(0.0, 1.0));
   cmd->callback([args, &exit_status] { run(*args, exit_status); });
 }
 

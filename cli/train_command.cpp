@@ -32,7 +32,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct TrainArgs {
-  std::string db, config = "cpu", out, device = "cpu", style_modalities = "text,speech,pose", speakers_manifest;
+  std::string db, config = "cpu", out, device = "cpu", style_modalities = "text,speech,pose", speakers_manifest, corpus_root;
   int epochs = -1;
   int threads = 0;
   bool resume = false;
@@ -93,8 +93,9 @@ int run_train(const TrainArgs& a) {
   const StyleModalities modalities = parse_style_modalities(a.style_modalities);
 
   // Which speakers: the seen ones of the manifest.
-  const Catalog catalog = Catalog::open_read_only(a.db);
-  const std::string corpus_root = catalog.meta("corpus_root").value_or("");
+  Catalog catalog = Catalog::open_read_only(a.db);
+  if (!a.corpus_root.empty()) catalog.set_corpus_root(a.corpus_root);
+  const std::string corpus_root = catalog.corpus_root();  // InputError when the corpus has moved
   std::string manifest_path = a.speakers_manifest;
   if (manifest_path.empty() && !corpus_root.empty() && fs::exists(fs::path(corpus_root) / "manifests" / "speakers.csv"))
     manifest_path = (fs::path(corpus_root) / "manifests" / "speakers.csv").string();
@@ -116,22 +117,24 @@ int run_train(const TrainArgs& a) {
   }
 
   // Intervals behind the catalog's train and dev segments, each read once and cached.
+  // The model reads text: only segments that text/bert covers (PATS intervals may lack text/bert
+  // or hold fewer text rows than pose frames).
   CatalogFilter filter;
   filter.splits = {"train", "dev"};
   filter.speakers = speakers;
+  filter.with_text = true;
   const auto segments = catalog.segments(filter);
   std::map<std::string, CatalogSegment> by_path;
   for (const auto& s : segments) by_path.emplace(s.path, s);
-  if (by_path.empty()) throw InputError(a.db, "no train or dev segments for the chosen speakers (run `zsm-pipeline ingest` first)");
+  if (by_path.empty()) throw InputError(a.db, "no train or dev segments with text for the chosen speakers (run `zsm-pipeline ingest` first)");
   std::vector<IntervalFeatures> train, dev;
   std::vector<std::string> failures;
   {
     ProgressBar bar("loading intervals", by_path.size());
     for (const auto& [path, seg] : by_path) {
-      fs::path file = path;
-      if (file.is_relative() && !corpus_root.empty()) file = fs::path(corpus_root) / file;
+      const std::string file = catalog.resolve_path(path);
       try {
-        IntervalFeatures f = load_interval_features(file.string(), config);
+        IntervalFeatures f = load_interval_features(file, config);
         f.interval_id = seg.interval_id;
         f.speaker = seg.speaker;
         f.split = seg.split;
@@ -258,6 +261,9 @@ void add_train_command(CLI::App& app, int& exit_status) {
                   "Modalities the style encoder reads, comma-separated subset of text,speech,pose (the paper's ablations)")
       ->capture_default_str();
   cmd->add_option("--seed", args->seed, "Seed of initialisation, batch order and style partners")->capture_default_str();
+  cmd->add_option("--corpus-root", args->corpus_root,
+                  "Where the catalogued corpus is now, when it moved without its catalog (default: the folder ingest "
+                  "recorded, else the same place relative to the catalog)");
   cmd->add_option("--speakers-manifest", args->speakers_manifest,
                   "speakers.csv (speaker,condition seen|unseen); default <corpus_root>/manifests/speakers.csv");
   cmd->callback([args, &exit_status] { exit_status = run_train(*args); });

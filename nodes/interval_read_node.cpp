@@ -72,7 +72,9 @@ constexpr const char* kNoteSeparator = "; ";
 
 bool same_stamp(const CatalogFileStamp& s, const PatsWorkItem& item, std::uint64_t size, std::int64_t mtime_ns,
                 const std::string& hash, std::size_t hop) {
-  return s.path == item.path && s.size_bytes == size && s.mtime_ns == mtime_ns && s.content_hash == hash &&
+  // Not the path: the catalog keeps it relative to the corpus root, and the same file in a moved
+  // corpus is the same interval (id, speaker and content hash say so).
+  return s.size_bytes == size && s.mtime_ns == mtime_ns && s.content_hash == hash &&
          s.speaker == item.speaker && s.split == item.split && s.start_time == item.start_time &&
          s.end_time == item.end_time && s.hop == hop;
 }
@@ -132,6 +134,8 @@ IntervalOutcome IntervalReadNode::operator()(const PatsWorkItem& item) const {
     v.notes.insert(v.notes.end(), unreadable.begin(), unreadable.end());
     out.notes = v.notes;
     out.interval.frames = v.frames;
+    out.interval.covered_frames = v.covered_frames;
+    out.interval.text_frames = v.text_frames;
     out.interval.has_pose = v.has_pose;
     out.interval.has_log_mel_400 = v.has_log_mel_400;
     out.interval.has_log_mel_512 = v.has_log_mel_512;

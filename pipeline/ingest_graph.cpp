@@ -96,8 +96,12 @@ IngestReport run_pats_ingest(const IngestOptions& options) {
 
   // The workers load (about 20 ms each, mostly HDF5's shared libraries) while the corpus is listed.
   std::unique_ptr<ProcessPool> workers = start_read_workers(options, jobs);
-  PatsCorpusListing listing = list_pats_corpus(options.root);
+  // Absolute from here on: messages name files unambiguously, and the catalog stores every path
+  // relative to this root (storage/catalog.h), whatever the working directory.
+  const std::string root_abs = std::filesystem::absolute(options.root).lexically_normal().string();
+  PatsCorpusListing listing = list_pats_corpus(root_abs);
   Catalog catalog = Catalog::open(options.db_path);
+  catalog.begin_ingest(root_abs);
   const auto catalogued = catalog.file_stamps();
   log_debug("ingest: " + std::to_string(listing.items.size()) + " interval files to check in " + options.root +
            " (" + std::to_string(catalogued.size()) + " already catalogued, " + std::to_string(jobs) + " jobs)");
@@ -235,7 +239,6 @@ IngestReport run_pats_ingest(const IngestOptions& options) {
   report.jobs = jobs;
   report.read_in_workers = workers != nullptr;
 
-  const std::string root_abs = std::filesystem::absolute(options.root).lexically_normal().string();
   catalog.finish_ingest(tally.good_ids, report.failures,
                         {{"corpus_root", root_abs}, {"hop", std::to_string(options.hop)}});
   report.segments = catalog.segment_count();

@@ -1,6 +1,7 @@
 #include "storage/catalog.h"
 
 #include <filesystem>
+#include <optional>
 #include <sstream>
 
 #include "core/error.h"
@@ -60,6 +61,70 @@ CREATE TABLE IF NOT EXISTS failures (
 CREATE INDEX IF NOT EXISTS failures_by_interval ON failures(interval_id);
 )sql";
 
+// Version 1 -> 2: frame coverage per interval (version 1 required every modality to have T rows,
+// so T is what they covered), and interval paths relative to the corpus root. Version 1 stored the
+// path as ingest's command line gave it (relative to the folder ingest ran in); a PATS interval
+// path ends in processed/<speaker>/<file>, which is what is kept of it.
+constexpr const char* kSchemaV2Columns = R"sql(
+ALTER TABLE intervals ADD COLUMN covered_frames INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE intervals ADD COLUMN text_frames INTEGER NOT NULL DEFAULT 0;
+UPDATE intervals SET covered_frames = frames, text_frames = CASE WHEN has_bert THEN frames ELSE 0 END;
+)sql";
+
+std::optional<std::string> version1_path_in_corpus(const std::string& root, const std::string& stored) {
+  namespace fs = std::filesystem;
+  const fs::path p(stored);
+  if (p.is_absolute()) return root.empty() ? stored : path_in_corpus(root, stored);
+  std::vector<fs::path> parts(p.begin(), p.end());
+  if (parts.size() >= 3 && parts[parts.size() - 3] == "processed")
+    return (parts[parts.size() - 3] / parts[parts.size() - 2] / parts[parts.size() - 1]).string();
+  return std::nullopt;
+}
+
+std::string root_from_catalog(const std::string& db_path, const std::string& root) {
+  namespace fs = std::filesystem;
+  const fs::path db_dir = fs::absolute(db_path).parent_path().lexically_normal();
+  return fs::path(root).lexically_relative(db_dir).string();
+}
+
+void migrate_to_version_2(SqliteDb& db, const std::string& db_path) {
+  db.exec(kSchemaV2Columns);
+  std::string root;
+  {
+    auto s = db.prepare("SELECT value FROM meta WHERE key = 'corpus_root'");
+    if (s.step()) root = s.column_text(0);
+  }
+  std::vector<std::pair<std::string, std::string>> moves;
+  {
+    auto s = db.prepare("SELECT interval_id, path FROM intervals");
+    while (s.step()) {
+      const std::string id = s.column_text(0), path = s.column_text(1);
+      const auto stored = version1_path_in_corpus(root, path);
+      if (!stored)
+        throw InputError(db_path, "was written by an older zsm-pipeline that stored interval paths relative to the folder "
+                                  "ingest ran in (\"" + path + "\" is not under processed/<speaker>/); rebuild it: "
+                                  "`zsm-pipeline ingest ROOT --db " + db_path + "` (unchanged files are re-read, not re-copied)");
+      moves.emplace_back(id, *stored);
+    }
+  }
+  auto update = db.prepare("UPDATE intervals SET path = ? WHERE interval_id = ?");
+  for (const auto& [id, stored] : moves) update.bind(1, stored).bind(2, id).run();
+  std::vector<std::pair<std::string, std::string>> failure_moves;
+  {
+    auto s = db.prepare("SELECT DISTINCT path FROM failures");
+    while (s.step()) {
+      const std::string path = s.column_text(0);
+      if (std::filesystem::path(path).is_absolute() && !root.empty()) failure_moves.emplace_back(path, path_in_corpus(root, path));
+    }
+  }
+  auto update_failure = db.prepare("UPDATE failures SET path = ? WHERE path = ?");
+  for (const auto& [from, to] : failure_moves) update_failure.bind(1, to).bind(2, from).run();
+  if (!root.empty())
+    db.prepare("INSERT OR REPLACE INTO meta(key, value) VALUES ('corpus_root_from_catalog', ?)")
+        .bind(1, root_from_catalog(db_path, root))
+        .run();
+}
+
 void configure(SqliteDb& db, bool writable) {
   db.exec("PRAGMA foreign_keys = ON");
   if (writable) {
@@ -79,9 +144,11 @@ struct FilterSql {
   std::vector<std::string> values;
 };
 
-FilterSql filter_sql(const CatalogFilter& filter) {
+// `text_clause`: what with_text means for the rows selected.
+FilterSql filter_sql(const CatalogFilter& filter, const char* text_clause) {
   FilterSql out;
   std::vector<std::string> clauses;
+  if (filter.with_text) clauses.push_back(text_clause);
   const auto add = [&](const char* column, const std::vector<std::string>& list) {
     if (list.empty()) return;
     std::string c = std::string(column) + " IN (";
@@ -100,6 +167,15 @@ void bind_all(SqliteStatement& s, const FilterSql& f) {
 }
 
 }  // namespace
+
+std::string path_in_corpus(const std::string& root, const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path r = fs::absolute(root).lexically_normal();
+  const fs::path p = fs::absolute(path).lexically_normal();
+  const fs::path rel = p.lexically_relative(r);
+  if (rel.empty() || *rel.begin() == "..") return p.string();
+  return rel.string();
+}
 
 std::vector<std::size_t> segment_starts(std::size_t frames, std::size_t hop) {
   if (hop == 0) throw Error("segment hop must be at least 1 frame");
@@ -131,7 +207,8 @@ Catalog Catalog::open(const std::string& db_path) {
   configure(db, true);
   if (version < kCatalogSchemaVersion) {
     SqliteTransaction tx(db);
-    db.exec(kSchemaV1);  // version 0 -> 1; later versions add their steps here
+    if (version < 1) db.exec(kSchemaV1);
+    if (version < 2) migrate_to_version_2(db, db_path);
     db.exec("PRAGMA user_version = " + std::to_string(kCatalogSchemaVersion));
     db.prepare("INSERT OR REPLACE INTO meta(key, value) VALUES ('schema_version', ?)")
         .bind(1, std::to_string(kCatalogSchemaVersion))
@@ -149,8 +226,25 @@ Catalog Catalog::open_read_only(const std::string& db_path) {
     handle = std::make_unique<Handle>(Handle{SqliteDb(db_path, SqliteDb::Mode::kReadOnly)});
     SqliteDb& db = handle->db;
     configure(db, false);
-    const auto version = db.query_int("PRAGMA user_version");
-    if (version != kCatalogSchemaVersion || !has_meta_table(db))
+    auto version = db.query_int("PRAGMA user_version");
+    if (version >= 1 && version < kCatalogSchemaVersion && has_meta_table(db)) {
+      // An older catalog: migrate it in place (one transaction), then read it.
+      handle.reset();
+      try {
+        Catalog::open(db_path);
+      } catch (const InputError&) {
+        throw;
+      } catch (const Error& e) {
+        throw InputError(db_path, "is a catalog of schema version " + std::to_string(version) +
+                                      " and could not be migrated to version " + std::to_string(kCatalogSchemaVersion) +
+                                      " (" + e.what() + "); re-run `zsm-pipeline ingest ROOT --db " + db_path + "`");
+      }
+      handle = std::make_unique<Handle>(Handle{SqliteDb(db_path, SqliteDb::Mode::kReadOnly)});
+      configure(handle->db, false);
+      version = handle->db.query_int("PRAGMA user_version");
+    }
+    SqliteDb& checked = handle->db;
+    if (version != kCatalogSchemaVersion || !has_meta_table(checked))
       throw InputError(db_path, "is not a zsm-pipeline catalog of schema version " +
                                     std::to_string(kCatalogSchemaVersion) + " (found version " +
                                     std::to_string(version) + "); re-run ingest");
@@ -162,19 +256,49 @@ Catalog Catalog::open_read_only(const std::string& db_path) {
   return Catalog(db_path, std::move(handle));
 }
 
+std::string Catalog::corpus_root() const {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!root_override_.empty()) {
+    if (!fs::is_directory(root_override_, ec)) throw InputError(root_override_, "--corpus-root is not a folder");
+    return fs::absolute(root_override_).lexically_normal().string();
+  }
+  const auto recorded = meta("corpus_root");
+  if (recorded && fs::is_directory(*recorded, ec)) return *recorded;
+  const auto from_catalog = meta("corpus_root_from_catalog");
+  if (from_catalog) {
+    const fs::path candidate = (fs::absolute(path_).parent_path() / *from_catalog).lexically_normal();
+    if (fs::is_directory(candidate, ec)) return candidate.string();
+  }
+  if (!recorded) throw InputError(path_, "records no corpus root; run `zsm-pipeline ingest ROOT --db " + path_ + "` first");
+  throw InputError(path_, "the corpus it catalogues was at " + *recorded +
+                              ", which is gone (nor is it beside the catalog" +
+                              (from_catalog ? " at " + *from_catalog : std::string()) +
+                              "); pass --corpus-root NEW_FOLDER, or re-run `zsm-pipeline ingest NEW_FOLDER --db " + path_ + "`");
+}
+
+void Catalog::set_corpus_root(const std::string& root) { root_override_ = root; }
+
 std::string Catalog::resolve_path(const std::string& stored_path) const {
   const std::filesystem::path p(stored_path);
   if (p.is_absolute()) return stored_path;
-  const auto root = meta("corpus_root");
-  return root ? (std::filesystem::path(*root) / p).string() : stored_path;
+  return (std::filesystem::path(corpus_root()) / p).string();
+}
+
+void Catalog::begin_ingest(const std::string& root) {
+  const std::string root_abs = std::filesystem::absolute(root).lexically_normal().string();
+  SqliteTransaction tx(handle_->db);
+  set_meta("corpus_root", root_abs);
+  set_meta("corpus_root_from_catalog", root_from_catalog(path_, root_abs));
+  tx.commit();
 }
 
 std::vector<CatalogInterval> Catalog::intervals(const CatalogFilter& filter) const {
-  const auto f = filter_sql(filter);
+  const auto f = filter_sql(filter, "i.text_frames >= 64");
   auto s = handle_->db.prepare(
       "SELECT i.interval_id, i.speaker, i.split, i.path, i.frames, i.start_time, i.end_time, i.has_pose, "
       "i.has_log_mel_400, i.has_log_mel_512, i.has_bert, i.has_tokens, i.content_hash, i.size_bytes, "
-      "i.mtime_ns, i.notes FROM intervals i" +
+      "i.mtime_ns, i.notes, i.covered_frames, i.text_frames FROM intervals i" +
       f.where + " ORDER BY i.speaker, i.interval_id");
   bind_all(s, f);
   std::vector<CatalogInterval> out;
@@ -196,16 +320,18 @@ std::vector<CatalogInterval> Catalog::intervals(const CatalogFilter& filter) con
     iv.size_bytes = static_cast<std::uint64_t>(s.column_int(13));
     iv.mtime_ns = s.column_int(14);
     iv.notes = s.column_text(15);
+    iv.covered_frames = static_cast<std::size_t>(s.column_int(16));
+    iv.text_frames = static_cast<std::size_t>(s.column_int(17));
     out.push_back(std::move(iv));
   }
   return out;
 }
 
 std::vector<CatalogSegment> Catalog::segments(const CatalogFilter& filter) const {
-  const auto f = filter_sql(filter);
+  const auto f = filter_sql(filter, "s.first_frame + s.length <= i.text_frames");
   auto s = handle_->db.prepare(
-      "SELECT s.segment_id, s.interval_id, i.speaker, i.split, i.path, s.first_frame, s.length "
-      "FROM segments s JOIN intervals i ON i.interval_id = s.interval_id" +
+      "SELECT s.segment_id, s.interval_id, i.speaker, i.split, i.path, s.first_frame, s.length, "
+      "s.first_frame + s.length <= i.text_frames FROM segments s JOIN intervals i ON i.interval_id = s.interval_id" +
       f.where + " ORDER BY i.speaker, s.interval_id, s.first_frame");
   bind_all(s, f);
   std::vector<CatalogSegment> out;
@@ -218,6 +344,7 @@ std::vector<CatalogSegment> Catalog::segments(const CatalogFilter& filter) const
     seg.path = s.column_text(4);
     seg.first_frame = static_cast<std::size_t>(s.column_int(5));
     seg.length = static_cast<std::size_t>(s.column_int(6));
+    seg.text_covered = s.column_int(7) != 0;
     out.push_back(std::move(seg));
   }
   return out;
@@ -283,7 +410,9 @@ void Catalog::write_batch(const CatalogBatch& batch, std::size_t hop) {
   auto add_interval = db.prepare(
       "INSERT INTO intervals(interval_id, speaker, split, start_time, end_time, frames, has_pose, "
       "has_log_mel_400, has_log_mel_512, has_bert, has_tokens, path, size_bytes, mtime_ns, content_hash, hop, "
-      "notes) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+      "notes, covered_frames, text_frames) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+  const std::string root = meta("corpus_root").value_or("");
+  const auto stored = [&](const std::string& path) { return root.empty() || path.empty() ? path : path_in_corpus(root, path); };
   auto add_segment = db.prepare("INSERT INTO segments(interval_id, first_frame, length) VALUES (?,?,?)");
   auto clear_failures = db.prepare("DELETE FROM failures WHERE interval_id = ?");
   auto replace_failure = db.prepare("DELETE FROM failures WHERE path = ? AND interval_id = ?");
@@ -305,14 +434,16 @@ void Catalog::write_batch(const CatalogBatch& batch, std::size_t hop) {
         .bind(9, std::int64_t{iv.has_log_mel_512})
         .bind(10, std::int64_t{iv.has_bert})
         .bind(11, std::int64_t{iv.has_tokens})
-        .bind(12, iv.path)
+        .bind(12, stored(iv.path))
         .bind(13, static_cast<std::int64_t>(iv.size_bytes))
         .bind(14, iv.mtime_ns)
         .bind(15, iv.content_hash)
         .bind(16, static_cast<std::int64_t>(hop))
         .bind(17, iv.notes)
+        .bind(18, static_cast<std::int64_t>(iv.covered_frames))
+        .bind(19, static_cast<std::int64_t>(iv.text_frames))
         .run();
-    for (const auto first : segment_starts(iv.frames, hop))
+    for (const auto first : segment_starts(iv.covered_frames, hop))
       add_segment.bind(1, iv.interval_id)
           .bind(2, static_cast<std::int64_t>(first))
           .bind(3, static_cast<std::int64_t>(kSegmentFrames))
@@ -320,8 +451,8 @@ void Catalog::write_batch(const CatalogBatch& batch, std::size_t hop) {
   }
   for (const auto& id : batch.clear_failures_of_ids) clear_failures.bind(1, id).run();
   for (const auto& f : batch.failures) {
-    replace_failure.bind(1, f.path).bind(2, f.interval_id).run();
-    add_failure.bind(1, f.path).bind(2, f.interval_id).bind(3, f.speaker).bind(4, f.reason).run();
+    replace_failure.bind(1, stored(f.path)).bind(2, f.interval_id).run();
+    add_failure.bind(1, stored(f.path)).bind(2, f.interval_id).bind(3, f.speaker).bind(4, f.reason).run();
   }
   tx.commit();
   ++batches_written_;
@@ -345,8 +476,9 @@ void Catalog::finish_ingest(const std::unordered_set<std::string>& keep_interval
   db.exec("DELETE FROM speakers WHERE speaker NOT IN (SELECT DISTINCT speaker FROM intervals)");
   db.exec("DELETE FROM failures");
   auto add_failure = db.prepare("INSERT INTO failures(path, interval_id, speaker, reason) VALUES (?,?,?,?)");
+  const std::string root = this->meta("corpus_root").value_or("");
   for (const auto& f : failures)
-    add_failure.bind(1, f.path).bind(2, f.interval_id).bind(3, f.speaker).bind(4, f.reason).run();
+    add_failure.bind(1, root.empty() || f.path.empty() ? f.path : path_in_corpus(root, f.path)).bind(2, f.interval_id).bind(3, f.speaker).bind(4, f.reason).run();
   auto set = db.prepare("INSERT OR REPLACE INTO meta(key, value) VALUES (?, ?)");
   for (const auto& [key, value] : meta) set.bind(1, key).bind(2, value).run();
   tx.commit();

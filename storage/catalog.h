@@ -1,9 +1,14 @@
 #pragma once
 // The corpus catalog: one SQLite database (WAL) listing speakers, intervals (with which
-// modalities each file holds, its size, mtime and content hash), the 64-frame training segments
-// cut from each interval, the failures of the last ingest, and a small meta table
-// (schema_version, corpus_root, hop). `zsm-pipeline ingest` writes it; training, feature
-// extraction and `catalog stats` read it.
+// modalities each file holds, how many frames they cover, its size, mtime and content hash), the
+// 64-frame segments cut from each interval, the failures of the last ingest, and a small meta
+// table (schema_version, corpus_root, corpus_root_from_catalog, hop). `zsm-pipeline ingest`
+// writes it; training, the style bank, synthesis and `catalog stats` read it.
+//
+// Paths: every file path the catalog stores (intervals.path, failures.path) is relative to the
+// corpus root when the file lies under it, so a corpus folder and its catalog can be moved or
+// copied together. meta holds the root twice: absolute (corpus_root) and relative to the
+// catalog's folder (corpus_root_from_catalog). Readers open files only through resolve_path().
 //
 // Kill safety: each write_batch() and finish_ingest() is one transaction, and an interval's row and
 // its segments are always in the same one, so a killed writer leaves whole batches only.
@@ -20,11 +25,14 @@ namespace zsm {
 
 inline constexpr std::size_t kSegmentFrames = 64;  // 4.3 s at 15 fps, the model's window
 inline constexpr std::size_t kDefaultSegmentHop = 10;
-inline constexpr int kCatalogSchemaVersion = 1;
+inline constexpr int kCatalogSchemaVersion = 2;  // 2: paths relative to the corpus root, frame coverage
 
 struct CatalogInterval {
-  std::string interval_id, speaker, split, path;
-  std::size_t frames = 0;
+  std::string interval_id, speaker, split;
+  std::string path;  // as given when written; relative to the corpus root when read back
+  std::size_t frames = 0;          // pose frames T
+  std::size_t covered_frames = 0;  // frames the required keys all cover (segments are cut there)
+  std::size_t text_frames = 0;     // frames text/bert covers (0 without it)
   double start_time = 0, end_time = 0;
   bool has_pose = false, has_log_mel_400 = false, has_log_mel_512 = false, has_bert = false,
        has_tokens = false;
@@ -44,11 +52,13 @@ struct CatalogSegment {
   std::string path;
   std::size_t first_frame = 0;
   std::size_t length = kSegmentFrames;
+  bool text_covered = false;  // text/bert covers the whole window
 };
 
 struct CatalogFilter {
   std::vector<std::string> splits;
   std::vector<std::string> speakers;
+  bool with_text = false;  // only segments (intervals) that text/bert covers (wholly, at least one segment)
 };  // empty = all
 
 // An interval that could not be catalogued, with a reason a person can act on.
@@ -79,15 +89,21 @@ struct CatalogBatch {
   std::vector<std::string> clear_failures_of_ids;  // failures recorded for these interval ids removed
 };
 
+// `path` as the catalog stores it: relative to `root` when it lies under it (lexically, after
+// making both absolute), otherwise absolute.
+std::string path_in_corpus(const std::string& root, const std::string& path);
+
 // First frames of the segments of an interval of `frames` frames: 0, hop, 2 hop, ... while a full
 // kSegmentFrames window fits. Empty when frames < kSegmentFrames. hop must be > 0.
 std::vector<std::size_t> segment_starts(std::size_t frames, std::size_t hop);
 
 class Catalog {
  public:
-  // Creates the database (and the schema) when missing; migrates an older schema. WAL mode.
+  // Creates the database (and the schema) when missing; migrates an older schema (InputError
+  // saying to re-run ingest when a version-1 catalog's paths cannot be made relative). WAL mode.
   static Catalog open(const std::string& db_path);
-  // InputError when the file is missing or not a catalog of this schema.
+  // InputError when the file is missing or not a catalog. A catalog of an older schema is migrated
+  // first (which needs write access; otherwise the message says to re-run ingest).
   static Catalog open_read_only(const std::string& db_path);
 
   Catalog(Catalog&&) noexcept;
@@ -97,8 +113,18 @@ class Catalog {
   const std::string& path() const { return path_; }
 
   // The file behind an interval's or segment's `path` column: every reader (train, style build,
-  // synthesize, evaluate, render) opens interval files through this one function.
+  // synthesize, evaluate, render) opens interval files through this one function. The corpus root
+  // is, in this order: set_corpus_root(), meta corpus_root when that folder exists, meta
+  // corpus_root_from_catalog joined to the catalog's folder when that exists. InputError when
+  // none exists, naming the recorded root and how to point at the new one.
   std::string resolve_path(const std::string& stored_path) const;
+  // The corpus root resolve_path() uses (same rules, same error).
+  std::string corpus_root() const;
+  // Use `root` instead of the recorded one (--corpus-root: the corpus has moved without its catalog).
+  void set_corpus_root(const std::string& root);
+  // At the start of an ingest: records the root (absolute, and relative to the catalog's folder)
+  // so that every batch written stores paths relative to it.
+  void begin_ingest(const std::string& root);
 
   std::vector<CatalogInterval> intervals(const CatalogFilter& filter = {}) const;
   std::vector<CatalogSegment> segments(const CatalogFilter& filter = {}) const;
@@ -128,6 +154,7 @@ class Catalog {
   struct Handle;
   Catalog(std::string path, std::unique_ptr<Handle> handle);
   std::string path_;
+  std::string root_override_;
   std::unique_ptr<Handle> handle_;
   std::size_t batches_written_ = 0;
 };

@@ -1,5 +1,6 @@
 #include "storage/pats_validation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -94,12 +95,24 @@ PatsValidation validate_pats_facts(const PatsImageFacts& facts, std::optional<do
   v.frames = pose != facts.datasets.end() && !pose->second.dims.empty() ? static_cast<std::size_t>(pose->second.dims[0]) : 0;
   const double pose_seconds = static_cast<double>(v.frames) / kPatsFps;
   bool lengths_checkable = present(pats_key::kPoseData);
+  bool required_present = true;
+  v.covered_frames = v.frames;
+  const auto cover = [&](std::size_t frames) { v.covered_frames = std::min(v.covered_frames, frames); };
+  const auto length_note = [&](std::string note) {
+    v.notes.push_back(std::move(note));
+    ++v.length_notes;
+  };
+  const auto frames_text = [&] { return "pose/data has " + std::to_string(v.frames) + " frames"; };
 
   for (const auto& rule : kPatsKeyRules) {
     const auto shape = shape_of(facts, rule);
     if (!shape) {
-      if (rule.required) v.problems.push_back(std::string("missing key ") + rule.key);
-      else v.notes.push_back(std::string("missing key ") + rule.key);
+      if (rule.required) {
+        v.problems.push_back(std::string("missing key ") + rule.key);
+        required_present = false;
+      } else {
+        v.notes.push_back(std::string("missing key ") + rule.key);
+      }
       continue;
     }
     if (shape->columns != rule.columns && rule.columns != 0) {
@@ -108,22 +121,36 @@ PatsValidation validate_pats_facts(const PatsImageFacts& facts, std::optional<do
       if (std::string(rule.key) == pats_key::kPoseData) lengths_checkable = false;
       continue;
     }
+    const bool is_text = std::string(rule.key) == pats_key::kTextBert;
+    if (is_text) v.text_frames = std::min(shape->rows, v.frames);
     if (!lengths_checkable || v.frames == 0) continue;
     const double rows = static_cast<double>(shape->rows);
     switch (rule.rows) {
       case PatsRows::kAny:
         break;
       case PatsRows::kPoseFrames:
-        if (shape->rows != v.frames)
-          v.problems.push_back(std::string(rule.key) + " has " + std::to_string(shape->rows) + " rows but pose/data has " +
-                               std::to_string(v.frames) + " frames");
+        if (shape->rows != v.frames) {
+          if (rule.required) cover(shape->rows);
+          length_note(std::string(rule.key) + " has " + std::to_string(shape->rows) + " rows but " + frames_text() +
+                      (rule.required ? " (segments only where both cover)"
+                                     : (is_text ? " (segments with text only where both cover)" : "")));
+        }
         break;
+      case PatsRows::kTwoPerFrame: {
+        const double tolerance = 2.0 * std::ceil(kAudioToleranceSeconds * kPatsFps);
+        if (std::abs(rows - 2.0 * static_cast<double>(v.frames)) > tolerance)
+          length_note(std::string(rule.key) + " has " + std::to_string(shape->rows) + " values but " + frames_text() +
+                      " (PATS holds 2 per frame: " + std::to_string(2 * v.frames) + ")");
+        break;
+      }
       case PatsRows::kMel400Rate: {
         const double seconds = rows / kMel400FramesPerSecond;
+        // Frames whose start lies within the mel (by time, within the tolerance).
+        cover(static_cast<std::size_t>(std::max(0.0, std::floor((seconds + kAudioToleranceSeconds) * kPatsFps))));
         if (std::abs(seconds - pose_seconds) > kAudioToleranceSeconds)
-          v.problems.push_back(std::string(rule.key) + " covers " + seconds_text(seconds) + " (" +
-                               std::to_string(shape->rows) + " frames at 100/s) but the pose covers " +
-                               seconds_text(pose_seconds) + " (" + std::to_string(v.frames) + " frames at 15/s)");
+          length_note(std::string(rule.key) + " covers " + seconds_text(seconds) + " (" + std::to_string(shape->rows) +
+                      " frames at 100/s) but the pose covers " + seconds_text(pose_seconds) + " (" +
+                      std::to_string(v.frames) + " frames at 15/s)");
         break;
       }
       case PatsRows::kMel512Rates: {
@@ -135,17 +162,24 @@ PatsValidation validate_pats_facts(const PatsImageFacts& facts, std::optional<do
           s << rule.key << " has " << shape->rows << " frames, but " << seconds_text(pose_seconds)
             << " of pose at any sample rate from 8 to 48 kHz (hop 512) needs " << static_cast<long>(std::ceil(lo))
             << " to " << static_cast<long>(std::floor(hi));
-          v.problems.push_back(s.str());
+          length_note(s.str());
         }
         break;
       }
     }
   }
 
-  if (present(pats_key::kPoseData) && v.frames == 0) v.problems.push_back("empty interval: pose/data has 0 frames");
-  else if (present(pats_key::kPoseData) && v.frames < kSegmentFrames)
+  if (present(pats_key::kPoseData) && v.frames == 0) {
+    v.problems.push_back("empty interval: pose/data has 0 frames");
+  } else if (present(pats_key::kPoseData) && v.frames < kSegmentFrames) {
     v.problems.push_back("only " + std::to_string(v.frames) + " frames, fewer than one " +
                          std::to_string(kSegmentFrames) + "-frame segment (" + seconds_text(kSegmentFrames / kPatsFps) + ")");
+  } else if (required_present && lengths_checkable && v.covered_frames < kSegmentFrames) {
+    v.problems.push_back("pose/data, pose/normalize and audio/log_mel_400 together cover only " +
+                         std::to_string(v.covered_frames) + " frames, fewer than one " + std::to_string(kSegmentFrames) +
+                         "-frame segment");
+  }
+  if (!required_present || !lengths_checkable) v.covered_frames = 0;
   if (csv_seconds && lengths_checkable && v.frames > 0 && std::abs(*csv_seconds - pose_seconds) > kCsvToleranceSeconds)
     v.problems.push_back("the CSV row lasts " + seconds_text(*csv_seconds) + " but pose/data covers " +
                          seconds_text(pose_seconds) + " (" + std::to_string(v.frames) + " frames at 15/s)");

@@ -6,12 +6,20 @@
 // audio/log_mel_400. Every other key is optional: when absent the interval is catalogued with that
 // modality marked absent and a note "missing key text/bert".
 //
-// Checks, in order: required keys present; shapes (columns) as in docs/pats-format.md; pose/normalize,
-// pose/confidence, text/bert, text/tokens and text/w2v have exactly T rows (T = pose/data rows);
-// audio lengths agree with T / 15 s by time: log_mel_400 at 100 frames/s within
-// kAudioToleranceSeconds, log_mel_512 at any rate native_sr / 512 for native_sr in 8..48 kHz;
-// the CSV duration (when given) agrees with T / 15 s within kCsvToleranceSeconds; all float values
-// finite; T >= kSegmentFrames (at least one full segment).
+// Checks, in order: required keys present; shapes (columns) as in docs/pats-format.md; all float
+// values finite; the CSV duration (when given) agrees with T / 15 s within kCsvToleranceSeconds;
+// the required keys together cover at least one kSegmentFrames window.
+//
+// Lengths follow PATS' own loader (chahuja/pats data/dataUtils.py, MiniData), which never requires
+// equal lengths: each modality is read at its own rate, the same windows are cut from the start of
+// each, and as many windows are used as the modalities allow. So a length that disagrees with the
+// pose (T = pose/data rows) is a note, never a failure by itself: pose/normalize, pose/confidence
+// and the text keys at 15 rows per second, audio/log_mel_400 at 100 per second (by time, within
+// kAudioToleranceSeconds), log_mel_512 at any native_sr / 512 for native_sr in 8..48 kHz,
+// audio/silence at 2 values per pose frame. `covered_frames` is how many pose frames the required
+// keys (pose/data, pose/normalize, log_mel_400) all cover: segments are cut there. `text_frames` is
+// how many frames text/bert covers (0 without it): consumers that need text use the segments that
+// lie inside it.
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -23,8 +31,9 @@
 namespace zsm {
 
 enum class PatsRows {
-  kAny,          // no row-count check (audio/silence: "about 2T" in real PATS)
-  kPoseFrames,   // exactly T rows
+  kAny,          // no row-count check
+  kPoseFrames,   // T rows (15 per second)
+  kTwoPerFrame,  // 2T values (audio/silence)
   kMel400Rate,   // 100 rows per second of T / 15 s
   kMel512Rates,  // native_sr / 512 rows per second, native_sr in [8 kHz, 48 kHz]
 };
@@ -42,7 +51,7 @@ inline constexpr PatsKeyRule kPatsKeyRules[] = {
     {pats_key::kPoseConfidence, false, kPatsPoseColumns, PatsRows::kPoseFrames},
     {pats_key::kLogMel400, true, kLogMel400Bins, PatsRows::kMel400Rate},
     {pats_key::kLogMel512, false, kLogMel512Bins, PatsRows::kMel512Rates},
-    {pats_key::kSilence, false, 0, PatsRows::kAny},
+    {pats_key::kSilence, false, 0, PatsRows::kTwoPerFrame},
     {pats_key::kTextBert, false, kBertDim, PatsRows::kPoseFrames},
     {pats_key::kTextTokens, false, 0, PatsRows::kPoseFrames},
     {pats_key::kTextW2v, false, 300, PatsRows::kPoseFrames},
@@ -56,8 +65,11 @@ inline constexpr double kCsvToleranceSeconds = 0.25;
 
 struct PatsValidation {
   std::vector<std::string> problems;  // empty when the interval is usable
-  std::vector<std::string> notes;     // "missing key text/bert": absent optional keys
-  std::size_t frames = 0;
+  std::vector<std::string> notes;     // "missing key text/bert", lengths that differ from the pose
+  std::size_t frames = 0;          // T: pose/data rows
+  std::size_t covered_frames = 0;  // frames every required key covers (segments are cut here)
+  std::size_t text_frames = 0;     // frames text/bert covers, at most T (0 without text/bert)
+  std::size_t length_notes = 0;    // notes about a length that disagrees with the pose
   bool has_pose = false, has_log_mel_400 = false, has_log_mel_512 = false, has_bert = false,
        has_tokens = false;
 

@@ -21,6 +21,9 @@ target_compile_definitions(zsm_test_support PUBLIC
   ZSM_BINARY="$<TARGET_FILE:zsm-pipeline>"
   ZSM_FAKE_WORKER="$<TARGET_FILE:zsm_fake_worker>"
   ZSM_CRASHING_INGEST_WORKER="$<TARGET_FILE:zsm_crashing_ingest_worker>")
+# The checkout itself (configs/, scripts/), for tests that run its scripts; private so that only
+# temp_dir.cpp sees it.
+target_compile_definitions(zsm_test_support PRIVATE ZSM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(zsm_test_support zsm_fake_worker zsm_crashing_ingest_worker)
 
 # zsm_add_test_suite(AREA LIBS...): one executable per area, from tests/AREA/*_test.cpp.

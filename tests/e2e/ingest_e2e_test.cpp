@@ -98,9 +98,9 @@ TEST(IngestE2E, BadInputNeverStopsTheBatchAndEachFailureSaysWhy) {
   const int rc = run_command(binary_path() + " ingest " + quote(root) + " --db " + quote(db) + " --jobs 2 --json", &out);
   EXPECT_EQ(rc, 1);
   const auto j = nlohmann::json::parse(out);
-  EXPECT_EQ(j["intervals_ok"], 4);
+  EXPECT_EQ(j["intervals_ok"], 5);  // "mismatch" too: an optional key's length is a note (PATS' loader rule)
   EXPECT_EQ(j["intervals_skipped"], 1);
-  EXPECT_EQ(j["speakers"], 2);
+  EXPECT_EQ(j["speakers"], 3);  // seth: its only good interval is "mismatch"
   std::map<std::string, std::string> reasons;
   for (const auto& f : j["failures"]) {
     reasons[f["interval_id"]] = f["reason"];
@@ -113,7 +113,6 @@ TEST(IngestE2E, BadInputNeverStopsTheBatchAndEachFailureSaysWhy) {
       {"inf", "text/bert has 1 NaN or infinite value"},
       {"truncated", "truncated"},
       {"noth5", "not an HDF5 file"},
-      {"mismatch", "text/tokens has 60 rows but pose/data has 80 frames"},
       {"empty", "empty interval"},
       {"norow_csv", "has no file"},
       {"nocsv", "has no row in cmu_intervals_df.csv"},
@@ -124,17 +123,22 @@ TEST(IngestE2E, BadInputNeverStopsTheBatchAndEachFailureSaysWhy) {
     ASSERT_TRUE(reasons.count(id)) << id;
     EXPECT_NE(reasons[id].find(text), std::string::npos) << id << ": " << reasons[id];
   }
-  bool bert_note = false;
-  for (const auto& n : j["notes"]) bert_note |= n["interval_id"] == "cmu0000000002" && n["note"] == "missing key text/bert";
+  bool bert_note = false, length_note = false;
+  for (const auto& n : j["notes"]) {
+    bert_note |= n["interval_id"] == "cmu0000000002" && n["note"] == "missing key text/bert";
+    length_note |= n["interval_id"] == "mismatch" &&
+                   n["note"].get<std::string>().find("text/tokens has 60 rows but pose/data has 80 frames") != std::string::npos;
+  }
   EXPECT_TRUE(bert_note);
-  // 100 frames: 4 segments at hop 10; 90: 3; 80: 2 each.
-  EXPECT_EQ(j["segments"], 4 + 3 + 2 + 2);
+  EXPECT_TRUE(length_note) << j["notes"].dump();
+  // 100 frames: 4 segments at hop 10; 90: 3; 80: 2 each (mismatch's required keys cover all 80).
+  EXPECT_EQ(j["segments"], 4 + 3 + 2 + 2 + 2);
 
   std::string stats;
   ASSERT_EQ(run_command(binary_path() + " catalog stats --db " + quote(db) + " --json", &stats), 0);
   const auto s = nlohmann::json::parse(stats);
-  EXPECT_EQ(s["intervals"], 4);
-  EXPECT_EQ(s["segments"], 11);
+  EXPECT_EQ(s["intervals"], 5);
+  EXPECT_EQ(s["segments"], 13);
   EXPECT_EQ(s["failures"].size(), expected.size());
   EXPECT_EQ(s["corpus_root"], fs::absolute(root).lexically_normal().string());
   bool oliver_dev = false;

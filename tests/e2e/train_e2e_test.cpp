@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "tests/support/small_model_config.h"
 #include "tests/support/temp_dir.h"
 
 namespace zsm::testing {
@@ -41,21 +42,7 @@ class TrainE2e : public ::testing::Test {
               0)
         << out;
     ASSERT_EQ(run_command(bin + " -q ingest " + (dir_->path() / "corpus").string() + " --db " + db(), &out, true), 0) << out;
-    // A small config: the shipped cpu.json with smaller sizes (what a user would do).
-    auto config = nlohmann::json::parse(read_text(fs::path(__FILE__).parent_path().parent_path().parent_path() / "configs" / "cpu.json"));
-    config["name"] = "tiny";
-    config["speech_dim"] = 32;
-    config["speech_layers"] = 1;
-    config["speech_ff_dim"] = 64;
-    config["text_proj_dim"] = 16;
-    config["style_lstm_layers"] = 1;
-    config["style_lstm_hidden"] = 32;
-    config["d_model"] = 32;
-    config["decoder_ff_dim"] = 64;
-    config["dis_hidden"] = 32;
-    config["batch_size"] = 8;
-    config["train_hop"] = 32;
-    std::ofstream(config_path()) << config.dump(2);
+    write_small_model_config(config_path(), 32, 32);
   }
   static void TearDownTestSuite() { delete dir_; }
 

@@ -15,6 +15,7 @@ IntervalOutcome good(const std::string& id, std::size_t frames) {
   o.interval.split = "train";
   o.interval.path = "/c/" + id + ".h5";
   o.interval.frames = frames;
+  o.interval.covered_frames = frames;
   o.interval.content_hash = "h" + id;
   o.notes = {"missing key text/bert"};
   return o;

@@ -37,6 +37,8 @@ TEST(IntervalReadMessages, AnOutcomeComesBackForEachKind) {
   o.kind = IntervalOutcome::Kind::kCatalogued;
   o.interval.interval_id = "9";
   o.interval.frames = 161;
+  o.interval.covered_frames = 150;
+  o.interval.text_frames = 97;
   o.interval.has_pose = o.interval.has_log_mel_400 = o.interval.has_tokens = true;
   o.interval.has_bert = false;
   o.interval.size_bytes = 42;
@@ -46,6 +48,8 @@ TEST(IntervalReadMessages, AnOutcomeComesBackForEachKind) {
   auto back = decode_outcome(encode_outcome(o));
   EXPECT_EQ(back.kind, IntervalOutcome::Kind::kCatalogued);
   EXPECT_EQ(back.interval.frames, 161u);
+  EXPECT_EQ(back.interval.covered_frames, 150u);
+  EXPECT_EQ(back.interval.text_frames, 97u);
   EXPECT_TRUE(back.interval.has_pose && back.interval.has_log_mel_400 && back.interval.has_tokens);
   EXPECT_FALSE(back.interval.has_bert || back.interval.has_log_mel_512);
   EXPECT_EQ(back.interval.mtime_ns, -5);

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 
 #include "core/error.h"
@@ -19,6 +20,8 @@ CatalogInterval make_interval(const std::string& id, const std::string& speaker,
   iv.split = split;
   iv.path = "/corpus/processed/" + speaker + "/" + id + ".h5";
   iv.frames = frames;
+  iv.covered_frames = frames;
+  iv.text_frames = frames;
   iv.start_time = 1.0;
   iv.end_time = 1.0 + static_cast<double>(frames) / 15.0;
   iv.has_pose = iv.has_log_mel_400 = true;
@@ -136,6 +139,122 @@ TEST(Catalog, ReadOnlyOpenRejectsMissingAndForeignFiles) {
   EXPECT_THROW(Catalog::open_read_only(other), InputError);
   EXPECT_THROW(Catalog::open(other), InputError);
   EXPECT_THROW(Catalog::open((dir / "no_such_folder" / "c.db").string()), InputError);
+}
+
+TEST(CatalogPaths, PathInCorpusIsRelativeUnderTheRootAbsoluteElsewhere) {
+  EXPECT_EQ(path_in_corpus("/data/pats", "/data/pats/processed/bee/1.h5"), "processed/bee/1.h5");
+  EXPECT_EQ(path_in_corpus("/data/pats/", "/data/pats/./processed/bee/1.h5"), "processed/bee/1.h5");
+  EXPECT_EQ(path_in_corpus("/data/pats", "/data/other/1.h5"), "/data/other/1.h5");
+  EXPECT_EQ(path_in_corpus("/data/pats", "/data/pats_2/1.h5"), "/data/pats_2/1.h5");
+}
+
+TEST(CatalogPaths, StoredRelativeToTheRootAndResolvedAgainstIt) {
+  testing::TempDir dir;
+  std::filesystem::create_directories(dir / "corpus");
+  const auto db = (dir / "c.db").string();
+  {
+    Catalog c = Catalog::open(db);
+    c.begin_ingest((dir / "corpus").string());
+    CatalogBatch batch;
+    auto iv = make_interval("1", "bee", "train", 100);
+    iv.path = (dir / "corpus" / "processed" / "bee" / "1.h5").string();
+    batch.intervals = {iv};
+    batch.failures = {{"2", "bee", (dir / "corpus" / "processed" / "bee" / "2.h5").string(), "broken"}};
+    c.write_batch(batch, 10);
+  }
+  Catalog c = Catalog::open_read_only(db);
+  ASSERT_EQ(c.intervals().size(), 1u);
+  EXPECT_EQ(c.intervals()[0].path, "processed/bee/1.h5");
+  EXPECT_EQ(c.failures()[0].path, "processed/bee/2.h5");
+  EXPECT_EQ(c.resolve_path("processed/bee/1.h5"), (dir / "corpus" / "processed" / "bee" / "1.h5").string());
+  EXPECT_EQ(c.meta("corpus_root_from_catalog"), "corpus");
+  // --corpus-root wins; a root that is gone (and not beside the catalog) is named with the way out.
+  std::filesystem::create_directories(dir / "elsewhere");
+  c.set_corpus_root((dir / "elsewhere").string());
+  EXPECT_EQ(c.resolve_path("processed/bee/1.h5"), (dir / "elsewhere" / "processed" / "bee" / "1.h5").string());
+  c.set_corpus_root("");
+  std::filesystem::rename(dir / "corpus", dir / "gone");
+  try {
+    c.resolve_path("processed/bee/1.h5");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find((dir / "corpus").string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("--corpus-root"), std::string::npos) << e.what();
+  }
+}
+
+TEST(CatalogPaths, WithTextSelectsTheSegmentsTextCovers) {
+  testing::TempDir dir;
+  Catalog c = Catalog::open((dir / "c.db").string());
+  CatalogBatch batch;
+  auto partly = make_interval("1", "bee", "train", 150);
+  partly.text_frames = 100;  // segments at 0, 10, ..., 80; text covers those ending by frame 100
+  auto none = make_interval("2", "bee", "train", 100);
+  none.text_frames = 0;
+  none.has_bert = false;
+  batch.intervals = {partly, none};
+  c.write_batch(batch, 10);
+  EXPECT_EQ(c.segments().size(), 9u + 4u);
+  CatalogFilter f;
+  f.with_text = true;
+  const auto with_text = c.segments(f);
+  ASSERT_EQ(with_text.size(), 4u);  // 0, 10, 20, 30 (+ 64 <= 100)
+  for (const auto& seg : with_text) EXPECT_TRUE(seg.text_covered);
+  EXPECT_EQ(c.intervals(f).size(), 1u);
+}
+
+// A catalog as version 1 wrote it: the interval path as ingest's command line gave it, relative to
+// the folder ingest ran in, and an absolute corpus_root.
+void write_version_1_catalog(const std::string& db, const std::string& root, const std::string& path) {
+  SqliteDb raw(db, SqliteDb::Mode::kReadWriteCreate);
+  raw.exec(R"sql(
+CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE speakers (speaker TEXT PRIMARY KEY);
+CREATE TABLE intervals (interval_id TEXT PRIMARY KEY, speaker TEXT NOT NULL REFERENCES speakers(speaker),
+  split TEXT NOT NULL, start_time REAL NOT NULL, end_time REAL NOT NULL, frames INTEGER NOT NULL,
+  has_pose INTEGER NOT NULL, has_log_mel_400 INTEGER NOT NULL, has_log_mel_512 INTEGER NOT NULL,
+  has_bert INTEGER NOT NULL, has_tokens INTEGER NOT NULL, path TEXT NOT NULL, size_bytes INTEGER NOT NULL,
+  mtime_ns INTEGER NOT NULL, content_hash TEXT NOT NULL, hop INTEGER NOT NULL, notes TEXT NOT NULL DEFAULT '');
+CREATE TABLE segments (segment_id INTEGER PRIMARY KEY, interval_id TEXT NOT NULL REFERENCES intervals(interval_id)
+  ON DELETE CASCADE, first_frame INTEGER NOT NULL, length INTEGER NOT NULL, UNIQUE (interval_id, first_frame));
+CREATE TABLE failures (path TEXT NOT NULL, interval_id TEXT NOT NULL, speaker TEXT NOT NULL, reason TEXT NOT NULL);
+PRAGMA user_version = 1;
+INSERT INTO meta VALUES ('schema_version', '1');
+INSERT INTO speakers VALUES ('bee');
+)sql");
+  raw.prepare("INSERT INTO meta VALUES ('corpus_root', ?)").bind(1, root).run();
+  raw.prepare("INSERT INTO intervals VALUES ('1', 'bee', 'train', 0, 10, 150, 1, 1, 0, 1, 1, ?, 1, 1, 'h', 10, '')")
+      .bind(1, path)
+      .run();
+  raw.exec("INSERT INTO segments(interval_id, first_frame, length) VALUES ('1', 0, 64)");
+}
+
+TEST(CatalogPaths, AVersion1CatalogIsMigratedOnOpen) {
+  testing::TempDir dir;
+  std::filesystem::create_directories(dir / "out" / "corpus");
+  const auto db = (dir / "out" / "catalog.db").string();
+  write_version_1_catalog(db, (dir / "out" / "corpus").string(), "out/corpus/processed/bee/1.h5");
+  const Catalog c = Catalog::open_read_only(db);  // migrates in place
+  EXPECT_EQ(c.meta("schema_version"), "2");
+  const auto intervals = c.intervals();
+  ASSERT_EQ(intervals.size(), 1u);
+  EXPECT_EQ(intervals[0].path, "processed/bee/1.h5");
+  EXPECT_EQ(intervals[0].covered_frames, 150u);
+  EXPECT_EQ(intervals[0].text_frames, 150u);
+  EXPECT_EQ(c.resolve_path(intervals[0].path), (dir / "out" / "corpus" / "processed" / "bee" / "1.h5").string());
+  EXPECT_EQ(c.segments().size(), 1u);
+}
+
+TEST(CatalogPaths, AVersion1CatalogWhosePathsCannotBeRecoveredIsRefusedWithTheWayOut) {
+  testing::TempDir dir;
+  const auto db = (dir / "catalog.db").string();
+  write_version_1_catalog(db, "/nowhere/corpus", "somewhere/odd.h5");
+  try {
+    Catalog::open_read_only(db);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("zsm-pipeline ingest ROOT --db " + db), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

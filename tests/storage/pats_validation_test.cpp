@@ -13,6 +13,12 @@ namespace {
 using ::zsm::testing::make_pats_interval;
 
 bool mentions(const PatsValidation& v, const std::string& text) { return v.reason().find(text) != std::string::npos; }
+std::string joined(const std::vector<std::string>& notes) {
+  std::string out;
+  for (const auto& n : notes) out += n + " | ";
+  return out;
+}
+bool notes_mention(const PatsValidation& v, const std::string& text) { return joined(v.notes).find(text) != std::string::npos; }
 
 TEST(PatsValidation, AcceptsAConsistentInterval) {
   const auto v = validate_pats_interval(make_pats_interval(200, 1), 200 / 15.0);
@@ -53,12 +59,52 @@ TEST(PatsValidation, NonFiniteValuesFailWithTheirPlace) {
   EXPECT_TRUE(mentions(v, "audio/log_mel_400 has 1 NaN")) << v.reason();
 }
 
-TEST(PatsValidation, TextMustHaveThePoseFrameCount) {
-  auto iv = make_pats_interval(100, 5);
-  iv.text_bert = Array2D<float>(99, kBertDim);
+// The real PATS interval a PATS user inspected with h5py: the text keys are longer than the pose.
+// PATS' own loader trains on it (windows where every modality it reads covers them), so do we.
+TEST(PatsValidation, TextOfAnotherLengthIsANoteAndBoundsTheTextSegments) {
+  auto iv = make_pats_interval(149, 5);
+  iv.log_mel_400 = Array2D<float>(990, kLogMel400Bins);
+  iv.silence = std::vector<std::int64_t>(296, 0);
+  iv.text_bert = Array2D<float>(478, kBertDim);
+  iv.text_tokens = std::vector<std::int64_t>(478, 101);
+  iv.text_w2v = Array2D<double>(478, 300);
+  auto v = validate_pats_interval(iv);
+  EXPECT_TRUE(v.ok()) << v.reason();
+  EXPECT_EQ(v.frames, 149u);
+  EXPECT_EQ(v.covered_frames, 149u);
+  EXPECT_EQ(v.text_frames, 149u);  // text covers every pose frame (and more, which nothing uses)
+  EXPECT_EQ(v.length_notes, 3u);   // bert, tokens, w2v; silence (296 for 149 frames) is within tolerance
+  EXPECT_TRUE(notes_mention(v, "text/bert has 478 rows but pose/data has 149 frames")) << joined(v.notes);
+
+  // Shorter text: the interval stays, text segments only where text covers them.
+  iv.text_bert = Array2D<float>(100, kBertDim);
+  v = validate_pats_interval(iv);
+  EXPECT_TRUE(v.ok()) << v.reason();
+  EXPECT_EQ(v.covered_frames, 149u);
+  EXPECT_EQ(v.text_frames, 100u);
+}
+
+TEST(PatsValidation, SilenceIsCheckedAgainstTwoValuesPerFrame) {
+  auto iv = make_pats_interval(100, 11);
+  iv.silence = std::vector<std::int64_t>(200, 0);
+  EXPECT_FALSE(notes_mention(validate_pats_interval(iv), "audio/silence"));
+  iv.silence = std::vector<std::int64_t>(100, 0);
   const auto v = validate_pats_interval(iv);
+  EXPECT_TRUE(v.ok()) << v.reason();
+  EXPECT_TRUE(notes_mention(v, "audio/silence has 100 values but pose/data has 100 frames (PATS holds 2 per frame: 200)"))
+      << joined(v.notes);
+}
+
+TEST(PatsValidation, ARequiredKeyShorterThanThePoseBoundsTheSegmentsAndFailsBelowOne) {
+  auto iv = make_pats_interval(150, 12);
+  iv.pose_normalize = Array2D<double>(120, kPatsPoseColumns);
+  auto v = validate_pats_interval(iv);
+  EXPECT_TRUE(v.ok()) << v.reason();
+  EXPECT_EQ(v.covered_frames, 120u);
+  iv.pose_normalize = Array2D<double>(60, kPatsPoseColumns);
+  v = validate_pats_interval(iv);
   EXPECT_FALSE(v.ok());
-  EXPECT_TRUE(mentions(v, "text/bert has 99 rows but pose/data has 100 frames")) << v.reason();
+  EXPECT_TRUE(mentions(v, "together cover only 60 frames")) << v.reason();
 }
 
 TEST(PatsValidation, WrongColumnsFail) {
@@ -72,11 +118,19 @@ TEST(PatsValidation, WrongColumnsFail) {
 TEST(PatsValidation, LogMel400LengthIsCheckedByTime) {
   auto iv = make_pats_interval(150, 7);  // 10 s: 1000 mel frames
   iv.log_mel_400 = Array2D<float>(995, kLogMel400Bins);  // 0.05 s short: within tolerance
-  EXPECT_TRUE(validate_pats_interval(iv).ok());
-  iv.log_mel_400 = Array2D<float>(900, kLogMel400Bins);  // 1 s short
-  const auto v = validate_pats_interval(iv);
+  auto v = validate_pats_interval(iv);
+  EXPECT_TRUE(v.ok());
+  EXPECT_EQ(v.covered_frames, 150u);
+  EXPECT_EQ(v.length_notes, 0u);
+  iv.log_mel_400 = Array2D<float>(900, kLogMel400Bins);  // 1 s short: the segments stop where the mel does
+  v = validate_pats_interval(iv);
+  EXPECT_TRUE(v.ok()) << v.reason();
+  EXPECT_EQ(v.covered_frames, 136u);  // floor((9.0 + 0.1) * 15)
+  EXPECT_TRUE(notes_mention(v, "audio/log_mel_400 covers 9.00 s")) << joined(v.notes);
+  iv.log_mel_400 = Array2D<float>(300, kLogMel400Bins);  // 3 s: not one segment
+  v = validate_pats_interval(iv);
   EXPECT_FALSE(v.ok());
-  EXPECT_TRUE(mentions(v, "audio/log_mel_400 covers 9.00 s")) << v.reason();
+  EXPECT_TRUE(mentions(v, "together cover only 46 frames")) << v.reason();
 }
 
 TEST(PatsValidation, LogMel512AcceptsAnyPlausibleNativeRate) {
@@ -84,12 +138,17 @@ TEST(PatsValidation, LogMel512AcceptsAnyPlausibleNativeRate) {
   // librosa center=True frames: 1 + floor(sr * 10 / 512).
   for (double sr : {8000.0, 16000.0, 22050.0, 44100.0, 48000.0}) {
     iv.log_mel_512 = Array2D<float>(1 + static_cast<std::size_t>(sr * 10 / 512), kLogMel512Bins);
-    EXPECT_TRUE(validate_pats_interval(iv).ok()) << sr;
+    const auto v = validate_pats_interval(iv);
+    EXPECT_TRUE(v.ok()) << sr;
+    EXPECT_EQ(v.length_notes, 0u) << sr;
   }
-  iv.log_mel_512 = Array2D<float>(1 + static_cast<std::size_t>(4000.0 * 10 / 512), kLogMel512Bins);
-  EXPECT_FALSE(validate_pats_interval(iv).ok());
-  iv.log_mel_512 = Array2D<float>(1 + static_cast<std::size_t>(96000.0 * 10 / 512), kLogMel512Bins);
-  EXPECT_FALSE(validate_pats_interval(iv).ok());
+  // An implausible length is noted (log_mel_512 is optional and nothing cuts windows from it).
+  for (double sr : {4000.0, 96000.0}) {
+    iv.log_mel_512 = Array2D<float>(1 + static_cast<std::size_t>(sr * 10 / 512), kLogMel512Bins);
+    const auto v = validate_pats_interval(iv);
+    EXPECT_TRUE(v.ok()) << sr;
+    EXPECT_TRUE(notes_mention(v, "audio/log_mel_512 has")) << joined(v.notes);
+  }
 }
 
 TEST(PatsValidation, CsvDurationMustAgree) {

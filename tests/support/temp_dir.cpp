@@ -42,6 +42,7 @@ int run_command(const std::string& command, std::string* output, bool merge_stde
 }
 
 std::string binary_path() { return ZSM_BINARY; }
+std::string source_dir() { return ZSM_SOURCE_DIR; }
 std::string fixtures_dir() {
   // A test that reads a fixture fails with this reason rather than with whatever an absent file
   // makes of its assertions.

@@ -25,5 +25,7 @@ int run_command(const std::string& command, std::string* output, bool merge_stde
 // Absolute path of the zsm-pipeline binary under test, and of the shared fixtures folder.
 std::string binary_path();
 std::string fixtures_dir();
+// Absolute path of the checkout under test (its configs/ and scripts/).
+std::string source_dir();
 
 }  // namespace zsm::testing
