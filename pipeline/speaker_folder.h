@@ -4,6 +4,7 @@
 //
 // CONTRACT: the declaration below is what `style add` and `synthesize --style-from` are written
 // against; the implementation may add to it, not change it.
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,7 @@ struct SpeakerFolderSegments {
   std::string speaker;
   std::vector<IntervalFeatures> segments;  // config.segment_frames each, raw (un-normalised) features,
                                            // cut exactly as `ingest` + `style build` cut them
+  std::vector<std::size_t> first_frames;   // of each segment in its interval (parallel to segments)
   std::vector<std::string> problems;       // files that could not be used, with their reasons
 };
 

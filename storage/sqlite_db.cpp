@@ -73,6 +73,12 @@ SqliteStatement& SqliteStatement::bind_null(int index) {
   return *this;
 }
 
+SqliteStatement& SqliteStatement::bind_blob(int index, const void* data, std::size_t bytes) {
+  if (sqlite3_bind_blob64(stmt_.get(), index, data, static_cast<sqlite3_uint64>(bytes), SQLITE_TRANSIENT) != SQLITE_OK)
+    db_->fail("bind");
+  return *this;
+}
+
 bool SqliteStatement::step() {
   const int rc = sqlite3_step(stmt_.get());
   if (rc == SQLITE_ROW) return true;
@@ -96,9 +102,18 @@ std::string SqliteStatement::column_text(int column) const {
   if (text == nullptr) return {};
   return std::string(reinterpret_cast<const char*>(text), static_cast<std::size_t>(sqlite3_column_bytes(stmt_.get(), column)));
 }
+std::string_view SqliteStatement::column_text_view(int column) const {
+  const auto* text = sqlite3_column_text(stmt_.get(), column);
+  if (text == nullptr) return {};
+  return {reinterpret_cast<const char*>(text), static_cast<std::size_t>(sqlite3_column_bytes(stmt_.get(), column))};
+}
 std::int64_t SqliteStatement::column_int(int column) const { return sqlite3_column_int64(stmt_.get(), column); }
 double SqliteStatement::column_double(int column) const { return sqlite3_column_double(stmt_.get(), column); }
 bool SqliteStatement::column_is_null(int column) const { return sqlite3_column_type(stmt_.get(), column) == SQLITE_NULL; }
+const void* SqliteStatement::column_blob(int column) const { return sqlite3_column_blob(stmt_.get(), column); }
+std::size_t SqliteStatement::column_bytes(int column) const {
+  return static_cast<std::size_t>(sqlite3_column_bytes(stmt_.get(), column));
+}
 
 SqliteTransaction::SqliteTransaction(SqliteDb& db) : db_(db) { db_.exec("BEGIN IMMEDIATE"); }
 SqliteTransaction::~SqliteTransaction() {

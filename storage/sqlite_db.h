@@ -2,9 +2,11 @@
 // Thin RAII over the SQLite C API: a connection and prepared statements. Every failure throws
 // zsm::Error naming the database file and SQLite's message. Shared by the catalog and, later, the
 // style bank.
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
 
 struct sqlite3;
 struct sqlite3_stmt;
@@ -50,6 +52,8 @@ class SqliteStatement {
   SqliteStatement& bind(int index, std::int64_t value);
   SqliteStatement& bind(int index, double value);
   SqliteStatement& bind_null(int index);
+  // A blob, copied by SQLite (the buffer may go away after the call).
+  SqliteStatement& bind_blob(int index, const void* data, std::size_t bytes);
 
   // Advances to the next row: true when a row is available, false when done.
   bool step();
@@ -58,9 +62,14 @@ class SqliteStatement {
   void reset();
 
   std::string column_text(int column) const;
+  // The text without a copy, valid until the next step() or reset().
+  std::string_view column_text_view(int column) const;
   std::int64_t column_int(int column) const;
   double column_double(int column) const;
   bool column_is_null(int column) const;
+  // A blob column: its bytes, valid until the next step(), reset() or column call on this column.
+  const void* column_blob(int column) const;
+  std::size_t column_bytes(int column) const;
 
  private:
   struct Finalizer {

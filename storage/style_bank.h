@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "storage/array2d.h"
+
 namespace zsm {
 
 inline constexpr int kStyleBankSchemaVersion = 1;
@@ -26,6 +28,42 @@ struct StyleBankSpeaker {
   std::vector<float> mean;  // mean of its segment vectors
   double spread = 0;        // RMS distance of its segment vectors to the mean
 };
+
+// What the writer names every row with: the checkpoint's content hash and style modalities, and
+// the vector width.
+struct StyleBankModel {
+  std::string checkpoint_hash;
+  std::string style_modalities;  // "text,speech,pose"
+  std::size_t style_dim = 0;
+};
+
+// One segment's vector, as the writer gets it.
+struct StyleBankSegmentVector {
+  std::string interval_id, split;
+  std::size_t first_frame = 0;
+  std::vector<float> values;
+};
+
+// One speaker, as written in one transaction: its vectors (the mean and spread are computed from
+// them) and how many segments its source listed (read or not), which a rerun compares.
+struct StyleBankSpeakerRecord {
+  std::string speaker, condition, origin;
+  std::size_t source_segments = 0;
+  std::vector<StyleBankSegmentVector> vectors;
+};
+
+// Every vector of the bank as one contiguous row-major matrix (row r = vector_ids[r]), for exact
+// scans; speaker_of_row indexes speaker_names.
+struct StyleBankMatrix {
+  Array2D<float> values;
+  std::vector<std::int64_t> vector_ids;
+  std::vector<std::uint32_t> speaker_of_row;
+  std::vector<std::string> speaker_names;
+};
+
+// Mean of `vectors` (all of `dim` values) and their RMS distance to it. Empty mean when none.
+void mean_and_spread(const std::vector<const std::vector<float>*>& vectors, std::size_t dim,
+                     std::vector<float>& mean, double& spread);
 
 struct StyleBankVector {
   std::int64_t vector_id = 0;  // the bank's row id (stable in this bank file)
@@ -59,6 +97,25 @@ class StyleBank {
   std::vector<StyleBankVector> vectors(const std::string& speaker = {}) const;  // all when empty
   // Mean of the speakers' mean vectors (the bank's "average style"; the origin of --style-scale).
   std::vector<float> mean_style() const;
+
+  // ---- additions (not part of the contract above) ----
+  std::size_t vector_count() const;
+  std::size_t style_dim() const;  // 0 while empty
+  // The segment's vector; when several speakers hold the same (interval, first frame), `speaker`
+  // chooses (InputError naming the bank when it is ambiguous).
+  std::optional<StyleBankVector> segment_vector(const std::string& interval_id, std::size_t first_frame,
+                                                const std::string& speaker = {}) const;
+  // How many segments the speaker's source listed when it was written (0 when absent).
+  std::size_t source_segments(const std::string& speaker) const;
+  // One pass over the vector blobs (in vector id order).
+  StyleBankMatrix matrix() const;
+
+  // Writer side: writes or replaces each speaker (its vectors, mean, spread, count) in ONE
+  // transaction, so a killed writer leaves whole speakers only. require_model() first (the bank's
+  // model is set by the first write); every vector must have model.style_dim values.
+  void put_speakers(const StyleBankModel& model, const std::vector<StyleBankSpeakerRecord>& speakers);
+  // Removes a speaker and its vectors; false when it was not there.
+  bool remove_speaker(const std::string& name);
 
  private:
   struct Impl;

@@ -1,0 +1,139 @@
+#include "pipeline/speaker_folder.h"
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <set>
+#include <unistd.h>
+
+#include "core/error.h"
+#include "core/log.h"
+#include "nodes/raw_video_source.h"
+#include "pipeline/raw_ingest_graph.h"
+#include "storage/catalog.h"
+#include "storage/pats_corpus_listing.h"
+
+namespace zsm {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string joined(const std::set<std::string>& names) {
+  std::string out;
+  for (const auto& n : names) out += (out.empty() ? "" : ", ") + n;
+  return out;
+}
+
+// A folder under the system temp dir, removed with what it holds when the object goes away.
+class ScratchFolder {
+ public:
+  ScratchFolder() {
+    static std::atomic<unsigned> counter{0};
+    const auto stamp = std::chrono::steady_clock::now().time_since_epoch().count();
+    path_ = fs::temp_directory_path() /
+            ("zsm_speaker_folder_" + std::to_string(::getpid()) + "_" + std::to_string(stamp) + "_" + std::to_string(counter++));
+    fs::create_directories(path_);
+  }
+  ~ScratchFolder() {
+    std::error_code ec;
+    fs::remove_all(path_, ec);
+  }
+  ScratchFolder(const ScratchFolder&) = delete;
+  ScratchFolder& operator=(const ScratchFolder&) = delete;
+  const fs::path& path() const { return path_; }
+
+ private:
+  fs::path path_;
+};
+
+// The intervals of `speaker` in a PATS folder, cut as ingest cuts them (segment_starts at `hop`).
+SpeakerFolderSegments read_pats_folder(const std::string& pats, const std::string& shown, const std::string& speaker,
+                                       const ModelConfig& config, std::size_t hop) {
+  const PatsCorpusListing listing = list_pats_corpus(pats);
+  std::set<std::string> names;
+  for (const auto& item : listing.items) names.insert(item.speaker);
+  SpeakerFolderSegments out;
+  if (speaker.empty()) {
+    if (names.size() != 1)
+      throw InputError(shown, names.empty() ? std::string("holds no readable interval")
+                                            : "holds " + std::to_string(names.size()) + " speakers (" + joined(names) +
+                                                  "); name the one to use");
+    out.speaker = *names.begin();
+  } else {
+    if (!names.count(speaker))
+      throw InputError(shown, "has no speaker " + speaker + (names.empty() ? std::string(" (it holds no readable interval)")
+                                                                           : " (it holds " + joined(names) + ")"));
+    out.speaker = speaker;
+  }
+  for (const auto& f : listing.failures)
+    if (f.speaker.empty() || f.speaker == out.speaker) out.problems.push_back(f.path + ": " + f.reason);
+  const std::size_t frames = static_cast<std::size_t>(config.segment_frames);
+  for (const auto& item : listing.items) {
+    if (item.speaker != out.speaker) continue;
+    IntervalFeatures features;
+    try {
+      features = load_interval_features(item.path, config);
+    } catch (const InputError& e) {
+      out.problems.push_back(e.what());
+      continue;
+    }
+    features.interval_id = item.interval_id;
+    features.speaker = item.speaker;
+    features.split = item.split;
+    for (const std::size_t first : segment_starts(features.frames(), hop)) {
+      if (first + frames > features.frames()) break;
+      out.segments.push_back(slice_frames(features, first, frames));
+      out.first_frames.push_back(first);
+    }
+  }
+  if (out.segments.empty())
+    throw InputError(shown, "no " + std::to_string(frames) + "-frame segment of speaker " + out.speaker + " could be read" +
+                                (out.problems.empty() ? std::string(" (its intervals are too short)") : ": " + out.problems.front()));
+  return out;
+}
+
+bool holds_videos(const fs::path& dir) {
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec))
+    if (e.is_regular_file() && is_raw_video_file(e.path().filename().string())) return true;
+  return false;
+}
+
+}  // namespace
+
+SpeakerFolderSegments read_speaker_folder_segments(const std::string& dir, const std::string& speaker,
+                                                   const ModelConfig& config, std::size_t hop) {
+  if (hop == 0) throw Error("segment hop must be at least 1 frame");
+  if (!fs::is_directory(dir)) throw InputError(dir, "is not a folder (expected a PATS folder or a raw speaker folder)");
+  if (fs::exists(fs::path(dir) / kIntervalsCsvName)) return read_pats_folder(dir, dir, speaker, config, hop);
+
+  // A raw speaker folder: raw ingest into a temporary PATS folder first.
+  ScratchFolder scratch;
+  fs::path raw_root = dir;
+  if (holds_videos(dir)) {
+    // <dir> itself holds the videos: it is the speaker folder; give it a root above it.
+    fs::path self = fs::absolute(dir).lexically_normal();
+    if (self.filename().empty()) self = self.parent_path();
+    const std::string name = speaker.empty() ? self.filename().string() : speaker;
+    raw_root = scratch.path() / "raw";
+    fs::create_directories(raw_root);
+    fs::create_directory_symlink(self, raw_root / name);
+  }
+  RawIngestOptions options;
+  options.raw_root = raw_root.string();
+  options.pats_out = (scratch.path() / "pats").string();
+  options.progress = false;
+  log_info("reading the raw speaker folder " + dir + " (raw ingest into a temporary PATS folder)");
+  const RawIngestReport report = run_raw_ingest(options);
+  std::vector<std::string> problems = report.problems;
+  for (const auto& v : report.videos)
+    if (!v.ok && (speaker.empty() || v.speaker == speaker || holds_videos(dir))) problems.push_back(v.video_path + ": " + v.reason);
+  if (report.videos_ok == 0)
+    throw InputError(dir, "no video could be read" + (problems.empty() ? std::string() : ": " + problems.front()));
+  SpeakerFolderSegments out = read_pats_folder(options.pats_out, dir, holds_videos(dir) ? std::string() : speaker, config, hop);
+  out.problems.insert(out.problems.begin(), problems.begin(), problems.end());
+  return out;
+}
+
+}  // namespace zsm

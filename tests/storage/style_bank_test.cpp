@@ -1,0 +1,230 @@
+#include "storage/style_bank.h"
+
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <atomic>
+#include <functional>
+#include <cmath>
+#include <fstream>
+#include <thread>
+
+#include "core/error.h"
+#include "storage/catalog.h"
+#include "tests/support/temp_dir.h"
+
+namespace zsm {
+namespace {
+
+const StyleBankModel kModel{"0123456789abcdef0123456789abcdef", "text,speech,pose", 3};
+
+StyleBankSpeakerRecord record(const std::string& name, const std::vector<std::vector<float>>& values,
+                              const std::string& condition = "seen") {
+  StyleBankSpeakerRecord r;
+  r.speaker = name;
+  r.condition = condition;
+  r.origin = "catalog";
+  r.source_segments = values.size();
+  for (std::size_t i = 0; i < values.size(); ++i) r.vectors.push_back({"iv_" + name, "train", 10 * i, values[i]});
+  return r;
+}
+
+void sql(const std::string& path, const std::string& statement) {
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, statement.c_str(), nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
+  sqlite3_close(db);
+}
+
+std::string error_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no InputError";
+}
+
+TEST(StyleBank, WritesSpeakersAndReadsBackVectorsMeansAndSpreads) {
+  testing::TempDir dir;
+  const auto path = (dir / "bank.db").string();
+  {
+    StyleBank bank = StyleBank::open(path);
+    EXPECT_TRUE(bank.checkpoint_hash().empty());
+    EXPECT_TRUE(bank.speakers().empty());
+    // a: two vectors 2 apart along x: mean in the middle, RMS distance 1.
+    bank.put_speakers(kModel, {record("a", {{1, 0, 0}, {3, 0, 0}}), record("b", {{0, 4, 0}}, "unseen")});
+  }
+  const StyleBank bank = StyleBank::open_read_only(path);
+  EXPECT_EQ(bank.checkpoint_hash(), kModel.checkpoint_hash);
+  EXPECT_EQ(bank.style_modalities(), kModel.style_modalities);
+  EXPECT_EQ(bank.style_dim(), 3u);
+  EXPECT_EQ(bank.vector_count(), 3u);
+  const auto speakers = bank.speakers();
+  ASSERT_EQ(speakers.size(), 2u);
+  EXPECT_EQ(speakers[0].speaker, "a");
+  EXPECT_EQ(speakers[0].condition, "seen");
+  EXPECT_EQ(speakers[0].segments, 2u);
+  EXPECT_EQ(speakers[0].mean, (std::vector<float>{2, 0, 0}));
+  EXPECT_DOUBLE_EQ(speakers[0].spread, 1.0);
+  EXPECT_EQ(speakers[1].condition, "unseen");
+  EXPECT_DOUBLE_EQ(speakers[1].spread, 0.0);
+  EXPECT_FALSE(bank.speaker("nobody"));
+  // The average style: mean of the speaker means, not of all vectors.
+  EXPECT_EQ(bank.mean_style(), (std::vector<float>{1, 2, 0}));
+
+  const auto of_a = bank.vectors("a");
+  ASSERT_EQ(of_a.size(), 2u);
+  EXPECT_EQ(of_a[1].interval_id, "iv_a");
+  EXPECT_EQ(of_a[1].first_frame, 10u);
+  EXPECT_EQ(of_a[1].values, (std::vector<float>{3, 0, 0}));
+  EXPECT_EQ(bank.vectors().size(), 3u);
+  const auto by_id = bank.vector(of_a[1].vector_id);
+  ASSERT_TRUE(by_id);
+  EXPECT_EQ(by_id->speaker, "a");
+  const auto by_segment = bank.segment_vector("iv_b", 0);
+  ASSERT_TRUE(by_segment);
+  EXPECT_EQ(by_segment->values, (std::vector<float>{0, 4, 0}));
+  EXPECT_FALSE(bank.segment_vector("iv_b", 10));
+
+  const StyleBankMatrix m = bank.matrix();
+  ASSERT_EQ(m.values.rows, 3u);
+  ASSERT_EQ(m.values.cols, 3u);
+  EXPECT_EQ(m.values.at(2, 1), 4.f);
+  EXPECT_EQ(m.speaker_names[m.speaker_of_row[2]], "b");
+  EXPECT_EQ(m.speaker_names[m.speaker_of_row[0]], "a");
+  EXPECT_EQ(m.vector_ids[1], of_a[1].vector_id);
+}
+
+TEST(StyleBank, ReplacingASpeakerReplacesAllItsVectorsAndRemovingTheLastEmptiesTheModel) {
+  testing::TempDir dir;
+  const auto path = (dir / "bank.db").string();
+  StyleBank bank = StyleBank::open(path);
+  bank.put_speakers(kModel, {record("a", {{1, 0, 0}, {3, 0, 0}})});
+  const auto old_ids = bank.vectors("a");
+  bank.put_speakers(kModel, {record("a", {{5, 5, 5}})});
+  const auto now = bank.vectors("a");
+  ASSERT_EQ(now.size(), 1u);
+  EXPECT_GT(now[0].vector_id, old_ids[1].vector_id);  // ids are never reused
+  EXPECT_EQ(bank.speaker("a")->segments, 1u);
+  EXPECT_FALSE(bank.remove_speaker("nobody"));
+  EXPECT_TRUE(bank.remove_speaker("a"));
+  EXPECT_TRUE(bank.speakers().empty());
+  EXPECT_TRUE(bank.vectors().empty());
+  EXPECT_TRUE(bank.checkpoint_hash().empty());
+  // Empty again: another model may fill it now.
+  StyleBankModel other = kModel;
+  other.checkpoint_hash = "ffffffffffffffffffffffffffffffff";
+  EXPECT_NO_THROW(bank.put_speakers(other, {record("c", {{1, 1, 1}})}));
+}
+
+TEST(StyleBank, VectorsOfAnotherCheckpointAreRefusedAndNothingIsWritten) {
+  testing::TempDir dir;
+  const auto path = (dir / "bank.db").string();
+  StyleBank bank = StyleBank::open(path);
+  bank.put_speakers(kModel, {record("a", {{1, 0, 0}})});
+  StyleBankModel other = kModel;
+  other.checkpoint_hash = "ffffffffffffffffffffffffffffffff";
+  const auto message = error_of([&] { bank.put_speakers(other, {record("b", {{1, 1, 1}})}); });
+  EXPECT_NE(message.find(path), std::string::npos) << message;
+  EXPECT_NE(message.find(kModel.checkpoint_hash), std::string::npos) << message;
+  EXPECT_NE(message.find(other.checkpoint_hash), std::string::npos) << message;
+  EXPECT_NE(message.find("style build"), std::string::npos) << message;
+  EXPECT_FALSE(bank.speaker("b"));
+  EXPECT_NE(error_of([&] { bank.require_model(kModel.checkpoint_hash, "speech,pose"); }).find("speech,pose"), std::string::npos);
+  EXPECT_NO_THROW(bank.require_model(kModel.checkpoint_hash, kModel.style_modalities));
+  // A bad vector in the middle of a batch: the whole batch is rolled back.
+  StyleBankSpeakerRecord bad = record("c", {{1, 2}});
+  EXPECT_THROW(bank.put_speakers(kModel, {record("b", {{1, 1, 1}}), bad}), Error);
+  EXPECT_FALSE(bank.speaker("b"));
+}
+
+TEST(StyleBank, RefusesMissingFilesOtherSchemasAndOtherDatabases) {
+  testing::TempDir dir;
+  const auto missing = (dir / "none.db").string();
+  auto message = error_of([&] { StyleBank::open_read_only(missing); });
+  EXPECT_NE(message.find("does not exist"), std::string::npos) << message;
+  EXPECT_NE(message.find("style build"), std::string::npos) << message;
+
+  const auto catalog = (dir / "catalog.db").string();
+  Catalog::open(catalog);
+  message = error_of([&] { StyleBank::open(catalog); });
+  EXPECT_NE(message.find("not a zsm-pipeline style bank"), std::string::npos) << message;
+  EXPECT_NE(error_of([&] { StyleBank::open_read_only(catalog); }).find("not a zsm-pipeline style bank"), std::string::npos);
+
+  const auto text = (dir / "text.db").string();
+  std::ofstream(text) << "this is not SQLite at all, just some text that is long enough to be a header........";
+  message = error_of([&] { StyleBank::open_read_only(text); });
+  EXPECT_NE(message.find(text), std::string::npos) << message;
+
+  const auto future = (dir / "future.db").string();
+  StyleBank::open(future);
+  sql(future, "PRAGMA user_version = 7");
+  message = error_of([&] { StyleBank::open(future); });
+  EXPECT_NE(message.find("schema version 7"), std::string::npos) << message;
+  EXPECT_NE(message.find("reads version 1"), std::string::npos) << message;
+  EXPECT_NE(error_of([&] { StyleBank::open_read_only(future); }).find("schema version 7"), std::string::npos);
+
+  EXPECT_NE(error_of([&] { StyleBank::open((dir / "no" / "such" / "bank.db").string()); }).find("does not exist"),
+            std::string::npos);
+}
+
+TEST(StyleBank, AmbiguousSegmentNamesAskForTheVectorId) {
+  testing::TempDir dir;
+  StyleBank bank = StyleBank::open((dir / "bank.db").string());
+  auto a = record("a", {{1, 0, 0}});
+  auto b = record("b", {{0, 1, 0}});
+  b.vectors[0].interval_id = a.vectors[0].interval_id;
+  bank.put_speakers(kModel, {a, b});
+  EXPECT_NE(error_of([&] { bank.segment_vector("iv_a", 0); }).find("vector by its id"), std::string::npos);
+  EXPECT_EQ(bank.segment_vector("iv_a", 0, "b")->values, (std::vector<float>{0, 1, 0}));
+}
+
+TEST(StyleBank, ReadersKeepQueryingWhileAWriterAddsSpeakers) {
+  testing::TempDir dir;
+  const auto path = (dir / "bank.db").string();
+  StyleBank::open(path).put_speakers(kModel, {record("s000", {{1, 1, 1}})});
+  constexpr int kSpeakers = 60;
+  std::atomic<bool> done{false};
+  std::thread writer([&] {
+    StyleBank w = StyleBank::open(path);
+    for (int i = 1; i < kSpeakers; ++i) {
+      char name[8];
+      std::snprintf(name, sizeof name, "s%03d", i);
+      std::vector<std::vector<float>> values(20, std::vector<float>{static_cast<float>(i), 0, 1});
+      w.put_speakers(kModel, {record(name, values)});
+    }
+    done = true;
+  });
+  const StyleBank reader = StyleBank::open_read_only(path);
+  std::size_t reads = 0, last = 0;
+  bool consistent = true;
+  while (!done || reads == 0) {
+    const StyleBankMatrix m = reader.matrix();
+    const auto speakers = reader.speakers();
+    // Whole speakers only: the matrix holds 1 + 20 k rows, and never fewer than before.
+    consistent = consistent && (m.values.rows - 1) % 20 == 0 && m.values.rows >= last;
+    last = m.values.rows;
+    ++reads;
+  }
+  writer.join();
+  EXPECT_TRUE(consistent);
+  EXPECT_GE(reads, 1u);
+  EXPECT_EQ(reader.speakers().size(), static_cast<std::size_t>(kSpeakers));
+  EXPECT_EQ(reader.matrix().values.rows, 1u + 20u * (kSpeakers - 1));
+}
+
+TEST(StyleBankMean, MeanAndSpreadOfKnownVectors) {
+  const std::vector<float> a{0, 0}, b{2, 0}, c{1, 3};
+  std::vector<float> mean;
+  double spread = 0;
+  mean_and_spread({&a, &b, &c}, 2, mean, spread);
+  EXPECT_FLOAT_EQ(mean[0], 1.f);
+  EXPECT_FLOAT_EQ(mean[1], 1.f);
+  EXPECT_NEAR(spread, std::sqrt((2.0 + 2.0 + 4.0) / 3.0), 1e-9);
+  mean_and_spread({}, 2, mean, spread);
+  EXPECT_TRUE(mean.empty());
+}
+
+}  // namespace
+}  // namespace zsm
