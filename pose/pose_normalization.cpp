@@ -3,11 +3,13 @@
 #include <cmath>
 #include <vector>
 
+#include "core/error.h"
 #include "pose/pats_skeleton.h"
+#include "storage/pats_interval.h"
 
 namespace zsm {
 
-Array2D<double> normalize_pats_pose(const Array2D<double>& pose_data) {
+std::vector<double> pats_shoulder_scales(const Array2D<double>& pose_data) {
   const std::size_t T = pose_data.rows;
   std::vector<double> scale(T, 0.0);
   const auto rx = static_cast<std::size_t>(pats_x_column(pats_joint::kRShoulder));
@@ -28,12 +30,34 @@ Array2D<double> normalize_pats_pose(const Array2D<double>& pose_data) {
     }
   }
   if (last < 0) std::fill(scale.begin(), scale.end(), 1.0);
+  return scale;
+}
+
+Array2D<double> normalize_pats_pose(const Array2D<double>& pose_data) {
+  const std::size_t T = pose_data.rows;
+  const std::vector<double> scale = pats_shoulder_scales(pose_data);
   Array2D<double> out = pose_data;
   const auto x0 = static_cast<std::size_t>(pats_x_column(0));
   const auto y0 = static_cast<std::size_t>(pats_y_column(0));
   for (std::size_t t = 0; t < T; ++t)
     for (std::size_t c = 0; c < out.cols; ++c)
       if (c != x0 && c != y0) out.at(t, c) *= scale[t];
+  return out;
+}
+
+Array2D<double> pats_normalized_to_source_pixels(const Array2D<double>& normalized, const Array2D<double>& source_pose_data) {
+  if (normalized.cols != static_cast<std::size_t>(kPatsPoseColumns) || source_pose_data.cols != static_cast<std::size_t>(kPatsPoseColumns) ||
+      source_pose_data.rows < normalized.rows)
+    throw Error("pose in the source's frame: the pose is (" + std::to_string(normalized.rows) + ", " + std::to_string(normalized.cols) +
+                "), the source's pose/data (" + std::to_string(source_pose_data.rows) + ", " + std::to_string(source_pose_data.cols) +
+                "); expected (T, 104) and at least T source frames");
+  const std::vector<double> scale = pats_shoulder_scales(source_pose_data);
+  const auto x0 = static_cast<std::size_t>(pats_x_column(0));
+  const auto y0 = static_cast<std::size_t>(pats_y_column(0));
+  Array2D<double> out = normalized;
+  for (std::size_t t = 0; t < out.rows; ++t)
+    for (std::size_t c = 0; c < out.cols; ++c)
+      out.at(t, c) = (c == x0 || c == y0) ? source_pose_data.at(t, c) : out.at(t, c) / scale[t];
   return out;
 }
 

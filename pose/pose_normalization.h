@@ -1,5 +1,7 @@
 #pragma once
 // PATS pose conventions as kernels on (T, 104) row-major arrays.
+#include <vector>
+
 #include "storage/array2d.h"
 
 namespace zsm {
@@ -11,6 +13,18 @@ inline constexpr double kPatsShoulderWidth = 167.0;
 // A frame whose shoulder length is zero (not detected) is scaled by the nearest valid frame's
 // factor, or 1 when there is none.
 Array2D<double> normalize_pats_pose(const Array2D<double>& pose_data);
+
+// The per-frame factors normalize_pats_pose applies: 167 / length(RShoulder - Neck) of each frame of
+// pose/data, undetected frames (length 0) filled from the nearest valid frame, 1 when none is.
+std::vector<double> pats_shoulder_scales(const Array2D<double>& pose_data);
+
+// The inverse for a pose that lives in another interval's frame: pose/normalize-unit poses
+// (T, 104) placed in the pixel frame of `source_pose_data` (a pose/data with at least T rows):
+// joint 0 becomes the source's absolute neck of each frame, every other joint is divided by the
+// source frame's shoulder factor (pats_shoulder_scales), so it is relative to that neck in the
+// source's pixels. normalize_pats_pose of the result gives `normalized` back (joint 0: the source's
+// neck). Throws zsm::Error when the shapes do not fit.
+Array2D<double> pats_normalized_to_source_pixels(const Array2D<double>& normalized, const Array2D<double>& source_pose_data);
 
 // Absolute pixel coordinates -> PATS relative convention (joint 0 absolute, others relative to
 // the neck) and back.

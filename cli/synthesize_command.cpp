@@ -1,0 +1,287 @@
+// zsm-pipeline synthesize: a catalogued interval's content (speech and text, never its pose)
+// gestured in another style, for the whole interval (model/interval_synthesis.h), written as a
+// PATS interval file (nodes/synthesized_interval.h). One pair (--source) or many (--pairs CSV), both
+// through the same flow graph (pipeline/synthesis_graph.h).
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <cctype>
+#include <optional>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/commands.h"
+#include "core/error.h"
+#include "core/log.h"
+#include "model/style_modalities.h"
+#include "model/style_spec.h"
+#include "model/trainer.h"
+#include "model/zsmstm_runner.h"
+#include "nodes/bank_style_resolver.h"
+#include "nodes/synthesized_interval.h"
+#include "pipeline/speaker_folder.h"
+#include "pipeline/synthesis_graph.h"
+#include "storage/catalog.h"
+#include "storage/intervals_csv.h"
+#include "storage/style_bank.h"
+
+namespace zsm::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct SynthesizeArgs {
+  std::string db, model, source, style, bank, style_from, style_speaker, pairs, out;
+  double style_scale = 1.0;
+  int threads = 0;
+  std::size_t jobs = 1, batch_pairs = 8, max_windows = 32;
+  bool json = false;
+};
+
+struct PairRow {
+  std::size_t line = 0;
+  std::string source, style;
+  double scale = 1.0;
+};
+
+// source,style[,style_scale] with a header line; `problems` gets the rows that do not parse.
+std::vector<PairRow> read_pairs_csv(const std::string& path, double default_scale, std::vector<std::string>& problems) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "cannot read the pairs file");
+  std::string line;
+  if (!std::getline(in, line)) throw InputError(path, "empty pairs file (expected the header source,style[,style_scale])");
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  const auto header = split_csv_line(line);
+  int source_col = -1, style_col = -1, scale_col = -1;
+  for (std::size_t i = 0; i < header.size(); ++i) {
+    if (header[i] == "source") source_col = static_cast<int>(i);
+    if (header[i] == "style") style_col = static_cast<int>(i);
+    if (header[i] == "style_scale") scale_col = static_cast<int>(i);
+  }
+  if (source_col < 0 || style_col < 0) throw InputError(path, "the pairs file needs the columns source and style (and optionally style_scale)");
+  std::vector<PairRow> rows;
+  std::size_t number = 1;
+  while (std::getline(in, line)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    const auto f = split_csv_line(line);
+    PairRow r;
+    r.line = number;
+    r.scale = default_scale;
+    const auto need = static_cast<std::size_t>(std::max(source_col, style_col));
+    if (f.size() <= need || f[static_cast<std::size_t>(source_col)].empty() || f[static_cast<std::size_t>(style_col)].empty()) {
+      problems.push_back(path + ": line " + std::to_string(number) + ": needs a source and a style");
+      continue;
+    }
+    r.source = f[static_cast<std::size_t>(source_col)];
+    r.style = f[static_cast<std::size_t>(style_col)];
+    if (scale_col >= 0 && f.size() > static_cast<std::size_t>(scale_col) && !f[static_cast<std::size_t>(scale_col)].empty()) {
+      const std::string& s = f[static_cast<std::size_t>(scale_col)];
+      try {
+        std::size_t used = 0;
+        r.scale = std::stod(s, &used);
+        if (used != s.size()) throw std::invalid_argument(s);
+      } catch (const std::exception&) {
+        problems.push_back(path + ": line " + std::to_string(number) + ": style_scale \"" + s + "\" is not a number");
+        continue;
+      }
+    }
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
+// A file name for a pair in --out DIR: <source>__<style with every other character as _>[__x<scale>].h5
+std::string pair_file_name(const std::string& source, const std::string& style, double scale) {
+  auto slug = [](const std::string& s) {
+    std::string out;
+    for (char c : s) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.' || c == '_') ? c : '_';
+    return out;
+  };
+  std::string name = slug(source) + "__" + slug(style);
+  if (scale != 1.0) name += "__x" + slug(format_style_scale(scale));
+  return name + ".h5";
+}
+
+void print_outcome(const SynthesisOutcome& o) {
+  if (o.ok) {
+    log_info("synthesize: wrote " + o.job.out_path + " (" + std::to_string(o.frames) + " frames, source " + o.job.source_id +
+             ", style " + o.job.style_spec + ", scale " + format_style_scale(o.job.style_scale) + ")");
+    if (!o.note.empty()) log_warn("synthesize: " + o.job.source_id + ": " + o.note);
+  }
+}
+
+int run_synthesize(const SynthesizeArgs& a) {
+  const bool pairs_mode = !a.pairs.empty();
+  if (pairs_mode == !a.source.empty()) throw CLI::ValidationError("--source/--pairs", "give exactly one of --source ID or --pairs PAIRS.csv");
+  if (pairs_mode && !a.style_from.empty()) throw CLI::ValidationError("--style-from", "--pairs takes its styles from the bank (--bank); --style-from is for one --source");
+  if (pairs_mode && !a.style.empty()) throw CLI::ValidationError("--style", "with --pairs the style is the CSV's style column");
+  if (!pairs_mode && a.style.empty() == a.style_from.empty())
+    throw CLI::ValidationError("--style/--style-from", "give exactly one of --style SPEC (with --bank) or --style-from DIR");
+  if ((pairs_mode || !a.style.empty()) && a.bank.empty()) throw CLI::ValidationError("--bank", "--style and --pairs need --bank BANK");
+  if (!a.style_from.empty() && a.style_scale != 1.0 && a.bank.empty())
+    throw CLI::ValidationError("--style-scale", "scaling moves away from a bank's mean style: give --bank with --style-from");
+  if (!a.style.empty()) {
+    try {
+      parse_style_spec(a.style);
+    } catch (const Error& e) {
+      throw CLI::ValidationError("--style", e.what());
+    }
+  }
+
+  const int threads = a.threads > 0 ? a.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  set_torch_threads(threads);
+  const ZsmstmRunner runner(a.model);
+  const auto& info = runner.info();
+  log_info("synthesize: model " + a.model + " (" + info.config.name + ", content hash " + info.content_hash + "), " +
+           std::to_string(threads) + " threads, windows: " + synthesis_windowing_text(runner));
+
+  const Catalog catalog = Catalog::open_read_only(a.db);
+  std::map<std::string, CatalogInterval> intervals;
+  for (auto& iv : catalog.intervals()) intervals.emplace(iv.interval_id, std::move(iv));
+
+  std::optional<StyleBank> bank;
+  std::unique_ptr<BankStyleResolver> resolver;
+  if (!a.bank.empty()) {
+    bank.emplace(StyleBank::open_read_only(a.bank));
+    resolver = std::make_unique<BankStyleResolver>(*bank);  // InputError when empty
+    bank->require_model(info.content_hash, style_modalities_to_string(info.style_modalities));
+  }
+  std::vector<float> folder_style;
+  std::string folder_spec;
+  if (!a.style_from.empty()) {
+    const auto seg = read_speaker_folder_segments(a.style_from, a.style_speaker, info.config, kDefaultSegmentHop);
+    for (const auto& p : seg.problems) log_warn("synthesize: --style-from: " + p);
+    if (seg.segments.empty()) throw InputError(a.style_from, "no segment of " + (seg.speaker.empty() ? std::string("the speaker") : seg.speaker) + " could be read");
+    std::vector<std::vector<float>> styles;
+    for (std::size_t b = 0; b < seg.segments.size(); b += 32) {
+      const std::vector<IntervalFeatures> chunk(seg.segments.begin() + static_cast<std::ptrdiff_t>(b),
+                                                seg.segments.begin() + static_cast<std::ptrdiff_t>(std::min(seg.segments.size(), b + 32)));
+      for (auto& s : runner.segment_styles(chunk)) styles.push_back(std::move(s));
+    }
+    folder_style.assign(runner.style_dim(), 0.f);
+    for (const auto& s : styles)
+      for (std::size_t k = 0; k < s.size(); ++k) folder_style[k] += s[k] / static_cast<float>(styles.size());
+    if (a.style_scale != 1.0) folder_style = scale_style(folder_style, bank->mean_style(), a.style_scale);
+    folder_spec = "folder " + a.style_from + " speaker " + seg.speaker;
+    log_info("synthesize: style of " + seg.speaker + " from " + std::to_string(seg.segments.size()) + " segments of " + a.style_from +
+             " (zero-shot: nothing trained)");
+  }
+  const SynthesisStyleFn style_fn = [&](const SynthesisJob& job) -> std::vector<float> {
+    if (!folder_style.empty()) return folder_style;
+    return resolver->resolve(job.style_spec, job.style_scale);
+  };
+
+  // The jobs; pairs whose source is unknown or whose output repeats another's are failures already.
+  std::vector<SynthesisJob> jobs;
+  std::vector<SynthesisOutcome> early;
+  std::vector<std::string> problems;
+  std::vector<PairRow> rows;
+  if (pairs_mode) {
+    rows = read_pairs_csv(a.pairs, a.style_scale, problems);
+    for (const auto& p : problems) log_warn("synthesize: " + p);
+  } else {
+    rows.push_back({0, a.source, a.style_from.empty() ? a.style : folder_spec, a.style_scale});
+  }
+  std::set<std::string> outputs;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    SynthesisJob job;
+    job.index = i;
+    job.source_id = rows[i].source;
+    job.style_spec = rows[i].style;
+    job.style_scale = rows[i].scale;
+    job.out_path = pairs_mode ? (fs::path(a.out) / pair_file_name(job.source_id, job.style_spec, job.style_scale)).string() : a.out;
+    const auto it = intervals.find(job.source_id);
+    std::string problem;
+    if (it == intervals.end())
+      problem = a.db + ": no interval \"" + job.source_id + "\" in the catalog (list them with `zsm-pipeline catalog stats`)";
+    else if (!outputs.insert(job.out_path).second)
+      problem = a.pairs + ": line " + std::to_string(rows[i].line) + " repeats an earlier pair (same output " + job.out_path + ")";
+    if (!problem.empty()) {
+      SynthesisOutcome o;
+      o.job = job;
+      o.failed = SynthesisStage::kSource;
+      o.reason = problem;
+      log_warn("synthesize: " + problem);
+      early.push_back(std::move(o));
+      continue;
+    }
+    job.source_speaker = it->second.speaker;
+    job.source_path = catalog.resolve_path(it->second.path);
+    jobs.push_back(std::move(job));
+  }
+
+  SynthesisGraphOptions options;
+  options.jobs = a.jobs;
+  options.batch_pairs = a.batch_pairs;
+  options.max_windows = a.max_windows;
+  SynthesisReport report = run_synthesis_graph(runner, std::move(jobs), style_fn, options);
+  for (const auto& o : report.outcomes) print_outcome(o);
+  for (auto& o : early) {
+    ++report.failed;
+    report.outcomes.push_back(std::move(o));
+  }
+  std::sort(report.outcomes.begin(), report.outcomes.end(),
+            [](const SynthesisOutcome& x, const SynthesisOutcome& y) { return x.job.index < y.job.index; });
+  log_info("synthesize: " + std::to_string(report.ok) + " written, " + std::to_string(report.failed + problems.size()) + " failed");
+  if (!pairs_mode && report.failed > 0) log_error("synthesize: " + report.outcomes.front().reason);
+
+  if (a.json) {
+    nlohmann::json j = synthesis_report_json(report);
+    j["model"] = a.model;
+    j["checkpoint"] = info.content_hash;
+    j["windowing"] = synthesis_windowing_text(runner);
+    j["problems"] = problems;
+    std::cout << j.dump() << "\n";
+  } else {
+    for (const auto& o : report.outcomes)
+      if (o.ok) std::cout << o.job.out_path << "\n";
+  }
+  return report.failed == 0 && problems.empty() ? kExitOk : kExitFailures;
+}
+
+}  // namespace
+
+void add_synthesize_command(CLI::App& app, int& exit_status) {
+  auto args = std::make_shared<SynthesizeArgs>();
+  auto* cmd = app.add_subcommand(
+      "synthesize",
+      "Gesture a catalogued interval's speech and text (never its pose) in another speaker's style, zero-shot, for the\n"
+      "whole interval, and write it as a PATS interval file (pose/data in the source's pixel frame, pose/normalize,\n"
+      "the source's audio and text keys, attributes naming source, style, scale and checkpoint).\n"
+      "  one pair:   --source ID (--style SPEC --bank BANK | --style-from DIR [--style-speaker NAME]) --out OUT.h5\n"
+      "  many pairs: --pairs PAIRS.csv (columns source,style[,style_scale]) --bank BANK --out DIR\n"
+      "SPEC: a speaker of the bank (oliver), a bank vector (#42) or a mix (oliver*0.7+seth*0.3; weights are normalised).");
+  cmd->add_option("--db", args->db, "Catalog written by `zsm-pipeline ingest` (where the source interval is found)")->required();
+  cmd->add_option("--model", args->model, "Checkpoint written by `zsm-pipeline train`")->required();
+  cmd->add_option("--source", args->source, "Interval id of the source (its speech and text are gestured)");
+  cmd->add_option("--pairs", args->pairs, "CSV of pairs: source,style[,style_scale] (header line); --out is then a folder");
+  cmd->add_option("--style", args->style, "Style spec: SPEAKER, #VECTOR_ID or A*0.7+B*0.3 (weights normalised to sum 1)");
+  cmd->add_option("--bank", args->bank, "Style bank written by `zsm-pipeline style build` with the same --model");
+  cmd->add_option("--style-from", args->style_from,
+                  "Zero-shot style from a folder (PATS layout or raw speaker videos) instead of the bank");
+  cmd->add_option("--style-speaker", args->style_speaker, "Speaker of --style-from (needed when the folder holds several)");
+  cmd->add_option("--style-scale", args->style_scale,
+                  "Move the style from the bank's mean style: mean + S * (style - mean); 1 keeps it, 0 is the average style, >1 exaggerates")
+      ->capture_default_str();
+  cmd->add_option("--out", args->out, "Output file (--source) or folder (--pairs: <source>__<style>[__x<scale>].h5)")->required();
+  cmd->add_option("--threads", args->threads, "libtorch threads (default: all cores)");
+  cmd->add_option("--jobs", args->jobs, "Pairs read concurrently")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--batch-pairs", args->batch_pairs, "Pairs per inference batch")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--batch-windows", args->max_windows, "64-frame windows per model call")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_flag("--json", args->json, "Print one JSON object on stdout");
+  cmd->callback([args, &exit_status] { exit_status = run_synthesize(*args); });
+}
+
+}  // namespace zsm::cli

@@ -1,0 +1,46 @@
+#include "nodes/synthesis_read_node.h"
+
+#include <exception>
+
+#include "core/error.h"
+#include "storage/pats_h5.h"
+
+namespace zsm {
+
+SynthesisInput SynthesisReadNode::read_one(const SynthesisJob& job) const {
+  SynthesisInput in;
+  in.job = job;
+  try {
+    in.source = read_pats_interval(job.source_path);
+    if (!in.source.pose_data) throw InputError(job.source_path, "missing key pose/data (the output is placed in the source's pixel frame)");
+    in.content = extract_interval_features(in.source, config_, job.source_path);
+    in.content.interval_id = job.source_id;
+    in.content.speaker = job.source_speaker;
+    in.content.pose = Array2D<float>();  // the source's pose never reaches the model
+    const std::size_t frames = in.content.text.rows, pose_frames = in.source.frames();
+    if (frames == 0) throw InputError(job.source_path, "text/bert has no rows: nothing to synthesize");
+    if (frames < pose_frames)
+      in.note = "text/bert covers " + std::to_string(frames) + " of " + std::to_string(pose_frames) +
+                " pose frames: synthesized the first " + std::to_string(frames);
+  } catch (const std::exception& e) {
+    in.failed = SynthesisStage::kSource;
+    in.reason = e.what();
+    return in;
+  }
+  try {
+    in.style = style_(job);
+  } catch (const std::exception& e) {
+    in.failed = SynthesisStage::kStyle;
+    in.reason = e.what();
+  }
+  return in;
+}
+
+SynthesisInputBatch SynthesisReadNode::operator()(const std::vector<SynthesisJob>& jobs) const {
+  SynthesisInputBatch out;
+  out.reserve(jobs.size());
+  for (const auto& job : jobs) out.push_back(read_one(job));
+  return out;
+}
+
+}  // namespace zsm

@@ -1,0 +1,51 @@
+#include "nodes/synthesized_interval.h"
+
+#include <sstream>
+
+#include "core/error.h"
+#include "pose/generated_pose_completion.h"
+#include "pose/pose_normalization.h"
+
+namespace zsm {
+
+std::string format_style_scale(double scale) {
+  std::ostringstream s;
+  s << scale;
+  return s.str();
+}
+
+PatsInterval make_synthesized_interval(const PatsInterval& source, const Array2D<float>& generated, const std::vector<int>& joints,
+                                       const SynthesisProvenance& provenance) {
+  if (!source.pose_data || !source.pose_normalize)
+    throw Error(provenance.source_path + ": the source needs pose/data and pose/normalize to place the synthesized pose in its frame");
+  const std::size_t T = generated.rows;
+  if (T > source.pose_data->rows || T > source.pose_normalize->rows)
+    throw Error(provenance.source_path + ": " + std::to_string(T) + " synthesized frames but the source has " +
+                std::to_string(source.pose_data->rows) + " pose frames");
+  PatsInterval out;
+  out.pose_normalize = complete_generated_pose(generated, joints, mean_pose_frame(*source.pose_normalize), *source.pose_normalize);
+  out.pose_data = pats_normalized_to_source_pixels(*out.pose_normalize, *source.pose_data);
+  out.log_mel_400 = source.log_mel_400;
+  out.log_mel_512 = source.log_mel_512;
+  out.silence = source.silence;
+  out.text_bert = source.text_bert;
+  out.text_tokens = source.text_tokens;
+  out.text_w2v = source.text_w2v;
+  auto& a = out.attributes;
+  a["generator"] = kSynthesisGenerator;
+  a["source_interval"] = provenance.source_interval;
+  a["source_speaker"] = provenance.source_speaker;
+  a["source_path"] = provenance.source_path;
+  a["style_spec"] = provenance.style_spec;
+  a["style_scale"] = format_style_scale(provenance.style_scale);
+  a["checkpoint"] = provenance.checkpoint_hash;
+  a["checkpoint_config"] = provenance.checkpoint_config;
+  a["windowing"] = provenance.windowing;
+  a["frames"] = std::to_string(T);
+  a["source_frames"] = std::to_string(source.pose_data->rows);
+  a["rest_pose"] = kSynthesisRestPose;
+  if (!provenance.note.empty()) a["note"] = provenance.note;
+  return out;
+}
+
+}  // namespace zsm
