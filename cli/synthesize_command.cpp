@@ -41,7 +41,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct SynthesizeArgs {
-  std::string db, model, source, style, bank, style_from, style_speaker, pairs, out;
+  std::string db, model, source, style, bank, style_from, style_speaker, pairs, out, corpus_root;
   double style_scale = 1.0;
   int threads = 0;
   std::size_t jobs = 1, batch_pairs = 8, max_windows = 32;
@@ -147,7 +147,8 @@ int run_synthesize(const SynthesizeArgs& a) {
   log_info("synthesize: model " + a.model + " (" + info.config.name + ", content hash " + info.content_hash + "), " +
            std::to_string(threads) + " threads, windows: " + synthesis_windowing_text(runner));
 
-  const Catalog catalog = Catalog::open_read_only(a.db);
+  Catalog catalog = Catalog::open_read_only(a.db);
+  if (!a.corpus_root.empty()) catalog.set_corpus_root(a.corpus_root);
   std::map<std::string, CatalogInterval> intervals;
   for (auto& iv : catalog.intervals()) intervals.emplace(iv.interval_id, std::move(iv));
 
@@ -276,6 +277,8 @@ void add_synthesize_command(CLI::App& app, int& exit_status) {
                   "Move the style from the bank's mean style: mean + S * (style - mean); 1 keeps it, 0 is the average style, >1 exaggerates")
       ->capture_default_str();
   cmd->add_option("--out", args->out, "Output file (--source) or folder (--pairs: <source>__<style>[__x<scale>].h5)")->required();
+  cmd->add_option("--corpus-root", args->corpus_root,
+                  "Where the catalog's corpus is now, when it was moved without its catalog (default: the root ingest recorded)");
   cmd->add_option("--threads", args->threads, "libtorch threads (default: all cores)");
   cmd->add_option("--jobs", args->jobs, "Pairs read concurrently")->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_option("--batch-pairs", args->batch_pairs, "Pairs per inference batch")->capture_default_str()->check(CLI::PositiveNumber);
