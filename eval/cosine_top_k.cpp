@@ -1,0 +1,79 @@
+#include "eval/cosine_top_k.h"
+
+#include <cblas.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/error.h"
+
+namespace zsm {
+
+namespace {
+
+// cblas sizes are int in Debian's cblas.h (netlib's CBLAS_INT) and OpenBLAS's own (blasint).
+int blas_int(std::size_t n) {
+  if (n > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+    throw Error("matrix of " + std::to_string(n) + " rows or columns: too large for BLAS");
+  return static_cast<int>(n);
+}
+
+std::vector<float> unit(const std::vector<float>& v) {
+  double sq = 0;
+  for (const float x : v) sq += static_cast<double>(x) * x;
+  std::vector<float> out(v);
+  if (sq > 0) {
+    const auto inv = static_cast<float>(1.0 / std::sqrt(sq));
+    for (auto& x : out) x *= inv;
+  }
+  return out;
+}
+
+}  // namespace
+
+void normalize_rows(Array2D<float>& rows) {
+  for (std::size_t r = 0; r < rows.rows; ++r) {
+    float* p = rows.row(r);
+    double sq = 0;
+    for (std::size_t c = 0; c < rows.cols; ++c) sq += static_cast<double>(p[c]) * p[c];
+    if (sq <= 0) continue;
+    const auto inv = static_cast<float>(1.0 / std::sqrt(sq));
+    for (std::size_t c = 0; c < rows.cols; ++c) p[c] *= inv;
+  }
+}
+
+std::vector<ScoredRow> cosine_top_k(const Array2D<float>& unit_rows, const std::vector<float>& query, std::size_t k) {
+  if (query.size() != unit_rows.cols)
+    throw Error("query vector has " + std::to_string(query.size()) + " values, the bank's vectors " +
+                std::to_string(unit_rows.cols));
+  if (unit_rows.rows == 0 || k == 0) return {};
+  const std::vector<float> q = unit(query);
+  std::vector<float> scores(unit_rows.rows);
+  cblas_sgemv(CblasRowMajor, CblasNoTrans, blas_int(unit_rows.rows), blas_int(unit_rows.cols), 1.0f,
+              unit_rows.values.data(), blas_int(unit_rows.cols), q.data(), 1, 0.0f, scores.data(), 1);
+  k = std::min(k, unit_rows.rows);
+  std::vector<std::size_t> order(unit_rows.rows);
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  const auto better = [&](std::size_t a, std::size_t b) { return scores[a] > scores[b] || (scores[a] == scores[b] && a < b); };
+  std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(k), order.end(), better);
+  std::vector<ScoredRow> out;
+  out.reserve(k);
+  for (std::size_t i = 0; i < k; ++i) out.push_back({order[i], scores[order[i]]});
+  return out;
+}
+
+float cosine_similarity(const std::vector<float>& a, const std::vector<float>& b) {
+  if (a.size() != b.size()) throw Error("cosine similarity of vectors of " + std::to_string(a.size()) + " and " +
+                                        std::to_string(b.size()) + " values");
+  double ab = 0, aa = 0, bb = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ab += static_cast<double>(a[i]) * b[i];
+    aa += static_cast<double>(a[i]) * a[i];
+    bb += static_cast<double>(b[i]) * b[i];
+  }
+  if (aa <= 0 || bb <= 0) return 0.f;
+  return static_cast<float>(ab / std::sqrt(aa * bb));
+}
+
+}  // namespace zsm
