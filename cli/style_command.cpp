@@ -1,0 +1,383 @@
+// zsm-pipeline style build|add|list|show|query|remove|export|map --bank BANK [--json]
+// The style bank (storage/style_bank.h): build it from a catalog (pipeline/style_build_graph.h),
+// enrol a speaker zero-shot from a folder (pipeline/style_add.h), and inspect and query it
+// (pipeline/style_queries.h, style_export.h, style_map.h). Text on stdout, or one JSON object with
+// --json; logs on stderr. Exit 0: all done, 1: a runtime error or an incomplete build, 2: usage.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "cli/commands.h"
+#include "core/error.h"
+#include "core/log.h"
+#include "media/npy.h"
+#include "model/checkpoint_info.h"
+#include "model/trainer.h"
+#include "pipeline/style_add.h"
+#include "pipeline/style_build_graph.h"
+#include "pipeline/style_export.h"
+#include "pipeline/style_map.h"
+#include "pipeline/style_queries.h"
+#include "storage/catalog.h"
+#include "storage/style_bank.h"
+
+namespace zsm::cli {
+namespace {
+
+// Options every reading subcommand shares.
+struct BankArgs {
+  std::string bank;
+  std::string model;  // optional: refuse a bank of another checkpoint
+  bool json = false;
+};
+
+void add_bank_options(CLI::App* cmd, BankArgs& a, bool with_model = true) {
+  cmd->add_option("--bank", a.bank, "Style bank file (SQLite), written by `style build` or `style add`")->required();
+  if (with_model)
+    cmd->add_option("--model", a.model,
+                    "Checkpoint the caller expects the bank to be built with: refused when it is another one");
+  cmd->add_flag("--json", a.json, "Print one JSON object on stdout");
+}
+
+StyleBank open_bank(const BankArgs& a) {
+  StyleBank bank = StyleBank::open_read_only(a.bank);
+  if (!a.model.empty()) {
+    const CheckpointInfo info = read_checkpoint_info(a.model);
+    bank.require_model(info.content_hash, style_modalities_to_string(info.style_modalities));
+  }
+  return bank;
+}
+
+void print(const nlohmann::json& j) { std::cout << j.dump() << std::endl; }
+
+std::string fixed(double x, int digits = 4) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, x);
+  return buf;
+}
+
+// ---- build ----
+struct BuildArgs {
+  StyleBuildOptions options;
+  std::string split = "all";
+  int threads = 0;
+  bool json = false;
+};
+
+void run_build(const BuildArgs& a, int& exit_status) {
+  StyleBuildOptions o = a.options;
+  if (a.split != "all") o.splits = {a.split};
+  o.progress = stderr_is_terminal();
+  set_torch_threads(a.threads);
+  const StyleBuildReport r = run_style_build(o);
+  for (const auto& s : r.speakers)
+    for (const auto& p : s.problems) log_warn("style build: " + s.speaker + ": " + p);
+  if (a.json) print(style_build_report_json(r));
+  exit_status = r.ok() ? kExitOk : kExitFailures;
+}
+
+// ---- add ----
+struct AddArgs {
+  StyleAddOptions options;
+  int threads = 0;
+  bool json = false;
+};
+
+void run_add(const AddArgs& a, int& exit_status) {
+  set_torch_threads(a.threads);
+  const StyleAddReport r = run_style_add(a.options);
+  log_info("style add: " + r.speaker + " (" + r.condition + ", " + std::to_string(r.segments) + " segments) " +
+           (r.replaced ? "replaced in " : "written to ") + r.bank);
+  if (a.json) print(style_add_report_json(r));
+  exit_status = r.problems.empty() ? kExitOk : kExitFailures;
+}
+
+// ---- list ----
+void run_list(const BankArgs& a, int& exit_status) {
+  const StyleBank bank = open_bank(a);
+  const auto speakers = bank.speakers();
+  if (a.json) {
+    nlohmann::json list = nlohmann::json::array();
+    for (const auto& s : speakers)
+      list.push_back({{"speaker", s.speaker},
+                      {"condition", s.condition},
+                      {"origin", s.origin},
+                      {"segments", s.segments},
+                      {"spread", s.spread}});
+    print({{"bank", bank.path()},
+           {"checkpoint_hash", bank.checkpoint_hash()},
+           {"style_modalities", bank.style_modalities()},
+           {"style_dim", bank.style_dim()},
+           {"vectors", bank.vector_count()},
+           {"speakers", list}});
+  } else {
+    std::printf("%s: %zu speakers, %zu vectors of %zu values, checkpoint %s, style from %s\n", bank.path().c_str(),
+                speakers.size(), bank.vector_count(), bank.style_dim(),
+                bank.checkpoint_hash().empty() ? "(none yet)" : bank.checkpoint_hash().c_str(),
+                bank.style_modalities().empty() ? "-" : bank.style_modalities().c_str());
+    if (!speakers.empty()) std::printf("%-24s %-9s %9s %9s  %s\n", "speaker", "condition", "segments", "spread", "origin");
+    for (const auto& s : speakers)
+      std::printf("%-24s %-9s %9zu %9.4f  %s\n", s.speaker.c_str(), s.condition.c_str(), s.segments, s.spread, s.origin.c_str());
+  }
+  exit_status = kExitOk;
+}
+
+// ---- show ----
+struct ShowArgs {
+  BankArgs bank;
+  std::string speaker;
+  std::size_t k = 5;
+};
+
+void run_show(const ShowArgs& a, int& exit_status) {
+  const StyleBank bank = open_bank(a.bank);
+  require_speakers(bank);
+  StyleQuery q;
+  q.speaker = a.speaker;
+  q.k = a.k;
+  const StyleQueryResult nearest = query_style_bank(bank, q);  // InputError for an unknown speaker
+  const StyleBankSpeaker s = *bank.speaker(a.speaker);
+  if (a.bank.json) {
+    nlohmann::json near = nlohmann::json::array();
+    for (const auto& m : nearest.matches) near.push_back(style_match_json(m, false));
+    print({{"bank", bank.path()},
+           {"checkpoint_hash", bank.checkpoint_hash()},
+           {"speaker", s.speaker},
+           {"condition", s.condition},
+           {"origin", s.origin},
+           {"segments", s.segments},
+           {"spread", s.spread},
+           {"mean", s.mean},
+           {"nearest", near}});
+  } else {
+    std::printf("%s (%s): %zu segments from %s, spread %.4f (RMS distance of its vectors to the mean)\n", s.speaker.c_str(),
+                s.condition.c_str(), s.segments, s.origin.c_str(), s.spread);
+    std::printf("checkpoint %s, style from %s\n", bank.checkpoint_hash().c_str(), bank.style_modalities().c_str());
+    std::printf("mean (%zu values):", s.mean.size());
+    for (const float x : s.mean) std::printf(" %.5g", static_cast<double>(x));
+    std::printf("\nnearest speakers (cosine of the means):\n");
+    for (std::size_t i = 0; i < nearest.matches.size(); ++i)
+      std::printf("  %2zu. %-24s %-7s %s\n", i + 1, nearest.matches[i].speaker.c_str(), nearest.matches[i].condition.c_str(),
+                  fixed(nearest.matches[i].score).c_str());
+  }
+  exit_status = kExitOk;
+}
+
+// ---- query ----
+struct QueryArgs {
+  BankArgs bank;
+  StyleQuery query;
+  std::string vector_file;
+};
+
+std::vector<float> read_query_vector(const std::string& path) {
+  const Array2D<float> a = read_npy_float32(path);
+  if (a.rows != 1 && a.cols != 1)
+    throw InputError(path, "holds a " + std::to_string(a.rows) + "x" + std::to_string(a.cols) +
+                               " array; --vector needs one vector (shape (D,) or (1, D))");
+  return a.values;
+}
+
+void run_query(QueryArgs a, int& exit_status) {
+  const StyleBank bank = open_bank(a.bank);
+  if (!a.vector_file.empty()) {
+    a.query.vector = read_query_vector(a.vector_file);
+    a.query.vector_source = a.vector_file;
+  }
+  const StyleQueryResult r = query_style_bank(bank, a.query);
+  if (a.bank.json) {
+    print(style_query_json(r));
+  } else {
+    std::printf("%zu nearest %s to %s %s (cosine similarity), %s\n", r.matches.size(), r.over.c_str(), r.query_kind.c_str(),
+                r.query_label.c_str(), r.bank.c_str());
+    const bool seg = r.over == "segments";
+    if (seg)
+      std::printf("%4s %8s  %-24s %-9s %10s  %-24s %7s  %s\n", "rank", "score", "speaker", "condition", "vector_id", "interval_id",
+                  "frame", "split");
+    else
+      std::printf("%4s %8s  %-24s %s\n", "rank", "score", "speaker", "condition");
+    for (std::size_t i = 0; i < r.matches.size(); ++i) {
+      const auto& m = r.matches[i];
+      if (seg)
+        std::printf("%4zu %8s  %-24s %-9s %10lld  %-24s %7zu  %s\n", i + 1, fixed(m.score).c_str(), m.speaker.c_str(),
+                    m.condition.c_str(), static_cast<long long>(m.vector_id), m.interval_id.c_str(), m.first_frame, m.split.c_str());
+      else
+        std::printf("%4zu %8s  %-24s %s\n", i + 1, fixed(m.score).c_str(), m.speaker.c_str(), m.condition.c_str());
+    }
+  }
+  exit_status = kExitOk;
+}
+
+// ---- remove ----
+struct RemoveArgs {
+  BankArgs bank;
+  std::string speaker;
+};
+
+void run_remove(const RemoveArgs& a, int& exit_status) {
+  open_bank(a.bank);  // missing, not a bank, other checkpoint: refused before writing
+  StyleBank bank = StyleBank::open(a.bank.bank);
+  const auto s = bank.speaker(a.speaker);
+  if (!s) throw InputError(a.bank.bank, "has no speaker " + a.speaker + " (`style list` shows those it holds)");
+  bank.remove_speaker(a.speaker);
+  log_info("style remove: " + a.speaker + " (" + std::to_string(s->segments) + " vectors) removed from " + a.bank.bank);
+  if (a.bank.json)
+    print({{"bank", a.bank.bank}, {"removed", a.speaker}, {"vectors", s->segments}, {"speakers_left", bank.speakers().size()}});
+  exit_status = kExitOk;
+}
+
+// ---- export ----
+struct ExportArgs {
+  BankArgs bank;
+  std::string out;
+};
+
+void run_export(const ExportArgs& a, int& exit_status) {
+  const StyleBank bank = open_bank(a.bank);
+  const StyleExportReport r = export_style_bank(bank, a.out);
+  log_info("style export: " + std::to_string(r.vectors) + " vectors of " + std::to_string(r.speakers) + " speakers -> " +
+           r.npy_path + ", " + r.csv_path);
+  if (a.bank.json) print(style_export_json(r));
+  exit_status = kExitOk;
+}
+
+// ---- map ----
+struct MapArgs {
+  BankArgs bank;
+  std::string out;
+  int width = 1200, height = 900;
+};
+
+void run_map(const MapArgs& a, int& exit_status) {
+  const StyleBank bank = open_bank(a.bank);
+  const StyleMapReport r = write_style_map(bank, a.out, a.width, a.height);
+  log_info("style map: " + std::to_string(r.points) + " segment vectors of " + std::to_string(r.speakers) + " speakers (" +
+           std::to_string(r.unseen_speakers) + " unseen) -> " + r.png + " (PC1+PC2: " +
+           fixed(100 * (r.variance_explained[0] + r.variance_explained[1]), 0) + "% of the variance)");
+  if (a.bank.json) print(style_map_json(r));
+  exit_status = kExitOk;
+}
+
+}  // namespace
+
+void add_style_command(CLI::App& app, int& exit_status) {
+  auto* style = app.add_subcommand(
+      "style",
+      "The style bank: an SQLite file of one checkpoint's style vectors (per segment, and per speaker their mean and "
+      "spread). Build it from a catalog, enrol unseen speakers zero-shot from a folder, list, show, query, remove, "
+      "export and map it.");
+  style->require_subcommand(1);
+
+  {
+    auto a = std::make_shared<BuildArgs>();
+    auto* cmd = style->add_subcommand(
+        "build",
+        "Style vectors of the catalog's segments (those with text, speech and pose) through the checkpoint's style "
+        "encoder, into the bank: a oneTBB flow graph, whole speakers per transaction. Rerunnable: speakers already "
+        "there with this checkpoint and the same segments are skipped, so a killed build resumes. Exit 0: every "
+        "speaker written whole; 1: some segments or speakers failed (listed).");
+    cmd->add_option("--db", a->options.db_path, "Catalog written by `zsm-pipeline ingest`")->required();
+    cmd->add_option("--model", a->options.model_path, "Checkpoint written by `zsm-pipeline train`")->required();
+    cmd->add_option("--bank", a->options.bank_path, "Style bank to create or complete")->required();
+    cmd->add_option("--split", a->split, "Segments of this split only")
+        ->check(CLI::IsMember({"train", "dev", "test", "all"}))
+        ->capture_default_str();
+    cmd->add_option("--speakers", a->options.speakers, "Comma-separated speakers (default: all of the catalog)")->delimiter(',');
+    cmd->add_option("--batch", a->options.batch, "Segments per style-encoder call")->capture_default_str()->check(CLI::PositiveNumber);
+    cmd->add_option("--jobs,-j", a->options.jobs, "Intervals read in parallel")->capture_default_str()->check(CLI::PositiveNumber);
+    cmd->add_option("--vectors-per-transaction", a->options.vectors_per_transaction,
+                    "Complete speakers are written together until a transaction holds about this many vectors")
+        ->capture_default_str()
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--threads", a->threads, "libtorch threads (default: all cores)");
+    cmd->add_flag("--json", a->json, "Print the report as one JSON object on stdout");
+    cmd->callback([a, &exit_status] { run_build(*a, exit_status); });
+  }
+  {
+    auto a = std::make_shared<AddArgs>();
+    auto* cmd = style->add_subcommand(
+        "add",
+        "Zero-shot enrolment: the style of one speaker read straight from a folder (a PATS folder, or a raw speaker "
+        "folder of videos + OpenPose JSON), nothing trained. Marked unseen unless the checkpoint trained on that "
+        "speaker. Exit 1 when some of the folder's files could not be used (the rest is written).");
+    cmd->add_option("--bank", a->options.bank_path, "Style bank to add to (created when missing)")->required();
+    cmd->add_option("--model", a->options.model_path, "Checkpoint written by `zsm-pipeline train` (the bank's)")->required();
+    cmd->add_option("--from", a->options.from_dir, "PATS folder or raw speaker folder")->required();
+    cmd->add_option("--speaker", a->options.speaker,
+                    "Speaker to read from the folder and its name in the bank (default: the folder's only speaker)");
+    cmd->add_option("--hop", a->options.hop, "Frames between segment starts (as `ingest --hop`, for equal segments)")
+        ->default_val(kDefaultSegmentHop)
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--batch", a->options.batch, "Segments per style-encoder call")->capture_default_str()->check(CLI::PositiveNumber);
+    cmd->add_flag("--replace", a->options.replace, "Replace a speaker of that name already in the bank");
+    cmd->add_option("--threads", a->threads, "libtorch threads (default: all cores)");
+    cmd->add_flag("--json", a->json, "Print the report as one JSON object on stdout");
+    cmd->callback([a, &exit_status] { run_add(*a, exit_status); });
+  }
+  {
+    auto a = std::make_shared<BankArgs>();
+    auto* cmd = style->add_subcommand("list", "Speakers in the bank: seen/unseen, segment count, spread, origin; the checkpoint");
+    add_bank_options(cmd, *a);
+    cmd->callback([a, &exit_status] { run_list(*a, exit_status); });
+  }
+  {
+    auto a = std::make_shared<ShowArgs>();
+    auto* cmd = style->add_subcommand("show", "One speaker: its mean style vector, spread, and nearest speakers");
+    cmd->add_option("speaker", a->speaker, "Speaker in the bank")->required();
+    add_bank_options(cmd, a->bank);
+    cmd->add_option("--k", a->k, "Nearest speakers shown")->capture_default_str()->check(CLI::PositiveNumber);
+    cmd->callback([a, &exit_status] { run_show(*a, exit_status); });
+  }
+  {
+    auto a = std::make_shared<QueryArgs>();
+    auto* cmd = style->add_subcommand(
+        "query",
+        "The k speakers (their mean vectors) or, with --segments, the k segment vectors most similar to a speaker's "
+        "mean, a segment's vector or a given vector, by cosine similarity (exact scan). The query's own speaker or "
+        "vector is left out.");
+    add_bank_options(cmd, a->bank);
+    auto* what = cmd->add_option_group("query", "What to compare with (exactly one)");
+    what->add_option("--speaker", a->query.speaker, "A speaker's mean style");
+    what->add_option("--segment", a->query.segment, "A segment's vector: INTERVAL_ID:FIRST_FRAME, or a vector id");
+    what->add_option("--vector", a->vector_file, "A .npy file of one float vector of the bank's width")->check(CLI::ExistingFile);
+    what->require_option(1);
+    cmd->add_option("--of", a->query.segment_speaker, "With --segment: the speaker, when several hold that segment");
+    cmd->add_option("--k", a->query.k, "Results")->capture_default_str()->check(CLI::PositiveNumber);
+    cmd->add_flag("--segments", a->query.over_segments, "Rank segment vectors instead of speakers");
+    cmd->callback([a, &exit_status] { run_query(*a, exit_status); });
+  }
+  {
+    auto a = std::make_shared<RemoveArgs>();
+    auto* cmd = style->add_subcommand("remove", "Remove a speaker and its vectors from the bank");
+    cmd->add_option("speaker", a->speaker, "Speaker in the bank")->required();
+    add_bank_options(cmd, a->bank);
+    cmd->callback([a, &exit_status] { run_remove(*a, exit_status); });
+  }
+  {
+    auto a = std::make_shared<ExportArgs>();
+    auto* cmd = style->add_subcommand(
+        "export",
+        "Write the bank's vectors for other tools: OUT/vectors.npy (float32 [N, D]), OUT/vectors.csv (one row per "
+        "vector: vector_id,speaker,condition,interval_id,first_frame,split), OUT/bank.json (checkpoint, width)");
+    add_bank_options(cmd, a->bank);
+    cmd->add_option("--out", a->out, "Folder to write (created when missing)")->required();
+    cmd->callback([a, &exit_status] { run_export(*a, exit_status); });
+  }
+  {
+    auto a = std::make_shared<MapArgs>();
+    auto* cmd = style->add_subcommand(
+        "map",
+        "PNG of the bank's segment vectors in 2-D (PCA), coloured by speaker, seen as discs and unseen as triangles, "
+        "with a legend: whether styles separate, at a glance (drawn with OpenCV)");
+    add_bank_options(cmd, a->bank);
+    cmd->add_option("--out", a->out, "PNG file to write, e.g. map.png")->required();
+    cmd->add_option("--width", a->width, "Image width in pixels")->capture_default_str()->check(CLI::Range(300, 8000));
+    cmd->add_option("--height", a->height, "Image height in pixels")->capture_default_str()->check(CLI::Range(200, 8000));
+    cmd->callback([a, &exit_status] { run_map(*a, exit_status); });
+  }
+}
+
+}  // namespace zsm::cli

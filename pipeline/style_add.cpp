@@ -1,0 +1,97 @@
+#include "pipeline/style_add.h"
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+#include "core/log.h"
+#include "model/zsmstm_runner.h"
+#include "pipeline/speaker_folder.h"
+#include "pipeline/style_build_graph.h"
+#include "storage/style_bank.h"
+
+namespace zsm {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+void check_bank_before_work(const StyleAddOptions& o, const StyleBankModel& model, const std::string& speaker, bool& replaced) {
+  if (!fs::exists(o.bank_path)) return;
+  const StyleBank bank = StyleBank::open_read_only(o.bank_path);
+  bank.require_model(model.checkpoint_hash, model.style_modalities);
+  const auto have = bank.speaker(speaker);
+  if (!have) return;
+  if (!o.replace)
+    throw InputError(o.bank_path, "already holds a speaker " + speaker + " (" + have->condition + ", from " + have->origin +
+                                      "); pass --replace to overwrite it, or `style remove` it first");
+  replaced = true;
+}
+
+}  // namespace
+
+StyleAddReport run_style_add(const StyleAddOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  const ZsmstmRunner runner(o.model_path);
+  const CheckpointInfo& info = runner.info();
+  const StyleBankModel model{info.content_hash, style_modalities_to_string(info.style_modalities), runner.style_dim()};
+  StyleAddReport r;
+  r.bank = o.bank_path;
+  r.checkpoint_hash = model.checkpoint_hash;
+  r.style_modalities = model.style_modalities;
+  r.style_dim = model.style_dim;
+  if (!o.speaker.empty()) check_bank_before_work(o, model, o.speaker, r.replaced);
+
+  SpeakerFolderSegments folder = read_speaker_folder_segments(o.from_dir, o.speaker, info.config, o.hop);
+  r.speaker = o.speaker.empty() ? folder.speaker : o.speaker;
+  if (o.speaker.empty()) check_bank_before_work(o, model, r.speaker, r.replaced);
+  r.problems = folder.problems;
+  for (const auto& p : r.problems) log_warn("style add: " + p);
+  const auto seen = training_speakers(info);
+  r.condition = seen.count(r.speaker) ? "seen" : "unseen";
+  r.origin = fs::absolute(o.from_dir).lexically_normal().string();
+  r.segments = folder.segments.size();
+  log_info("style add: " + std::to_string(r.segments) + " segments of " + r.speaker + " from " + o.from_dir + " (" + r.condition +
+           " by checkpoint " + model.checkpoint_hash + ")");
+
+  StyleBankSpeakerRecord record;
+  record.speaker = r.speaker;
+  record.condition = r.condition;
+  record.origin = r.origin;
+  record.source_segments = folder.segments.size();
+  const std::size_t batch = std::max<std::size_t>(1, o.batch);
+  for (std::size_t begin = 0; begin < folder.segments.size(); begin += batch) {
+    const std::size_t end = std::min(folder.segments.size(), begin + batch);
+    const std::vector<IntervalFeatures> part(folder.segments.begin() + static_cast<std::ptrdiff_t>(begin),
+                                             folder.segments.begin() + static_cast<std::ptrdiff_t>(end));
+    auto styles = runner.segment_styles(part);
+    for (std::size_t i = begin; i < end; ++i)
+      record.vectors.push_back({folder.segments[i].interval_id, folder.segments[i].split, folder.first_frames[i],
+                                std::move(styles[i - begin])});
+  }
+  StyleBank bank = StyleBank::open(o.bank_path);
+  bank.require_model(model.checkpoint_hash, model.style_modalities);  // again: a writer may have filled it meanwhile
+  bank.put_speakers(model, {record});
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+nlohmann::json style_add_report_json(const StyleAddReport& r) {
+  return {{"bank", r.bank},
+          {"speaker", r.speaker},
+          {"condition", r.condition},
+          {"origin", r.origin},
+          {"checkpoint_hash", r.checkpoint_hash},
+          {"style_modalities", r.style_modalities},
+          {"style_dim", r.style_dim},
+          {"segments", r.segments},
+          {"replaced", r.replaced},
+          {"problems", r.problems},
+          {"seconds", r.seconds},
+          {"ok", r.problems.empty()}};
+}
+
+}  // namespace zsm

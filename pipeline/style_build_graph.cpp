@@ -1,0 +1,243 @@
+#include "pipeline/style_build_graph.h"
+
+#include <oneapi/tbb/flow_graph.h>
+#include <oneapi/tbb/global_control.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+#include "core/log.h"
+#include "model/zsmstm_runner.h"
+#include "nodes/segment_features_node.h"
+#include "nodes/segment_style_node.h"
+#include "storage/catalog.h"
+#include "storage/style_bank.h"
+
+namespace zsm {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Whole intervals per job until a job holds about `batch` segments.
+std::vector<StyleBuildJob> make_jobs(const std::vector<StyleBuildInterval>& intervals, std::size_t batch) {
+  std::vector<StyleBuildJob> jobs;
+  StyleBuildJob job;
+  std::size_t segments = 0;
+  for (const auto& iv : intervals) {
+    job.intervals.push_back(iv);
+    segments += iv.first_frames.size();
+    if (segments >= batch) {
+      job.index = jobs.size();
+      jobs.push_back(std::move(job));
+      job = {};
+      segments = 0;
+    }
+  }
+  if (!job.intervals.empty()) {
+    job.index = jobs.size();
+    jobs.push_back(std::move(job));
+  }
+  return jobs;
+}
+
+}  // namespace
+
+bool StyleBuildReport::ok() const {
+  if (!problems.empty() || segments_failed > 0) return false;
+  for (const auto& s : speakers)
+    if (!s.written) return false;
+  return true;
+}
+
+std::set<std::string> training_speakers(const CheckpointInfo& info) {
+  std::set<std::string> out;
+  const auto meta = nlohmann::json::parse(info.metadata_json, nullptr, false);
+  if (meta.is_discarded() || !meta.is_object() || !meta.contains("manifest")) return out;
+  const auto& manifest = meta["manifest"];
+  if (!manifest.is_object() || !manifest.contains("speakers") || !manifest["speakers"].is_array()) return out;
+  for (const auto& s : manifest["speakers"])
+    if (s.is_string()) out.insert(s.get<std::string>());
+  return out;
+}
+
+StyleBuildReport run_style_build(const StyleBuildOptions& options) {
+  namespace flow = tbb::flow;
+  const auto start = std::chrono::steady_clock::now();
+  const Catalog catalog = Catalog::open_read_only(options.db_path);
+  const ZsmstmRunner runner(options.model_path);
+  const CheckpointInfo& info = runner.info();
+  const StyleBankModel model{info.content_hash, style_modalities_to_string(info.style_modalities), runner.style_dim()};
+  // An existing bank is checked before anything is read; a new one is created only when there is
+  // something to write into it.
+  std::optional<StyleBank> bank;
+  if (fs::exists(options.bank_path)) {
+    bank.emplace(StyleBank::open(options.bank_path));
+    bank->require_model(model.checkpoint_hash, model.style_modalities);
+  }
+  const std::set<std::string> seen = training_speakers(info);
+  if (seen.empty())
+    log_warn("style build: " + options.model_path + " names no training speakers: every speaker is marked unseen");
+
+  StyleBuildReport report;
+  report.bank = options.bank_path;
+  report.checkpoint_hash = model.checkpoint_hash;
+  report.style_modalities = model.style_modalities;
+  report.style_dim = model.style_dim;
+
+  // The selection: segments of intervals with every input the style encoder reads.
+  CatalogFilter filter;
+  filter.splits = options.splits;
+  filter.speakers = options.speakers;
+  const auto in_catalog = catalog.speakers();
+  for (const auto& s : options.speakers)
+    if (std::find(in_catalog.begin(), in_catalog.end(), s) == in_catalog.end())
+      report.problems.push_back(options.db_path + ": no speaker " + s + " in the catalog");
+  std::map<std::string, const CatalogInterval*> usable;
+  const auto intervals = catalog.intervals(filter);
+  for (const auto& iv : intervals) {
+    if (iv.has_pose && iv.has_log_mel_400 && iv.has_bert)
+      usable.emplace(iv.interval_id, &iv);
+    else
+      ++report.intervals_without_text;
+  }
+  std::vector<StyleBuildInterval> work;
+  std::map<std::string, StyleSpeakerPlan> plan;
+  {
+    std::map<std::string, StyleBuildInterval> by_interval;  // ordered like the catalog: speaker, interval
+    std::vector<std::string> order;
+    for (const auto& seg : catalog.segments(filter)) {
+      if (!usable.count(seg.interval_id)) continue;
+      auto [it, added] = by_interval.try_emplace(seg.interval_id);
+      if (added) {
+        it->second = {seg.speaker, seg.split, seg.interval_id, catalog.resolve_path(seg.path), {}};
+        order.push_back(seg.interval_id);
+      }
+      it->second.first_frames.push_back(seg.first_frame);
+      auto& p = plan[seg.speaker];
+      p.condition = seen.count(seg.speaker) ? "seen" : "unseen";
+      p.origin = "catalog";
+      ++p.source_segments;
+    }
+    for (auto it = plan.begin(); it != plan.end();) {
+      const auto have = bank ? bank->speaker(it->first) : std::nullopt;
+      if (have && bank->source_segments(it->first) == it->second.source_segments && have->origin == "catalog") {
+        report.skipped.push_back(it->first);
+        it = plan.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    for (const auto& id : order) {
+      auto& iv = by_interval[id];
+      if (plan.count(iv.speaker)) work.push_back(std::move(iv));
+    }
+  }
+  if (report.intervals_without_text)
+    log_info("style build: " + std::to_string(report.intervals_without_text) +
+             " intervals left out: they lack text/bert, pose or log-mels");
+  if (!report.skipped.empty())
+    log_info("style build: " + std::to_string(report.skipped.size()) + " speakers already in " + options.bank_path +
+             " with this model: skipped");
+  if (plan.empty() && report.skipped.empty() && report.problems.empty())
+    throw InputError(options.db_path, "has no segments with text for the chosen speakers and splits (run `zsm-pipeline ingest` first)");
+
+  if (plan.empty()) {  // every chosen speaker is already in the bank (or none was found)
+    for (const auto& p : report.problems) log_warn("style build: " + p);
+    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return report;
+  }
+
+  std::size_t total = 0;
+  for (const auto& [speaker, p] : plan) total += p.source_segments;
+  log_info("style build: " + std::to_string(total) + " segments of " + std::to_string(plan.size()) + " speakers -> " +
+           options.bank_path + " (checkpoint " + model.checkpoint_hash + ", style from " + model.style_modalities + ")");
+
+  std::unique_ptr<ProgressBar> progress;
+  if (options.progress && total > 0) progress = std::make_unique<ProgressBar>("style build", total);
+  std::vector<StyleBuildJob> jobs = make_jobs(work, options.batch);
+  const std::size_t loaders = std::max<std::size_t>(1, options.jobs);
+  const SegmentFeaturesNode features_body(info.config);
+  const SegmentStyleNode style_body(runner, options.batch);
+  if (!bank) bank.emplace(StyleBank::open(options.bank_path));  // created here: there is something to write
+  StyleBankWriterNode writer_body(*bank, model, plan, options.vectors_per_transaction, progress.get());
+  {
+    tbb::global_control threads(tbb::global_control::max_allowed_parallelism, loaders + 1);
+    flow::graph g;
+    std::size_t next = 0;
+    flow::input_node<StyleBuildJob> source(g, [&](tbb::flow_control& fc) -> StyleBuildJob {
+      if (next == jobs.size()) {
+        fc.stop();
+        return {};
+      }
+      return std::move(jobs[next++]);
+    });
+    flow::limiter_node<StyleBuildJob> in_flight(g, kStyleJobsInFlight);
+    flow::function_node<StyleBuildJob, StyleBuildSegments> features(g, loaders, features_body);
+    flow::function_node<StyleBuildSegments, StyleBuildVectors> style(g, flow::serial, style_body);
+    flow::function_node<StyleBuildVectors, flow::continue_msg> writer(g, flow::serial, [&](StyleBuildVectors v) {
+      writer_body(std::move(v));
+      return flow::continue_msg{};
+    });
+    flow::make_edge(source, in_flight);
+    flow::make_edge(in_flight, features);
+    flow::make_edge(features, style);
+    flow::make_edge(style, writer);
+    flow::make_edge(writer, in_flight.decrementer());
+    source.activate();
+    g.wait_for_all();
+  }
+  writer_body.flush();
+  if (progress) progress->finish();
+
+  const StyleWriteTally& tally = writer_body.tally();
+  for (const auto& [speaker, r] : tally.speakers) {
+    report.speakers.push_back(r);
+    report.segments_failed += r.segments_failed;
+  }
+  report.vectors_written = tally.vectors_written;
+  report.transactions = tally.transactions;
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  for (const auto& p : report.problems) log_warn("style build: " + p);
+  char timing[32];
+  std::snprintf(timing, sizeof timing, "%.1f s", report.seconds);
+  log_info("style build: " + std::to_string(report.vectors_written) + " vectors of " + std::to_string(report.speakers.size()) +
+           " speakers written, " + std::to_string(report.skipped.size()) + " skipped, " +
+           std::to_string(report.segments_failed) + " segments failed, in " + timing);
+  return report;
+}
+
+nlohmann::json style_build_report_json(const StyleBuildReport& r) {
+  nlohmann::json speakers = nlohmann::json::array();
+  for (const auto& s : r.speakers)
+    speakers.push_back({{"speaker", s.speaker},
+                        {"condition", s.condition},
+                        {"source_segments", s.source_segments},
+                        {"vectors", s.vectors},
+                        {"segments_failed", s.segments_failed},
+                        {"written", s.written},
+                        {"problems", s.problems}});
+  return {{"bank", r.bank},
+          {"checkpoint_hash", r.checkpoint_hash},
+          {"style_modalities", r.style_modalities},
+          {"style_dim", r.style_dim},
+          {"vectors_written", r.vectors_written},
+          {"segments_failed", r.segments_failed},
+          {"transactions", r.transactions},
+          {"intervals_without_text", r.intervals_without_text},
+          {"skipped", r.skipped},
+          {"problems", r.problems},
+          {"seconds", r.seconds},
+          {"ok", r.ok()},
+          {"speakers", speakers}};
+}
+
+}  // namespace zsm

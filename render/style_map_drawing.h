@@ -1,0 +1,39 @@
+#pragma once
+// Drawing the style map: 2-D points (the PCA of a style bank's segment vectors) as a scatter plot,
+// one colour per group (speaker), seen groups as filled discs and unseen ones as hollow triangles,
+// a legend beside the plot, a title and axis labels. A plain OpenCV kernel on plain buffers.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "storage/array2d.h"
+
+namespace zsm {
+
+struct StyleMapGroup {
+  std::string label;  // shown in the legend
+  bool unseen = false;
+};
+
+struct StyleMapPlot {
+  Array2D<float> points;                 // (N, 2)
+  std::vector<std::uint32_t> group_of;   // (N): index into groups
+  std::vector<StyleMapGroup> groups;
+  std::string title, x_label, y_label;
+  int width = 1200, height = 900;        // the whole image, legend included
+};
+
+// Colour (BGR) of group g of n: hues spread evenly, alternating two brightnesses.
+cv::Scalar style_map_colour(std::size_t g, std::size_t n);
+
+// The picture (CV_8UC3, white background). Throws zsm::Error when the buffers disagree in size.
+cv::Mat draw_style_map(const StyleMapPlot& plot);
+
+// Writes `image` as PNG atomically (a temporary file beside it, then rename). zsm::Error naming the
+// file when it cannot be written.
+void write_png(const std::string& path, const cv::Mat& image);
+
+}  // namespace zsm
