@@ -1,0 +1,358 @@
+// The style bank end to end, with the real binary: synth-corpus -> ingest -> train a tiny model ->
+// `style build`, `style add` (zero-shot, from the corpus folder), list, show, query, export, map,
+// remove; reruns; readers while a writer adds; and the errors a user can cause.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <unistd.h>
+
+#include "media/npy.h"
+#include "storage/intervals_csv.h"
+#include "tests/support/temp_dir.h"
+
+namespace zsm::testing {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// stdout of `zsm-pipeline ARGS` and its exit status; stderr apart in `log`.
+int zsm(const std::string& args, std::string* out, std::string* log = nullptr) {
+  out->clear();
+  const fs::path err = fs::temp_directory_path() / ("zsm_style_e2e_stderr_" + std::to_string(::getpid()));
+  const int rc = run_command(binary_path() + " " + args + " 2>" + err.string(), out);
+  if (log) *log = read_text(err);
+  return rc;
+}
+
+json zsm_json(const std::string& args, int expected_rc = 0) {
+  std::string out, log;
+  const int rc = zsm(args + " --json", &out, &log);
+  EXPECT_EQ(rc, expected_rc) << args << "\n" << log;
+  const auto j = json::parse(out, nullptr, false);
+  EXPECT_FALSE(j.is_discarded()) << args << ": not JSON on stdout: " << out << "\n" << log;
+  return j;
+}
+
+// (speaker, interval_id, first_frame) -> row of vectors.npy, from an export's vectors.csv.
+struct Exported {
+  Array2D<float> values;
+  std::map<std::tuple<std::string, std::string, std::size_t>, std::size_t> row_of;
+  std::vector<std::vector<std::string>> rows;  // CSV fields, header left out
+};
+
+Exported read_export(const fs::path& dir) {
+  Exported e;
+  e.values = read_npy_float32((dir / "vectors.npy").string());
+  std::ifstream in(dir / "vectors.csv");
+  std::string line;
+  std::getline(in, line);
+  EXPECT_EQ(line, "vector_id,speaker,condition,interval_id,first_frame,split");
+  while (std::getline(in, line)) {
+    auto f = split_csv_line(line);
+    EXPECT_EQ(f.size(), 6u) << line;
+    if (f.size() != 6) continue;
+    e.row_of[{f[1], f[3], std::stoul(f[4])}] = e.rows.size();
+    e.rows.push_back(std::move(f));
+  }
+  return e;
+}
+
+class StyleBankE2e : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir("zsm_style_e2e");
+    std::string out;
+    const std::string bin = binary_path();
+    ASSERT_EQ(run_command(bin + " -q synth-corpus --out " + corpus() +
+                              " --speakers 3 --unseen 1 --minutes-per-speaker 0.4 --seed 4 --no-audio-files --threads 2",
+                          &out, true),
+              0)
+        << out;
+    ASSERT_EQ(run_command(bin + " -q ingest " + corpus() + " --db " + db(), &out, true), 0) << out;
+    // The tiny config of the train e2e test: the shipped cpu.json, smaller.
+    auto config = json::parse(read_text(fs::path(__FILE__).parent_path().parent_path().parent_path() / "configs" / "cpu.json"));
+    config["name"] = "tiny";
+    config["speech_dim"] = 32;
+    config["speech_layers"] = 1;
+    config["speech_ff_dim"] = 64;
+    config["text_proj_dim"] = 16;
+    config["style_lstm_layers"] = 1;
+    config["style_lstm_hidden"] = 32;
+    config["d_model"] = 32;
+    config["decoder_ff_dim"] = 64;
+    config["dis_hidden"] = 32;
+    config["batch_size"] = 8;
+    config["train_hop"] = 32;
+    const std::string tiny = (dir_->path() / "tiny.json").string();
+    std::ofstream(tiny) << config.dump(2);
+    for (const auto& [name, seed] : {std::pair{"model", 3}, std::pair{"other", 5}})
+      ASSERT_EQ(run_command(bin + " -q train --db " + db() + " --threads 1 --config " + tiny + " --out " + (dir_->path() / name).string() +
+                                ".zsm --epochs 1 --seed " + std::to_string(seed),
+                            &out, true),
+                0)
+          << out;
+  }
+  static void TearDownTestSuite() { delete dir_; }
+
+  static std::string corpus() { return (dir_->path() / "corpus").string(); }
+  static std::string db() { return (dir_->path() / "catalog.db").string(); }
+  static std::string model() { return (dir_->path() / "model.zsm").string(); }
+  static std::string other_model() { return (dir_->path() / "other.zsm").string(); }
+  static std::string path(const std::string& name) { return (dir_->path() / name).string(); }
+  static std::string build_args(const std::string& bank) {
+    return "style build --db " + db() + " --model " + model() + " --bank " + bank + " --threads 1";
+  }
+  static TempDir* dir_;
+};
+TempDir* StyleBankE2e::dir_ = nullptr;
+
+// The check: a speaker enrolled zero-shot from its folder gets the style `style build`
+// gives for the same data and checkpoint, segment by segment and in its mean.
+TEST_F(StyleBankE2e, ZeroShotEnrolmentFromTheFolderEqualsStyleBuild) {
+  const std::string built = path("zs_built.db"), added = path("zs_added.db");
+  const json b = zsm_json(build_args(built));
+  EXPECT_TRUE(b["ok"].get<bool>()) << b.dump();
+  const json a = zsm_json("style add --bank " + added + " --model " + model() + " --speaker syn_ivory --from " + corpus() + " --threads 1");
+  EXPECT_EQ(a["condition"], "unseen");  // the checkpoint did not train on syn_ivory
+  const json seen = zsm_json("style add --bank " + added + " --model " + model() + " --speaker syn_fiery --from " + corpus() + " --threads 1");
+  EXPECT_EQ(seen["condition"], "seen");
+
+  std::string out;
+  ASSERT_EQ(zsm("style export --bank " + built + " --out " + path("zs_built"), &out), 0);
+  ASSERT_EQ(zsm("style export --bank " + added + " --out " + path("zs_added"), &out), 0);
+  const Exported eb = read_export(path("zs_built")), ea = read_export(path("zs_added"));
+  std::size_t compared = 0;
+  for (const std::string speaker : {"syn_ivory", "syn_fiery"}) {
+    std::size_t in_build = 0;
+    for (const auto& [key, row] : eb.row_of) {
+      if (std::get<0>(key) != speaker) continue;
+      ++in_build;
+      const auto it = ea.row_of.find(key);
+      ASSERT_NE(it, ea.row_of.end()) << speaker << " " << std::get<1>(key) << ":" << std::get<2>(key) << " not enrolled";
+      for (std::size_t c = 0; c < eb.values.cols; ++c)
+        ASSERT_NEAR(eb.values.at(row, c), ea.values.at(it->second, c), 1e-4) << speaker << " column " << c;
+      ++compared;
+    }
+    EXPECT_GT(in_build, 10u) << speaker;
+  }
+  EXPECT_EQ(compared, ea.rows.size());  // and nothing more was enrolled
+  // The stored mean style too.
+  const json sb = zsm_json("style show syn_ivory --bank " + built), sa = zsm_json("style show syn_ivory --bank " + added);
+  EXPECT_EQ(sb["segments"], sa["segments"]);
+  ASSERT_EQ(sb["mean"].size(), sa["mean"].size());
+  for (std::size_t c = 0; c < sb["mean"].size(); ++c) EXPECT_NEAR(sb["mean"][c].get<double>(), sa["mean"][c].get<double>(), 1e-4);
+  // Not trivially equal: two speakers' styles differ by far more than the tolerance.
+  const json& i = sb;
+  const json f = zsm_json("style show syn_fiery --bank " + built);
+  double diff = 0;
+  for (std::size_t c = 0; c < i["mean"].size(); ++c) diff = std::max(diff, std::abs(i["mean"][c].get<double>() - f["mean"][c].get<double>()));
+  EXPECT_GT(diff, 1e-2);
+}
+
+// A partial build (one speaker, as a killed build leaves whole speakers) is completed by a rerun,
+// which skips what is there; a third run writes nothing.
+TEST_F(StyleBankE2e, BuildIsRerunnableAndCompletesAPartialBank) {
+  const std::string bank = path("rerun.db");
+  json r = zsm_json(build_args(bank) + " --speakers syn_fiery");
+  ASSERT_EQ(r["speakers"].size(), 1u);
+  const std::size_t fiery = r["vectors_written"];
+  r = zsm_json(build_args(bank));
+  EXPECT_EQ(r["skipped"], json::array({"syn_fiery"}));
+  EXPECT_EQ(r["speakers"].size(), 2u);
+  const std::size_t rest = r["vectors_written"];
+  r = zsm_json(build_args(bank));
+  EXPECT_EQ(r["vectors_written"], 0u);
+  EXPECT_EQ(r["skipped"].size(), 3u);
+  const json list = zsm_json("style list --bank " + bank);
+  EXPECT_EQ(list["vectors"].get<std::size_t>(), fiery + rest);
+  // The same bank as one straight build.
+  const json straight = zsm_json(build_args(path("straight.db")));
+  EXPECT_EQ(straight["vectors_written"].get<std::size_t>(), fiery + rest);
+  // --split: only that split's segments.
+  const json train_only = zsm_json(build_args(path("train_only.db")) + " --split train");
+  EXPECT_LT(train_only["vectors_written"].get<std::size_t>(), fiery + rest);
+  EXPECT_GT(train_only["vectors_written"].get<std::size_t>(), 0u);
+}
+
+TEST_F(StyleBankE2e, ListShowQueryExportMapRemove) {
+  const std::string bank = path("cmds.db");
+  zsm_json(build_args(bank));
+  const json list = zsm_json("style list --bank " + bank + " --model " + model());
+  ASSERT_EQ(list["speakers"].size(), 3u);
+  std::map<std::string, std::string> condition;
+  for (const auto& s : list["speakers"]) condition[s["speaker"]] = s["condition"];
+  EXPECT_EQ(condition["syn_ivory"], "unseen");
+  EXPECT_EQ(condition["syn_fiery"], "seen");
+  EXPECT_EQ(condition["syn_upbeat"], "seen");
+  const std::size_t dim = list["style_dim"], vectors = list["vectors"];
+
+  // Speakers nearest to a speaker: the others, best first, the query left out.
+  const json q = zsm_json("style query --bank " + bank + " --speaker syn_ivory --k 5");
+  ASSERT_EQ(q["matches"].size(), 2u);
+  EXPECT_NE(q["matches"][0]["speaker"], "syn_ivory");
+  EXPECT_GE(q["matches"][0]["score"].get<double>(), q["matches"][1]["score"].get<double>());
+  const json show = zsm_json("style show syn_ivory --bank " + bank);
+  EXPECT_EQ(show["mean"].size(), dim);
+  EXPECT_EQ(show["nearest"][0]["speaker"], q["matches"][0]["speaker"]);
+
+  // Export, then query by one exported vector: that vector itself is the best match, score 1.
+  std::string out;
+  ASSERT_EQ(zsm("style export --bank " + bank + " --out " + path("cmds_export"), &out), 0);
+  const Exported e = read_export(path("cmds_export"));
+  ASSERT_EQ(e.values.rows, vectors);
+  ASSERT_EQ(e.values.cols, dim);
+  ASSERT_EQ(e.rows.size(), vectors);
+  const std::size_t pick = vectors / 2;
+  Array2D<float> one(1, dim);
+  std::copy(e.values.row(pick), e.values.row(pick) + dim, one.row(0));
+  write_npy_float32(path("one.npy"), one);
+  const json byvec = zsm_json("style query --bank " + bank + " --vector " + path("one.npy") + " --segments --k 3");
+  ASSERT_EQ(byvec["matches"].size(), 3u);
+  EXPECT_EQ(byvec["matches"][0]["vector_id"].get<std::int64_t>(), std::stoll(e.rows[pick][0]));
+  EXPECT_NEAR(byvec["matches"][0]["score"].get<double>(), 1.0, 1e-5);
+  // By segment (interval:frame): the same segment is left out, its neighbours come back.
+  const std::string seg = e.rows[pick][3] + ":" + e.rows[pick][4];
+  const json byseg = zsm_json("style query --bank " + bank + " --segment " + seg + " --segments --k 3");
+  ASSERT_EQ(byseg["matches"].size(), 3u);
+  EXPECT_EQ(byseg["query"]["kind"], "segment");
+  for (const auto& m : byseg["matches"]) EXPECT_NE(m["vector_id"].get<std::int64_t>(), std::stoll(e.rows[pick][0]));
+  EXPECT_EQ(byseg["matches"][0]["vector_id"], byvec["matches"][1]["vector_id"]);
+
+  // The map: a PNG with the PCA of every vector.
+  const json map = zsm_json("style map --bank " + bank + " --out " + path("map.png"));
+  EXPECT_EQ(map["points"].get<std::size_t>(), vectors);
+  EXPECT_EQ(map["unseen_speakers"], 1);
+  EXPECT_EQ(read_text(path("map.png")).substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+
+  // Text output too (what people read).
+  ASSERT_EQ(zsm("style list --bank " + bank, &out), 0);
+  EXPECT_NE(out.find("syn_ivory"), std::string::npos);
+  EXPECT_NE(out.find("unseen"), std::string::npos);
+
+  const json removed = zsm_json("style remove syn_upbeat --bank " + bank);
+  EXPECT_EQ(removed["speakers_left"], 2);
+  EXPECT_EQ(zsm_json("style list --bank " + bank)["speakers"].size(), 2u);
+}
+
+// Queries (separate processes) keep answering while another process adds speakers (WAL), and
+// each sees whole speakers only.
+TEST_F(StyleBankE2e, QueriesKeepWorkingWhileAnotherProcessAddsSpeakers) {
+  const std::string bank = path("busy.db");
+  zsm_json(build_args(bank) + " --speakers syn_upbeat");
+  const std::string bin = binary_path();
+  const fs::path done = dir_->path() / "writer_done";
+  const std::string writer = "( for s in syn_fiery syn_ivory; do " + bin + " -q style add --bank " + bank + " --model " + model() +
+                             " --speaker $s --from " + corpus() + " --threads 1 || echo WRITER_FAILED; done; touch " +
+                             done.string() + " ) &";
+  const std::string reader = "n=0; while [ ! -f " + done.string() + " ] || [ $n -eq 0 ]; do " + bin + " -q style query --bank " + bank +
+                             " --speaker syn_upbeat --json || echo READER_FAILED; n=$((n+1)); done; wait";
+  std::string out;
+  ASSERT_EQ(run_command("bash -c '" + writer + " " + reader + "'", &out, true), 0) << out;
+  EXPECT_EQ(out.find("FAILED"), std::string::npos) << out;
+  std::size_t answers = 0, most = 0;
+  std::istringstream lines(out);
+  std::string line;
+  while (std::getline(lines, line)) {
+    const auto j = json::parse(line, nullptr, false);
+    ASSERT_FALSE(j.is_discarded()) << line;
+    ++answers;
+    EXPECT_GE(j["matches"].size(), most);  // never fewer speakers than an earlier answer saw
+    most = j["matches"].size();
+  }
+  EXPECT_GE(answers, 1u);
+  EXPECT_EQ(zsm_json("style list --bank " + bank)["speakers"].size(), 3u);
+}
+
+TEST_F(StyleBankE2e, UserErrorsSayWhatAndWhereAndWriteNothing) {
+  const std::string bank = path("errors.db");
+  zsm_json(build_args(bank));
+  const json before = zsm_json("style list --bank " + bank);
+  std::string out, log;
+
+  EXPECT_EQ(zsm("style list --bank " + path("absent.db"), &out, &log), 1);
+  EXPECT_NE(log.find("absent.db"), std::string::npos) << log;
+  EXPECT_NE(log.find("style build"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(path("absent.db")));
+
+  EXPECT_EQ(zsm("style show nobody --bank " + bank, &out, &log), 1);
+  EXPECT_NE(log.find("no speaker nobody"), std::string::npos) << log;
+  EXPECT_EQ(zsm("style remove nobody --bank " + bank, &out, &log), 1);
+  EXPECT_NE(log.find("nobody"), std::string::npos) << log;
+  EXPECT_EQ(zsm("style query --bank " + bank + " --segment nothere:0 --segments", &out, &log), 1);
+  EXPECT_NE(log.find("nothere"), std::string::npos) << log;
+
+  // Usage errors: exit 2.
+  EXPECT_EQ(zsm("style query --bank " + bank, &out, &log), 2);
+  EXPECT_EQ(zsm("style query --bank " + bank + " --speaker a --segment b:0", &out, &log), 2);
+  EXPECT_EQ(zsm(build_args(bank) + " --split validation", &out, &log), 2);
+
+  // A vector of another width.
+  write_npy_float32(path("short.npy"), Array2D<float>(1, 3, 1.f));
+  EXPECT_EQ(zsm("style query --bank " + bank + " --vector " + path("short.npy"), &out, &log), 1);
+  EXPECT_NE(log.find("short.npy"), std::string::npos) << log;
+
+  // Another checkpoint: refused by build, add and by a query that names its model; bank unchanged.
+  EXPECT_EQ(zsm("style build --db " + db() + " --model " + other_model() + " --bank " + bank, &out, &log), 1);
+  EXPECT_NE(log.find(bank), std::string::npos) << log;
+  EXPECT_NE(log.find("checkpoint"), std::string::npos) << log;
+  EXPECT_EQ(zsm("style add --bank " + bank + " --model " + other_model() + " --speaker syn_ivory --from " + corpus() + " --replace",
+                &out, &log),
+            1);
+  EXPECT_NE(log.find("never mix"), std::string::npos) << log;
+  EXPECT_EQ(zsm("style query --bank " + bank + " --speaker syn_ivory --model " + other_model(), &out, &log), 1);
+  EXPECT_NE(log.find("checkpoint"), std::string::npos) << log;
+  EXPECT_EQ(zsm_json("style list --bank " + bank), before);
+
+  // Adding a speaker already there, without --replace.
+  EXPECT_EQ(zsm("style add --bank " + bank + " --model " + model() + " --speaker syn_ivory --from " + corpus(), &out, &log), 1);
+  EXPECT_NE(log.find("--replace"), std::string::npos) << log;
+  EXPECT_EQ(zsm_json("style list --bank " + bank), before);
+
+  // A truncated and a foreign checkpoint: the message names the file, no bank file is created.
+  const std::string bytes = read_text(model());
+  std::ofstream(path("truncated.zsm"), std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  std::ofstream(path("foreign.zsm"), std::ios::binary) << "not a checkpoint at all\n";
+  EXPECT_EQ(zsm("style build --db " + db() + " --model " + path("truncated.zsm") + " --bank " + path("never.db"), &out, &log), 1);
+  EXPECT_NE(log.find(path("truncated.zsm")), std::string::npos) << log;
+  EXPECT_NE(log.find("truncated"), std::string::npos) << log;
+  EXPECT_EQ(zsm("style add --bank " + path("never.db") + " --model " + path("foreign.zsm") + " --speaker syn_ivory --from " + corpus(),
+                &out, &log),
+            1);
+  EXPECT_NE(log.find(path("foreign.zsm")), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(path("never.db")));
+  // A folder without the speaker, and one that is not a corpus.
+  EXPECT_EQ(zsm("style add --bank " + path("never.db") + " --model " + model() + " --speaker nobody --from " + corpus(), &out, &log), 1);
+  EXPECT_NE(log.find("no speaker nobody"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(path("never.db")));
+
+  // A catalog is not a bank; an empty bank is refused by the queries (listing it is fine).
+  EXPECT_EQ(zsm("style list --bank " + db(), &out, &log), 1);
+  EXPECT_NE(log.find("not a zsm-pipeline style bank"), std::string::npos) << log;
+  const std::string empty = path("empty.db");
+  zsm_json(build_args(empty) + " --speakers syn_ivory");
+  zsm_json("style remove syn_ivory --bank " + empty);
+  EXPECT_EQ(zsm_json("style list --bank " + empty)["speakers"].size(), 0u);
+  for (const std::string& cmd : std::vector<std::string>{"style query --speaker x", "style map --out " + path("empty.png"),
+                                                         "style export --out " + path("empty_export")}) {
+    EXPECT_EQ(zsm(cmd + " --bank " + empty, &out, &log), 1) << cmd;
+    EXPECT_NE(log.find("holds no speakers"), std::string::npos) << cmd << ": " << log;
+  }
+  EXPECT_FALSE(fs::exists(path("empty.png")));
+  EXPECT_FALSE(fs::exists(path("empty_export")));
+}
+
+}  // namespace
+}  // namespace zsm::testing
