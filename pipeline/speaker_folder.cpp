@@ -12,6 +12,8 @@
 #include "pipeline/raw_ingest_graph.h"
 #include "storage/catalog.h"
 #include "storage/pats_corpus_listing.h"
+#include "storage/pats_h5.h"
+#include "storage/pats_validation.h"
 
 namespace zsm {
 
@@ -71,9 +73,18 @@ SpeakerFolderSegments read_pats_folder(const std::string& pats, const std::strin
   const std::size_t frames = static_cast<std::size_t>(config.segment_frames);
   for (const auto& item : listing.items) {
     if (item.speaker != out.speaker) continue;
+    // As ingest validates and cuts (segments at the hop within the frames the required keys cover)
+    // and as `style build` selects (the segments text/bert covers wholly).
     IntervalFeatures features;
+    PatsValidation validation;
     try {
-      features = load_interval_features(item.path, config);
+      const PatsInterval interval = read_pats_interval(item.path);
+      validation = validate_pats_interval(interval, item.end_time - item.start_time);
+      if (!validation.ok()) {
+        out.problems.push_back(item.path + ": " + validation.reason());
+        continue;
+      }
+      features = extract_interval_features(interval, config, item.path);
     } catch (const InputError& e) {
       out.problems.push_back(e.what());
       continue;
@@ -81,8 +92,8 @@ SpeakerFolderSegments read_pats_folder(const std::string& pats, const std::strin
     features.interval_id = item.interval_id;
     features.speaker = item.speaker;
     features.split = item.split;
-    for (const std::size_t first : segment_starts(features.frames(), hop)) {
-      if (first + frames > features.frames()) break;
+    for (const std::size_t first : segment_starts(validation.covered_frames, hop)) {
+      if (first + frames > validation.text_frames || first + frames > features.frames()) continue;
       out.segments.push_back(slice_frames(features, first, frames));
       out.first_frames.push_back(first);
     }

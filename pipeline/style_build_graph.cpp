@@ -93,7 +93,8 @@ StyleBuildReport run_style_build(const StyleBuildOptions& options) {
   report.style_modalities = model.style_modalities;
   report.style_dim = model.style_dim;
 
-  // The selection: segments of intervals with every input the style encoder reads.
+  // The selection: the segments text/bert covers wholly (the style encoder reads text), of intervals
+  // with every input the encoder reads.
   CatalogFilter filter;
   filter.splits = options.splits;
   filter.speakers = options.speakers;
@@ -101,21 +102,25 @@ StyleBuildReport run_style_build(const StyleBuildOptions& options) {
   for (const auto& s : options.speakers)
     if (std::find(in_catalog.begin(), in_catalog.end(), s) == in_catalog.end())
       report.problems.push_back(options.db_path + ": no speaker " + s + " in the catalog");
-  std::map<std::string, const CatalogInterval*> usable;
-  const auto intervals = catalog.intervals(filter);
-  for (const auto& iv : intervals) {
-    if (iv.has_pose && iv.has_log_mel_400 && iv.has_bert)
-      usable.emplace(iv.interval_id, &iv);
+  std::set<std::string> usable;
+  for (const auto& iv : catalog.intervals(filter)) {
+    if (iv.has_pose && iv.has_log_mel_400 && iv.has_bert && iv.text_frames >= static_cast<std::size_t>(info.config.segment_frames))
+      usable.insert(iv.interval_id);
     else
       ++report.intervals_without_text;
   }
+  const std::size_t all_segments = catalog.segments(filter).size();
+  CatalogFilter text_filter = filter;
+  text_filter.with_text = true;
+  const auto segments = catalog.segments(text_filter);
   std::vector<StyleBuildInterval> work;
   std::map<std::string, StyleSpeakerPlan> plan;
   {
     std::map<std::string, StyleBuildInterval> by_interval;  // ordered like the catalog: speaker, interval
     std::vector<std::string> order;
-    for (const auto& seg : catalog.segments(filter)) {
+    for (const auto& seg : segments) {
       if (!usable.count(seg.interval_id)) continue;
+      ++report.segments_selected;
       auto [it, added] = by_interval.try_emplace(seg.interval_id);
       if (added) {
         it->second = {seg.speaker, seg.split, seg.interval_id, catalog.resolve_path(seg.path), {}};
@@ -141,9 +146,10 @@ StyleBuildReport run_style_build(const StyleBuildOptions& options) {
       if (plan.count(iv.speaker)) work.push_back(std::move(iv));
     }
   }
-  if (report.intervals_without_text)
-    log_info("style build: " + std::to_string(report.intervals_without_text) +
-             " intervals left out: they lack text/bert, pose or log-mels");
+  report.segments_without_text = all_segments - report.segments_selected;
+  if (report.intervals_without_text || report.segments_without_text)
+    log_info("style build: " + std::to_string(report.segments_without_text) + " catalog segments left out (" +
+             std::to_string(report.intervals_without_text) + " intervals without text/bert): the style encoder reads text");
   if (!report.skipped.empty())
     log_info("style build: " + std::to_string(report.skipped.size()) + " speakers already in " + options.bank_path +
              " with this model: skipped");
@@ -233,6 +239,7 @@ nlohmann::json style_build_report_json(const StyleBuildReport& r) {
           {"segments_failed", r.segments_failed},
           {"transactions", r.transactions},
           {"intervals_without_text", r.intervals_without_text},
+          {"segments_without_text", r.segments_without_text},
           {"skipped", r.skipped},
           {"problems", r.problems},
           {"seconds", r.seconds},

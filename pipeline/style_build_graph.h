@@ -2,7 +2,7 @@
 // `zsm-pipeline style build`: the style vectors of a catalog's segments into a style bank, as a
 // oneTBB flow graph:
 //
-//   style_build_source (input_node: the catalog's intervals with text, a few whole intervals per
+//   style_build_source (input_node: the catalog's segments with text (CatalogFilter::with_text), a few whole intervals per
 //        job, about one style batch of segments; files found with Catalog::resolve_path)
 //     -> in_flight_limit (limiter_node: at most kStyleJobsInFlight jobs between source and writer;
 //        the writer's completions decrement it)
@@ -48,6 +48,8 @@ struct StyleBuildReport {
   std::vector<std::string> problems;         // about the selection (unknown speakers, ...)
   std::size_t vectors_written = 0, segments_failed = 0, transactions = 0;
   std::size_t intervals_without_text = 0;    // catalog intervals left out: no text/bert (or no pose, mel)
+  std::size_t segments_selected = 0;         // catalog segments text/bert covers wholly, of usable intervals
+  std::size_t segments_without_text = 0;     // catalog segments left out for want of text
   double seconds = 0;
   bool ok() const;  // every selected speaker written whole, no problem
 };

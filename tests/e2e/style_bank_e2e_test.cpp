@@ -13,6 +13,7 @@
 
 #include "media/npy.h"
 #include "storage/intervals_csv.h"
+#include "tests/support/small_model_config.h"
 #include "tests/support/temp_dir.h"
 
 namespace zsm::testing {
@@ -82,22 +83,8 @@ class StyleBankE2e : public ::testing::Test {
               0)
         << out;
     ASSERT_EQ(run_command(bin + " -q ingest " + corpus() + " --db " + db(), &out, true), 0) << out;
-    // The tiny config of the train e2e test: the shipped cpu.json, smaller.
-    auto config = json::parse(read_text(fs::path(__FILE__).parent_path().parent_path().parent_path() / "configs" / "cpu.json"));
-    config["name"] = "tiny";
-    config["speech_dim"] = 32;
-    config["speech_layers"] = 1;
-    config["speech_ff_dim"] = 64;
-    config["text_proj_dim"] = 16;
-    config["style_lstm_layers"] = 1;
-    config["style_lstm_hidden"] = 32;
-    config["d_model"] = 32;
-    config["decoder_ff_dim"] = 64;
-    config["dis_hidden"] = 32;
-    config["batch_size"] = 8;
-    config["train_hop"] = 32;
     const std::string tiny = (dir_->path() / "tiny.json").string();
-    std::ofstream(tiny) << config.dump(2);
+    write_small_model_config(tiny, 32, 32);
     for (const auto& [name, seed] : {std::pair{"model", 3}, std::pair{"other", 5}})
       ASSERT_EQ(run_command(bin + " -q train --db " + db() + " --threads 1 --config " + tiny + " --out " + (dir_->path() / name).string() +
                                 ".zsm --epochs 1 --seed " + std::to_string(seed),
