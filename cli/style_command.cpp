@@ -282,6 +282,9 @@ void add_style_command(CLI::App& app, int& exit_status) {
     cmd->add_option("--db", a->options.db_path, "Catalog written by `zsm-pipeline ingest`")->required();
     cmd->add_option("--model", a->options.model_path, "Checkpoint written by `zsm-pipeline train`")->required();
     cmd->add_option("--bank", a->options.bank_path, "Style bank to create or complete")->required();
+    cmd->add_option("--corpus-root", a->options.corpus_root,
+                    "Where the catalogued corpus is now, when it moved without its catalog (default: the folder ingest "
+                    "recorded, else the same place relative to the catalog)");
     cmd->add_option("--split", a->split, "Segments of this split only")
         ->check(CLI::IsMember({"train", "dev", "test", "all"}))
         ->capture_default_str();

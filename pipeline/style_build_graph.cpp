@@ -72,7 +72,9 @@ std::set<std::string> training_speakers(const CheckpointInfo& info) {
 StyleBuildReport run_style_build(const StyleBuildOptions& options) {
   namespace flow = tbb::flow;
   const auto start = std::chrono::steady_clock::now();
-  const Catalog catalog = Catalog::open_read_only(options.db_path);
+  Catalog catalog = Catalog::open_read_only(options.db_path);
+  if (!options.corpus_root.empty()) catalog.set_corpus_root(options.corpus_root);
+  catalog.corpus_root();  // InputError now, before any work, when the corpus has moved
   const ZsmstmRunner runner(options.model_path);
   const CheckpointInfo& info = runner.info();
   const StyleBankModel model{info.content_hash, style_modalities_to_string(info.style_modalities), runner.style_dim()};

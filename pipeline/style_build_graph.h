@@ -30,6 +30,7 @@ namespace zsm {
 
 struct StyleBuildOptions {
   std::string db_path, model_path, bank_path;
+  std::string corpus_root;            // where the corpus is now, when it moved without its catalog
   std::vector<std::string> splits;    // empty = all
   std::vector<std::string> speakers;  // empty = all of the catalog
   std::size_t batch = 32;             // segments per segment_styles call
