@@ -1,109 +1,16 @@
 #include "media/audio_decoder.h"
 
-#include <algorithm>
-#include <cmath>
-#include <cstdint>
-#include <stdexcept>
-
-#include "core/error.h"
-#include "media/libav_raii.h"
-#include "media/stream_decoder.h"
-#include "media/swr_setup.h"
+#include "media/audio_reader.h"
 
 namespace zsm {
-namespace {
-
-// Appends the mono mean of `planes` (nb_channels float planes of n samples) to out: librosa's
-// to_mono (the channel mean), not swr's default downmix (which sums at -3 dB).
-void append_mono(uint8_t* const* planes, int channels, int n, std::vector<float>& out) {
-  if (n <= 0) return;
-  const std::size_t base = out.size();
-  out.resize(base + static_cast<std::size_t>(n), 0.0f);
-  float* dst = out.data() + base;
-  for (int c = 0; c < channels; ++c) {
-    const auto* src = reinterpret_cast<const float*>(planes[c]);
-    for (int i = 0; i < n; ++i) dst[i] += src[i];
-  }
-  if (channels > 1) {
-    const float scale = 1.0f / static_cast<float>(channels);
-    for (int i = 0; i < n; ++i) dst[i] *= scale;
-  }
-}
-
-}  // namespace
 
 DecodedAudio decode_audio(const std::string& path, int target_rate) {
-  media::StreamDecoder decoder(path, AVMEDIA_TYPE_AUDIO, {.threads = 1});
-  AVCodecContext* codec = decoder.codec();
-
+  AudioReader reader(path, target_rate);
   DecodedAudio result;
-  media::FramePtr frame = media::make_frame();
-  media::SwrContextPtr swr;
-  AVChannelLayout layout{};
-  int in_rate = 0;
-  AVSampleFormat in_format = AV_SAMPLE_FMT_NONE;
-  int channels = 0;
-  int out_rate = 0;
-  bool have_start = false;
-  std::vector<uint8_t*> planes;
-  std::vector<std::vector<float>> plane_storage;
-
-  auto convert = [&](const uint8_t** in, int in_samples) {
-    const int capacity = swr_get_out_samples(swr.get(), in_samples);
-    if (capacity <= 0) return 0;
-    for (auto& p : plane_storage) p.resize(static_cast<std::size_t>(capacity));
-    for (int c = 0; c < channels; ++c) planes[static_cast<std::size_t>(c)] =
-        reinterpret_cast<uint8_t*>(plane_storage[static_cast<std::size_t>(c)].data());
-    const int got = swr_convert(swr.get(), planes.data(), capacity, in, in_samples);
-    if (got < 0) throw InputError(path, "cannot be resampled (" + media::av_error_text(got) + ")");
-    append_mono(planes.data(), channels, got, result.samples);
-    return got;
-  };
-
-  while (decoder.next(frame.get())) {
-    if (frame->nb_samples <= 0) continue;
-    AVChannelLayout frame_layout{};
-    if (frame->ch_layout.nb_channels > 0 && frame->ch_layout.order != AV_CHANNEL_ORDER_UNSPEC)
-      av_channel_layout_copy(&frame_layout, &frame->ch_layout);
-    else
-      av_channel_layout_default(&frame_layout, std::max(1, frame->ch_layout.nb_channels > 0
-                                                               ? frame->ch_layout.nb_channels
-                                                               : codec->ch_layout.nb_channels));
-    const auto format = static_cast<AVSampleFormat>(frame->format);
-    if (!swr || frame->sample_rate != in_rate || format != in_format ||
-        av_channel_layout_compare(&frame_layout, &layout) != 0) {
-      if (swr) convert(nullptr, 0);  // flush what the old converter holds
-      av_channel_layout_uninit(&layout);
-      av_channel_layout_copy(&layout, &frame_layout);
-      in_rate = frame->sample_rate;
-      in_format = format;
-      if (out_rate == 0) out_rate = target_rate > 0 ? target_rate : in_rate;
-      channels = layout.nb_channels;
-      planes.assign(static_cast<std::size_t>(channels), nullptr);
-      plane_storage.assign(static_cast<std::size_t>(channels), {});
-      try {
-        swr = media::make_float_resampler(layout, in_format, in_rate, out_rate);
-      } catch (const std::runtime_error& e) {
-        av_channel_layout_uninit(&frame_layout);
-        av_channel_layout_uninit(&layout);
-        throw InputError(path, std::string("has audio libswresample cannot convert (") + e.what() + ")");
-      }
-    }
-    av_channel_layout_uninit(&frame_layout);
-    if (!have_start) {
-      const double t = decoder.frame_seconds(frame.get());
-      result.start_seconds = std::isnan(t) ? 0.0 : t;
-      have_start = true;
-    }
-    convert(const_cast<const uint8_t**>(frame->extended_data), frame->nb_samples);
+  result.sample_rate = reader.sample_rate();
+  result.start_seconds = reader.start_seconds();
+  while (reader.read(result.samples)) {
   }
-  if (swr) {
-    while (convert(nullptr, 0) > 0) {
-    }
-  }
-  av_channel_layout_uninit(&layout);
-  if (!have_start) throw InputError(path, "has an audio stream with no decodable samples (truncated or damaged?)");
-  result.sample_rate = out_rate;
   return result;
 }
 
