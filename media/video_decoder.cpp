@@ -1,12 +1,21 @@
 #include "media/video_decoder.h"
 
 #include <cmath>
+#include <cstring>
 
 #include "core/error.h"
 #include "media/libav_raii.h"
 #include "media/stream_decoder.h"
 
 namespace zsm {
+
+namespace {
+
+void copy_plane(const uint8_t* src, int src_stride, cv::Mat& dst) {
+  for (int r = 0; r < dst.rows; ++r) std::memcpy(dst.ptr(r), src + static_cast<std::ptrdiff_t>(r) * src_stride, static_cast<std::size_t>(dst.cols));
+}
+
+}  // namespace
 
 struct VideoDecoder::Impl {
   Impl(const std::string& p, const VideoDecoderOptions& o)
@@ -21,7 +30,39 @@ struct VideoDecoder::Impl {
   int sws_format = -1;
   double last_pts = 0;
   long frames = 0;
+
+  void to_yuv420(const AVFrame* f, Yuv420Image& out);
 };
+
+// yuv420p frames are copied plane by plane (cropped to even sizes); anything else (other chroma
+// layouts, full-range yuvj420p, RGB, 10-bit) goes through libswscale to limited-range yuv420p.
+void VideoDecoder::Impl::to_yuv420(const AVFrame* f, Yuv420Image& out) {
+  Impl& d = *this;
+  const int w = f->width & ~1, h = f->height & ~1;
+  if (w <= 0 || h <= 0) throw InputError(d.decoder.path(), "has a video frame smaller than 2x2 pixels");
+  out = make_yuv420_image(w, h);
+  if (f->format == AV_PIX_FMT_YUV420P) {
+    copy_plane(f->data[0], f->linesize[0], out.y);
+    copy_plane(f->data[1], f->linesize[1], out.u);
+    copy_plane(f->data[2], f->linesize[2], out.v);
+    return;
+  }
+  if (!d.sws || f->width != d.sws_width || f->height != d.sws_height || f->format != d.sws_format) {
+    d.sws.reset(sws_getContext(f->width, f->height, static_cast<AVPixelFormat>(f->format), w, h, AV_PIX_FMT_YUV420P,
+                               SWS_BICUBIC, nullptr, nullptr, nullptr));
+    if (!d.sws) {
+      const char* name = av_get_pix_fmt_name(static_cast<AVPixelFormat>(f->format));
+      throw InputError(d.decoder.path(), std::string("has video in pixel format ") + (name ? name : "?") +
+                                             " that libswscale cannot convert");
+    }
+    d.sws_width = f->width;
+    d.sws_height = f->height;
+    d.sws_format = f->format;
+  }
+  uint8_t* dst[4] = {out.y.data, out.u.data, out.v.data, nullptr};
+  int dst_stride[4] = {static_cast<int>(out.y.step[0]), static_cast<int>(out.u.step[0]), static_cast<int>(out.v.step[0]), 0};
+  sws_scale(d.sws.get(), f->data, f->linesize, 0, f->height, dst, dst_stride);
+}
 
 VideoDecoder::VideoDecoder(const std::string& path) : VideoDecoder(path, VideoDecoderOptions{}) {}
 
@@ -44,6 +85,11 @@ bool VideoDecoder::next(VideoFrame& out) {
   d.last_pts = t;
   ++d.frames;
   out.pts_seconds = t;
+  if (d.options.yuv420) {
+    out.bgr.release();
+    d.to_yuv420(f, out.yuv);
+    return true;
+  }
   if (!d.options.convert_to_bgr) {
     out.bgr.release();
     return true;
@@ -94,6 +140,11 @@ double VideoDecoder::duration_seconds() const {
   const AVFormatContext* fmt = impl_->decoder.format();
   if (fmt->duration != AV_NOPTS_VALUE && fmt->duration > 0) return static_cast<double>(fmt->duration) / AV_TIME_BASE;
   return 0.0;
+}
+
+VideoColourTags VideoDecoder::colour_tags() const {
+  const AVCodecParameters* p = impl_->decoder.stream()->codecpar;
+  return {static_cast<int>(p->color_space), static_cast<int>(p->color_primaries), static_cast<int>(p->color_trc)};
 }
 
 const std::string& VideoDecoder::path() const { return impl_->decoder.path(); }

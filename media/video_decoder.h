@@ -6,10 +6,13 @@
 
 #include <opencv2/core.hpp>
 
+#include "media/yuv420_image.h"
+
 namespace zsm {
 
 struct VideoFrame {
   cv::Mat bgr;             // CV_8UC3, height x width; empty when decoding without conversion
+  Yuv420Image yuv;         // with VideoDecoderOptions::yuv420 instead of bgr
   double pts_seconds = 0;  // presentation time in seconds, from the stream's time base, relative to
                            // the container's start (as ffmpeg counts): > 0 when the video starts late
 };
@@ -17,6 +20,15 @@ struct VideoFrame {
 struct VideoDecoderOptions {
   int threads = 0;          // decoder threads; 0 = one per core, as the ffmpeg CLI does
   bool convert_to_bgr = true;  // false: decode only (frame.bgr left empty), for benchmarking
+  // true: frame.yuv holds the frame as yuv420p, limited range (copied when the stream is yuv420p,
+  // converted otherwise), cropped to even width and height; frame.bgr is left empty.
+  bool yuv420 = false;
+};
+
+// The stream's colour tags (AVColorSpace, AVColorPrimaries, AVColorTransferCharacteristic values;
+// 2 = unspecified), for an encoder to label its output as the source was labelled.
+struct VideoColourTags {
+  int space = 2, primaries = 2, transfer = 2;
 };
 
 class VideoDecoder {
@@ -37,6 +49,7 @@ class VideoDecoder {
   int width() const;
   int height() const;
   double duration_seconds() const;  // stream duration, else container duration; 0 if unknown
+  VideoColourTags colour_tags() const;
   const std::string& path() const;
 
  private:
