@@ -1,6 +1,9 @@
 #include "media/video_encoder.h"
 
+#include <cmath>
+#include <cstring>
 #include <filesystem>
+#include <map>
 #include <optional>
 
 #include "core/error.h"
@@ -23,15 +26,41 @@ struct Mp4Writer::Impl {
   media::FramePtr frame;
   media::PacketPtr packet;
   std::optional<media::AudioStreamEncoder> audio;
-  std::int64_t next_pts = 0;
+  std::int64_t next_pts = 0;       // frames sent so far
+  std::int64_t last_pts = -1;      // ticks of time_base
+  std::int64_t end_ticks = 0;      // end of the last frame sent
+  int ticks = 0;                   // ticks per second of the codec time base
+  std::map<std::int64_t, std::int64_t> durations;  // pts -> duration of frames still in the encoder
   bool finished = false;
+
+  // Sends m.frame (already filled) at `pts` for `duration` ticks.
+  void send(std::int64_t pts, std::int64_t duration) {
+    if (pts <= last_pts) pts = last_pts + 1;
+    duration = std::max<std::int64_t>(1, duration);
+    frame->pts = pts;
+    durations[pts] = duration;
+    last_pts = pts;
+    end_ticks = pts + duration;
+    ++next_pts;
+    check_av_send(avcodec_send_frame(video.get(), frame.get()));
+    write_packets();
+    if (audio) audio->encode_until(static_cast<double>(end_ticks) / ticks);
+  }
+  void check_av_send(int ret) { media::check_av(ret, path, "video encoding failed"); }
 
   void write_packets() {
     while (true) {
       const int ret = avcodec_receive_packet(video.get(), packet.get());
       if (ret == AVERROR(EAGAIN) || ret == AVERROR_EOF) return;
       media::check_av(ret, path, "video encoding failed");
-      if (packet->duration <= 0) packet->duration = 1;  // one frame, so the last frame has a length too
+      // Each packet lasts as long as its frame was given, so the last frame has a length too.
+      const auto d = durations.find(packet->pts);
+      if (d != durations.end()) {
+        packet->duration = d->second;
+        durations.erase(d);
+      } else if (packet->duration <= 0) {
+        packet->duration = std::max(1, ticks / settings.fps);
+      }
       av_packet_rescale_ts(packet.get(), video->time_base, video_stream->time_base);
       packet->stream_index = video_stream->index;
       media::check_av(av_interleaved_write_frame(muxer.get(), packet.get()), path, "writing a video packet failed");
@@ -63,10 +92,18 @@ Mp4Writer::Mp4Writer(const std::string& path, const Mp4Settings& settings) : imp
   m.video->width = settings.width;
   m.video->height = settings.height;
   m.video->pix_fmt = AV_PIX_FMT_YUV420P;
-  m.video->time_base = AVRational{1, settings.fps};
+  if (settings.fps <= 0 || settings.time_base < 0) throw Error(path + ": frame rate and time base must be positive");
+  m.ticks = settings.time_base > 0 ? settings.time_base : settings.fps;
+  m.video->time_base = AVRational{1, m.ticks};
   m.video->framerate = AVRational{settings.fps, 1};
   m.video->gop_size = 2 * settings.fps;
-  m.video->thread_count = 1;  // intervals are encoded in parallel; one thread each keeps output reproducible
+  // Synthetic intervals are encoded in parallel with one thread each (reproducible output); a
+  // render asks for FFmpeg's choice.
+  m.video->thread_count = settings.threads;
+  m.video->colorspace = static_cast<AVColorSpace>(settings.colour_space);
+  m.video->color_primaries = static_cast<AVColorPrimaries>(settings.colour_primaries);
+  m.video->color_trc = static_cast<AVColorTransferCharacteristic>(settings.colour_transfer);
+  m.video->color_range = AVCOL_RANGE_MPEG;
   if (m.muxer->oformat->flags & AVFMT_GLOBALHEADER) m.video->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
   av_opt_set(m.video->priv_data, "preset", settings.preset.c_str(), 0);
   av_opt_set(m.video->priv_data, "crf", std::to_string(settings.crf).c_str(), 0);
@@ -89,7 +126,11 @@ Mp4Writer::Mp4Writer(const std::string& path, const Mp4Settings& settings) : imp
   m.packet = media::make_packet();
 
   media::check_av(avio_open(&m.muxer->pb, m.tmp.c_str(), AVIO_FLAG_WRITE), path, "cannot open for writing");
-  media::check_av(avformat_write_header(m.muxer.get(), nullptr), path, "cannot write the mp4 header");
+  AVDictionary* options = nullptr;
+  if (settings.faststart) av_dict_set(&options, "movflags", "+faststart", 0);
+  const int header = avformat_write_header(m.muxer.get(), &options);
+  av_dict_free(&options);
+  media::check_av(header, path, "cannot write the mp4 header");
 }
 
 Mp4Writer::~Mp4Writer() {
@@ -115,10 +156,26 @@ void Mp4Writer::add_frame(const cv::Mat& bgr) {
   const uint8_t* src[1] = {bgr.data};
   const int stride[1] = {static_cast<int>(bgr.step[0])};
   sws_scale(m.sws.get(), src, stride, 0, bgr.rows, m.frame->data, m.frame->linesize);
-  m.frame->pts = m.next_pts++;
-  media::check_av(avcodec_send_frame(m.video.get(), m.frame.get()), m.path, "video encoding failed");
-  m.write_packets();
-  if (m.audio) m.audio->encode_until(static_cast<double>(m.next_pts) / m.settings.fps);
+  const std::int64_t i = m.next_pts;
+  const std::int64_t pts = i * m.ticks / m.settings.fps;
+  m.send(pts, (i + 1) * m.ticks / m.settings.fps - pts);
+}
+
+void Mp4Writer::add_frame(const Yuv420Image& image, double pts_seconds, double duration_seconds) {
+  Impl& m = *impl_;
+  if (image.width() != m.settings.width || image.height() != m.settings.height)
+    throw Error(m.path + ": video frame must be " + std::to_string(m.settings.width) + "x" +
+                std::to_string(m.settings.height) + ", got " + std::to_string(image.width()) + "x" +
+                std::to_string(image.height()));
+  media::check_av(av_frame_make_writable(m.frame.get()), m.path, "video frame not writable");
+  const cv::Mat* planes[3] = {&image.y, &image.u, &image.v};
+  for (int p = 0; p < 3; ++p)
+    for (int r = 0; r < planes[p]->rows; ++r)
+      std::memcpy(m.frame->data[p] + static_cast<std::ptrdiff_t>(r) * m.frame->linesize[p], planes[p]->ptr(r),
+                  static_cast<std::size_t>(planes[p]->cols));
+  const auto pts = static_cast<std::int64_t>(std::llround(pts_seconds * m.ticks));
+  const auto end = static_cast<std::int64_t>(std::llround((pts_seconds + duration_seconds) * m.ticks));
+  m.send(pts, end - pts);
 }
 
 void Mp4Writer::finish() {
@@ -136,5 +193,7 @@ void Mp4Writer::finish() {
 }
 
 std::size_t Mp4Writer::frames_written() const { return static_cast<std::size_t>(impl_->next_pts); }
+
+double Mp4Writer::video_seconds() const { return static_cast<double>(impl_->end_ticks) / impl_->ticks; }
 
 }  // namespace zsm
