@@ -1,0 +1,70 @@
+#pragma once
+// What a rendered frame holds and where: the panels (one for every track side by side, or one for
+// all tracks overlaid), how pose pixels map to each panel's pixels, each track's colour and joints,
+// and the legend and annotation strip. Computed once per render from the tracks; plain data that
+// the drawing kernel (render/overlay_drawing.h) reads for every frame.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "render/pose_track.h"
+#include "render/skeleton_drawing.h"
+
+namespace zsm {
+
+enum class RenderLayout { kOverlay, kSideBySide };
+enum class PoseFit {
+  kIdentity,  // image pixel = pose pixel (drawing over the source video, or a canvas of its size)
+  kBox,       // the tracks' joint bounding box (all frames, all tracks) scaled uniformly to fill the
+              // panel less a margin (5 % of each side, the annotation strip kept clear), centred
+};
+
+struct OverlayPlanOptions {
+  RenderLayout layout = RenderLayout::kOverlay;
+  cv::Size panel{1280, 720};  // the source video's size, or the canvas' (even)
+  PoseFit fit = PoseFit::kIdentity;
+  bool fingers = false;       // draw the 40 finger joints where a track has them
+};
+
+struct PlannedTrack {
+  const PoseTrack* track = nullptr;
+  SkeletonDrawStyle style;   // colour, widths, joints, and the pose-to-panel mapping
+  cv::Scalar colour;         // the track's colour (BGR)
+  std::size_t panel = 0;
+};
+
+struct PlannedPanel {
+  cv::Rect area;                     // in the output frame
+  std::vector<std::size_t> tracks;   // indices into OverlayPlan::tracks
+  cv::Rect legend;                   // in panel coordinates (even-aligned)
+  cv::Rect strip;                    // the annotation strip, in panel coordinates (even-aligned)
+  std::string strip_text;            // speaker, style, checkpoint of its tracks; the time is prefixed per frame
+};
+
+struct OverlayPlan {
+  cv::Size frame;                    // the output frame: panel size, or N panels wide
+  std::vector<PlannedTrack> tracks;
+  std::vector<PlannedPanel> panels;
+  double font_scale = 0.5;
+  int line_height = 20;              // of a legend or strip line, pixels
+  int pad = 4;                       // space around the legend's and the strip's text, pixels
+};
+
+// The colour of track i (BGR): magenta, cyan, yellow, green, orange, blue, then around again.
+cv::Scalar track_colour(std::size_t i);
+
+// The joints a track draws: the neck and the model's joints (pose/pats_skeleton.h
+// default_model_joints), plus the finger joints when `fingers`; only those the track has.
+std::vector<int> track_joints(const PoseTrack& track, bool fingers);
+
+// Scale and offset that fit the joints' bounding box over every frame of `tracks` into `target`
+// (kept aspect ratio, centred); identity when no joint is known.
+void fit_box(const std::vector<const PoseTrack*>& tracks, const std::vector<std::vector<int>>& joints,
+             const cv::Rect& target, double& scale, cv::Point2d& offset);
+
+// Throws std::invalid_argument on an empty track list or an odd panel size.
+OverlayPlan make_overlay_plan(const std::vector<PoseTrack>& tracks, const OverlayPlanOptions& options);
+
+}  // namespace zsm
