@@ -1,0 +1,58 @@
+#pragma once
+// The render graph's encoder (serial, frames in order): H.264 + AAC mp4 through media/Mp4Writer,
+// with the audio track cut to the rendered frames: the audio that plays at the first frame's time
+// starts at output time 0, and the audio ends with the last frame (silence where the audio is
+// shorter than the video).
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "media/audio_reader.h"
+#include "media/video_encoder.h"
+#include "nodes/render_frame.h"
+
+namespace zsm {
+
+enum class RenderAudioClock {
+  kSourceContainer,  // the audio shares the video's container clock (the video's own audio track)
+  kPoseClock,        // the audio's time 0 is pose time 0 (a separate speech file for the poses)
+};
+
+struct RenderEncodeStats {
+  std::size_t frames = 0;
+  double video_seconds = 0;
+  double audio_seconds = 0;         // audio written (source samples plus silence)
+  double audio_silence_seconds = 0; // of which silence: the audio started late or ended early
+};
+
+class RenderEncodeNode {
+ public:
+  // `audio` may be null (a silent video). Creates <out>.tmp; finish() renames it to `out`, and
+  // destroying the node without finish() removes it.
+  RenderEncodeNode(const std::string& out, const Mp4Settings& settings, std::unique_ptr<AudioReader> audio,
+                   RenderAudioClock clock);
+  ~RenderEncodeNode();
+
+  void operator()(const RenderFrame& frame);
+  RenderEncodeStats finish();
+
+ private:
+  void feed_audio_until(double output_seconds);
+
+  Mp4Writer writer_;
+  std::unique_ptr<AudioReader> audio_;
+  RenderAudioClock clock_;
+  int rate_ = 0;
+  bool aligned_ = false;
+  std::int64_t skip_ = 0;           // source samples still to drop before output time 0
+  std::int64_t fed_ = 0;            // samples handed to the writer
+  std::int64_t silence_ = 0;
+  bool audio_done_ = false;
+  std::vector<float> buffer_;
+  std::size_t buffer_pos_ = 0;
+  RenderEncodeStats stats_;
+};
+
+}  // namespace zsm
