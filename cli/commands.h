@@ -13,5 +13,6 @@ void add_features_command(CLI::App& app, int& exit_status);
 void add_synth_corpus_command(CLI::App& app, int& exit_status);
 void add_train_command(CLI::App& app, int& exit_status);
 void add_synthesize_command(CLI::App& app, int& exit_status);
+void add_render_command(CLI::App& app, int& exit_status);
 
 }  // namespace zsm::cli

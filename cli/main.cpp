@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   zsm::cli::add_synth_corpus_command(app, exit_status);
   zsm::cli::add_train_command(app, exit_status);
   zsm::cli::add_synthesize_command(app, exit_status);
+  zsm::cli::add_render_command(app, exit_status);
 
   try {
     app.parse(argc, argv);

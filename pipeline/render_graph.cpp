@@ -1,0 +1,250 @@
+#include "pipeline/render_graph.h"
+
+#include <oneapi/tbb/flow_graph.h>
+#include <oneapi/tbb/global_control.h>
+#include <oneapi/tbb/info.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+#include "core/log.h"
+#include "media/audio_reader.h"
+#include "media/video_frame_times.h"
+#include "nodes/render_draw_node.h"
+#include "nodes/render_encode_node.h"
+#include "nodes/render_frame_source.h"
+#include "render/pose_track.h"
+#include "storage/pats_interval.h"
+
+namespace zsm {
+namespace {
+
+std::string seconds_text(double s) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2f s", s);
+  return b;
+}
+
+// AAC's sample rates; anything else is resampled to 48 kHz.
+bool aac_rate(int r) {
+  for (int a : {96000, 88200, 64000, 48000, 44100, 32000, 24000, 22050, 16000, 12000, 11025, 8000})
+    if (a == r) return true;
+  return false;
+}
+
+std::unique_ptr<AudioReader> open_audio(const std::string& path) {
+  auto reader = std::make_unique<AudioReader>(path);
+  if (!aac_rate(reader->sample_rate())) reader = std::make_unique<AudioReader>(path, 48000);
+  return reader;
+}
+
+}  // namespace
+
+RenderReport run_render(const RenderOptions& o) {
+  namespace flow = tbb::flow;
+  const auto start = std::chrono::steady_clock::now();
+  if (o.poses.empty()) throw Error("render: no pose file given");
+  if (o.out.empty()) throw Error("render: no output file given");
+  const std::size_t jobs = o.jobs ? o.jobs : static_cast<std::size_t>(std::max(1, tbb::info::default_concurrency()));
+  RenderReport report;
+  report.out = o.out;
+
+  std::vector<PoseTrack> tracks;
+  double pose_end = 0;
+  for (std::size_t i = 0; i < o.poses.size(); ++i) {
+    tracks.push_back(load_pose_track(o.poses[i], i < o.labels.size() ? o.labels[i] : ""));
+    pose_end = std::max(pose_end, tracks.back().seconds());
+  }
+  for (const auto& t : tracks)
+    if (t.seconds() < pose_end - 1e-9)
+      report.notes.push_back("track " + t.label + " (" + t.path + ") ends at " + seconds_text(t.seconds()) +
+                             ", before the longest track (" + seconds_text(pose_end) + "): not drawn after its end");
+
+  // The frames to render, from the video's packet times (no decoding): for the progress bar and to
+  // say what of the poses and the video overlaps.
+  std::size_t expected_frames = 0;
+  if (!o.video.empty()) {
+    const std::vector<double> times = video_frame_times(o.video);
+    if (times.empty()) throw InputError(o.video, "has no video frame");
+    double first_in = -1;
+    for (double t : times) {
+      const double pt = (t - times.front()) - o.pose_start;
+      if (pt >= -1e-9 && pt < pose_end) {
+        ++expected_frames;
+        if (first_in < 0) first_in = pt;
+      }
+    }
+    const double video_span = times.back() - times.front();
+    if (expected_frames == 0)
+      throw InputError(o.video, "has no frame inside the poses' span (pose time 0 at " + seconds_text(o.pose_start) +
+                                    " of the video, poses " + seconds_text(pose_end) + " long, video " +
+                                    seconds_text(video_span) + "): nothing to render; check --pose-start");
+    report.source_start = first_in + o.pose_start;
+    if (o.pose_start > 1e-9)
+      report.notes.push_back("the video's first " + seconds_text(o.pose_start) + " (before pose time 0) are not rendered");
+    if (video_span - o.pose_start > pose_end + 1e-6)
+      report.notes.push_back("the video (" + seconds_text(video_span + 1e-9) + ") runs past the poses' end (" +
+                             seconds_text(pose_end + o.pose_start) + "): rendered the overlap only");
+    const double frame_seconds = times.size() > 1 ? video_span / static_cast<double>(times.size() - 1) : 0.0;
+    const double video_end = video_span + frame_seconds - o.pose_start;  // on the poses' clock
+    if (video_end < pose_end - 1.0 / kPatsFps)
+      report.notes.push_back("the poses (" + seconds_text(pose_end) + ") run past the video's end (" +
+                             seconds_text(video_end) + " of pose time): rendered the overlap only, " +
+                             std::to_string(expected_frames) + " frames");
+  } else {
+    expected_frames = static_cast<std::size_t>(std::ceil(pose_end * o.canvas_fps - 1e-9));
+  }
+
+  // Audio: the file given, else the video's own track, else none.
+  std::unique_ptr<AudioReader> audio;
+  RenderAudioClock clock = RenderAudioClock::kPoseClock;
+  if (!o.audio.empty()) {
+    audio = open_audio(o.audio);
+    report.audio_source = o.audio;
+  } else if (!o.video.empty()) {
+    try {
+      audio = open_audio(o.video);
+      clock = RenderAudioClock::kSourceContainer;
+      report.audio_source = o.video;
+    } catch (const InputError& e) {
+      if (e.problem() != "has no audio stream") throw;
+      report.notes.push_back(o.video + " has no audio stream: the output is silent (give --audio FILE to add one)");
+    }
+  } else {
+    report.notes.push_back("no --audio given: the output is silent");
+  }
+
+  RenderSourceOptions so;
+  so.video = o.video;
+  so.canvas = o.canvas.area() > 0 ? o.canvas : cv::Size(1280, 720);
+  so.canvas_fps = o.canvas_fps;
+  so.pose_start = o.pose_start;
+  so.pose_end = pose_end;
+  RenderFrameSource source_body(so);
+
+  OverlayPlanOptions po;
+  po.layout = o.layout;
+  po.panel = source_body.frame_size();
+  po.fit = o.video.empty() ? o.canvas_fit : PoseFit::kIdentity;
+  po.fingers = o.fingers;
+  const OverlayPlan plan = make_overlay_plan(tracks, po);
+  for (const auto& t : plan.tracks) {
+    RenderTrackReport r;
+    r.path = t.track->path;
+    r.label = t.track->label;
+    r.pose_key = t.track->pose_key;
+    r.speaker = t.track->speaker;
+    r.style_spec = t.track->style_spec;
+    r.checkpoint_hash = t.track->checkpoint_hash;
+    r.frames = t.track->frames();
+    r.joints = t.style.joints;
+    report.tracks.push_back(std::move(r));
+  }
+
+  Mp4Settings ms;
+  ms.width = plan.frame.width;
+  ms.height = plan.frame.height;
+  ms.fps = std::max(1, static_cast<int>(std::lround(source_body.nominal_fps())));
+  ms.time_base = 90000;
+  ms.crf = o.crf;
+  ms.preset = o.preset;
+  ms.threads = 0;
+  ms.faststart = true;
+  const VideoColourTags colour = source_body.colour_tags();
+  ms.colour_space = colour.space;
+  ms.colour_primaries = colour.primaries;
+  ms.colour_transfer = colour.transfer;
+  ms.audio_sample_rate = audio ? audio->sample_rate() : 0;
+  ms.audio_bitrate = o.audio_bitrate;
+  report.width = ms.width;
+  report.height = ms.height;
+  for (const auto& n : report.notes) log_warn("render: " + n);
+  log_info("render: " + std::to_string(tracks.size()) + " track(s) over " +
+           (o.video.empty() ? "a " + std::to_string(so.canvas.width) + "x" + std::to_string(so.canvas.height) + " canvas"
+                            : o.video) +
+           " -> " + o.out + " (" + std::to_string(ms.width) + "x" + std::to_string(ms.height) + ", " +
+           std::to_string(jobs) + " jobs)");
+
+  const auto out_dir = std::filesystem::path(o.out).parent_path();
+  std::error_code ec;
+  if (!out_dir.empty()) std::filesystem::create_directories(out_dir, ec);
+  RenderEncodeNode encoder(o.out, ms, std::move(audio), clock);
+  const RenderDrawNode draw_body(plan);
+  std::unique_ptr<ProgressBar> progress;
+  if (o.progress) progress = std::make_unique<ProgressBar>("render", expected_frames);
+  {
+    tbb::global_control threads(tbb::global_control::max_allowed_parallelism, jobs);
+    flow::graph g;
+    flow::input_node<RenderFrame> source(g, [&](tbb::flow_control& fc) -> RenderFrame {
+      auto f = source_body.next();
+      if (!f) {
+        fc.stop();
+        return {};
+      }
+      return std::move(*f);
+    });
+    flow::limiter_node<RenderFrame> in_flight(g, kRenderInFlightPerJob * jobs + 2);
+    flow::function_node<RenderFrame, RenderFrame> draw(g, jobs, draw_body);
+    flow::sequencer_node<RenderFrame> in_order(g, [](const RenderFrame& f) { return f.index; });
+    flow::function_node<RenderFrame, flow::continue_msg> encode(g, flow::serial, [&](const RenderFrame& f) {
+      encoder(f);
+      if (progress) progress->advance();
+      return flow::continue_msg{};
+    });
+    flow::make_edge(source, in_flight);
+    flow::make_edge(in_flight, draw);
+    flow::make_edge(draw, in_order);
+    flow::make_edge(in_order, encode);
+    flow::make_edge(encode, in_flight.decrementer());
+    source.activate();
+    g.wait_for_all();
+  }
+  const RenderEncodeStats stats = encoder.finish();
+  if (progress) progress->finish();
+  report.frames = stats.frames;
+  report.video_seconds = stats.video_seconds;
+  report.audio_seconds = stats.audio_seconds;
+  report.audio_silence_seconds = stats.audio_silence_seconds;
+  if (stats.audio_silence_seconds > 0.05)
+    report.notes.push_back("the audio does not cover the whole video: " + seconds_text(stats.audio_silence_seconds) +
+                           " of silence added");
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  log_info("render: wrote " + o.out + ": " + std::to_string(report.frames) + " frames, " +
+           seconds_text(report.video_seconds) + (report.audio_source.empty() ? ", silent" : ", with audio") + ", in " +
+           seconds_text(report.seconds));
+  return report;
+}
+
+nlohmann::json render_report_json(const RenderReport& r) {
+  nlohmann::json tracks = nlohmann::json::array();
+  for (const auto& t : r.tracks)
+    tracks.push_back({{"path", t.path},
+                      {"label", t.label},
+                      {"pose_key", t.pose_key},
+                      {"speaker", t.speaker},
+                      {"style_spec", t.style_spec},
+                      {"checkpoint_hash", t.checkpoint_hash},
+                      {"frames", t.frames},
+                      {"joints", t.joints}});
+  return {{"out", r.out},
+          {"frames", r.frames},
+          {"width", r.width},
+          {"height", r.height},
+          {"video_seconds", r.video_seconds},
+          {"audio_seconds", r.audio_seconds},
+          {"audio_silence_seconds", r.audio_silence_seconds},
+          {"audio_source", r.audio_source},
+          {"source_start", r.source_start},
+          {"tracks", tracks},
+          {"notes", r.notes},
+          {"seconds", r.seconds}};
+}
+
+}  // namespace zsm
