@@ -134,8 +134,10 @@ void AudioStreamEncoder::finish() {
   const auto fs = static_cast<std::size_t>(m.frame_size);
   while (m.queue.size() >= fs) m.encode_frame(fs);
   if (!m.queue.empty()) {
-    // The last frame: fixed-frame-size codecs need a full one, padded with silence.
-    const bool variable = m.codec->codec->capabilities & AV_CODEC_CAP_VARIABLE_FRAME_SIZE;
+    // The last frame: fixed-frame-size codecs need a full one, padded with silence, unless they
+    // take a short last frame (FFmpeg's AAC), which keeps the stream's duration exact.
+    const bool variable =
+        m.codec->codec->capabilities & (AV_CODEC_CAP_VARIABLE_FRAME_SIZE | AV_CODEC_CAP_SMALL_LAST_FRAME);
     const std::size_t n = m.queue.size();
     if (!variable) m.queue.resize(fs, 0.0f);
     m.encode_frame(variable ? n : fs);
