@@ -89,11 +89,11 @@ RenderReport run_render(const RenderOptions& o) {
     report.source_start = first_in + o.pose_start;
     if (o.pose_start > 1e-9)
       report.notes.push_back("the video's first " + seconds_text(o.pose_start) + " (before pose time 0) are not rendered");
-    if (video_span - o.pose_start > pose_end + 1e-6)
-      report.notes.push_back("the video (" + seconds_text(video_span + 1e-9) + ") runs past the poses' end (" +
-                             seconds_text(pose_end + o.pose_start) + "): rendered the overlap only");
     const double frame_seconds = times.size() > 1 ? video_span / static_cast<double>(times.size() - 1) : 0.0;
     const double video_end = video_span + frame_seconds - o.pose_start;  // on the poses' clock
+    if (video_span - o.pose_start > pose_end + 1e-6)
+      report.notes.push_back("the video (" + seconds_text(video_span + frame_seconds) + ") runs past the poses' end (" +
+                             seconds_text(pose_end + o.pose_start) + "): rendered the overlap only");
     if (video_end < pose_end - 1.0 / kPatsFps)
       report.notes.push_back("the poses (" + seconds_text(pose_end) + ") run past the video's end (" +
                              seconds_text(video_end) + " of pose time): rendered the overlap only, " +

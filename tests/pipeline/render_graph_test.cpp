@@ -1,0 +1,280 @@
+// The render graph on videos made here with known content: a grey picture, a tone, a pose whose
+// joints sit at known pixels. The output is decoded and checked: drawn pixels at the joints, the
+// rest of the picture, frame count and times, audio and video durations.
+#include "pipeline/render_graph.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "core/error.h"
+#include "media/audio_decoder.h"
+#include "media/video_decoder.h"
+#include "media/video_encoder.h"
+#include "media/video_frame_times.h"
+#include "pose/pats_skeleton.h"
+#include "storage/pats_h5.h"
+#include "storage/pats_interval.h"
+#include "tests/support/temp_dir.h"
+
+namespace zsm {
+namespace {
+
+namespace fs = std::filesystem;
+using zsm::testing::TempDir;
+
+const cv::Scalar kGrey(128, 128, 128);
+
+// `frames` grey frames at `fps`, with a `audio_seconds` 440 Hz tone at 48 kHz (0: no audio track).
+void write_cfr_video(const std::string& path, int w, int h, int fps, int frames, double audio_seconds) {
+  Mp4Settings s;
+  s.width = w;
+  s.height = h;
+  s.fps = fps;
+  s.crf = 18;
+  s.audio_sample_rate = audio_seconds > 0 ? 48000 : 0;
+  Mp4Writer writer(path, s);
+  if (audio_seconds > 0) {
+    std::vector<float> tone(static_cast<std::size_t>(audio_seconds * 48000));
+    for (std::size_t i = 0; i < tone.size(); ++i)
+      tone[i] = 0.3f * static_cast<float>(std::sin(2 * M_PI * 440.0 * static_cast<double>(i) / 48000.0));
+    writer.add_audio(tone.data(), tone.size());
+  }
+  const cv::Mat grey(h, w, CV_8UC3, kGrey);
+  for (int i = 0; i < frames; ++i) writer.add_frame(grey);
+  writer.finish();
+}
+
+// The frames of a variable-frame-rate video: durations cycle 1/30, 1/20, 1/60 s.
+std::vector<double> write_vfr_video(const std::string& path, int w, int h, double seconds) {
+  Mp4Settings s;
+  s.width = w;
+  s.height = h;
+  s.fps = 30;
+  s.time_base = 90000;
+  Mp4Writer writer(path, s);
+  const Yuv420Image grey = make_yuv420_image(w, h, kGrey);
+  const double durations[3] = {1.0 / 30, 1.0 / 20, 1.0 / 60};
+  std::vector<double> times;
+  double t = 0;
+  for (int i = 0; t < seconds; ++i) {
+    times.push_back(t);
+    writer.add_frame(grey, t, durations[i % 3]);
+    t += durations[i % 3];
+  }
+  writer.finish();
+  return times;
+}
+
+// `frames` pose frames (15 fps): the neck at (100, 80), the right shoulder 80 px right of it, the
+// right elbow 100 px below the shoulder; pose/data convention (joint 0 absolute, others relative).
+std::string write_arm_pose(const fs::path& path, std::size_t frames) {
+  PatsInterval iv;
+  iv.pose_data = Array2D<double>(frames, kPatsPoseColumns, 0.0);
+  for (std::size_t t = 0; t < frames; ++t) {
+    iv.pose_data->at(t, pats_x_column(0)) = 100;
+    iv.pose_data->at(t, pats_y_column(0)) = 80;
+    iv.pose_data->at(t, pats_x_column(pats_joint::kRShoulder)) = 80;
+    iv.pose_data->at(t, pats_x_column(pats_joint::kRElbow)) = 80;
+    iv.pose_data->at(t, pats_y_column(pats_joint::kRElbow)) = 100;
+  }
+  iv.attributes["source_speaker"] = "tester";
+  write_pats_interval(path.string(), iv);
+  return path.string();
+}
+
+struct Decoded {
+  std::vector<double> pts;
+  std::vector<cv::Mat> bgr;
+  double audio_seconds = 0, audio_start = 0;
+  bool has_audio = false;
+};
+
+Decoded decode_output(const std::string& path) {
+  Decoded d;
+  VideoDecoder dec(path);
+  VideoFrame f;
+  while (dec.next(f)) {
+    d.pts.push_back(f.pts_seconds);
+    d.bgr.push_back(f.bgr.clone());
+  }
+  try {
+    const DecodedAudio a = decode_audio(path);
+    d.audio_seconds = a.duration_seconds();
+    d.audio_start = a.start_seconds;
+    d.has_audio = true;
+  } catch (const InputError& e) {
+    if (e.problem() != "has no audio stream") throw;
+  }
+  return d;
+}
+
+bool magenta(const cv::Vec3b& px) { return px[0] > 180 && px[1] < 90 && px[2] > 180; }
+bool grey(const cv::Vec3b& px) {
+  return std::abs(px[0] - 128) < 8 && std::abs(px[1] - 128) < 8 && std::abs(px[2] - 128) < 8;
+}
+
+bool has_note(const RenderReport& r, const std::string& text) {
+  return std::any_of(r.notes.begin(), r.notes.end(), [&](const std::string& n) { return n.find(text) != std::string::npos; });
+}
+
+RenderOptions options(const std::string& pose, const std::string& video, const std::string& out) {
+  RenderOptions o;
+  o.poses = {pose};
+  o.video = video;
+  o.out = out;
+  o.progress = false;
+  o.jobs = 2;
+  return o;
+}
+
+TEST(RenderGraph, VideoLongerThanPosesRendersTheOverlapWithTheSkeletonAtItsJointsAndAudioInSync) {
+  TempDir tmp;
+  const std::string video = (tmp / "src.mp4").string();
+  write_cfr_video(video, 320, 240, 30, 60, 2.0);  // 2 s
+  const std::string pose = write_arm_pose(tmp / "pose.h5", 15);  // 1 s
+  const std::string out = (tmp / "out.mp4").string();
+  const RenderReport r = run_render(options(pose, video, out));
+
+  EXPECT_EQ(r.frames, 30u);
+  EXPECT_NEAR(r.video_seconds, 1.0, 1e-6);
+  EXPECT_EQ(r.audio_source, video);
+  EXPECT_TRUE(has_note(r, "rendered the overlap only")) << ::testing::PrintToString(r.notes);
+  EXPECT_FALSE(fs::exists(out + ".tmp"));
+
+  const Decoded d = decode_output(out);
+  ASSERT_EQ(d.pts.size(), 30u);
+  EXPECT_NEAR(d.pts.front(), 0.0, 1e-6);
+  for (std::size_t i = 0; i < d.pts.size(); ++i) EXPECT_NEAR(d.pts[i], static_cast<double>(i) / 30, 1e-3) << i;
+  ASSERT_TRUE(d.has_audio);
+  EXPECT_NEAR(d.audio_start, 0.0, 1e-3);
+  EXPECT_NEAR(d.audio_seconds, 1.0, 1.0 / 30) << "audio and video lengths differ by more than a frame";
+
+  for (std::size_t i : {std::size_t{0}, std::size_t{17}, std::size_t{29}}) {
+    const cv::Mat& f = d.bgr[i];
+    // Bone middles: neck (100, 80) -> shoulder (180, 80) -> elbow (180, 180).
+    EXPECT_TRUE(magenta(f.at<cv::Vec3b>(80, 140))) << "frame " << i << " " << f.at<cv::Vec3b>(80, 140);
+    EXPECT_TRUE(magenta(f.at<cv::Vec3b>(130, 180))) << "frame " << i << " " << f.at<cv::Vec3b>(130, 180);
+    // Away from the skeleton, legend and strip: the source's grey.
+    EXPECT_TRUE(grey(f.at<cv::Vec3b>(150, 280))) << "frame " << i << " " << f.at<cv::Vec3b>(150, 280);
+    EXPECT_TRUE(grey(f.at<cv::Vec3b>(120, 60))) << "frame " << i << " " << f.at<cv::Vec3b>(120, 60);
+  }
+}
+
+TEST(RenderGraph, PosesLongerThanTheVideoRenderEveryVideoFrameAndSaySo) {
+  TempDir tmp;
+  const std::string video = (tmp / "src.mp4").string();
+  write_cfr_video(video, 320, 240, 30, 15, 0.5);  // 0.5 s
+  const std::string pose = write_arm_pose(tmp / "pose.h5", 30);  // 2 s
+  const std::string out = (tmp / "out.mp4").string();
+  const RenderReport r = run_render(options(pose, video, out));
+  EXPECT_EQ(r.frames, 15u);
+  EXPECT_TRUE(has_note(r, "run past the video's end")) << ::testing::PrintToString(r.notes);
+  const Decoded d = decode_output(out);
+  EXPECT_EQ(d.pts.size(), 15u);
+  EXPECT_NEAR(d.audio_seconds, 0.5, 1.0 / 30);
+}
+
+TEST(RenderGraph, VideoWithoutAudioGivesASilentVideoAndSaysSo) {
+  TempDir tmp;
+  const std::string video = (tmp / "src.mp4").string();
+  write_cfr_video(video, 320, 240, 30, 15, 0);
+  const std::string pose = write_arm_pose(tmp / "pose.h5", 8);
+  const std::string out = (tmp / "out.mp4").string();
+  const RenderReport r = run_render(options(pose, video, out));
+  EXPECT_TRUE(r.audio_source.empty());
+  EXPECT_TRUE(has_note(r, "has no audio stream: the output is silent")) << ::testing::PrintToString(r.notes);
+  const Decoded d = decode_output(out);
+  EXPECT_FALSE(d.has_audio);
+  EXPECT_EQ(d.pts.size(), 15u);
+}
+
+TEST(RenderGraph, VariableFrameRateSourceKeepsEveryFrameAtItsOwnTime) {
+  TempDir tmp;
+  const std::string video = (tmp / "vfr.mp4").string();
+  const std::vector<double> src = write_vfr_video(video, 320, 240, 1.0);
+  const std::string pose = write_arm_pose(tmp / "pose.h5", 15);
+  const std::string out = (tmp / "out.mp4").string();
+  const RenderReport r = run_render(options(pose, video, out));
+  const std::vector<double> times = video_frame_times(out);
+  ASSERT_EQ(times.size(), src.size());
+  for (std::size_t i = 0; i < times.size(); ++i) EXPECT_NEAR(times[i], src[i], 1e-3) << i;
+  const Decoded d = decode_output(out);
+  ASSERT_FALSE(d.bgr.empty());
+  EXPECT_TRUE(magenta(d.bgr.back().at<cv::Vec3b>(80, 140)));
+}
+
+TEST(RenderGraph, CanvasSideBySideGivesOnePanelPerTrackAndAnAudioFileOnThePosesClock) {
+  TempDir tmp;
+  const std::string a = write_arm_pose(tmp / "a.h5", 15);
+  const std::string b = write_arm_pose(tmp / "b.h5", 15);
+  const std::string speech = (tmp / "speech.mp4").string();
+  write_cfr_video(speech, 64, 64, 30, 45, 1.5);
+  RenderOptions o = options(a, "", (tmp / "out.mp4").string());
+  o.poses.push_back(b);
+  o.labels = {"source", "transfer"};
+  o.canvas = {320, 240};
+  o.layout = RenderLayout::kSideBySide;
+  o.audio = speech;
+  const RenderReport r = run_render(o);
+  EXPECT_EQ(r.width, 640);
+  EXPECT_EQ(r.height, 240);
+  EXPECT_EQ(r.frames, 15u);  // the canvas at 15 fps, one frame per pose frame
+  ASSERT_EQ(r.tracks.size(), 2u);
+  EXPECT_EQ(r.tracks[1].label, "transfer");
+  const Decoded d = decode_output(o.out);
+  ASSERT_EQ(d.bgr.size(), 15u);
+  EXPECT_NEAR(d.audio_seconds, 1.0, 1.0 / 15);
+  // Each panel has a skeleton in the middle of its canvas (box fit), in the track's colour: the
+  // left panel magenta, the right one cyan; the canvas elsewhere is its light grey.
+  const cv::Mat& f = d.bgr[7];
+  auto count = [&](int x0, auto&& is) {
+    int n = 0;
+    for (int y = 0; y < 240; ++y)
+      for (int x = x0; x < x0 + 320; ++x) n += is(f.at<cv::Vec3b>(y, x)) ? 1 : 0;
+    return n;
+  };
+  auto is_cyan = [](const cv::Vec3b& px) { return px[0] > 180 && px[1] > 180 && px[2] < 90; };
+  EXPECT_GT(count(0, magenta), 200);
+  EXPECT_EQ(count(320, magenta), 0);
+  EXPECT_GT(count(320, is_cyan), 200);
+  EXPECT_NEAR(f.at<cv::Vec3b>(10, 300)[1], 236, 8);
+}
+
+TEST(RenderGraph, UnreadableInputsNameTheFileAndLeaveNoOutput) {
+  TempDir tmp;
+  const std::string video = (tmp / "src.mp4").string();
+  write_cfr_video(video, 320, 240, 30, 15, 0);
+  const std::string pose = write_arm_pose(tmp / "pose.h5", 8);
+  const std::string out = (tmp / "out.mp4").string();
+  const std::string text = (tmp / "not_media.mp4").string();
+  std::ofstream(text) << "this is not a video";
+
+  auto fails_naming = [&](RenderOptions o, const std::string& file) {
+    try {
+      run_render(o);
+      ADD_FAILURE() << "no error for " << file;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.path(), file) << e.what();
+    }
+    EXPECT_FALSE(fs::exists(out));
+    EXPECT_FALSE(fs::exists(out + ".tmp"));
+  };
+  fails_naming(options((tmp / "missing.h5").string(), video, out), (tmp / "missing.h5").string());
+  fails_naming(options(text, video, out), text);
+  fails_naming(options(pose, text, out), text);
+  fails_naming(options(pose, (tmp / "missing.mp4").string(), out), (tmp / "missing.mp4").string());
+  RenderOptions bad_audio = options(pose, video, out);
+  bad_audio.audio = text;
+  fails_naming(bad_audio, text);
+  // Poses that start after the video ends: nothing overlaps.
+  RenderOptions late = options(pose, video, out);
+  late.pose_start = 10;
+  fails_naming(late, video);
+}
+
+}  // namespace
+}  // namespace zsm

@@ -1,0 +1,148 @@
+#include "render/overlay_drawing.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include <opencv2/imgproc.hpp>
+
+#include "render/overlay_plan.h"
+#include "storage/pats_interval.h"
+
+namespace zsm {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// A one-frame track: neck at (nx, ny), right shoulder 80 px right of it, right elbow 100 px below
+// the shoulder; every other joint missing.
+PoseTrack arm_track(double nx, double ny, const std::string& label) {
+  PoseTrack t;
+  t.label = label;
+  t.pose_key = "pose/data";
+  t.absolute = Array2D<double>(1, kPatsPoseColumns, kNaN);
+  auto set = [&](int j, double x, double y) {
+    t.absolute.at(0, pats_x_column(j)) = x;
+    t.absolute.at(0, pats_y_column(j)) = y;
+    t.present[static_cast<std::size_t>(j)] = true;
+  };
+  set(pats_joint::kNeck, nx, ny);
+  set(pats_joint::kRShoulder, nx + 80, ny);
+  set(pats_joint::kRElbow, nx + 80, ny + 100);
+  return t;
+}
+
+cv::Mat to_bgr(const Yuv420Image& im) {
+  cv::Mat bgr;
+  cv::cvtColor(im.buffer, bgr, cv::COLOR_YUV2BGR_I420);
+  return bgr;
+}
+
+// Within `tol` of the BGR colour on every channel.
+bool near_colour(const cv::Vec3b& px, const cv::Scalar& c, int tol) {
+  for (int k = 0; k < 3; ++k)
+    if (std::abs(px[k] - static_cast<int>(c[k])) > tol) return false;
+  return true;
+}
+
+const cv::Scalar kGrey(128, 128, 128);
+
+TEST(OverlayDrawing, DrawsEachTrackInItsColourAtItsJointsAndLeavesTheRestBitIdentical) {
+  const std::vector<PoseTrack> tracks = {arm_track(100, 100, "a"), arm_track(300, 120, "b")};
+  OverlayPlanOptions po;
+  po.panel = {480, 320};
+  const OverlayPlan plan = make_overlay_plan(tracks, po);
+  ASSERT_EQ(plan.panels.size(), 1u);
+  const Yuv420Image source = make_yuv420_image(480, 320, kGrey);
+  Yuv420Image frame = clone(source);
+  draw_overlay(frame, plan, {0, 0}, 1.25);
+  const cv::Mat bgr = to_bgr(frame);
+
+  // The middle of each track's neck-to-shoulder bone and shoulder-to-elbow bone is its colour.
+  EXPECT_TRUE(near_colour(bgr.at<cv::Vec3b>(100, 140), track_colour(0), 40)) << bgr.at<cv::Vec3b>(100, 140);
+  EXPECT_TRUE(near_colour(bgr.at<cv::Vec3b>(150, 180), track_colour(0), 40)) << bgr.at<cv::Vec3b>(150, 180);
+  EXPECT_TRUE(near_colour(bgr.at<cv::Vec3b>(120, 340), track_colour(1), 40)) << bgr.at<cv::Vec3b>(120, 340);
+  EXPECT_TRUE(near_colour(bgr.at<cv::Vec3b>(170, 380), track_colour(1), 40)) << bgr.at<cv::Vec3b>(170, 380);
+  ASSERT_FALSE(near_colour(cv::Vec3b(128, 128, 128), track_colour(0), 40));
+
+  // Far from every joint, the legend and the strip, the planes are exactly the source's.
+  const cv::Rect untouched(200, 240, 60, 30);
+  ASSERT_TRUE((untouched & plan.panels[0].strip).empty());
+  EXPECT_EQ(cv::norm(frame.y(untouched), source.y(untouched), cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(frame.y(cv::Rect(440, 60, 30, 100)), source.y(cv::Rect(440, 60, 30, 100)), cv::NORM_INF), 0.0);
+
+  // Legend (top left) and strip (bottom) are drawn: darker than the grey source there.
+  EXPECT_LT(cv::mean(frame.y(plan.panels[0].strip))[0], cv::mean(source.y(plan.panels[0].strip))[0] - 20);
+  EXPECT_LT(cv::mean(frame.y(plan.panels[0].legend))[0], cv::mean(source.y(plan.panels[0].legend))[0] - 20);
+}
+
+TEST(OverlayDrawing, TrackOutsideItsFramesIsNotDrawn) {
+  const std::vector<PoseTrack> tracks = {arm_track(100, 100, "a")};
+  OverlayPlanOptions po;
+  po.panel = {320, 240};
+  const OverlayPlan plan = make_overlay_plan(tracks, po);
+  const Yuv420Image source = make_yuv420_image(320, 240, kGrey);
+  Yuv420Image frame = clone(source);
+  draw_overlay(frame, plan, {-1}, 0.0);
+  const cv::Rect bones(90, 90, 110, 120);
+  EXPECT_EQ(cv::norm(frame.y(bones), source.y(bones), cv::NORM_INF), 0.0);
+}
+
+TEST(OverlayDrawing, SideBySidePutsEachTrackInItsOwnPanelOverACopyOfTheSource) {
+  const std::vector<PoseTrack> tracks = {arm_track(100, 100, "a"), arm_track(100, 100, "b")};
+  OverlayPlanOptions po;
+  po.panel = {320, 240};
+  po.layout = RenderLayout::kSideBySide;
+  const OverlayPlan plan = make_overlay_plan(tracks, po);
+  ASSERT_EQ(plan.frame, cv::Size(640, 240));
+  ASSERT_EQ(plan.panels.size(), 2u);
+  Yuv420Image source = make_yuv420_image(320, 240, kGrey);
+  source.y(cv::Rect(250, 20, 40, 40)).setTo(30);  // a mark to find in both panels
+  Yuv420Image frame = compose_panels(source, plan);
+  ASSERT_EQ(frame.width(), 640);
+  draw_overlay(frame, plan, {0, 0}, 0.0);
+  const cv::Mat bgr = to_bgr(frame);
+  EXPECT_TRUE(near_colour(bgr.at<cv::Vec3b>(100, 140), track_colour(0), 40));
+  EXPECT_TRUE(near_colour(bgr.at<cv::Vec3b>(100, 320 + 140), track_colour(1), 40));
+  EXPECT_FALSE(near_colour(bgr.at<cv::Vec3b>(100, 140), track_colour(1), 40));
+  EXPECT_EQ(cv::norm(frame.y(cv::Rect(250, 20, 40, 40)), source.y(cv::Rect(250, 20, 40, 40)), cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(frame.y(cv::Rect(570, 20, 40, 40)), source.y(cv::Rect(250, 20, 40, 40)), cv::NORM_INF), 0.0);
+}
+
+TEST(OverlayPlan, CanvasBoxFitMapsTheJointsBoundingBoxInsideTheCanvasKeepingTheAspectRatio) {
+  // Joints span x 100..180, y 100..200 in pose pixels; the canvas is 640x480.
+  const std::vector<PoseTrack> tracks = {arm_track(100, 100, "a")};
+  OverlayPlanOptions po;
+  po.panel = {640, 480};
+  po.fit = PoseFit::kBox;
+  const OverlayPlan plan = make_overlay_plan(tracks, po);
+  const SkeletonDrawStyle& s = plan.tracks[0].style;
+  const double top = 100 * s.scale + s.offset.y, bottom = 200 * s.scale + s.offset.y;
+  const double left = 100 * s.scale + s.offset.x, right = 180 * s.scale + s.offset.x;
+  EXPECT_NEAR(top, 480 / 20, 1e-9);  // the height binds: 5 % margin above
+  EXPECT_LE(bottom, plan.panels[0].strip.y);  // clear of the annotation strip
+  EXPECT_NEAR((left + right) / 2, 320, 1e-9);  // centred
+  EXPECT_NEAR((right - left) / (bottom - top), 0.8, 1e-9);
+}
+
+TEST(OverlayPlan, StripNamesSpeakerStyleAndCheckpoint) {
+  std::vector<PoseTrack> tracks = {arm_track(100, 100, "transfer")};
+  tracks[0].speaker = "oliver";
+  tracks[0].style_spec = "seth";
+  tracks[0].checkpoint_hash = "0123456789abcdef0123";
+  OverlayPlanOptions po;
+  po.panel = {640, 480};
+  const OverlayPlan plan = make_overlay_plan(tracks, po);
+  EXPECT_EQ(plan.panels[0].strip_text, "transfer: speaker oliver | style seth | ckpt 0123456789ab");
+}
+
+TEST(OverlayPlan, FingersAreDrawnOnlyWhenAskedAndPresent) {
+  PoseTrack t = arm_track(100, 100, "a");
+  t.present[12] = true;  // a left-hand finger joint
+  EXPECT_EQ(track_joints(t, false), (std::vector<int>{0, 1, 2}));
+  EXPECT_EQ(track_joints(t, true), (std::vector<int>{0, 1, 2, 12}));
+}
+
+}  // namespace
+}  // namespace zsm
