@@ -28,7 +28,7 @@
 #include "model/zsmstm_runner.h"
 #include "nodes/bank_style_resolver.h"
 #include "nodes/synthesized_interval.h"
-#include "pipeline/speaker_folder.h"
+#include "pipeline/speaker_folder_styles.h"
 #include "pipeline/synthesis_graph.h"
 #include "storage/catalog.h"
 #include "storage/intervals_csv.h"
@@ -162,18 +162,15 @@ int run_synthesize(const SynthesizeArgs& a) {
   std::vector<float> folder_style;
   std::string folder_spec;
   if (!a.style_from.empty()) {
-    const auto seg = read_speaker_folder_segments(a.style_from, a.style_speaker, info.config, kDefaultSegmentHop);
+    // The same vectors `style add` would enrol for this folder; the style is their mean, as a bank
+    // speaker's is.
+    const auto styles = speaker_folder_styles(runner, a.style_from, a.style_speaker, kDefaultSegmentHop);
+    const auto& seg = styles.folder;
     for (const auto& p : seg.problems) log_warn("synthesize: --style-from: " + p);
-    if (seg.segments.empty()) throw InputError(a.style_from, "no segment of " + (seg.speaker.empty() ? std::string("the speaker") : seg.speaker) + " could be read");
-    std::vector<std::vector<float>> styles;
-    for (std::size_t b = 0; b < seg.segments.size(); b += 32) {
-      const std::vector<IntervalFeatures> chunk(seg.segments.begin() + static_cast<std::ptrdiff_t>(b),
-                                                seg.segments.begin() + static_cast<std::ptrdiff_t>(std::min(seg.segments.size(), b + 32)));
-      for (auto& s : runner.segment_styles(chunk)) styles.push_back(std::move(s));
-    }
-    folder_style.assign(runner.style_dim(), 0.f);
-    for (const auto& s : styles)
-      for (std::size_t k = 0; k < s.size(); ++k) folder_style[k] += s[k] / static_cast<float>(styles.size());
+    std::vector<const std::vector<float>*> vectors;
+    for (const auto& v : styles.vectors) vectors.push_back(&v);
+    double spread = 0;
+    mean_and_spread(vectors, runner.style_dim(), folder_style, spread);
     if (a.style_scale != 1.0) folder_style = scale_style(folder_style, bank->mean_style(), a.style_scale);
     folder_spec = "folder " + a.style_from + " speaker " + seg.speaker;
     log_info("synthesize: style of " + seg.speaker + " from " + std::to_string(seg.segments.size()) + " segments of " + a.style_from +

@@ -9,7 +9,7 @@
 #include "core/error.h"
 #include "core/log.h"
 #include "model/zsmstm_runner.h"
-#include "pipeline/speaker_folder.h"
+#include "pipeline/speaker_folder_styles.h"
 #include "pipeline/style_build_graph.h"
 #include "storage/style_bank.h"
 
@@ -45,7 +45,8 @@ StyleAddReport run_style_add(const StyleAddOptions& o) {
   r.style_dim = model.style_dim;
   if (!o.speaker.empty()) check_bank_before_work(o, model, o.speaker, r.replaced);
 
-  SpeakerFolderSegments folder = read_speaker_folder_segments(o.from_dir, o.speaker, info.config, o.hop);
+  SpeakerFolderStyles styles = speaker_folder_styles(runner, o.from_dir, o.speaker, o.hop, o.batch);
+  const SpeakerFolderSegments& folder = styles.folder;
   r.speaker = o.speaker.empty() ? folder.speaker : o.speaker;
   if (o.speaker.empty()) check_bank_before_work(o, model, r.speaker, r.replaced);
   r.problems = folder.problems;
@@ -62,16 +63,9 @@ StyleAddReport run_style_add(const StyleAddOptions& o) {
   record.condition = r.condition;
   record.origin = r.origin;
   record.source_segments = folder.segments.size();
-  const std::size_t batch = std::max<std::size_t>(1, o.batch);
-  for (std::size_t begin = 0; begin < folder.segments.size(); begin += batch) {
-    const std::size_t end = std::min(folder.segments.size(), begin + batch);
-    const std::vector<IntervalFeatures> part(folder.segments.begin() + static_cast<std::ptrdiff_t>(begin),
-                                             folder.segments.begin() + static_cast<std::ptrdiff_t>(end));
-    auto styles = runner.segment_styles(part);
-    for (std::size_t i = begin; i < end; ++i)
-      record.vectors.push_back({folder.segments[i].interval_id, folder.segments[i].split, folder.first_frames[i],
-                                std::move(styles[i - begin])});
-  }
+  for (std::size_t i = 0; i < folder.segments.size(); ++i)
+    record.vectors.push_back({folder.segments[i].interval_id, folder.segments[i].split, folder.first_frames[i],
+                              std::move(styles.vectors[i])});
   StyleBank bank = StyleBank::open(o.bank_path);
   bank.require_model(model.checkpoint_hash, model.style_modalities);  // again: a writer may have filled it meanwhile
   bank.put_speakers(model, {record});
