@@ -18,6 +18,7 @@
 #include "core/blas_check.h"
 #include "core/error.h"
 #include "core/log.h"
+#include "model/checkpoint_info.h"
 #include "model/interval_features.h"
 #include "model/model_config.h"
 #include "model/style_modalities.h"
@@ -225,7 +226,9 @@ int run_train(const TrainArgs& a) {
     }
     bar.finish();
   }
-  if (hash.empty()) hash = trainer.save(a.out);
+  // Nothing trained (a resume of a finished run): the checkpoint is left as it is, byte for byte, so
+  // that style banks built with it stay valid.
+  if (hash.empty()) hash = a.resume ? read_checkpoint_info(a.out).content_hash : trainer.save(a.out);
   if (std::isnan(last_dev)) last_dev = trainer.dev_l1();
   const FaderProbeResult probe = trainer.fader_probe();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
