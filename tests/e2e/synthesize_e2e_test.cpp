@@ -1,0 +1,195 @@
+// The style bank and `synthesize` end to end with the real binary, on a small synthetic corpus and
+// a small model trained in the test: a bank built from the catalog, one unseen speaker enrolled
+// zero-shot from its folder, a whole interval synthesized in a bank style and in a folder's style,
+// pairs, and every bad input the issue names (each a clear message, exit status 1 or 2, nothing
+// written half).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "storage/pats_h5.h"
+#include "tests/support/small_model_config.h"
+#include "tests/support/temp_dir.h"
+
+namespace zsm::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+class SynthesizeE2e : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir("zsm_synthesize_e2e");
+    write_small_model_config((dir() / "small.json").string());
+    std::string out;
+    ASSERT_EQ(zsm("-q synth-corpus --out " + corpus() +
+                      " --speakers 3 --unseen 1 --minutes-per-speaker 0.4 --seed 6 --no-audio-files --threads 2",
+                  &out),
+              0)
+        << out;
+    ASSERT_EQ(zsm("-q ingest " + corpus() + " --db " + db(), &out), 0) << out;
+    ASSERT_EQ(zsm("-q train --db " + db() + " --config " + (dir() / "small.json").string() + " --out " + model() + " --threads 1",
+                  &out),
+              0)
+        << out;
+    std::ifstream speakers(fs::path(corpus()) / "manifests" / "speakers.csv");
+    std::string line;
+    std::getline(speakers, line);  // speaker,condition
+    while (std::getline(speakers, line)) {
+      const auto comma = line.find(',');
+      (line.substr(comma + 1) == "unseen" ? unseen_ : seen_).push_back(line.substr(0, comma));
+    }
+    ASSERT_EQ(seen_.size(), 2u);
+    ASSERT_EQ(unseen_.size(), 1u);
+    std::ifstream intervals(fs::path(corpus()) / "cmu_intervals_df.csv");
+    std::getline(intervals, line);
+    while (std::getline(intervals, line)) {
+      const auto comma = line.find(',');
+      const auto speaker = line.substr(comma + 1, line.find(',', comma + 1) - comma - 1);
+      if (speaker == seen_[0] && source_.empty()) source_ = line.substr(0, comma);
+    }
+    ASSERT_FALSE(source_.empty());
+    ASSERT_EQ(zsm("-q style build --db " + db() + " --model " + model() + " --bank " + bank() + " --speakers " + seen_[0] + "," +
+                      seen_[1],
+                  &out),
+              0)
+        << out;
+    ASSERT_EQ(zsm("-q style add --bank " + bank() + " --model " + model() + " --speaker " + unseen_[0] + " --from " + corpus(), &out), 0)
+        << out;
+  }
+  static void TearDownTestSuite() { delete dir_; }
+  static fs::path dir() { return dir_->path(); }
+  static std::string corpus() { return (dir() / "corpus").string(); }
+  static std::string db() { return (dir() / "catalog.db").string(); }
+  static std::string model() { return (dir() / "small.zsm").string(); }
+  static std::string bank() { return (dir() / "bank.db").string(); }
+  static int zsm(const std::string& args, std::string* out) { return run_command(binary_path() + " " + args, out, true); }
+  static std::string synth(const std::string& rest) {
+    return "synthesize --db " + db() + " --model " + model() + " --threads 1 " + rest;
+  }
+  static TempDir* dir_;
+  static std::vector<std::string> seen_, unseen_;
+  static std::string source_;
+};
+TempDir* SynthesizeE2e::dir_ = nullptr;
+std::vector<std::string> SynthesizeE2e::seen_, SynthesizeE2e::unseen_;
+std::string SynthesizeE2e::source_;
+
+TEST_F(SynthesizeE2e, WholeIntervalInAnUnseenSpeakersBankStyleIsAPatsFileNamingItsProvenance) {
+  const std::string out_h5 = (dir() / "transfer.h5").string();
+  std::string out;
+  ASSERT_EQ(zsm(synth("--source " + source_ + " --style " + unseen_[0] + " --bank " + bank() + " --out " + out_h5 + " --json"), &out), 0)
+      << out;
+  const auto interval = read_pats_interval(out_h5);
+  const auto source = read_pats_interval((fs::path(corpus()) / "processed" / seen_[0] / (source_ + ".h5")).string());
+  ASSERT_TRUE(interval.pose_data && source.pose_data);
+  EXPECT_EQ(interval.pose_data->rows, source.pose_data->rows);  // the whole interval
+  EXPECT_EQ(interval.pose_data->cols, source.pose_data->cols);
+  ASSERT_TRUE(interval.log_mel_400 && source.log_mel_400);
+  EXPECT_EQ(interval.log_mel_400->values, source.log_mel_400->values);  // the source's audio keys copied
+  EXPECT_EQ(interval.attributes.at("source_interval"), source_);
+  EXPECT_EQ(interval.attributes.at("style_spec"), unseen_[0]);
+  EXPECT_FALSE(interval.attributes.at("checkpoint").empty());
+  // Not the source's own pose: its content, another style.
+  EXPECT_NE(interval.pose_data->values, source.pose_data->values);
+}
+
+TEST_F(SynthesizeE2e, StyleFromAFolderIsTheEnrolledStyle) {
+  // --style-from reads the folder as `style add` did: the same style vector, so the same output.
+  const std::string from_bank = (dir() / "bank_style.h5").string(), from_folder = (dir() / "folder_style.h5").string();
+  std::string out;
+  ASSERT_EQ(zsm(synth("--source " + source_ + " --style " + unseen_[0] + " --bank " + bank() + " --out " + from_bank), &out), 0) << out;
+  ASSERT_EQ(zsm(synth("--source " + source_ + " --style-from " + corpus() + " --style-speaker " + unseen_[0] + " --out " + from_folder),
+                &out),
+            0)
+      << out;
+  const auto a = read_pats_interval(from_bank), b = read_pats_interval(from_folder);
+  ASSERT_TRUE(a.pose_data && b.pose_data);
+  ASSERT_EQ(a.pose_data->values.size(), b.pose_data->values.size());
+  for (std::size_t i = 0; i < a.pose_data->values.size(); ++i) ASSERT_NEAR(a.pose_data->values[i], b.pose_data->values[i], 1e-3) << i;
+}
+
+TEST_F(SynthesizeE2e, PairsWriteOneFilePerPairAndABadPairIsRecordedWhileTheRestGoOn) {
+  const fs::path pairs = dir() / "pairs.csv";
+  std::ofstream(pairs) << "source,style,style_scale\n"
+                       << source_ << "," << unseen_[0] << ",1\n"
+                       << source_ << "," << seen_[1] << "*0.5+" << unseen_[0] << "*0.5,1.5\n"
+                       << "no_such_interval," << seen_[1] << ",1\n";
+  const fs::path outdir = dir() / "pairs_out";
+  std::string out;
+  EXPECT_EQ(run_command(binary_path() + " " + synth("--pairs " + pairs.string() + " --bank " + bank() + " --out " + outdir.string() + " --json"),
+                        &out),
+            1)
+      << out;
+  const auto j = nlohmann::json::parse(out);
+  EXPECT_EQ(j["ok"], 2);
+  EXPECT_EQ(j["failed"], 1);
+  std::size_t files = 0;
+  for (const auto& e : fs::directory_iterator(outdir)) files += e.path().extension() == ".h5";
+  EXPECT_EQ(files, 2u);
+}
+
+TEST_F(SynthesizeE2e, BadInputsSayWhatAndWriteNothing) {
+  const std::string out_h5 = (dir() / "never.h5").string();
+  std::string out;
+  // An unknown speaker.
+  EXPECT_EQ(zsm(synth("--source " + source_ + " --style nobody --bank " + bank() + " --out " + out_h5), &out), 1) << out;
+  EXPECT_NE(out.find("nobody"), std::string::npos) << out;
+  // A source not in the catalog.
+  out.clear();
+  EXPECT_EQ(zsm(synth("--source 999999999 --style " + unseen_[0] + " --bank " + bank() + " --out " + out_h5), &out), 1) << out;
+  EXPECT_NE(out.find("999999999"), std::string::npos) << out;
+  // An empty bank: every speaker removed from a copy.
+  const std::string empty_bank = (dir() / "empty.bank").string();
+  fs::copy_file(bank(), empty_bank, fs::copy_options::overwrite_existing);
+  for (const auto& name : {seen_[0], seen_[1], unseen_[0]})
+    ASSERT_EQ(zsm("-q style remove " + name + " --bank " + empty_bank, &out), 0) << out;
+  out.clear();
+  EXPECT_EQ(zsm(synth("--source " + source_ + " --style " + unseen_[0] + " --bank " + empty_bank + " --out " + out_h5), &out), 1) << out;
+  EXPECT_NE(out.find(empty_bank), std::string::npos) << out;
+  // A truncated checkpoint, and a file that is no checkpoint at all.
+  const fs::path truncated = dir() / "truncated.zsm";
+  fs::copy_file(model(), truncated, fs::copy_options::overwrite_existing);
+  fs::resize_file(truncated, fs::file_size(truncated) / 2);
+  out.clear();
+  EXPECT_EQ(run_command(binary_path() + " synthesize --db " + db() + " --model " + truncated.string() + " --source " + source_ +
+                            " --style " + unseen_[0] + " --bank " + bank() + " --out " + out_h5,
+                        &out, true),
+            1)
+      << out;
+  EXPECT_NE(out.find(truncated.string()), std::string::npos) << out;
+  const fs::path garbage = dir() / "garbage.zsm";
+  std::ofstream(garbage) << "not a checkpoint";
+  out.clear();
+  EXPECT_EQ(run_command(binary_path() + " synthesize --db " + db() + " --model " + garbage.string() + " --source " + source_ +
+                            " --style " + unseen_[0] + " --bank " + bank() + " --out " + out_h5,
+                        &out, true),
+            1)
+      << out;
+  EXPECT_NE(out.find(garbage.string()), std::string::npos) << out;
+  // A model other than the bank's: refused, naming both.
+  const std::string other = (dir() / "other.zsm").string();
+  ASSERT_EQ(zsm("-q train --db " + db() + " --config " + (dir() / "small.json").string() + " --out " + other + " --threads 1 --seed 9", &out),
+            0)
+      << out;
+  out.clear();
+  EXPECT_EQ(run_command(binary_path() + " synthesize --db " + db() + " --model " + other + " --source " + source_ + " --style " +
+                            unseen_[0] + " --bank " + bank() + " --out " + out_h5,
+                        &out, true),
+            1)
+      << out;
+  EXPECT_NE(out.find("style build"), std::string::npos) << out;
+  // Usage errors: no style at all, both --style and --style-from.
+  EXPECT_EQ(zsm(synth("--source " + source_ + " --out " + out_h5), &out), 2) << out;
+  EXPECT_EQ(zsm(synth("--source " + source_ + " --style a --style-from " + corpus() + " --bank " + bank() + " --out " + out_h5), &out), 2)
+      << out;
+  EXPECT_FALSE(fs::exists(out_h5));
+  for (const auto& e : fs::directory_iterator(dir())) EXPECT_EQ(e.path().string().find("never.h5."), std::string::npos) << e.path();
+}
+
+}  // namespace
+}  // namespace zsm::testing
