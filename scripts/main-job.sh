@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # The main job's steps on an already built zsm-pipeline (scripts/run-main.sh sets up and builds,
-# then runs this). Every step is rerunnable: a finished step is skipped or completes what a killed
+# then runs this): synthetic corpus -> ingest -> catalog stats -> train -> style bank of the seen
+# speakers -> one unseen speaker enrolled zero-shot from its folder -> its nearest seen speakers ->
+# the bank's map -> one seen speaker's interval synthesized in the unseen speaker's style. Every step is rerunnable: a finished step is skipped or completes what a killed
 # run left. Run from any folder; outputs go to $ZSM_OUT (default out/, relative to the current
 # folder, as a user would type it).
 #   ZSM_BIN          the zsm-pipeline binary (default build/cli/zsm-pipeline of this checkout)
@@ -21,6 +23,40 @@ if [ ! -f "$OUT/corpus/.complete" ]; then
 fi
 "$BIN" ingest "$OUT/corpus" --db "$OUT/catalog.db"
 "$BIN" catalog stats --db "$OUT/catalog.db"
+# A checkpoint of an earlier run is continued (--resume: nothing to do once its epochs are done),
+# so its style bank stays valid; a new checkpoint starts a new bank (vectors of two models never mix).
+RESUME=""
+if [ -f "$OUT/model.zsm" ]; then RESUME=--resume; else rm -f "$OUT/bank.db" "$OUT/bank.db-wal" "$OUT/bank.db-shm"; fi
 # shellcheck disable=SC2086
-"$BIN" train --db "$OUT/catalog.db" --out "$OUT/model.zsm" --threads "$THREADS" ${ZSM_TRAIN_ARGS:---config cpu}
-echo "main job done: corpus $OUT/corpus, catalog $OUT/catalog.db, model $OUT/model.zsm"
+"$BIN" train --db "$OUT/catalog.db" --out "$OUT/model.zsm" --threads "$THREADS" $RESUME ${ZSM_TRAIN_ARGS:---config cpu}
+
+# The style bank: the seen speakers from the catalog, then one unseen speaker zero-shot from the
+# corpus folder (nothing trained), as a user enrols a new speaker.
+MODEL="$OUT/model.zsm"
+BANK="$OUT/bank.db"
+SPEAKERS="$OUT/corpus/manifests/speakers.csv"
+SEEN=$(awk -F, 'NR > 1 && $2 == "seen" { printf "%s%s", sep, $1; sep = "," }' "$SPEAKERS")
+UNSEEN=$(awk -F, 'NR > 1 && $2 == "unseen" { print $1; exit }' "$SPEAKERS")
+"$BIN" style build --db "$OUT/catalog.db" --model "$MODEL" --bank "$BANK" --speakers "$SEEN"
+"$BIN" style add --bank "$BANK" --model "$MODEL" --speaker "$UNSEEN" --from "$OUT/corpus" --replace
+echo "seen speakers nearest to $UNSEEN:"
+"$BIN" style query --bank "$BANK" --speaker "$UNSEEN" --k 3
+"$BIN" style map --bank "$BANK" --out "$OUT/bank-map.png"
+
+# Zero-shot transfer: the first seen speaker's first interval, gestured in the unseen style.
+SOURCE=$(awk -F, -v s="${SEEN%%,*}" 'NR > 1 && $2 == s { print $1; exit }' "$OUT/corpus/cmu_intervals_df.csv")
+mkdir -p "$OUT/synthesized"
+"$BIN" synthesize --db "$OUT/catalog.db" --model "$MODEL" --source "$SOURCE" --style "$UNSEEN" --bank "$BANK" \
+  --threads "$THREADS" --out "$OUT/synthesized/${SOURCE}_in_${UNSEEN}.h5"
+
+# The transfer watched: the source's own gestures beside the transfer, with the source's speech.
+SPK="${SEEN%%,*}"
+AUDIO="$OUT/corpus/raw/${SPK}_cropped/$SOURCE.mp3"
+AUDIO_ARGS=()
+[ -f "$AUDIO" ] && AUDIO_ARGS=(--audio "$AUDIO")  # synth-corpus --no-audio-files writes none
+"$BIN" render --poses "$OUT/corpus/processed/$SPK/$SOURCE.h5" --label "$SPK (source)" \
+  --poses "$OUT/synthesized/${SOURCE}_in_${UNSEEN}.h5" --label "in the style of $UNSEEN" \
+  --canvas 1280x720 --layout side-by-side "${AUDIO_ARGS[@]}" \
+  --out "$OUT/synthesized/${SOURCE}_in_${UNSEEN}.mp4"
+echo "main job done: corpus $OUT/corpus, catalog $OUT/catalog.db, model $MODEL, style bank $BANK" \
+  "(map $OUT/bank-map.png), transfer $OUT/synthesized/${SOURCE}_in_${UNSEEN}.h5 and .mp4"

@@ -1,7 +1,8 @@
 // Paths in the catalog, end to end with the real binaries: ingest with relative or absolute ROOT
 // and --db from one working directory, train from another; a corpus moved together with its
 // catalog; a corpus moved without it (--corpus-root); and the main job's own script
-// (scripts/main-job.sh) with its default relative out/, as the README runs it.
+// (scripts/main-job.sh: ingest, train, style bank, zero-shot enrolment, synthesis, render) with its
+// default relative out/, as the README runs it, and rerun.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -92,7 +93,20 @@ TEST_F(CatalogPathsE2e, MainJobScriptWithItsDefaultRelativeOut) {
   ASSERT_EQ(rc, 0) << out;
   EXPECT_NE(out.find("main job done"), std::string::npos) << out;
   EXPECT_TRUE(fs::exists(fresh / "out" / "model.zsm")) << out;
+  EXPECT_TRUE(fs::exists(fresh / "out" / "bank.db")) << out;
+  EXPECT_TRUE(fs::exists(fresh / "out" / "bank-map.png")) << out;
+  std::size_t transfers = 0;
+  for (const auto& e : fs::directory_iterator(fresh / "out" / "synthesized"))
+    transfers += e.path().extension() == ".h5" || e.path().extension() == ".mp4";
+  EXPECT_EQ(transfers, 2u) << out;  // the transfer and its video
   EXPECT_EQ(out.find("skipping interval"), std::string::npos) << out;
+  // A rerun completes without training again, and the bank stays valid for the same checkpoint.
+  out.clear();
+  ASSERT_EQ(run_command("cd " + fresh.string() + " && " + env + " bash " + (fs::path(source_dir()) / "scripts" / "main-job.sh").string(),
+                        &out, true),
+            0)
+      << out;
+  EXPECT_NE(out.find("the checkpoint already has"), std::string::npos) << out;
 }
 
 }  // namespace
