@@ -35,7 +35,31 @@ function(zsm_add_test_suite area)
   add_executable(zsm_${area}_tests ${_srcs})
   target_compile_options(zsm_${area}_tests PRIVATE ${ZSM_WARNINGS})
   target_link_libraries(zsm_${area}_tests PRIVATE zsm_test_support ${ARGN} GTest::gtest_main GTest::gmock)
-  gtest_discover_tests(zsm_${area}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${area})
+  # One ctest test per GoogleTest suite (TEST/TEST_F's first name, read from the sources), not per
+  # case: a suite's SetUpTestSuite (a corpus, a trained model, a bank) then runs once, and every
+  # process start (libtorch's static initialisation costs about 0.5 s) is paid once per suite.
+  # --output-on-failure shows which case failed.
+  set(_suites "")
+  set(_cases 0)
+  foreach(_src ${_srcs})
+    file(STRINGS "${_src}" _lines REGEX "^TEST(_F)?\\([A-Za-z0-9_]+,")
+    foreach(_line ${_lines})
+      math(EXPR _cases "${_cases} + 1")
+      string(REGEX REPLACE "^TEST(_F)?\\(([A-Za-z0-9_]+),.*" "\\2" _suite "${_line}")
+      list(APPEND _suites ${_suite})
+    endforeach()
+  endforeach()
+  list(REMOVE_DUPLICATES _suites)
+  foreach(_suite ${_suites})
+    add_test(NAME ${_suite} COMMAND zsm_${area}_tests --gtest_filter=${_suite}.* WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(${_suite} PROPERTIES LABELS ${area})
+  endforeach()
+  # Every case the binary holds is in one of those suites (a case written another way would
+  # otherwise never run).
+  add_test(NAME ${area}_suites_cover_every_case
+           COMMAND ${CMAKE_COMMAND} -DBINARY=$<TARGET_FILE:zsm_${area}_tests> -DCASES=${_cases}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/count_listed_cases.cmake)
+  set_tests_properties(${area}_suites_cover_every_case PROPERTIES LABELS ${area})
 endfunction()
 
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
