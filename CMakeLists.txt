@@ -35,6 +35,7 @@ pkg_check_modules(FFTW3F REQUIRED IMPORTED_TARGET fftw3f)
 pkg_check_modules(ESPEAK REQUIRED IMPORTED_TARGET espeak-ng)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 find_package(Torch REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # eval: symmetric eigen-decompositions (Frechet distance)
 
 # HDF5's CMake module gives variables, not a target: wrap them once.
 add_library(zsm_hdf5 INTERFACE)

@@ -22,6 +22,8 @@ PACKAGES=(
   libespeak-ng-dev espeak-ng-data
   # CLI, JSON
   libcli11-dev nlohmann-json3-dev
+  # evaluation: linear algebra of the Frechet distance; the report's charts (gnuplot as a child process)
+  libeigen3-dev gnuplot-nox
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev libmatio-dev
 )

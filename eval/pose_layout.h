@@ -1,0 +1,22 @@
+#pragma once
+// The model's pose arrays: (T, 2J) in pose/normalize units, column k the x of joint joints[k] and
+// column J + k its y (model/interval_features.h). These helpers translate between that layout,
+// PATS joint ids and the full (T, 104) PATS layout the behaviour metrics read.
+#include <cstddef>
+#include <vector>
+
+#include "storage/array2d.h"
+
+namespace zsm {
+
+// Positions k in `joints` (PATS ids of the array's joints) whose joint is not in `excluded`.
+std::vector<std::size_t> joint_positions_except(const std::vector<int>& joints, const std::vector<int>& excluded);
+
+// Columns of those positions: their x columns, then their y columns (k and J + k).
+std::vector<std::size_t> xy_columns(const std::vector<std::size_t>& positions, std::size_t joint_count);
+
+// (T, 2J) -> (T, 104): joint joints[k] gets columns k and J + k; every other joint stays 0.
+// Throws Error when pose.cols != 2 * joints.size().
+Array2D<double> pats_pose_from_subset(const Array2D<double>& pose, const std::vector<int>& joints);
+
+}  // namespace zsm
