@@ -1,0 +1,22 @@
+#pragma once
+// The baselines of the objective evaluation that need no model:
+// - "source": the source speaker's own gestures on the interval (what the paper's
+//   Dist.(Source, Target) measures; on L1/PCK, the content without any style transfer).
+// - "target_mean_pose": the target speaker's mean pose (over all frames of its segments),
+//   held still for the interval's length: the target's posture with no motion.
+// - "nearest_neighbour": content retrieval in the target's own gestures. For each window of
+//   window_frames frames of the source, the target segment whose content features are closest
+//   (Euclidean, eval/content_features.h) gives its first frames (repeated from its start when it
+//   is shorter than the window); the windows are laid end to end.
+// Each throws Error when a case's target speaker has no segments.
+#include "eval/evaluation_inputs.h"
+
+namespace zsm {
+
+PoseSystem source_gestures_baseline();
+PoseSystem target_mean_pose_baseline();
+PoseSystem nearest_neighbour_baseline();
+// The three, in that order.
+std::vector<PoseSystem> default_baselines();
+
+}  // namespace zsm

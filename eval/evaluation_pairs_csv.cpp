@@ -1,0 +1,103 @@
+#include "eval/evaluation_pairs_csv.h"
+
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <utility>
+
+#include "core/error.h"
+#include "storage/intervals_csv.h"
+
+namespace zsm {
+namespace {
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t");
+  if (b == std::string::npos) return "";
+  return s.substr(b, s.find_last_not_of(" \t") - b + 1);
+}
+
+}  // namespace
+
+EvaluationPairsCsv read_evaluation_pairs_csv(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "cannot read the pairs file (expected CSV rows source_interval,target_speaker[,condition])");
+  EvaluationPairsCsv out;
+  int source_col = 0, target_col = 1, condition_col = 2;
+  bool header_seen = false, first = true;
+  std::map<std::pair<std::string, std::string>, std::size_t> seen_pairs;
+  std::string line;
+  std::size_t number = 0;
+  const auto bad = [&](const std::string& problem) {
+    out.bad_rows.push_back(path + ":" + std::to_string(number) + ": " + problem);
+  };
+  while (std::getline(in, line)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (trim(line).empty() || trim(line)[0] == '#') continue;
+    std::vector<std::string> fields = split_csv_line(line);
+    for (auto& f : fields) f = trim(f);
+    if (first) {
+      first = false;
+      if (std::find(fields.begin(), fields.end(), "source_interval") != fields.end()) {
+        header_seen = true;
+        source_col = target_col = condition_col = -1;
+        for (std::size_t i = 0; i < fields.size(); ++i) {
+          if (fields[i] == "source_interval") source_col = static_cast<int>(i);
+          if (fields[i] == "target_speaker") target_col = static_cast<int>(i);
+          if (fields[i] == "condition") condition_col = static_cast<int>(i);
+        }
+        if (target_col < 0)
+          throw InputError(path, "line " + std::to_string(number) +
+                                     ": the header has source_interval but no target_speaker column; name the "
+                                     "columns source_interval,target_speaker[,condition]");
+        continue;
+      }
+    }
+    const std::size_t needed = static_cast<std::size_t>(std::max(source_col, target_col)) + 1;
+    if (fields.size() < needed) {
+      bad("has " + std::to_string(fields.size()) + " field(s), needs at least " + std::to_string(needed) +
+          " (source_interval,target_speaker[,condition])");
+      continue;
+    }
+    if (!header_seen && fields.size() > 3) {
+      bad("has " + std::to_string(fields.size()) + " fields; without a header row a pairs file has "
+          "source_interval,target_speaker[,condition] (add a header row to carry other columns)");
+      continue;
+    }
+    EvaluationPairRow row;
+    row.line = number;
+    row.source_interval = fields[static_cast<std::size_t>(source_col)];
+    row.target_speaker = fields[static_cast<std::size_t>(target_col)];
+    if (row.source_interval.empty()) {
+      bad("the source_interval is empty; give the interval id of the source");
+      continue;
+    }
+    if (row.target_speaker.empty()) {
+      bad("the target_speaker is empty; give the name of the target speaker");
+      continue;
+    }
+    if (condition_col >= 0 && static_cast<std::size_t>(condition_col) < fields.size() &&
+        !fields[static_cast<std::size_t>(condition_col)].empty()) {
+      const std::string& c = fields[static_cast<std::size_t>(condition_col)];
+      row.condition = parse_condition(c);
+      if (!row.condition) {
+        bad("condition \"" + c + "\" is neither seen nor unseen; write one of the two, or leave it empty to take it "
+            "from the speakers manifest");
+        continue;
+      }
+    }
+    const auto key = std::make_pair(row.source_interval, row.target_speaker);
+    const auto [it, inserted] = seen_pairs.emplace(key, number);
+    if (!inserted) {
+      bad("repeats the pair (" + row.source_interval + ", " + row.target_speaker + ") of line " +
+          std::to_string(it->second) + "; remove one of the two");
+      continue;
+    }
+    out.rows.push_back(std::move(row));
+  }
+  if (first) throw InputError(path, "the pairs file is empty (expected rows source_interval,target_speaker[,condition])");
+  return out;
+}
+
+}  // namespace zsm

@@ -1,0 +1,35 @@
+#pragma once
+// PAIRS.csv: the (source interval, target speaker[, condition]) pairs to evaluate, one a row.
+// With a header row, columns are found by name (source_interval, target_speaker, optional
+// condition; other columns such as source_speaker or file are ignored), so the synthetic corpus'
+// counterfactuals.csv and eval_pairs.csv read as they are. Without one (the first row has no
+// column named source_interval) the columns are source_interval,target_speaker[,condition].
+// Blank lines and lines starting with '#' are skipped.
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "eval/target_condition.h"
+
+namespace zsm {
+
+struct EvaluationPairRow {
+  std::string source_interval;
+  std::string target_speaker;
+  std::optional<TargetCondition> condition;  // absent: taken from the speakers manifest
+  std::size_t line = 0;                      // 1-based, for messages
+};
+
+struct EvaluationPairsCsv {
+  std::vector<EvaluationPairRow> rows;  // the good rows, in file order
+  // One message per bad row: "<path>:<line>: <problem>; <what to do>".
+  std::vector<std::string> bad_rows;
+};
+
+// Throws InputError when the file cannot be read, is empty, or its header lacks a required
+// column. Bad rows (too few fields, an empty id, an unknown condition, a pair repeated) do not
+// stop the reading: each is listed in bad_rows and left out.
+EvaluationPairsCsv read_evaluation_pairs_csv(const std::string& path);
+
+}  // namespace zsm
