@@ -1,0 +1,127 @@
+#include "eval/evaluation_report.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "eval/gnuplot_charts.h"
+#include "eval/paper_claims.h"
+#include "eval/report_markdown.h"
+#include "tests/support/temp_dir.h"
+
+namespace zsm {
+namespace {
+
+// Joints {3, 6}: joint 3 moves `speed` px per frame along x from (0, 0); joint 6 rests at (10, 20).
+Array2D<double> moving(std::size_t T, double speed) {
+  Array2D<double> p(T, 4);
+  for (std::size_t t = 0; t < T; ++t) {
+    p.at(t, 0) = speed * static_cast<double>(t);
+    p.at(t, 1) = 10;
+    p.at(t, 2) = 0;
+    p.at(t, 3) = 20;
+  }
+  return p;
+}
+
+EvaluationInputs inputs(bool with_truth) {
+  EvaluationInputs in;
+  in.joints = {3, 6};
+  in.fps = 15;
+  for (const char* id : {"s1", "s2"}) {
+    EvaluationCase c;
+    c.source_interval = id;
+    c.source_speaker = "a";
+    c.target_speaker = "b";
+    c.condition = TargetCondition::seen;
+    c.source_pose = moving(20, 2.0);
+    if (with_truth) c.ground_truth = moving(20, 1.0);
+    in.cases.push_back(std::move(c));
+  }
+  in.speaker_segments["b"] = {{"b1", moving(16, 1.0), {}}, {"b2", moving(24, 1.0), {}}};
+  return in;
+}
+
+std::vector<CasePoses> poses_of(const EvaluationInputs& in, double model_speed) {
+  std::vector<CasePoses> out;
+  for (const auto& c : in.cases) out.push_back({{"source", c.source_pose}, {"model", moving(c.source_pose.rows, model_speed)}});
+  return out;
+}
+
+const std::vector<EvaluatedSystem> kSystems = {{"source", SystemRole::baseline}, {"model", SystemRole::model}};
+
+TEST(EvaluationReport, SharesAndDistancesMatchHandComputation) {
+  const auto in = inputs(true);
+  EvaluationOptions o;
+  o.resamples = 200;
+  const auto r = evaluation_report(in, poses_of(in, 1.5), kSystems, o);
+  // Mean velocity over the two joints: source (2 x 15 + 0) / 2 = 15 px/s, target 7.5, model 11.25.
+  const auto& pair = r["pairs"][0];
+  EXPECT_NEAR(pair["target_metrics"]["velocity"].get<double>(), 7.5, 1e-9);
+  EXPECT_NEAR(pair["systems"]["source"]["metrics"]["velocity"].get<double>(), 15.0, 1e-9);
+  EXPECT_NEAR(pair["systems"]["model"]["distance"]["velocity"].get<double>(), 3.75, 1e-9);
+  const auto& v = r["conditions"]["seen"]["behaviour"]["model"]["velocity"];
+  EXPECT_NEAR(v["source_distance"]["value"].get<double>(), 7.5, 1e-9);
+  EXPECT_NEAR(v["distance"]["value"].get<double>(), 3.75, 1e-9);
+  EXPECT_NEAR(v["share"]["value"].get<double>(), 1.0 / 3, 1e-9);
+  EXPECT_NEAR(v["ratio"]["value"].get<double>(), 0.5, 1e-9);
+  EXPECT_EQ(v["share"]["n"].get<int>(), 2);
+  EXPECT_EQ(r["conditions"]["seen"]["n"].get<int>(), 2);
+  EXPECT_FALSE(r["conditions"].contains("unseen"));
+  // L1 against the truth (speed 1): joint 3's x is off by 0.5 t, mean over t = 0..19 of 0.5 t = 4.75,
+  // over 4 values (2 joints x 2 coordinates) = 1.1875.
+  EXPECT_NEAR(r["conditions"]["seen"]["accuracy"]["model"]["l1"]["value"].get<double>(), 1.1875, 1e-9);
+  EXPECT_NEAR(pair["systems"]["source"]["l1"].get<double>(), 2.375, 1e-9);
+  EXPECT_EQ(r["targets"]["b"]["condition"], "seen");
+}
+
+TEST(EvaluationReport, ClaimsSayWhereTheModelFallsShort) {
+  const auto in = inputs(false);
+  EvaluationOptions o;
+  o.resamples = 50;
+  auto r = evaluation_report(in, poses_of(in, 1.5), kSystems, o);
+  const auto claims = paper_claims(r);
+  bool found = false;
+  for (const auto& c : claims)
+    if (c.condition == "seen" && c.figure == "velocity share") {
+      found = true;
+      EXPECT_TRUE(c.measured);
+      EXPECT_FALSE(c.holds);  // 33 % is not below 30 %
+      EXPECT_NE(c.sentence.find("Falls short"), std::string::npos) << c.sentence;
+    } else if (c.condition == "unseen") {
+      EXPECT_FALSE(c.measured);
+    }
+  EXPECT_TRUE(found);
+  // A model nearer the target meets it: speed 1.1 -> distance 0.75, share 0.75 / 8.25.
+  const auto better = paper_claims(evaluation_report(in, poses_of(in, 1.1), kSystems, o));
+  EXPECT_TRUE(better.front().holds) << better.front().sentence;
+  r["claims"] = paper_claims_json(claims);
+  const std::string md = report_markdown(r);
+  EXPECT_NE(md.find("**falls short of** < 30.0 %"), std::string::npos) << md;
+  EXPECT_NE(md.find("33.3 %"), std::string::npos);
+  EXPECT_NE(md.find("n = 2 pairs"), std::string::npos);
+  EXPECT_NE(md.find("No unseen pairs"), std::string::npos);
+}
+
+TEST(EvaluationReport, ChartScriptHasOneBarPairPerMetricAndGnuplotDrawsIt) {
+  const auto in = inputs(false);
+  EvaluationOptions o;
+  o.resamples = 50;
+  const auto r = evaluation_report(in, poses_of(in, 1.5), kSystems, o);
+  const std::string gp = distance_chart_script(r, "seen", "x.png");
+  EXPECT_NE(gp.find("velocity 66.66"), std::string::npos) << gp;  // source's share 2/3
+  EXPECT_NE(gp.find("n = 2 pairs"), std::string::npos);
+  EXPECT_TRUE(distance_chart_script(r, "unseen", "x.png").empty());
+  testing::TempDir dir("zsm_charts");
+  const auto missing = draw_distance_charts(r, dir.path().string(), "/nonexistent/gnuplot");
+  EXPECT_TRUE(missing.files.empty());
+  EXPECT_NE(missing.problem.find("not found"), std::string::npos);
+  if (find_program("gnuplot").empty()) GTEST_SKIP() << "gnuplot is not installed (scripts/setup.sh installs it)";
+  const auto drawn = draw_distance_charts(r, dir.path().string());
+  EXPECT_EQ(drawn.problem, "");
+  ASSERT_EQ(drawn.files, std::vector<std::string>{"figure5_seen.png"});
+  EXPECT_GT(std::filesystem::file_size(dir.path() / "figure5_seen.png"), 1000u);
+}
+
+}  // namespace
+}  // namespace zsm
