@@ -15,5 +15,6 @@ void add_train_command(CLI::App& app, int& exit_status);
 void add_synthesize_command(CLI::App& app, int& exit_status);
 void add_style_command(CLI::App& app, int& exit_status);
 void add_render_command(CLI::App& app, int& exit_status);
+void add_evaluate_command(CLI::App& app, int& exit_status);
 
 }  // namespace zsm::cli

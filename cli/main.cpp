@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
   zsm::cli::add_synthesize_command(app, exit_status);
   zsm::cli::add_style_command(app, exit_status);
   zsm::cli::add_render_command(app, exit_status);
+  zsm::cli::add_evaluate_command(app, exit_status);
 
   try {
     app.parse(argc, argv);

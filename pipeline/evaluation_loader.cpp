@@ -1,0 +1,224 @@
+#include "pipeline/evaluation_loader.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+
+#include "core/error.h"
+#include "eval/content_features.h"
+#include "pose/pats_skeleton.h"
+#include "storage/catalog.h"
+#include "storage/intervals_csv.h"
+#include "storage/pats_h5.h"
+
+namespace zsm {
+namespace {
+
+namespace fs = std::filesystem;
+
+Array2D<double> to_double(const Array2D<float>& a) {
+  Array2D<double> out(a.rows, a.cols);
+  std::copy(a.values.begin(), a.values.end(), out.values.begin());
+  return out;
+}
+
+std::size_t mel_bins(const ModelConfig& c) { return static_cast<std::size_t>(c.mel_bins); }
+
+// pose/normalize of a ground-truth file, the model's joint subset, its first `frames` rows.
+Array2D<double> read_ground_truth(const std::string& path, const std::vector<int>& joints, std::size_t frames) {
+  const PatsInterval iv = read_pats_interval(path, {"pose/normalize"});
+  if (!iv.pose_normalize) throw InputError(path, "the ground-truth file has no pose/normalize");
+  const auto& p = *iv.pose_normalize;
+  if (p.rows < frames)
+    throw InputError(path, "the ground truth has " + std::to_string(p.rows) + " frames, the source " + std::to_string(frames));
+  const std::size_t J = joints.size();
+  Array2D<double> out(frames, 2 * J);
+  for (std::size_t t = 0; t < frames; ++t)
+    for (std::size_t k = 0; k < J; ++k) {
+      out.at(t, k) = p.at(t, static_cast<std::size_t>(pats_x_column(joints[k])));
+      out.at(t, J + k) = p.at(t, static_cast<std::size_t>(pats_y_column(joints[k])));
+    }
+  return out;
+}
+
+}  // namespace
+
+std::map<std::pair<std::string, std::string>, std::string> read_ground_truth_index(const std::string& csv_path,
+                                                                                  const std::string& root) {
+  std::map<std::pair<std::string, std::string>, std::string> out;
+  std::ifstream in(csv_path);
+  if (!in) return out;
+  std::string line;
+  if (!std::getline(in, line)) return out;
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  const auto header = split_csv_line(line);
+  int s = -1, t = -1, f = -1;
+  for (std::size_t i = 0; i < header.size(); ++i) {
+    if (header[i] == "source_interval") s = static_cast<int>(i);
+    if (header[i] == "target_speaker") t = static_cast<int>(i);
+    if (header[i] == "file") f = static_cast<int>(i);
+  }
+  if (s < 0 || t < 0 || f < 0)
+    throw InputError(csv_path, "the counterfactuals file needs the columns source_interval, target_speaker and file");
+  const auto need = static_cast<std::size_t>(std::max({s, t, f}));
+  while (std::getline(in, line)) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    const auto v = split_csv_line(line);
+    if (v.size() <= need) continue;
+    fs::path file = v[static_cast<std::size_t>(f)];
+    if (file.is_relative()) file = fs::path(root) / file;
+    out[{v[static_cast<std::size_t>(s)], v[static_cast<std::size_t>(t)]}] = file.string();
+  }
+  return out;
+}
+
+EvaluationLoad load_evaluation(const Catalog& catalog, const std::vector<EvaluationPairRow>& pairs,
+                               const EvaluationLoadOptions& o) {
+  EvaluationLoad load;
+  load.inputs.joints = o.config.joints;
+  load.inputs.fps = 15.0;
+  load.inputs.window_frames = static_cast<std::size_t>(o.config.segment_frames);
+  std::map<std::string, CatalogInterval> intervals;
+  for (auto& iv : catalog.intervals()) intervals.emplace(iv.interval_id, std::move(iv));
+  std::set<std::string> source_ids;
+  for (const auto& p : pairs) source_ids.insert(p.source_interval);
+  std::set<std::string> speakers;
+  for (const auto& s : catalog.speakers()) speakers.insert(s);
+  const std::size_t S = static_cast<std::size_t>(o.config.segment_frames);
+  std::map<std::string, std::string> target_problem;
+
+  const auto target_ready = [&](const std::string& speaker) -> std::string {
+    if (load.target_features.count(speaker)) return "";
+    if (const auto it = target_problem.find(speaker); it != target_problem.end()) return it->second;
+    std::string problem;
+    if (!speakers.count(speaker)) {
+      problem = "no target speaker \"" + speaker + "\" in the catalog " + catalog.path();
+    } else {
+      // Its train-split segments (any split when it has none), never a pair's source interval;
+      // non-overlapping within an interval; evenly picked down to the cap.
+      std::vector<CatalogSegment> picked;
+      for (const std::vector<std::string>& splits : {std::vector<std::string>{"train"}, std::vector<std::string>{}}) {
+        CatalogFilter filter;
+        filter.speakers = {speaker};
+        filter.splits = splits;
+        filter.with_text = true;
+        std::map<std::string, std::size_t> next_free;
+        for (const auto& seg : catalog.segments(filter)) {
+          if (source_ids.count(seg.interval_id)) continue;
+          auto& free_from = next_free[seg.interval_id];
+          if (seg.first_frame < free_from) continue;
+          picked.push_back(seg);
+          free_from = seg.first_frame + seg.length;
+        }
+        if (!picked.empty()) break;
+      }
+      if (picked.size() > o.max_target_segments && o.max_target_segments > 0) {
+        std::vector<CatalogSegment> even;
+        for (std::size_t k = 0; k < o.max_target_segments; ++k) even.push_back(picked[k * picked.size() / o.max_target_segments]);
+        picked = std::move(even);
+      }
+      std::map<std::string, IntervalFeatures> files;
+      std::vector<SpeakerSegment> segments;
+      std::vector<IntervalFeatures> features;
+      for (const auto& seg : picked) {
+        try {
+          auto it = files.find(seg.path);
+          if (it == files.end()) it = files.emplace(seg.path, load_interval_features(catalog.resolve_path(seg.path), o.config)).first;
+          if (seg.first_frame + S > it->second.frames()) continue;
+          IntervalFeatures f = slice_frames(it->second, seg.first_frame, S);
+          f.interval_id = seg.interval_id;
+          f.speaker = speaker;
+          f.split = seg.split;
+          segments.push_back({seg.interval_id + "@" + std::to_string(seg.first_frame), to_double(f.pose),
+                              content_features(f.text, f.mel, mel_bins(o.config), 0, S)});
+          features.push_back(std::move(f));
+        } catch (const InputError&) {
+          continue;  // an unreadable file: the speaker's other segments serve
+        }
+      }
+      if (segments.empty())
+        problem = "target speaker \"" + speaker + "\" has no readable segment with text in the catalog";
+      else {
+        load.inputs.speaker_segments[speaker] = std::move(segments);
+        load.target_features[speaker] = std::move(features);
+      }
+    }
+    if (!problem.empty()) target_problem[speaker] = problem;
+    return problem;
+  };
+
+  std::vector<std::string> case_sources;
+  for (const auto& p : pairs) {
+    const std::string where = "pair (" + p.source_interval + ", " + p.target_speaker + ")";
+    const auto fail = [&](const std::string& why) { load.failures.push_back(where + ": " + why); };
+    const auto it = intervals.find(p.source_interval);
+    if (it == intervals.end()) {
+      fail("no source interval \"" + p.source_interval + "\" in the catalog " + catalog.path() +
+           " (list them with `zsm-pipeline catalog stats`)");
+      continue;
+    }
+    const CatalogInterval& iv = it->second;
+    if (o.training_speakers.count(iv.speaker) && (iv.split == "train" || iv.split == "dev")) {
+      fail("the source interval is in the " + iv.split + " split of " + iv.speaker +
+           ", a speaker the model was trained on: evaluation sources must be test intervals, never training material");
+      continue;
+    }
+    if (iv.speaker == p.target_speaker) {
+      fail("the source's own speaker is the target: no style transfer to measure");
+      continue;
+    }
+    std::optional<TargetCondition> cond = p.condition;
+    if (!cond) {
+      const auto c = o.conditions.find(p.target_speaker);
+      if (c != o.conditions.end()) cond = parse_condition(c->second);
+    }
+    if (!cond) {
+      fail("no condition for target " + p.target_speaker +
+           ": give a condition column (seen|unseen) or a speakers manifest that lists the speaker");
+      continue;
+    }
+    if (const std::string problem = target_ready(p.target_speaker); !problem.empty()) {
+      fail(problem);
+      continue;
+    }
+    auto src = load.sources.find(p.source_interval);
+    if (src == load.sources.end()) {
+      try {
+        IntervalFeatures f = load_interval_features(catalog.resolve_path(iv.path), o.config);
+        f.interval_id = iv.interval_id;
+        f.speaker = iv.speaker;
+        f.split = iv.split;
+        src = load.sources.emplace(p.source_interval, std::move(f)).first;
+      } catch (const InputError& e) {
+        fail(std::string("cannot read the source: ") + e.what());
+        continue;
+      }
+    }
+    const IntervalFeatures& f = src->second;
+    if (f.frames() < 2) {
+      fail("the source has fewer than 2 frames with text");
+      continue;
+    }
+    EvaluationCase c;
+    c.source_interval = p.source_interval;
+    c.source_speaker = iv.speaker;
+    c.target_speaker = p.target_speaker;
+    c.condition = *cond;
+    c.source_pose = to_double(f.pose);
+    c.source_content = content_feature_windows(f.text, f.mel, mel_bins(o.config), load.inputs.window_frames);
+    if (const auto gt = o.ground_truth_files.find({p.source_interval, p.target_speaker}); gt != o.ground_truth_files.end()) {
+      try {
+        c.ground_truth = read_ground_truth(gt->second, o.config.joints, f.frames());
+      } catch (const InputError& e) {
+        fail(std::string("cannot read its ground truth: ") + e.what());
+        continue;
+      }
+    }
+    load.inputs.cases.push_back(std::move(c));
+    case_sources.push_back(p.source_interval);
+  }
+  for (const auto& id : case_sources) load.source_features.push_back(&load.sources.at(id));
+  return load;
+}
+
+}  // namespace zsm

@@ -1,0 +1,271 @@
+// `zsm-pipeline evaluate` end to end with the real binary: synth-corpus -> ingest -> train (the
+// shared small config) -> a style bank -> evaluate on the corpus' own eval_pairs.csv; report.json's
+// structure, one pair's figures against hand computation from the files, report.md and the
+// charts, and the exit statuses and messages for bad pairs and a bank of another model.
+//
+// The banks are built with `zsm-pipeline style build`; a second model (another seed) gives the
+// bank that does not match.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <tuple>
+
+#include "storage/catalog.h"
+#include "storage/intervals_csv.h"
+#include "storage/pats_h5.h"
+#include "tests/support/small_model_config.h"
+#include "tests/support/temp_dir.h"
+
+namespace zsm::testing {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::map<std::string, std::string> read_speaker_conditions(const fs::path& csv) {
+  std::map<std::string, std::string> out;
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    const auto f = split_csv_line(line);
+    if (f.size() >= 2) out[f[0]] = f[1];
+  }
+  return out;
+}
+
+class EvaluateE2e : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir("zsm_evaluate_e2e");
+    std::string out;
+    const std::string bin = binary_path();
+    ASSERT_EQ(run_command(bin + " -q synth-corpus --out " + corpus().string() +
+                              " --speakers 3 --unseen 1 --minutes-per-speaker 0.4 --seed 4 --no-audio-files --threads 2",
+                          &out, true),
+              0)
+        << out;
+    ASSERT_EQ(run_command(bin + " -q ingest " + corpus().string() + " --db " + db(), &out, true), 0) << out;
+    write_small_model_config((dir_->path() / "tiny.json").string(), 16, 64, 1);
+    for (const auto& [m, b, seed] : {std::tuple{model(), bank(), "3"}, std::tuple{other_model(), other_bank(), "4"}}) {
+      ASSERT_EQ(run_command(bin + " -q train --db " + db() + " --threads 2 --config " + (dir_->path() / "tiny.json").string() +
+                                " --out " + m + " --seed " + seed,
+                            &out, true),
+                0)
+          << out;
+      ASSERT_EQ(run_command(bin + " -q style build --db " + db() + " --model " + m + " --bank " + b + " --threads 2", &out, true), 0)
+          << out;
+    }
+  }
+  static void TearDownTestSuite() { delete dir_; }
+
+  static fs::path corpus() { return dir_->path() / "corpus"; }
+  static std::string db() { return (dir_->path() / "catalog.db").string(); }
+  static std::string model() { return (dir_->path() / "tiny.zsm").string(); }
+  static std::string bank() { return (dir_->path() / "bank.zsb").string(); }
+  static std::string other_model() { return (dir_->path() / "other.zsm").string(); }
+  static std::string other_bank() { return (dir_->path() / "other.zsb").string(); }
+  static int evaluate(const std::string& args, std::string* out) {
+    return run_command(binary_path() + " evaluate --db " + db() + " --model " + model() + " --threads 2 --bootstrap 200 " + args,
+                       out, true);
+  }
+  static std::size_t pair_rows() {
+    std::size_t rows = 0;
+    std::ifstream in(corpus() / "manifests/eval_pairs.csv");
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) rows += !line.empty();
+    return rows;
+  }
+  static TempDir* dir_;
+};
+TempDir* EvaluateE2e::dir_ = nullptr;
+
+// Mean over frames and the given joints of |p[t+1] - p[t]| * 15 (px/s), from pose/normalize.
+double hand_velocity(const Array2D<double>& pose, const std::vector<int>& joints, std::size_t frames) {
+  double sum = 0;
+  for (std::size_t t = 0; t + 1 < frames; ++t)
+    for (int j : joints) {
+      const double dx = pose.at(t + 1, static_cast<std::size_t>(j)) - pose.at(t, static_cast<std::size_t>(j));
+      const double dy = pose.at(t + 1, static_cast<std::size_t>(52 + j)) - pose.at(t, static_cast<std::size_t>(52 + j));
+      sum += std::hypot(dx, dy) * 15.0;
+    }
+  return sum / static_cast<double>((frames - 1) * joints.size());
+}
+
+TEST_F(EvaluateE2e, EvaluatesTheCorpusPairsAndMatchesHandComputation) {
+  const fs::path out_dir = dir_->path() / "report";
+  std::string out;
+  const int rc = evaluate("--bank " + bank() + " --pairs " + (corpus() / "manifests/eval_pairs.csv").string() + " --out " +
+                              out_dir.string() + " --baselines all",
+                          &out);
+  ASSERT_EQ(rc, 0) << out;
+  EXPECT_NE(out.find("model's worst share"), std::string::npos) << out;
+  EXPECT_NE(out.find("report.md"), std::string::npos) << out;
+  const json r = json::parse(slurp(out_dir / "report.json"));
+
+  // Every pair of the manifest, seen and unseen, with its ground truth.
+  const std::size_t rows = pair_rows();
+  ASSERT_GT(rows, 0u);
+  ASSERT_EQ(r["pairs"].size(), rows);
+  EXPECT_TRUE(r["failures"].empty()) << r["failures"].dump();
+  std::set<std::string> names;
+  for (const auto& s : r["systems"]) names.insert(s["name"]);
+  EXPECT_EQ(names, (std::set<std::string>{"source", "target_mean_pose", "nearest_neighbour", "model", "model_no_transfer"}));
+  for (const char* cond : {"seen", "unseen"}) {
+    ASSERT_TRUE(r["conditions"].contains(cond)) << cond;
+    const auto& g = r["conditions"][cond];
+    for (const auto& m : r["metrics"]) {
+      const auto& e = g["behaviour"]["model"][m.get<std::string>()];
+      ASSERT_TRUE(e["share"]["value"].is_number()) << m;
+      EXPECT_LE(e["share"]["low"].get<double>(), e["share"]["value"].get<double>() + 1e-12);
+      EXPECT_GE(e["share"]["high"].get<double>(), e["share"]["value"].get<double>() - 1e-12);
+      EXPECT_NEAR(e["share"]["value"].get<double>(),
+                  e["distance"]["value"].get<double>() /
+                      (e["distance"]["value"].get<double>() + e["source_distance"]["value"].get<double>()),
+                  1e-9);
+    }
+    EXPECT_TRUE(g["accuracy"]["model"]["pck"]["value"].is_number());
+    EXPECT_EQ(g["accuracy"]["model"]["l1"]["n"], g["n"]);
+  }
+
+  // One pair by hand: the source's velocity, and its L1 to the counterfactual, from the files.
+  const auto& pair = r["pairs"][0];
+  const std::string source = pair["source_interval"], target = pair["target_speaker"];
+  const std::size_t T = pair["frames"];
+  const std::vector<int> joints = r["options"]["joints"];
+  const Catalog catalog = Catalog::open_read_only(db());
+  std::string source_file;
+  for (const auto& iv : catalog.intervals())
+    if (iv.interval_id == source) source_file = catalog.resolve_path(iv.path);
+  const PatsInterval src = read_pats_interval(source_file, {"pose/normalize"});
+  // The model's inputs hold poses as float: agreement to float precision.
+  const double v = hand_velocity(*src.pose_normalize, joints, T);
+  EXPECT_NEAR(pair["systems"]["source"]["metrics"]["velocity"].get<double>(), v, 1e-6 * v);
+  const PatsInterval gt = read_pats_interval((corpus() / "counterfactuals" / (source + "__" + target + ".h5")).string(), {"pose/normalize"});
+  double l1 = 0;
+  std::size_t count = 0;
+  for (std::size_t t = 0; t < T; ++t)
+    for (int j : joints) {
+      if (j == 0 || j == 7 || j == 8 || j == 9) continue;  // Mix-StAGE's mask
+      for (int c : {j, 52 + j}) {
+        l1 += std::abs(src.pose_normalize->at(t, static_cast<std::size_t>(c)) - gt.pose_normalize->at(t, static_cast<std::size_t>(c)));
+        ++count;
+      }
+    }
+  EXPECT_NEAR(pair["systems"]["source"]["l1"].get<double>(), l1 / static_cast<double>(count), 1e-4);
+  // The pair's distance is |metric(model) - metric(target)|.
+  EXPECT_NEAR(pair["systems"]["model"]["distance"]["jerk"].get<double>(),
+              std::abs(pair["systems"]["model"]["metrics"]["jerk"].get<double>() - pair["target_metrics"]["jerk"].get<double>()), 1e-9);
+
+  const std::string md = slurp(out_dir / "report.md");
+  EXPECT_NE(md.find("## seen targets (n = "), std::string::npos);
+  EXPECT_NE(md.find("Against the counterfactual ground truth"), std::string::npos);
+  EXPECT_NE(md.find("The paper's claims, as measured here"), std::string::npos);
+  EXPECT_EQ(r["charts"]["files"], json::array({"figure5_seen.png", "figure6_unseen.png"})) << r["charts"].dump();
+  EXPECT_GT(fs::file_size(out_dir / "figure5_seen.png"), 1000u);
+}
+
+TEST_F(EvaluateE2e, BadPairsAreReportedOneByOneAndTheRestEvaluated) {
+  const fs::path out_dir = dir_->path() / "bad";
+  std::string first_good;
+  {
+    std::ifstream in(corpus() / "manifests/eval_pairs.csv");
+    std::string line;
+    std::getline(in, line);
+    std::getline(in, first_good);
+  }
+  const auto f = split_csv_line(first_good);
+  // A train-split interval of a seen (trained) speaker as a source.
+  std::string train_source;
+  const Catalog catalog = Catalog::open_read_only(db());
+  for (const auto& iv : catalog.intervals())
+    if (iv.split == "train" && iv.speaker == f[1]) train_source = iv.interval_id;
+  ASSERT_FALSE(train_source.empty());
+  const fs::path pairs = dir_->path() / "bad_pairs.csv";
+  std::ofstream(pairs) << "source_interval,target_speaker,condition\n"
+                       << f[0] << "," << f[2] << "," << f[3] << "\n"
+                       << "999999," << f[2] << ",seen\n"
+                       << f[0] << ",nobody,unseen\n"
+                       << train_source << "," << f[2] << ",seen\n";
+  std::string out;
+  EXPECT_EQ(evaluate("--bank " + bank() + " --pairs " + pairs.string() + " --out " + out_dir.string() + " --baselines none", &out), 1)
+      << out;
+  const json r = json::parse(slurp(out_dir / "report.json"));
+  ASSERT_EQ(r["pairs"].size(), 1u);
+  EXPECT_EQ(r["pairs"][0]["source_interval"], f[0]);
+  ASSERT_EQ(r["failures"].size(), 3u) << r["failures"].dump();
+  const std::string all = r["failures"].dump();
+  EXPECT_NE(all.find("no source interval \\\"999999\\\""), std::string::npos) << all;
+  EXPECT_NE(all.find("nobody"), std::string::npos) << all;
+  EXPECT_NE(all.find("never training material"), std::string::npos) << all;
+  EXPECT_NE(out.find("999999"), std::string::npos) << out;  // said on stderr too
+
+  // A bank of another model: one message per pair, the baselines still measured, exit 1.
+  const std::string other = other_bank();
+  const fs::path out2 = dir_->path() / "other_report";
+  EXPECT_EQ(evaluate("--bank " + other + " --pairs " + (corpus() / "manifests/eval_pairs.csv").string() + " --out " + out2.string(), &out), 1)
+      << out;
+  const json r2 = json::parse(slurp(out2 / "report.json"));
+  EXPECT_EQ(r2["pairs"].size(), pair_rows());
+  EXPECT_FALSE(r2["pairs"][0]["systems"].contains("model"));
+  EXPECT_TRUE(r2["pairs"][0]["systems"].contains("nearest_neighbour"));
+  EXPECT_EQ(r2["failures"].size(), r2["pairs"].size() + 1) << r2["failures"].dump();  // the bank, then each pair
+
+  // gnuplot missing: the report is written, the charts are not, exit 1.
+  const fs::path out3 = dir_->path() / "no_gnuplot";
+  EXPECT_EQ(evaluate("--bank " + bank() + " --pairs " + (corpus() / "manifests/eval_pairs.csv").string() + " --out " + out3.string() +
+                         " --baselines none --gnuplot /nonexistent/gnuplot",
+                     &out),
+            1)
+      << out;
+  EXPECT_NE(out.find("charts not drawn"), std::string::npos) << out;
+  EXPECT_TRUE(fs::exists(out3 / "report.md"));
+  EXPECT_FALSE(fs::exists(out3 / "figure5_seen.png"));
+}
+
+// The default synthetic corpus' evaluation pairs (data_manifests/synthetic-default/eval_pairs.csv)
+// take their sources from the test split only, which train never reads (it trains on train and
+// dev): the split keeps evaluation and training apart.
+TEST(EvaluationPairsManifest, DefaultCorpusSourcesAreTestIntervalsOfSeenSpeakers) {
+  TempDir dir("zsm_eval_pairs_manifest");
+  std::string out;
+  ASSERT_EQ(run_command(binary_path() + " -q synth-corpus --out " + dir.str() + " --manifests-only", &out, true), 0) << out;
+  const auto intervals = read_intervals_csv((dir / "cmu_intervals_df.csv").string());
+  std::map<std::string, std::string> split;
+  for (const auto& row : intervals.rows) split[row.interval_id] = row.split;
+  const auto conditions = read_speaker_conditions(dir / "manifests/speakers.csv");
+  const fs::path shipped = fs::path(source_dir()) / "data_manifests" / "synthetic-default" / "eval_pairs.csv";
+  std::ifstream in(shipped);
+  std::string line;
+  std::getline(in, line);
+  std::size_t n = 0;
+  std::set<std::string> target_conditions;
+  while (std::getline(in, line)) {
+    const auto f = split_csv_line(line);
+    ASSERT_GE(f.size(), 4u);
+    EXPECT_EQ(split.at(f[0]), "test") << f[0];
+    EXPECT_EQ(conditions.at(f[1]), "seen") << f[1];
+    EXPECT_EQ(conditions.at(f[2]), f[3]) << line;
+    target_conditions.insert(f[3]);
+    ++n;
+  }
+  EXPECT_GT(n, 0u);
+  EXPECT_EQ(target_conditions, (std::set<std::string>{"seen", "unseen"}));
+}
+
+}  // namespace
+}  // namespace zsm::testing
