@@ -39,6 +39,10 @@ SEEN=$(awk -F, 'NR > 1 && $2 == "seen" { printf "%s%s", sep, $1; sep = "," }' "$
 UNSEEN=$(awk -F, 'NR > 1 && $2 == "unseen" { print $1; exit }' "$SPEAKERS")
 "$BIN" style build --db "$OUT/catalog.db" --model "$MODEL" --bank "$BANK" --speakers "$SEEN"
 "$BIN" style add --bank "$BANK" --model "$MODEL" --speaker "$UNSEEN" --from "$OUT/corpus" --replace
+# The other unseen speakers too, the same way: the evaluation's unseen targets.
+for OTHER in $(awk -F, 'NR > 1 && $2 == "unseen" { print $1 }' "$SPEAKERS" | tail -n +2); do
+  "$BIN" style add --bank "$BANK" --model "$MODEL" --speaker "$OTHER" --from "$OUT/corpus" --replace
+done
 echo "seen speakers nearest to $UNSEEN:"
 "$BIN" style query --bank "$BANK" --speaker "$UNSEEN" --k 3
 "$BIN" style map --bank "$BANK" --out "$OUT/bank-map.png"
@@ -58,5 +62,11 @@ AUDIO_ARGS=()
   --poses "$OUT/synthesized/${SOURCE}_in_${UNSEEN}.h5" --label "in the style of $UNSEEN" \
   --canvas 1280x720 --layout side-by-side "${AUDIO_ARGS[@]}" \
   --out "$OUT/synthesized/${SOURCE}_in_${UNSEEN}.mp4"
+
+# The paper's objective evaluation (section 4.1) on the corpus' own pairs, against its
+# counterfactuals; ends with its headline table.
+"$BIN" evaluate --db "$OUT/catalog.db" --model "$MODEL" --bank "$BANK" --pairs "$OUT/corpus/manifests/eval_pairs.csv" \
+  --out "$OUT/evaluation" --baselines all --threads "$THREADS"
 echo "main job done: corpus $OUT/corpus, catalog $OUT/catalog.db, model $MODEL, style bank $BANK" \
-  "(map $OUT/bank-map.png), transfer $OUT/synthesized/${SOURCE}_in_${UNSEEN}.h5 and .mp4"
+  "(map $OUT/bank-map.png), transfer $OUT/synthesized/${SOURCE}_in_${UNSEEN}.h5 and .mp4," \
+  "evaluation $OUT/evaluation/report.md"

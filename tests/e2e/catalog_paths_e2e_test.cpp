@@ -99,6 +99,8 @@ TEST_F(CatalogPathsE2e, MainJobScriptWithItsDefaultRelativeOut) {
   for (const auto& e : fs::directory_iterator(fresh / "out" / "synthesized"))
     transfers += e.path().extension() == ".h5" || e.path().extension() == ".mp4";
   EXPECT_EQ(transfers, 2u) << out;  // the transfer and its video
+  EXPECT_TRUE(fs::exists(fresh / "out" / "evaluation" / "report.json")) << out;
+  EXPECT_NE(out.find("model's worst share"), std::string::npos) << out;  // evaluate's headline table
   EXPECT_EQ(out.find("skipping interval"), std::string::npos) << out;
   // A rerun completes without training again, and the bank stays valid for the same checkpoint.
   out.clear();
