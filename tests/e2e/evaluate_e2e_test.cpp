@@ -69,6 +69,12 @@ class EvaluateE2e : public ::testing::Test {
       ASSERT_EQ(run_command(bin + " -q style build --db " + db() + " --model " + m + " --bank " + b + " --threads 2", &out, true), 0)
           << out;
     }
+    // An ablation: the style encoder without text.
+    ASSERT_EQ(run_command(bin + " -q train --db " + db() + " --threads 2 --config " + (dir_->path() / "tiny.json").string() +
+                              " --out " + no_text_model() + " --seed 3 --style-modalities speech,pose",
+                          &out, true),
+              0)
+        << out;
   }
   static void TearDownTestSuite() { delete dir_; }
 
@@ -78,6 +84,7 @@ class EvaluateE2e : public ::testing::Test {
   static std::string bank() { return (dir_->path() / "bank.zsb").string(); }
   static std::string other_model() { return (dir_->path() / "other.zsm").string(); }
   static std::string other_bank() { return (dir_->path() / "other.zsb").string(); }
+  static std::string no_text_model() { return (dir_->path() / "no_text.zsm").string(); }
   static int evaluate(const std::string& args, std::string* out) {
     return run_command(binary_path() + " evaluate --db " + db() + " --model " + model() + " --threads 2 --bootstrap 200 " + args,
                        out, true);
@@ -110,7 +117,7 @@ TEST_F(EvaluateE2e, EvaluatesTheCorpusPairsAndMatchesHandComputation) {
   const fs::path out_dir = dir_->path() / "report";
   std::string out;
   const int rc = evaluate("--bank " + bank() + " --pairs " + (corpus() / "manifests/eval_pairs.csv").string() + " --out " +
-                              out_dir.string() + " --baselines all",
+                              out_dir.string() + " --baselines all --ablation no_text=" + no_text_model(),
                           &out);
   ASSERT_EQ(rc, 0) << out;
   EXPECT_NE(out.find("model's worst share"), std::string::npos) << out;
@@ -124,7 +131,22 @@ TEST_F(EvaluateE2e, EvaluatesTheCorpusPairsAndMatchesHandComputation) {
   EXPECT_TRUE(r["failures"].empty()) << r["failures"].dump();
   std::set<std::string> names;
   for (const auto& s : r["systems"]) names.insert(s["name"]);
-  EXPECT_EQ(names, (std::set<std::string>{"source", "target_mean_pose", "nearest_neighbour", "model", "model_no_transfer"}));
+  EXPECT_EQ(names, (std::set<std::string>{"source", "target_mean_pose", "nearest_neighbour", "model", "model_no_transfer", "no_text"}));
+  EXPECT_EQ(r["systems"].back()["role"], "ablation");
+  EXPECT_EQ(r["run"]["ablations"]["no_text"], no_text_model());
+  std::size_t ablation_claims = 0;
+  for (const auto& c : r["claims"]) {
+    const std::string fig = c["figure"];
+    if (fig.find("vs ablation no_text") == std::string::npos) continue;
+    ++ablation_claims;
+    EXPECT_EQ(c["measured"], true) << c.dump();
+    // The claim is judged on the two systems' figures in the same report.
+    const std::string key = fig.rfind("L1", 0) == 0 ? "l1" : "pck";
+    const double me = r["conditions"][c["condition"].get<std::string>()]["accuracy"]["model"][key]["value"];
+    const double them = r["conditions"][c["condition"].get<std::string>()]["accuracy"]["no_text"][key]["value"];
+    EXPECT_EQ(c["holds"].get<bool>(), key == "l1" ? me < them : me > them) << c.dump();
+  }
+  EXPECT_EQ(ablation_claims, 4u);  // L1 and PCK, seen and unseen
   for (const char* cond : {"seen", "unseen"}) {
     ASSERT_TRUE(r["conditions"].contains(cond)) << cond;
     const auto& g = r["conditions"][cond];
