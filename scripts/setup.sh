@@ -7,6 +7,8 @@ PACKAGES=(
   build-essential cmake pkg-config git
   # model: libtorch (CPU) + a fast BLAS for it (reference BLAS is ~12x slower)
   libtorch-dev libopenblas0-pthread
+  # cblas.h for the style bank's cosine scans and PCA (libblas.so.3: OpenBLAS when installed)
+  libblas-dev
   # dataflow
   libtbb-dev
   # media: decode/encode, resample, scale; drawing
