@@ -1,0 +1,78 @@
+// The study's statistics against values computed independently (mpmath, 30 digits).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "study/likert_stats.h"
+
+namespace zsm {
+namespace {
+
+TEST(LikertStats, IncompleteBetaAndStudentTMatchReferenceValues) {
+  EXPECT_NEAR(regularized_incomplete_beta(2, 3, 0.4), 0.5248, 1e-12);
+  EXPECT_NEAR(student_t_cdf(-1.5, 2.5), 0.12391822654314813, 1e-10);
+  EXPECT_NEAR(student_t_cdf(0, 7), 0.5, 1e-15);
+  EXPECT_NEAR(student_t_quantile(0.975, 1), 12.706204736174705, 1e-8);
+  EXPECT_NEAR(student_t_quantile(0.975, 4), 2.7764451051977943, 1e-9);
+  EXPECT_NEAR(student_t_quantile(0.975, 9), 2.2621571627982055, 1e-9);
+  EXPECT_NEAR(student_t_quantile(0.975, 30), 2.0422724563012383, 1e-9);
+  EXPECT_NEAR(student_t_quantile(0.025, 9), -2.2621571627982055, 1e-9);
+}
+
+TEST(LikertStats, MeanIntervalIsTheStudentTInterval) {
+  const MeanInterval r = mean_interval({3, 4, 5, 4, 4});
+  EXPECT_EQ(r.n, 5u);
+  EXPECT_DOUBLE_EQ(r.mean, 4.0);
+  EXPECT_NEAR(r.sd, 0.7071067811865476, 1e-12);
+  EXPECT_NEAR(r.low, 3.122010966914917, 1e-9);
+  EXPECT_NEAR(r.high, 4.877989033085083, 1e-9);
+  const MeanInterval one = mean_interval({2.5});
+  EXPECT_EQ(one.n, 1u);
+  EXPECT_DOUBLE_EQ(one.low, 2.5);
+  EXPECT_DOUBLE_EQ(one.high, 2.5);
+  EXPECT_EQ(mean_interval({}).n, 0u);
+  EXPECT_THROW(mean_interval({1, 2}, 1.0), std::invalid_argument);
+}
+
+TEST(LikertStats, OneSampleAndPairedTTestsMatchReferenceValues) {
+  const TTest one = one_sample_t_test({1, 2, 3, 4, 5}, 0);
+  EXPECT_NEAR(one.t, 4.242640687119285, 1e-12);
+  EXPECT_DOUBLE_EQ(one.df, 4);
+  EXPECT_NEAR(one.p, 0.013235599563682692, 1e-10);
+  const TTest paired = paired_t_test({4, 5, 3, 4, 5, 4}, {3, 3, 3, 4, 2, 3});
+  EXPECT_EQ(paired.n, 6u);
+  EXPECT_NEAR(paired.mean_difference, 7.0 / 6.0, 1e-12);
+  EXPECT_NEAR(paired.t, 2.444506035193525, 1e-12);
+  EXPECT_NEAR(paired.p, 0.05832930280626264, 1e-10);
+  // Swapping the samples flips t, keeps p.
+  const TTest swapped = paired_t_test({3, 3, 3, 4, 2, 3}, {4, 5, 3, 4, 5, 4});
+  EXPECT_NEAR(swapped.t, -paired.t, 1e-12);
+  EXPECT_NEAR(swapped.p, paired.p, 1e-12);
+  EXPECT_THROW(paired_t_test({1, 2}, {1}), std::invalid_argument);
+}
+
+TEST(LikertStats, DegenerateSamplesGiveDefinedResults) {
+  const TTest constant = one_sample_t_test({4, 4, 4}, 3);
+  EXPECT_TRUE(std::isinf(constant.t));
+  EXPECT_DOUBLE_EQ(constant.p, 0);
+  const TTest equal = paired_t_test({2, 3, 4}, {2, 3, 4});
+  EXPECT_DOUBLE_EQ(equal.t, 0);
+  EXPECT_DOUBLE_EQ(equal.p, 1);
+  EXPECT_DOUBLE_EQ(one_sample_t_test({5}, 3).p, 1);
+}
+
+TEST(LikertStats, HolmAdjustmentIsStepDownAndMonotone) {
+  // Sorted 0.01, 0.02, 0.03, 0.5 -> 4*0.01, 3*0.02, max(0.06, 2*0.03), max(.., 0.5).
+  const auto adjusted = holm_adjust({0.03, 0.5, 0.01, 0.02});
+  ASSERT_EQ(adjusted.size(), 4u);
+  EXPECT_NEAR(adjusted[2], 0.04, 1e-15);
+  EXPECT_NEAR(adjusted[3], 0.06, 1e-15);
+  EXPECT_NEAR(adjusted[0], 0.06, 1e-15);
+  EXPECT_NEAR(adjusted[1], 0.5, 1e-15);
+  EXPECT_DOUBLE_EQ(holm_adjust({0.6, 0.7})[0], 1.0);  // 2 * 0.6, capped at 1
+}
+
+}  // namespace
+}  // namespace zsm
