@@ -134,6 +134,7 @@ RenderReport run_render(const RenderOptions& o) {
   po.panel = source_body.frame_size();
   po.fit = o.video.empty() ? o.canvas_fit : PoseFit::kIdentity;
   po.fingers = o.fingers;
+  po.blind = o.blind;
   const OverlayPlan plan = make_overlay_plan(tracks, po);
   for (const auto& t : plan.tracks) {
     RenderTrackReport r;

@@ -35,6 +35,7 @@ struct RenderOptions {
                                     // the video's own audio, or none
   RenderLayout layout = RenderLayout::kOverlay;
   bool fingers = false;
+  bool blind = false;               // render/overlay_plan.h OverlayPlanOptions::blind
   // Canvas mapping: box (fit the tracks' bounding box) or identity; over a video always identity.
   PoseFit canvas_fit = PoseFit::kBox;
   double pose_start = 0;            // seconds after the video's first frame where pose time 0 falls

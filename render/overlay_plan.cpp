@@ -82,7 +82,7 @@ OverlayPlan make_overlay_plan(const std::vector<PoseTrack>& tracks, const Overla
   for (std::size_t i = 0; i < tracks.size(); ++i) {
     PlannedTrack t;
     t.track = &tracks[i];
-    t.colour = track_colour(i);
+    t.colour = track_colour(o.blind ? 0 : i);
     t.panel = o.layout == RenderLayout::kSideBySide ? i : 0;
     t.style.bone_colour.fill(t.colour);
     // The left arm and hand a darker shade of the track's colour, so left and right read apart.
@@ -114,7 +114,11 @@ OverlayPlan make_overlay_plan(const std::vector<PoseTrack>& tracks, const Overla
     std::string text;
     for (std::size_t i : panel.tracks) {
       const PoseTrack& tr = *plan.tracks[i].track;
-      std::string s = tr.label + ":";
+      std::string s = tr.label + (o.blind ? "" : ":");
+      if (o.blind) {
+        text += (text.empty() ? "" : "   ") + s;
+        continue;
+      }
       if (!tr.speaker.empty()) s += " speaker " + tr.speaker;
       if (!tr.style_spec.empty()) s += " | style " + tr.style_spec;
       if (!tr.checkpoint_hash.empty()) s += " | ckpt " + tr.checkpoint_hash.substr(0, 12);

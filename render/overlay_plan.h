@@ -26,6 +26,9 @@ struct OverlayPlanOptions {
   cv::Size panel{1280, 720};  // the source video's size, or the canvas' (even)
   PoseFit fit = PoseFit::kIdentity;
   bool fingers = false;       // draw the 40 finger joints where a track has them
+  // Blind (perceptual studies): every track in the first track's colour, the legend and the strip
+  // show the labels only (no speaker, style or checkpoint that would tell which track is which).
+  bool blind = false;
 };
 
 struct PlannedTrack {

@@ -137,6 +137,25 @@ TEST(OverlayPlan, StripNamesSpeakerStyleAndCheckpoint) {
   EXPECT_EQ(plan.panels[0].strip_text, "transfer: speaker oliver | style seth | ckpt 0123456789ab");
 }
 
+TEST(OverlayPlan, BlindPlansShowLabelsOnlyInOneColour) {
+  // A perceptual study must not tell which track is the model: no style or checkpoint, one colour.
+  std::vector<PoseTrack> tracks = {arm_track(100, 100, "Animation A"), arm_track(100, 100, "Reference")};
+  tracks[0].speaker = "oliver";
+  tracks[0].style_spec = "seth";
+  tracks[0].checkpoint_hash = "0123456789abcdef0123";
+  OverlayPlanOptions po;
+  po.panel = {640, 480};
+  po.layout = RenderLayout::kSideBySide;
+  po.blind = true;
+  const OverlayPlan plan = make_overlay_plan(tracks, po);
+  ASSERT_EQ(plan.panels.size(), 2u);
+  EXPECT_EQ(plan.panels[0].strip_text, "Animation A");
+  EXPECT_EQ(plan.panels[1].strip_text, "Reference");
+  EXPECT_EQ(plan.tracks[0].colour, plan.tracks[1].colour);
+  po.blind = false;
+  EXPECT_NE(make_overlay_plan(tracks, po).tracks[0].colour, make_overlay_plan(tracks, po).tracks[1].colour);
+}
+
 TEST(OverlayPlan, FingersAreDrawnOnlyWhenAskedAndPresent) {
   PoseTrack t = arm_track(100, 100, "a");
   t.present[12] = true;  // a left-hand finger joint
