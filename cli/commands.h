@@ -16,5 +16,6 @@ void add_synthesize_command(CLI::App& app, int& exit_status);
 void add_style_command(CLI::App& app, int& exit_status);
 void add_render_command(CLI::App& app, int& exit_status);
 void add_evaluate_command(CLI::App& app, int& exit_status);
+void add_study_command(CLI::App& app, int& exit_status);
 
 }  // namespace zsm::cli

@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   zsm::cli::add_style_command(app, exit_status);
   zsm::cli::add_render_command(app, exit_status);
   zsm::cli::add_evaluate_command(app, exit_status);
+  zsm::cli::add_study_command(app, exit_status);
 
   try {
     app.parse(argc, argv);

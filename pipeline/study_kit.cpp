@@ -1,0 +1,195 @@
+#include "pipeline/study_kit.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <map>
+
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+#include "core/log.h"
+#include "pipeline/render_graph.h"
+#include "pipeline/synthesis_graph.h"
+#include "render/overlay_plan.h"
+#include "render/pose_track.h"
+#include "storage/catalog.h"
+#include "study/skeleton_svg.h"
+#include "study/study_page.h"
+
+namespace zsm {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slug(const std::string& s) {
+  std::string out;
+  for (char c : s) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.' || c == '_') ? c : '_';
+  return out;
+}
+
+// The training picture: the Reference's skeleton at its middle frame (the first complete frame
+// from there on).
+std::string training_picture(const std::string& pose_path) {
+  const PoseTrack track = load_pose_track(pose_path);
+  const std::vector<int> joints = track_joints(track, false);
+  for (std::size_t k = 0; k < track.frames(); ++k) {
+    const std::size_t row = (track.frames() / 2 + k) % track.frames();
+    std::vector<double> frame(track.absolute.cols);
+    for (std::size_t c = 0; c < frame.size(); ++c) frame[c] = track.absolute.at(row, c);
+    bool complete = true;
+    for (int j : joints) complete = complete && std::isfinite(frame[static_cast<std::size_t>(pats_x_column(j))]);
+    if (complete) return skeleton_svg(frame, joints);
+  }
+  return "";
+}
+
+}  // namespace
+
+std::string interval_audio_path(const std::string& corpus_root, const std::string& speaker, const std::string& interval_id) {
+  const fs::path folder = fs::path(corpus_root) / "raw" / (speaker + "_cropped");
+  for (const char* ext : {".mp3", ".wav", ".m4a", ".mp4"}) {
+    const fs::path p = folder / (interval_id + ext);
+    if (fs::is_regular_file(p)) return p.string();
+  }
+  return "";
+}
+
+std::string pick_reference_interval(const std::vector<CatalogInterval>& intervals, const std::string& target_speaker,
+                                    const std::string& source_id, std::size_t source_frames) {
+  const CatalogInterval* best = nullptr;
+  auto distance = [&](const CatalogInterval& iv) { return iv.frames > source_frames ? iv.frames - source_frames : source_frames - iv.frames; };
+  for (const auto& iv : intervals) {
+    if (iv.speaker != target_speaker || iv.interval_id == source_id || !iv.has_pose) continue;
+    if (!best || distance(iv) < distance(*best) || (distance(iv) == distance(*best) && iv.interval_id < best->interval_id)) best = &iv;
+  }
+  return best ? best->interval_id : "";
+}
+
+StudyKitReport build_study_kit(const ZsmstmRunner& runner, const Catalog& catalog, const SynthesisStyleFn& style,
+                               const std::vector<StudyPairRow>& pairs, const StudyKitOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  StudyKitReport report;
+  const fs::path out(o.out);
+  fs::create_directories(out / "poses");
+  fs::create_directories(out / "kit" / "videos");
+  const std::vector<CatalogInterval> all = catalog.intervals();
+  std::map<std::string, const CatalogInterval*> by_id;
+  for (const auto& iv : all) by_id[iv.interval_id] = &iv;
+  const std::string root = catalog.corpus_root();
+
+  // 1. The transfers.
+  std::vector<SynthesisJob> jobs;
+  std::vector<StudyPair> wanted;
+  for (const auto& row : pairs) {
+    const std::string where = "pair on line " + std::to_string(row.line) + " (" + row.source_id + " in the style of " + row.target_speaker + "): ";
+    const auto src = by_id.find(row.source_id);
+    if (src == by_id.end()) {
+      report.problems.push_back(where + "no interval " + row.source_id + " in the catalog");
+      continue;
+    }
+    std::string reference = row.reference_id;
+    if (reference.empty()) reference = pick_reference_interval(all, row.target_speaker, row.source_id, src->second->frames);
+    const auto ref = by_id.find(reference);
+    if (reference.empty() || ref == by_id.end()) {
+      report.problems.push_back(where + (reference.empty() ? "the catalog has no interval of " + row.target_speaker + " to show as the Reference"
+                                                           : "no Reference interval " + reference + " in the catalog"));
+      continue;
+    }
+    if (ref->second->speaker != row.target_speaker) {
+      report.problems.push_back(where + "the Reference " + reference + " is " + ref->second->speaker + "'s, not the target speaker's");
+      continue;
+    }
+    SynthesisJob job;
+    job.index = jobs.size();
+    job.source_id = row.source_id;
+    job.source_speaker = src->second->speaker;
+    job.source_path = catalog.resolve_path(src->second->path);
+    job.style_spec = row.target_speaker;
+    job.out_path = (out / "poses" / (slug(row.source_id) + "__" + slug(row.target_speaker) + ".h5")).string();
+    jobs.push_back(job);
+    wanted.push_back({row.source_id, src->second->speaker, row.target_speaker, reference, row.condition});
+  }
+  SynthesisGraphOptions so;
+  so.progress = o.progress;
+  const SynthesisReport synthesized = run_synthesis_graph(runner, jobs, style, so);
+  std::vector<StudyPair> kept;
+  std::vector<std::string> transfer_paths;
+  for (const auto& outcome : synthesized.outcomes) {
+    if (!outcome.ok) {
+      report.problems.push_back("pair " + outcome.job.source_id + " in the style of " + outcome.job.style_spec + ": " +
+                                synthesis_stage_name(outcome.failed) + ": " + outcome.reason);
+      continue;
+    }
+    if (!outcome.note.empty()) report.notes.push_back(outcome.job.source_id + ": " + outcome.note);
+    kept.push_back(wanted[outcome.job.index]);
+    transfer_paths.push_back(outcome.job.out_path);
+  }
+  if (kept.empty()) throw InputError(o.out, "no pair of the study could be made" + (report.problems.empty() ? std::string() : ": " + report.problems.front()));
+
+  // 2. The design and the key.
+  const std::size_t n = kept.size();
+  report.design = design_study(kept, o.per_session, o.seed);
+
+  // 3. The videos.
+  auto pose_path = [&](const std::string& id) { return catalog.resolve_path(by_id.at(id)->path); };
+  auto render = [&](std::vector<std::string> poses, std::vector<std::string> labels, const std::string& audio, bool side_by_side,
+                    const std::string& video) {
+    RenderOptions r;
+    r.poses = std::move(poses);
+    r.labels = std::move(labels);
+    r.canvas = o.canvas;
+    r.audio = audio;
+    r.layout = side_by_side ? RenderLayout::kSideBySide : RenderLayout::kOverlay;
+    r.canvas_fit = PoseFit::kBox;
+    r.blind = true;
+    r.out = (out / "kit" / video).string();
+    r.jobs = o.jobs;
+    r.progress = o.progress;
+    run_render(r);
+    ++report.videos;
+  };
+  for (const auto& s : report.design.stimuli) {
+    if (s.attention) continue;  // reuses the videos of its pair
+    const StudyPair& p = s.pair_info;
+    const std::string transfer = transfer_paths[s.pair], source = pose_path(p.source_id), reference = pose_path(p.reference_id);
+    const std::string source_audio = interval_audio_path(root, p.source_speaker, p.source_id);
+    const std::string reference_audio = interval_audio_path(root, p.target_speaker, p.reference_id);
+    if (source_audio.empty()) report.notes.push_back(s.id + ": no audio file of " + p.source_id + " under " + root + "/raw: A and B are silent");
+    if (reference_audio.empty()) report.notes.push_back(s.id + ": no audio file of " + p.reference_id + " under " + root + "/raw: the Reference is silent");
+    const std::string a = s.model_side == 'A' ? transfer : source, b = s.model_side == 'A' ? source : transfer;
+    render({a}, {"Animation A"}, source_audio, false, s.a_video);
+    render({b}, {"Animation B"}, source_audio, false, s.b_video);
+    render({reference}, {"Reference"}, reference_audio, false, s.reference_video);
+    render({a, reference, b}, {"Animation A", "Reference", "Animation B"}, source_audio, true, s.triplet_video);
+    log_info("study: " + s.id + " rendered (" + std::to_string(s.pair + 1) + " of " + std::to_string(n) + ")");
+  }
+
+  // 4. Key and page.
+  report.key_path = (out / "key.csv").string();
+  write_study_key(report.key_path, report.design);
+  StudyPageOptions page;
+  const StudyStimulus& first = *std::find_if(report.design.stimuli.begin(), report.design.stimuli.end(), [](const StudyStimulus& s) { return !s.attention; });
+  page.training_svg = training_picture(pose_path(first.pair_info.reference_id));
+  page.training_video = first.reference_video;
+  write_study_page((out / "kit").string(), report.design, page);
+  report.page_path = (out / "kit" / "index.html").string();
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return report;
+}
+
+nlohmann::json study_kit_report_json(const StudyKitReport& r) {
+  nlohmann::json stimuli = nlohmann::json::array();
+  for (const auto& s : r.design.stimuli)
+    stimuli.push_back({{"stimulus", s.id}, {"session", s.session}, {"position", s.position}, {"attention", s.attention},
+                       {"source", s.pair_info.source_id}, {"target", s.pair_info.target_speaker}, {"reference", s.pair_info.reference_id},
+                       {"a", s.a_video}, {"b", s.b_video}, {"reference_video", s.reference_video}, {"triplet", s.triplet_video}});
+  return {{"ok", r.problems.empty()}, {"pairs", r.design.pairs.size()}, {"sessions", r.design.sessions}, {"seed", r.design.seed},
+          {"videos", r.videos}, {"key", r.key_path}, {"page", r.page_path}, {"stimuli", stimuli}, {"problems", r.problems},
+          {"notes", r.notes}, {"seconds", r.seconds}};
+}
+
+}  // namespace zsm

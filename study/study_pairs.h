@@ -1,0 +1,21 @@
+#pragma once
+// The pairs a study is made of, from a CSV with a header line: the source interval (column source
+// or source_interval), the target style speaker (style, target_speaker or target), and optionally
+// the Reference interval (reference or reference_interval) and a condition (condition). A corpus'
+// manifests/eval_pairs.csv (source_interval,source_speaker,target_speaker,condition,file) reads as is.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace zsm {
+
+struct StudyPairRow {
+  std::size_t line = 0;  // 1-based line in the CSV
+  std::string source_id, target_speaker, reference_id, condition;
+};
+
+// Rows that lack a source or a target go to `problems` ("<file>: line N: ..."). Throws InputError
+// naming the file when it cannot be read or has no source or target column.
+std::vector<StudyPairRow> read_study_pairs(const std::string& path, std::vector<std::string>& problems);
+
+}  // namespace zsm

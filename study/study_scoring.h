@@ -1,0 +1,69 @@
+#pragma once
+// Scoring a perceptual study (the paper's figures 8 and 10): the participants' answers joined with
+// key.csv, each oriented so that higher means the Reference is closer to the model (model on B:
+// the answer; model on A: 6 - answer), so 3 is "no closer to either" and 5 "the model, clearly".
+//
+// Attention checks (A and B the same video): passed when every answer given is 3. A participant who
+// fails one is excluded; so is one who answered no check (nothing shows they attended); both counted.
+// Per factor, over the included participants: each participant's mean over their stimuli, the mean
+// of those with its Student-t confidence interval, a one-sample t-test against 3, and paired t-tests
+// between every two factors (on the participants' means; Holm-adjusted p over the 15 tests).
+#include <array>
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json_fwd.hpp>
+
+#include "study/likert_stats.h"
+#include "study/study_design.h"
+#include "study/study_questions.h"
+
+namespace zsm {
+
+struct StudyResponse {
+  std::string participant;
+  std::string session;
+  std::string stimulus;
+  std::array<std::optional<int>, kStudyFactors.size()> answers;  // 1..5, empty when not answered
+  std::string where;  // "<file>: line N", for messages
+};
+
+// The page's export: participant,session,stimulus,<the six factor keys> (header line, columns by
+// name). Rows with an answer outside 1..5 or no participant or stimulus go to `problems`. Throws
+// InputError naming the file when it cannot be read or lacks a column.
+std::vector<StudyResponse> read_study_responses(const std::string& path, std::vector<std::string>& problems);
+
+// 1..5 oriented towards the model on `model_side` ('A' or 'B').
+int oriented_score(int answer, char model_side);
+
+struct FactorScore {
+  std::string key, name;
+  MeanInterval mean;         // over the included participants' means
+  TTest vs_neutral;          // one-sample against 3
+  std::size_t ratings = 0;   // answers that went in
+};
+
+struct FactorComparison {
+  std::string a, b;  // factor keys
+  TTest test;        // mean(a - b) over the participants
+  double p_holm = 1;
+};
+
+struct StudyScores {
+  double level = 0.95;
+  std::size_t participants = 0, included = 0, excluded_attention = 0, excluded_unchecked = 0;
+  std::vector<std::string> excluded;  // "ID: failed check1-1" / "ID: answered no attention check"
+  std::size_t responses = 0, responses_used = 0;
+  std::vector<FactorScore> factors;   // in kStudyFactors order
+  std::vector<FactorComparison> comparisons;
+  std::vector<std::string> problems;  // responses to an unknown stimulus, answered twice, ...
+};
+
+StudyScores score_study(const std::vector<StudyStimulus>& key, const std::vector<StudyResponse>& responses, double level = 0.95);
+
+nlohmann::json study_scores_json(const StudyScores& scores);
+std::string study_scores_text(const StudyScores& scores);
+
+}  // namespace zsm
