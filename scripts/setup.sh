@@ -28,6 +28,8 @@ PACKAGES=(
   libeigen3-dev gnuplot-nox
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev libmatio-dev
+  # the study page tested in a real browser (headless, from file://)
+  chromium
 )
 
 missing=()
