@@ -74,8 +74,6 @@ StudyKitReport build_study_kit(const ZsmstmRunner& runner, const Catalog& catalo
   const auto t0 = std::chrono::steady_clock::now();
   StudyKitReport report;
   const fs::path out(o.out);
-  fs::create_directories(out / "poses");
-  fs::create_directories(out / "kit" / "videos");
   const std::vector<CatalogInterval> all = catalog.intervals();
   std::map<std::string, const CatalogInterval*> by_id;
   for (const auto& iv : all) by_id[iv.interval_id] = &iv;
@@ -113,6 +111,9 @@ StudyKitReport build_study_kit(const ZsmstmRunner& runner, const Catalog& catalo
     jobs.push_back(job);
     wanted.push_back({row.source_id, src->second->speaker, row.target_speaker, reference, row.condition});
   }
+  if (jobs.empty()) throw InputError(o.out, "no pair of the study could be made" + (report.problems.empty() ? std::string() : ": " + report.problems.front()));
+  fs::create_directories(out / "poses");
+  fs::create_directories(out / "kit" / "videos");
   SynthesisGraphOptions so;
   so.progress = o.progress;
   const SynthesisReport synthesized = run_synthesis_graph(runner, jobs, style, so);
