@@ -2,7 +2,8 @@
 # The main job's steps on an already built zsm-pipeline (scripts/run-main.sh sets up and builds,
 # then runs this): synthetic corpus -> ingest -> catalog stats -> train -> style bank of the seen
 # speakers -> one unseen speaker enrolled zero-shot from its folder -> its nearest seen speakers ->
-# the bank's map -> one seen speaker's interval synthesized in the unseen speaker's style. Every step is rerunnable: a finished step is skipped or completes what a killed
+# the bank's map -> one seen speaker's interval synthesized in the unseen speaker's style, rendered
+# -> a small perceptual-study kit of three pairs. Every step is rerunnable: a finished step is skipped or completes what a killed
 # run left. Run from any folder; outputs go to $ZSM_OUT (default out/, relative to the current
 # folder, as a user would type it).
 #   ZSM_BIN          the zsm-pipeline binary (default build/cli/zsm-pipeline of this checkout)
@@ -63,10 +64,29 @@ AUDIO_ARGS=()
   --canvas 1280x720 --layout side-by-side "${AUDIO_ARGS[@]}" \
   --out "$OUT/synthesized/${SOURCE}_in_${UNSEEN}.mp4"
 
+# A small perceptual-study kit: three of the corpus' evaluation pairs whose target is in the bank
+# (the seen speakers and the enrolled unseen ones), or the transfer above alone when the corpus has
+# no such manifest. Participants get $OUT/study/kit; $OUT/study/key.csv stays here.
+PAIRS="$OUT/study-pairs.csv"
+EVAL="$OUT/corpus/manifests/eval_pairs.csv"
+echo "source,target_speaker,condition" > "$PAIRS"
+if [ -f "$EVAL" ]; then
+  BANKED=$(awk -F, 'NR > 1 { printf "%s%s", sep, $1; sep = "," }' "$SPEAKERS")
+  awk -F, -v bank="$BANKED" 'BEGIN { n = split(bank, b, ","); for (i = 1; i <= n; i++) ok[b[i]] = 1 }
+    NR == 1 { for (i = 1; i <= NF; i++) col[$i] = i; next }
+    ok[$col["target_speaker"]] && kept < 3 { print $col["source_interval"] "," $col["target_speaker"] "," $col["condition"]; kept++ }' \
+    "$EVAL" >> "$PAIRS"
+fi
+if [ "$(wc -l < "$PAIRS")" -le 1 ]; then
+  echo "$SOURCE,$UNSEEN,unseen" >> "$PAIRS"
+fi
+"$BIN" study --db "$OUT/catalog.db" --bank "$BANK" --model "$MODEL" --pairs "$PAIRS" --out "$OUT/study" \
+  --seed 1 --per-session 3 --canvas 480x360 --threads "$THREADS"
+
 # The paper's objective evaluation (section 4.1) on the corpus' own pairs, against its
 # counterfactuals; ends with its headline table.
 "$BIN" evaluate --db "$OUT/catalog.db" --model "$MODEL" --bank "$BANK" --pairs "$OUT/corpus/manifests/eval_pairs.csv" \
   --out "$OUT/evaluation" --baselines all --threads "$THREADS"
 echo "main job done: corpus $OUT/corpus, catalog $OUT/catalog.db, model $MODEL, style bank $BANK" \
   "(map $OUT/bank-map.png), transfer $OUT/synthesized/${SOURCE}_in_${UNSEEN}.h5 and .mp4," \
-  "evaluation $OUT/evaluation/report.md"
+  "study kit $OUT/study/kit/index.html (key $OUT/study/key.csv), evaluation $OUT/evaluation/report.md"

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <string>
 
 #include "tests/support/small_model_config.h"
 #include "tests/support/temp_dir.h"
@@ -101,6 +103,12 @@ TEST_F(CatalogPathsE2e, MainJobScriptWithItsDefaultRelativeOut) {
   EXPECT_EQ(transfers, 2u) << out;  // the transfer and its video
   EXPECT_TRUE(fs::exists(fresh / "out" / "evaluation" / "report.json")) << out;
   EXPECT_NE(out.find("model's worst share"), std::string::npos) << out;  // evaluate's headline table
+  // The study kit of three pairs: its page and its key (a header and at least the three stimuli).
+  EXPECT_TRUE(fs::exists(fresh / "out" / "study" / "kit" / "index.html")) << out;
+  std::ifstream key(fresh / "out" / "study" / "key.csv");
+  std::size_t transfer_rows = 0;
+  for (std::string line; std::getline(key, line);) transfer_rows += line.find(",transfer,") != std::string::npos;
+  EXPECT_EQ(transfer_rows, 3u) << out;
   EXPECT_EQ(out.find("skipping interval"), std::string::npos) << out;
   // A rerun completes without training again, and the bank stays valid for the same checkpoint.
   out.clear();
