@@ -3,8 +3,8 @@
 # then runs this): synthetic corpus -> ingest -> catalog stats -> train -> style bank of the seen
 # speakers -> one unseen speaker enrolled zero-shot from its folder -> its nearest seen speakers ->
 # the bank's map -> one seen speaker's interval synthesized in the unseen speaker's style, rendered
-# -> a small perceptual-study kit of three pairs. Every step is rerunnable: a finished step is skipped or completes what a killed
-# run left. Run from any folder; outputs go to $ZSM_OUT (default out/, relative to the current
+# -> a small perceptual-study kit of three pairs -> the objective evaluation. Every step is
+# rerunnable: a finished step is skipped or completes what a killed run left. Run from any folder; outputs go to $ZSM_OUT (default out/, relative to the current
 # folder, as a user would type it).
 #   ZSM_BIN          the zsm-pipeline binary (default build/cli/zsm-pipeline of this checkout)
 #   ZSM_OUT          output folder (default out)
