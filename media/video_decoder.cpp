@@ -117,7 +117,12 @@ bool VideoDecoder::next(VideoFrame& out) {
     d.sws_height = f->height;
     d.sws_format = f->format;
   }
-  out.bgr.create(f->height, f->width, CV_8UC3);
+  // libswscale's SIMD output stores whole vectors and may write past the last pixel of a row (and
+  // so past the end of the image); the buffer gets one spare row, and the frame is its first rows.
+  if (out.bgr.rows != f->height || out.bgr.cols != f->width || out.bgr.type() != CV_8UC3 || static_cast<std::size_t>(out.bgr.datalimit - out.bgr.dataend) < out.bgr.step[0]) {
+    cv::Mat padded(f->height + 1, f->width, CV_8UC3);
+    out.bgr = padded.rowRange(0, f->height);
+  }
   uint8_t* dst[4] = {out.bgr.data, nullptr, nullptr, nullptr};
   int dst_stride[4] = {static_cast<int>(out.bgr.step[0]), 0, 0, 0};
   sws_scale(d.sws.get(), f->data, f->linesize, 0, f->height, dst, dst_stride);

@@ -27,7 +27,9 @@ Yuv420Image make_yuv420_image(int width, int height) {
     throw std::invalid_argument("YUV 4:2:0 image size must be positive and even, got " + std::to_string(width) + "x" +
                                 std::to_string(height));
   Yuv420Image im;
-  im.buffer.create(height * 3 / 2, width, CV_8UC1);
+  // One spare row after the V plane: libswscale's SIMD output may store past a plane's last pixel.
+  cv::Mat padded(height * 3 / 2 + 1, width, CV_8UC1);
+  im.buffer = padded.rowRange(0, height * 3 / 2);
   attach_planes(im, width, height);
   return im;
 }

@@ -64,6 +64,9 @@ TEST(VideoDecoder, MpegProgramStreamTimestampsAreMonotone) {
   double previous = -1;
   while (dec.next(f)) {
     ASSERT_GT(f.pts_seconds, previous) << "frame " << n;
+    // 360 px rows: libswscale's vector stores can run past the last pixel; the buffer has a spare
+    // row for them (without it this test crashed the heap about one run in eight).
+    ASSERT_GE(static_cast<std::size_t>(f.bgr.datalimit - f.bgr.dataend), f.bgr.step[0]) << "frame " << n;
     previous = f.pts_seconds;
     ++n;
   }
