@@ -17,6 +17,10 @@ void copy_plane(const uint8_t* src, int src_stride, cv::Mat& dst) {
 
 }  // namespace
 
+bool has_spare_row(const cv::Mat& m) {
+  return m.u != nullptr && m.data == m.u->data && m.u->size >= (static_cast<std::size_t>(m.rows) + 1) * m.step[0];
+}
+
 struct VideoDecoder::Impl {
   Impl(const std::string& p, const VideoDecoderOptions& o)
       : options(o), decoder(p, AVMEDIA_TYPE_VIDEO, {.threads = o.threads}), frame(media::make_frame()) {}
@@ -119,7 +123,7 @@ bool VideoDecoder::next(VideoFrame& out) {
   }
   // libswscale's SIMD output stores whole vectors and may write past the last pixel of a row (and
   // so past the end of the image); the buffer gets one spare row, and the frame is its first rows.
-  if (out.bgr.rows != f->height || out.bgr.cols != f->width || out.bgr.type() != CV_8UC3 || static_cast<std::size_t>(out.bgr.datalimit - out.bgr.dataend) < out.bgr.step[0]) {
+  if (out.bgr.rows != f->height || out.bgr.cols != f->width || out.bgr.type() != CV_8UC3 || !has_spare_row(out.bgr)) {
     cv::Mat padded(f->height + 1, f->width, CV_8UC3);
     out.bgr = padded.rowRange(0, f->height);
   }

@@ -31,6 +31,10 @@ struct VideoColourTags {
   int space = 2, primaries = 2, transfer = 2;
 };
 
+// True when `m` starts its allocation and one more row of it follows its last row: what the
+// decoder gives every frame it converts, since libswscale's SIMD stores may run past the last pixel.
+bool has_spare_row(const cv::Mat& m);
+
 class VideoDecoder {
  public:
   // Throws zsm::InputError naming the file ("has no video stream", "is not a media file ...",

@@ -66,11 +66,12 @@ TEST(VideoDecoder, MpegProgramStreamTimestampsAreMonotone) {
     ASSERT_GT(f.pts_seconds, previous) << "frame " << n;
     // 360 px rows: libswscale's vector stores can run past the last pixel; the buffer has a spare
     // row for them (without it this test crashed the heap about one run in eight).
-    ASSERT_GE(static_cast<std::size_t>(f.bgr.datalimit - f.bgr.dataend), f.bgr.step[0]) << "frame " << n;
+    ASSERT_TRUE(has_spare_row(f.bgr)) << "frame " << n;
     previous = f.pts_seconds;
     ++n;
   }
   EXPECT_NEAR(n, 75, 1);  // 3 s at 25 fps
+  EXPECT_FALSE(has_spare_row(cv::Mat(4, 4, CV_8UC3)));  // a plain image has none
   EXPECT_NEAR(previous, 3.0 - 1.0 / 25, 0.05);
 }
 
