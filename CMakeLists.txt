@@ -18,6 +18,20 @@ if(ZSM_BUILD_TESTS AND NOT IS_DIRECTORY "${ZSM_FIXTURES_DIR}")
                   "reference fixtures will fail saying so. Pass -DZSM_FIXTURES_DIR=<path to shared/fixtures>.")
 endif()
 
+# Sanitizers for our targets, e.g. -DZSM_SANITIZE=address,undefined (scripts/sanitize.sh builds the
+# suites that do not link libtorch this way, in build-sanitize/). Set before any target is made, so
+# every library, test and program of ours gets it; prebuilt dependencies are not instrumented.
+set(ZSM_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list for our targets (empty: none)")
+if(ZSM_SANITIZE)
+  add_compile_options(-fsanitize=${ZSM_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${ZSM_SANITIZE})
+endif()
+option(ZSM_FUZZ "Build the libFuzzer targets under fuzz/ (clang only)" OFF)
+if(ZSM_FUZZ)
+  # Coverage instrumentation for libFuzzer in every library of ours; fuzz/ links the driver.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 # Warnings on for our code; dependencies' headers are included as SYSTEM so they stay quiet.
 set(ZSM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 
@@ -85,6 +99,9 @@ add_subdirectory(cli)
 if(ZSM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(ZSM_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 if(ZSM_BUILD_BENCHMARKS)
   add_subdirectory(bench)

@@ -24,7 +24,10 @@ target_compile_definitions(zsm_test_support PUBLIC
 # The checkout itself (configs/, scripts/), for tests that run its scripts; private so that only
 # temp_dir.cpp sees it.
 target_compile_definitions(zsm_test_support PRIVATE ZSM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-add_dependencies(zsm_test_support zsm_fake_worker zsm_crashing_ingest_worker)
+# Only the fake worker: the crashing ingest worker links the nodes (and so libtorch), and is built
+# by the suites that run it (pipeline), so that the suites without torch build without it (the
+# sanitizer build, scripts/sanitize.sh).
+add_dependencies(zsm_test_support zsm_fake_worker)
 
 # zsm_add_test_suite(AREA LIBS...): one executable per area, from tests/AREA/*_test.cpp.
 function(zsm_add_test_suite area)
@@ -77,6 +80,9 @@ zsm_add_test_suite(study zsm_study)
 zsm_add_test_suite(text zsm_text)
 zsm_add_test_suite(model zsm_model zsm_eval)
 zsm_add_test_suite(e2e zsm_storage zsm_media)
+if(TARGET zsm_pipeline_tests)
+  add_dependencies(zsm_pipeline_tests zsm_crashing_ingest_worker)
+endif()
 if(TARGET zsm_e2e_tests)
   add_dependencies(zsm_e2e_tests zsm-pipeline)
 endif()

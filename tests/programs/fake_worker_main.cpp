@@ -14,6 +14,20 @@
 
 #include "core/message_frames.h"
 
+#if defined(__SANITIZE_ADDRESS__)
+#define ZSM_FAKE_WORKER_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define ZSM_FAKE_WORKER_ASAN 1
+#endif
+#endif
+#ifdef ZSM_FAKE_WORKER_ASAN
+// Under AddressSanitizer (scripts/sanitize.sh): "crash" must kill this process with SIGSEGV, as
+// the pool tests expect, not end in ASan's SEGV report and its exit code. Turned off for this
+// program alone; ASAN_OPTIONS from the environment still override it.
+extern "C" const char* __asan_default_options() { return "handle_segv=0"; }
+#endif
+
 int main(int argc, char** argv) {
   const rlimit no_core{0, 0};
   setrlimit(RLIMIT_CORE, &no_core);  // the crashes are on purpose: no core files
