@@ -14,15 +14,28 @@ namespace {
 
 // FFTW's planner is not thread-safe; fftwf_execute_dft_r2c on new (equally aligned) arrays is.
 // Plans are made once per size with FFTW_ESTIMATE (deterministic: the same algorithm every run,
-// so features are reproducible bit for bit) and kept for the life of the process.
-std::mutex& plan_mutex() {
-  static std::mutex m;
-  return m;
+// so features are reproducible bit for bit) and kept until the process exits, when they are
+// destroyed and FFTW's planner state freed (LeakSanitizer, scripts/sanitize.sh, otherwise reports
+// them: FFTW has no frame pointers, so a suppression by our function's name cannot match).
+// A function-local static: every RealFft made after the first plan is destroyed before it.
+struct PlanCache {
+  std::mutex mutex;
+  std::map<int, fftwf_plan> plans;
+  ~PlanCache() {
+    for (auto& [n, plan] : plans) fftwf_destroy_plan(plan);
+    fftwf_cleanup();
+  }
+};
+
+PlanCache& plan_cache() {
+  static PlanCache cache;
+  return cache;
 }
 
 fftwf_plan cached_r2c_plan(int n) {
-  std::lock_guard<std::mutex> lock(plan_mutex());
-  static std::map<int, fftwf_plan> plans;
+  PlanCache& cache = plan_cache();
+  std::lock_guard<std::mutex> lock(cache.mutex);
+  auto& plans = cache.plans;
   auto it = plans.find(n);
   if (it != plans.end()) return it->second;
   float* in = fftwf_alloc_real(static_cast<std::size_t>(n));
