@@ -135,9 +135,12 @@ void AudioStreamEncoder::finish() {
   while (m.queue.size() >= fs) m.encode_frame(fs);
   if (!m.queue.empty()) {
     // The last frame: fixed-frame-size codecs need a full one, padded with silence, unless they
-    // take a short last frame (FFmpeg's AAC), which keeps the stream's duration exact.
-    const bool variable =
-        m.codec->codec->capabilities & (AV_CODEC_CAP_VARIABLE_FRAME_SIZE | AV_CODEC_CAP_SMALL_LAST_FRAME);
+    // take a short last frame (FFmpeg's AAC), which keeps the stream's duration exact. Not
+    // libmp3lame: FFmpeg 5.1's wrapper advertises it but then warns "Trying to remove 576 samples,
+    // but the queue is empty" for every file; MP3 pads its last frame in any case.
+    const bool small_last = (m.codec->codec->capabilities & AV_CODEC_CAP_SMALL_LAST_FRAME) &&
+                            m.codec->codec_id != AV_CODEC_ID_MP3;
+    const bool variable = (m.codec->codec->capabilities & AV_CODEC_CAP_VARIABLE_FRAME_SIZE) || small_last;
     const std::size_t n = m.queue.size();
     if (!variable) m.queue.resize(fs, 0.0f);
     m.encode_frame(variable ? n : fs);
