@@ -32,6 +32,7 @@
 #include "pipeline/synthesis_graph.h"
 #include "storage/catalog.h"
 #include "storage/intervals_csv.h"
+#include "storage/header_csv.h"
 #include "storage/style_bank.h"
 
 namespace zsm::cli {
@@ -56,44 +57,27 @@ struct PairRow {
 
 // source,style[,style_scale] with a header line; `problems` gets the rows that do not parse.
 std::vector<PairRow> read_pairs_csv(const std::string& path, double default_scale, std::vector<std::string>& problems) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "cannot read the pairs file");
-  std::string line;
-  if (!std::getline(in, line)) throw InputError(path, "empty pairs file (expected the header source,style[,style_scale])");
-  if (!line.empty() && line.back() == '\r') line.pop_back();
-  const auto header = split_csv_line(line);
-  int source_col = -1, style_col = -1, scale_col = -1;
-  for (std::size_t i = 0; i < header.size(); ++i) {
-    if (header[i] == "source") source_col = static_cast<int>(i);
-    if (header[i] == "style") style_col = static_cast<int>(i);
-    if (header[i] == "style_scale") scale_col = static_cast<int>(i);
-  }
+  const HeaderCsv csv = read_header_csv(path, "cannot read the pairs file", "empty pairs file (expected the header source,style[,style_scale])");
+  const int source_col = csv.column({"source"}), style_col = csv.column({"style"}), scale_col = csv.column({"style_scale"});
   if (source_col < 0 || style_col < 0) throw InputError(path, "the pairs file needs the columns source and style (and optionally style_scale)");
   std::vector<PairRow> rows;
-  std::size_t number = 1;
-  while (std::getline(in, line)) {
-    ++number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    const auto f = split_csv_line(line);
+  for (const auto& rec : csv.records) {
     PairRow r;
-    r.line = number;
+    r.line = rec.line;
     r.scale = default_scale;
-    const auto need = static_cast<std::size_t>(std::max(source_col, style_col));
-    if (f.size() <= need || f[static_cast<std::size_t>(source_col)].empty() || f[static_cast<std::size_t>(style_col)].empty()) {
-      problems.push_back(path + ": line " + std::to_string(number) + ": needs a source and a style");
+    r.source = rec.field(source_col);
+    r.style = rec.field(style_col);
+    if (r.source.empty() || r.style.empty()) {
+      problems.push_back(path + ": line " + std::to_string(rec.line) + ": needs a source and a style");
       continue;
     }
-    r.source = f[static_cast<std::size_t>(source_col)];
-    r.style = f[static_cast<std::size_t>(style_col)];
-    if (scale_col >= 0 && f.size() > static_cast<std::size_t>(scale_col) && !f[static_cast<std::size_t>(scale_col)].empty()) {
-      const std::string& s = f[static_cast<std::size_t>(scale_col)];
+    if (const std::string s = rec.field(scale_col); !s.empty()) {
       try {
         std::size_t used = 0;
         r.scale = std::stod(s, &used);
         if (used != s.size()) throw std::invalid_argument(s);
       } catch (const std::exception&) {
-        problems.push_back(path + ": line " + std::to_string(number) + ": style_scale \"" + s + "\" is not a number");
+        problems.push_back(path + ": line " + std::to_string(rec.line) + ": style_scale \"" + s + "\" is not a number");
         continue;
       }
     }

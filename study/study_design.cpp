@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "core/error.h"
+#include "storage/header_csv.h"
 #include "storage/intervals_csv.h"
 
 namespace zsm {
@@ -151,29 +152,15 @@ void write_study_key(const std::string& path, const StudyDesign& design) {
 }
 
 std::vector<StudyStimulus> read_study_key(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "cannot read the study key");
-  std::string line;
-  if (!std::getline(in, line)) throw InputError(path, "empty study key (expected the header of `zsm-pipeline study`'s key.csv)");
-  if (!line.empty() && line.back() == '\r') line.pop_back();
-  const auto header = split_csv_line(line);
-  std::map<std::string, std::size_t> col;
-  for (std::size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
+  const HeaderCsv csv =
+      read_header_csv(path, "cannot read the study key", "empty study key (expected the header of `zsm-pipeline study`'s key.csv)");
   for (const char* c : {"stimulus", "kind", "model_side"})
-    if (!col.count(c)) throw InputError(path, std::string("no column ") + c + " (is this the key.csv `zsm-pipeline study` wrote?)");
+    if (csv.column({c}) < 0) throw InputError(path, std::string("no column ") + c + " (is this the key.csv `zsm-pipeline study` wrote?)");
   std::vector<StudyStimulus> rows;
   std::set<std::string> seen;
-  std::size_t number = 1;
-  while (std::getline(in, line)) {
-    ++number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    const auto f = split_csv_line(line);
-    auto get = [&](const char* name) -> std::string {
-      const auto it = col.find(name);
-      return it != col.end() && it->second < f.size() ? f[it->second] : std::string();
-    };
-    const std::string where = "line " + std::to_string(number) + ": ";
+  for (const auto& rec : csv.records) {
+    auto get = [&](const char* name) { return rec.field(csv.column({name})); };
+    const std::string where = "line " + std::to_string(rec.line) + ": ";
     StudyStimulus s;
     s.id = get("stimulus");
     if (s.id.empty()) throw InputError(path, where + "no stimulus id");

@@ -1,0 +1,30 @@
+#pragma once
+// A CSV file with a header line, read whole: the header's names and every non-empty line after it
+// (CR stripped, fields split with split_csv_line), each with its line number for messages. What
+// the pairs files and the study key are read with.
+#include <cstddef>
+#include <initializer_list>
+#include <string>
+#include <vector>
+
+namespace zsm {
+
+struct CsvRecord {
+  std::size_t line = 0;  // 1-based line number in the file
+  std::vector<std::string> fields;
+  // The field in column `col`; empty when col < 0 or the line is shorter.
+  std::string field(int col) const;
+};
+
+struct HeaderCsv {
+  std::vector<std::string> header;
+  std::vector<CsvRecord> records;
+  // The column of the first of `names` the header has; -1 when none.
+  int column(std::initializer_list<const char*> names) const;
+};
+
+// InputError(path, unreadable) when the file cannot be opened, InputError(path, empty) when it has
+// no header line.
+HeaderCsv read_header_csv(const std::string& path, const std::string& unreadable, const std::string& empty);
+
+}  // namespace zsm
