@@ -2,8 +2,9 @@
 // style width (1,000 vectors per speaker, 10 speakers per transaction, as `style build` writes
 // them), and prints the insert time, the file size, the time to load the contiguous matrix, and the
 // exact top-10 latency of the matrix scan two ways (cblas_sgemv, as `style query --segments` does,
-// and a plain loop) with Google Benchmark, then the latency of `zsm-pipeline style query` as a
-// whole process on that bank (over speakers, and over every segment).
+// and a plain loop) with Google Benchmark, the time to write the bank's rows file (what `style
+// build` does last), then the latency of `zsm-pipeline style query` as a whole process on that bank
+// (over speakers; over every segment with the rows file mapped, and without it, read from SQLite).
 //
 //   style_bank_bench [--vectors N] [--dim D] [--dir PATH] [--keep] [google benchmark flags]
 #include <benchmark/benchmark.h>
@@ -22,6 +23,7 @@
 
 #include "eval/cosine_top_k.h"
 #include "model/model_config.h"
+#include "pipeline/style_bank_rows.h"
 #include "pipeline/style_queries.h"
 #include "storage/style_bank.h"
 
@@ -159,6 +161,15 @@ int main(int argc, char** argv) {
               static_cast<double>(bytes) / static_cast<double>(s.vectors), 4 * s.dim);
 
   const zsm::StyleBank bank = zsm::StyleBank::open_read_only(bank_path.string());
+  const std::string rows_file = zsm::style_bank_rows_file_path(bank_path.string());
+  t = Clock::now();
+  if (!zsm::StyleBankRows::refresh(bank)) std::fprintf(stderr, "warning: the rows file %s was not written\n", rows_file.c_str());
+  const double rows_write_s = seconds_since(t);
+  std::printf("rows file (unit rows, what `style build` writes last): %.2f s, %.1f MiB\n", rows_write_s,
+              static_cast<double>(fs::file_size(rows_file)) / (1024.0 * 1024.0));
+  t = Clock::now();
+  const zsm::StyleBankRows mapped = zsm::StyleBankRows::load(bank, false);
+  std::printf("rows file mapped in-process: %.3f s (%s)\n", seconds_since(t), mapped.mapped() ? "mapped" : "NOT mapped");
   t = Clock::now();
   zsm::StyleBankMatrix m = bank.matrix();
   const double load_s = seconds_since(t);
@@ -187,6 +198,10 @@ int main(int argc, char** argv) {
     for (auto _ : st) benchmark::DoNotOptimize(plain_top_k(m.values, q, 10));
     st.counters["vectors"] = static_cast<double>(m.values.rows);
   })->Unit(benchmark::kMillisecond)->UseRealTime();
+  benchmark::RegisterBenchmark("top10_exact_sgemv_mapped_rows", [&](benchmark::State& st) {
+    for (auto _ : st) benchmark::DoNotOptimize(zsm::cosine_top_k(mapped.unit_rows(), mapped.rows(), mapped.cols(), q, 10));
+    st.counters["vectors"] = static_cast<double>(mapped.rows());
+  })->Unit(benchmark::kMillisecond)->UseRealTime();
   benchmark::RegisterBenchmark("top10_speakers_of_bank", [&](benchmark::State& st) {
     for (auto _ : st) benchmark::DoNotOptimize(zsm::nearest_speakers(bank, q, 10));
   })->Unit(benchmark::kMillisecond)->UseRealTime();
@@ -196,12 +211,15 @@ int main(int argc, char** argv) {
 
   const std::string bin = ZSM_BINARY;
   const double proc_speakers = process_seconds(bin + " -q style query --bank " + bank_path.string() + " --speaker s00000 --k 10", 3);
-  const double proc_segments =
-      process_seconds(bin + " -q style query --bank " + bank_path.string() + " --speaker s00000 --segments --k 10", 1);
+  const std::string segments_query = bin + " -q style query --bank " + bank_path.string() + " --speaker s00000 --segments --k 10";
+  const double proc_segments = process_seconds(segments_query, 3);
+  fs::remove(rows_file);  // the first query after another program's write: read from SQLite, file rewritten
+  const double proc_segments_no_file = process_seconds(segments_query, 1);
+  const double proc_segments_again = process_seconds(segments_query, 1);
   const double proc_version = process_seconds(bin + " --version", 3);
-  std::printf("`zsm-pipeline style query` as a whole process: over speakers %.2f s, over all %zu segments %.2f s "
-              "(start-up alone, --version: %.2f s)\n",
-              proc_speakers, s.vectors, proc_segments, proc_version);
+  std::printf("`zsm-pipeline style query` as a whole process: over speakers %.2f s; over all %zu segments %.2f s with the rows "
+              "file mapped, %.2f s without it (read from SQLite, file rewritten), %.2f s after (start-up alone, --version: %.2f s)\n",
+              proc_speakers, s.vectors, proc_segments, proc_segments_no_file, proc_segments_again, proc_version);
   if (!s.keep) fs::remove_all(s.dir);
   return 0;
 }

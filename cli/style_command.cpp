@@ -17,6 +17,7 @@
 #include "model/checkpoint_info.h"
 #include "model/trainer.h"
 #include "pipeline/style_add.h"
+#include "pipeline/style_bank_rows.h"
 #include "pipeline/style_build_graph.h"
 #include "pipeline/style_export.h"
 #include "pipeline/style_map.h"
@@ -223,6 +224,7 @@ void run_remove(const RemoveArgs& a, int& exit_status) {
   const auto s = bank.speaker(a.speaker);
   if (!s) throw InputError(a.bank.bank, "has no speaker " + a.speaker + " (`style list` shows those it holds)");
   bank.remove_speaker(a.speaker);
+  StyleBankRows::refresh(bank);
   log_info("style remove: " + a.speaker + " (" + std::to_string(s->segments) + " vectors) removed from " + a.bank.bank);
   if (a.bank.json)
     print({{"bank", a.bank.bank}, {"removed", a.speaker}, {"vectors", s->segments}, {"speakers_left", bank.speakers().size()}});

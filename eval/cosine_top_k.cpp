@@ -44,16 +44,20 @@ void normalize_rows(Array2D<float>& rows) {
 }
 
 std::vector<ScoredRow> cosine_top_k(const Array2D<float>& unit_rows, const std::vector<float>& query, std::size_t k) {
-  if (query.size() != unit_rows.cols)
-    throw Error("query vector has " + std::to_string(query.size()) + " values, the bank's vectors " +
-                std::to_string(unit_rows.cols));
-  if (unit_rows.rows == 0 || k == 0) return {};
+  return cosine_top_k(unit_rows.values.data(), unit_rows.rows, unit_rows.cols, query, k);
+}
+
+std::vector<ScoredRow> cosine_top_k(const float* unit_rows, std::size_t rows, std::size_t cols, const std::vector<float>& query,
+                                    std::size_t k) {
+  if (query.size() != cols)
+    throw Error("query vector has " + std::to_string(query.size()) + " values, the bank's vectors " + std::to_string(cols));
+  if (rows == 0 || k == 0) return {};
   const std::vector<float> q = unit(query);
-  std::vector<float> scores(unit_rows.rows);
-  cblas_sgemv(CblasRowMajor, CblasNoTrans, blas_int(unit_rows.rows), blas_int(unit_rows.cols), 1.0f,
-              unit_rows.values.data(), blas_int(unit_rows.cols), q.data(), 1, 0.0f, scores.data(), 1);
-  k = std::min(k, unit_rows.rows);
-  std::vector<std::size_t> order(unit_rows.rows);
+  std::vector<float> scores(rows);
+  cblas_sgemv(CblasRowMajor, CblasNoTrans, blas_int(rows), blas_int(cols), 1.0f, unit_rows, blas_int(cols), q.data(), 1, 0.0f,
+              scores.data(), 1);
+  k = std::min(k, rows);
+  std::vector<std::size_t> order(rows);
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
   const auto better = [&](std::size_t a, std::size_t b) { return scores[a] > scores[b] || (scores[a] == scores[b] && a < b); };
   std::partial_sort(order.begin(), order.begin() + static_cast<std::ptrdiff_t>(k), order.end(), better);

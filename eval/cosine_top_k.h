@@ -19,6 +19,9 @@ void normalize_rows(Array2D<float>& rows);
 // The k rows of `unit_rows` (already normalised) most similar to `query` (any length, not zero),
 // best first; ties by row index. Throws zsm::Error when the query's size is not rows.cols.
 std::vector<ScoredRow> cosine_top_k(const Array2D<float>& unit_rows, const std::vector<float>& query, std::size_t k);
+// The same over `rows` x `cols` unit rows at `unit_rows` (row-major; a memory-mapped file, say).
+std::vector<ScoredRow> cosine_top_k(const float* unit_rows, std::size_t rows, std::size_t cols, const std::vector<float>& query,
+                                    std::size_t k);
 
 // Cosine similarity of two vectors of equal size (0 when either is zero).
 float cosine_similarity(const std::vector<float>& a, const std::vector<float>& b);

@@ -11,6 +11,7 @@
 #include "model/zsmstm_runner.h"
 #include "pipeline/speaker_folder_styles.h"
 #include "pipeline/style_build_graph.h"
+#include "pipeline/style_bank_rows.h"
 #include "storage/style_bank.h"
 
 namespace zsm {
@@ -69,6 +70,7 @@ StyleAddReport run_style_add(const StyleAddOptions& o) {
   StyleBank bank = StyleBank::open(o.bank_path);
   bank.require_model(model.checkpoint_hash, model.style_modalities);  // again: a writer may have filled it meanwhile
   bank.put_speakers(model, {record});
+  StyleBankRows::refresh(bank);  // so that the next segment query maps the rows file
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }

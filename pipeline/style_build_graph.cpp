@@ -19,6 +19,7 @@
 #include "nodes/segment_features_node.h"
 #include "nodes/segment_style_node.h"
 #include "storage/catalog.h"
+#include "pipeline/style_bank_rows.h"
 #include "storage/style_bank.h"
 
 namespace zsm {
@@ -159,6 +160,7 @@ StyleBuildReport run_style_build(const StyleBuildOptions& options) {
     throw InputError(options.db_path, "has no segments with text for the chosen speakers and splits (run `zsm-pipeline ingest` first)");
 
   if (plan.empty()) {  // every chosen speaker is already in the bank (or none was found)
+    if (bank) StyleBankRows::refresh(*bank);  // a killed run may have left it stale
     for (const auto& p : report.problems) log_warn("style build: " + p);
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return report;
@@ -213,6 +215,7 @@ StyleBuildReport run_style_build(const StyleBuildOptions& options) {
   }
   report.vectors_written = tally.vectors_written;
   report.transactions = tally.transactions;
+  StyleBankRows::refresh(*bank);  // so that the first segment query maps the rows file
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   for (const auto& p : report.problems) log_warn("style build: " + p);
   char timing[32];

@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "eval/cosine_top_k.h"
+#include "pipeline/style_bank_rows.h"
 
 namespace zsm {
 
@@ -111,13 +112,12 @@ StyleQueryResult query_style_bank(const StyleBank& bank, const StyleQuery& q) {
     r.matches = nearest_speakers(bank, v, q.k, exclude_speaker);
     return r;
   }
-  StyleBankMatrix m = bank.matrix();
+  const StyleBankRows rows = StyleBankRows::load(bank);
   std::map<std::string, std::string> condition;
   for (const auto& s : bank.speakers()) condition[s.speaker] = s.condition;
-  normalize_rows(m.values);
   // One more than asked, so that leaving the query's own vector out still gives k.
-  for (const auto& hit : cosine_top_k(m.values, v, q.k + (exclude_vector >= 0 ? 1 : 0))) {
-    const std::int64_t id = m.vector_ids[hit.row];
+  for (const auto& hit : cosine_top_k(rows.unit_rows(), rows.rows(), rows.cols(), v, q.k + (exclude_vector >= 0 ? 1 : 0))) {
+    const std::int64_t id = rows.vector_id(hit.row);
     if (id == exclude_vector || r.matches.size() == q.k) continue;
     const auto full = bank.vector(id);
     if (!full) continue;  // removed since the scan (a writer at work)

@@ -1,7 +1,7 @@
 #pragma once
 // Queries of a style bank (`zsm-pipeline style query|show`): the speakers or segments most similar,
 // by cosine, to a speaker's mean style, to one segment's vector or to a given vector. Exact: one
-// scan of the bank's contiguous matrix (eval/cosine_top_k).
+// scan of the bank's unit rows (pipeline/style_bank_rows.h, a memory-mapped file) by eval/cosine_top_k.
 #include <cstddef>
 #include <cstdint>
 #include <string>

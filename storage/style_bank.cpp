@@ -1,8 +1,10 @@
 #include "storage/style_bank.h"
 
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <random>
 #include <unordered_map>
 
 #include "core/error.h"
@@ -120,6 +122,26 @@ StyleBankVector vector_row(const SqliteStatement& s) {
   return out;
 }
 
+// A random 128-bit id in hex, made once per bank file.
+std::string new_bank_id() {
+  std::random_device rd;
+  std::string out;
+  char buf[9];
+  for (int i = 0; i < 4; ++i) {
+    std::snprintf(buf, sizeof buf, "%08x", static_cast<unsigned>(rd()));
+    out += buf;
+  }
+  return out;
+}
+
+// Inside a write transaction: the bank gets an id when it has none (banks written before ids) and
+// its write generation moves on, so that content_stamp() changes.
+void count_write(SqliteDb& db) {
+  db.prepare("INSERT OR IGNORE INTO meta(key, value) VALUES ('bank_id', ?)").bind(1, new_bank_id()).run();
+  db.exec("INSERT INTO meta(key, value) VALUES ('generation', '1') "
+          "ON CONFLICT(key) DO UPDATE SET value = CAST(CAST(value AS INTEGER) + 1 AS TEXT)");
+}
+
 }  // namespace
 
 void mean_and_spread(const std::vector<const std::vector<float>*>& vectors, std::size_t dim, std::vector<float>& mean,
@@ -170,6 +192,7 @@ StyleBank StyleBank::open(const std::string& path) {
         auto set = db.prepare("INSERT OR REPLACE INTO meta(key, value) VALUES (?, ?)");
         set.bind(1, std::string("format")).bind(2, std::string(kFormatName)).run();
         set.bind(1, std::string("schema_version")).bind(2, std::to_string(kStyleBankSchemaVersion)).run();
+        set.bind(1, std::string("bank_id")).bind(2, new_bank_id()).run();
       }
       tx.commit();
     }
@@ -316,12 +339,23 @@ StyleBankMatrix StyleBank::matrix() const {
       out.speaker_of_row.push_back(last_index);
     }
     out.values.rows = out.vector_ids.size();
+    out.stamp = content_stamp();
   } catch (...) {
     db.exec("COMMIT");
     throw;
   }
   db.exec("COMMIT");
   return out;
+}
+
+std::string StyleBank::content_stamp() const {
+  // One statement: one snapshot of the bank.
+  auto s = impl_->db.prepare(
+      "SELECT (SELECT value FROM meta WHERE key = 'bank_id'), (SELECT coalesce((SELECT value FROM meta WHERE key = "
+      "'generation'), '0')), (SELECT count(*) FROM vectors), (SELECT coalesce(max(vector_id), 0) FROM vectors)");
+  if (!s.step() || s.column_is_null(0)) return {};
+  return s.column_text(0) + "/" + s.column_text(1) + "/" + std::to_string(s.column_int(2)) + "/" +
+         std::to_string(s.column_int(3));
 }
 
 void StyleBank::put_speakers(const StyleBankModel& model, const std::vector<StyleBankSpeakerRecord>& records) {
@@ -333,6 +367,7 @@ void StyleBank::put_speakers(const StyleBankModel& model, const std::vector<Styl
   if (have_dim != 0 && have_dim != model.style_dim)
     throw InputError(impl_->path, "holds vectors of " + std::to_string(have_dim) + " values, not " +
                                       std::to_string(model.style_dim) + ": the bank is damaged");
+  count_write(db);
   auto set_meta = db.prepare("INSERT OR REPLACE INTO meta(key, value) VALUES (?, ?)");
   set_meta.bind(1, std::string("checkpoint_hash")).bind(2, model.checkpoint_hash).run();
   set_meta.bind(1, std::string("style_modalities")).bind(2, model.style_modalities).run();
@@ -387,6 +422,7 @@ bool StyleBank::remove_speaker(const std::string& name) {
   SqliteDb& db = impl_->db;
   SqliteTransaction tx(db);
   const bool removed = speaker(name).has_value();
+  count_write(db);
   db.prepare("DELETE FROM speakers WHERE speaker = ?").bind(1, name).run();
   if (db.query_int("SELECT count(*) FROM speakers") == 0)
     db.exec("DELETE FROM meta WHERE key IN ('checkpoint_hash', 'style_modalities', 'style_dim')");

@@ -59,6 +59,7 @@ struct StyleBankMatrix {
   std::vector<std::int64_t> vector_ids;
   std::vector<std::uint32_t> speaker_of_row;
   std::vector<std::string> speaker_names;
+  std::string stamp;  // the bank's content_stamp() in the same read transaction as the rows
 };
 
 // Mean of `vectors` (all of `dim` values) and their RMS distance to it. Empty mean when none.
@@ -109,6 +110,11 @@ class StyleBank {
   std::size_t source_segments(const std::string& speaker) const;
   // One pass over the vector blobs (in vector id order).
   StyleBankMatrix matrix() const;
+  // Names the bank's current vectors: its id (random, made with the file), its write generation
+  // (counted by put_speakers and remove_speaker), its vector count and last vector id; it changes
+  // with every write, by this program or any other. Empty for a bank written before banks had an
+  // id (its next write gives it one). Derived files (storage/style_bank_rows_file.h) carry it.
+  std::string content_stamp() const;
 
   // Writer side: writes or replaces each speaker (its vectors, mean, spread, count) in ONE
   // transaction, so a killed writer leaves whole speakers only. require_model() first (the bank's

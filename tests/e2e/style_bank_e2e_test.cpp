@@ -177,6 +177,7 @@ TEST_F(StyleBankE2e, BuildIsRerunnableAndCompletesAPartialBank) {
 TEST_F(StyleBankE2e, ListShowQueryExportMapRemove) {
   const std::string bank = path("cmds.db");
   zsm_json(build_args(bank));
+  EXPECT_TRUE(std::filesystem::exists(bank + ".matrix"));  // the rows file segment queries map
   const json list = zsm_json("style list --bank " + bank + " --model " + model());
   ASSERT_EQ(list["speakers"].size(), 3u);
   std::map<std::string, std::string> condition;
@@ -232,6 +233,16 @@ TEST_F(StyleBankE2e, ListShowQueryExportMapRemove) {
   const json removed = zsm_json("style remove syn_upbeat --bank " + bank);
   EXPECT_EQ(removed["speakers_left"], 2);
   EXPECT_EQ(zsm_json("style list --bank " + bank)["speakers"].size(), 2u);
+  // Segment queries after the removal: none of its vectors, every other one.
+  const std::size_t left = vectors - removed["vectors"].get<std::size_t>();
+  const json all = zsm_json("style query --bank " + bank + " --speaker syn_ivory --segments --k " + std::to_string(vectors));
+  std::size_t ivory = 0;
+  for (const auto& m : all["matches"]) {
+    EXPECT_NE(m["speaker"], "syn_upbeat");
+    ivory += m["speaker"] == "syn_ivory";
+  }
+  EXPECT_EQ(all["matches"].size(), left);  // the query's own speaker's vectors rank too
+  EXPECT_GT(ivory, 0u);
 }
 
 // Queries (separate processes) keep answering while another process adds speakers (WAL), and

@@ -226,5 +226,36 @@ TEST(StyleBankMean, MeanAndSpreadOfKnownVectors) {
   EXPECT_TRUE(mean.empty());
 }
 
+TEST(StyleBank, ContentStampChangesWithEveryWriteByAnyProgram) {
+  testing::TempDir dir;
+  const auto path = (dir / "bank.db").string();
+  StyleBank bank = StyleBank::open(path);
+  const std::string empty = bank.content_stamp();
+  ASSERT_FALSE(empty.empty());
+  bank.put_speakers(kModel, {record("a", {{1, 0, 0}, {3, 0, 0}})});
+  const std::string one = bank.content_stamp();
+  EXPECT_NE(one, empty);
+  EXPECT_EQ(bank.content_stamp(), one);  // reads leave it
+  EXPECT_EQ(bank.matrix().stamp, one);
+  bank.put_speakers(kModel, {record("a", {{1, 0, 0}, {3, 0, 0}})});  // the same speaker rewritten
+  const std::string two = bank.content_stamp();
+  EXPECT_NE(two, one);
+  bank.remove_speaker("a");
+  const std::string three = bank.content_stamp();
+  EXPECT_NE(three, two);
+  bank.put_speakers(kModel, {record("b", {{0, 1, 0}, {0, 2, 0}})});
+  const std::string four = bank.content_stamp();
+  sql(path, "DELETE FROM vectors WHERE first_frame = 10");  // another program's edit
+  EXPECT_NE(bank.content_stamp(), four);
+  // Two banks never share a stamp, even written alike.
+  StyleBank other = StyleBank::open((dir / "other.db").string());
+  EXPECT_NE(other.content_stamp().substr(0, 32), four.substr(0, 32));
+  // A bank from before bank ids has no stamp until its next write.
+  sql(path, "DELETE FROM meta WHERE key = 'bank_id'");
+  EXPECT_EQ(bank.content_stamp(), "");
+  bank.put_speakers(kModel, {record("c", {{0, 0, 1}})});
+  EXPECT_FALSE(bank.content_stamp().empty());
+}
+
 }  // namespace
 }  // namespace zsm
