@@ -15,12 +15,17 @@ add_executable(zsm_crashing_ingest_worker programs/crashing_ingest_worker_main.c
 target_compile_options(zsm_crashing_ingest_worker PRIVATE ${ZSM_WARNINGS})
 target_link_libraries(zsm_crashing_ingest_worker PRIVATE zsm_nodes zsm_storage zsm_core)
 target_link_options(zsm_crashing_ingest_worker PRIVATE LINKER:--as-needed)
+# A checkpoint whose metadata and weights disagree (tests/programs), for the e2e tests.
+add_executable(zsm_checkpoint_config_swap programs/checkpoint_config_swap_main.cpp)
+target_compile_options(zsm_checkpoint_config_swap PRIVATE ${ZSM_WARNINGS})
+target_link_libraries(zsm_checkpoint_config_swap PRIVATE zsm_model)
 
 target_compile_definitions(zsm_test_support PUBLIC
   ZSM_FIXTURES_DIR="${ZSM_FIXTURES_DIR}"
   ZSM_BINARY="$<TARGET_FILE:zsm-pipeline>"
   ZSM_FAKE_WORKER="$<TARGET_FILE:zsm_fake_worker>"
-  ZSM_CRASHING_INGEST_WORKER="$<TARGET_FILE:zsm_crashing_ingest_worker>")
+  ZSM_CRASHING_INGEST_WORKER="$<TARGET_FILE:zsm_crashing_ingest_worker>"
+  ZSM_CHECKPOINT_CONFIG_SWAP="$<TARGET_FILE:zsm_checkpoint_config_swap>")
 # The checkout itself (configs/, scripts/), for tests that run its scripts; private so that only
 # temp_dir.cpp sees it.
 target_compile_definitions(zsm_test_support PRIVATE ZSM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
@@ -84,5 +89,5 @@ if(TARGET zsm_pipeline_tests)
   add_dependencies(zsm_pipeline_tests zsm_crashing_ingest_worker)
 endif()
 if(TARGET zsm_e2e_tests)
-  add_dependencies(zsm_e2e_tests zsm-pipeline)
+  add_dependencies(zsm_e2e_tests zsm-pipeline zsm_checkpoint_config_swap)
 endif()

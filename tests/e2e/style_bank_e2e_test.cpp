@@ -9,9 +9,14 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "media/npy.h"
+#include "storage/style_bank.h"
 #include "storage/intervals_csv.h"
 #include "tests/support/small_model_config.h"
 #include "tests/support/temp_dir.h"
@@ -245,6 +250,63 @@ TEST_F(StyleBankE2e, ListShowQueryExportMapRemove) {
   EXPECT_GT(ivory, 0u);
 }
 
+// Killed by SIGKILL once its first speaker is committed, `style build` leaves whole speakers only,
+// and a rerun completes the bank to what one straight build writes.
+TEST_F(StyleBankE2e, BuildKilledMidwayLeavesWholeSpeakersAndARerunCompletesIt) {
+  const std::string bank = path("killed.db");
+  const std::string bin = binary_path();
+  std::vector<std::string> args = {bin, "-q", "style", "build", "--db", db(), "--model", model(), "--bank", bank,
+                                   "--threads", "1", "--batch", "1", "--jobs", "1", "--vectors-per-transaction", "1"};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  ASSERT_EQ(posix_spawn(&pid, bin.c_str(), nullptr, nullptr, argv.data(), environ), 0);
+  const auto speakers_in = [&] {
+    try {
+      return StyleBank::open_read_only(bank).speakers().size();
+    } catch (const std::exception&) {
+      return std::size_t{0};  // not created yet
+    }
+  };
+  int status = 0;
+  bool exited = false;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (waitpid(pid, &status, WNOHANG) == pid) {
+      exited = true;
+      break;
+    }
+    if (speakers_in() >= 1) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  if (!exited) {
+    kill(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+  }
+  ASSERT_TRUE(WIFSIGNALED(status)) << "style build ended before it could be killed (status " << status << ")";
+  const std::size_t left = speakers_in();
+  EXPECT_GE(left, 1u);
+  EXPECT_LT(left, 3u);
+  // What was written is whole: every speaker's vector count is its segment count.
+  for (const auto& s : StyleBank::open_read_only(bank).speakers())
+    EXPECT_EQ(StyleBank::open_read_only(bank).vectors(s.speaker).size(), s.segments) << s.speaker;
+
+  const json rerun = zsm_json(build_args(bank));
+  EXPECT_EQ(rerun["skipped"].size(), left);
+  zsm_json(build_args(path("straight_for_kill.db")));
+  const json a = zsm_json("style list --bank " + bank), b = zsm_json("style list --bank " + path("straight_for_kill.db"));
+  EXPECT_EQ(a["vectors"], b["vectors"]);
+  ASSERT_EQ(a["speakers"].size(), b["speakers"].size());
+  for (std::size_t i = 0; i < a["speakers"].size(); ++i) {
+    EXPECT_EQ(a["speakers"][i]["speaker"], b["speakers"][i]["speaker"]);
+    EXPECT_EQ(a["speakers"][i]["segments"], b["speakers"][i]["segments"]);
+    EXPECT_NEAR(a["speakers"][i]["spread"].get<double>(), b["speakers"][i]["spread"].get<double>(), 1e-6);
+  }
+  // The rows file matches the completed bank (a segment query maps it).
+  EXPECT_TRUE(std::filesystem::exists(bank + ".matrix"));
+}
+
 // Queries (separate processes) keep answering while another process adds speakers (WAL), and
 // each sees whole speakers only.
 TEST_F(StyleBankE2e, QueriesKeepWorkingWhileAnotherProcessAddsSpeakers) {
@@ -330,6 +392,18 @@ TEST_F(StyleBankE2e, UserErrorsSayWhatAndWhereAndWriteNothing) {
                 &out, &log),
             1);
   EXPECT_NE(log.find(path("foreign.zsm")), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(path("never.db")));
+  // Weights that do not fit the config the file claims (it passes the checksum).
+  ASSERT_EQ(run_command(std::string(ZSM_CHECKPOINT_CONFIG_SWAP) + " " + model() + " " + path("mixed.zsm") + " d_model 48", &out, true),
+            0)
+      << out;
+  EXPECT_EQ(zsm("style build --db " + db() + " --model " + path("mixed.zsm") + " --bank " + path("never.db"), &out, &log), 1);
+  EXPECT_NE(log.find(path("mixed.zsm")), std::string::npos) << log;
+  EXPECT_NE(log.find("do not fit"), std::string::npos) << log;
+  EXPECT_EQ(zsm("style add --bank " + path("never.db") + " --model " + path("mixed.zsm") + " --speaker syn_ivory --from " + corpus(),
+                &out, &log),
+            1);
+  EXPECT_NE(log.find("do not fit"), std::string::npos) << log;
   EXPECT_FALSE(fs::exists(path("never.db")));
   // A folder without the speaker, and one that is not a corpus.
   EXPECT_EQ(zsm("style add --bank " + path("never.db") + " --model " + model() + " --speaker nobody --from " + corpus(), &out, &log), 1);

@@ -171,6 +171,19 @@ TEST_F(SynthesizeE2e, BadInputsSayWhatAndWriteNothing) {
             1)
       << out;
   EXPECT_NE(out.find(garbage.string()), std::string::npos) << out;
+  // Weights that do not fit the config the file claims (it passes the checksum).
+  const fs::path mixed = dir() / "mixed.zsm";
+  ASSERT_EQ(run_command(std::string(ZSM_CHECKPOINT_CONFIG_SWAP) + " " + model() + " " + mixed.string() + " d_model 48", &out, true),
+            0)
+      << out;
+  out.clear();
+  EXPECT_EQ(run_command(binary_path() + " synthesize --db " + db() + " --model " + mixed.string() + " --source " + source_ +
+                            " --style " + unseen_[0] + " --bank " + bank() + " --out " + out_h5,
+                        &out, true),
+            1)
+      << out;
+  EXPECT_NE(out.find(mixed.string()), std::string::npos) << out;
+  EXPECT_NE(out.find("do not fit"), std::string::npos) << out;
   // A model other than the bank's: refused, naming both.
   const std::string other = (dir() / "other.zsm").string();
   ASSERT_EQ(zsm("-q train --db " + db() + " --config " + (dir() / "small.json").string() + " --out " + other + " --threads 1 --seed 9", &out),
