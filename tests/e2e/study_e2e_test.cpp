@@ -1,18 +1,29 @@
 // `study` and `study score` end to end with the real binary: a small synthetic corpus (with its
 // audio files), a small model trained here, a bank of its speakers, and a kit of two pairs from the
 // corpus' eval_pairs.csv; hand-made answers scored; the page run in Debian's headless Chromium
-// (skipped, saying so, where chromium is not installed), its own export scored.
+// (skipped, saying so, where chromium is not installed), its own export scored, and a screenshot of
+// a stimulus page checked to show the three videos' frames and the six questions.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include "media/video_decoder.h"
 #include "storage/intervals_csv.h"
+#include "study/study_questions.h"
+#include "tests/support/headless_chromium.h"
 #include "tests/support/small_model_config.h"
 #include "tests/support/temp_dir.h"
 
@@ -31,6 +42,7 @@ std::string slurp(const fs::path& p) {
 struct KeyRow {
   std::string id, kind, side;
   std::size_t session = 0, position = 0;
+  std::string a_video, b_video, reference_video;
 };
 
 std::vector<KeyRow> read_key(const fs::path& p) {
@@ -43,9 +55,213 @@ std::vector<KeyRow> read_key(const fs::path& p) {
   std::vector<KeyRow> rows;
   while (std::getline(in, line)) {
     const auto f = split_csv_line(line);
-    rows.push_back({f[col["stimulus"]], f[col["kind"]], f[col["model_side"]], std::stoul(f[col["session"]]), std::stoul(f[col["position"]])});
+    rows.push_back({f[col["stimulus"]], f[col["kind"]], f[col["model_side"]], std::stoul(f[col["session"]]), std::stoul(f[col["position"]]),
+                    f[col["a_video"]], f[col["b_video"]], f[col["reference_video"]]});
   }
   return rows;
+}
+
+// What the study page shows, read from its pixels: the page opened on one stimulus in headless
+// Chromium (DevTools over a pipe), the page's own element rectangles, then a PNG of the viewport.
+// The three videos must be painted with their files' first frames (decoded here and compared where
+// the page put each video, above its controls), in the order Animation A, Reference, Animation B;
+// each question's text and its five choices must be dark text on the page where the DOM says they
+// are, inside the screenshot. The failures are listed, one line each (none: the page shows it all).
+constexpr int kShotWidth = 1280, kShotHeight = 1600;
+
+// Waits (up to 60 s) for the stimulus page and for every video to hold its current frame (or to
+// fail), two animation frames more so that they are painted, then lists the rectangles: each
+// figure's video and caption, each question's legend text and each choice's text (text ranges, so
+// the radio buttons are not counted as text).
+const char* kStudyPageLayoutScript = R"JS(new Promise(function (resolve) {
+  var t0 = Date.now();
+  function box(r) { return { x: r.left, y: r.top, w: r.width, h: r.height }; }
+  function textBox(node) { var range = document.createRange(); range.selectNodeContents(node); return box(range.getBoundingClientRect()); }
+  function layout() {
+    var app = document.getElementById("app");
+    resolve({
+      page: app ? app.getAttribute("data-page") : "",
+      waited_ms: Date.now() - t0,
+      videos: Array.prototype.map.call(document.querySelectorAll(".triplet figure"), function (f) {
+        var v = f.querySelector("video"), c = f.querySelector("figcaption");
+        return { src: v ? v.getAttribute("src") : "", ready: v ? v.readyState : 0, error: v && v.error ? v.error.code : 0,
+                 box: v ? box(v.getBoundingClientRect()) : null, caption: c ? c.textContent : "", caption_box: c ? textBox(c) : null };
+      }),
+      questions: Array.prototype.map.call(document.querySelectorAll("fieldset.question"), function (f) {
+        var l = f.querySelector("legend");
+        return { factor: f.getAttribute("data-factor"), text: l ? l.textContent : "", box: l ? textBox(l) : null,
+                 choices: Array.prototype.map.call(f.querySelectorAll("label.choice"), function (c) { return textBox(c.lastChild); }) };
+      })
+    });
+  }
+  (function poll() {
+    var videos = document.querySelectorAll(".triplet video");
+    var settled = document.readyState === "complete" && videos.length > 0 &&
+        Array.prototype.every.call(videos, function (v) { return v.readyState >= 2 || v.error; });
+    if (settled || Date.now() - t0 > 60000) requestAnimationFrame(function () { requestAnimationFrame(layout); });
+    else setTimeout(poll, 50);
+  })();
+}))JS";
+
+cv::Rect to_rect(const nlohmann::json& b) {
+  if (b.is_null()) return {};
+  const int x = static_cast<int>(std::lround(b["x"].get<double>())), y = static_cast<int>(std::lround(b["y"].get<double>()));
+  return {x, y, static_cast<int>(std::lround(b["x"].get<double>() + b["w"].get<double>())) - x,
+          static_cast<int>(std::lround(b["y"].get<double>() + b["h"].get<double>())) - y};
+}
+
+cv::Mat first_frame(const fs::path& video) {
+  VideoDecoder decoder(video.string());
+  VideoFrame frame;
+  if (!decoder.next(frame)) return {};
+  return frame.bgr.clone();
+}
+
+// Share of the pixels of `region` (BGR) darker than 110 in every channel: text is #222 on white.
+double dark_share(const cv::Mat& region) {
+  cv::Mat gray;
+  cv::cvtColor(region, gray, cv::COLOR_BGR2GRAY);
+  return static_cast<double>(cv::countNonZero(gray < 110)) / static_cast<double>(gray.total());
+}
+
+// How the painted `shot` region matches `frame` (resized to it), over the top 60% (the controls and
+// their shade cover the rest): the mean absolute difference, and the share of the frame's drawing
+// (pixels far from its median colour, the canvas) that the shot reproduces within 60 levels.
+struct FrameMatch {
+  double mean_difference = 255, drawing_kept = 0, drawing_share = 0;
+};
+FrameMatch match_frame(const cv::Mat& shot, const cv::Mat& frame) {
+  cv::Mat scaled;
+  cv::resize(frame, scaled, shot.size(), 0, 0, cv::INTER_AREA);
+  const cv::Rect top(0, 0, shot.cols, shot.rows * 60 / 100);
+  const cv::Mat a = shot(top), b = scaled(top);
+  FrameMatch m;
+  cv::Mat diff;
+  cv::absdiff(a, b, diff);
+  const cv::Scalar mean = cv::mean(diff);
+  m.mean_difference = (mean[0] + mean[1] + mean[2]) / 3;
+  std::vector<cv::Mat> channels;
+  cv::split(b, channels);
+  cv::Vec3i canvas;
+  for (int c = 0; c < 3; ++c) {
+    std::vector<uchar> v(channels[c].begin<uchar>(), channels[c].end<uchar>());
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    canvas[c] = v[v.size() / 2];
+  }
+  std::size_t drawing = 0, kept = 0;
+  for (int y = 0; y < b.rows; ++y)
+    for (int x = 0; x < b.cols; ++x) {
+      const cv::Vec3b f = b.at<cv::Vec3b>(y, x), s = a.at<cv::Vec3b>(y, x);
+      int from_canvas = 0, from_shot = 0;
+      for (int c = 0; c < 3; ++c) {
+        from_canvas = std::max(from_canvas, std::abs(f[c] - canvas[c]));
+        from_shot = std::max(from_shot, std::abs(f[c] - s[c]));
+      }
+      if (from_canvas <= 60) continue;
+      ++drawing;
+      if (from_shot <= 60) ++kept;
+    }
+  m.drawing_share = static_cast<double>(drawing) / static_cast<double>(b.total());
+  m.drawing_kept = drawing ? static_cast<double>(kept) / static_cast<double>(drawing) : 0;
+  return m;
+}
+
+struct PageShot {
+  nlohmann::json layout;
+  cv::Mat png;
+  std::vector<std::string> failures;
+};
+
+// The checks of one screenshot against the layout and the stimulus' videos.
+std::vector<std::string> check_page_shot(const cv::Mat& png, const nlohmann::json& layout, const fs::path& videos_dir, const KeyRow& stimulus) {
+  std::vector<std::string> failures;
+  const cv::Rect whole(0, 0, png.cols, png.rows);
+  auto inside = [&](const cv::Rect& r, const std::string& what) {
+    if (r.width < 8 || r.height < 8 || (r & whole) != r) {
+      failures.push_back(what + " is not inside the screenshot (" + std::to_string(r.x) + "," + std::to_string(r.y) + " " +
+                         std::to_string(r.width) + "x" + std::to_string(r.height) + ")");
+      return false;
+    }
+    return true;
+  };
+  if (layout.value("page", "") != "stimulus") failures.push_back("the page is not a stimulus page: " + layout.value("page", ""));
+  const std::vector<std::pair<std::string, std::string>> expected = {
+      {"Animation A", stimulus.a_video}, {"Reference", stimulus.reference_video}, {"Animation B", stimulus.b_video}};
+  const auto& videos = layout["videos"];
+  if (videos.size() != expected.size()) failures.push_back("the page has " + std::to_string(videos.size()) + " videos, not 3");
+  int last_x = -1;
+  for (std::size_t i = 0; i < std::min<std::size_t>(videos.size(), expected.size()); ++i) {
+    const auto& v = videos[i];
+    const std::string name = expected[i].first;
+    if (v.value("caption", "") != name) failures.push_back("video " + std::to_string(i + 1) + " is captioned \"" + v.value("caption", "") + "\", not " + name);
+    const cv::Rect r = to_rect(v["box"]);
+    if (!inside(r, name + "'s video")) continue;
+    if (r.x <= last_x) failures.push_back(name + " is not to the right of the video before it");
+    last_x = r.x;
+    const cv::Mat frame = first_frame(videos_dir / expected[i].second);
+    if (frame.empty()) {
+      failures.push_back(expected[i].second + " has no frame to compare with");
+      continue;
+    }
+    const FrameMatch m = match_frame(png(r), frame);
+    if (m.drawing_share < 0.003) failures.push_back(expected[i].second + "'s first frame holds no drawing to look for");
+    if (m.mean_difference > 8 || m.drawing_kept < 0.85) {
+      char buf[256];
+      std::snprintf(buf, sizeof buf, "%s (%s) is not painted with its first frame: mean difference %.1f, %.0f%% of its drawing shown "
+                    "(video readyState %d, error %d)", name.c_str(), expected[i].second.c_str(), m.mean_difference,
+                    100 * m.drawing_kept, v.value("ready", 0), v.value("error", 0));
+      failures.push_back(buf);
+    }
+    const cv::Rect c = to_rect(v["caption_box"]);
+    if (inside(c, name + "'s caption") && dark_share(png(c)) < 0.03) failures.push_back(name + "'s caption is not drawn");
+  }
+  const auto& questions = layout["questions"];
+  if (questions.size() != kStudyFactors.size()) failures.push_back("the page has " + std::to_string(questions.size()) + " questions, not 6");
+  for (std::size_t i = 0; i < questions.size(); ++i) {
+    const auto& q = questions[i];
+    const std::string name = "question " + q.value("factor", "?");
+    if (i < kStudyFactors.size() && q.value("text", "").find(kStudyFactors[i].question) == std::string::npos)
+      failures.push_back(name + " does not ask \"" + std::string(kStudyFactors[i].question) + "\"");
+    const cv::Rect r = to_rect(q["box"]);
+    if (inside(r, name)) {
+      const double share = dark_share(png(r));
+      if (share < 0.03 || share > 0.6) failures.push_back(name + ": its text is not drawn (" + std::to_string(share) + " of its box dark)");
+    }
+    if (q["choices"].size() != 5) failures.push_back(name + " has " + std::to_string(q["choices"].size()) + " choices, not 5");
+    for (std::size_t k = 0; k < q["choices"].size(); ++k) {
+      const cv::Rect c = to_rect(q["choices"][k]);
+      if (!inside(c, name + "'s choice " + std::to_string(k + 1))) continue;
+      const double share = dark_share(png(c));
+      if (share < 0.03 || share > 0.6) failures.push_back(name + "'s choice " + std::to_string(k + 1) + " is not drawn");
+    }
+  }
+  return failures;
+}
+
+// Opens page_dir/index.html on `stimulus` and checks the screenshot against the first frames of
+// the stimulus' videos in videos_dir (the kit as written: a test breaks a copy of it); a page whose
+// videos are slow to paint gets more screenshots for up to 20 s. The last one goes to `png_out`.
+PageShot shoot_study_page(const fs::path& page_dir, const fs::path& videos_dir, const KeyRow& stimulus, const fs::path& png_out,
+                          const fs::path& profile) {
+  PageShot shot;
+  HeadlessChromium browser(kShotWidth, kShotHeight, profile.string());
+  browser.navigate("file://" + fs::absolute(page_dir / "index.html").string() + "?participant=screenshot&session=" +
+                   std::to_string(stimulus.session) + "&show=" + std::to_string(stimulus.position));
+  shot.layout = browser.evaluate(kStudyPageLayoutScript, 90);
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  for (;;) {
+    const auto bytes = browser.screenshot_png();
+    shot.png = cv::imdecode(bytes, cv::IMREAD_COLOR);
+    if (shot.png.empty()) {
+      shot.failures = {"the screenshot is not a PNG"};
+      return shot;
+    }
+    shot.failures = check_page_shot(shot.png, shot.layout, videos_dir, stimulus);
+    if (shot.failures.empty() || std::chrono::steady_clock::now() > until) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  }
+  cv::imwrite(png_out.string(), shot.png);
+  return shot;
 }
 
 class StudyE2e : public ::testing::Test {
@@ -218,6 +434,62 @@ TEST_F(StudyE2e, HeadlessChromiumAnswersExportsAndTheExportIsScored) {
   EXPECT_EQ(questions, 6u);
   EXPECT_NE(dom.find("Animation A"), std::string::npos);
   EXPECT_NE(dom.find("Reference"), std::string::npos);
+}
+
+// The first transfer stimulus of session 1 (A and B differ, so a swapped pair shows).
+KeyRow first_transfer(const std::vector<KeyRow>& key) {
+  for (const auto& r : key)
+    if (r.session == 1 && r.kind == "transfer") return r;
+  ADD_FAILURE() << "no transfer stimulus in session 1";
+  return {};
+}
+
+std::string joined(const std::vector<std::string>& lines) {
+  std::string text;
+  for (const auto& l : lines) text += l + "\n";
+  return text;
+}
+
+TEST_F(StudyE2e, ScreenshotOfAStimulusPageShowsTheThreeVideosAndTheSixQuestions) {
+  if (!chromium_available()) GTEST_SKIP() << "chromium is not installed (scripts/setup.sh installs it): no screenshot of the study page";
+  const fs::path k(kit());
+  const KeyRow stimulus = first_transfer(read_key(k / "key.csv"));
+  const PageShot shot = shoot_study_page(k / "kit", k / "kit", stimulus, dir() / "stimulus.png", dir() / "profile_shot");
+  EXPECT_TRUE(shot.failures.empty()) << joined(shot.failures) << "screenshot: " << (dir() / "stimulus.png") << "\nlayout: " << shot.layout.dump();
+  ASSERT_EQ(shot.layout["videos"].size(), 3u);
+  for (const auto& v : shot.layout["videos"]) EXPECT_GE(v["ready"].get<int>(), 2) << v.dump();
+}
+
+// The check itself: a kit whose Animation A is not a video, whose Animation B is missing and whose
+// questions are drawn white on white fails on exactly those; one whose A and B are swapped fails on
+// both (each video is compared with its own file's first frame).
+TEST_F(StudyE2e, ScreenshotCheckFailsOnUnpaintedVideosAndUndrawnQuestions) {
+  if (!chromium_available()) GTEST_SKIP() << "chromium is not installed (scripts/setup.sh installs it): no screenshot of the study page";
+  const fs::path k(kit());
+  const KeyRow stimulus = first_transfer(read_key(k / "key.csv"));
+  const fs::path broken = dir() / "broken_kit";
+  fs::copy(k / "kit", broken, fs::copy_options::recursive);
+  std::ofstream(broken / stimulus.a_video, std::ios::binary | std::ios::trunc) << std::string(50000, 'x');
+  fs::remove(broken / stimulus.b_video);
+  std::ofstream(broken / "study.css", std::ios::app) << "fieldset.question legend, label.choice { color: #fff; }\n";
+  const PageShot shot = shoot_study_page(broken, k / "kit", stimulus, dir() / "broken.png", dir() / "profile_broken");
+  const std::string text = joined(shot.failures);
+  EXPECT_NE(text.find("Animation A (" + stimulus.a_video + ") is not painted"), std::string::npos) << text;
+  EXPECT_NE(text.find("Animation B (" + stimulus.b_video + ") is not painted"), std::string::npos) << text;
+  EXPECT_EQ(text.find("Reference ("), std::string::npos) << text;
+  for (const auto& f : kStudyFactors) {
+    EXPECT_NE(text.find("question " + std::string(f.key) + ": its text is not drawn"), std::string::npos) << text;
+    EXPECT_NE(text.find("question " + std::string(f.key) + "'s choice 5 is not drawn"), std::string::npos) << text;
+  }
+  const fs::path swapped = dir() / "swapped_kit";
+  fs::copy(k / "kit", swapped, fs::copy_options::recursive);
+  fs::copy_file(k / "kit" / stimulus.a_video, swapped / stimulus.b_video, fs::copy_options::overwrite_existing);
+  fs::copy_file(k / "kit" / stimulus.b_video, swapped / stimulus.a_video, fs::copy_options::overwrite_existing);
+  const PageShot swapped_shot = shoot_study_page(swapped, k / "kit", stimulus, dir() / "swapped.png", dir() / "profile_swapped");
+  const std::string swapped_text = joined(swapped_shot.failures);
+  EXPECT_NE(swapped_text.find("Animation A (" + stimulus.a_video + ") is not painted"), std::string::npos) << swapped_text;
+  EXPECT_NE(swapped_text.find("Animation B (" + stimulus.b_video + ") is not painted"), std::string::npos) << swapped_text;
+  EXPECT_EQ(swapped_text.find("question"), std::string::npos) << swapped_text;
 }
 
 TEST_F(StudyE2e, BadPairsAreReportedAndNoPairAtAllIsAFailure) {
