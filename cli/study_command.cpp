@@ -148,7 +148,8 @@ void add_study_command(CLI::App& app, int& exit_status) {
 
   auto* sc = cmd->add_subcommand("score",
                                  "Score a study's answers: per factor the mean (higher = the Reference closer to the model), confidence "
-                                 "intervals, paired t-tests between factors; participants failing attention checks excluded and counted");
+                                 "intervals, paired t-tests between factors, over all stimuli and per condition of the key (seen / "
+                                 "unseen); participants failing attention checks excluded and counted");
   sc->add_option("--key", score->key, "key.csv written by `zsm-pipeline study`")->required();
   sc->add_option("--responses", score->responses, "Answers exported by the study page (one or more CSV files)")->required()->expected(1, -1);
   sc->add_option("--level", score->level, "Confidence level of the intervals")->check(CLI::Range(0.5, 0.999))->capture_default_str();

@@ -64,17 +64,82 @@ std::vector<StudyResponse> read_study_responses(const std::string& path, std::ve
 
 int oriented_score(int answer, char model_side) { return model_side == 'B' ? answer : 6 - answer; }
 
+namespace {
+
+using FactorRatings = std::array<std::vector<double>, kStudyFactors.size()>;  // oriented scores per factor
+
+// The figures of a set of stimuli from each included participant's ratings of them (one entry
+// per participant; a participant with no rating in the set adds nothing).
+StudyConditionScores score_ratings(const std::vector<const FactorRatings*>& people, double level) {
+  StudyConditionScores c;
+  std::array<std::vector<double>, kStudyFactors.size()> means;  // per participant who rated the factor
+  std::vector<std::array<std::optional<double>, kStudyFactors.size()>> rows;
+  std::array<std::size_t, kStudyFactors.size()> ratings{};
+  for (const FactorRatings* p : people) {
+    std::array<std::optional<double>, kStudyFactors.size()> row;
+    bool any = false;
+    for (std::size_t f = 0; f < kStudyFactors.size(); ++f) {
+      const auto& scores = (*p)[f];
+      if (scores.empty()) continue;
+      double sum = 0;
+      for (double v : scores) sum += v;
+      row[f] = sum / static_cast<double>(scores.size());
+      means[f].push_back(*row[f]);
+      ratings[f] += scores.size();
+      any = true;
+    }
+    if (!any) continue;
+    ++c.participants;
+    rows.push_back(row);
+  }
+  for (std::size_t f = 0; f < kStudyFactors.size(); ++f) {
+    FactorScore fs;
+    fs.key = kStudyFactors[f].key;
+    fs.name = kStudyFactors[f].name;
+    fs.mean = mean_interval(means[f], level);
+    fs.vs_neutral = one_sample_t_test(means[f], kStudyNeutralAnswer);
+    fs.ratings = ratings[f];
+    c.factors.push_back(fs);
+  }
+  std::vector<double> p;
+  for (std::size_t a = 0; a < kStudyFactors.size(); ++a)
+    for (std::size_t b = a + 1; b < kStudyFactors.size(); ++b) {
+      std::vector<double> x, y;
+      for (const auto& row : rows)
+        if (row[a] && row[b]) {
+          x.push_back(*row[a]);
+          y.push_back(*row[b]);
+        }
+      FactorComparison cmp;
+      cmp.a = kStudyFactors[a].key;
+      cmp.b = kStudyFactors[b].key;
+      cmp.test = paired_t_test(x, y);
+      p.push_back(cmp.test.p);
+      c.comparisons.push_back(cmp);
+    }
+  const auto holm = holm_adjust(p);
+  for (std::size_t i = 0; i < holm.size(); ++i) c.comparisons[i].p_holm = holm[i];
+  return c;
+}
+
+}  // namespace
+
 StudyScores score_study(const std::vector<StudyStimulus>& key, const std::vector<StudyResponse>& responses, double level) {
   StudyScores s;
   s.level = level;
   s.responses = responses.size();
   std::map<std::string, const StudyStimulus*> stimuli;
-  for (const auto& k : key) stimuli[k.id] = &k;
+  std::map<std::string, std::size_t> condition_stimuli;  // transfer stimuli per condition
+  for (const auto& k : key) {
+    stimuli[k.id] = &k;
+    if (!k.attention) ++condition_stimuli[k.pair_info.condition];
+  }
 
   struct Participant {
     bool checked = false;
     std::vector<std::string> failed;
-    std::array<std::vector<double>, kStudyFactors.size()> scores;
+    FactorRatings scores;                                // all stimuli
+    std::map<std::string, FactorRatings> by_condition;   // each condition's stimuli
     std::set<std::string> answered;
   };
   std::map<std::string, Participant> people;
@@ -98,14 +163,17 @@ StudyScores score_study(const std::vector<StudyStimulus>& key, const std::vector
         }
       continue;
     }
+    FactorRatings& in_condition = p.by_condition[it->second->pair_info.condition];
     for (std::size_t f = 0; f < kStudyFactors.size(); ++f)
-      if (r.answers[f]) p.scores[f].push_back(oriented_score(*r.answers[f], it->second->model_side));
+      if (r.answers[f]) {
+        const double score = oriented_score(*r.answers[f], it->second->model_side);
+        p.scores[f].push_back(score);
+        in_condition[f].push_back(score);
+      }
   }
 
   s.participants = people.size();
-  std::array<std::vector<double>, kStudyFactors.size()> means;  // per included participant
-  std::vector<std::array<std::optional<double>, kStudyFactors.size()>> rows;
-  std::array<std::size_t, kStudyFactors.size()> ratings{};
+  std::vector<const Participant*> included;
   for (const auto& [id, p] : people) {
     if (!p.failed.empty()) {
       ++s.excluded_attention;
@@ -123,45 +191,32 @@ StudyScores score_study(const std::vector<StudyStimulus>& key, const std::vector
       continue;
     }
     ++s.included;
-    std::array<std::optional<double>, kStudyFactors.size()> row;
-    for (std::size_t f = 0; f < kStudyFactors.size(); ++f) {
-      if (p.scores[f].empty()) continue;
-      double sum = 0;
-      for (double v : p.scores[f]) sum += v;
-      row[f] = sum / static_cast<double>(p.scores[f].size());
-      means[f].push_back(*row[f]);
-      ratings[f] += p.scores[f].size();
-      s.responses_used += f == 0 ? p.scores[f].size() : 0;
-    }
-    rows.push_back(row);
+    s.responses_used += p.scores[0].size();
+    included.push_back(&p);
   }
-  for (std::size_t f = 0; f < kStudyFactors.size(); ++f) {
-    FactorScore fs;
-    fs.key = kStudyFactors[f].key;
-    fs.name = kStudyFactors[f].name;
-    fs.mean = mean_interval(means[f], level);
-    fs.vs_neutral = one_sample_t_test(means[f], kStudyNeutralAnswer);
-    fs.ratings = ratings[f];
-    s.factors.push_back(fs);
-  }
-  std::vector<double> p;
-  for (std::size_t a = 0; a < kStudyFactors.size(); ++a)
-    for (std::size_t b = a + 1; b < kStudyFactors.size(); ++b) {
-      std::vector<double> x, y;
-      for (const auto& row : rows)
-        if (row[a] && row[b]) {
-          x.push_back(*row[a]);
-          y.push_back(*row[b]);
-        }
-      FactorComparison c;
-      c.a = kStudyFactors[a].key;
-      c.b = kStudyFactors[b].key;
-      c.test = paired_t_test(x, y);
-      p.push_back(c.test.p);
-      s.comparisons.push_back(c);
+  std::vector<const FactorRatings*> all;
+  for (const Participant* p : included) all.push_back(&p->scores);
+  StudyConditionScores overall = score_ratings(all, level);
+  s.factors = std::move(overall.factors);
+  s.comparisons = std::move(overall.comparisons);
+
+  // Conditions by name, the stimuli without one last; none when no stimulus names one.
+  std::vector<std::string> names;
+  for (const auto& [name, count] : condition_stimuli)
+    if (!name.empty()) names.push_back(name);
+  if (!names.empty() && condition_stimuli.count("")) names.push_back("");
+  const FactorRatings none;
+  for (const auto& name : names) {
+    std::vector<const FactorRatings*> ratings;
+    for (const Participant* p : included) {
+      const auto it = p->by_condition.find(name);
+      ratings.push_back(it == p->by_condition.end() ? &none : &it->second);
     }
-  const auto holm = holm_adjust(p);
-  for (std::size_t i = 0; i < holm.size(); ++i) s.comparisons[i].p_holm = holm[i];
+    StudyConditionScores c = score_ratings(ratings, level);
+    c.condition = name;
+    c.stimuli = condition_stimuli[name];
+    s.conditions.push_back(std::move(c));
+  }
   return s;
 }
 
@@ -172,46 +227,74 @@ nlohmann::json test_json(const TTest& t) {
 }
 }  // namespace
 
-nlohmann::json study_scores_json(const StudyScores& s) {
-  nlohmann::json factors = nlohmann::json::array();
-  for (const auto& f : s.factors)
-    factors.push_back({{"factor", f.key}, {"name", f.name}, {"n", f.mean.n}, {"mean", f.mean.mean}, {"sd", f.mean.sd},
-                       {"ci_low", f.mean.low}, {"ci_high", f.mean.high}, {"ratings", f.ratings}, {"vs_3", test_json(f.vs_neutral)}});
-  nlohmann::json comparisons = nlohmann::json::array();
-  for (const auto& c : s.comparisons) {
-    nlohmann::json j = test_json(c.test);
-    j["a"] = c.a;
-    j["b"] = c.b;
-    j["p_holm"] = c.p_holm;
-    comparisons.push_back(j);
+namespace {
+
+nlohmann::json factors_json(const std::vector<FactorScore>& factors) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& f : factors)
+    j.push_back({{"factor", f.key}, {"name", f.name}, {"n", f.mean.n}, {"mean", f.mean.mean}, {"sd", f.mean.sd}, {"ci_low", f.mean.low},
+                 {"ci_high", f.mean.high}, {"ratings", f.ratings}, {"vs_3", test_json(f.vs_neutral)}});
+  return j;
+}
+
+nlohmann::json comparisons_json(const std::vector<FactorComparison>& comparisons) {
+  nlohmann::json j = nlohmann::json::array();
+  for (const auto& c : comparisons) {
+    nlohmann::json t = test_json(c.test);
+    t["a"] = c.a;
+    t["b"] = c.b;
+    t["p_holm"] = c.p_holm;
+    j.push_back(t);
   }
+  return j;
+}
+
+void factors_text(std::ostringstream& out, const std::vector<FactorScore>& factors, const std::vector<FactorComparison>& comparisons,
+                  const std::string& holm_family) {
+  char buf[256];
+  std::snprintf(buf, sizeof buf, "%-20s %4s %6s %18s %8s %10s\n", "factor", "n", "mean", "CI", "ratings", "p (vs 3)");
+  out << buf;
+  for (const auto& f : factors) {
+    std::snprintf(buf, sizeof buf, "%-20s %4zu %6.2f   [%5.2f, %5.2f] %8zu %10.4g\n", f.name.c_str(), f.mean.n, f.mean.mean, f.mean.low,
+                  f.mean.high, f.ratings, f.vs_neutral.p);
+    out << buf;
+  }
+  out << "paired t-tests between factors (participants' means, Holm over " << holm_family << "):\n";
+  for (const auto& c : comparisons) {
+    std::snprintf(buf, sizeof buf, "  %-19s - %-19s diff %6.3f  t %8.3f  df %3.0f  p %8.4g  Holm %8.4g\n", c.a.c_str(), c.b.c_str(),
+                  c.test.mean_difference, c.test.t, c.test.df, c.test.p, c.p_holm);
+    out << buf;
+  }
+}
+
+}  // namespace
+
+nlohmann::json study_scores_json(const StudyScores& s) {
+  nlohmann::json conditions = nlohmann::json::array();
+  for (const auto& c : s.conditions)
+    conditions.push_back({{"condition", c.condition}, {"stimuli", c.stimuli}, {"participants", c.participants},
+                          {"factors", factors_json(c.factors)}, {"paired_t_tests", comparisons_json(c.comparisons)}});
   return {{"level", s.level},
           {"participants", {{"total", s.participants}, {"included", s.included}, {"excluded_attention", s.excluded_attention},
                             {"excluded_no_check", s.excluded_unchecked}, {"excluded", s.excluded}}},
           {"responses", s.responses},
-          {"factors", factors},
-          {"paired_t_tests", comparisons},
+          {"factors", factors_json(s.factors)},
+          {"paired_t_tests", comparisons_json(s.comparisons)},
+          {"conditions", conditions},
           {"problems", s.problems}};
 }
 
 std::string study_scores_text(const StudyScores& s) {
   std::ostringstream out;
-  char buf[256];
   out << "participants: " << s.participants << ", included " << s.included << ", excluded " << s.excluded_attention
       << " for a failed attention check and " << s.excluded_unchecked << " for answering none\n";
   for (const auto& e : s.excluded) out << "  excluded " << e << "\n";
-  std::snprintf(buf, sizeof buf, "%-20s %4s %6s %18s %8s %10s\n", "factor", "n", "mean", "CI", "ratings", "p (vs 3)");
-  out << "scores (1..5, higher = the Reference closer to the model, " << static_cast<int>(s.level * 100) << "% CI):\n" << buf;
-  for (const auto& f : s.factors) {
-    std::snprintf(buf, sizeof buf, "%-20s %4zu %6.2f   [%5.2f, %5.2f] %8zu %10.4g\n", f.name.c_str(), f.mean.n, f.mean.mean, f.mean.low,
-                  f.mean.high, f.ratings, f.vs_neutral.p);
-    out << buf;
-  }
-  out << "paired t-tests between factors (participants' means):\n";
-  for (const auto& c : s.comparisons) {
-    std::snprintf(buf, sizeof buf, "  %-19s - %-19s diff %6.3f  t %8.3f  df %3.0f  p %8.4g  Holm %8.4g\n", c.a.c_str(), c.b.c_str(),
-                  c.test.mean_difference, c.test.t, c.test.df, c.test.p, c.p_holm);
-    out << buf;
+  out << "scores over all stimuli (1..5, higher = the Reference closer to the model, " << static_cast<int>(s.level * 100) << "% CI):\n";
+  factors_text(out, s.factors, s.comparisons, "the 15 tests");
+  for (const auto& c : s.conditions) {
+    out << "\ncondition " << (c.condition.empty() ? "(none)" : c.condition) << ": " << c.stimuli << (c.stimuli == 1 ? " stimulus" : " stimuli") << ", rated by " << c.participants
+        << " of the included participants\n";
+    factors_text(out, c.factors, c.comparisons, "the condition's 15 tests");
   }
   for (const auto& p : s.problems) out << "problem: " << p << "\n";
   return out.str();

@@ -7,7 +7,10 @@
 // fails one is excluded; so is one who answered no check (nothing shows they attended); both counted.
 // Per factor, over the included participants: each participant's mean over their stimuli, the mean
 // of those with its Student-t confidence interval, a one-sample t-test against 3, and paired t-tests
-// between every two factors (on the participants' means; Holm-adjusted p over the 15 tests).
+// between every two factors (on the participants' means; Holm-adjusted p over the 15 tests). The
+// same figures once over all stimuli and once per condition of key.csv (seen / unseen targets, as
+// the paper reports them), each from the participants' means over that condition's stimuli alone;
+// attention checks decide inclusion for every condition alike.
 #include <array>
 #include <cstddef>
 #include <optional>
@@ -51,13 +54,24 @@ struct FactorComparison {
   double p_holm = 1;
 };
 
+// The figures over one set of stimuli (all of them, or one condition's).
+struct StudyConditionScores {
+  std::string condition;              // key.csv's condition; "" for stimuli without one
+  std::size_t stimuli = 0;            // transfer stimuli of the key in the set
+  std::size_t participants = 0;       // included participants who rated one of them
+  std::vector<FactorScore> factors;   // in kStudyFactors order
+  std::vector<FactorComparison> comparisons;  // every two factors, Holm within the set
+};
+
 struct StudyScores {
   double level = 0.95;
   std::size_t participants = 0, included = 0, excluded_attention = 0, excluded_unchecked = 0;
   std::vector<std::string> excluded;  // "ID: failed check1-1" / "ID: answered no attention check"
   std::size_t responses = 0, responses_used = 0;
-  std::vector<FactorScore> factors;   // in kStudyFactors order
+  std::vector<FactorScore> factors;   // over all stimuli, in kStudyFactors order
   std::vector<FactorComparison> comparisons;
+  // Per condition, by name ("" last); empty when no transfer stimulus of the key has a condition.
+  std::vector<StudyConditionScores> conditions;
   std::vector<std::string> problems;  // responses to an unknown stimulus, answered twice, ...
 };
 

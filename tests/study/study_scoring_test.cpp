@@ -1,8 +1,10 @@
 // Scoring a hand-made set of answers whose figures are known: orientation towards the model,
-// attention-check exclusions, participant means, the CI and the paired t-test.
+// attention-check exclusions, participant means, the CI and the paired t-test, overall and per
+// condition (seen / unseen).
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -92,6 +94,160 @@ TEST(StudyScoring, HandMadeAnswersGiveTheKnownFigures) {
   EXPECT_NEAR(c.test.p, 1 - std::sqrt(27.0) / std::sqrt(29.0), 1e-9);
   EXPECT_EQ(s.comparisons[1].test.n, 0u);  // overall vs body orientation: no pairs
   EXPECT_GE(c.p_holm, c.test.p);
+}
+
+// Two seen and two unseen stimuli (the model on A, then B, in each), an attention check of the
+// seen condition; three participants who pass it. Overall resemblance, oriented:
+//        p01 seen A  p02 seen B  p03 unseen A  p04 unseen B
+//   P1   1 -> 5      4 -> 4      3 -> 3        2 -> 2
+//   P2   2 -> 4      5 -> 5      4 -> 2        1 -> 1
+//   P3   1 -> 5      3 -> 3      5 -> 1        3 -> 3
+// Participants' means: seen 4.5, 4.5, 4 (mean 13/3, sd sqrt(1/12), t vs 3 = 8); unseen 2.5, 1.5, 2
+// (mean 2, sd 0.5, t = -sqrt(12)); all four 3.5, 3, 3 (mean 19/6, sd sqrt(1/12), t = 1). Arms
+// gesturing: always 3 (oriented 3). With 2 degrees of freedom, two-sided p = 1 - |t| / sqrt(2 + t^2).
+std::vector<StudyStimulus> conditions_key() {
+  std::vector<StudyStimulus> k(5);
+  k[0].id = "check1-1";
+  k[0].attention = true;
+  k[0].model_side = '-';
+  k[0].pair_info.condition = "seen";  // a check belongs to no condition's figures
+  const char* ids[] = {"p01", "p02", "p03", "p04"};
+  for (int i = 0; i < 4; ++i) {
+    k[i + 1].id = ids[i];
+    k[i + 1].model_side = i % 2 == 0 ? 'A' : 'B';
+    k[i + 1].pair_info.condition = i < 2 ? "seen" : "unseen";
+  }
+  return k;
+}
+
+const char* kConditionResponses =
+    "participant,session,stimulus,overall_resemblance,arms_gesturing,body_orientation,gesture_amplitude,gesture_frequency,gesture_velocity\n"
+    "P1,1,check1-1,3,3,3,3,3,3\n"
+    "P1,1,p01,1,3,,,,\n"
+    "P1,1,p02,4,3,,,,\n"
+    "P1,1,p03,3,3,,,,\n"
+    "P1,1,p04,2,3,,,,\n"
+    "P2,1,check1-1,3,3,3,3,3,3\n"
+    "P2,1,p01,2,3,,,,\n"
+    "P2,1,p02,5,3,,,,\n"
+    "P2,1,p03,4,3,,,,\n"
+    "P2,1,p04,1,3,,,,\n"
+    "P3,1,check1-1,3,3,3,3,3,3\n"
+    "P3,1,p01,1,3,,,,\n"
+    "P3,1,p02,3,3,,,,\n"
+    "P3,1,p03,5,3,,,,\n"
+    "P3,1,p04,3,3,,,,\n"
+    "P4,1,check1-1,1,3,3,3,3,3\n"  // fails the check: in no condition's figures either
+    "P4,1,p01,1,1,,,,\n"
+    "P4,1,p03,1,1,,,,\n";
+
+double p_df2(double t) { return 1 - std::fabs(t) / std::sqrt(2 + t * t); }
+
+StudyScores score_conditions(testing::TempDir& dir) {
+  const std::string path = (dir / "responses.csv").string();
+  std::ofstream(path) << kConditionResponses;
+  std::vector<std::string> problems;
+  const auto responses = read_study_responses(path, problems);
+  EXPECT_TRUE(problems.empty());
+  return score_study(conditions_key(), responses);
+}
+
+TEST(StudyScoring, EachConditionIsScoredOnItsOwnStimuli) {
+  testing::TempDir dir("zsm_study_scoring_conditions");
+  const StudyScores s = score_conditions(dir);
+  EXPECT_EQ(s.included, 3u);
+  EXPECT_EQ(s.excluded_attention, 1u);
+  const double t_half = 4.302652729749464;  // Student t, 97.5%, 2 degrees of freedom
+  // Over all stimuli.
+  const FactorScore& all = s.factors[0];
+  EXPECT_NEAR(all.mean.mean, 19.0 / 6, 1e-12);
+  EXPECT_NEAR(all.mean.sd, std::sqrt(1.0 / 12), 1e-12);
+  EXPECT_NEAR(all.vs_neutral.t, 1.0, 1e-9);
+  EXPECT_NEAR(all.vs_neutral.p, p_df2(1.0), 1e-9);
+  EXPECT_EQ(all.ratings, 12u);
+  ASSERT_EQ(s.conditions.size(), 2u);
+  // seen
+  const StudyConditionScores& seen = s.conditions[0];
+  EXPECT_EQ(seen.condition, "seen");
+  EXPECT_EQ(seen.stimuli, 2u);
+  EXPECT_EQ(seen.participants, 3u);
+  ASSERT_EQ(seen.factors.size(), 6u);
+  const FactorScore& so = seen.factors[0];
+  EXPECT_EQ(so.mean.n, 3u);
+  EXPECT_EQ(so.ratings, 6u);
+  EXPECT_NEAR(so.mean.mean, 13.0 / 3, 1e-12);
+  EXPECT_NEAR(so.mean.sd, std::sqrt(1.0 / 12), 1e-12);
+  EXPECT_NEAR(so.mean.low, 13.0 / 3 - t_half * std::sqrt(1.0 / 12) / std::sqrt(3.0), 1e-9);
+  EXPECT_NEAR(so.mean.high, 13.0 / 3 + t_half * std::sqrt(1.0 / 12) / std::sqrt(3.0), 1e-9);
+  EXPECT_NEAR(so.vs_neutral.t, 8.0, 1e-9);
+  EXPECT_NEAR(so.vs_neutral.p, p_df2(8.0), 1e-9);
+  EXPECT_NEAR(seen.factors[1].mean.mean, 3.0, 1e-12);
+  EXPECT_EQ(seen.factors[2].mean.n, 0u);
+  // Overall - arms within seen: differences 1.5, 1.5, 1 -> mean 4/3, sd sqrt(1/12), t = 8.
+  ASSERT_EQ(seen.comparisons.size(), 15u);
+  EXPECT_EQ(seen.comparisons[0].a, "overall_resemblance");
+  EXPECT_EQ(seen.comparisons[0].b, "arms_gesturing");
+  EXPECT_NEAR(seen.comparisons[0].test.mean_difference, 4.0 / 3, 1e-12);
+  EXPECT_NEAR(seen.comparisons[0].test.t, 8.0, 1e-9);
+  EXPECT_NEAR(seen.comparisons[0].test.p, p_df2(8.0), 1e-9);
+  // Only one of the 15 tests has pairs: Holm multiplies its p by 15 (the others have p = 1).
+  EXPECT_NEAR(seen.comparisons[0].p_holm, std::min(1.0, 15 * p_df2(8.0)), 1e-9);
+  // unseen
+  const StudyConditionScores& unseen = s.conditions[1];
+  EXPECT_EQ(unseen.condition, "unseen");
+  EXPECT_EQ(unseen.stimuli, 2u);
+  const FactorScore& uo = unseen.factors[0];
+  EXPECT_NEAR(uo.mean.mean, 2.0, 1e-12);
+  EXPECT_NEAR(uo.mean.sd, 0.5, 1e-12);
+  EXPECT_NEAR(uo.mean.low, 2.0 - t_half * 0.5 / std::sqrt(3.0), 1e-9);
+  EXPECT_NEAR(uo.vs_neutral.t, -std::sqrt(12.0), 1e-9);
+  EXPECT_NEAR(uo.vs_neutral.p, p_df2(std::sqrt(12.0)), 1e-9);
+  EXPECT_NEAR(unseen.comparisons[0].test.mean_difference, -1.0, 1e-12);  // 2 - 3
+}
+
+TEST(StudyScoring, ConditionsAreInTheJsonAndTheText) {
+  testing::TempDir dir("zsm_study_scoring_conditions_out");
+  const StudyScores s = score_conditions(dir);
+  const nlohmann::json j = study_scores_json(s);
+  ASSERT_EQ(j["conditions"].size(), 2u);
+  EXPECT_EQ(j["conditions"][0]["condition"], "seen");
+  EXPECT_EQ(j["conditions"][0]["stimuli"], 2);
+  EXPECT_EQ(j["conditions"][0]["participants"], 3);
+  EXPECT_NEAR(j["conditions"][0]["factors"][0]["mean"].get<double>(), 13.0 / 3, 1e-12);
+  EXPECT_NEAR(j["conditions"][0]["factors"][0]["vs_3"]["t"].get<double>(), 8.0, 1e-9);
+  EXPECT_EQ(j["conditions"][0]["paired_t_tests"].size(), 15u);
+  EXPECT_EQ(j["conditions"][1]["condition"], "unseen");
+  EXPECT_NEAR(j["conditions"][1]["factors"][0]["mean"].get<double>(), 2.0, 1e-12);
+  EXPECT_NEAR(j["factors"][0]["mean"].get<double>(), 19.0 / 6, 1e-12);  // all stimuli, as before
+  const std::string text = study_scores_text(s);
+  const auto seen = text.find("condition seen: 2 stimuli, rated by 3 of the included participants");
+  const auto unseen = text.find("condition unseen: 2 stimuli");
+  ASSERT_NE(seen, std::string::npos) << text;
+  ASSERT_NE(unseen, std::string::npos) << text;
+  EXPECT_LT(text.find("scores over all stimuli"), seen);
+  EXPECT_NE(text.find("Overall resemblance     3   4.33", seen), std::string::npos) << text;
+  EXPECT_NE(text.find("Overall resemblance     3   2.00", unseen), std::string::npos) << text;
+}
+
+TEST(StudyScoring, StimuliWithoutAConditionAreGroupedLastOrNotAtAll) {
+  std::vector<StudyStimulus> k = conditions_key();
+  k[3].pair_info.condition = k[4].pair_info.condition = "";
+  testing::TempDir dir("zsm_study_scoring_no_condition");
+  const std::string path = (dir / "responses.csv").string();
+  std::ofstream(path) << kConditionResponses;
+  std::vector<std::string> problems;
+  const auto responses = read_study_responses(path, problems);
+  const StudyScores mixed = score_study(k, responses);
+  ASSERT_EQ(mixed.conditions.size(), 2u);
+  EXPECT_EQ(mixed.conditions[0].condition, "seen");
+  EXPECT_EQ(mixed.conditions[1].condition, "");
+  EXPECT_NEAR(mixed.conditions[1].factors[0].mean.mean, 2.0, 1e-12);
+  EXPECT_NE(study_scores_text(mixed).find("condition (none): 2 stimuli"), std::string::npos);
+  for (auto& st : k) st.pair_info.condition.clear();
+  const StudyScores none = score_study(k, responses);
+  EXPECT_TRUE(none.conditions.empty());
+  EXPECT_TRUE(study_scores_json(none)["conditions"].empty());
+  EXPECT_EQ(study_scores_text(none).find("condition"), std::string::npos);
 }
 
 TEST(StudyScoring, ResponsesWithoutTheColumnsAreRefused) {
