@@ -386,9 +386,20 @@ TEST_F(StudyE2e, ScoresHandMadeAnswersFromTheKitsKey) {
     EXPECT_LT(f["ci_low"].get<double>(), f["mean"].get<double>());
   }
   EXPECT_EQ(j["paired_t_tests"].size(), 15u);
+  // The kit's two pairs are one seen and one unseen target: each condition has its own figures,
+  // here the same as overall since every participant answers every stimulus alike.
+  ASSERT_EQ(j["conditions"].size(), 2u);
+  EXPECT_EQ(j["conditions"][0]["condition"], "seen");
+  EXPECT_EQ(j["conditions"][1]["condition"], "unseen");
+  for (const auto& c : j["conditions"]) {
+    EXPECT_EQ(c["stimuli"], 1);
+    EXPECT_EQ(c["participants"], 3);
+    for (const auto& f : c["factors"]) EXPECT_NEAR(f["mean"].get<double>(), (5.0 + 5.0 + 1.0) / 3, 1e-9) << c.dump();
+  }
   // Text output names the exclusion; no participant at all is a failure.
   ASSERT_EQ(zsm("-q study score --key " + kit() + "/key.csv --responses " + responses.string(), &out), 0) << out;
   EXPECT_NE(out.find("P4: failed the attention check"), std::string::npos) << out;
+  EXPECT_NE(out.find("condition unseen: 1 stimulus, rated by 3"), std::string::npos) << out;
   const fs::path empty = dir() / "empty.csv";
   std::ofstream(empty) << "participant,session,stimulus,overall_resemblance,arms_gesturing,body_orientation,gesture_amplitude,gesture_frequency,gesture_velocity\n";
   EXPECT_EQ(zsm("-q study score --key " + kit() + "/key.csv --responses " + empty.string(), &out), 1) << out;
