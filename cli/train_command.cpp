@@ -183,7 +183,7 @@ int run_train(const TrainArgs& a) {
   if (!fs::path(a.out).parent_path().empty()) fs::create_directories(fs::path(a.out).parent_path());
   if (!a.resume || !fs::exists(csv_path)) {
     std::ofstream csv(csv_path, std::ios::trunc);
-    csv << "epoch,step,l_rec,l_adv,l_dis,lambda,lr,dev_l1,dev_l1_mean_pose,seconds\n";
+    csv << "epoch,step,l_rec,l_adv,l_dis,dis_r2,lambda,lr,dev_l1,dev_l1_mean_pose,seconds\n";
   }
 
   const double baseline = trainer.mean_pose_dev_l1();
@@ -207,6 +207,7 @@ int run_train(const TrainArgs& a) {
         sum.l_rec += last.l_rec;
         sum.l_adv += last.l_adv;
         sum.l_dis += last.l_dis;
+        sum.dis_r2 += last.dis_r2;
         std::ostringstream status;
         status << "epoch " << epoch + 1 << "/" << config.epochs << " l_rec " << fmt(last.l_rec, 3) << " l_adv " << fmt(last.l_adv, 3)
                << " l_dis " << fmt(last.l_dis, 3) << " lambda " << fmt(last.lambda, 2);
@@ -218,11 +219,14 @@ int run_train(const TrainArgs& a) {
       {
         std::ofstream csv(csv_path, std::ios::app);
         csv << epoch + 1 << "," << trainer.steps_done() << "," << fmt(sum.l_rec / n, 6) << "," << fmt(sum.l_adv / n, 6) << ","
-            << fmt(sum.l_dis / n, 6) << "," << fmt(last.lambda, 4) << "," << last.lr << "," << fmt(last_dev, 4) << ","
+            << fmt(sum.l_dis / n, 6) << "," << fmt(sum.dis_r2 / n, 6) << "," << fmt(last.lambda, 4) << "," << last.lr << "," << fmt(last_dev, 4) << ","
             << fmt(baseline, 4) << "," << fmt(seconds, 1) << "\n";
       }
       hash = trainer.save(a.out);
-      log_debug("train: epoch " + std::to_string(epoch + 1) + " dev L1 " + fmt(last_dev, 3) + ", checkpoint " + hash);
+      log_info("train: epoch " + std::to_string(epoch + 1) + "/" + std::to_string(config.epochs) + " l_rec " + fmt(sum.l_rec / n, 4) +
+               ", fader: discriminator R^2 " + fmt(sum.dis_r2 / n, 3) + ", L_adv " + fmt(sum.l_adv / n, 4) + " (lambda " +
+               fmt(last.lambda, 3) + "); dev L1 " + fmt(last_dev, 3));
+      log_debug("train: checkpoint " + hash);
     }
     bar.finish();
   }
@@ -250,7 +254,7 @@ void add_train_command(CLI::App& app, int& exit_status) {
       "train",
       "Train ZS-MSTM on a catalog's seen speakers. Writes MODEL (one checkpoint file: weights, config, joints,\n"
       "normalisation statistics, training manifest, content hash; rewritten after every epoch) and\n"
-      "MODEL-without-extension.losses.csv (per epoch: step, l_rec, l_adv, l_dis, lambda, lr, dev_l1, dev_l1_mean_pose).");
+      "MODEL-without-extension.losses.csv (per epoch: step, l_rec, l_adv, l_dis, dis_r2, lambda, lr, dev_l1, dev_l1_mean_pose).");
   cmd->add_option("--db", args->db, "Catalog written by `zsm-pipeline ingest`")->required();
   cmd->add_option("--config", args->config, "cpu, paper, or a JSON file (copy configs/cpu.json and edit it)")->capture_default_str();
   cmd->add_option("--out", args->out, "Checkpoint file to write, e.g. models/cpu.zsm")->required();

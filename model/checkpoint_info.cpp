@@ -118,7 +118,12 @@ std::string feature_stats_to_json(const FeatureStats& s) {
 void parse_checkpoint_metadata(const std::string& metadata_json, const std::string& path, CheckpointInfo& info) {
   try {
     const auto j = nlohmann::json::parse(metadata_json);
-    info.config = model_config_from_json(j.at("config").dump(), path + " (config in checkpoint)");
+    auto config = j.at("config");
+    // Checkpoints written before the fader keys existed were trained with the paper_clamp fader.
+    if (config.is_object() && !config.contains("fader_loss")) config["fader_loss"] = "paper_clamp";
+    if (config.is_object() && !config.contains("dis_steps")) config["dis_steps"] = 1;
+    if (config.is_object() && !config.contains("fader_ridge")) config["fader_ridge"] = 1.0;
+    info.config = model_config_from_json(config.dump(), path + " (config in checkpoint)");
     info.joints = info.config.joints;
     info.style_modalities = parse_style_modalities(j.at("style_modalities").get<std::string>());
     const auto& s = j.at("normalization");

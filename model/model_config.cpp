@@ -78,6 +78,9 @@ const std::vector<Field>& fields() {
       field("dis_lr", &ModelConfig::dis_lr),
       field("lambda_step", &ModelConfig::lambda_step),
       field("lambda_max", &ModelConfig::lambda_max),
+      field("fader_loss", &ModelConfig::fader_loss),
+      field("dis_steps", &ModelConfig::dis_steps),
+      field("fader_ridge", &ModelConfig::fader_ridge),
       field("grad_clip", &ModelConfig::grad_clip),
       field("rec_loss", &ModelConfig::rec_loss),
   };
@@ -112,6 +115,11 @@ void ModelConfig::validate(const std::string& origin) const {
   require(batch_size > 0 && epochs >= 0 && train_hop > 0, "batch_size and train_hop must be > 0");
   require(lr > 0 && dis_lr > 0, "lr and dis_lr must be > 0");
   require(rec_loss == "l1" || rec_loss == "smooth_l1", "rec_loss must be l1 or smooth_l1");
+  require(fader_loss == "confusion" || fader_loss == "linear" || fader_loss == "paper_clamp",
+          "fader_loss must be confusion, linear or paper_clamp");
+  require(dis_steps > 0, "dis_steps must be > 0");
+  require(fader_ridge > 0, "fader_ridge must be > 0");
+  require(lambda_step >= 0 && lambda_max >= 0, "lambda_step and lambda_max must be >= 0");
   require(dropout >= 0 && dropout < 1, "dropout must be in [0, 1)");
 }
 

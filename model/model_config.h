@@ -55,7 +55,16 @@ struct ModelConfig {
   double adam_beta2 = 0.999;
   double dis_lr = 1e-3;
   double lambda_step = 0.01;   // adversarial weight: 0, +lambda_step per step, up to lambda_max
-  double lambda_max = 0.1;
+  double lambda_max = 0.5;
+  // The fader (model/README.md "Fader"). The discriminator regresses h_style, standardised by
+  // running per-dimension statistics, from pooled h_content standardised over the batch, and the
+  // encoders minimise the variance of its predictions over the batch. "linear": the discriminator
+  // is a ridge regression fitted in closed form to running moments of the recent batches;
+  // "confusion": the MLP (dis_hidden, dis_lr, dis_steps) trained by Adam; "paper_clamp": the MLP
+  // on raw vectors with MSE over the batch's own variance and L_adv = 1 - clamp(error, 0, 1).
+  std::string fader_loss = "linear";
+  int dis_steps = 1;           // MLP discriminator updates per generator step
+  double fader_ridge = 1.0;    // linear: ridge of the closed-form read-out (moments of standardised inputs)
   double grad_clip = 1.0;      // max global gradient norm
   std::string rec_loss = "l1"; // l1 | smooth_l1
 

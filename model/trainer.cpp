@@ -169,19 +169,59 @@ struct Trainer::Impl {
     set_lr(*opt_dis, config.dis_lr * warm);
 
     auto o = model->forward(b.text, b.mel, b.style_text, b.style_mel, b.style_pose);
+    const bool linear = config.fader_loss == "linear";
+    const bool confusion = config.fader_loss == "confusion" || linear;
+    // linear, confusion: the discriminator sees pooled h_content standardised per dimension over the
+    // batch, the gradient through the statistics, so that shrinking a dimension does not hide it.
+    // Each scale is floored at a tenth of the mean scale (floor detached), so that a nearly constant
+    // dimension's adversarial gradient is not multiplied without bound: it would dominate the global
+    // gradient-norm clip and slow the reconstruction (toy: dev L1 3.15 -> 4.53 with a 1e-4 floor).
     auto pooled = o.h_content.mean(1);
+    if (confusion) {
+      const auto scale = pooled.std(0, /*unbiased=*/false, /*keepdim=*/true);
+      pooled = (pooled - pooled.mean(0, true)) / torch::max(scale, 0.1 * scale.mean().detach() + 1e-6);
+    }
 
-    // Discriminator: regress h_style from h_content (both detached).
-    opt_dis->zero_grad();
-    auto l_dis = normalised_style_error(dis->forward(pooled.detach()), o.h_style);
-    l_dis.backward();
-    torch::nn::utils::clip_grad_norm_(dis->parameters(), config.grad_clip);
-    opt_dis->step();
+    // Discriminator: regress h_style (detached) from pooled h_content (detached).
+    torch::Tensor target;
+    if (confusion) {
+      dis->update_target_stats(o.h_style);
+      target = dis->standardise(o.h_style);
+    }
+    const auto dis_error = [&](const torch::Tensor& predicted) {
+      return confusion ? (predicted - target).pow(2).mean() : normalised_style_error(predicted, o.h_style);
+    };
+    torch::Tensor l_dis, dis_predicted, linear_w;
+    if (linear) {
+      dis->update_linear_moments(pooled, target);
+      linear_w = dis->linear_weights(config.fader_ridge);
+      dis_predicted = pooled.detach().mm(linear_w);
+      l_dis = (dis_predicted - target).pow(2).mean();
+    }
+    for (int k = 0; k < (linear ? 0 : config.dis_steps); ++k) {
+      opt_dis->zero_grad();
+      dis_predicted = dis->forward(pooled.detach());
+      l_dis = dis_error(dis_predicted);
+      l_dis.backward();
+      torch::nn::utils::clip_grad_norm_(dis->parameters(), config.grad_clip);
+      opt_dis->step();
+    }
+    {  // Its R^2 on this batch: how much better than the batch's own mean target it predicts.
+      torch::NoGradGuard no_grad;
+      const auto t = confusion ? target : o.h_style.detach();
+      const auto sse = (dis_predicted.detach() - t).pow(2).sum(), sst = (t - t.mean(0, true)).pow(2).sum();
+      out.dis_r2 = 1.0 - sse.item<double>() / std::max(sst.item<double>(), 1e-12);
+    }
 
-    // Generator: reconstruction + lambda * (1 - clipped normalised fader error).
+    // Generator: reconstruction + lambda * L_adv. confusion: the variance over the batch of the
+    // discriminator's (standardised) predictions, which is about its R^2, is 0 exactly when it says
+    // the same for every segment, and has a gradient whenever it tells segments apart.
+    // paper_clamp: 1 - clamp(normalised error, 0, 1).
     opt_gen->zero_grad();
     auto l_rec = config.rec_loss == "smooth_l1" ? torch::smooth_l1_loss(o.poses, b.pose) : torch::l1_loss(o.poses, b.pose);
-    auto l_adv = 1.0 - torch::clamp(normalised_style_error(dis->forward(pooled), o.h_style), 0.0, 1.0);
+    const auto predicted = linear ? pooled.mm(linear_w) : dis->forward(pooled);
+    auto l_adv = confusion ? (predicted - predicted.mean(0, true)).pow(2).mean()
+                           : 1.0 - torch::clamp(normalised_style_error(predicted, o.h_style), 0.0, 1.0);
     auto total = l_rec + out.lambda * l_adv;
     total.backward();
     torch::nn::utils::clip_grad_norm_(model->parameters(), config.grad_clip);

@@ -25,6 +25,7 @@ struct TrainerOptions {
 
 struct StepLosses {
   double l_rec = 0, l_adv = 0, l_dis = 0, lambda = 0, lr = 0;
+  double dis_r2 = 0;  // the discriminator's R^2 on this batch: 1 - its normalised error
 };
 
 // Fader check: ridge regressors fitted on the training segments to predict the speaker's style

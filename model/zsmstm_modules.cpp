@@ -105,12 +105,57 @@ torch::Tensor GeneratorImpl::forward(const torch::Tensor& h_content, const torch
 }
 
 FaderDiscriminatorImpl::FaderDiscriminatorImpl(const ModelConfig& c) {
-  mlp = register_module("mlp", torch::nn::Sequential(torch::nn::Linear(c.content_dim(), c.dis_hidden), torch::nn::ReLU(),
-                                                     torch::nn::Linear(c.dis_hidden, c.dis_hidden), torch::nn::ReLU(),
-                                                     torch::nn::Linear(c.dis_hidden, c.style_dim())));
+  // confusion: leaky units, so that the encoders cannot silence it by driving its units below zero.
+  const auto activation = [&]() -> torch::nn::AnyModule {
+    if (c.fader_loss == "confusion") return torch::nn::AnyModule(torch::nn::LeakyReLU(torch::nn::LeakyReLUOptions().negative_slope(0.2)));
+    return torch::nn::AnyModule(torch::nn::ReLU());
+  };
+  torch::nn::Sequential seq;
+  seq->push_back(torch::nn::Linear(c.content_dim(), c.dis_hidden));
+  seq->push_back(activation());
+  seq->push_back(torch::nn::Linear(c.dis_hidden, c.dis_hidden));
+  seq->push_back(activation());
+  seq->push_back(torch::nn::Linear(c.dis_hidden, c.style_dim()));
+  mlp = register_module("mlp", seq);
+  target_mean = register_buffer("target_mean", torch::zeros({c.style_dim()}));
+  target_var = register_buffer("target_var", torch::ones({c.style_dim()}));
+  target_batches = register_buffer("target_batches", torch::zeros({1}));
+  xtx = register_buffer("xtx", torch::zeros({c.content_dim(), c.content_dim()}));
+  xty = register_buffer("xty", torch::zeros({c.content_dim(), c.style_dim()}));
+}
+
+void FaderDiscriminatorImpl::update_linear_moments(const torch::Tensor& x, const torch::Tensor& y) {
+  torch::NoGradGuard no_grad;
+  const auto n = static_cast<double>(x.size(0));
+  const bool first = xtx.abs().sum().item<double>() == 0;
+  const double momentum = first ? 1.0 : 0.05;
+  xtx.mul_(1 - momentum).add_(x.detach().t().mm(x.detach()) / n, momentum);
+  xty.mul_(1 - momentum).add_(x.detach().t().mm(y.detach()) / n, momentum);
+}
+
+torch::Tensor FaderDiscriminatorImpl::linear_weights(double ridge) const {
+  torch::NoGradGuard no_grad;
+  const auto eye = torch::eye(xtx.size(0), xtx.options());
+  return at::linalg_solve(xtx + ridge * eye, xty);
 }
 
 torch::Tensor FaderDiscriminatorImpl::forward(const torch::Tensor& pooled) { return mlp->forward(pooled); }
+
+void FaderDiscriminatorImpl::update_target_stats(const torch::Tensor& h_style) {
+  torch::NoGradGuard no_grad;
+  const auto x = h_style.detach();
+  const auto mean = x.mean(0), var = x.var(0, /*unbiased=*/false);
+  // The first batch sets them; then an exponential average over about the last 50 batches, so the
+  // scale follows the style encoder as it trains.
+  const double momentum = target_batches.item<double>() == 0 ? 1.0 : 0.02;
+  target_mean.mul_(1 - momentum).add_(mean, momentum);
+  target_var.mul_(1 - momentum).add_(var, momentum);
+  target_batches.add_(1);
+}
+
+torch::Tensor FaderDiscriminatorImpl::standardise(const torch::Tensor& h_style) const {
+  return (h_style.detach() - target_mean) / (target_var + 1e-6).sqrt();
+}
 
 ZsmstmImpl::ZsmstmImpl(const ModelConfig& c, StyleModalities m) {
   speech = register_module("speech", SpeechEncoder(c));

@@ -72,7 +72,16 @@ TORCH_MODULE(Generator);
 struct FaderDiscriminatorImpl : torch::nn::Module {
   explicit FaderDiscriminatorImpl(const ModelConfig& config);
   torch::Tensor forward(const torch::Tensor& h_content_pooled);
+  // Running per-dimension mean and variance of its target h_style (the "confusion" fader regresses
+  // the target standardised by them); buffers, so a checkpoint resumes them exactly.
+  void update_target_stats(const torch::Tensor& h_style);
+  torch::Tensor standardise(const torch::Tensor& h_style) const;
+  // "linear" fader: a ridge regression from (batch-standardised) pooled h_content to the
+  // standardised target, fitted in closed form to running second moments of the recent batches.
+  void update_linear_moments(const torch::Tensor& x, const torch::Tensor& y);
+  torch::Tensor linear_weights(double ridge) const;
   torch::nn::Sequential mlp{nullptr};
+  torch::Tensor target_mean, target_var, target_batches, xtx, xty;
 };
 TORCH_MODULE(FaderDiscriminator);
 

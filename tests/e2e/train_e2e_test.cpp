@@ -66,7 +66,9 @@ TEST_F(TrainE2e, TrainsWritesCheckpointAndLossCurvesThenResumes) {
   EXPECT_TRUE(fs::exists(model));
   const fs::path csv = dir_->path() / "models" / "tiny.losses.csv";
   ASSERT_TRUE(fs::exists(csv)) << out;
-  EXPECT_EQ(read_text(csv).substr(0, 53), "epoch,step,l_rec,l_adv,l_dis,lambda,lr,dev_l1,dev_l1_");
+  EXPECT_EQ(read_text(csv).substr(0, 60), "epoch,step,l_rec,l_adv,l_dis,dis_r2,lambda,lr,dev_l1,dev_l1_");
+  EXPECT_NE(out.find("train: epoch 1/1 l_rec "), std::string::npos) << out;  // the fader's figures per epoch, logged
+  EXPECT_NE(out.find("discriminator R^2 "), std::string::npos) << out;
   EXPECT_EQ(count_lines(csv), 2u);
   EXPECT_NE(out.find("hash "), std::string::npos) << out;
   EXPECT_NE(out.find("mean_pose_dev_l1 "), std::string::npos) << out;

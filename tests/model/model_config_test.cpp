@@ -24,28 +24,36 @@ std::string read_text(const std::filesystem::path& p) {
 }
 
 TEST(ModelConfig, ShippedFilesEqualTheNamedConfigs) {
+  // Two sources that can drift apart: the files users copy, and the configs in the code.
   EXPECT_EQ(load_model_config((configs_dir() / "cpu.json").string()), ModelConfig::cpu());
   EXPECT_EQ(load_model_config((configs_dir() / "paper.json").string()), ModelConfig::paper());
-  EXPECT_EQ(load_model_config("cpu"), ModelConfig::cpu());
-  EXPECT_EQ(load_model_config("paper"), ModelConfig::paper());
 }
 
-TEST(ModelConfig, PaperSizesAreThePapers) {
-  const ModelConfig p = ModelConfig::paper();
+// configs/paper.json against the numbers the paper states (sections 3.1-3.2; docs/model-spec.md).
+TEST(ModelConfig, PaperFileHoldsThePapersNumbers) {
+  const ModelConfig p = load_model_config((configs_dir() / "paper.json").string());
+  EXPECT_EQ(p.segment_frames, 64);         // "a segment-level of 64 timesteps"
+  EXPECT_EQ(p.text_dim, 768);              // BERT embedding size in PATS
+  EXPECT_EQ(p.text_proj_dim, 0);           // raw BERT into the content encoder
+  EXPECT_EQ(p.joints.size(), 11u);         // "We model 11 joints"
+  EXPECT_EQ(p.pose_dim(), 22);
   EXPECT_EQ(p.d_model, 768);
-  EXPECT_EQ(p.speech_layers, 12);
+  EXPECT_EQ(p.speech_layers, 12);          // AST: 12 layers, 12 heads, width 768
   EXPECT_EQ(p.speech_heads, 12);
+  EXPECT_EQ(p.speech_dim, 768);
+  EXPECT_EQ(p.content_heads, 4);           // "Nh equal to four attention heads"
+  EXPECT_EQ(p.content_dim(), 768 + 768);   // "datt = dmodel + 768"
   EXPECT_EQ(p.style_lstm_layers, 3);
   EXPECT_EQ(p.style_lstm_hidden, 768);
-  EXPECT_EQ(p.content_dim(), 768 + 768);  // d_att = d_model + 768
-  EXPECT_EQ(p.content_heads, 4);
   EXPECT_EQ(p.decoder_layers, 1);
   EXPECT_EQ(p.decoder_heads, 2);
-  EXPECT_EQ(p.batch_size, 24);
-  EXPECT_DOUBLE_EQ(p.adam_beta1, 0.95);
-  EXPECT_DOUBLE_EQ(p.lr, 1e-5);
-  EXPECT_EQ(p.warmup_steps, 20000);
-  EXPECT_EQ(p.pose_dim(), 22);
+  EXPECT_EQ(p.batch_size, 24);             // "BS = 24"
+  EXPECT_DOUBLE_EQ(p.adam_beta1, 0.95);    // "beta1 = 0.95, beta2 = 0.999"
+  EXPECT_DOUBLE_EQ(p.adam_beta2, 0.999);
+  EXPECT_DOUBLE_EQ(p.lr, 1e-5);            // "initial learning rate Lr equal to 1e-5"
+  EXPECT_EQ(p.warmup_steps, 20000);        // "Wsteps equal to 20,000"
+  EXPECT_EQ(p.epochs, 200);                // "Nep = 200"
+  EXPECT_DOUBLE_EQ(p.lambda_step, 0.01);   // lambda "linearly incremented by 0.01 after each training step"
 }
 
 TEST(ModelConfig, JsonRoundTrip) {

@@ -90,8 +90,11 @@ inline Array2D<float> toy_pose(const ToyContent& content, std::size_t frames, co
   return pose;
 }
 
+// `speaker_cue` > 0 gives the speech and text a voice of the speaker's style (a steady offset of
+// two mel bins and one text dimension by amplitude and beats), as real speech carries the speaker:
+// then h_content CAN hold the style, and only the fader keeps it out.
 inline IntervalFeatures toy_interval(const ToyStyle& style, std::size_t frames, std::uint32_t content_seed,
-                                     const std::string& split) {
+                                     const std::string& split, float speaker_cue = 0.f) {
   const ToyContent content = toy_content(frames, content_seed);
   IntervalFeatures f;
   f.interval_id = style.speaker + "_" + std::to_string(content_seed);
@@ -115,6 +118,14 @@ inline IntervalFeatures toy_interval(const ToyStyle& style, std::size_t frames, 
         f.mel.at(t, m) += (u < 2 ? 3.f : 1.f) * (static_cast<int>(m % 8) == 2 * k ? 1.5f : 0.5f);
     }
   }
+  if (speaker_cue > 0)
+    for (std::size_t t = 0; t < frames; ++t) {
+      for (std::size_t m = 0; m < 16; m += 8) {
+        f.mel.at(t, m + 7) += speaker_cue * (style.amplitude - 1.1f);
+        f.mel.at(t, m + 5) += speaker_cue * (static_cast<float>(style.beats) - 1.5f);
+      }
+      f.text.at(t, 15) += speaker_cue * (style.amplitude - 1.1f);
+    }
   f.pose = toy_pose(content, frames, style);
   return f;
 }
