@@ -9,13 +9,13 @@ endif()
 # The checkpoint reader lives in zsm_model, which links libtorch; its header part does not need it,
 # so those sources are compiled here on their own (with the one pose file they use, and media's
 # npy reader, so that the fuzz build compiles only core, storage and these).
-add_library(zsm_fuzz_checkpoint STATIC
+add_library(zsm_fuzz_checkpoint_reader STATIC
   ${CMAKE_SOURCE_DIR}/model/checkpoint_info.cpp ${CMAKE_SOURCE_DIR}/model/model_config.cpp
   ${CMAKE_SOURCE_DIR}/model/style_modalities.cpp ${CMAKE_SOURCE_DIR}/model/interval_features.cpp
   ${CMAKE_SOURCE_DIR}/pose/pats_skeleton.cpp)
-target_include_directories(zsm_fuzz_checkpoint PUBLIC ${CMAKE_SOURCE_DIR})
-target_compile_options(zsm_fuzz_checkpoint PRIVATE ${ZSM_WARNINGS})
-target_link_libraries(zsm_fuzz_checkpoint PUBLIC zsm_core zsm_storage)
+target_include_directories(zsm_fuzz_checkpoint_reader PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_options(zsm_fuzz_checkpoint_reader PRIVATE ${ZSM_WARNINGS})
+target_link_libraries(zsm_fuzz_checkpoint_reader PUBLIC zsm_core zsm_storage)
 add_library(zsm_fuzz_npy_reader STATIC ${CMAKE_SOURCE_DIR}/media/npy.cpp)
 target_include_directories(zsm_fuzz_npy_reader PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(zsm_fuzz_npy_reader PRIVATE ${ZSM_WARNINGS})
@@ -33,9 +33,9 @@ zsm_add_fuzzer(word_timings_json zsm_storage)
 zsm_add_fuzzer(word_timings_csv zsm_storage)
 zsm_add_fuzzer(intervals_csv zsm_storage)
 zsm_add_fuzzer(npy zsm_fuzz_npy_reader)
-zsm_add_fuzzer(checkpoint zsm_fuzz_checkpoint)
+zsm_add_fuzzer(checkpoint zsm_fuzz_checkpoint_reader)
 zsm_add_fuzzer(pats_image zsm_storage zsm_hdf5)
 
 add_executable(zsm_fuzz_make_seeds make_seeds_main.cpp)
 target_compile_options(zsm_fuzz_make_seeds PRIVATE ${ZSM_WARNINGS})
-target_link_libraries(zsm_fuzz_make_seeds PRIVATE zsm_fuzz_checkpoint zsm_fuzz_npy_reader zsm_storage)
+target_link_libraries(zsm_fuzz_make_seeds PRIVATE zsm_fuzz_checkpoint_reader zsm_fuzz_npy_reader zsm_storage)

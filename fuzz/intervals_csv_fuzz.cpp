@@ -1,4 +1,6 @@
 // cmu_intervals_df.csv (storage/intervals_csv.h), and the Timedelta parser on the same bytes.
+// A row the reader accepts has finite times (what the row's start_time and end_time promise).
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -8,10 +10,13 @@
 #include "storage/intervals_csv.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  (void)zsm::parse_timedelta_seconds(std::string(reinterpret_cast<const char*>(data), size));
+  const auto seconds = zsm::parse_timedelta_seconds(std::string(reinterpret_cast<const char*>(data), size));
+  if (seconds && !std::isfinite(*seconds)) __builtin_trap();
   const std::string& path = zsm_fuzz::write_scratch(".csv", data, size);
   try {
-    (void)zsm::read_intervals_csv(path);
+    const zsm::IntervalsCsv csv = zsm::read_intervals_csv(path);
+    for (const auto& row : csv.rows)
+      if (!std::isfinite(row.start_time) || !std::isfinite(row.end_time)) __builtin_trap();
   } catch (const zsm::Error&) {
   }
   return 0;
