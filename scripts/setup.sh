@@ -30,6 +30,11 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev libmatio-dev
   # the study page tested in a real browser (headless, from file://)
   chromium
+  # the libFuzzer targets (fuzz/, scripts/fuzz.sh): clang builds them with -fsanitize=fuzzer, which
+  # links libFuzzer's engine from libclang-rt-14-dev (libclang_rt.fuzzer, with ASan's and UBSan's
+  # runtimes); clang only recommends that package and recommends are not installed here, so it is
+  # named. (libfuzzer-14-dev, the standalone libFuzzer.a, is not used by -fsanitize=fuzzer.)
+  clang libclang-rt-14-dev
 )
 
 missing=()
