@@ -60,7 +60,7 @@ OpenPoseFrame parse_openpose_frame(const std::string& json_text, const std::stri
   json doc;
   try {
     doc = json::parse(json_text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number past double's range (1e999)
     throw InputError(path, std::string("is not valid JSON (") + e.what() + "): rerun OpenPose with --write_json");
   }
   if (!doc.is_object() || !doc.contains("people") || !doc["people"].is_array())

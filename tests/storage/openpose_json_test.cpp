@@ -97,5 +97,25 @@ TEST(OpenPoseJson, BadInputNamesTheFileAndTheProblem) {
   EXPECT_THROW(read_openpose_frame((empty / "absent_keypoints.json").string()), InputError);
 }
 
+// Found by fuzz/openpose_json_fuzz.cpp: a number past double's range ("0.56e428", as a damaged
+// write can leave) made nlohmann::json throw out_of_range, not parse_error, so it escaped as a
+// plain exception: raw ingest, which turns an unreadable frame (InputError) into a gap, lost the
+// whole video instead.
+TEST(OpenPoseJson, ANumberPastDoublesRangeIsAnUnreadableFrameNamingTheFile) {
+  std::string body = "[";
+  for (int i = 0; i < kBody25Keypoints * 3; ++i) body += i == 0 ? "633.313" : i == 14 ? ",0.56e428" : ",0.5";
+  body += "]";
+  const std::string path = "/raw/a/clip_openpose/clip_000000000007_keypoints.json";
+  try {
+    parse_openpose_frame(R"({"version":1.3,"people":[{"pose_keypoints_2d":)" + body + "}]}", path);
+    FAIL() << "a keypoint of 0.56e428 accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), path);
+    EXPECT_NE(e.problem().find("not valid JSON"), std::string::npos) << e.what();
+    EXPECT_NE(e.problem().find("0.56e428"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(parse_openpose_frame(R"({"people":[],"version":-1e999})", "v.json"), InputError);
+}
+
 }  // namespace
 }  // namespace zsm
