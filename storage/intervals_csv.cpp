@@ -56,12 +56,14 @@ std::optional<double> parse_timedelta_seconds(const std::string& text) {
   int h = 0, m = 0;
   double s = 0;
   int consumed = 0;
+  // %lf also reads "inf" and "nan" (and huge exponents): such a time is no time.
+  const auto finite = [](double v) { return std::isfinite(v) ? std::optional<double>(v) : std::nullopt; };
   if (std::sscanf(text.c_str(), "%ld days %d:%d:%lf%n", &days, &h, &m, &s, &consumed) == 4 &&
       static_cast<std::size_t>(consumed) == text.size())
-    return static_cast<double>(days) * 86400.0 + h * 3600.0 + m * 60.0 + s;
+    return finite(static_cast<double>(days) * 86400.0 + h * 3600.0 + m * 60.0 + s);
   if (std::sscanf(text.c_str(), "%d:%d:%lf%n", &h, &m, &s, &consumed) == 3 &&
       static_cast<std::size_t>(consumed) == text.size())
-    return h * 3600.0 + m * 60.0 + s;
+    return finite(h * 3600.0 + m * 60.0 + s);
   char* end = nullptr;
   const double v = std::strtod(text.c_str(), &end);
   if (end != nullptr && *end == '\0' && std::isfinite(v)) return v;
