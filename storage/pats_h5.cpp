@@ -85,11 +85,40 @@ void require_numeric(const std::string& path, const std::string& key, const H5::
     throw InputError(path, key + " is not numeric (HDF5 type class " + std::to_string(static_cast<int>(cls)) + ")");
 }
 
-// The bytes of the whole file when it is read from memory (read_pats_interval_image), else empty.
+// The bytes of the whole file when it is read from memory (read_pats_interval_image); data is null
+// when it is read from a path, and size is then the file's size (0: unknown, no size check).
 struct FileImage {
   const unsigned char* data = nullptr;
   std::size_t size = 0;
 };
+
+// zlib's largest compression ratio (1032:1): no deflate stream expands by more.
+constexpr std::size_t kMaxDeflateExpansion = 1032;
+
+// Refuses a shape whose data the file cannot hold, before anything of that size is allocated: a
+// damaged dataspace header can claim billions of rows. Data stored as is (contiguous or chunked
+// without filters) must fit in the file; compressed data may expand at most by zlib's ratio. (A
+// dataset never written, read as its fill value, has no such bound; PATS files have none.)
+void require_shape_fits(const H5::DataSet& ds, const std::vector<hsize_t>& dims, const std::string& path,
+                        const std::string& key, const FileImage& image) {
+  if (image.size == 0) return;
+  const hid_t type = H5Dget_type(ds.getId());
+  const std::size_t type_size = type >= 0 ? H5Tget_size(type) : 0;
+  if (type >= 0) H5Tclose(type);
+  const hid_t plist = H5Dget_create_plist(ds.getId());
+  const bool filtered = plist >= 0 && H5Pget_nfilters(plist) > 0;
+  if (plist >= 0) H5Pclose(plist);
+  std::uint64_t bytes = type_size == 0 ? 1 : type_size;
+  bool overflow = false;
+  for (const hsize_t d : dims) overflow = overflow || __builtin_mul_overflow(bytes, d, &bytes);
+  std::uint64_t limit = image.size;
+  if (filtered && __builtin_mul_overflow(limit, kMaxDeflateExpansion, &limit)) limit = ~std::uint64_t{0};
+  if (overflow || bytes > limit)
+    throw InputError(path, key + " has shape " + shape_text(dims) + ": " +
+                               (overflow ? std::string("more bytes than can be counted") : std::to_string(bytes) + " bytes") +
+                               ", more than " + (filtered ? "compressed data in " : "") + "a file of " +
+                               std::to_string(image.size) + " bytes can hold; the file is truncated or damaged");
+}
 
 // The bytes of a contiguous, unfiltered dataset inside the image, or null when HDF5 has to read it
 // (chunked, compressed, not allocated, or reaching past the end of a truncated image).
@@ -127,6 +156,7 @@ Array2D<T> read_2d(const H5::H5File& file, const std::string& path, const std::s
   require_numeric(path, key, ds);
   const auto dims = dims_of(ds);
   if (dims.size() != 2) throw InputError(path, key + " has shape " + shape_text(dims) + ", expected 2 dimensions");
+  require_shape_fits(ds, dims, path, key, image);
   Array2D<T> out(dims[0], dims[1]);
   if (!out.values.empty() &&
       !copy_from_image(ds, native_type<T>(), image, out.values.data(), out.values.size() * sizeof(T)))
@@ -142,6 +172,7 @@ std::vector<std::int64_t> read_1d_int(const H5::H5File& file, const std::string&
   // PATS stores some 1-D keys as (T, 1) in places: accept a trailing unit dimension.
   if (dims.size() != 1 && !(dims.size() == 2 && dims[1] == 1))
     throw InputError(path, key + " has shape " + shape_text(dims) + ", expected a 1-D array");
+  require_shape_fits(ds, dims, path, key, image);
   std::vector<std::int64_t> out(dims[0]);
   if (!out.empty() &&
       !copy_from_image(ds, H5::PredType::NATIVE_INT64, image, out.data(), out.size() * sizeof(std::int64_t)))
@@ -267,7 +298,9 @@ herr_t udata_not_owned(void*) { return 0; }
 PatsInterval read_pats_interval(const std::string& path, const std::set<std::string>& keys,
                                 std::vector<std::string>* missing) {
   H5::H5File file = open_for_reading(path);
-  return read_open_interval(file, path, keys, missing);
+  std::error_code ec;
+  const std::uintmax_t file_size = std::filesystem::file_size(path, ec);
+  return read_open_interval(file, path, keys, missing, {nullptr, ec ? 0 : static_cast<std::size_t>(file_size)});
 }
 
 namespace {
@@ -358,6 +391,7 @@ PatsDatasetFacts probe_2d(const H5::H5File& file, const std::string& path, const
   require_numeric(path, key, ds);
   const auto dims = dims_of(ds);
   if (dims.size() != 2) throw InputError(path, key + " has shape " + shape_text(dims) + ", expected 2 dimensions");
+  require_shape_fits(ds, dims, path, key, image);
   PatsDatasetFacts facts;
   facts.dims.assign(dims.begin(), dims.end());
   const std::size_t count = dims[0] * dims[1];
@@ -388,6 +422,7 @@ PatsDatasetFacts probe_1d_int(const H5::H5File& file, const std::string& path, c
   const auto dims = dims_of(ds);
   if (dims.size() != 1 && !(dims.size() == 2 && dims[1] == 1))
     throw InputError(path, key + " has shape " + shape_text(dims) + ", expected a 1-D array");
+  require_shape_fits(ds, dims, path, key, image);
   PatsDatasetFacts facts;
   facts.dims.assign(dims.begin(), dims.end());
   const std::size_t count = dims[0];

@@ -189,5 +189,45 @@ TEST(PatsImageProbe, AKeyOfTheWrongRankIsUnreadableWithReadPatsIntervalsMessage)
   }
 }
 
+// Found by fuzz/pats_image_fuzz.cpp: a damaged dataspace header claimed rows far beyond the file's
+// size, and the probe (then the reader) allocated all of it before HDF5 failed to read it
+// (libFuzzer: out-of-memory, malloc(3489662592)). A dataset never written is the same case made on
+// purpose: its shape is backed by no bytes at all.
+TEST(PatsImageProbe, AShapeTheFileCannotHoldIsUnreadableBeforeAnythingIsAllocated) {
+  testing::TempDir dir;
+  const auto path = (dir / "huge.h5").string();
+  auto iv = testing::make_pats_interval(100, 9);
+  iv.pose_confidence.reset();
+  write_pats_interval(path, iv);
+  {
+    H5::H5File file(path, H5F_ACC_RDWR);
+    const hsize_t dims[2] = {hsize_t{1} << 28, kPatsPoseColumns};  // 223 GB of doubles, never written
+    file.createDataSet(pats_key::kPoseConfidence, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(2, dims));
+  }
+  const auto bytes = file_bytes(path);
+  ASSERT_LT(bytes.size(), 1u << 20);
+  const auto facts = probe_pats_image(path, bytes.data(), bytes.size());
+  ASSERT_EQ(facts.unreadable.size(), 1u);
+  EXPECT_EQ(facts.unreadable[0].first, pats_key::kPoseConfidence);
+  EXPECT_NE(facts.unreadable[0].second.find("(268435456, 104)"), std::string::npos) << facts.unreadable[0].second;
+  EXPECT_NE(facts.unreadable[0].second.find("truncated or damaged"), std::string::npos) << facts.unreadable[0].second;
+  EXPECT_TRUE(facts.datasets.count(pats_key::kPoseData));
+  try {
+    read_pats_interval_image(path, bytes.data(), bytes.size());
+    ADD_FAILURE() << "read_pats_interval_image read a dataset larger than its file";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.problem(), facts.unreadable[0].second);
+  }
+  try {
+    read_pats_interval(path);
+    ADD_FAILURE() << "read_pats_interval read a dataset larger than its file";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), path);
+    EXPECT_NE(e.problem().find("truncated or damaged"), std::string::npos) << e.problem();
+  }
+  // The keys that are what they claim still read.
+  EXPECT_EQ(read_pats_interval(path, {pats_key::kPoseData}).pose_data->rows, 100u);
+}
+
 }  // namespace
 }  // namespace zsm
