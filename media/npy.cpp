@@ -54,12 +54,14 @@ std::string dict_value(const std::string& dict, const std::string& key, const st
   return value;
 }
 
-NpyHeader read_header(std::ifstream& in, const std::string& path) {
+// `file_size`: the file's size in bytes, so that no header can make us allocate more than it holds.
+NpyHeader read_header(std::ifstream& in, std::uintmax_t file_size, const std::string& path) {
   char magic[6];
   in.read(magic, 6);
   if (!in || std::memcmp(magic, kMagic, 6) != 0) throw InputError(path, "is not a .npy file (no NUMPY magic)");
-  unsigned char version[2];
+  unsigned char version[2] = {0, 0};
   in.read(reinterpret_cast<char*>(version), 2);
+  if (!in) throw InputError(path, "is truncated (incomplete .npy header)");
   std::size_t header_len = 0;
   std::size_t prefix = 0;
   if (version[0] == 1) {
@@ -76,7 +78,7 @@ NpyHeader read_header(std::ifstream& in, const std::string& path) {
   } else {
     throw InputError(path, "has .npy format version " + std::to_string(version[0]) + ", which is not supported");
   }
-  if (!in) throw InputError(path, "is truncated (incomplete .npy header)");
+  if (!in || prefix + header_len > file_size) throw InputError(path, "is truncated (incomplete .npy header)");
   std::string dict(header_len, '\0');
   in.read(dict.data(), static_cast<std::streamsize>(header_len));
   if (!in) throw InputError(path, "is truncated (incomplete .npy header)");
@@ -85,12 +87,17 @@ NpyHeader read_header(std::ifstream& in, const std::string& path) {
   h.descr = dict_value(dict, "descr", path);
   h.fortran_order = dict_value(dict, "fortran_order", path) == "True";
   const std::string shape = dict_value(dict, "shape", path);
+  if (shape.empty() || shape.front() != '(') throw InputError(path, "is not a valid .npy file (bad shape " + shape + ")");
   std::string digits;
   for (char c : shape.substr(1)) {
     if (c >= '0' && c <= '9') {
       digits += c;
     } else if (c == ',' || c == ')') {
-      if (!digits.empty()) h.shape.push_back(static_cast<std::size_t>(std::stoull(digits)));
+      if (!digits.empty()) {
+        // More digits than 64 bits hold: std::stoull would throw std::out_of_range.
+        if (digits.size() > 19) throw InputError(path, "is not a valid .npy file (bad shape " + shape + ")");
+        h.shape.push_back(static_cast<std::size_t>(std::stoull(digits)));
+      }
       digits.clear();
     } else if (c != ' ' && c != 'L') {
       throw InputError(path, "is not a valid .npy file (bad shape " + shape + ")");
@@ -100,15 +107,23 @@ NpyHeader read_header(std::ifstream& in, const std::string& path) {
   return h;
 }
 
-std::size_t element_count(const NpyHeader& h) {
+std::size_t element_count(const NpyHeader& h, const std::string& path) {
   std::size_t n = 1;
-  for (std::size_t d : h.shape) n *= d;
+  for (std::size_t d : h.shape)
+    if (__builtin_mul_overflow(n, d, &n))
+      throw InputError(path, "is not a valid .npy file (its shape has more elements than can be counted)");
   return n;
 }
 
-// Reads `count` little-endian values of `Src` and converts them to `Dst`.
+// Reads `count` little-endian values of `Src` and converts them to `Dst`. The data must be in the
+// file (checked before anything of that size is allocated: a damaged header can claim any shape).
 template <typename Src, typename Dst>
-void read_values(std::ifstream& in, std::size_t count, std::vector<Dst>& out, const std::string& path) {
+void read_values(std::ifstream& in, const NpyHeader& h, std::uintmax_t file_size, std::size_t count,
+                 std::vector<Dst>& out, const std::string& path) {
+  std::size_t bytes = 0;
+  if (__builtin_mul_overflow(count, sizeof(Src), &bytes) || h.data_offset > file_size ||
+      bytes > file_size - h.data_offset)
+    throw InputError(path, "is truncated (.npy data shorter than its shape says)");
   std::vector<Src> raw(count);
   in.read(reinterpret_cast<char*>(raw.data()), static_cast<std::streamsize>(count * sizeof(Src)));
   if (static_cast<std::size_t>(in.gcount()) != count * sizeof(Src))
@@ -117,10 +132,13 @@ void read_values(std::ifstream& in, std::size_t count, std::vector<Dst>& out, co
   for (std::size_t i = 0; i < count; ++i) out[i] = static_cast<Dst>(raw[i]);
 }
 
-std::ifstream open_npy(const std::string& path, NpyHeader& header) {
+std::ifstream open_npy(const std::string& path, NpyHeader& header, std::uintmax_t& file_size) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, std::filesystem::exists(path) ? "cannot be read" : "does not exist");
-  header = read_header(in, path);
+  std::error_code ec;
+  file_size = std::filesystem::file_size(path, ec);
+  if (ec) throw InputError(path, "cannot be read (" + ec.message() + ")");
+  header = read_header(in, file_size, path);
   if (header.fortran_order)
     throw InputError(path, "is a Fortran-order .npy array; save it in C order (numpy.ascontiguousarray)");
   const std::string& d = header.descr;
@@ -175,18 +193,19 @@ void write_npy_float32(const std::string& path, const Array2D<float>& a) {
 
 Array2D<float> read_npy_float32(const std::string& path) {
   NpyHeader h;
-  std::ifstream in = open_npy(path, h);
+  std::uintmax_t file_size = 0;
+  std::ifstream in = open_npy(path, h, file_size);
   if (h.shape.size() > 2)
     throw InputError(path, "holds a " + std::to_string(h.shape.size()) + "-D array; a 1-D or 2-D one was expected");
   Array2D<float> a;
   a.rows = h.shape.empty() ? 1 : h.shape[0];
   a.cols = h.shape.size() == 2 ? h.shape[1] : 1;
-  const std::size_t n = element_count(h);
+  const std::size_t n = element_count(h, path);
   const std::string t = base_type(h.descr);
   if (t == "f4")
-    read_values<float>(in, n, a.values, path);
+    read_values<float>(in, h, file_size, n, a.values, path);
   else if (t == "f8")
-    read_values<double>(in, n, a.values, path);
+    read_values<double>(in, h, file_size, n, a.values, path);
   else
     throw InputError(path, "holds dtype " + h.descr + "; float32 or float64 was expected");
   return a;
@@ -194,14 +213,15 @@ Array2D<float> read_npy_float32(const std::string& path) {
 
 std::vector<std::int64_t> read_npy_int64(const std::string& path) {
   NpyHeader h;
-  std::ifstream in = open_npy(path, h);
-  const std::size_t n = element_count(h);
+  std::uintmax_t file_size = 0;
+  std::ifstream in = open_npy(path, h, file_size);
+  const std::size_t n = element_count(h, path);
   const std::string t = base_type(h.descr);
   std::vector<std::int64_t> v;
   if (t == "i8")
-    read_values<std::int64_t>(in, n, v, path);
+    read_values<std::int64_t>(in, h, file_size, n, v, path);
   else if (t == "i4")
-    read_values<std::int32_t>(in, n, v, path);
+    read_values<std::int32_t>(in, h, file_size, n, v, path);
   else
     throw InputError(path, "holds dtype " + h.descr + "; int32 or int64 was expected");
   return v;

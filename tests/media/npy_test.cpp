@@ -118,5 +118,38 @@ TEST(Npy, ErrorsNameTheFile) {
   expect_input_error([&] { read_npy_float32(big); }, big, "big-endian");
 }
 
+// Found by fuzz/npy_fuzz.cpp: a version-3 header whose length field says 0x277b0076 (660 MB) in a
+// 79-byte file was allocated and zero-filled before reading showed it was not there (13 s and
+// 755 MB per such file under the sanitizers). The other headers below, found reading the same
+// code, claimed more than the file holds or more than can be counted, and escaped as
+// std::bad_alloc or std::out_of_range instead of an InputError naming the file.
+TEST(Npy, AHeaderClaimingMoreThanTheFileHoldsIsAnInputErrorNotAnAllocation) {
+  testing::TempDir dir("zsm_npy");
+  const std::string huge_header = (dir / "huge_header.npy").string();
+  std::ofstream(huge_header, std::ios::binary)
+      << std::string("\x93NUMPY\x03\x00\x76\x00\x7b\x27", 12) << "descr': '<i8', 'fortran_order': False, }";
+  expect_input_error([&] { read_npy_int64(huge_header); }, huge_header, "truncated (incomplete .npy header)");
+  expect_input_error([&] { read_npy_float32(huge_header); }, huge_header, "truncated (incomplete .npy header)");
+
+  const std::string huge_shape = (dir / "huge_shape.npy").string();
+  write_raw_npy<float>(huge_shape, "<f4", "(1099511627776, 1048576)", {1, 2, 3});
+  expect_input_error([&] { read_npy_float32(huge_shape); }, huge_shape, "truncated (.npy data shorter than its shape says)");
+  const std::string huge_1d = (dir / "huge_1d.npy").string();
+  write_raw_npy<std::int64_t>(huge_1d, "<i8", "(4611686018427387904,)", {1});  // 2^62 elements: 2^65 bytes
+  expect_input_error([&] { read_npy_int64(huge_1d); }, huge_1d, "truncated (.npy data shorter than its shape says)");
+  const std::string uncountable = (dir / "uncountable.npy").string();
+  write_raw_npy<std::int64_t>(uncountable, "<i8", "(4294967296, 4294967296, 4294967296)", {1});
+  expect_input_error([&] { read_npy_int64(uncountable); }, uncountable, "more elements than can be counted");
+  const std::string digits = (dir / "digits.npy").string();
+  write_raw_npy<std::int64_t>(digits, "<i8", "(1234567890123456789012345,)", {1});
+  expect_input_error([&] { read_npy_int64(digits); }, digits, "bad shape");
+  const std::string no_tuple = (dir / "no_tuple.npy").string();
+  write_raw_npy<std::int64_t>(no_tuple, "<i8", "", {1});
+  expect_input_error([&] { read_npy_int64(no_tuple); }, no_tuple, "bad shape");
+  const std::string cut = (dir / "cut.npy").string();
+  std::ofstream(cut, std::ios::binary) << std::string("\x93NUMPY\x01", 7);
+  expect_input_error([&] { read_npy_int64(cut); }, cut, "truncated");
+}
+
 }  // namespace
 }  // namespace zsm
