@@ -2,6 +2,7 @@
 
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -128,8 +129,15 @@ void parse_checkpoint_metadata(const std::string& metadata_json, const std::stri
     info.stats.mel_std = s.at("mel_std").get<std::vector<float>>();
     info.stats.pose_mean = s.at("pose_mean").get<std::vector<float>>();
     info.stats.pose_std = s.at("pose_std").get<std::vector<float>>();
-    info.steps = j.at("training_state").at("steps").get<std::int64_t>();
-    info.epochs = j.at("training_state").at("epochs").get<int>();
+    // get<>() converts any number, a double out of range undefinedly: integers only.
+    const auto& steps = j.at("training_state").at("steps");
+    const auto& epochs = j.at("training_state").at("epochs");
+    if (!steps.is_number_integer() || !epochs.is_number_integer() || steps.get<std::int64_t>() < 0 ||
+        epochs.get<std::int64_t>() < 0 ||
+        epochs.get<std::int64_t>() > std::numeric_limits<int>::max())
+      throw InputError(path, "checkpoint metadata is invalid: training_state steps and epochs must be non-negative integers");
+    info.steps = steps.get<std::int64_t>();
+    info.epochs = epochs.get<int>();
     info.metadata_json = metadata_json;
   } catch (const InputError&) {
     throw;

@@ -1,5 +1,7 @@
 #include "model/model_config.h"
 
+#include <algorithm>
+#include <climits>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -16,6 +18,16 @@ namespace {
 
 using Json = nlohmann::ordered_json;
 
+// A JSON integer that fits in int. nlohmann's get<int>() converts any number: a double out of
+// int's range is undefined behaviour (found by fuzz/checkpoint_fuzz.cpp: "joints": [5.5e47]), a
+// large integer wraps (4294967297 would become joint 1).
+bool is_int(const Json& j) {
+  if (j.is_number_unsigned()) return j.get<std::uint64_t>() <= static_cast<std::uint64_t>(INT_MAX);
+  if (!j.is_number_integer()) return false;
+  const auto v = j.get<std::int64_t>();
+  return v >= INT_MIN && v <= INT_MAX;
+}
+
 // One table of (key, accessor) drives writing, reading and comparing, so a new setting is one line.
 struct Field {
   const char* key;
@@ -29,13 +41,14 @@ Field field(const char* key, T ModelConfig::*member) {
                [member, key](ModelConfig& c, const Json& j, const std::string& origin) {
                  try {
                    if constexpr (std::is_same_v<T, int>) {
-                     if (!j.is_number_integer()) throw std::runtime_error("expected an integer");
+                     if (!is_int(j)) throw std::runtime_error("expected an integer (of at most 2147483647)");
                    } else if constexpr (std::is_same_v<T, double>) {
                      if (!j.is_number()) throw std::runtime_error("expected a number");
                    } else if constexpr (std::is_same_v<T, std::string>) {
                      if (!j.is_string()) throw std::runtime_error("expected a string");
                    } else {
-                     if (!j.is_array()) throw std::runtime_error("expected an array of joint numbers");
+                     if (!j.is_array() || !std::all_of(j.begin(), j.end(), is_int))
+                       throw std::runtime_error("expected an array of joint numbers");
                    }
                    c.*member = j.get<T>();
                  } catch (const std::exception& e) {
@@ -169,7 +182,7 @@ ModelConfig model_config_from_json(const std::string& json_text, const std::stri
   Json j;
   try {
     j = Json::parse(json_text);
-  } catch (const Json::parse_error& e) {
+  } catch (const Json::exception& e) {  // parse_error, and out_of_range for a number past double's range (1e999)
     throw InputError(origin, std::string("not valid JSON: ") + e.what());
   }
   if (!j.is_object()) throw InputError(origin, "expected a JSON object of config keys");

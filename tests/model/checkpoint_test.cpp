@@ -172,5 +172,24 @@ TEST_F(CheckpointTest, ResumeIsExact) {
   EXPECT_GT(moved, a.size() / 2);
 }
 
+// The training state's numbers went through get<int>() and get<std::int64_t>() whatever they were:
+// "epochs": 1e300 is a double-to-int conversion out of range (undefined behaviour), the case
+// fuzz/checkpoint_fuzz.cpp found for the config's joints.
+TEST_F(CheckpointTest, TrainingStateNumbersThatAreNoIntegersAreInvalidMetadata) {
+  const std::string head = std::string("{\"config\":") + model_config_to_json(ModelConfig::cpu()) +
+                           R"(,"style_modalities":"pose","normalization":{"text_mean":[0],"text_std":[1],)"
+                           R"("mel_mean":[0],"mel_std":[1],"pose_mean":[0],"pose_std":[1]},"training_state":)";
+  CheckpointInfo info;
+  parse_checkpoint_metadata(head + R"({"steps":3,"epochs":1}})", "ok.zsm", info);
+  EXPECT_EQ(info.steps, 3);
+  EXPECT_EQ(info.epochs, 1);
+  for (const char* state : {R"({"steps":3,"epochs":1e300})", R"({"steps":1e300,"epochs":1})",
+                            R"({"steps":3,"epochs":4294967297})", R"({"steps":-1,"epochs":1})"}) {
+    const std::string msg = message_of([&] { parse_checkpoint_metadata(head + state + "}", "bad.zsm", info); });
+    EXPECT_NE(msg.find("bad.zsm"), std::string::npos) << state << ": " << msg;
+    EXPECT_NE(msg.find("steps and epochs must be non-negative integers"), std::string::npos) << state << ": " << msg;
+  }
+}
+
 }  // namespace
 }  // namespace zsm

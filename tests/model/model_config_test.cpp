@@ -99,5 +99,52 @@ TEST(ModelConfig, ParseErrorsNameTheFileAndTheKey) {
   EXPECT_NE(message((dir / "absent.json").string()).find("cannot read config"), std::string::npos);
 }
 
+// The class of input fuzz/openpose_json_fuzz.cpp found for OpenPose frames: a number past double's
+// range makes nlohmann::json throw out_of_range, not parse_error, and it escaped --config's reader
+// as a plain exception instead of an InputError naming the file.
+TEST(ModelConfig, ANumberPastDoublesRangeIsNotValidJsonNamingTheFile) {
+  testing::TempDir dir;
+  std::string text = read_text(configs_dir() / "cpu.json");
+  const std::string lr = "\"lr\": ";
+  text.replace(text.find(lr) + lr.size(), text.find(',', text.find(lr)) - text.find(lr) - lr.size(), "1e999");
+  const std::string path = (dir / "huge.json").string();
+  std::ofstream(path) << text;
+  try {
+    load_model_config(path);
+    FAIL() << "a config with lr 1e999 loaded";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), path);
+    EXPECT_NE(e.problem().find("not valid JSON"), std::string::npos) << e.what();
+  }
+}
+
+// Found by fuzz/checkpoint_fuzz.cpp (the config inside a checkpoint's metadata): "joints":
+// [5.5e47] went through nlohmann's get<std::vector<int>>(), a double-to-int conversion out of range
+// (undefined behaviour, UBSan: "5.55556e+47 is outside the range of representable values of type
+// 'int'"); an integer past int's range wrapped instead (4294967297 became joint 1).
+TEST(ModelConfig, NumbersThatAreNoIntAreRefusedNotConverted) {
+  const std::string text = model_config_to_json(ModelConfig::cpu());
+  auto message = [&](const std::string& from, const std::string& to) -> std::string {
+    std::string edited = text;
+    const auto at = edited.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    edited.replace(at, from.size(), to);
+    try {
+      model_config_from_json(edited, "cfg.json");
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.path(), "cfg.json");
+      return e.problem();
+    }
+    return "";
+  };
+  EXPECT_NE(message("\"joints\": [\n    1,", "\"joints\": [\n    5.5e47,").find("key \"joints\""), std::string::npos);
+  EXPECT_NE(message("\"joints\": [\n    1,", "\"joints\": [\n    4294967297,").find("key \"joints\""), std::string::npos);
+  EXPECT_NE(message("\"segment_frames\": 64", "\"segment_frames\": 4294967298").find("key \"segment_frames\""),
+            std::string::npos);
+  EXPECT_NE(message("\"segment_frames\": 64", "\"segment_frames\": 6.4e1").find("key \"segment_frames\""),
+            std::string::npos);
+  EXPECT_EQ(message("\"segment_frames\": 64", "\"segment_frames\": 32"), "");
+}
+
 }  // namespace
 }  // namespace zsm
