@@ -5,6 +5,7 @@
 #include <fstream>
 #include <functional>
 #include <map>
+#include <utility>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -112,6 +113,16 @@ void ModelConfig::validate(const std::string& origin) const {
   auto require = [&](bool ok, const std::string& what) {
     if (!ok) throw InputError(origin, "config \"" + name + "\": " + what);
   };
+  // Sizes first, so that the sums and products below (d_att, style width) cannot overflow int.
+  constexpr int kMaxSize = 1 << 20;
+  for (const auto& [key, v] : {std::pair{"segment_frames", segment_frames}, {"text_dim", text_dim}, {"mel_bins", mel_bins},
+                               {"mel_window_frames", mel_window_frames}, {"speech_dim", speech_dim},
+                               {"speech_ff_dim", speech_ff_dim}, {"text_proj_dim", text_proj_dim},
+                               {"style_lstm_hidden", style_lstm_hidden}, {"d_model", d_model}, {"decoder_ff_dim", decoder_ff_dim},
+                               {"dis_hidden", dis_hidden}, {"batch_size", batch_size}, {"train_hop", train_hop},
+                               {"speech_layers", speech_layers}, {"style_lstm_layers", style_lstm_layers},
+                               {"decoder_layers", decoder_layers}})
+    require(v <= kMaxSize, std::string(key) + " must be at most " + std::to_string(kMaxSize));
   require(segment_frames > 1, "segment_frames must be > 1");
   require(text_dim > 0 && mel_bins > 0 && mel_window_frames > 0, "text_dim, mel_bins, mel_window_frames must be > 0");
   require(!joints.empty(), "joints must list at least one joint");

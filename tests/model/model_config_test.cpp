@@ -91,6 +91,12 @@ TEST(ModelConfig, ParseErrorsNameTheFileAndTheKey) {
   path = write(wrong);
   EXPECT_NE(message(path).find("key \"d_model\""), std::string::npos) << message(path);
 
+  // Sizes too large for the derived widths (speech_dim + text width) to be computed in int.
+  std::string huge = text;
+  huge.replace(huge.find("\"speech_dim\": 128"), std::string("\"speech_dim\": 128").size(), "\"speech_dim\": 2147483647");
+  path = write(huge);
+  EXPECT_NE(message(path).find("speech_dim must be at most"), std::string::npos) << message(path);
+
   std::string unknown = text;
   unknown.replace(unknown.find("{"), 1, "{\n  \"d_modle\": 3,");
   path = write(unknown);
