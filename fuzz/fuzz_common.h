@@ -5,6 +5,7 @@
 // process (in /dev/shm when it exists: no disk writes per execution).
 #include <unistd.h>
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -27,6 +28,17 @@ inline const std::string& write_scratch(const char* extension, const std::uint8_
     std::abort();
   }
   return path;
+}
+
+// What storage/word_timings.h promises of the words either reader returns (finite times in
+// seconds, end >= start, sorted by start); a broken promise is a finding.
+template <typename Words>
+void check_word_timings(const Words& words) {
+  for (std::size_t i = 0; i < words.size(); ++i) {
+    if (!std::isfinite(words[i].start) || !std::isfinite(words[i].end)) __builtin_trap();
+    if (!(words[i].end >= words[i].start)) __builtin_trap();
+    if (i > 0 && words[i].start < words[i - 1].start) __builtin_trap();
+  }
 }
 
 }  // namespace zsm_fuzz
