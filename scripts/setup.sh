@@ -28,6 +28,8 @@ PACKAGES=(
   libeigen3-dev gnuplot-nox
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev libmatio-dev
+  # benchmarks only: style_index_bench compares the bank's exact scan with faiss's indexes
+  libfaiss-dev
   # the study page tested in a real browser (headless, from file://)
   chromium
   # the libFuzzer targets (fuzz/, scripts/fuzz.sh): clang builds them with -fsanitize=fuzzer, which
