@@ -9,9 +9,9 @@
 
 namespace zsm {
 
-std::string detect_blas_implementation() {
-  void* handle = dlopen("libblas.so.3", RTLD_LAZY | RTLD_NOLOAD);
-  if (handle == nullptr) handle = dlopen("libblas.so.3", RTLD_LAZY);
+std::string blas_implementation_of(const std::string& library) {
+  void* handle = dlopen(library.c_str(), RTLD_LAZY | RTLD_NOLOAD);
+  if (handle == nullptr) handle = dlopen(library.c_str(), RTLD_LAZY);
   if (handle == nullptr) return "none";
   std::string resolved;
   link_map* map = nullptr;
@@ -28,9 +28,12 @@ std::string detect_blas_implementation() {
   return "reference";
 }
 
-bool warn_if_reference_blas() {
-  const std::string blas = detect_blas_implementation();
-  if (blas != "reference") return false;
+std::string detect_blas_implementation() { return blas_implementation_of("libblas.so.3"); }
+
+bool warn_if_reference_blas() { return warn_if_reference_blas(detect_blas_implementation()); }
+
+bool warn_if_reference_blas(const std::string& implementation) {
+  if (implementation != "reference") return false;
   log_warn("libtorch is using the reference BLAS (libblas.so.3 is not OpenBLAS): training and "
            "inference will be about 12x slower. Install libopenblas0-pthread (scripts/setup.sh does).");
   return true;

@@ -5,9 +5,14 @@
 
 namespace zsm {
 
-// Name of the BLAS implementation libblas.so.3 resolves to ("openblas", "reference", ...).
+// Name of the BLAS implementation a library (a soname as the loader finds it, or a path) is:
+// "openblas", "blis", "mkl", "atlas", "reference", or "none" when it cannot be loaded.
+std::string blas_implementation_of(const std::string& library);
+// The one libblas.so.3 resolves to, which is the one libtorch uses.
 std::string detect_blas_implementation();
-// Logs a warning (with the fix) when the reference BLAS is in use. Returns true when it warned.
+// Logs a warning (with the fix) when `implementation` is the reference BLAS. Returns true when it
+// warned. Without an argument, for the detected one.
+bool warn_if_reference_blas(const std::string& implementation);
 bool warn_if_reference_blas();
 
 }  // namespace zsm

@@ -30,10 +30,10 @@ void log_debug(const std::string& message) {
 
 bool stderr_is_terminal() { return isatty(STDERR_FILENO) == 1; }
 
-ProgressBar::ProgressBar(std::string label, std::size_t total)
+ProgressBar::ProgressBar(std::string label, std::size_t total, Style style)
     : label_(std::move(label)),
       total_(total),
-      terminal_(stderr_is_terminal() && log_level() != LogLevel::kQuiet),
+      terminal_((style == Style::kTerminal || (style == Style::kAuto && stderr_is_terminal())) && log_level() != LogLevel::kQuiet),
       start_(std::chrono::steady_clock::now()),
       last_draw_(start_) {}
 

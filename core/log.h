@@ -22,7 +22,10 @@ bool stderr_is_terminal();
 
 class ProgressBar {
  public:
-  ProgressBar(std::string label, std::size_t total);
+  // How progress goes out: a bar redrawn in place (a terminal), or a plain log line per 10 % step
+  // and one at 100 % (logs, pipes). kAuto picks by whether stderr is a terminal.
+  enum class Style { kAuto, kTerminal, kPlainLines };
+  ProgressBar(std::string label, std::size_t total, Style style = Style::kAuto);
   ~ProgressBar();
   ProgressBar(const ProgressBar&) = delete;
   ProgressBar& operator=(const ProgressBar&) = delete;

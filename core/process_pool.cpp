@@ -43,6 +43,7 @@ ProcessPool::ProcessPool(Options options) : options_(std::move(options)) {
   try {
     for (auto& slot : slots_) {  // all start at once; each must then say hello (wait_until_ready)
       slot.child = ChildProcess::spawn(options_.program, options_.args);
+      slot.pid = slot.child.pid();
       slot.reader = FrameReader(slot.child.fd());
       set_nonblocking(slot.child.fd());
       slot.start_deadline = Clock::now() + options_.start_timeout;
@@ -150,6 +151,7 @@ void ProcessPool::spawn_into(Slot& slot) {
   slot.sent.clear();
   try {
     slot.child = ChildProcess::spawn(options_.program, options_.args);
+    slot.pid = slot.child.pid();
     slot.reader = FrameReader(slot.child.fd());
     set_nonblocking(slot.child.fd());
     slot.start_deadline = Clock::now() + options_.start_timeout;
@@ -207,7 +209,7 @@ void ProcessPool::drain() {
 }
 
 void ProcessPool::lose_worker(Slot& slot, Failure failure, const std::string& what, const std::string& ended) {
-  const pid_t pid = slot.child.pid();
+  const pid_t pid = slot.pid;  // the child may be reaped already (`ended` is evaluated first)
   std::deque<Job> sent;
   sent.swap(slot.sent);
   // The front request is blamed for an end only the second time (see the header).

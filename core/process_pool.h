@@ -91,6 +91,7 @@ class ProcessPool {
   };
   struct Slot {
     ChildProcess child;    // not running: the slot is empty
+    pid_t pid = -1;        // the worker's process id, kept for messages after it is reaped
     bool greeted = false;  // its hello has come: it takes requests
     std::chrono::steady_clock::time_point start_deadline;  // for the hello
     FrameReader reader;    // of child.fd(), which is non-blocking on our side

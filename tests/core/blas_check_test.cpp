@@ -2,14 +2,34 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+
 namespace zsm {
 namespace {
 
-// scripts/setup.sh installs libopenblas0-pthread, which takes over libblas.so.3 through Debian's
-// alternatives: on a machine set up by the project the check must see OpenBLAS and stay silent.
-TEST(BlasCheck, SetUpMachineResolvesLibblasToOpenBlas) {
-  EXPECT_EQ(detect_blas_implementation(), "openblas");
-  EXPECT_FALSE(warn_if_reference_blas());
+// Debian's two BLAS builds, at the paths their packages install them (libblas3, the reference
+// BLAS, comes with libblas-dev; libopenblas0-pthread with scripts/setup.sh). Each is loaded by
+// path, whatever libblas.so.3 resolves to on this machine.
+constexpr const char* kReferenceBlas = "/usr/lib/x86_64-linux-gnu/blas/libblas.so.3";
+constexpr const char* kOpenBlas = "/usr/lib/x86_64-linux-gnu/openblas-pthread/libblas.so.3";
+
+TEST(BlasCheck, TellsOpenBlasFromTheReferenceBlas) {
+  EXPECT_EQ(blas_implementation_of(kReferenceBlas), "reference");
+  EXPECT_EQ(blas_implementation_of(kOpenBlas), "openblas");
+  EXPECT_EQ(blas_implementation_of("/nonexistent/libblas.so.3"), "none");
+}
+
+TEST(BlasCheck, WarnsWithTheFixOnlyForTheReferenceBlas) {
+  ::testing::internal::CaptureStderr();
+  EXPECT_TRUE(warn_if_reference_blas("reference"));
+  const std::string warned = ::testing::internal::GetCapturedStderr();
+  EXPECT_NE(warned.find("reference BLAS"), std::string::npos) << warned;
+  EXPECT_NE(warned.find("libopenblas0-pthread"), std::string::npos) << warned;
+  for (const char* quiet : {"openblas", "blis", "mkl", "none"}) {
+    ::testing::internal::CaptureStderr();
+    EXPECT_FALSE(warn_if_reference_blas(quiet)) << quiet;
+    EXPECT_EQ(::testing::internal::GetCapturedStderr(), "") << quiet;
+  }
 }
 
 }  // namespace

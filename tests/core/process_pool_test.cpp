@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <algorithm>
+#include <cerrno>
+#include <filesystem>
 #include <map>
 #include <mutex>
 #include <string>
@@ -14,6 +17,23 @@
 
 namespace zsm {
 namespace {
+
+namespace fs = std::filesystem;
+
+// The answer deadline of the timeout tests: long against the fake worker's answer even on a loaded
+// machine (a replacement is started and answers a request under it), short enough for the tests.
+constexpr std::chrono::milliseconds kReplyTimeout{3000};
+
+// Polls `done` every 20 ms until it holds; false if it still does not after 60 s (a hang guard,
+// not a time limit).
+template <class Predicate>
+bool eventually(Predicate done) {
+  for (int i = 0; i < 3000; ++i) {
+    if (done()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return done();
+}
 
 ProcessPool::Options fake_workers(std::size_t n, std::vector<std::string> args = {}) {
   ProcessPool::Options o;
@@ -75,11 +95,11 @@ TEST(ProcessPool, AWorkerThatCrashesFailsOnlyItsRequestAndIsReplaced) {
 
 TEST(ProcessPool, AWorkerThatHangsIsStoppedAfterTheTimeout) {
   auto options = fake_workers(1);
-  options.reply_timeout = std::chrono::milliseconds(300);
+  options.reply_timeout = kReplyTimeout;
   ProcessPool pool(options);
   pool.wait_until_ready();
   const auto replies = run_all(pool, {"hang", "after"});
-  EXPECT_NE(replies.at("hang").find("gave no answer within 0.3 s"), std::string::npos) << replies.at("hang");
+  EXPECT_NE(replies.at("hang").find("gave no answer within 3 s"), std::string::npos) << replies.at("hang");
   EXPECT_EQ(replies.at("after"), "echo:after");  // sent again, to the replacement
 }
 
@@ -104,9 +124,20 @@ TEST(ProcessPool, RequestsStartWithTheFirstWorkerReadyAndOnesThatNeverStartAreLe
   std::vector<std::string> requests;
   for (int i = 0; i < 20; ++i) requests.push_back(request_name(i));
   for (const auto& [r, reply] : run_all(pool, requests)) EXPECT_EQ(reply, echo(r));
-  // Past their start deadline the slow two are stopped (logged); the first goes on alone.
   EXPECT_EQ(pool.ready_workers(), 1u);
-  std::this_thread::sleep_for(std::chrono::milliseconds(1300));
+  // Past their start deadline the slow two are stopped (logged) long before their 30 s are up: the
+  // processes that left their pid are gone (killed and reaped), and the first goes on alone.
+  std::vector<pid_t> slow;
+  ASSERT_TRUE(eventually([&] {
+    slow.clear();
+    for (const auto& e : fs::directory_iterator(dir.path()))
+      if (const auto name = e.path().filename().string(); name.rfind("first.slow.", 0) == 0)
+        slow.push_back(static_cast<pid_t>(std::stoi(name.substr(11))));
+    return slow.size() == 2;
+  })) << "the two slow workers never started";
+  EXPECT_TRUE(eventually([&] {
+    return std::all_of(slow.begin(), slow.end(), [](pid_t pid) { return ::kill(pid, 0) == -1 && errno == ESRCH; });
+  })) << "the workers that did not start in time were not stopped";
   EXPECT_EQ(pool.ready_workers(), 1u);
   requests.assign({"after1", "after2"});
   for (const auto& [r, reply] : run_all(pool, requests)) EXPECT_EQ(reply, echo(r));
@@ -127,16 +158,16 @@ TEST(ProcessPool, AWorkerThatDiesWhileIdleIsReplacedAndNoRequestIsLostOrBlamed) 
 
 TEST(ProcessPool, APartFrameThenSilenceIsATimeoutAndALateExtraAnswerIsCaught) {
   auto options = fake_workers(1);
-  options.reply_timeout = std::chrono::milliseconds(300);
+  options.reply_timeout = kReplyTimeout;
   ProcessPool pool(options);
   pool.wait_until_ready();
   const auto partial = run_all(pool, {"partial", "after"});
-  EXPECT_NE(partial.at("partial").find("gave no answer within 0.3 s"), std::string::npos) << partial.at("partial");
+  EXPECT_NE(partial.at("partial").find("gave no answer within 3 s"), std::string::npos) << partial.at("partial");
   EXPECT_EQ(partial.at("after"), "echo:after");
   EXPECT_EQ(pool.replacements(), 1u);
   // An answer that comes while the worker has nothing to answer is not kept for the next request.
   EXPECT_EQ(run_all(pool, {"late-extra"}).at("late-extra"), "echo:late-extra");
-  for (int i = 0; i < 100 && pool.replacements() < 2; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_TRUE(eventually([&] { return pool.replacements() >= 2; }));
   EXPECT_EQ(pool.replacements(), 2u);
   EXPECT_EQ(run_all(pool, {"next"}).at("next"), "echo:next");
 }

@@ -188,7 +188,7 @@ TEST(IngestGraph, AReaderThatCrashesOrHangsOnAFileFailsThatIntervalOnly) {
   testing::write_pats_corpus(root, rows);
   auto o = options_for(dir, 2);
   o.worker_program = ZSM_CRASHING_INGEST_WORKER;  // the real protocol and reader, but it dies on "crash-me"
-  o.worker_timeout_seconds = 1;
+  o.worker_timeout_seconds = 8;  // long against a read of 80 frames on a loaded machine: only the hang reaches it
   const auto r = run_pats_ingest(o);
   EXPECT_TRUE(r.read_in_workers);
   EXPECT_EQ(r.intervals_ok, 6u);
@@ -197,7 +197,7 @@ TEST(IngestGraph, AReaderThatCrashesOrHangsOnAFileFailsThatIntervalOnly) {
   for (const auto& f : r.failures) reason[f.interval_id] = f.reason;
   EXPECT_NE(reason["crash-me"].find("killed by signal 11"), std::string::npos) << reason["crash-me"];
   EXPECT_NE(reason["crash-me"].find("probably damaged"), std::string::npos) << reason["crash-me"];
-  EXPECT_NE(reason["hang-me"].find("gave no answer within 1 s"), std::string::npos) << reason["hang-me"];
+  EXPECT_NE(reason["hang-me"].find("gave no answer within 8 s"), std::string::npos) << reason["hang-me"];
   EXPECT_EQ(Catalog::open_read_only(o.db_path).intervals().size(), 6u);
 }
 

@@ -2,8 +2,9 @@
 // request frame "x" with "echo:x", except that "crash" raises SIGSEGV, "hang" waits forever, "exit"
 // exits with status 3, "garbage" answers with a frame header announcing 1 GB, "twice" answers
 // twice, "partial" sends part of a frame and then nothing, "late-extra" answers and 100 ms later
-// answers again, "pid" answers with its process id. With argv[1] == "--no-hello" it exits at once. With "--all-but-first-slow PATH" the first
-// of several started with the same PATH says hello at once, the others after 30 s.
+// answers again, "pid" answers with its process id. With argv[1] == "--no-hello" it exits at once.
+// With "--all-but-first-slow PATH" the first of several started with the same PATH says hello at
+// once, the others create PATH.slow.PID and say hello after 30 s.
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/resource.h>
@@ -34,8 +35,15 @@ int main(int argc, char** argv) {
   if (argc > 1 && std::strcmp(argv[1], "--no-hello") == 0) return 4;
   if (argc > 2 && std::strcmp(argv[1], "--all-but-first-slow") == 0) {
     const int first = ::open(argv[2], O_CREAT | O_EXCL | O_WRONLY, 0644);  // only one can create it
-    if (first < 0) ::sleep(30);
-    else ::close(first);
+    if (first < 0) {
+      // The slow ones leave their pid beside it (PATH.slow.PID), so a test can see them stopped.
+      const std::string mark = std::string(argv[2]) + ".slow." + std::to_string(::getpid());
+      const int fd = ::open(mark.c_str(), O_CREAT | O_WRONLY, 0644);
+      if (fd >= 0) ::close(fd);
+      ::sleep(30);
+    } else {
+      ::close(first);
+    }
   }
   const bool own_hello = argc > 1 && argv[1][0] != '-';
   if (!zsm::write_frame(STDOUT_FILENO, own_hello ? argv[1] : "fake hello")) return 1;
