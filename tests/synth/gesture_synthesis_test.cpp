@@ -99,7 +99,9 @@ TEST_F(GestureSynthesis, SameSpeakerOnTwoContentsDiffers) {
   EXPECT_GT(diff / static_cast<double>(T), 5.0);  // pixels per frame, right wrist
 }
 
-TEST_F(GestureSynthesis, CounterfactualInOwnStyleIsTheSourceExactly) {
+// What makes the corpus's counterfactuals exact: a pose depends on its timeline and style alone,
+// not on what was synthesized before it (here another style of the same content, which differs).
+TEST_F(GestureSynthesis, TheSameTimelineAndStyleGiveTheSamePoseWhateverCameBefore) {
   const SynthesizedPose a = synthesize_gestures(content_a_->timeline, base_style());
   SpeakerStyle other = base_style();
   other.amplitude = 1.7;
