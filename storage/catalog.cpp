@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/kill_point.h"
 #include "storage/sqlite_db.h"
 
 namespace zsm {
@@ -454,7 +455,9 @@ void Catalog::write_batch(const CatalogBatch& batch, std::size_t hop) {
     replace_failure.bind(1, stored(f.path)).bind(2, f.interval_id).run();
     add_failure.bind(1, stored(f.path)).bind(2, f.interval_id).bind(3, f.speaker).bind(4, f.reason).run();
   }
+  kill_point("catalog-batch-written");
   tx.commit();
+  kill_point("catalog-batch-committed");
   ++batches_written_;
 }
 

@@ -8,6 +8,7 @@
 #include <unordered_map>
 
 #include "core/error.h"
+#include "core/kill_point.h"
 #include "storage/sqlite_db.h"
 
 namespace zsm {
@@ -416,6 +417,7 @@ void StyleBank::put_speakers(const StyleBankModel& model, const std::vector<Styl
           .run();
   }
   tx.commit();
+  kill_point("style-bank-speakers-committed");
 }
 
 bool StyleBank::remove_speaker(const std::string& name) {

@@ -2,14 +2,16 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -18,6 +20,7 @@
 #include "storage/catalog.h"
 #include "storage/pats_h5.h"
 #include "tests/support/pats_corpus_writer.h"
+#include "tests/support/spawn_process.h"
 #include "tests/support/temp_dir.h"
 
 extern char** environ;
@@ -101,28 +104,17 @@ TEST(IngestE2E, BadInputNeverStopsTheBatchAndEachFailureSaysWhy) {
   EXPECT_EQ(j["intervals_ok"], 5);  // "mismatch" too: an optional key's length is a note (PATS' loader rule)
   EXPECT_EQ(j["intervals_skipped"], 1);
   EXPECT_EQ(j["speakers"], 3);  // seth: its only good interval is "mismatch"
-  std::map<std::string, std::string> reasons;
+  // Every bad file is a failure with its path and a reason. The reasons' texts are checked where
+  // they are made (storage/: validation, probing, the corpus listing; nodes/: the read node).
+  std::set<std::string> failed;
   for (const auto& f : j["failures"]) {
-    reasons[f["interval_id"]] = f["reason"];
-    EXPECT_FALSE(f["path"].get<std::string>().empty());
+    failed.insert(f["interval_id"].get<std::string>());
+    EXPECT_FALSE(f["path"].get<std::string>().empty()) << f.dump();
+    EXPECT_FALSE(f["reason"].get<std::string>().empty()) << f.dump();
   }
-  EXPECT_EQ(j["intervals_failed"], reasons.size());
-  const std::map<std::string, std::string> expected = {
-      {"nokey", "missing key pose/normalize"},
-      {"nan", "pose/data has 1 NaN or infinite value"},
-      {"inf", "text/bert has 1 NaN or infinite value"},
-      {"truncated", "truncated"},
-      {"noth5", "not an HDF5 file"},
-      {"empty", "empty interval"},
-      {"norow_csv", "has no file"},
-      {"nocsv", "has no row in cmu_intervals_df.csv"},
-      {"unreadable", "read error"},
-  };
-  EXPECT_EQ(reasons.size(), expected.size());
-  for (const auto& [id, text] : expected) {
-    ASSERT_TRUE(reasons.count(id)) << id;
-    EXPECT_NE(reasons[id].find(text), std::string::npos) << id << ": " << reasons[id];
-  }
+  const std::set<std::string> expected = {"nokey", "nan", "inf", "truncated", "noth5", "empty", "norow_csv", "nocsv", "unreadable"};
+  EXPECT_EQ(j["intervals_failed"], expected.size());
+  EXPECT_EQ(failed, expected);
   bool bert_note = false, length_note = false;
   for (const auto& n : j["notes"]) {
     bert_note |= n["interval_id"] == "cmu0000000002" && n["note"] == "missing key text/bert";
@@ -196,15 +188,7 @@ void write_kill_corpus(const std::string& root, int n) {
   }
 }
 
-std::size_t catalogued_intervals(const std::string& db) {
-  try {
-    return Catalog::open_read_only(db).intervals().size();
-  } catch (const std::exception&) {
-    return 0;  // not created yet
-  }
-}
-
-TEST(IngestE2E, WorkerProcessesReadByDefaultAndInProcessReadingGivesTheSameCatalog) {
+TEST(IngestE2E, WorkerProcessesReadByDefaultInProcessOnRequestOrWithoutAWorkerProgram) {
   testing::TempDir dir;
   const auto root = (dir / "pats").string();
   write_bad_corpus(root);
@@ -221,15 +205,15 @@ TEST(IngestE2E, WorkerProcessesReadByDefaultAndInProcessReadingGivesTheSameCatal
   j = nlohmann::json::parse(out);
   EXPECT_EQ(j["read_in"], "this process");
   EXPECT_EQ(j["intervals_failed"], failed);
-  EXPECT_EQ(canonical_dump(workers_db), canonical_dump(threads_db));
-  // A worker program that is not there: a warning that says so, and the same catalog all the same.
+  // A worker program that is not there: a warning that says so, and the batch read in this process.
+  // (That both ways write the same catalog is checked once, on the graph: ingest_graph_test.)
   const std::string missing = (dir / "no-worker-here").string();
   out.clear();
   EXPECT_EQ(run_command("ZSM_INGEST_WORKER=" + quote(missing) + " " + binary_path() + " ingest " + quote(root) +
                             " --db " + quote(fallback_db), &out, /*merge_stderr=*/true), 1);
   EXPECT_NE(out.find("ZSM_INGEST_WORKER=" + missing + " is not an executable file"), std::string::npos) << out;
   EXPECT_NE(out.find("reading the files in this process instead"), std::string::npos) << out;
-  EXPECT_EQ(canonical_dump(fallback_db), canonical_dump(workers_db));
+  EXPECT_EQ(Catalog::open_read_only(fallback_db).failures().size(), failed.get<std::size_t>());
 }
 
 // State letter and parent of a process from /proc/PID/stat ("pid (comm) S ppid ..."); false when
@@ -270,7 +254,11 @@ bool ends_within(pid_t pid, std::chrono::seconds limit) {
   return false;
 }
 
-TEST(IngestE2E, SigkillAtAnyMomentLeavesAConsistentCatalogThatARerunCompletes) {
+// Killed by SIGKILL at three moments (core/kill_point.h: after the first batch is committed, with
+// the 30th batch written but not committed, after the 60th is committed; one interval a batch),
+// ingest leaves whole batches only, its worker processes end with it, and a rerun completes the
+// catalog to what one uninterrupted run writes.
+TEST(IngestE2E, SigkillAtThreeMomentsLeavesWholeBatchesAndARerunCompletesTheCatalog) {
   testing::TempDir dir;
   const auto root = (dir / "pats").string();
   constexpr int kIntervals = 90;
@@ -280,41 +268,34 @@ TEST(IngestE2E, SigkillAtAnyMomentLeavesAConsistentCatalogThatARerunCompletes) {
   ASSERT_EQ(run_command(binary_path() + " -q ingest " + quote(root) + " --db " + quote(reference), &out), 0);
   const auto expected = canonical_dump(reference);
 
-  int interrupted = 0;
-  for (const std::size_t kill_after : {std::size_t{1}, std::size_t{30}, std::size_t{60}}) {
-    std::string name = "killed";
-    name += std::to_string(kill_after);  // not "killed" + ...: GCC 12 reports a false -Wrestrict there
+  struct Moment {
+    const char* kill_at;
+    std::size_t intervals_left;  // in the catalog after the kill
+  };
+  for (const Moment m : {Moment{"catalog-batch-committed:1", 1}, Moment{"catalog-batch-written:30", 29},
+                         Moment{"catalog-batch-committed:60", 60}}) {
+    std::string name = m.kill_at;
+    name[name.find(':')] = '_';
     const auto db = (dir / (name + ".db")).string();
     const std::string bin = binary_path();
     std::vector<std::string> args = {bin, "-q", "ingest", root, "--db", db, "--jobs", "1", "--batch-size", "1"};
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    pid_t pid = 0;
-    ASSERT_EQ(posix_spawn(&pid, bin.c_str(), nullptr, nullptr, argv.data(), environ), 0);
+    const pid_t pid = testing::spawn_process(args, {std::string("ZSM_TEST_KILL_AT=") + m.kill_at});
+    // Its read/validate workers, seen while it runs (it ends by itself, at the kill point).
+    std::vector<pid_t> workers;
     int status = 0;
-    bool exited = false;
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-    while (std::chrono::steady_clock::now() < deadline) {
-      if (waitpid(pid, &status, WNOHANG) == pid) {
-        exited = true;
-        break;
-      }
-      if (catalogued_intervals(db) >= kill_after) break;
+    while (waitpid(pid, &status, WNOHANG) != pid) {
+      for (const pid_t w : child_pids(pid))
+        if (std::find(workers.begin(), workers.end(), w) == workers.end()) workers.push_back(w);
       std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
-    if (!exited) {
-      const auto workers = child_pids(pid);
-      kill(pid, SIGKILL);
-      waitpid(pid, &status, 0);
-      interrupted += WIFSIGNALED(status) ? 1 : 0;
-      // Its read/validate worker processes notice that their socket closed and end by themselves.
-      EXPECT_FALSE(workers.empty()) << "ingest started no worker process";
-      for (const pid_t w : workers) EXPECT_TRUE(ends_within(w, std::chrono::seconds(10))) << "worker " << w << " outlived ingest";
-    }
-    // Whatever the moment, every catalogued interval has exactly its segments.
+    ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << m.kill_at << ": ingest ended with status " << status;
+    // Its worker processes notice that their socket closed and end by themselves.
+    EXPECT_FALSE(workers.empty()) << m.kill_at << ": ingest was not seen to start a worker process";
+    for (const pid_t w : workers) EXPECT_TRUE(ends_within(w, std::chrono::seconds(30))) << "worker " << w << " outlived ingest";
+    // Whole batches only: the committed intervals, each with exactly its segments.
     {
       const Catalog c = Catalog::open_read_only(db);
+      EXPECT_EQ(c.intervals().size(), m.intervals_left) << m.kill_at;
       std::map<std::string, std::size_t> per_interval;
       for (const auto& s : c.segments()) ++per_interval[s.interval_id];
       for (const auto& i : c.intervals())
@@ -322,11 +303,9 @@ TEST(IngestE2E, SigkillAtAnyMomentLeavesAConsistentCatalogThatARerunCompletes) {
     }
     std::string rerun;
     ASSERT_EQ(run_command(bin + " -q ingest " + quote(root) + " --db " + quote(db) + " --json", &rerun), 0);
-    EXPECT_EQ(nlohmann::json::parse(rerun)["intervals_ok"], kIntervals);
-    EXPECT_EQ(canonical_dump(db), expected) << "after a kill at >= " << kill_after << " intervals";
+    EXPECT_EQ(nlohmann::json::parse(rerun)["intervals_ok"], kIntervals) << m.kill_at;
+    EXPECT_EQ(canonical_dump(db), expected) << "after a kill at " << m.kill_at;
   }
-  // The runs were really cut short (at least the first, which is killed after one interval).
-  EXPECT_GE(interrupted, 1);
 }
 
 }  // namespace

@@ -11,7 +11,6 @@
 #include <sstream>
 #include <thread>
 #include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -19,6 +18,7 @@
 #include "storage/style_bank.h"
 #include "storage/intervals_csv.h"
 #include "tests/support/small_model_config.h"
+#include "tests/support/spawn_process.h"
 #include "tests/support/temp_dir.h"
 
 namespace zsm::testing {
@@ -250,44 +250,20 @@ TEST_F(StyleBankE2e, ListShowQueryExportMapRemove) {
   EXPECT_GT(ivory, 0u);
 }
 
-// Killed by SIGKILL once its first speaker is committed, `style build` leaves whole speakers only,
-// and a rerun completes the bank to what one straight build writes.
+// Killed by SIGKILL once its first speaker is committed (core/kill_point.h; one speaker a
+// transaction here), `style build` leaves that whole speaker only, and a rerun completes the bank
+// to what one straight build writes.
 TEST_F(StyleBankE2e, BuildKilledMidwayLeavesWholeSpeakersAndARerunCompletesIt) {
   const std::string bank = path("killed.db");
   const std::string bin = binary_path();
   std::vector<std::string> args = {bin, "-q", "style", "build", "--db", db(), "--model", model(), "--bank", bank,
                                    "--threads", "1", "--batch", "1", "--jobs", "1", "--vectors-per-transaction", "1"};
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  pid_t pid = 0;
-  ASSERT_EQ(posix_spawn(&pid, bin.c_str(), nullptr, nullptr, argv.data(), environ), 0);
-  const auto speakers_in = [&] {
-    try {
-      return StyleBank::open_read_only(bank).speakers().size();
-    } catch (const std::exception&) {
-      return std::size_t{0};  // not created yet
-    }
-  };
+  const pid_t pid = testing::spawn_process(args, {"ZSM_TEST_KILL_AT=style-bank-speakers-committed:1"});
   int status = 0;
-  bool exited = false;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (std::chrono::steady_clock::now() < deadline) {
-    if (waitpid(pid, &status, WNOHANG) == pid) {
-      exited = true;
-      break;
-    }
-    if (speakers_in() >= 1) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
-  if (!exited) {
-    kill(pid, SIGKILL);
-    waitpid(pid, &status, 0);
-  }
-  ASSERT_TRUE(WIFSIGNALED(status)) << "style build ended before it could be killed (status " << status << ")";
-  const std::size_t left = speakers_in();
-  EXPECT_GE(left, 1u);
-  EXPECT_LT(left, 3u);
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "style build ended with status " << status;
+  const std::size_t left = StyleBank::open_read_only(bank).speakers().size();
+  EXPECT_EQ(left, 1u);
   // What was written is whole: every speaker's vector count is its segment count.
   for (const auto& s : StyleBank::open_read_only(bank).speakers())
     EXPECT_EQ(StyleBank::open_read_only(bank).vectors(s.speaker).size(), s.segments) << s.speaker;

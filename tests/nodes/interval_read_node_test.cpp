@@ -96,7 +96,7 @@ TEST(IntervalReadNode, EveryBadFileBecomesAFailureWithAReason) {
 
   EXPECT_NE(reason_for((dir / "absent.h5").string()).find("cannot be read"), std::string::npos);
   fs::create_directory(dir / "dir.h5");
-  EXPECT_FALSE(reason_for((dir / "dir.h5").string()).empty());
+  EXPECT_NE(reason_for((dir / "dir.h5").string()).find("read error"), std::string::npos);
 
   // The CSV row says 100 frames; the file holds 200.
   const auto longer = (dir / "longer.h5").string();
