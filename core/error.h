@@ -24,6 +24,13 @@ class InputError : public Error {
   std::string problem_;
 };
 
+// A media file has no stream of the kind asked for (problem() "has no audio stream"): callers that
+// go on without it (the video's audio is optional) catch this type, not the text.
+class MissingStreamError : public InputError {
+ public:
+  using InputError::InputError;
+};
+
 // Exit statuses shared by every subcommand.
 enum ExitStatus : int { kExitOk = 0, kExitFailures = 1, kExitUsage = 2 };
 

@@ -208,7 +208,7 @@ void ProcessPool::drain() {
   answered_all_.wait(lock, [&] { return unanswered_ == 0; });
 }
 
-void ProcessPool::lose_worker(Slot& slot, Failure failure, const std::string& what, const std::string& ended) {
+void ProcessPool::lose_worker(Slot& slot, Failure failure, Loss how, const std::string& what, const std::string& ended) {
   const pid_t pid = slot.pid;  // the child may be reaped already (`ended` is evaluated first)
   std::deque<Job> sent;
   sent.swap(slot.sent);
@@ -227,7 +227,7 @@ void ProcessPool::lose_worker(Slot& slot, Failure failure, const std::string& wh
     sent.clear();
   } else if (sent.empty()) {  // nothing to blame it on
     log_warn("worker pool: worker process " + std::to_string(pid) + " " +
-             (what == "ended before answering" ? std::string("ended while idle") : what) + " (it " + ended +
+             (how == Loss::kEndedByItself ? std::string("ended while idle") : what) + " (it " + ended +
              "); replacing it");
   } else {
     log_debug("worker pool: worker process " + std::to_string(pid) + " " + what + " (it " + ended + "); replacing it");
@@ -271,7 +271,7 @@ void ProcessPool::assign_queued() {
       }
       serve_replies(slot);
       if (slot.child.running() && slot.greeted)  // it did not end: it does not take requests
-        lose_worker(slot, Failure::kWorkerDied, "stopped taking requests (" + why + ")", slot.child.kill_and_reap());
+        lose_worker(slot, Failure::kWorkerDied, Loss::kStopped, "stopped taking requests (" + why + ")", slot.child.kill_and_reap());
     }
   }
 }
@@ -283,17 +283,17 @@ void ProcessPool::serve_replies(Slot& slot) {
     const FrameRead got = slot.reader.next(reply, &problem);
     if (got == FrameRead::kIncomplete) return;
     if (got == FrameRead::kEndOfStream) {
-      lose_worker(slot, Failure::kWorkerDied, "ended before answering", slot.child.stop(std::chrono::milliseconds(1000)));
+      lose_worker(slot, Failure::kWorkerDied, Loss::kEndedByItself, "ended before answering", slot.child.stop(std::chrono::milliseconds(1000)));
       return;
     }
     if (got == FrameRead::kBroken) {
-      lose_worker(slot, Failure::kWorkerDied, "broke off its answer: " + problem, slot.child.kill_and_reap());
+      lose_worker(slot, Failure::kWorkerDied, Loss::kStopped, "broke off its answer: " + problem, slot.child.kill_and_reap());
       return;
     }
     if (slot.sent.empty()) {  // an answer to nothing: not a worker we can trust
       log_error("worker pool: worker process " + std::to_string(slot.child.pid()) +
                 " answered a request it was not sent; replacing it");
-      lose_worker(slot, Failure::kWorkerDied, "answered a request it was not sent", slot.child.kill_and_reap());
+      lose_worker(slot, Failure::kWorkerDied, Loss::kStopped, "answered a request it was not sent", slot.child.kill_and_reap());
       return;
     }
     Job done = std::move(slot.sent.front());
@@ -382,7 +382,7 @@ void ProcessPool::dispatch_loop() {
       }
       if (fds[i + 1].revents != 0) serve_replies(slot);
       if (slot.child.running() && slot.greeted && !slot.sent.empty() && Clock::now() >= slot.deadline)
-        lose_worker(slot, Failure::kTimedOut, "gave no answer within " + seconds_text(options_.reply_timeout) + " and was stopped",
+        lose_worker(slot, Failure::kTimedOut, Loss::kStopped, "gave no answer within " + seconds_text(options_.reply_timeout) + " and was stopped",
                     slot.child.kill_and_reap());
     }
   }

@@ -105,10 +105,13 @@ class ProcessPool {
   // Reads what a starting worker sent: kIncomplete while its hello is not complete; kFrame once
   // it has said the right one; otherwise `problem` says what it did instead.
   FrameRead read_hello(Slot& slot, std::string& problem);
+  // How a worker was lost: it ended by itself (crashed, exited), or we stopped it (it broke the
+  // protocol, stopped reading, timed out).
+  enum class Loss { kEndedByItself, kStopped };
   // The worker in `slot` is gone or stopped (`what` happened, `ended` says how it ended): the
   // request it was working on fails with `failure`, those it had not started are queued again,
   // and a new worker is spawned into the slot.
-  void lose_worker(Slot& slot, Failure failure, const std::string& what, const std::string& ended);
+  void lose_worker(Slot& slot, Failure failure, Loss how, const std::string& what, const std::string& ended);
   void dispatch_loop();
   void assign_queued();
   void serve_replies(Slot& slot);

@@ -17,8 +17,8 @@ struct DecodedAudio {
 };
 
 // Decodes the best audio stream of `path`, mixed down to mono, resampled to `target_rate`
-// (0 = the stream's native rate). Throws zsm::InputError naming the file; its problem() is exactly
-// "has no audio stream" for a file without audio (callers test for it), and otherwise starts with
+// (0 = the stream's native rate). Throws zsm::InputError naming the file: a MissingStreamError
+// ("has no audio stream") for a file without audio (callers catch that type); otherwise its problem() starts with
 // "does not exist", "is not a media file FFmpeg can open", "is truncated or damaged" or
 // "codec X is not supported by this FFmpeg build".
 DecodedAudio decode_audio(const std::string& path, int target_rate = 0);

@@ -12,7 +12,7 @@ class AudioReader {
  public:
   // Opens the file and decodes up to its first audio frame, so that sample_rate() and
   // start_seconds() are known. `target_rate` 0 = the stream's native rate. Throws zsm::InputError
-  // as decode_audio does (problem() exactly "has no audio stream" for a file without audio).
+  // as decode_audio does (MissingStreamError for a file without audio).
   explicit AudioReader(const std::string& path, int target_rate = 0);
   ~AudioReader();
   AudioReader(const AudioReader&) = delete;

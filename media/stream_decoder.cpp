@@ -79,7 +79,7 @@ StreamDecoder::StreamDecoder(const std::string& path, AVMediaType type, const St
   if (ret < 0) throw InputError(path, "is truncated or damaged (" + av_error_text(ret) + "); re-fetch or re-encode it");
 
   ret = av_find_best_stream(format_.get(), type, -1, -1, nullptr, 0);
-  if (ret < 0) throw InputError(path, std::string("has no ") + type_name(type) + " stream");
+  if (ret < 0) throw MissingStreamError(path, std::string("has no ") + type_name(type) + " stream");
   stream_index_ = ret;
   stream_ = format_->streams[stream_index_];
   // Drop the packets of every other stream at the demuxer.

@@ -17,8 +17,8 @@ struct StreamDecoderOptions {
 
 class StreamDecoder {
  public:
-  // Throws InputError: cannot open / not a media file, no stream of `type` ("has no audio stream"),
-  // codec not supported by this FFmpeg build.
+  // Throws InputError: cannot open / not a media file, codec not supported by this FFmpeg build;
+  // MissingStreamError (an InputError) when there is no stream of `type` ("has no audio stream").
   StreamDecoder(const std::string& path, AVMediaType type, const StreamDecoderOptions& options = {});
   StreamDecoder(const StreamDecoder&) = delete;
   StreamDecoder& operator=(const StreamDecoder&) = delete;

@@ -117,21 +117,14 @@ IntervalOutcome IntervalReadNode::operator()(const PatsWorkItem& item) const {
     // not read fails the interval (the first, in key order; then damaged root attributes); an
     // optional one is left out with a note "text/tokens unreadable, left out: ...".
     const PatsImageFacts facts = probe_pats_image(item.path, bytes.data, bytes.size);
-    std::vector<std::string> unreadable;
     for (const auto& rule : kPatsKeyRules)
-      for (const auto& [key, problem] : facts.unreadable)
-        if (key == rule.key) {
-          if (rule.required) return fail(problem);
-          unreadable.push_back(key + " unreadable, left out: " + problem);
-        }
+      if (rule.required)
+        for (const auto& [key, problem] : facts.unreadable)
+          if (key == rule.key) return fail(problem);
     if (!facts.attributes_problem.empty()) return fail(facts.attributes_problem);
-    auto v = validate_pats_facts(facts, item.end_time - item.start_time);
+    const auto v = validate_pats_facts(facts, item.end_time - item.start_time);
     if (!v.ok()) return fail(v.reason());
     out.kind = IntervalOutcome::Kind::kCatalogued;
-    for (const auto& key : unreadable) {  // said once, as unreadable rather than missing
-      std::erase(v.notes, "missing key " + key.substr(0, key.find(' ')));
-    }
-    v.notes.insert(v.notes.end(), unreadable.begin(), unreadable.end());
     out.notes = v.notes;
     out.interval.frames = v.frames;
     out.interval.covered_frames = v.covered_frames;

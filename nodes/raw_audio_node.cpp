@@ -35,12 +35,9 @@ RawAudio RawAudioNode::operator()(const RawVideoJob& job) const {
     DecodedAudio audio;
     try {
       audio = decode_audio(job.video_path);
-    } catch (const InputError& e) {
-      if (e.problem() == "has no audio stream") {
-        r.absent_reason = "the video has no audio stream";
-        return r;
-      }
-      throw;
+    } catch (const MissingStreamError&) {
+      r.absent_reason = "the video has no audio stream";
+      return r;
     }
     // The video's clock: first frame time and duration (when the video cannot be read the pose node
     // reports it; the audio then keeps its own clock).
@@ -67,7 +64,7 @@ RawAudio RawAudioNode::operator()(const RawVideoJob& job) const {
       r.absent_reason = "the audio is shorter than one log_mel_400 window (512 samples at 16 kHz)";
     }
   } catch (const std::exception& e) {
-    r.error = std::string("audio: ") + e.what();
+    r.error = std::string(kName) + ": " + e.what();
   }
   return r;
 }

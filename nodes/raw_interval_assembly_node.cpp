@@ -26,7 +26,7 @@ RawAssembledInterval RawIntervalAssemblyNode::operator()(const RawVideoParts& pa
     if (!e->empty()) o.reason += (o.reason.empty() ? "" : "; ") + *e;
   if (!o.reason.empty()) return out;
   if (!pose.pose) {
-    o.reason = "pose: no pose computed";
+    o.reason = std::string(RawPoseNode::kName) + ": no pose computed";
     return out;
   }
 

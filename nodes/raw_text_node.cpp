@@ -47,7 +47,7 @@ RawText RawTextNode::operator()(const RawVideoJob& job) const {
                                                  job.word_timings_path + ": " + problem);
     r.pieces = std::move(p);
   } catch (const std::exception& e) {
-    r.error = std::string("text: ") + e.what();
+    r.error = std::string(kName) + ": " + e.what();
   }
   return r;
 }

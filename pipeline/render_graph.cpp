@@ -113,8 +113,7 @@ RenderReport run_render(const RenderOptions& o) {
       audio = open_audio(o.video);
       clock = RenderAudioClock::kSourceContainer;
       report.audio_source = o.video;
-    } catch (const InputError& e) {
-      if (e.problem() != "has no audio stream") throw;
+    } catch (const MissingStreamError&) {
       report.notes.push_back(o.video + " has no audio stream: the output is silent (give --audio FILE to add one)");
     }
   } else {

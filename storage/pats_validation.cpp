@@ -88,6 +88,17 @@ PatsValidation validate_pats_interval(const PatsInterval& iv, std::optional<doub
   return validate_pats_facts(facts, csv_seconds);
 }
 
+namespace {
+
+// What probe_pats_image said about `key` when it found the key but could not read it.
+std::optional<std::string> unreadable_problem(const PatsImageFacts& facts, const std::string& key) {
+  for (const auto& [k, problem] : facts.unreadable)
+    if (k == key) return problem;
+  return std::nullopt;
+}
+
+}  // namespace
+
 PatsValidation validate_pats_facts(const PatsImageFacts& facts, std::optional<double> csv_seconds) {
   PatsValidation v;
   const auto present = [&](const char* key) { return facts.datasets.count(key) != 0; };
@@ -103,6 +114,7 @@ PatsValidation validate_pats_facts(const PatsImageFacts& facts, std::optional<do
     ++v.length_notes;
   };
   const auto frames_text = [&] { return "pose/data has " + std::to_string(v.frames) + " frames"; };
+  std::vector<std::string> unreadable_notes;  // said last, after the other notes
 
   for (const auto& rule : kPatsKeyRules) {
     const auto shape = shape_of(facts, rule);
@@ -110,6 +122,8 @@ PatsValidation validate_pats_facts(const PatsImageFacts& facts, std::optional<do
       if (rule.required) {
         v.problems.push_back(std::string("missing key ") + rule.key);
         required_present = false;
+      } else if (const auto problem = unreadable_problem(facts, rule.key)) {
+        unreadable_notes.push_back(std::string(rule.key) + " unreadable, left out: " + *problem);
       } else {
         v.notes.push_back(std::string("missing key ") + rule.key);
       }
@@ -201,6 +215,7 @@ PatsValidation validate_pats_facts(const PatsImageFacts& facts, std::optional<do
   v.has_log_mel_512 = present(pats_key::kLogMel512);
   v.has_bert = present(pats_key::kTextBert);
   v.has_tokens = present(pats_key::kTextTokens);
+  v.notes.insert(v.notes.end(), unreadable_notes.begin(), unreadable_notes.end());
   return v;
 }
 

@@ -84,7 +84,9 @@ PatsValidation validate_pats_interval(const PatsInterval& interval, std::optiona
 
 // The same checks and messages from what probe_pats_image found (shapes and non-finite counts):
 // ingest validates a file without copying its data. Keys in `facts.unreadable` count as absent
-// here; the caller decides what an unreadable key means.
+// here: a required one as "missing key" (callers that fail on the unreadable key's own problem
+// check facts.unreadable first), an optional one as the note "KEY unreadable, left out: PROBLEM",
+// after the other notes.
 PatsValidation validate_pats_facts(const PatsImageFacts& facts, std::optional<double> csv_seconds = std::nullopt);
 
 // Number of NaN or infinite values in data[0, count); `first` gets the index of the first one.

@@ -60,12 +60,12 @@ TEST(RawIntervalAssemblyNode, AlignsTextToThePoseFrames) {
 
 TEST(RawIntervalAssemblyNode, AnyStageErrorFailsTheVideoWithAllReasons) {
   auto parts = parts_with_pose(6);
-  std::get<2>(parts).error = "pose: /x/clip_openpose: does not exist";
-  std::get<3>(parts).error = "text: /x/clip.words.csv: line 3: bad";
+  std::get<2>(parts).error = "raw_pose: /x/clip_openpose: does not exist";
+  std::get<3>(parts).error = "raw_text: /x/clip.words.csv: line 3: bad";
   const auto a = RawIntervalAssemblyNode{}(parts);
   EXPECT_FALSE(a.outcome.ok);
   EXPECT_FALSE(a.interval.has_value());
-  EXPECT_EQ(a.outcome.reason, "pose: /x/clip_openpose: does not exist; text: /x/clip.words.csv: line 3: bad");
+  EXPECT_EQ(a.outcome.reason, "raw_pose: /x/clip_openpose: does not exist; raw_text: /x/clip.words.csv: line 3: bad");
 }
 
 }  // namespace

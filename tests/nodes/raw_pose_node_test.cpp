@@ -94,7 +94,9 @@ TEST(RawPoseNode, BadInputBecomesAnErrorNamingTheFile) {
   {
     RawVideoJob j = signer_job(tmp / "c");
     j.openpose_dir += "_absent";
-    EXPECT_NE(RawPoseNode{}(j).error.find("does not exist"), std::string::npos);
+    const std::string error = RawPoseNode{}(j).error;
+    EXPECT_NE(error.find("does not exist"), std::string::npos) << error;
+    EXPECT_EQ(error.rfind("raw_pose: ", 0), 0u) << error;  // the node's name first: it is a failure reason
   }
   {
     RawVideoJob j = signer_job(tmp / "d");

@@ -106,8 +106,7 @@ Decoded decode_output(const std::string& path) {
     d.audio_seconds = a.duration_seconds();
     d.audio_start = a.start_seconds;
     d.has_audio = true;
-  } catch (const InputError& e) {
-    if (e.problem() != "has no audio stream") throw;
+  } catch (const MissingStreamError&) {
   }
   return d;
 }
