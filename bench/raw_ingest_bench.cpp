@@ -3,6 +3,7 @@
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -97,6 +98,55 @@ void BM_RawIngestSignerFixture(benchmark::State& state) {
   fs::remove_all(tmp);
 }
 BENCHMARK(BM_RawIngestSignerFixture)->Arg(8)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// A minute of 1280x720 30 fps H.264 (B-frames) + AAC made by the ffmpeg CLI, with 1800 OpenPose
+// JSON files (the fixture's frames in turn): raw ingest of it beside `ffmpeg -i V -f null -`, the
+// time it takes only to decode it. Raw ingest decodes the audio and demuxes the video (no pixel:
+// the poses come from the JSON), so it should take well under ffmpeg's decode.
+const fs::path& minute_of_hd_video() {
+  static const fs::path root = [] {
+    const fs::path tmp = fs::temp_directory_path() / ("zsm_raw_bench_hd_" + std::to_string(std::random_device{}()));
+    const fs::path dir = tmp / "raw" / "speaker";
+    fs::create_directories(dir / "clip_openpose");
+    const std::string video = (dir / "clip.mp4").string();
+    const std::string make = "ffmpeg -v error -y -f lavfi -i testsrc2=size=1280x720:rate=30 -f lavfi -i "
+                             "sine=frequency=220:sample_rate=44100 -t 60 -c:v libx264 -preset veryfast -bf 2 -c:a aac "
+                             "-pix_fmt yuv420p '" + video + "'";
+    if (std::system(make.c_str()) != 0) std::fprintf(stderr, "could not make %s with the ffmpeg CLI\n", video.c_str());
+    for (int i = 0; i < 1800; ++i) {
+      char src[96], name[64];
+      std::snprintf(src, sizeof src, "/openpose/video_%012d_keypoints.json", i % 9);
+      std::snprintf(name, sizeof name, "clip_%012d_keypoints.json", i);
+      fs::copy_file(std::string(ZSM_FIXTURES_DIR) + src, dir / "clip_openpose" / name);
+    }
+    return tmp;
+  }();
+  return root;
+}
+
+void BM_RawIngestMinuteOfHdVideo(benchmark::State& state) {
+  zsm::set_log_level(zsm::LogLevel::kQuiet);
+  const fs::path& tmp = minute_of_hd_video();
+  zsm::RawIngestOptions options;
+  options.raw_root = (tmp / "raw").string();
+  options.pats_out = (tmp / "pats").string();
+  options.jobs = 1;
+  options.progress = false;
+  for (auto _ : state) {
+    fs::remove_all(tmp / "pats");
+    benchmark::DoNotOptimize(zsm::run_raw_ingest(options));
+  }
+  state.counters["video_s"] = 60;
+}
+BENCHMARK(BM_RawIngestMinuteOfHdVideo)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+
+void BM_FfmpegDecodeOfTheSameVideo(benchmark::State& state) {
+  const std::string command = "ffmpeg -v error -i '" + (minute_of_hd_video() / "raw/speaker/clip.mp4").string() + "' -f null -";
+  for (auto _ : state)
+    if (std::system(command.c_str()) != 0) state.SkipWithError("ffmpeg failed");
+  state.counters["video_s"] = 60;
+}
+BENCHMARK(BM_FfmpegDecodeOfTheSameVideo)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
 }  // namespace
 

@@ -145,6 +145,36 @@ bool StreamDecoder::read_and_send() {
   }
 }
 
+bool StreamDecoder::next_packet(std::int64_t& pts, bool& discarded) {
+  for (;;) {
+    const int ret = av_read_frame(format_.get(), packet_.get());
+    if (ret < 0) {
+      if (ret != AVERROR_EOF) throw InputError(path_, "is truncated or damaged (" + av_error_text(ret) + ")");
+      check_complete();
+      return false;
+    }
+    if (packet_->stream_index != stream_index_) {
+      av_packet_unref(packet_.get());
+      continue;
+    }
+    if ((packet_->flags & AV_PKT_FLAG_CORRUPT) != 0) ++corrupt_packets_;
+    pts = packet_->pts;
+    discarded = (packet_->flags & AV_PKT_FLAG_DISCARD) != 0;
+    if (pts != AV_NOPTS_VALUE) {
+      const std::int64_t end = pts + std::max<std::int64_t>(packet_->duration, 0);
+      if (end > last_packet_end_) last_packet_end_ = end;
+    }
+    av_packet_unref(packet_.get());
+    return true;
+  }
+}
+
+double nominal_frame_rate(const AVStream* s) {
+  if (s->avg_frame_rate.num > 0 && s->avg_frame_rate.den > 0) return av_q2d(s->avg_frame_rate);
+  if (s->r_frame_rate.num > 0 && s->r_frame_rate.den > 0) return av_q2d(s->r_frame_rate);
+  return 0.0;
+}
+
 void StreamDecoder::check_complete() const {
   // The demuxer reached the end of the file. When the header states the stream's length exactly
   // (not estimated from the bit rate) and the packets stop well short of it, or the last read was

@@ -27,6 +27,12 @@ class StreamDecoder {
   // Throws InputError "is truncated or damaged" when the decoder or demuxer fails mid-stream.
   bool next(AVFrame* frame);
 
+  // Demuxes without decoding (do not mix with next()): the stream's next packet's presentation
+  // time in the stream's time base (AV_NOPTS_VALUE when it carries none) and whether the demuxer
+  // marked it to be discarded (an mp4 edit list); false at the end, after the completeness check
+  // next() makes. Throws InputError "is truncated or damaged" as next() does.
+  bool next_packet(std::int64_t& pts, bool& discarded);
+
   const std::string& path() const { return path_; }
   AVFormatContext* format() const { return format_.get(); }
   AVCodecContext* codec() const { return codec_.get(); }
@@ -56,5 +62,9 @@ class StreamDecoder {
   int corrupt_packets_ = 0;
   std::int64_t last_packet_end_ = AV_NOPTS_VALUE;  // max pts + duration read, stream time base
 };
+
+// A video stream's nominal frame rate: its average frame rate, else its real base rate; 0 when
+// neither is known.
+double nominal_frame_rate(const AVStream* stream);
 
 }  // namespace zsm::media

@@ -133,12 +133,7 @@ bool VideoDecoder::next(VideoFrame& out) {
   return true;
 }
 
-double VideoDecoder::nominal_fps() const {
-  const AVStream* s = impl_->decoder.stream();
-  if (s->avg_frame_rate.num > 0 && s->avg_frame_rate.den > 0) return av_q2d(s->avg_frame_rate);
-  if (s->r_frame_rate.num > 0 && s->r_frame_rate.den > 0) return av_q2d(s->r_frame_rate);
-  return 0.0;
-}
+double VideoDecoder::nominal_fps() const { return media::nominal_frame_rate(impl_->decoder.stream()); }
 
 int VideoDecoder::width() const { return impl_->decoder.codec()->width; }
 int VideoDecoder::height() const { return impl_->decoder.codec()->height; }

@@ -23,30 +23,33 @@ std::vector<double> decoded_times(const std::string& path) {
 
 }  // namespace
 
-std::vector<double> video_frame_times(const std::string& path) {
+VideoClock read_video_clock(const std::string& path) {
   media::StreamDecoder opened(path, AVMEDIA_TYPE_VIDEO, {.threads = 1});
   AVFormatContext* format = opened.format();
   const AVStream* stream = opened.stream();
+  VideoClock clock;
+  clock.nominal_fps = media::nominal_frame_rate(stream);
+  clock.width = opened.codec()->width;
+  clock.height = opened.codec()->height;
   const double tb = av_q2d(stream->time_base);
   const double offset = format->start_time == AV_NOPTS_VALUE ? 0.0 : static_cast<double>(format->start_time) / AV_TIME_BASE;
-  media::PacketPtr packet = media::make_packet();
   std::vector<std::int64_t> pts;
-  for (;;) {
-    const int ret = av_read_frame(format, packet.get());
-    if (ret == AVERROR_EOF) break;
-    if (ret < 0) throw InputError(path, "is truncated or damaged (" + media::av_error_text(ret) + ")");
-    const bool ours = packet->stream_index == stream->index;
-    const bool discarded = (packet->flags & AV_PKT_FLAG_DISCARD) != 0;  // e.g. cut by an mp4 edit list
-    const std::int64_t p = packet->pts;
-    av_packet_unref(packet.get());
-    if (!ours || discarded) continue;
-    if (p == AV_NOPTS_VALUE) return decoded_times(path);
+  std::int64_t p = 0;
+  bool discarded = false;
+  while (opened.next_packet(p, discarded)) {
+    if (discarded) continue;
+    if (p == AV_NOPTS_VALUE) {
+      clock.frame_times = decoded_times(path);
+      return clock;
+    }
     pts.push_back(p);
   }
   std::sort(pts.begin(), pts.end());
-  std::vector<double> times(pts.size());
-  for (std::size_t i = 0; i < pts.size(); ++i) times[i] = static_cast<double>(pts[i]) * tb - offset;
-  return times;
+  clock.frame_times.resize(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) clock.frame_times[i] = static_cast<double>(pts[i]) * tb - offset;
+  return clock;
 }
+
+std::vector<double> video_frame_times(const std::string& path) { return read_video_clock(path).frame_times; }
 
 }  // namespace zsm

@@ -12,4 +12,13 @@ namespace zsm {
 // Throws zsm::InputError naming the file, as VideoDecoder does.
 std::vector<double> video_frame_times(const std::string& path);
 
+// What raw ingest needs of a video when its poses come from OpenPose JSON, from one demux pass and
+// no pixel: the frame times above, the stream's nominal rate and its frame size.
+struct VideoClock {
+  std::vector<double> frame_times;  // presentation times, sorted, as video_frame_times gives them
+  double nominal_fps = 0;           // as VideoDecoder::nominal_fps; 0 if unknown
+  int width = 0, height = 0;
+};
+VideoClock read_video_clock(const std::string& path);
+
 }  // namespace zsm

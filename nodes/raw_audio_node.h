@@ -25,11 +25,6 @@ struct RawAudio {
   std::string error;          // set when the audio is unusable
 };
 
-// Aligns `samples` (first sample at `audio_start` s) to a clock starting at `video_start` s and
-// cuts it to `duration` s (no cut when duration <= 0). Plain kernel, exposed for tests.
-std::vector<float> align_audio_to_video(const std::vector<float>& samples, int sample_rate, double audio_start,
-                                        double video_start, double duration);
-
 class RawAudioNode {
  public:
   static constexpr const char* kName = "raw_audio_mel";

@@ -4,7 +4,7 @@
 #include <exception>
 
 #include "core/error.h"
-#include "media/video_decoder.h"
+#include "media/video_frame_times.h"
 #include "pose/main_speaker_tracking.h"
 #include "pose/openpose_to_pats.h"
 #include "pose/pose_gap_filling.h"
@@ -13,29 +13,17 @@
 
 namespace zsm {
 
-std::vector<double> timestamps_from_fps(std::size_t n, double fps) {
-  std::vector<double> t(n);
-  for (std::size_t i = 0; i < n; ++i) t[i] = static_cast<double>(i) / fps;
-  return t;
-}
-
 RawPose RawPoseNode::operator()(const RawVideoJob& job) const {
   RawPose r;
   r.index = job.index;
   try {
-    // Video timestamps, relative to the first frame.
-    std::vector<double> times;
-    {
-      VideoDecoderOptions o;
-      o.threads = 1;
-      o.convert_to_bgr = false;
-      VideoDecoder video(job.video_path, o);
-      r.source_fps = video.nominal_fps();
-      r.width = video.width();
-      r.height = video.height();
-      VideoFrame f;
-      while (video.next(f)) times.push_back(f.pts_seconds);
-    }
+    // Video timestamps, relative to the first frame: from the demuxer's packets, no pixel decoded
+    // (the poses come from the JSON).
+    VideoClock clock = read_video_clock(job.video_path);
+    r.source_fps = clock.nominal_fps;
+    r.width = clock.width;
+    r.height = clock.height;
+    std::vector<double> times = std::move(clock.frame_times);
     if (times.empty()) throw InputError(job.video_path, "has no decodable video frame");
     for (std::size_t i = 1; i < times.size(); ++i)
       if (!(times[i] > times[i - 1]))

@@ -1,6 +1,6 @@
 #pragma once
 // Flow-graph node "raw_pose": RawVideoJob -> RawPose. Reads the video's presentation timestamps
-// (decoding without pixel conversion) and its OpenPose JSON folder, checks there is one JSON per
+// (from the demuxer's packets: media/video_frame_times, nothing decoded) and its OpenPose JSON folder, checks there is one JSON per
 // video frame, follows the main speaker (pose/main_speaker_tracking), maps BODY_25 + hands to the 52
 // PATS joints, fills short detection gaps (pose/pose_gap_filling), resamples to 15 fps by timestamp
 // and applies the PATS conventions (pose/data, pose/normalize, pose/confidence).
@@ -38,9 +38,6 @@ struct RawPose {
   int width = 0, height = 0;
   std::string error;
 };
-
-// The timestamps of `n` frames at a fixed rate, for sources with no decodable video: i / fps.
-std::vector<double> timestamps_from_fps(std::size_t n, double fps);
 
 class RawPoseNode {
  public:

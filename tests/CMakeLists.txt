@@ -13,7 +13,7 @@ target_compile_options(zsm_fake_worker PRIVATE ${ZSM_WARNINGS})
 target_link_libraries(zsm_fake_worker PRIVATE zsm_core)
 add_executable(zsm_crashing_ingest_worker programs/crashing_ingest_worker_main.cpp)
 target_compile_options(zsm_crashing_ingest_worker PRIVATE ${ZSM_WARNINGS})
-target_link_libraries(zsm_crashing_ingest_worker PRIVATE zsm_nodes zsm_storage zsm_core)
+target_link_libraries(zsm_crashing_ingest_worker PRIVATE zsm_ingest_nodes zsm_storage zsm_core)
 target_link_options(zsm_crashing_ingest_worker PRIVATE LINKER:--as-needed)
 # A checkpoint whose metadata and weights disagree (tests/programs), for the e2e tests.
 add_executable(zsm_checkpoint_config_swap programs/checkpoint_config_swap_main.cpp)
@@ -91,3 +91,10 @@ endif()
 if(TARGET zsm_e2e_tests)
   add_dependencies(zsm_e2e_tests zsm-pipeline zsm_checkpoint_config_swap)
 endif()
+
+# The ingest worker starts once per job of every ingest: it must not load libtorch or OpenCV
+# (libtorch alone took it 1.7 s to start). Its dynamic section lists what the loader maps.
+add_test(NAME IngestWorkerLoadsNoLibtorchOrOpenCV
+         COMMAND sh -c "readelf -d \"$0\" | grep NEEDED > /dev/null && ! readelf -d \"$0\" | grep -E 'NEEDED.*(libtorch|libc10|libopencv)'"
+                 $<TARGET_FILE:zsm-ingest-worker>)
+set_tests_properties(IngestWorkerLoadsNoLibtorchOrOpenCV PROPERTIES LABELS pipeline)

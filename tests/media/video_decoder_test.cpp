@@ -123,9 +123,13 @@ TEST(VideoFrameTimes, EqualTheDecodersTimes) {
     std::vector<double> decoded;
     VideoFrame f;
     while (dec.next(f)) decoded.push_back(f.pts_seconds);
-    const std::vector<double> fast = video_frame_times(fixture(name).string());
+    const VideoClock clock = read_video_clock(fixture(name).string());
+    const std::vector<double>& fast = clock.frame_times;
     ASSERT_EQ(fast.size(), decoded.size());
-    for (std::size_t i = 0; i < fast.size(); ++i) EXPECT_NEAR(fast[i], decoded[i], 1e-9) << "frame " << i;
+    for (std::size_t i = 0; i < fast.size(); ++i) EXPECT_EQ(fast[i], decoded[i]) << "frame " << i;  // raw ingest's bytes rest on it
+    EXPECT_EQ(clock.nominal_fps, dec.nominal_fps());
+    EXPECT_EQ(clock.width, dec.width());
+    EXPECT_EQ(clock.height, dec.height());
   }
   EXPECT_THROW(video_frame_times(fixture("audio/jfk.wav").string()), InputError);
 }
@@ -166,6 +170,22 @@ TEST(VideoDecoder, ErrorsNameTheFile) {
   expect_input_error((dir / "a.wav").string(), "");
   expect_input_error(fixture("audio/jfk.wav").string(), "has no video stream");
   expect_input_error((dir / "none.mp4").string(), "does not exist");
+}
+
+// The clock raw ingest reads without decoding refuses a cut-off file as the decoder does.
+TEST(VideoFrameTimes, ACutOffFileIsAnErrorNamingIt) {
+  testing::TempDir dir("zsm_media");
+  std::ifstream in(fixture("video/signer-720p-9f.mp4"), std::ios::binary);
+  const std::vector<char> bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  const std::string cut = (dir / "cut.mp4").string();
+  std::ofstream(cut, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size() * 3 / 4));
+  try {
+    (void)read_video_clock(cut);
+    ADD_FAILURE() << "no error for " << cut;
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), cut);
+    EXPECT_NE(e.problem().find("truncated or damaged"), std::string::npos) << e.what();
+  }
 }
 
 TEST(VideoDecoder, MovesKeepTheStream) {

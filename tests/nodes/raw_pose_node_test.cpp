@@ -150,9 +150,5 @@ TEST(RawPoseNode, UnreadableJsonFramesAreGapsUpToAShare) {
   EXPECT_FALSE(p.pose.has_value());
 }
 
-TEST(RawPoseNode, TimestampsFromFps) {
-  EXPECT_EQ(timestamps_from_fps(3, 25.0), (std::vector<double>{0.0, 0.04, 0.08}));
-}
-
 }  // namespace
 }  // namespace zsm
