@@ -4,6 +4,8 @@
 #include <optional>
 #include <sstream>
 
+#include <xxhash.h>
+
 #include "core/error.h"
 #include "core/kill_point.h"
 #include "storage/sqlite_db.h"
@@ -126,6 +128,53 @@ void migrate_to_version_2(SqliteDb& db, const std::string& db_path) {
         .run();
 }
 
+// Inserts a segment under segment_row_id(), or the next id that is free.
+class SegmentInserter {
+ public:
+  explicit SegmentInserter(SqliteDb& db)
+      : taken_(db.prepare("SELECT count(*) FROM segments WHERE segment_id = ?")),
+        insert_(db.prepare("INSERT INTO segments(segment_id, interval_id, first_frame, length) VALUES (?,?,?,?)")) {}
+  void insert(const std::string& interval_id, std::size_t first_frame, std::size_t length) {
+    insert_.bind(1, free_id_from(segment_row_id(interval_id, first_frame)))
+        .bind(2, interval_id)
+        .bind(3, static_cast<std::int64_t>(first_frame))
+        .bind(4, static_cast<std::int64_t>(length))
+        .run();
+  }
+
+ private:
+  std::int64_t free_id_from(std::int64_t id) {
+    for (;;) {
+      taken_.bind(1, id);
+      taken_.step();
+      const bool taken = taken_.column_int(0) != 0;
+      taken_.reset();
+      if (!taken) return id;
+      id = id == INT64_MAX ? 1 : id + 1;
+    }
+  }
+  SqliteStatement taken_, insert_;
+};
+
+// Version 2 -> 3: segment ids from the segments' names (they were row numbers in the order ingest
+// wrote them). The ingest record is written by the next ingest; until then the catalog cannot be
+// merged (catalog_merge says to re-run ingest).
+void migrate_to_version_3(SqliteDb& db) {
+  struct Row {
+    std::string interval_id;
+    std::size_t first_frame, length;
+  };
+  std::vector<Row> rows;
+  {
+    auto s = db.prepare("SELECT interval_id, first_frame, length FROM segments ORDER BY interval_id, first_frame");
+    while (s.step())
+      rows.push_back({s.column_text(0), static_cast<std::size_t>(s.column_int(1)), static_cast<std::size_t>(s.column_int(2))});
+  }
+  db.exec("DELETE FROM segments");
+  SegmentInserter inserter(db);
+  for (const auto& r : rows) inserter.insert(r.interval_id, r.first_frame, r.length);
+}
+
 void configure(SqliteDb& db, bool writable) {
   db.exec("PRAGMA foreign_keys = ON");
   if (writable) {
@@ -178,6 +227,12 @@ std::string path_in_corpus(const std::string& root, const std::string& path) {
   return rel.string();
 }
 
+std::int64_t segment_row_id(const std::string& interval_id, std::size_t first_frame) {
+  const std::string name = interval_id + '\0' + std::to_string(first_frame);
+  const auto id = static_cast<std::int64_t>(XXH3_64bits(name.data(), name.size()) >> 1);
+  return id == 0 ? 1 : id;
+}
+
 std::vector<std::size_t> segment_starts(std::size_t frames, std::size_t hop) {
   if (hop == 0) throw Error("segment hop must be at least 1 frame");
   std::vector<std::size_t> starts;
@@ -210,6 +265,7 @@ Catalog Catalog::open(const std::string& db_path) {
     SqliteTransaction tx(db);
     if (version < 1) db.exec(kSchemaV1);
     if (version < 2) migrate_to_version_2(db, db_path);
+    if (version < 3) migrate_to_version_3(db);
     db.exec("PRAGMA user_version = " + std::to_string(kCatalogSchemaVersion));
     db.prepare("INSERT OR REPLACE INTO meta(key, value) VALUES ('schema_version', ?)")
         .bind(1, std::to_string(kCatalogSchemaVersion))
@@ -286,12 +342,22 @@ std::string Catalog::resolve_path(const std::string& stored_path) const {
   return (std::filesystem::path(corpus_root()) / p).string();
 }
 
-void Catalog::begin_ingest(const std::string& root) {
+void Catalog::begin_ingest(const std::string& root, const CatalogIngestRecord& record) {
   const std::string root_abs = std::filesystem::absolute(root).lexically_normal().string();
   SqliteTransaction tx(handle_->db);
   set_meta("corpus_root", root_abs);
   set_meta("corpus_root_from_catalog", root_from_catalog(path_, root_abs));
+  set_meta("shard", record.shard);
+  set_meta("corpus_listing", record.corpus_listing);
+  set_meta("ingest_settings", record.ingest_settings);
+  set_meta("ingest_state", kIngestStateRunning);
   tx.commit();
+}
+
+std::optional<CatalogIngestRecord> Catalog::ingest_record() const {
+  const auto shard = meta("shard");
+  if (!shard) return std::nullopt;
+  return CatalogIngestRecord{*shard, meta("corpus_listing").value_or(""), meta("ingest_settings").value_or("")};
 }
 
 std::vector<CatalogInterval> Catalog::intervals(const CatalogFilter& filter) const {
@@ -414,7 +480,7 @@ void Catalog::write_batch(const CatalogBatch& batch, std::size_t hop) {
       "notes, covered_frames, text_frames) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
   const std::string root = meta("corpus_root").value_or("");
   const auto stored = [&](const std::string& path) { return root.empty() || path.empty() ? path : path_in_corpus(root, path); };
-  auto add_segment = db.prepare("INSERT INTO segments(interval_id, first_frame, length) VALUES (?,?,?)");
+  SegmentInserter add_segment(db);
   auto clear_failures = db.prepare("DELETE FROM failures WHERE interval_id = ?");
   auto replace_failure = db.prepare("DELETE FROM failures WHERE path = ? AND interval_id = ?");
   auto add_failure = db.prepare("INSERT INTO failures(path, interval_id, speaker, reason) VALUES (?,?,?,?)");
@@ -444,11 +510,7 @@ void Catalog::write_batch(const CatalogBatch& batch, std::size_t hop) {
         .bind(18, static_cast<std::int64_t>(iv.covered_frames))
         .bind(19, static_cast<std::int64_t>(iv.text_frames))
         .run();
-    for (const auto first : segment_starts(iv.covered_frames, hop))
-      add_segment.bind(1, iv.interval_id)
-          .bind(2, static_cast<std::int64_t>(first))
-          .bind(3, static_cast<std::int64_t>(kSegmentFrames))
-          .run();
+    for (const auto first : segment_starts(iv.covered_frames, hop)) add_segment.insert(iv.interval_id, first, kSegmentFrames);
   }
   for (const auto& id : batch.clear_failures_of_ids) clear_failures.bind(1, id).run();
   for (const auto& f : batch.failures) {
@@ -484,6 +546,7 @@ void Catalog::finish_ingest(const std::unordered_set<std::string>& keep_interval
     add_failure.bind(1, root.empty() || f.path.empty() ? f.path : path_in_corpus(root, f.path)).bind(2, f.interval_id).bind(3, f.speaker).bind(4, f.reason).run();
   auto set = db.prepare("INSERT OR REPLACE INTO meta(key, value) VALUES (?, ?)");
   for (const auto& [key, value] : meta) set.bind(1, key).bind(2, value).run();
+  set.bind(1, "ingest_state").bind(2, kIngestStateComplete).run();
   tx.commit();
   ++batches_written_;
 }

@@ -2,8 +2,18 @@
 // The corpus catalog: one SQLite database (WAL) listing speakers, intervals (with which
 // modalities each file holds, how many frames they cover, its size, mtime and content hash), the
 // 64-frame segments cut from each interval, the failures of the last ingest, and a small meta
-// table (schema_version, corpus_root, corpus_root_from_catalog, hop). `zsm-pipeline ingest`
-// writes it; training, the style bank, synthesis and `catalog stats` read it.
+// table (schema_version, corpus_root, corpus_root_from_catalog, hop, and the ingest record below).
+// `zsm-pipeline ingest` writes it; training, the style bank, synthesis and `catalog stats` read it.
+//
+// Segment ids are a function of the segment's name (interval id, first frame), not of the order
+// rows were written in: the same corpus gives the same ids whatever --jobs, whichever shard wrote
+// an interval and in whatever order (storage/catalog_merge.h relies on it).
+//
+// Ingest record (schema 3; meta keys): `shard` ("I/N", "0/1" for a whole run), `corpus_listing`
+// (hash of the corpus' listing: every interval's id, speaker, split, times and path, and the
+// listing's failures and skipped ids, before sharding), `ingest_settings` ("hop=10": what changes
+// the catalog's content), `ingest_state` ("running" from begin_ingest, "complete" from
+// finish_ingest: a killed run leaves "running").
 //
 // Paths: every file path the catalog stores (intervals.path, failures.path) is relative to the
 // corpus root when the file lies under it, so a corpus folder and its catalog can be moved or
@@ -25,7 +35,9 @@ namespace zsm {
 
 inline constexpr std::size_t kSegmentFrames = 64;  // 4.3 s at 15 fps, the model's window
 inline constexpr std::size_t kDefaultSegmentHop = 10;
-inline constexpr int kCatalogSchemaVersion = 2;  // 2: paths relative to the corpus root, frame coverage
+// 2: paths relative to the corpus root, frame coverage; 3: segment ids from the segment's name, the
+// ingest record (shard, corpus listing, settings, state)
+inline constexpr int kCatalogSchemaVersion = 3;
 
 struct CatalogInterval {
   std::string interval_id, speaker, split;
@@ -45,7 +57,7 @@ struct CatalogInterval {
 };
 
 struct CatalogSegment {
-  std::int64_t segment_id = 0;  // row id: stable while its interval is not re-written
+  std::int64_t segment_id = 0;  // segment_row_id(interval_id, first_frame), or the next free id after it
   std::string interval_id;
   std::string speaker;
   std::string split;
@@ -93,6 +105,20 @@ struct CatalogBatch {
 // making both absolute), otherwise absolute.
 std::string path_in_corpus(const std::string& root, const std::string& path);
 
+// What an ingest records about itself (meta keys, see above), so that shards can be merged only
+// with the shards of the same corpus, settings and partition.
+struct CatalogIngestRecord {
+  std::string shard = "0/1";     // "I/N"
+  std::string corpus_listing;    // hash of the corpus listing, before sharding
+  std::string ingest_settings;   // e.g. "hop=10"
+};
+inline constexpr const char* kIngestStateRunning = "running";
+inline constexpr const char* kIngestStateComplete = "complete";
+
+// The id a segment gets: a positive 63-bit hash (XXH3) of its interval id and first frame. In the
+// (about 1 in 10^12 for a PATS-sized corpus) case where another segment has it, the next free id.
+std::int64_t segment_row_id(const std::string& interval_id, std::size_t first_frame);
+
 // First frames of the segments of an interval of `frames` frames: 0, hop, 2 hop, ... while a full
 // kSegmentFrames window fits. Empty when frames < kSegmentFrames. hop must be > 0.
 std::vector<std::size_t> segment_starts(std::size_t frames, std::size_t hop);
@@ -123,8 +149,11 @@ class Catalog {
   // Use `root` instead of the recorded one (--corpus-root: the corpus has moved without its catalog).
   void set_corpus_root(const std::string& root);
   // At the start of an ingest: records the root (absolute, and relative to the catalog's folder)
-  // so that every batch written stores paths relative to it.
-  void begin_ingest(const std::string& root);
+  // so that every batch written stores paths relative to it, the ingest record, and
+  // ingest_state = running.
+  void begin_ingest(const std::string& root, const CatalogIngestRecord& record = {});
+  // The record of the last ingest; nullopt for a catalog written before schema 3.
+  std::optional<CatalogIngestRecord> ingest_record() const;
 
   std::vector<CatalogInterval> intervals(const CatalogFilter& filter = {}) const;
   std::vector<CatalogSegment> segments(const CatalogFilter& filter = {}) const;
@@ -142,7 +171,7 @@ class Catalog {
 
   // The last step of an ingest, one transaction: removes the intervals not in `keep_interval_ids`
   // (gone from the corpus), replaces the failures table by `failures`, drops speakers without
-  // intervals and sets the given meta keys.
+  // intervals, sets the given meta keys and ingest_state = complete.
   void finish_ingest(const std::unordered_set<std::string>& keep_interval_ids,
                      const std::vector<CatalogFailure>& failures,
                      const std::vector<std::pair<std::string, std::string>>& meta);

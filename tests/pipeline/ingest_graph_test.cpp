@@ -12,6 +12,7 @@
 
 #include "core/error.h"
 #include "storage/pats_h5.h"
+#include "tests/support/catalog_content.h"
 #include "tests/support/pats_corpus_writer.h"
 #include "tests/support/temp_dir.h"
 
@@ -41,35 +42,9 @@ IngestOptions options_for(const testing::TempDir& dir, std::size_t jobs, const s
   return o;
 }
 
-// 8 good intervals over 3 speakers, then one of each kind of bad input.
-void write_mixed_corpus(const std::string& root) {
-  std::vector<testing::CorpusInterval> rows;
-  for (int i = 0; i < 8; ++i) {
-    std::string id = "g";
-    id += std::to_string(i);  // not "g" + ...: GCC 12 reports a false -Wrestrict there
-    rows.push_back({id, i < 3 ? "oliver" : (i < 6 ? "bee" : "seth"), i % 4 ? "train" : "dev",
-                    static_cast<std::size_t>(70 + 10 * i)});
-  }
-  rows.push_back({"nan", "seth", "train", 80});
-  rows.push_back({"truncated", "seth", "train", 80});
-  rows.push_back({"gone", "seth", "train", 80});
-  rows.push_back({"skipme", "seth", "train", 80});
-  testing::write_pats_corpus(root, rows);
-  auto bee = testing::make_pats_interval(100, 50);
-  bee.text_bert.reset();
-  write_pats_interval(testing::pats_interval_path(root, "bee", "g3"), bee);
-  auto nan = testing::make_pats_interval(80, 51);
-  nan.log_mel_400->at(5, 5) = std::numeric_limits<float>::quiet_NaN();
-  write_pats_interval(testing::pats_interval_path(root, "seth", "nan"), nan);
-  fs::resize_file(testing::pats_interval_path(root, "seth", "truncated"), 2000);
-  fs::remove(testing::pats_interval_path(root, "seth", "gone"));
-  write_pats_interval(testing::pats_interval_path(root, "seth", "orphan"), testing::make_pats_interval(80, 52));
-  testing::write_missing_intervals(root, {"skipme"});
-}
-
 TEST(IngestGraph, CataloguesGoodIntervalsAndRecordsEveryBadOne) {
   testing::TempDir dir;
-  write_mixed_corpus((dir / "pats").string());
+  testing::write_mixed_pats_corpus((dir / "pats").string());
   const auto r = run_pats_ingest(options_for(dir, 2));
   EXPECT_EQ(r.intervals_ok, 8u);
   EXPECT_EQ(r.intervals_unchanged, 0u);
@@ -98,7 +73,7 @@ TEST(IngestGraph, CataloguesGoodIntervalsAndRecordsEveryBadOne) {
 
 TEST(IngestGraph, RerunSkipsUnchangedFilesAndRereadsChangedOnes) {
   testing::TempDir dir;
-  write_mixed_corpus((dir / "pats").string());
+  testing::write_mixed_pats_corpus((dir / "pats").string());
   const auto first = run_pats_ingest(options_for(dir, 2));
   const auto before = dump(options_for(dir, 2).db_path);
   const auto again = run_pats_ingest(options_for(dir, 2));
@@ -126,7 +101,7 @@ TEST(IngestGraph, RerunSkipsUnchangedFilesAndRereadsChangedOnes) {
 
 TEST(IngestGraph, AnotherHopResegmentsAndJobsDoNotChangeTheContent) {
   testing::TempDir dir;
-  write_mixed_corpus((dir / "pats").string());
+  testing::write_mixed_pats_corpus((dir / "pats").string());
   auto serial = options_for(dir, 1, "serial.db");
   auto parallel = options_for(dir, 2, "parallel.db");
   run_pats_ingest(serial);
@@ -142,17 +117,9 @@ TEST(IngestGraph, AnotherHopResegmentsAndJobsDoNotChangeTheContent) {
   EXPECT_EQ(Catalog::open_read_only(serial.db_path).meta("hop"), "32");
 }
 
-// intervals, segments and failures (path, id, reason), canonical order.
-std::string dump_with_failures(const std::string& db) {
-  std::ostringstream s;
-  s << dump(db);
-  for (const auto& f : Catalog::open_read_only(db).failures()) s << f.interval_id << ' ' << f.path << ' ' << f.reason << '\n';
-  return s.str();
-}
-
 TEST(IngestGraph, WorkerProcessesAndInProcessThreadsWriteTheSameCatalog) {
   testing::TempDir dir;
-  write_mixed_corpus((dir / "pats").string());
+  testing::write_mixed_pats_corpus((dir / "pats").string());
   auto in_workers = options_for(dir, 2, "workers.db");
   auto in_threads = options_for(dir, 2, "threads.db");
   in_threads.read_in = IngestOptions::ReadIn::kThreads;
@@ -161,7 +128,8 @@ TEST(IngestGraph, WorkerProcessesAndInProcessThreadsWriteTheSameCatalog) {
   EXPECT_TRUE(w.read_in_workers);
   EXPECT_FALSE(t.read_in_workers);
   EXPECT_EQ(w.intervals_ok, 8u);
-  EXPECT_EQ(dump_with_failures(in_workers.db_path), dump_with_failures(in_threads.db_path));
+  // Everything, segment ids included: they are the segments' names hashed, not the order of writing.
+  EXPECT_EQ(testing::catalog_content(in_workers.db_path), testing::catalog_content(in_threads.db_path));
   // The same report, in the same order (by file, whatever order the jobs finished in).
   const auto listed = [](const IngestReport& r) {
     std::string out;
@@ -203,7 +171,7 @@ TEST(IngestGraph, AReaderThatCrashesOrHangsOnAFileFailsThatIntervalOnly) {
 
 TEST(IngestGraph, WithoutAWorkerProgramItWarnsAndReadsInProcess) {
   testing::TempDir dir;
-  write_mixed_corpus((dir / "pats").string());
+  testing::write_mixed_pats_corpus((dir / "pats").string());
   auto o = options_for(dir, 2);
   o.worker_program = (dir / "no-such-worker").string();
   const auto r = run_pats_ingest(o);

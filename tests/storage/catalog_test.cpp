@@ -234,15 +234,20 @@ TEST(CatalogPaths, AVersion1CatalogIsMigratedOnOpen) {
   std::filesystem::create_directories(dir / "out" / "corpus");
   const auto db = (dir / "out" / "catalog.db").string();
   write_version_1_catalog(db, (dir / "out" / "corpus").string(), "out/corpus/processed/bee/1.h5");
-  const Catalog c = Catalog::open_read_only(db);  // migrates in place
-  EXPECT_EQ(c.meta("schema_version"), "2");
+  const Catalog c = Catalog::open_read_only(db);  // migrates in place, through version 2 to 3
+  EXPECT_EQ(c.meta("schema_version"), std::to_string(kCatalogSchemaVersion));
   const auto intervals = c.intervals();
   ASSERT_EQ(intervals.size(), 1u);
   EXPECT_EQ(intervals[0].path, "processed/bee/1.h5");
   EXPECT_EQ(intervals[0].covered_frames, 150u);
   EXPECT_EQ(intervals[0].text_frames, 150u);
   EXPECT_EQ(c.resolve_path(intervals[0].path), (dir / "out" / "corpus" / "processed" / "bee" / "1.h5").string());
-  EXPECT_EQ(c.segments().size(), 1u);
+  // Version 3: the segment's id is its name's (it was row 1), and no ingest record until the next
+  // ingest writes one (so `catalog merge` refuses it, saying to re-run ingest).
+  ASSERT_EQ(c.segments().size(), 1u);
+  EXPECT_EQ(c.segments()[0].segment_id, segment_row_id("1", 0));
+  EXPECT_NE(c.segments()[0].segment_id, 1);
+  EXPECT_FALSE(c.ingest_record());
 }
 
 TEST(CatalogPaths, AVersion1CatalogWhosePathsCannotBeRecoveredIsRefusedWithTheWayOut) {

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <random>
 
 #include "storage/pats_h5.h"
@@ -86,4 +87,29 @@ void write_missing_intervals(const std::string& root, const std::vector<std::str
   if (!ptrs.empty()) ds.write(ptrs.data(), type);
 }
 
+void write_mixed_pats_corpus(const std::string& root) {
+  namespace fs = std::filesystem;
+  std::vector<CorpusInterval> rows;
+  for (int i = 0; i < 8; ++i) {
+    std::string id = "g";
+    id += std::to_string(i);  // not "g" + ...: GCC 12 reports a false -Wrestrict there
+    rows.push_back({id, i < 3 ? "oliver" : (i < 6 ? "bee" : "seth"), i % 4 ? "train" : "dev",
+                    static_cast<std::size_t>(70 + 10 * i)});
+  }
+  rows.push_back({"nan", "seth", "train", 80});
+  rows.push_back({"truncated", "seth", "train", 80});
+  rows.push_back({"gone", "seth", "train", 80});
+  rows.push_back({"skipme", "seth", "train", 80});
+  write_pats_corpus(root, rows);
+  auto bee = make_pats_interval(100, 50);
+  bee.text_bert.reset();
+  write_pats_interval(pats_interval_path(root, "bee", "g3"), bee);
+  auto nan = make_pats_interval(80, 51);
+  nan.log_mel_400->at(5, 5) = std::numeric_limits<float>::quiet_NaN();
+  write_pats_interval(pats_interval_path(root, "seth", "nan"), nan);
+  fs::resize_file(pats_interval_path(root, "seth", "truncated"), 2000);
+  fs::remove(pats_interval_path(root, "seth", "gone"));
+  write_pats_interval(pats_interval_path(root, "seth", "orphan"), make_pats_interval(80, 52));
+  write_missing_intervals(root, {"skipme"});
+}
 }  // namespace zsm::testing

@@ -31,4 +31,9 @@ std::string pats_interval_path(const std::string& root, const std::string& speak
 // Writes missing_intervals.h5 with dataset "intervals" of variable-length strings.
 void write_missing_intervals(const std::string& root, const std::vector<std::string>& ids);
 
+// 8 good intervals g0..g7 over 3 speakers (oliver, bee, seth; 70 + 10 i frames, g3 of 100 frames
+// without text/bert), then one of each kind of bad input: nan (a NaN in log_mel_400), truncated,
+// gone (a CSV row without file), orphan (a file without row), skipme (in missing_intervals.h5).
+void write_mixed_pats_corpus(const std::string& root);
+
 }  // namespace zsm::testing
