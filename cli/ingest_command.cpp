@@ -1,5 +1,5 @@
 // zsm-pipeline ingest ROOT --db PATH [--jobs N] [--hop FRAMES] [--batch-size N] [--file-timeout S]
-//                      [--in-process] [--json]
+//                      [--in-process] [--shard I/N|slurm] [--json]
 // Catalogs a PATS-layout folder (pipeline/ingest_graph.h). One summary line on stderr, the first
 // failures with file and reason; --json prints the report as one JSON object on stdout.
 #include <CLI/CLI.hpp>
@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "cli/commands.h"
+#include "cli/shard_option.h"
 #include "core/error.h"
 #include "core/log.h"
 #include "pipeline/ingest_graph.h"
@@ -28,6 +29,7 @@ struct IngestArgs {
   double max_unreadable_share = 0.1;  // raw speaker folder only: unreadable OpenPose frames tolerated
   std::size_t show_failures = 20;
   bool in_process = false;
+  std::string shard;  // --shard: empty = the whole corpus
 };
 
 nlohmann::json report_json(const IngestReport& r) {
@@ -43,6 +45,7 @@ nlohmann::json report_json(const IngestReport& r) {
           {"transform_rows_without_file", r.transform_rows_without_file},
           {"segments", r.segments},
           {"speakers", r.speakers},
+          {"shard", r.shard},
           {"jobs", r.jobs},
           {"read_in", r.read_in_workers ? "worker processes" : "this process"},
           {"seconds", r.seconds},
@@ -54,8 +57,21 @@ void run(const IngestArgs& args, int& exit_status) {
   const auto& root = args.options.root;
   IngestOptions options = args.options;
   if (args.in_process) options.read_in = IngestOptions::ReadIn::kThreads;
+  const bool pats_folder = std::filesystem::exists(std::filesystem::path(root) / kIntervalsCsvName);
+  const auto shard = resolve_shard_option(args.shard, "ingest");
+  if (!shard) {
+    exit_status = kExitUsage;
+    return;
+  }
+  options.shard = *shard;
+  if (!shard->whole() && !pats_folder) {
+    log_error("ingest: --shard needs a PATS folder (" + root + " has no " + kIntervalsCsvName +
+              "); a raw speaker folder is converted whole: run ingest once without --shard");
+    exit_status = kExitUsage;
+    return;
+  }
   std::optional<RawIngestReport> raw;
-  if (!std::filesystem::exists(std::filesystem::path(root) / kIntervalsCsvName)) {
+  if (!pats_folder) {
     // A raw speaker folder (<root>/<speaker>/<video> + OpenPose JSON): write its PATS folder first.
     RawIngestOptions raw_options;
     raw_options.raw_root = root;
@@ -77,7 +93,8 @@ void run(const IngestArgs& args, int& exit_status) {
   const IngestReport report = run_pats_ingest(options);
   char timing[64];
   std::snprintf(timing, sizeof timing, "%.1f s", report.seconds);
-  std::string summary = "ingest: " + std::to_string(report.intervals_ok) + " intervals ok (" +
+  std::string summary = "ingest" + (options.shard.whole() ? std::string() : " of shard " + report.shard) + ": " +
+                        std::to_string(report.intervals_ok) + " intervals ok (" +
                         std::to_string(report.intervals_unchanged) + " unchanged), " +
                         std::to_string(report.intervals_failed) + " failed, " + std::to_string(report.intervals_skipped) +
                         " skipped; " + std::to_string(report.segments) + " segments, " +
@@ -143,6 +160,7 @@ void add_ingest_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--show-failures", args->show_failures, "Failures listed on stderr (all are in --json)")
       ->default_val(20);
   cmd->add_flag("--json", args->json, "Print the report as one JSON object on stdout");
+  add_shard_option(*cmd, args->shard);
   cmd->add_option("--pats-out", args->pats_out,
                   "ROOT without cmu_intervals_df.csv is a raw speaker folder (<ROOT>/<speaker>/<video> with its "
                   "OpenPose JSON folder <video stem>_openpose/ beside it): the PATS folder written from it and "

@@ -100,8 +100,11 @@ IngestReport run_pats_ingest(const IngestOptions& options) {
   // relative to this root (storage/catalog.h), whatever the working directory.
   const std::string root_abs = std::filesystem::absolute(options.root).lexically_normal().string();
   PatsCorpusListing listing = list_pats_corpus(root_abs);
+  const CatalogIngestRecord record{options.shard.label(), corpus_listing_hash(listing, root_abs),
+                                   "hop=" + std::to_string(options.hop)};
+  listing = listing_shard(listing, options.shard, root_abs);
   Catalog catalog = Catalog::open(options.db_path);
-  catalog.begin_ingest(root_abs);
+  catalog.begin_ingest(root_abs, record);
   const auto catalogued = catalog.file_stamps();
   log_debug("ingest: " + std::to_string(listing.items.size()) + " interval files to check in " + options.root +
            " (" + std::to_string(catalogued.size()) + " already catalogued, " + std::to_string(jobs) + " jobs)");
@@ -236,6 +239,7 @@ IngestReport run_pats_ingest(const IngestOptions& options) {
   report.intervals_failed = report.failures.size();
   report.intervals_skipped = listing.skipped_ids.size();
   report.transform_rows_without_file = listing.transform_rows_without_file;
+  report.shard = options.shard.label();
   report.jobs = jobs;
   report.read_in_workers = workers != nullptr;
 

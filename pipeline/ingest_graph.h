@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "core/work_shard.h"
 #include "nodes/catalog_writer_node.h"
 #include "storage/catalog.h"
 
@@ -38,6 +39,10 @@ struct IngestOptions {
   ReadIn read_in = ReadIn::kWorkerProcesses;
   std::string worker_program;            // empty: locate_ingest_worker() (pipeline/ingest_worker_program.h)
   std::size_t worker_timeout_seconds = 600;  // per file; a worker past it is stopped, the file fails
+  // The part of the corpus catalogued (core/work_shard.h): the intervals (and the listing's
+  // failures and skipped ids) this shard owns; the catalog records the shard, the whole corpus'
+  // listing hash and the settings, for `catalog merge` (storage/catalog_merge.h).
+  WorkShard shard;
 };
 
 
@@ -54,6 +59,7 @@ struct IngestReport {
   std::size_t transform_rows_without_file = 0;
   std::size_t segments = 0;             // in the catalog
   std::size_t speakers = 0;             // in the catalog
+  std::string shard = "0/1";            // the shard catalogued, "I/N"
   std::size_t jobs = 0;                 // concurrency used
   bool read_in_workers = false;         // whether worker processes did the reading
   double seconds = 0;                   // wall time of the run

@@ -8,6 +8,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "core/content_hash.h"
 #include "core/error.h"
 #include "storage/intervals_csv.h"
 #include "storage/missing_intervals.h"
@@ -142,6 +143,40 @@ PatsCorpusListing list_pats_corpus(const std::string& root_text) {
     return std::tie(a.speaker, a.interval_id) < std::tie(b.speaker, b.interval_id);
   });
   out.skipped_ids.assign(skipped.begin(), skipped.end());
+  return out;
+}
+
+std::string corpus_listing_hash(const PatsCorpusListing& listing, const std::string& root) {
+  // One line per fact, sorted; fields separated by a byte no name holds.
+  std::vector<std::string> lines;
+  const auto line = [](std::initializer_list<std::string> fields) {
+    std::string out;
+    for (const auto& f : fields) out += f + '\x1f';
+    return out;
+  };
+  for (const auto& it : listing.items)
+    lines.push_back(line({"item", it.interval_id, it.speaker, it.split, path_in_corpus(root, it.path),
+                          std::to_string(it.start_time), std::to_string(it.end_time)}));
+  for (const auto& f : listing.failures)
+    lines.push_back(line({"failure", f.interval_id, f.speaker, f.path.empty() ? f.path : path_in_corpus(root, f.path), f.reason}));
+  for (const auto& id : listing.skipped_ids) lines.push_back(line({"skipped", id}));
+  lines.push_back(line({"transform_rows_without_file", std::to_string(listing.transform_rows_without_file)}));
+  std::sort(lines.begin(), lines.end());
+  std::string all;
+  for (const auto& l : lines) all += l + '\n';
+  return hash_bytes(all.data(), all.size());
+}
+
+PatsCorpusListing listing_shard(const PatsCorpusListing& listing, const WorkShard& shard, const std::string& root) {
+  if (shard.whole()) return listing;
+  PatsCorpusListing out;
+  for (const auto& it : listing.items)
+    if (shard.owns(it.interval_id)) out.items.push_back(it);
+  for (const auto& f : listing.failures)
+    if (shard.owns(!f.interval_id.empty() ? f.interval_id : path_in_corpus(root, f.path))) out.failures.push_back(f);
+  for (const auto& id : listing.skipped_ids)
+    if (shard.owns(id)) out.skipped_ids.push_back(id);
+  out.transform_rows_without_file = shard.index == 0 ? listing.transform_rows_without_file : 0;
   return out;
 }
 

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "core/work_shard.h"
 #include "storage/catalog.h"
 
 namespace zsm {
@@ -37,5 +38,14 @@ inline constexpr const char* kMissingIntervalsName = "missing_intervals.h5";
 
 // Throws InputError when `root` has no cmu_intervals_df.csv or it lacks a required column.
 PatsCorpusListing list_pats_corpus(const std::string& root);
+
+// A hash of everything `listing` says (every item's id, speaker, split, times and path relative
+// to `root`; the failures; the skipped ids; the transform rows without file), whatever their
+// order: the shards of one ingest saw the same corpus when theirs are equal.
+std::string corpus_listing_hash(const PatsCorpusListing& listing, const std::string& root);
+
+// The part of `listing` that `shard` owns: the items, failures and skipped ids by interval id (a
+// failure without one by its path relative to `root`); the transform-row count goes to shard 0.
+PatsCorpusListing listing_shard(const PatsCorpusListing& listing, const WorkShard& shard, const std::string& root);
 
 }  // namespace zsm

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "core/error.h"
 #include "storage/intervals_csv.h"
@@ -81,6 +82,47 @@ TEST(PatsCorpusListing, FolderWithoutCsvIsNotPats) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("has no cmu_intervals_df.csv: not a PATS folder"), std::string::npos);
   }
+}
+
+// Every interval, failure and skipped id of a listing in exactly one shard, and the same shard
+// after files are added to the corpus; the listing's hash says whether two runs saw the same corpus.
+TEST(PatsCorpusListing, ShardsPartitionItemsFailuresAndSkippedIdsStablyAsTheCorpusGrows) {
+  testing::TempDir dir;
+  const auto root = (dir / "pats").string();
+  testing::write_mixed_pats_corpus(root);
+  const auto before = list_pats_corpus(root);
+  ASSERT_EQ(before.items.size(), 10u);  // g0..g7, nan, truncated: read (and failed) by ingest
+  ASSERT_EQ(before.failures.size(), 2u);  // gone, orphan
+  ASSERT_EQ(before.skipped_ids.size(), 1u);
+  const auto shard_map = [&](const PatsCorpusListing& listing, std::size_t n) {
+    std::map<std::string, std::size_t> owner;  // "item id" / "failure id" / "skipped id" -> shard
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto part = listing_shard(listing, WorkShard{i, n}, root);
+      for (const auto& it : part.items) EXPECT_TRUE(owner.emplace("item " + it.interval_id, i).second) << it.interval_id;
+      for (const auto& f : part.failures) EXPECT_TRUE(owner.emplace("failure " + f.interval_id, i).second) << f.interval_id;
+      for (const auto& id : part.skipped_ids) EXPECT_TRUE(owner.emplace("skipped " + id, i).second) << id;
+    }
+    EXPECT_EQ(owner.size(), listing.items.size() + listing.failures.size() + listing.skipped_ids.size()) << n;
+    return owner;
+  };
+  for (const std::size_t n : {1u, 2u, 3u}) shard_map(before, n);
+  const auto old_owner = shard_map(before, 3);
+  EXPECT_EQ(corpus_listing_hash(before, root), corpus_listing_hash(list_pats_corpus(dir.str() + "/pats/."), root));
+
+  // Files added (and a row without file): no earlier interval changes shard; the hash changes.
+  std::vector<CorpusInterval> more;
+  for (int i = 0; i < 12; ++i) more.push_back({"new" + std::to_string(i), i % 2 ? "oliver" : "maher", "train", 70});
+  for (const auto& row : more)
+    write_pats_interval(testing::pats_interval_path(root, row.speaker, row.interval_id), testing::make_pats_interval(70, 7));
+  std::vector<IntervalRow> csv = read_intervals_csv((fs::path(root) / kIntervalsCsvName).string()).rows;
+  for (const auto& row : more) csv.push_back({row.interval_id, row.speaker, 0, 70 / 15.0, "", "", "train", 0});
+  write_intervals_csv((fs::path(root) / kIntervalsCsvName).string(), csv);
+  const auto after = list_pats_corpus(root);
+  ASSERT_EQ(after.items.size(), before.items.size() + more.size());
+  const auto new_owner = shard_map(after, 3);
+  for (const auto& [name, shard] : old_owner) EXPECT_EQ(new_owner.at(name), shard) << name;
+
+  EXPECT_NE(corpus_listing_hash(before, root), corpus_listing_hash(after, root));
 }
 
 }  // namespace
