@@ -1,6 +1,8 @@
 // zsm-pipeline catalog stats --db PATH [--json]
 // Per speaker and split: intervals, segments and seconds (pose frames / 15); and the failures of
 // the last ingest.
+// zsm-pipeline catalog merge --out PATH SHARD.db... [--json]
+// The shards of `ingest --shard I/N` as one catalog (storage/catalog_merge.h).
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
@@ -13,6 +15,7 @@
 #include "core/error.h"
 #include "core/log.h"
 #include "storage/catalog.h"
+#include "storage/catalog_merge.h"
 #include "storage/pats_interval.h"
 
 namespace zsm::cli {
@@ -91,6 +94,26 @@ void run_stats(const StatsArgs& args, int& exit_status) {
   exit_status = kExitOk;
 }
 
+struct MergeArgs {
+  std::vector<std::string> shards;
+  std::string out;
+  bool json = false;
+};
+
+void run_merge(const MergeArgs& args, int& exit_status) {
+  const CatalogMergeReport r = merge_catalog_shards(args.shards, args.out);
+  log_info("catalog merge: " + std::to_string(r.shards) + " shards -> " + args.out + ": " + std::to_string(r.intervals) +
+           " intervals, " + std::to_string(r.segments) + " segments, " + std::to_string(r.speakers) + " speakers, " +
+           std::to_string(r.failures) + " failures (corpus " + r.corpus_root + ")");
+  if (args.json)
+    std::cout << nlohmann::json{{"out", args.out},           {"shards", r.shards},   {"intervals", r.intervals},
+                                {"segments", r.segments},    {"speakers", r.speakers}, {"failures", r.failures},
+                                {"corpus_root", r.corpus_root}}
+                     .dump()
+              << std::endl;
+  exit_status = kExitOk;
+}
+
 }  // namespace
 
 void add_catalog_command(CLI::App& app, int& exit_status) {
@@ -102,6 +125,18 @@ void add_catalog_command(CLI::App& app, int& exit_status) {
   stats->add_option("--db", args->db_path, "Catalog database")->required();
   stats->add_flag("--json", args->json, "Print one JSON object on stdout");
   stats->callback([args, &exit_status] { run_stats(*args, exit_status); });
+
+  auto merge_args = std::make_shared<MergeArgs>();
+  auto* merge = cmd->add_subcommand(
+      "merge",
+      "Merge the shard catalogs of one `ingest --shard I/N` run (all N of them, each once) into one catalog equal to "
+      "a single ingest of the corpus. Refused, naming the file, for an incomplete shard (a killed ingest: rerun it), "
+      "a shard given twice or missing, or shards of another corpus, partition or settings. OUT is replaced when the "
+      "merge is complete");
+  merge->add_option("shards", merge_args->shards, "The shard catalogs (SHARD.db ...)")->required()->check(CLI::ExistingFile);
+  merge->add_option("--out", merge_args->out, "Merged catalog to write (replaced)")->required();
+  merge->add_flag("--json", merge_args->json, "Print one JSON object on stdout");
+  merge->callback([merge_args, &exit_status] { run_merge(*merge_args, exit_status); });
 }
 
 }  // namespace zsm::cli
