@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
+#include "cli/shard_option.h"
 #include "core/error.h"
 #include "core/log.h"
 #include "model/style_modalities.h"
@@ -43,6 +44,7 @@ namespace fs = std::filesystem;
 
 struct SynthesizeArgs {
   std::string db, model, source, style, bank, style_from, style_speaker, pairs, out, corpus_root;
+  std::string shard;  // --shard I/N|slurm, --pairs only
   double style_scale = 1.0;
   int threads = 0;
   std::size_t jobs = 1, batch_pairs = 8, max_windows = 32;
@@ -108,6 +110,9 @@ void print_outcome(const SynthesisOutcome& o) {
 
 int run_synthesize(const SynthesizeArgs& a) {
   const bool pairs_mode = !a.pairs.empty();
+  if (!a.shard.empty() && !pairs_mode) throw CLI::ValidationError("--shard", "--shard divides the pairs of --pairs PAIRS.csv");
+  const auto shard = resolve_shard_option(a.shard, "synthesize");
+  if (!shard) return kExitUsage;
   if (pairs_mode == !a.source.empty()) throw CLI::ValidationError("--source/--pairs", "give exactly one of --source ID or --pairs PAIRS.csv");
   if (pairs_mode && !a.style_from.empty()) throw CLI::ValidationError("--style-from", "--pairs takes its styles from the bank (--bank); --style-from is for one --source");
   if (pairs_mode && !a.style.empty()) throw CLI::ValidationError("--style", "with --pairs the style is the CSV's style column");
@@ -172,6 +177,14 @@ int run_synthesize(const SynthesizeArgs& a) {
   std::vector<PairRow> rows;
   if (pairs_mode) {
     rows = read_pairs_csv(a.pairs, a.style_scale, problems);
+    if (!shard->whole()) {
+      // A pair belongs to the shard of its output file's name; the CSV's bad lines to shard 0.
+      const std::size_t listed = rows.size();
+      std::erase_if(rows, [&](const PairRow& r) { return !shard->owns(pair_file_name(r.source, r.style, r.scale)); });
+      if (shard->index != 0) problems.clear();
+      log_info("synthesize: shard " + shard->label() + ": " + std::to_string(rows.size()) + " of the " +
+               std::to_string(listed) + " pairs of " + a.pairs);
+    }
     for (const auto& p : problems) log_warn("synthesize: " + p);
   } else {
     rows.push_back({0, a.source, a.style_from.empty() ? a.style : folder_spec, a.style_scale});
@@ -261,6 +274,7 @@ void add_synthesize_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--corpus-root", args->corpus_root,
                   "Where the catalog's corpus is now, when it was moved without its catalog (default: the root ingest recorded)");
   cmd->add_option("--threads", args->threads, "libtorch threads (default: all cores)");
+  add_shard_option(*cmd, args->shard);
   cmd->add_option("--jobs", args->jobs, "Pairs read concurrently")->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_option("--batch-pairs", args->batch_pairs, "Pairs per inference batch")->capture_default_str()->check(CLI::PositiveNumber);
   cmd->add_option("--batch-windows", args->max_windows, "64-frame windows per model call")->capture_default_str()->check(CLI::PositiveNumber);
