@@ -37,6 +37,10 @@ PACKAGES=(
   # runtimes); clang only recommends that package and recommends are not installed here, so it is
   # named. (libfuzzer-14-dev, the standalone libFuzzer.a, is not used by -fsanitize=fuzzer.)
   clang libclang-rt-14-dev
+  # sharded batch work on Slurm (scripts/slurm/): the client tools (sbatch, squeue, scontrol), and
+  # for the test that starts a one-node cluster on this machine the controller, the node daemon and
+  # munge (Slurm's authentication)
+  slurm-client slurmctld slurmd munge
 )
 
 missing=()
