@@ -32,7 +32,7 @@ namespace fs = std::filesystem;
 using testing::binary_path;
 using testing::run_command;
 
-std::string quote(const std::string& s) { return "'" + s + "'"; }
+using testing::quote;
 
 // intervals + segments in a canonical order, without row ids: what "same content" means.
 std::string canonical_dump(const std::string& db) {

@@ -15,7 +15,7 @@ namespace {
 using testing::binary_path;
 using testing::run_command;
 
-std::string quote(const std::string& s) { return "'" + s + "'"; }
+using testing::quote;
 
 TEST(ShardE2E, IngestShardsAndCatalogMergeGiveTheCatalogOfOneIngest) {
   testing::TempDir dir;

@@ -37,7 +37,7 @@ namespace fs = std::filesystem;
 using testing::binary_path;
 using testing::run_command;
 
-std::string quote(const std::string& s) { return "'" + s + "'"; }
+using testing::quote;
 
 // `name` on PATH or in the sbin folders (root's daemons), or empty.
 std::string find_program(const std::string& name) {
@@ -119,20 +119,13 @@ std::size_t memory_mb() {
   return 1024;
 }
 
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // Every log of the cluster and of its jobs, for a failure's message.
 std::string logs_under(const fs::path& dir) {
   std::string out;
   std::error_code ec;
   for (const auto& e : fs::recursive_directory_iterator(dir, ec))
     if (e.is_regular_file() && (e.path().extension() == ".log" || e.path().extension() == ".out"))
-      out += "--- " + e.path().string() + "\n" + read_text(e.path()) + "\n";
+      out += "--- " + e.path().string() + "\n" + testing::read_text(e.path()) + "\n";
   return out;
 }
 

@@ -19,6 +19,11 @@ class TempDir {
   std::filesystem::path path_;
 };
 
+// `s` in single quotes, for a shell command line (s holds no single quote).
+std::string quote(const std::string& s);
+// The whole content of a text file (empty when it cannot be read).
+std::string read_text(const std::filesystem::path& path);
+
 // Runs a shell command, captures stdout (and stderr when merge_stderr), returns the exit status.
 int run_command(const std::string& command, std::string* output, bool merge_stderr = false);
 
