@@ -31,7 +31,6 @@ namespace {
 namespace fs = std::filesystem;
 using testing::binary_path;
 using testing::run_command;
-
 using testing::quote;
 
 // intervals + segments in a canonical order, without row ids: what "same content" means.

@@ -14,7 +14,6 @@ namespace {
 
 using testing::binary_path;
 using testing::run_command;
-
 using testing::quote;
 
 TEST(ShardE2E, IngestShardsAndCatalogMergeGiveTheCatalogOfOneIngest) {

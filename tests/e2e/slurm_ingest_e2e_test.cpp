@@ -36,7 +36,6 @@ namespace {
 namespace fs = std::filesystem;
 using testing::binary_path;
 using testing::run_command;
-
 using testing::quote;
 
 // `name` on PATH or in the sbin folders (root's daemons), or empty.
