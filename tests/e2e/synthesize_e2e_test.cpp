@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -131,6 +132,51 @@ TEST_F(SynthesizeE2e, PairsWriteOneFilePerPairAndABadPairIsRecordedWhileTheRestG
   std::size_t files = 0;
   for (const auto& e : fs::directory_iterator(outdir)) files += e.path().extension() == ".h5";
   EXPECT_EQ(files, 2u);
+}
+
+// --shard: every pair is written by exactly one of the shards, and together they write what one
+// run writes (each pair's shard is that of its output file's name).
+TEST_F(SynthesizeE2e, PairsShardsWriteEachPairOnceAndTogetherWhatOneRunWrites) {
+  const fs::path pairs = dir() / "shard_pairs.csv";
+  {
+    std::ofstream csv(pairs);
+    csv << "source,style,style_scale\n";
+    for (const char* scale : {"0.5", "1", "1.5", "2"})
+      for (const auto& style : {unseen_[0], seen_[1]}) csv << source_ << "," << style << "," << scale << "\n";
+  }
+  const auto written = [](const fs::path& folder) {
+    std::set<std::string> names;
+    for (const auto& e : fs::directory_iterator(folder)) names.insert(e.path().filename().string());
+    return names;
+  };
+  std::string out;
+  ASSERT_EQ(run_command(binary_path() + " -q " + synth("--pairs " + pairs.string() + " --bank " + bank() + " --out " +
+                                                         (dir() / "whole").string()),
+                        &out),
+            0)
+      << out;
+  std::size_t sum = 0;
+  for (int i = 0; i < 3; ++i) {
+    const fs::path folder = dir() / ("shard" + std::to_string(i));
+    out.clear();
+    ASSERT_EQ(run_command(binary_path() + " -q " + synth("--pairs " + pairs.string() + " --bank " + bank() + " --out " +
+                                                           folder.string() + " --shard " + std::to_string(i) + "/3 --json"),
+                          &out),
+              0)
+        << out;
+    const auto names = written(folder);
+    sum += names.size();
+    for (const auto& name : names) {
+      EXPECT_TRUE(written(dir() / "whole").count(name)) << name;
+      for (int k = 0; k < i; ++k) EXPECT_FALSE(written(dir() / ("shard" + std::to_string(k))).count(name)) << name;
+    }
+  }
+  EXPECT_EQ(sum, 8u);
+  EXPECT_EQ(written(dir() / "whole").size(), 8u);
+  EXPECT_EQ(run_command(binary_path() + " " + synth("--source " + source_ + " --style " + unseen_[0] + " --bank " + bank() +
+                                                    " --out " + (dir() / "x.h5").string() + " --shard 0/2"),
+                        &out, true),
+            2);
 }
 
 TEST_F(SynthesizeE2e, BadInputsSayWhatAndWriteNothing) {
