@@ -66,6 +66,8 @@ void run_stats(const StatsArgs& args, int& exit_status) {
     nlohmann::json out = {{"db", args.db_path},
                           {"corpus_root", catalog.meta("corpus_root").value_or("")},
                           {"hop", catalog.meta("hop").value_or("")},
+                          {"shard", catalog.meta("shard").value_or("")},
+                          {"ingest_state", catalog.meta("ingest_state").value_or("")},
                           {"speakers", catalog.speakers().size()},
                           {"intervals", total.intervals},
                           {"segments", total.segments},
@@ -88,6 +90,10 @@ void run_stats(const StatsArgs& args, int& exit_status) {
     if (total.intervals_partly_covered)
       std::printf("%zu intervals whose text or audio covers fewer frames than the pose (segments cut where they do)\n",
                   total.intervals_partly_covered);
+    const auto shard = catalog.meta("shard");
+    if (shard && *shard != "0/1") std::printf("shard %s of an `ingest --shard` run\n", shard->c_str());
+    if (catalog.meta("ingest_state") == kIngestStateRunning)
+      std::printf("its ingest did not finish (killed, or still running): rerun it to complete the catalog\n");
     std::printf("%zu failures\n", failures.size());
     for (const auto& x : failures) std::printf("  %s: %s\n", x.path.c_str(), x.reason.c_str());
   }

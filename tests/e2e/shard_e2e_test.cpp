@@ -37,6 +37,10 @@ TEST(ShardE2E, IngestShardsAndCatalogMergeGiveTheCatalogOfOneIngest) {
               &out);
   EXPECT_EQ(nlohmann::json::parse(out)["shard"], "1/2");
   EXPECT_EQ(j["intervals_ok"].get<int>() + nlohmann::json::parse(out)["intervals_ok"].get<int>(), 8);
+  out.clear();
+  ASSERT_EQ(run_command(binary_path() + " catalog stats --json --db " + db("s1.db"), &out), 0);
+  EXPECT_EQ(nlohmann::json::parse(out)["shard"], "1/2");
+  EXPECT_EQ(nlohmann::json::parse(out)["ingest_state"], "complete");
 
   out.clear();
   ASSERT_EQ(run_command(binary_path() + " catalog merge --out " + db("merged.db") + " " + db("s0.db") + " " + db("s1.db") +
