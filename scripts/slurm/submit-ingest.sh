@@ -13,7 +13,7 @@ set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 corpus="" catalog="" shards="" work="" pipeline="" cpus=1 ingest_args=""
-usage() { sed -n '2,12p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2; exit 2; }
+usage() { sed -n '2,11p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2; exit "${1:-2}"; }
 while [ $# -gt 0 ]; do
   case "$1" in
     --corpus) corpus="$2"; shift 2 ;;
@@ -24,11 +24,11 @@ while [ $# -gt 0 ]; do
     --cpus-per-task) cpus="$2"; shift 2 ;;
     --ingest-args) ingest_args="$2"; shift 2 ;;
     --) shift; break ;;
-    -h|--help) usage ;;
+    -h|--help) usage 0 ;;
     *) echo "submit-ingest: unknown argument $1" >&2; usage ;;
   esac
 done
-[ -n "$corpus" ] && [ -n "$catalog" ] && [ -n "$shards" ] || usage
+if [ -z "$corpus" ] || [ -z "$catalog" ] || [ -z "$shards" ]; then usage; fi
 [[ "$shards" =~ ^[1-9][0-9]*$ ]] || { echo "submit-ingest: --shards must be a positive number, not '$shards'" >&2; exit 2; }
 [ -f "$corpus/cmu_intervals_df.csv" ] || { echo "submit-ingest: $corpus: not a PATS folder (no cmu_intervals_df.csv)" >&2; exit 2; }
 command -v sbatch > /dev/null || { echo "submit-ingest: sbatch not found (Slurm's client tools)" >&2; exit 2; }
