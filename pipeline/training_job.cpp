@@ -1,0 +1,251 @@
+#include "pipeline/training_job.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "core/blas_check.h"
+#include "core/error.h"
+#include "core/fixed_decimals.h"
+#include "core/log.h"
+#include "model/checkpoint_info.h"
+#include "model/interval_features.h"
+#include "model/model_config.h"
+#include "model/style_modalities.h"
+#include "model/trainer.h"
+#include "storage/catalog.h"
+#include "storage/intervals_csv.h"
+
+namespace zsm {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// speaker -> condition (seen|unseen) from a speakers.csv manifest.
+std::map<std::string, std::string> read_speakers_manifest(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path, "cannot read speakers manifest");
+  std::string line;
+  if (!std::getline(in, line)) throw InputError(path, "empty speakers manifest (expected header speaker,condition)");
+  const auto header = split_csv_line(line);
+  int speaker_col = -1, condition_col = -1;
+  for (std::size_t i = 0; i < header.size(); ++i) {
+    if (header[i] == "speaker") speaker_col = static_cast<int>(i);
+    if (header[i] == "condition") condition_col = static_cast<int>(i);
+  }
+  if (speaker_col < 0 || condition_col < 0)
+    throw InputError(path, "speakers manifest needs the columns speaker and condition (seen|unseen)");
+  std::map<std::string, std::string> out;
+  std::size_t number = 1;
+  while (std::getline(in, line)) {
+    ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.empty()) continue;
+    const auto fields = split_csv_line(line);
+    if (fields.size() <= static_cast<std::size_t>(std::max(speaker_col, condition_col)))
+      throw InputError(path, "line " + std::to_string(number) + ": too few fields");
+    const auto& condition = fields[static_cast<std::size_t>(condition_col)];
+    if (condition != "seen" && condition != "unseen")
+      throw InputError(path, "line " + std::to_string(number) + ": condition \"" + condition + "\" is not seen or unseen");
+    out[fields[static_cast<std::size_t>(speaker_col)]] = condition;
+  }
+  return out;
+}
+
+struct TrainingSpeakers {
+  std::vector<std::string> speakers;
+  std::string manifest_path;  // "" when there is none
+};
+
+// The seen speakers of the manifest, or every catalogued speaker (with a warning) without one.
+TrainingSpeakers choose_speakers(const Catalog& catalog, const std::string& corpus_root, const std::string& manifest_flag) {
+  TrainingSpeakers chosen;
+  chosen.manifest_path = manifest_flag;
+  if (chosen.manifest_path.empty() && !corpus_root.empty() && fs::exists(fs::path(corpus_root) / "manifests" / "speakers.csv"))
+    chosen.manifest_path = (fs::path(corpus_root) / "manifests" / "speakers.csv").string();
+  if (!chosen.manifest_path.empty()) {
+    const auto manifest = read_speakers_manifest(chosen.manifest_path);
+    const auto in_catalog = catalog.speakers();
+    for (const auto& s : in_catalog) {
+      auto it = manifest.find(s);
+      if (it != manifest.end() && it->second == "seen") chosen.speakers.push_back(s);
+    }
+    log_info("train: " + std::to_string(chosen.speakers.size()) + " seen speakers of " + std::to_string(in_catalog.size()) +
+             " in the catalog (" + chosen.manifest_path + ")");
+    if (chosen.speakers.empty()) throw InputError(chosen.manifest_path, "no speaker of the catalog is marked seen");
+  } else {
+    chosen.speakers = catalog.speakers();
+    log_warn("train: no speakers manifest (" +
+             (corpus_root.empty() ? std::string("catalog has no corpus_root") : corpus_root + "/manifests/speakers.csv missing") +
+             "): training on all " + std::to_string(chosen.speakers.size()) + " speakers; pass --speakers-manifest to choose");
+  }
+  return chosen;
+}
+
+struct LoadedIntervals {
+  std::vector<IntervalFeatures> train, dev;
+  std::vector<std::string> failures;
+};
+
+// Intervals behind the catalog's train and dev segments, each read once. The model reads text:
+// only segments that text/bert covers (PATS intervals may lack text/bert or hold fewer text rows
+// than pose frames).
+LoadedIntervals load_intervals(const Catalog& catalog, const std::string& db, const std::vector<std::string>& speakers,
+                               const ModelConfig& config) {
+  CatalogFilter filter;
+  filter.splits = {"train", "dev"};
+  filter.speakers = speakers;
+  filter.with_text = true;
+  const auto segments = catalog.segments(filter);
+  std::map<std::string, CatalogSegment> by_path;
+  for (const auto& s : segments) by_path.emplace(s.path, s);
+  if (by_path.empty()) throw InputError(db, "no train or dev segments with text for the chosen speakers (run `zsm-pipeline ingest` first)");
+  LoadedIntervals loaded;
+  ProgressBar bar("loading intervals", by_path.size());
+  for (const auto& [path, seg] : by_path) {
+    const std::string file = catalog.resolve_path(path);
+    try {
+      IntervalFeatures f = load_interval_features(file, config);
+      f.interval_id = seg.interval_id;
+      f.speaker = seg.speaker;
+      f.split = seg.split;
+      (seg.split == "train" ? loaded.train : loaded.dev).push_back(std::move(f));
+    } catch (const InputError& e) {
+      loaded.failures.push_back(e.what());
+      log_warn(std::string("train: skipping interval: ") + e.what());
+    }
+    bar.advance();
+  }
+  bar.finish();
+  if (loaded.train.empty()) throw InputError(db, "no readable training interval");
+  if (loaded.dev.empty()) log_warn("train: no dev intervals: the dev loss and the mean-pose baseline will be empty");
+  return loaded;
+}
+
+}  // namespace
+
+std::string losses_csv_path(const std::string& model) { return fs::path(model).replace_extension(".losses.csv").string(); }
+
+TrainingJobResult run_training_job(const TrainingJobOptions& a) {
+  const auto started = std::chrono::steady_clock::now();
+  warn_if_reference_blas();
+  const int threads = a.threads > 0 ? a.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  set_torch_threads(threads);
+  check_torch_device(a.device);
+  log_info("train: " + std::to_string(threads) + " threads, device " + a.device + " (" + torch_build_summary() + ")");
+
+  ModelConfig config = load_model_config(a.config);
+  if (a.epochs >= 0) config.epochs = a.epochs;
+  const StyleModalities modalities = parse_style_modalities(a.style_modalities);
+
+  Catalog catalog = Catalog::open_read_only(a.db);
+  if (!a.corpus_root.empty()) catalog.set_corpus_root(a.corpus_root);
+  const std::string corpus_root = catalog.corpus_root();  // InputError when the corpus has moved
+  const TrainingSpeakers chosen = choose_speakers(catalog, corpus_root, a.speakers_manifest);
+  LoadedIntervals loaded = load_intervals(catalog, a.db, chosen.speakers, config);
+
+  TrainingJobResult result;
+  result.model = a.out;
+  result.skipped_intervals = loaded.failures;
+  nlohmann::ordered_json manifest;
+  manifest["db"] = fs::absolute(a.db).string();
+  manifest["corpus_root"] = corpus_root;
+  manifest["speakers_manifest"] = chosen.manifest_path;
+  manifest["speakers"] = chosen.speakers;
+  manifest["train_intervals"] = loaded.train.size();
+  manifest["dev_intervals"] = loaded.dev.size();
+  manifest["skipped_intervals"] = loaded.failures;
+  manifest["seed"] = a.seed;
+  manifest["epochs"] = config.epochs;
+  manifest["style_modalities"] = style_modalities_to_string(modalities);
+  manifest["device"] = a.device;
+  manifest["threads"] = threads;
+
+  const fs::path csv_path = losses_csv_path(a.out);
+  result.losses_csv = csv_path.string();
+  Trainer trainer = [&] {
+    if (a.resume) {
+      if (!fs::exists(a.out)) throw InputError(a.out, "--resume: no checkpoint to resume (train without --resume first)");
+      ModelConfig expected = config;
+      return Trainer::resume(a.out, expected, std::move(loaded.train), std::move(loaded.dev), a.device);
+    }
+    TrainerOptions o;
+    o.config = config;
+    o.style_modalities = modalities;
+    o.seed = a.seed;
+    o.device = a.device;
+    o.manifest_json = manifest.dump();
+    return Trainer(o, std::move(loaded.train), std::move(loaded.dev));
+  }();
+  if (!fs::path(a.out).parent_path().empty()) fs::create_directories(fs::path(a.out).parent_path());
+  if (!a.resume || !fs::exists(csv_path)) {
+    std::ofstream csv(csv_path, std::ios::trunc);
+    csv << "epoch,step,l_rec,l_adv,l_dis,dis_r2,lambda,lr,dev_l1,dev_l1_mean_pose,seconds\n";
+  }
+
+  const double baseline = trainer.mean_pose_dev_l1();
+  const std::size_t spe = trainer.steps_per_epoch();
+  log_info("train: config " + config.name + ", " + std::to_string(trainer.train_segments()) + " training segments, " +
+           std::to_string(trainer.dev_segments()) + " dev segments, " + std::to_string(spe) + " steps per epoch, " +
+           std::to_string(config.epochs) + " epochs; style from " + style_modalities_to_string(modalities) +
+           "; mean-pose baseline dev L1 " + fixed_decimals(baseline, 3));
+  const int first_epoch = trainer.epochs_done();
+  if (first_epoch >= config.epochs) log_info("train: the checkpoint already has " + std::to_string(first_epoch) + " epochs");
+  double last_dev = std::nan("");
+  std::string hash;
+  {
+    ProgressBar bar("train", static_cast<std::size_t>(std::max(0, config.epochs - first_epoch)) * spe);
+    for (int epoch = first_epoch; epoch < config.epochs; ++epoch) {
+      StepLosses sum, last;
+      // Finish a partly done epoch first (a checkpoint is written at epoch ends, so normally none).
+      const std::size_t done_in_epoch = static_cast<std::size_t>(trainer.steps_done()) % spe;
+      for (std::size_t s = done_in_epoch; s < spe; ++s) {
+        last = trainer.step();
+        sum.l_rec += last.l_rec;
+        sum.l_adv += last.l_adv;
+        sum.l_dis += last.l_dis;
+        sum.dis_r2 += last.dis_r2;
+        std::ostringstream status;
+        status << "epoch " << epoch + 1 << "/" << config.epochs << " l_rec " << fixed_decimals(last.l_rec, 3) << " l_adv " << fixed_decimals(last.l_adv, 3)
+               << " l_dis " << fixed_decimals(last.l_dis, 3) << " lambda " << fixed_decimals(last.lambda, 2);
+        bar.advance(1, status.str());
+      }
+      const double n = static_cast<double>(spe - done_in_epoch);
+      last_dev = trainer.dev_l1();
+      const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+      {
+        std::ofstream csv(csv_path, std::ios::app);
+        csv << epoch + 1 << "," << trainer.steps_done() << "," << fixed_decimals(sum.l_rec / n, 6) << "," << fixed_decimals(sum.l_adv / n, 6) << ","
+            << fixed_decimals(sum.l_dis / n, 6) << "," << fixed_decimals(sum.dis_r2 / n, 6) << "," << fixed_decimals(last.lambda, 4) << "," << last.lr << ","
+            << fixed_decimals(last_dev, 4) << "," << fixed_decimals(baseline, 4) << "," << fixed_decimals(seconds, 1) << "\n";
+      }
+      hash = trainer.save(a.out);
+      log_info("train: epoch " + std::to_string(epoch + 1) + "/" + std::to_string(config.epochs) + " l_rec " + fixed_decimals(sum.l_rec / n, 4) +
+               ", fader: discriminator R^2 " + fixed_decimals(sum.dis_r2 / n, 3) + ", L_adv " + fixed_decimals(sum.l_adv / n, 4) + " (lambda " +
+               fixed_decimals(last.lambda, 3) + "); dev L1 " + fixed_decimals(last_dev, 3));
+      log_debug("train: checkpoint " + hash);
+    }
+    bar.finish();
+  }
+  // Nothing trained (a resume of a finished run): the checkpoint is left as it is, byte for byte, so
+  // that style banks built with it stay valid.
+  if (hash.empty()) hash = a.resume ? read_checkpoint_info(a.out).content_hash : trainer.save(a.out);
+  if (std::isnan(last_dev)) last_dev = trainer.dev_l1();
+  const FaderProbeResult probe = trainer.fader_probe();
+  result.hash = hash;
+  result.dev_l1 = last_dev;
+  result.mean_pose_dev_l1 = baseline;
+  result.fader_r2_content = probe.r2_from_content;
+  result.fader_r2_style = probe.r2_from_style;
+  result.fader_probe_segments = probe.segments;
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return result;
+}
+
+}  // namespace zsm
