@@ -11,14 +11,22 @@
 #include "core/error.h"
 #include "core/fixed_decimals.h"
 #include "core/log.h"
+#include "model/data_parallel_launch.h"
 #include "pipeline/training_job.h"
 
 namespace zsm::cli {
 
 namespace {
 
-int run_train(const TrainingJobOptions& options) {
-  const TrainingJobResult r = run_training_job(options);
+struct TrainArgs {
+  TrainingJobOptions job;
+  DataParallelFlags data_parallel;
+};
+
+int run_train(TrainArgs& args) {
+  args.job.data_parallel = resolve_data_parallel_options(args.data_parallel);
+  const TrainingJobResult r = run_training_job(args.job);
+  if (!r.wrote_outputs) return r.skipped_intervals.empty() ? kExitOk : kExitFailures;  // a data-parallel rank other than 0
   const auto fmt = [](double v, int digits) { return fixed_decimals(v, digits); };
   log_info("train: done in " + fmt(r.seconds, 1) + " s; dev L1 " + fmt(r.dev_l1, 3) + " (pose/normalize px) vs mean-pose baseline " +
            fmt(r.mean_pose_dev_l1, 3) + "; fader probe R^2 of the speaker style from h_content " + fmt(r.fader_r2_content, 3) +
@@ -33,7 +41,9 @@ int run_train(const TrainingJobOptions& options) {
 }  // namespace
 
 void add_train_command(CLI::App& app, int& exit_status) {
-  auto args = std::make_shared<TrainingJobOptions>();
+  auto all_args = std::make_shared<TrainArgs>();
+  TrainingJobOptions* args = &all_args->job;
+  DataParallelFlags* dp = &all_args->data_parallel;
   auto* cmd = app.add_subcommand(
       "train",
       "Train ZS-MSTM on a catalog's seen speakers. Writes MODEL (one checkpoint file: weights, config, joints,\n"
@@ -57,7 +67,17 @@ void add_train_command(CLI::App& app, int& exit_status) {
                   "recorded, else the same place relative to the catalog)");
   cmd->add_option("--speakers-manifest", args->speakers_manifest,
                   "speakers.csv (speaker,condition seen|unseen); default <corpus_root>/manifests/speakers.csv");
-  cmd->callback([args, &exit_status] { exit_status = run_train(*args); });
+  cmd->add_option("--world-size", dp->world_size,
+                  "Data-parallel: processes in the run (default: WORLD_SIZE, else SLURM_NTASKS inside srun, else 1: no network)");
+  cmd->add_option("--rank", dp->rank, "Data-parallel: this process, 0..world size - 1 (default: RANK, else SLURM_PROCID inside srun, else 0)");
+  cmd->add_option("--local-rank", dp->local_rank,
+                  "Data-parallel: this process among its machine's, its GPU with --device cuda (default: LOCAL_RANK, else SLURM_LOCALID, else 0)");
+  cmd->add_option("--master-addr", dp->master_addr, "Data-parallel: the address of rank 0's machine (default: MASTER_ADDR, else 127.0.0.1)");
+  cmd->add_option("--master-port", dp->master_port, "Data-parallel: the port rank 0 serves the rendezvous on (default: MASTER_PORT, else 29500)");
+  cmd->add_option("--dist-timeout", dp->timeout_seconds,
+                  "Data-parallel: seconds to wait for the ranks to join, and for any collective (a rank that exits fails the others at once)")
+      ->capture_default_str();
+  cmd->callback([all_args, &exit_status] { exit_status = run_train(*all_args); });
 }
 
 }  // namespace zsm::cli

@@ -4,8 +4,11 @@
 #include <torch/cuda.h>
 
 #include <algorithm>
-#include <map>
+#include <chrono>
 #include <cmath>
+#include <functional>
+#include <limits>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <numeric>
 #include <random>
@@ -13,6 +16,7 @@
 
 #include "core/error.h"
 #include "model/checkpoint_info.h"
+#include "model/data_parallel_group.h"
 #include "model/segment_dataset.h"
 #include "model/zsmstm_modules.h"
 
@@ -61,6 +65,31 @@ torch::Tensor normalised_style_error(const torch::Tensor& predicted, const torch
   return (predicted - target).pow(2).mean() / (variance + 1e-6);
 }
 
+// The rows of every rank's part of the global batch, in rank order: each rank's rows are summed
+// into zeros at their place (exact), so every rank holds the same global tensor. The backward
+// pass hands each rank the gradient of its own rows only: every rank computes the same function
+// of the global tensor, so its gradient there is already the whole one.
+struct GatherRows : torch::autograd::Function<GatherRows> {
+  static torch::Tensor forward(torch::autograd::AutogradContext* ctx, torch::Tensor local, DataParallelGroup* group,
+                               std::int64_t first_row, std::int64_t global_rows, std::string what) {
+    ctx->saved_data["first_row"] = first_row;
+    ctx->saved_data["rows"] = local.size(0);
+    auto all = torch::zeros({global_rows, local.size(1)}, local.options());
+    all.slice(0, first_row, first_row + local.size(0)).copy_(local);
+    std::vector<torch::Tensor> reduced{all};
+    group->all_reduce_sum(reduced, what);
+    return reduced[0];
+  }
+  static torch::autograd::tensor_list backward(torch::autograd::AutogradContext* ctx, torch::autograd::tensor_list grad) {
+    const auto first_row = ctx->saved_data["first_row"].toInt(), rows = ctx->saved_data["rows"].toInt();
+    return {grad[0].slice(0, first_row, first_row + rows), torch::Tensor(), torch::Tensor(), torch::Tensor(), torch::Tensor()};
+  }
+};
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
 torch::Tensor ridge_fit(const torch::Tensor& x, const torch::Tensor& y, double alpha) {
   auto xtx = x.t().mm(x);
   auto eye = torch::eye(x.size(1), x.options());
@@ -103,12 +132,23 @@ struct Trainer::Impl {
   std::int64_t step = 0;
   std::int64_t permutation_epoch = -1;
   std::vector<std::size_t> permutation;
+  std::shared_ptr<DataParallelGroup> group;  // null: one process
+  int rank = 0, world_size = 1;
 
   Impl(TrainerOptions o, FeatureStats s, std::vector<IntervalFeatures> train_raw, std::vector<IntervalFeatures> dev_raw)
       : options(std::move(o)), stats(std::move(s)) {
     config.validate("config " + config.name);
     check_torch_device(options.device);
-    device = torch::Device(options.device == "cuda" ? torch::kCUDA : torch::kCPU);
+    group = options.group;
+    if (group) {
+      rank = group->rank();
+      world_size = group->world_size();
+    }
+    // Data-parallel on GPUs: one per process of a machine (untested: this libtorch has no CUDA).
+    device = options.device == "cuda" && group
+                 ? torch::Device(torch::kCUDA, static_cast<c10::DeviceIndex>(
+                                                  group->local_rank() % std::max(1, static_cast<int>(torch::cuda::device_count()))))
+                 : torch::Device(options.device == "cuda" ? torch::kCUDA : torch::kCPU);
     for (auto& f : train_raw) normalize_features(f, stats);
     for (auto& f : dev_raw) normalize_features(f, stats);
     const auto frames = static_cast<std::size_t>(config.segment_frames);
@@ -117,6 +157,9 @@ struct Trainer::Impl {
     dev = SegmentDataset(std::move(dev_raw), frames, frames / 2);
     if (train.size() == 0) throw Error("no training segments: every training interval is shorter than " +
                                        std::to_string(frames) + " frames");
+    if (static_cast<std::size_t>(world_size) > global_batch_size())
+      throw Error("data-parallel training: world size " + std::to_string(world_size) + " is larger than the global batch (" +
+                  std::to_string(global_batch_size()) + " samples): every rank needs at least one sample per step");
     torch::manual_seed(options.seed);
     model = Zsmstm(config, options.style_modalities);
     dis = FaderDiscriminator(config);
@@ -130,6 +173,50 @@ struct Trainer::Impl {
 
   std::size_t steps_per_epoch() const {
     return std::max<std::size_t>(1, train.size() / static_cast<std::size_t>(config.batch_size));
+  }
+
+  std::size_t global_batch_size() const { return std::min<std::size_t>(static_cast<std::size_t>(config.batch_size), train.size()); }
+
+  // This rank's contiguous part [first, last) of n items: the first n % world_size ranks take one more.
+  std::pair<std::size_t, std::size_t> rank_share(std::size_t n) const {
+    const auto w = static_cast<std::size_t>(world_size), r = static_cast<std::size_t>(rank);
+    const std::size_t base = n / w, extra = n % w;
+    const std::size_t first = r * base + std::min(r, extra);
+    return {first, first + base + (r < extra ? 1 : 0)};
+  }
+
+  // Data-parallel start: every rank checks that it holds the same run as rank 0 (data, step, config,
+  // statistics), then takes rank 0's weights and buffers.
+  void synchronise_start() {
+    if (!group) return;
+    const std::hash<std::string> hash;
+    const std::vector<std::pair<std::string, std::int64_t>> fields = {
+        {"training segments", static_cast<std::int64_t>(train.size())},
+        {"dev segments", static_cast<std::int64_t>(dev.size())},
+        {"steps done", step},
+        {"seed", static_cast<std::int64_t>(options.seed)},
+        {"config (hash)", static_cast<std::int64_t>(hash(model_config_to_json(config)) >> 1)},
+        {"normalisation statistics (hash)", static_cast<std::int64_t>(hash(feature_stats_to_json(stats)) >> 1)},
+        {"style modalities (hash)", static_cast<std::int64_t>(hash(style_modalities_to_string(options.style_modalities)) >> 1)}};
+    auto mine = torch::empty({static_cast<std::int64_t>(fields.size())}, torch::kInt64);
+    for (std::size_t i = 0; i < fields.size(); ++i) mine[static_cast<std::int64_t>(i)].fill_(fields[i].second);
+    std::vector<torch::Tensor> theirs{mine.clone()};
+    group->broadcast_from_rank0(theirs, "the start-up check against rank 0");
+    for (std::size_t i = 0; i < fields.size(); ++i) {
+      const auto at_rank0 = theirs[0][static_cast<std::int64_t>(i)].item<std::int64_t>();
+      if (at_rank0 != fields[i].second)
+        throw Error("data-parallel training, rank " + std::to_string(rank) + ": its " + fields[i].first + " (" +
+                    std::to_string(fields[i].second) + ") differ from rank 0's (" + std::to_string(at_rank0) +
+                    "): every rank must read the same catalog, config, seed and checkpoint");
+    }
+    std::vector<torch::Tensor> state;
+    for (const auto& t : model->parameters()) state.push_back(t);
+    for (const auto& t : model->buffers()) state.push_back(t);
+    for (const auto& t : dis->parameters()) state.push_back(t);
+    for (const auto& t : dis->buffers()) state.push_back(t);
+    for (const auto& t : state)
+      if (t.scalar_type() != torch::kFloat32) throw Error("data-parallel training: a model tensor is not float32");
+    group->broadcast_from_rank0(state, "the initial weights from rank 0");
   }
 
   std::vector<std::size_t> batch_indices(std::int64_t s) {
@@ -154,12 +241,26 @@ struct Trainer::Impl {
   StepLosses do_step() {
     model->train();
     dis->train();
-    const auto content = batch_indices(step);
-    std::vector<std::size_t> style(content.size());
-    for (std::size_t k = 0; k < content.size(); ++k)
-      style[k] = train.style_partner(content[k], mix(options.seed, mix(static_cast<std::uint64_t>(step), k)));
-    torch::manual_seed(mix(options.seed, 7 + static_cast<std::uint64_t>(step)));
+    const auto started = std::chrono::steady_clock::now();
+    const double communication_before = group ? group->communication_seconds() : 0.0;
+    const auto global_content = batch_indices(step);
+    std::vector<std::size_t> global_style(global_content.size());
+    for (std::size_t k = 0; k < global_content.size(); ++k)
+      global_style[k] = train.style_partner(global_content[k], mix(options.seed, mix(static_cast<std::uint64_t>(step), k)));
+    // This rank's part of the global batch (all of it in one process).
+    const auto [first, last] = rank_share(global_content.size());
+    const std::vector<std::size_t> content(global_content.begin() + static_cast<std::ptrdiff_t>(first),
+                                           global_content.begin() + static_cast<std::ptrdiff_t>(last));
+    const std::vector<std::size_t> style(global_style.begin() + static_cast<std::ptrdiff_t>(first),
+                                         global_style.begin() + static_cast<std::ptrdiff_t>(last));
+    const std::uint64_t dropout_seed = mix(options.seed, 7 + static_cast<std::uint64_t>(step));
+    torch::manual_seed(rank == 0 ? dropout_seed : mix(dropout_seed, static_cast<std::uint64_t>(rank)));
     Batch b = make_batch(train, content, style, device);
+    const auto global_rows = static_cast<std::int64_t>(global_content.size());
+    const auto gather = [&](const torch::Tensor& local, const char* what) {
+      return GatherRows::apply(local, group.get(), static_cast<std::int64_t>(first), global_rows,
+                               std::string(what) + " of step " + std::to_string(step));
+    };
 
     StepLosses out;
     const double warm = config.warmup_steps > 0 ? std::min(1.0, static_cast<double>(step + 1) / config.warmup_steps) : 1.0;
@@ -169,6 +270,9 @@ struct Trainer::Impl {
     set_lr(*opt_dis, config.dis_lr * warm);
 
     auto o = model->forward(b.text, b.mel, b.style_text, b.style_mel, b.style_pose);
+    // The batch statistics below are over the global batch: data-parallel, every rank gathers
+    // pooled h_content (with its gradient) and h_style (a target only: detached).
+    const auto h_style = group ? gather(o.h_style.detach(), "h_style") : o.h_style;
     const bool linear = config.fader_loss == "linear";
     const bool confusion = config.fader_loss == "confusion" || linear;
     // linear, confusion: the discriminator sees pooled h_content standardised per dimension over the
@@ -176,7 +280,7 @@ struct Trainer::Impl {
     // Each scale is floored at a tenth of the mean scale (floor detached), so that a nearly constant
     // dimension's adversarial gradient is not multiplied without bound: it would dominate the global
     // gradient-norm clip and slow the reconstruction (toy: dev L1 3.15 -> 4.53 with a 1e-4 floor).
-    auto pooled = o.h_content.mean(1);
+    auto pooled = group ? gather(o.h_content.mean(1), "pooled h_content") : o.h_content.mean(1);
     if (confusion) {
       const auto scale = pooled.std(0, /*unbiased=*/false, /*keepdim=*/true);
       pooled = (pooled - pooled.mean(0, true)) / torch::max(scale, 0.1 * scale.mean().detach() + 1e-6);
@@ -185,11 +289,11 @@ struct Trainer::Impl {
     // Discriminator: regress h_style (detached) from pooled h_content (detached).
     torch::Tensor target;
     if (confusion) {
-      dis->update_target_stats(o.h_style);
-      target = dis->standardise(o.h_style);
+      dis->update_target_stats(h_style);
+      target = dis->standardise(h_style);
     }
     const auto dis_error = [&](const torch::Tensor& predicted) {
-      return confusion ? (predicted - target).pow(2).mean() : normalised_style_error(predicted, o.h_style);
+      return confusion ? (predicted - target).pow(2).mean() : normalised_style_error(predicted, h_style);
     };
     torch::Tensor l_dis, dis_predicted, linear_w;
     if (linear) {
@@ -208,7 +312,7 @@ struct Trainer::Impl {
     }
     {  // Its R^2 on this batch: how much better than the batch's own mean target it predicts.
       torch::NoGradGuard no_grad;
-      const auto t = confusion ? target : o.h_style.detach();
+      const auto t = confusion ? target : h_style.detach();
       const auto sse = (dis_predicted.detach() - t).pow(2).sum(), sst = (t - t.mean(0, true)).pow(2).sum();
       out.dis_r2 = 1.0 - sse.item<double>() / std::max(sst.item<double>(), 1e-12);
     }
@@ -217,17 +321,36 @@ struct Trainer::Impl {
     // discriminator's (standardised) predictions, which is about its R^2, is 0 exactly when it says
     // the same for every segment, and has a gradient whenever it tells segments apart.
     // paper_clamp: 1 - clamp(normalised error, 0, 1).
+    // Data-parallel: a rank's reconstruction loss is its mean weighted by its share of the global
+    // batch (the summed gradients are the global mean's); L_adv, a function of the gathered global
+    // batch that every rank computes alike, counts once (GatherRows).
     opt_gen->zero_grad();
     auto l_rec = config.rec_loss == "smooth_l1" ? torch::smooth_l1_loss(o.poses, b.pose) : torch::l1_loss(o.poses, b.pose);
+    if (group) l_rec = l_rec * (static_cast<double>(last - first) / static_cast<double>(global_rows));
     const auto predicted = linear ? pooled.mm(linear_w) : dis->forward(pooled);
     auto l_adv = confusion ? (predicted - predicted.mean(0, true)).pow(2).mean()
-                           : 1.0 - torch::clamp(normalised_style_error(predicted, o.h_style), 0.0, 1.0);
+                           : 1.0 - torch::clamp(normalised_style_error(predicted, h_style), 0.0, 1.0);
     auto total = l_rec + out.lambda * l_adv;
+    const auto forward_done = std::chrono::steady_clock::now();
     total.backward();
+    const auto backward_done = std::chrono::steady_clock::now();
+    torch::Tensor global_l_rec = l_rec.detach().reshape({1});
+    if (group) {
+      std::vector<torch::Tensor> grads{global_l_rec};
+      for (const auto& p : model->parameters())
+        if (p.grad().defined()) grads.push_back(p.mutable_grad());
+      group->all_reduce_sum(grads, "gradients of step " + std::to_string(step));
+    }
+    const auto all_reduce_done = std::chrono::steady_clock::now();
     torch::nn::utils::clip_grad_norm_(model->parameters(), config.grad_clip);
     opt_gen->step();
 
-    out.l_rec = l_rec.item<double>();
+    const double forward_communication = group ? group->communication_seconds() - communication_before : 0.0;
+    out.seconds.forward = std::chrono::duration<double>(forward_done - started).count() - forward_communication;
+    out.seconds.backward = std::chrono::duration<double>(backward_done - forward_done).count();
+    out.seconds.all_reduce = forward_communication + std::chrono::duration<double>(all_reduce_done - backward_done).count();
+    out.seconds.optimiser = seconds_since(all_reduce_done);
+    out.l_rec = global_l_rec.item<double>();
     out.l_adv = l_adv.item<double>();
     out.l_dis = l_dis.item<double>();
     ++step;
@@ -235,14 +358,17 @@ struct Trainer::Impl {
   }
 
   // Runs the model over segments in batches; calls visit(batch content indices, output).
+  // Segments [begin, end) (default all).
   template <typename Visit>
-  void over_segments(const SegmentDataset& data, Visit visit, bool self_style = false) {
+  void over_segments(const SegmentDataset& data, Visit visit, bool self_style = false, std::size_t begin = 0,
+                     std::size_t end = std::numeric_limits<std::size_t>::max()) {
     torch::NoGradGuard no_grad;
     model->eval();
     const std::size_t bs = 64;
-    for (std::size_t first = 0; first < data.size(); first += bs) {
+    end = std::min(end, data.size());
+    for (std::size_t first = begin; first < end; first += bs) {
       std::vector<std::size_t> content, style;
-      for (std::size_t i = first; i < std::min(data.size(), first + bs); ++i) {
+      for (std::size_t i = first; i < std::min(end, first + bs); ++i) {
         content.push_back(i);
         style.push_back(self_style ? i : data.style_partner(i, mix(options.seed, 0xDE7 + i)));
       }
@@ -260,10 +386,20 @@ struct Trainer::Impl {
     if (dev.size() == 0) return std::nan("");
     double sum = 0, count = 0;
     auto scale = pose_scale();
-    over_segments(dev, [&](const Batch& b, const ZsmstmImpl::Output& o) {
-      sum += ((o.poses - b.pose).abs() * scale).sum().item<double>();
-      count += static_cast<double>(b.pose.numel());
-    });
+    const auto [first, last] = rank_share(dev.size());
+    over_segments(
+        dev,
+        [&](const Batch& b, const ZsmstmImpl::Output& o) {
+          sum += ((o.poses - b.pose).abs() * scale).sum().item<double>();
+          count += static_cast<double>(b.pose.numel());
+        },
+        /*self_style=*/false, first, last);
+    if (group) {  // each rank's part of the dev segments
+      std::vector<torch::Tensor> totals{torch::tensor({sum, count}, torch::kFloat64)};
+      group->all_reduce_sum(totals, "dev L1 after step " + std::to_string(step));
+      sum = totals[0][0].item<double>();
+      count = totals[0][1].item<double>();
+    }
     return sum / count;
   }
 
@@ -412,10 +548,12 @@ Trainer::Trainer(TrainerOptions options, std::vector<IntervalFeatures> train, st
   options.config.validate("config " + options.config.name);
   FeatureStats stats = compute_feature_stats(train, options.config.mel_bins);
   impl_ = std::make_unique<Impl>(std::move(options), std::move(stats), std::move(train), std::move(dev));
+  impl_->synchronise_start();
 }
 
 Trainer Trainer::resume(const std::string& checkpoint, const ModelConfig& expected_config,
-                        std::vector<IntervalFeatures> train, std::vector<IntervalFeatures> dev, const std::string& device) {
+                        std::vector<IntervalFeatures> train, std::vector<IntervalFeatures> dev, const std::string& device,
+                        std::shared_ptr<DataParallelGroup> group) {
   const CheckpointFile file = read_checkpoint_file(checkpoint);
   CheckpointInfo info;
   parse_checkpoint_metadata(file.metadata_json, checkpoint, info);
@@ -438,9 +576,11 @@ Trainer Trainer::resume(const std::string& checkpoint, const ModelConfig& expect
   options.seed = meta.at("training_state").at("seed").get<std::uint64_t>();
   options.device = device;
   options.manifest_json = meta.at("manifest").dump();
+  options.group = std::move(group);
   auto impl = std::make_unique<Impl>(std::move(options), info.stats, std::move(train), std::move(dev));
   impl->load_weights(file.weights, file.optimizer_state, checkpoint);
   impl->step = info.steps;
+  impl->synchronise_start();
   return Trainer(std::move(impl));
 }
 

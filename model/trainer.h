@@ -4,6 +4,18 @@
 // warm-up of the learning rate, adversarial weight lambda = min(lambda_max, lambda_step * step),
 // global gradient-norm clipping. Everything that decides a step (batch order, style partners,
 // dropout) is a function of (seed, step), so a run resumed from a checkpoint continues exactly.
+//
+// Data-parallel (TrainerOptions::group, model/data_parallel_group.h): every rank holds the same
+// weights (broadcast from rank 0 at the start) and takes a contiguous part of every global batch
+// (the config's batch size; when it does not divide, the first batch_size % world_size ranks take
+// one sample more). The reconstruction loss of a rank is its mean weighted by its share of the
+// batch, so the all-reduced (summed) gradients are those of the global batch's mean. The
+// statistics over the batch (the fader's standardisation of pooled h_content, its target
+// statistics and running moments, L_adv, the discriminator's steps) are computed by every rank on
+// the gathered global batch of pooled h_content and h_style vectors, so the discriminator and its
+// running state are identical on every rank without being all-reduced, and the gradient of L_adv
+// reaches each rank's own samples. With dropout 0 a run at any world size follows the single
+// process run to float rounding; with dropout, each rank draws its own masks (seed, step, rank).
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -15,17 +27,28 @@
 
 namespace zsm {
 
+class DataParallelGroup;
+
 struct TrainerOptions {
   ModelConfig config = ModelConfig::cpu();
   StyleModalities style_modalities;
   std::uint64_t seed = 1;
   std::string device = "cpu";           // cpu | cuda
   std::string manifest_json = "{}";     // stored in the checkpoint as "manifest"
+  std::shared_ptr<DataParallelGroup> group;  // null: one process, no network
+};
+
+// Where a step's time went (seconds, this rank): the forward pass with the fader's discriminator,
+// the backward pass, the collectives (gathers of the batch's vectors and the gradients' all-reduce,
+// waiting for slower ranks included; 0 in one process), gradient clipping and the Adam step.
+struct StepSeconds {
+  double forward = 0, backward = 0, all_reduce = 0, optimiser = 0;
 };
 
 struct StepLosses {
   double l_rec = 0, l_adv = 0, l_dis = 0, lambda = 0, lr = 0;
   double dis_r2 = 0;  // the discriminator's R^2 on this batch: 1 - its normalised error
+  StepSeconds seconds;
 };
 
 // Fader check: ridge regressors fitted on the training segments to predict the speaker's style
@@ -52,7 +75,7 @@ class Trainer {
   // the checkpoint's config (sizes or training settings).
   static Trainer resume(const std::string& checkpoint, const ModelConfig& expected_config,
                         std::vector<IntervalFeatures> train, std::vector<IntervalFeatures> dev,
-                        const std::string& device = "cpu");
+                        const std::string& device = "cpu", std::shared_ptr<DataParallelGroup> group = nullptr);
   ~Trainer();
   Trainer(Trainer&&) noexcept;
   Trainer& operator=(Trainer&&) noexcept;
@@ -68,9 +91,10 @@ class Trainer {
 
   // Mean absolute error on the dev segments in pose/normalize units (style from another dev
   // segment of the same speaker), and the same for the mean-pose baseline (the training mean).
+  // Data-parallel: each rank evaluates its part of the dev segments; every rank must call it.
   double dev_l1();
   double mean_pose_dev_l1() const;
-  FaderProbeResult fader_probe();
+  FaderProbeResult fader_probe();  // this process alone (data-parallel: rank 0, after the others)
 
   // Writes the checkpoint (atomically); returns its content hash.
   std::string save(const std::string& path);

@@ -139,6 +139,18 @@ TrainingJobResult run_training_job(const TrainingJobOptions& a) {
   set_torch_threads(threads);
   check_torch_device(a.device);
   log_info("train: " + std::to_string(threads) + " threads, device " + a.device + " (" + torch_build_summary() + ")");
+  // Data-parallel: joined first, so that a rank that fails later (a catalog it cannot read) breaks
+  // the others' collectives at once instead of leaving them waiting for the timeout.
+  std::shared_ptr<DataParallelGroup> group;
+  const DataParallelOptions& dp = a.data_parallel;
+  if (dp.world_size > 1) {
+    log_info("train: data-parallel rank " + std::to_string(dp.rank) + " of " + std::to_string(dp.world_size) + ", joining through " +
+             dp.master_addr + ":" + std::to_string(dp.master_port) + " (timeout " + std::to_string(dp.timeout.count()) + " s)");
+    group = DataParallelGroup::connect(dp);
+    // The other ranks read and compute the same: they report errors only.
+    if (dp.rank != 0 && log_level() == LogLevel::kInfo) set_log_level(LogLevel::kQuiet);
+  }
+  const bool writer = dp.rank == 0;
 
   ModelConfig config = load_model_config(a.config);
   if (a.epochs >= 0) config.epochs = a.epochs;
@@ -166,14 +178,17 @@ TrainingJobResult run_training_job(const TrainingJobOptions& a) {
   manifest["style_modalities"] = style_modalities_to_string(modalities);
   manifest["device"] = a.device;
   manifest["threads"] = threads;
+  if (dp.world_size > 1) manifest["world_size"] = dp.world_size;  // absent: one process
 
   const fs::path csv_path = losses_csv_path(a.out);
   result.losses_csv = csv_path.string();
   Trainer trainer = [&] {
     if (a.resume) {
-      if (!fs::exists(a.out)) throw InputError(a.out, "--resume: no checkpoint to resume (train without --resume first)");
+      if (!fs::exists(a.out))
+        throw InputError(a.out, std::string("--resume: no checkpoint to resume (train without --resume first") +
+                                    (group ? "; every rank reads it: a folder all ranks share)" : ")"));
       ModelConfig expected = config;
-      return Trainer::resume(a.out, expected, std::move(loaded.train), std::move(loaded.dev), a.device);
+      return Trainer::resume(a.out, expected, std::move(loaded.train), std::move(loaded.dev), a.device, group);
     }
     TrainerOptions o;
     o.config = config;
@@ -181,10 +196,11 @@ TrainingJobResult run_training_job(const TrainingJobOptions& a) {
     o.seed = a.seed;
     o.device = a.device;
     o.manifest_json = manifest.dump();
+    o.group = group;
     return Trainer(o, std::move(loaded.train), std::move(loaded.dev));
   }();
-  if (!fs::path(a.out).parent_path().empty()) fs::create_directories(fs::path(a.out).parent_path());
-  if (!a.resume || !fs::exists(csv_path)) {
+  if (writer && !fs::path(a.out).parent_path().empty()) fs::create_directories(fs::path(a.out).parent_path());
+  if (writer && (!a.resume || !fs::exists(csv_path))) {
     std::ofstream csv(csv_path, std::ios::trunc);
     csv << "epoch,step,l_rec,l_adv,l_dis,dis_r2,lambda,lr,dev_l1,dev_l1_mean_pose,seconds\n";
   }
@@ -203,6 +219,7 @@ TrainingJobResult run_training_job(const TrainingJobOptions& a) {
     ProgressBar bar("train", static_cast<std::size_t>(std::max(0, config.epochs - first_epoch)) * spe);
     for (int epoch = first_epoch; epoch < config.epochs; ++epoch) {
       StepLosses sum, last;
+      StepSeconds seconds_sum;
       // Finish a partly done epoch first (a checkpoint is written at epoch ends, so normally none).
       const std::size_t done_in_epoch = static_cast<std::size_t>(trainer.steps_done()) % spe;
       for (std::size_t s = done_in_epoch; s < spe; ++s) {
@@ -211,6 +228,10 @@ TrainingJobResult run_training_job(const TrainingJobOptions& a) {
         sum.l_adv += last.l_adv;
         sum.l_dis += last.l_dis;
         sum.dis_r2 += last.dis_r2;
+        seconds_sum.forward += last.seconds.forward;
+        seconds_sum.backward += last.seconds.backward;
+        seconds_sum.all_reduce += last.seconds.all_reduce;
+        seconds_sum.optimiser += last.seconds.optimiser;
         std::ostringstream status;
         status << "epoch " << epoch + 1 << "/" << config.epochs << " l_rec " << fixed_decimals(last.l_rec, 3) << " l_adv " << fixed_decimals(last.l_adv, 3)
                << " l_dis " << fixed_decimals(last.l_dis, 3) << " lambda " << fixed_decimals(last.lambda, 2);
@@ -218,6 +239,10 @@ TrainingJobResult run_training_job(const TrainingJobOptions& a) {
       }
       const double n = static_cast<double>(spe - done_in_epoch);
       last_dev = trainer.dev_l1();
+      const auto ms = [&](double s) { return fixed_decimals(1000 * s / n, 1); };
+      log_debug("train: mean step (ms): forward " + ms(seconds_sum.forward) + ", backward " + ms(seconds_sum.backward) + ", all-reduce " +
+                ms(seconds_sum.all_reduce) + ", optimiser " + ms(seconds_sum.optimiser));
+      if (!writer) continue;
       const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
       {
         std::ofstream csv(csv_path, std::ios::app);
@@ -233,10 +258,19 @@ TrainingJobResult run_training_job(const TrainingJobOptions& a) {
     }
     bar.finish();
   }
+  if (std::isnan(last_dev)) last_dev = trainer.dev_l1();
   // Nothing trained (a resume of a finished run): the checkpoint is left as it is, byte for byte, so
   // that style banks built with it stay valid.
-  if (hash.empty()) hash = a.resume ? read_checkpoint_info(a.out).content_hash : trainer.save(a.out);
-  if (std::isnan(last_dev)) last_dev = trainer.dev_l1();
+  if (writer && hash.empty()) hash = a.resume ? read_checkpoint_info(a.out).content_hash : trainer.save(a.out);
+  // The other ranks end once rank 0 has its checkpoint: a rank 0 that fails to write it fails them too.
+  if (group) group->barrier("the end of training (rank 0 writes the checkpoint)");
+  if (!writer) {
+    TrainingJobResult other;
+    other.wrote_outputs = false;
+    other.skipped_intervals = result.skipped_intervals;
+    other.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    return other;
+  }
   const FaderProbeResult probe = trainer.fader_probe();
   result.hash = hash;
   result.dev_l1 = last_dev;

@@ -3,9 +3,17 @@
 // their catalogued train and dev intervals, the epochs of the model/trainer.h Trainer, the loss
 // curves CSV and the checkpoint. Torch-free; the command line (cli/train_command.cpp) only parses
 // the flags into TrainingJobOptions and prints the TrainingJobResult.
+//
+// Data-parallel (world size > 1, model/data_parallel_group.h): every rank runs this job on the same
+// catalog, config and seed (a folder all ranks reach), trains on its part of every global batch
+// and evaluates its part of the dev segments; rank 0 alone writes the checkpoint and the losses
+// CSV and runs the fader probe, after the others have finished. A resume reads the checkpoint on
+// every rank and continues at any world size.
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include "model/data_parallel_group.h"
 
 namespace zsm {
 
@@ -21,9 +29,11 @@ struct TrainingJobOptions {
   int threads = 0;                     // libtorch threads; 0: all cores
   bool resume = false;                 // continue the run saved in `out`
   std::uint64_t seed = 1;
+  DataParallelOptions data_parallel;   // world size 1: one process, no network
 };
 
 struct TrainingJobResult {
+  bool wrote_outputs = true;           // false on data-parallel ranks other than 0 (the rest is then empty)
   std::string model, losses_csv;
   std::string hash;                    // the checkpoint's content hash
   double dev_l1 = 0, mean_pose_dev_l1 = 0;
