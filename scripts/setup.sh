@@ -7,6 +7,8 @@ PACKAGES=(
   build-essential cmake pkg-config git
   # model: libtorch (CPU) + a fast BLAS for it (reference BLAS is ~12x slower)
   libtorch-dev libopenblas0-pthread
+  # data-parallel training: the Gloo headers that libtorch's c10d ProcessGroupGloo.hpp includes
+  libgloo-dev
   # cblas.h for the style bank's cosine scans and PCA (libblas.so.3: OpenBLAS when installed)
   libblas-dev
   # dataflow
