@@ -20,6 +20,11 @@ add_executable(zsm_checkpoint_config_swap programs/checkpoint_config_swap_main.c
 target_compile_options(zsm_checkpoint_config_swap PRIVATE ${ZSM_WARNINGS})
 target_link_libraries(zsm_checkpoint_config_swap PRIVATE zsm_model)
 
+# One rank of a data-parallel training run on the toy corpus (tests/programs), for the model tests.
+add_executable(zsm_data_parallel_training programs/data_parallel_training_main.cpp)
+target_compile_options(zsm_data_parallel_training PRIVATE ${ZSM_WARNINGS})
+target_link_libraries(zsm_data_parallel_training PRIVATE zsm_model)
+
 target_compile_definitions(zsm_test_support PUBLIC
   ZSM_FIXTURES_DIR="${ZSM_FIXTURES_DIR}"
   ZSM_BINARY="$<TARGET_FILE:zsm-pipeline>"
@@ -87,6 +92,10 @@ zsm_add_test_suite(model zsm_model zsm_eval)
 zsm_add_test_suite(e2e zsm_storage zsm_media)
 if(TARGET zsm_pipeline_tests)
   add_dependencies(zsm_pipeline_tests zsm_crashing_ingest_worker)
+endif()
+if(TARGET zsm_model_tests)
+  add_dependencies(zsm_model_tests zsm_data_parallel_training)
+  target_compile_definitions(zsm_model_tests PRIVATE ZSM_DATA_PARALLEL_TRAINING="$<TARGET_FILE:zsm_data_parallel_training>")
 endif()
 if(TARGET zsm_e2e_tests)
   add_dependencies(zsm_e2e_tests zsm-pipeline zsm_checkpoint_config_swap)

@@ -1,0 +1,170 @@
+// Data-parallel training (model/data_parallel_group.h, model/trainer.h) on loopback: ranks are
+// processes of tests/programs/data_parallel_training_main.cpp, started together by the test. With
+// dropout 0, W ranks that split a global batch B reach the weights of one process with batch B (to
+// float rounding), every rank holds the same weights, a resume continues at another world size,
+// and a rank that dies or hangs makes the others exit with a message instead of hanging.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "tests/support/temp_dir.h"
+
+namespace zsm {
+namespace {
+
+// A TCP port nothing listens on now (the kernel's pick), for a run's rendezvous store.
+int free_port() {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  addr.sin_port = 0;
+  socklen_t len = sizeof addr;
+  if (fd < 0 || ::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0 ||
+      ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len) != 0)
+    throw std::runtime_error("no free port");
+  ::close(fd);
+  return ntohs(addr.sin_port);
+}
+
+std::vector<float> read_weights(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::vector<float> w(bytes.size() / sizeof(float));
+  std::copy(bytes.begin(), bytes.begin() + static_cast<std::ptrdiff_t>(w.size() * sizeof(float)), reinterpret_cast<char*>(w.data()));
+  return w;
+}
+
+std::string read_text(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+double max_abs_difference(const std::vector<float>& a, const std::vector<float>& b) {
+  EXPECT_EQ(a.size(), b.size());
+  double d = 0;
+  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) d = std::max(d, static_cast<double>(std::abs(a[i] - b[i])));
+  return d;
+}
+
+class DataParallelTest : public ::testing::Test {
+ protected:
+  // Starts `world` ranks at once (rank r with extra_args[r] appended), waits for all; every rank
+  // is bounded by a hang guard far above any run's time. Rank r's weights: dir/<name>.r<r>.bin,
+  // its stdout+stderr: dir/<name>.r<r>.log, its exit status: the returned vector.
+  std::vector<int> run_ranks(const std::string& name, int world, const std::string& args,
+                             const std::vector<std::string>& extra_args = {}) {
+    const int port = free_port();
+    std::ostringstream script;
+    const auto rank_command = [&](int r) {
+      const std::string stem = name + ".r" + std::to_string(r);
+      std::ostringstream c;
+      c << "(timeout -s KILL 240 " << ZSM_DATA_PARALLEL_TRAINING << " --world-size " << world << " --rank " << r << " --port " << port
+        << " --out " << stem << ".bin " << args << " " << (r < static_cast<int>(extra_args.size()) ? extra_args[r] : "") << " > " << stem
+        << ".log 2>&1; echo $? > " << stem << ".rc)";
+      return c.str();
+    };
+    // Ranks 1.. in the background, rank 0 in the foreground; then a rank that stopped itself (its
+    // pid file) is killed, and all are waited for.
+    script << "cd " << dir.str() << " || exit 1; ";
+    for (int r = 1; r < world; ++r) script << rank_command(r) << " & ";
+    script << rank_command(0) << "; for f in " << name << ".r*.bin.pid; do [ -f \"$f\" ] && kill -9 $(cat \"$f\"); done; wait";
+    std::string out;
+    testing::run_command(script.str(), &out, true);
+    std::vector<int> rcs;
+    for (int r = 0; r < world; ++r) {
+      const std::string rc = read_text(dir / (name + ".r" + std::to_string(r) + ".rc"));
+      rcs.push_back(rc.empty() ? -1 : std::stoi(rc));
+    }
+    return rcs;
+  }
+  std::vector<float> weights(const std::string& name, int rank) { return read_weights(dir / (name + ".r" + std::to_string(rank) + ".bin")); }
+  std::string log(const std::string& name, int rank) { return read_text(dir / (name + ".r" + std::to_string(rank) + ".log")); }
+
+  testing::TempDir dir{"zsm_data_parallel"};
+};
+
+// 1e-4 is far below what one step moves (checked against the untrained weights) and far above
+// float rounding in 6 steps.
+constexpr double kTolerance = 1e-4;
+
+TEST_F(DataParallelTest, TwoAndThreeRanksReachTheWeightsOfOneProcessWithTheSameGlobalBatch) {
+  ASSERT_EQ(run_ranks("untrained", 1, "--steps 0 --batch 7"), std::vector<int>{0});
+  for (const std::string fader : {"linear", "confusion"}) {
+    SCOPED_TRACE(fader);
+    const std::string args = "--steps 6 --batch 7 --fader " + fader;  // 7: split 4 + 3, and 3 + 2 + 2
+    ASSERT_EQ(run_ranks("one_" + fader, 1, args), std::vector<int>{0}) << log("one_" + fader, 0);
+    ASSERT_EQ(run_ranks("two_" + fader, 2, args), (std::vector<int>{0, 0})) << log("two_" + fader, 0) << log("two_" + fader, 1);
+    ASSERT_EQ(run_ranks("three_" + fader, 3, args), (std::vector<int>{0, 0, 0})) << log("three_" + fader, 0);
+    const auto one = weights("one_" + fader, 0);
+    ASSERT_FALSE(one.empty());
+    EXPECT_GT(max_abs_difference(one, weights("untrained", 0)), 100 * kTolerance) << "training moved nothing";
+    const double two = max_abs_difference(one, weights("two_" + fader, 0)), three = max_abs_difference(one, weights("three_" + fader, 0));
+    std::cout << fader << ": max |weight difference| to one process: 2 ranks " << two << ", 3 ranks " << three << "; moved by training "
+              << max_abs_difference(one, weights("untrained", 0)) << "\n";
+    EXPECT_LT(two, kTolerance);
+    EXPECT_LT(three, kTolerance);
+    // Every rank holds exactly the same weights, the discriminator's and its running state included
+    // (flat_parameters has the parameters; the state enters the next steps' losses).
+    EXPECT_EQ(weights("two_" + fader, 0), weights("two_" + fader, 1));
+    EXPECT_EQ(weights("three_" + fader, 0), weights("three_" + fader, 2));
+    // The dev L1, split over the ranks, is the single process's.
+    EXPECT_EQ(log("two_" + fader, 0).substr(0, 10), log("one_" + fader, 0).substr(0, 10));
+  }
+}
+
+TEST_F(DataParallelTest, AResumeContinuesAtAnotherWorldSize) {
+  const std::string ckpt = (dir / "three_steps.zsm").string();
+  ASSERT_EQ(run_ranks("straight", 1, "--steps 6"), std::vector<int>{0}) << log("straight", 0);
+  ASSERT_EQ(run_ranks("first_half", 1, "--steps 3 --save " + ckpt), std::vector<int>{0}) << log("first_half", 0);
+  ASSERT_EQ(run_ranks("second_half", 2, "--steps 3 --resume " + ckpt), (std::vector<int>{0, 0})) << log("second_half", 0);
+  EXPECT_LT(max_abs_difference(weights("straight", 0), weights("second_half", 0)), kTolerance);
+  EXPECT_EQ(weights("second_half", 0), weights("second_half", 1));
+}
+
+TEST_F(DataParallelTest, ARankThatDiesMakesTheOtherExitWithAMessage) {
+  const auto rcs = run_ranks("dies", 2, "--steps 6", {"", "--die-before-step 2"});
+  EXPECT_EQ(rcs[1], 128 + 9) << log("dies", 1);  // killed by SIGKILL, as planned
+  EXPECT_EQ(rcs[0], 1) << log("dies", 0);
+  const std::string message = log("dies", 0);
+  EXPECT_NE(message.find("data-parallel training, rank 0 of 2:"), std::string::npos) << message;
+  EXPECT_NE(message.find("of step 2 failed: another rank exited or cannot be reached"), std::string::npos) << message;
+}
+
+TEST_F(DataParallelTest, ARankThatHangsMakesTheOtherExitAfterTheTimeout) {
+  // Rank 1 stops itself (SIGSTOP) before step 2, and is killed once rank 0 has exited. Rank 0's
+  // collective times out after 3 s and it exits with the message.
+  const auto rcs = run_ranks("hangs", 2, "--steps 6 --timeout 3", {"", "--hang-before-step 2"});
+  EXPECT_EQ(rcs[0], 1) << log("hangs", 0);
+  const std::string message = log("hangs", 0);
+  EXPECT_NE(message.find("data-parallel training, rank 0 of 2:"), std::string::npos) << message;
+  EXPECT_NE(message.find("of step 2 timed out after --dist-timeout 3 s"), std::string::npos) << message;
+}
+
+TEST_F(DataParallelTest, ARankThatNeverJoinsMakesTheOtherExitAfterTheTimeout) {
+  // A world of 2 whose rank 1 is never started: rank 0 gives up joining after 2 s.
+  const int port = free_port();
+  std::string out;
+  const int rc = testing::run_command("timeout -s KILL 120 " + std::string(ZSM_DATA_PARALLEL_TRAINING) + " --world-size 2 --rank 0 --port " +
+                                          std::to_string(port) + " --timeout 2 --out " + (dir / "alone.bin").string(),
+                                      &out, true);
+  EXPECT_EQ(rc, 1) << out;
+  EXPECT_NE(out.find("rank 0 of 2"), std::string::npos) << out;
+  EXPECT_NE(out.find("within 2 s"), std::string::npos) << out;
+}
+
+}  // namespace
+}  // namespace zsm
