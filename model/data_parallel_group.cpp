@@ -47,8 +47,11 @@ struct DataParallelGroup::Impl {
       auto work = start();
       work->wait();
     } catch (const std::exception& e) {
-      throw Error(who() + ": " + what + " failed (another rank exited, hung past --dist-timeout " +
-                  std::to_string(options.timeout.count()) + " s, or cannot be reached; see its own log): " + first_line(e.what()));
+      const std::string gloo = first_line(e.what());
+      if (gloo.find("Timed out") != std::string::npos || gloo.find("timed out") != std::string::npos)
+        throw Error(who() + ": " + what + " timed out after --dist-timeout " + std::to_string(options.timeout.count()) +
+                    " s (another rank hung or is that much slower; see its own log): " + gloo);
+      throw Error(who() + ": " + what + " failed: another rank exited or cannot be reached (see its own log): " + gloo);
     }
     communication_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
