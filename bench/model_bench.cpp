@@ -6,10 +6,10 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <random>
 #include <string>
 #include <vector>
 
+#include "bench/random_intervals.h"
 #include "model/interval_features.h"
 #include "model/model_config.h"
 #include "model/trainer.h"
@@ -19,23 +19,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-std::vector<zsm::IntervalFeatures> random_intervals(const zsm::ModelConfig& c, int count, std::size_t frames, std::uint32_t seed) {
-  std::mt19937 rng(seed);
-  std::normal_distribution<float> n(0.f, 1.f);
-  std::vector<zsm::IntervalFeatures> out;
-  for (int i = 0; i < count; ++i) {
-    zsm::IntervalFeatures f;
-    f.speaker = std::string("s").append(std::to_string(i % 4));  // append: GCC 12 -Wrestrict false positive on "lit" + string
-    f.interval_id = std::to_string(i);
-    f.text = zsm::Array2D<float>(frames, static_cast<std::size_t>(c.text_dim));
-    f.mel = zsm::Array2D<float>(frames, static_cast<std::size_t>(c.mel_window_frames * c.mel_bins));
-    f.pose = zsm::Array2D<float>(frames, static_cast<std::size_t>(c.pose_dim()));
-    for (auto* a : {&f.text, &f.mel, &f.pose})
-      for (auto& v : a->values) v = n(rng);
-    out.push_back(std::move(f));
-  }
-  return out;
-}
+using zsm::bench::random_intervals;
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
