@@ -2,11 +2,14 @@
 // and the errors a user can cause. Runs the real binary.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <vector>
 
+#include "tests/support/free_port.h"
 #include "tests/support/small_model_config.h"
 #include "tests/support/temp_dir.h"
 
@@ -97,6 +100,55 @@ TEST_F(TrainE2e, StyleAblationTrains) {
                              &out, true);
   ASSERT_EQ(rc, 0) << out;
   EXPECT_NE(out.find("style from speech,pose"), std::string::npos) << out;
+}
+
+// The columns of a losses CSV but the last (seconds), as numbers, row after row.
+std::vector<std::vector<double>> loss_columns(const fs::path& csv) {
+  std::vector<std::vector<double>> rows;
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::stringstream fields(line);
+    for (std::string f; std::getline(fields, f, ',');) row.push_back(f.empty() ? -1 : std::stod(f));
+    if (!row.empty()) row.pop_back();
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+TEST_F(TrainE2e, TwoRanksOnLoopbackTrainWhatOneProcessTrains) {
+  const fs::path one = dir_->path() / "dp" / "one.zsm", two = dir_->path() / "dp" / "two.zsm";
+  const std::string args = " train --db " + db() + " --threads 1 --config " + config_path() + " --epochs 2 --seed 5";
+  std::string out;
+  ASSERT_EQ(run_command(binary_path() + args + " --out " + one.string(), &out, true), 0) << out;
+  // Both ranks at once (rank 1 in the background), each bounded by a hang guard; the flags for
+  // rank 0, the environment (torchrun's variables) for rank 1.
+  const fs::path logs = dir_->path() / "dp";
+  const std::string port = std::to_string(free_port());
+  const std::string script =
+      "(WORLD_SIZE=2 RANK=1 MASTER_ADDR=127.0.0.1 MASTER_PORT=" + port + " timeout -s KILL 240 " + binary_path() + args + " --out " +
+      two.string() + " > " + (logs / "r1.out").string() + " 2> " + (logs / "r1.err").string() + "; echo $? > " +
+      (logs / "r1.rc").string() + ") & timeout -s KILL 240 " + binary_path() + args + " --out " + two.string() +
+      " --world-size 2 --rank 0 --master-port " + port + " > " + (logs / "r0.out").string() + " 2>&1; echo $? > " +
+      (logs / "r0.rc").string() + "; wait";
+  run_command(script, &out, true);
+  ASSERT_EQ(read_text(logs / "r0.rc"), "0\n") << read_text(logs / "r0.out");
+  ASSERT_EQ(read_text(logs / "r1.rc"), "0\n") << read_text(logs / "r1.err");
+  EXPECT_NE(read_text(logs / "r0.out").find("data-parallel rank 0 of 2"), std::string::npos);
+  EXPECT_EQ(read_text(logs / "r1.out"), "");  // rank 1 prints no summary and writes nothing
+  EXPECT_TRUE(fs::exists(two));
+  const auto a = loss_columns(fs::path(one).replace_extension(".losses.csv"));
+  const auto b = loss_columns(fs::path(two).replace_extension(".losses.csv"));
+  ASSERT_EQ(a.size(), 2u);
+  ASSERT_EQ(b.size(), a.size());
+  for (std::size_t r = 0; r < a.size(); ++r) {
+    ASSERT_EQ(a[r].size(), b[r].size());
+    for (std::size_t c = 0; c < a[r].size(); ++c) EXPECT_NEAR(a[r][c], b[r][c], 2e-4 * (1 + std::abs(a[r][c]))) << "row " << r << " column " << c;
+  }
+  // The checkpoint records the world size it was trained at.
+  EXPECT_NE(read_text(two).find("\"world_size\": 2"), std::string::npos);
 }
 
 TEST_F(TrainE2e, UserErrorsSayWhatAndWhere) {

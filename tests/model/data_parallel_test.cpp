@@ -3,11 +3,6 @@
 // dropout 0, W ranks that split a global batch B reach the weights of one process with batch B (to
 // float rounding), every rank holds the same weights, a resume continues at another world size,
 // and a rank that dies or hangs makes the others exit with a message instead of hanging.
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
-#include <unistd.h>
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -18,25 +13,13 @@
 #include <string>
 #include <vector>
 
+#include "tests/support/free_port.h"
 #include "tests/support/temp_dir.h"
 
 namespace zsm {
 namespace {
 
-// A TCP port nothing listens on now (the kernel's pick), for a run's rendezvous store.
-int free_port() {
-  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  addr.sin_port = 0;
-  socklen_t len = sizeof addr;
-  if (fd < 0 || ::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0 ||
-      ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len) != 0)
-    throw std::runtime_error("no free port");
-  ::close(fd);
-  return ntohs(addr.sin_port);
-}
+using testing::free_port;
 
 std::vector<float> read_weights(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
