@@ -19,7 +19,7 @@
 #include "model/style_modalities.h"
 #include "model/trainer.h"
 #include "storage/catalog.h"
-#include "storage/intervals_csv.h"
+#include "storage/header_csv.h"
 
 namespace zsm {
 
@@ -29,31 +29,19 @@ namespace fs = std::filesystem;
 
 // speaker -> condition (seen|unseen) from a speakers.csv manifest.
 std::map<std::string, std::string> read_speakers_manifest(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path, "cannot read speakers manifest");
-  std::string line;
-  if (!std::getline(in, line)) throw InputError(path, "empty speakers manifest (expected header speaker,condition)");
-  const auto header = split_csv_line(line);
-  int speaker_col = -1, condition_col = -1;
-  for (std::size_t i = 0; i < header.size(); ++i) {
-    if (header[i] == "speaker") speaker_col = static_cast<int>(i);
-    if (header[i] == "condition") condition_col = static_cast<int>(i);
-  }
+  const HeaderCsv csv =
+      read_header_csv(path, "cannot read speakers manifest", "empty speakers manifest (expected header speaker,condition)");
+  const int speaker_col = csv.column({"speaker"}), condition_col = csv.column({"condition"});
   if (speaker_col < 0 || condition_col < 0)
     throw InputError(path, "speakers manifest needs the columns speaker and condition (seen|unseen)");
   std::map<std::string, std::string> out;
-  std::size_t number = 1;
-  while (std::getline(in, line)) {
-    ++number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    const auto fields = split_csv_line(line);
-    if (fields.size() <= static_cast<std::size_t>(std::max(speaker_col, condition_col)))
-      throw InputError(path, "line " + std::to_string(number) + ": too few fields");
-    const auto& condition = fields[static_cast<std::size_t>(condition_col)];
+  for (const auto& record : csv.records) {
+    if (record.fields.size() <= static_cast<std::size_t>(std::max(speaker_col, condition_col)))
+      throw InputError(path, "line " + std::to_string(record.line) + ": too few fields");
+    const std::string condition = record.field(condition_col);
     if (condition != "seen" && condition != "unseen")
-      throw InputError(path, "line " + std::to_string(number) + ": condition \"" + condition + "\" is not seen or unseen");
-    out[fields[static_cast<std::size_t>(speaker_col)]] = condition;
+      throw InputError(path, "line " + std::to_string(record.line) + ": condition \"" + condition + "\" is not seen or unseen");
+    out[record.field(speaker_col)] = condition;
   }
   return out;
 }

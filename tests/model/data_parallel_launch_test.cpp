@@ -21,35 +21,31 @@ struct FakeEnvironment {
   }
 };
 
+void expect_options(const DataParallelOptions& o, int world_size, int rank, const std::string& master_addr, int master_port) {
+  EXPECT_EQ(o.world_size, world_size);
+  EXPECT_EQ(o.rank, rank);
+  EXPECT_EQ(o.master_addr, master_addr);
+  EXPECT_EQ(o.master_port, master_port);
+}
+
 TEST(DataParallelLaunch, NothingGivenIsOneProcessOnLoopback) {
   const FakeEnvironment env;
-  const auto o = resolve_data_parallel_options({}, env.getenv());
-  EXPECT_EQ(o.world_size, 1);
-  EXPECT_EQ(o.rank, 0);
-  EXPECT_EQ(o.master_addr, "127.0.0.1");
-  EXPECT_EQ(o.master_port, 29500);
+  expect_options(resolve_data_parallel_options({}, env.getenv()), 1, 0, "127.0.0.1", 29500);
 }
 
 TEST(DataParallelLaunch, FlagsWinOverTorchrunVariablesWhichWinOverSlurm) {
   FakeEnvironment env;
   env.vars = {{"WORLD_SIZE", "4"}, {"RANK", "3"}, {"MASTER_ADDR", "node7"}, {"MASTER_PORT", "1234"}, {"LOCAL_RANK", "1"},
               {"SLURM_PROCID", "5"}, {"SLURM_NTASKS", "8"}, {"SLURM_LOCALID", "2"}};
-  auto o = resolve_data_parallel_options({}, env.getenv());
-  EXPECT_EQ(o.world_size, 4);
-  EXPECT_EQ(o.rank, 3);
-  EXPECT_EQ(o.local_rank, 1);
-  EXPECT_EQ(o.master_addr, "node7");
-  EXPECT_EQ(o.master_port, 1234);
+  const auto from_env = resolve_data_parallel_options({}, env.getenv());
+  expect_options(from_env, 4, 3, "node7", 1234);
+  EXPECT_EQ(from_env.local_rank, 1);
   DataParallelFlags flags;
   flags.world_size = 2;
   flags.rank = 1;
   flags.master_addr = "10.0.0.1";
   flags.master_port = 4321;
-  o = resolve_data_parallel_options(flags, env.getenv());
-  EXPECT_EQ(o.world_size, 2);
-  EXPECT_EQ(o.rank, 1);
-  EXPECT_EQ(o.master_addr, "10.0.0.1");
-  EXPECT_EQ(o.master_port, 4321);
+  expect_options(resolve_data_parallel_options(flags, env.getenv()), 2, 1, "10.0.0.1", 4321);
 }
 
 TEST(DataParallelLaunch, SlurmCountsInsideAnSrunStepOnly) {
