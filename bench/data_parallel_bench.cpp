@@ -2,7 +2,8 @@
 // step at world size 1 and 2 (ranks are processes of this program on loopback, each on one libtorch
 // thread, the global batch the config's), and where a step's time goes (model/trainer.h StepSeconds:
 // forward with the fader's discriminator, backward, all-reduce, optimiser; rank 0's means, the
-// all-reduce including the wait for the slower rank). Plain main that prints a table; random
+// all-reduce including the wait for the slower rank), and one all-reduce of the weights' size alone
+// (the collective's own cost, the ranks lined up by a barrier first). Plain main that prints a table; random
 // features of the right shapes (speed does not depend on them).
 //   data_parallel_bench [--config cpu] [--steps 12] [--world-sizes 1,2]
 // (internally: --rank R --world-size W --port P runs one rank and prints its figures on stdout)
@@ -14,6 +15,8 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <torch/torch.h>
 
 #include "bench/random_intervals.h"
 #include "core/child_process.h"
@@ -28,9 +31,11 @@ using Clock = std::chrono::steady_clock;
 struct RankFigures {
   double samples_per_second = 0, forward = 0, backward = 0, all_reduce = 0, optimiser = 0, step = 0;
   double weights = 0;  // floats (the gradients all-reduced per step are the generator side's share)
+  double bare_all_reduce = 0;  // seconds for one all-reduce of that many floats, ranks lined up by a barrier
 };
 
-// One rank: warm-up steps, then `steps` timed ones; prints "rate forward backward all_reduce optimiser step weights".
+// One rank: warm-up steps, then `steps` timed ones, then the all-reduce alone; prints
+// "rate forward backward all_reduce optimiser step weights bare_all_reduce".
 int run_rank(const std::string& config_name, int world, int rank, int port, int steps) {
   zsm::set_torch_threads(1);
   zsm::ModelConfig c = zsm::load_model_config(config_name);
@@ -57,9 +62,22 @@ int run_rank(const std::string& config_name, int world, int rank, int port, int 
   }
   const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   f.step = seconds / steps;
+  const auto weights = trainer.flat_parameters().size();
+  if (o.group) {  // the collective alone: a buffer of every weight, after a barrier
+    std::vector<at::Tensor> buffer{torch::ones({static_cast<std::int64_t>(weights)})};
+    constexpr int kRepeats = 10;
+    double total = 0;
+    for (int k = 0; k < kRepeats; ++k) {
+      o.group->barrier("bench barrier");
+      const auto a0 = Clock::now();
+      o.group->all_reduce_sum(buffer, "bench all-reduce");
+      total += std::chrono::duration<double>(Clock::now() - a0).count();
+    }
+    f.bare_all_reduce = total / kRepeats;
+  }
   f.samples_per_second = steps * static_cast<double>(c.batch_size) / seconds;
-  std::printf("%.6f %.6f %.6f %.6f %.6f %.6f %zu\n", f.samples_per_second, f.forward, f.backward, f.all_reduce, f.optimiser, f.step,
-              trainer.flat_parameters().size());
+  std::printf("%.6f %.6f %.6f %.6f %.6f %.6f %zu %.6f\n", f.samples_per_second, f.forward, f.backward, f.all_reduce, f.optimiser, f.step,
+              weights, f.bare_all_reduce);
   return 0;
 }
 
@@ -78,7 +96,7 @@ std::vector<RankFigures> run_world(const std::string& self, const std::string& c
     const std::string exit = child.stop();
     RankFigures f;
     std::istringstream in(text);
-    if (!(in >> f.samples_per_second >> f.forward >> f.backward >> f.all_reduce >> f.optimiser >> f.step >> f.weights)) {
+    if (!(in >> f.samples_per_second >> f.forward >> f.backward >> f.all_reduce >> f.optimiser >> f.step >> f.weights >> f.bare_all_reduce)) {
       std::fprintf(stderr, "data_parallel_bench: a rank of world size %d gave no figures (%s)\n", world, exit.c_str());
       std::exit(1);
     }
@@ -124,6 +142,9 @@ int main(int argc, char** argv) {
       std::printf("%5d %12.1f %10.2f %9.1f %9.1f %10.1f %10.1f %10.1f %10.1f%%\n", w, f.samples_per_second,
                   single > 0 ? f.samples_per_second / single : 0.0, 1000 * f.step, 1000 * f.forward, 1000 * f.backward, 1000 * f.all_reduce,
                   1000 * f.optimiser, 100 * f.all_reduce / f.step);
+      if (w > 1)
+        std::printf("      (one all-reduce of all %.2f M weights alone, ranks lined up by a barrier: %.1f ms)\n", f.weights / 1e6,
+                    1000 * f.bare_all_reduce);
       if (w == 1) std::printf("      (%.2f M weights, generator and discriminator: %.1f MB of float32 gradients at most per all-reduce)\n",
                               f.weights / 1e6, 4 * f.weights / 1e6);
       std::fflush(stdout);
