@@ -6,8 +6,12 @@
 // copies every dataset out, then validation; and ingest's path: probe_pats_image checks in place).
 //
 //   ingest_bench [--intervals N] [--frames T] [--repeats R] [--jobs-max J] [--dir PATH] [--keep]
-//                [--workers-only]
+//                [--workers-only] [--in-flight K] [--cold]
+// --in-flight K: files sent to each worker ahead of its answers (the pool's default is 4; 1 is a
+// plain request/answer). --cold: every timed run starts with an empty page cache (root: writes
+// /proc/sys/vm/drop_caches), so the files come from the disk, as on a first ingest of a corpus.
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cmath>
@@ -142,6 +146,15 @@ double memory_bandwidth_check() {
   return one / seconds_since(t);
 }
 
+// Empties the page cache (after writing back dirty pages); false when not permitted.
+bool drop_page_cache() {
+  ::sync();
+  std::FILE* f = std::fopen("/proc/sys/vm/drop_caches", "w");
+  if (f == nullptr) return false;
+  const bool ok = std::fputs("1\n", f) >= 0;
+  return std::fclose(f) == 0 && ok;
+}
+
 std::size_t arg(int argc, char** argv, const char* name, std::size_t fallback) {
   for (int i = 1; i + 1 < argc; ++i)
     if (std::strcmp(argv[i], name) == 0) return static_cast<std::size_t>(std::strtoull(argv[i + 1], nullptr, 10));
@@ -155,8 +168,13 @@ int main(int argc, char** argv) {
   const std::size_t frames = arg(argc, argv, "--frames", 160);
   const std::size_t repeats = arg(argc, argv, "--repeats", 5);
   const std::size_t jobs_max = arg(argc, argv, "--jobs-max", 2);
+  const std::size_t in_flight = arg(argc, argv, "--in-flight", 0);
   bool only_workers = false;  // --workers-only: skip the in-process comparison and the breakdown
-  for (int i = 1; i < argc; ++i) only_workers |= std::strcmp(argv[i], "--workers-only") == 0;
+  bool cold = false;
+  for (int i = 1; i < argc; ++i) {
+    only_workers |= std::strcmp(argv[i], "--workers-only") == 0;
+    cold |= std::strcmp(argv[i], "--cold") == 0;
+  }
   fs::path dir = fs::temp_directory_path() / ("zsm_ingest_bench_" + std::to_string(::getpid()));
   for (int i = 1; i + 1 < argc; ++i)
     if (std::strcmp(argv[i], "--dir") == 0) dir = argv[i + 1];
@@ -170,6 +188,8 @@ int main(int argc, char** argv) {
   std::uintmax_t bytes = 0;
   for (const auto& e : fs::recursive_directory_iterator(root / "processed"))
     if (e.is_regular_file()) bytes += e.file_size();
+  if (in_flight > 0) std::printf("worker processes get %zu files ahead of their answers\n", in_flight);
+  if (cold) std::printf("every timed run starts with an empty page cache\n");
   std::printf("corpus: %zu intervals x %zu frames, %.1f MB of HDF5, written in %.1f s\n", n, frames,
               static_cast<double>(bytes) / 1e6, seconds_since(t0));
 
@@ -197,6 +217,11 @@ int main(int argc, char** argv) {
         o.jobs = jobs;
         o.progress = false;
         o.read_in = modes[m].first;
+        o.requests_per_worker = in_flight;
+        if (cold && !drop_page_cache()) {
+          std::fprintf(stderr, "ingest_bench: --cold needs root to write /proc/sys/vm/drop_caches\n");
+          return 1;
+        }
         const double load = load_average();
         const double cpu0 = cpu_seconds(), child0 = cpu_seconds(RUSAGE_CHILDREN);
         const auto start = Clock::now();

@@ -17,7 +17,7 @@
 #include "pipeline/render_graph.h"
 #include "pose/pats_skeleton.h"
 #include "storage/pats_h5.h"
-#include "storage/pats_interval.h"
+#include "core/pats_interval.h"
 
 namespace {
 

@@ -16,7 +16,7 @@
 #include "core/log.h"
 #include "storage/catalog.h"
 #include "storage/catalog_merge.h"
-#include "storage/pats_interval.h"
+#include "core/pats_interval.h"
 
 namespace zsm::cli {
 namespace {

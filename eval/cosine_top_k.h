@@ -4,7 +4,7 @@
 #include <cstddef>
 #include <vector>
 
-#include "storage/array2d.h"
+#include "core/array2d.h"
 
 namespace zsm {
 

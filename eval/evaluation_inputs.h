@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "eval/target_condition.h"
-#include "storage/array2d.h"
+#include "core/array2d.h"
 
 namespace zsm {
 

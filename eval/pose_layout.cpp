@@ -5,7 +5,7 @@
 
 #include "core/error.h"
 #include "pose/pats_skeleton.h"
-#include "storage/pats_interval.h"
+#include "core/pats_interval.h"
 
 namespace zsm {
 

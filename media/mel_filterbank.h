@@ -3,7 +3,7 @@
 // normalisation or none), and their application to spectra.
 #include <vector>
 
-#include "storage/array2d.h"
+#include "core/array2d.h"
 
 namespace zsm {
 

@@ -3,7 +3,7 @@
 // (librosa semantics, Slaney mel scale).
 #include <vector>
 
-#include "storage/array2d.h"
+#include "core/array2d.h"
 
 namespace zsm {
 

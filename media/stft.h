@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "media/window.h"
-#include "storage/array2d.h"
+#include "core/array2d.h"
 
 namespace zsm {
 

@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "model/model_config.h"
-#include "storage/array2d.h"
-#include "storage/pats_interval.h"
+#include "core/array2d.h"
+#include "core/pats_interval.h"
 
 namespace zsm {
 

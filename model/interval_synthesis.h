@@ -21,7 +21,7 @@
 #include <vector>
 
 #include "model/interval_features.h"
-#include "storage/array2d.h"
+#include "core/array2d.h"
 
 namespace zsm {
 

@@ -9,7 +9,7 @@
 
 #include "model/checkpoint_info.h"
 #include "model/interval_features.h"
-#include "storage/array2d.h"
+#include "core/array2d.h"
 
 namespace zsm {
 

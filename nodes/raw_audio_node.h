@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "nodes/raw_video_job.h"
-#include "storage/array2d.h"
+#include "core/array2d.h"
 
 namespace zsm {
 

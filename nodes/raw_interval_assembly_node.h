@@ -12,7 +12,7 @@
 #include "nodes/raw_text_node.h"
 #include "nodes/raw_video_job.h"
 #include "nodes/raw_video_outcome.h"
-#include "storage/pats_interval.h"
+#include "core/pats_interval.h"
 
 namespace zsm {
 

@@ -4,7 +4,7 @@
 
 #include "core/error.h"
 #include "media/npy.h"
-#include "storage/pats_interval.h"
+#include "core/pats_interval.h"
 
 namespace zsm {
 

@@ -17,8 +17,8 @@
 #include <string>
 #include <vector>
 
-#include "storage/array2d.h"
-#include "storage/pats_interval.h"
+#include "core/array2d.h"
+#include "core/pats_interval.h"
 
 namespace zsm {
 

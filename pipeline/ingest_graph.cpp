@@ -41,6 +41,7 @@ std::unique_ptr<ProcessPool> start_read_workers(const IngestOptions& options, st
     p.workers = jobs;
     p.hello = kIntervalReadHello;
     p.reply_timeout = std::chrono::seconds(options.worker_timeout_seconds);
+    if (options.requests_per_worker > 0) p.requests_per_worker = options.requests_per_worker;
     return std::make_unique<ProcessPool>(std::move(p));
   } catch (const Error& e) {
     warn_reading_in_process(e.what());

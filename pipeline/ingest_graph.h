@@ -39,6 +39,7 @@ struct IngestOptions {
   ReadIn read_in = ReadIn::kWorkerProcesses;
   std::string worker_program;            // empty: locate_ingest_worker() (pipeline/ingest_worker_program.h)
   std::size_t worker_timeout_seconds = 600;  // per file; a worker past it is stopped, the file fails
+  std::size_t requests_per_worker = 0;      // files sent to a worker ahead of its answers; 0: the pool's default
   // The part of the corpus catalogued (core/work_shard.h): the intervals (and the listing's
   // failures and skipped ids) this shard owns; the catalog records the shard, the whole corpus'
   // listing hash and the settings, for `catalog merge` (storage/catalog_merge.h).

@@ -23,7 +23,7 @@
 #include "nodes/raw_text_node.h"
 #include "nodes/raw_video_source.h"
 #include "storage/intervals_csv.h"
-#include "storage/pats_interval.h"
+#include "core/pats_interval.h"
 
 namespace zsm {
 

@@ -21,7 +21,7 @@
 #include "nodes/render_encode_node.h"
 #include "nodes/render_frame_source.h"
 #include "render/pose_track.h"
-#include "storage/pats_interval.h"
+#include "core/pats_interval.h"
 
 namespace zsm {
 namespace {

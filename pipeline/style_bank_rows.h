@@ -9,7 +9,7 @@
 #include <optional>
 #include <string>
 
-#include "storage/array2d.h"
+#include "core/array2d.h"
 #include "storage/style_bank.h"
 #include "storage/style_bank_rows_file.h"
 

@@ -1,1 +1,1 @@
-zsm_add_library(zsm_pose pose zsm_core zsm_storage)
+zsm_add_library(zsm_pose pose zsm_core)

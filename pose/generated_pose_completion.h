@@ -12,7 +12,7 @@
 // (mean_pose_frame), so the hands keep a plausible shape for that body.
 #include <vector>
 
-#include "storage/array2d.h"
+#include "core/array2d.h"
 
 namespace zsm {
 

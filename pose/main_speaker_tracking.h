@@ -7,7 +7,7 @@
 // most prominent person is picked again.
 #include <vector>
 
-#include "storage/openpose_json.h"
+#include "core/openpose_frame.h"
 
 namespace zsm {
 

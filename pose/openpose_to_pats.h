@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "pose/pose_sequence.h"
-#include "storage/openpose_json.h"
+#include "core/openpose_frame.h"
 
 namespace zsm {
 

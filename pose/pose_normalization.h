@@ -2,7 +2,7 @@
 // PATS pose conventions as kernels on (T, 104) row-major arrays.
 #include <vector>
 
-#include "storage/array2d.h"
+#include "core/array2d.h"
 
 namespace zsm {
 

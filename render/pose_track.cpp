@@ -6,7 +6,7 @@
 
 #include "core/error.h"
 #include "storage/pats_h5.h"
-#include "storage/pats_interval.h"
+#include "core/pats_interval.h"
 
 namespace zsm {
 

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "pose/pats_skeleton.h"
-#include "storage/array2d.h"
+#include "core/array2d.h"
 
 namespace zsm {
 

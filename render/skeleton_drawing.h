@@ -8,7 +8,7 @@
 #include <opencv2/core.hpp>
 
 #include "pose/pats_skeleton.h"
-#include "storage/array2d.h"
+#include "core/array2d.h"
 
 namespace zsm {
 

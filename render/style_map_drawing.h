@@ -9,7 +9,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "storage/array2d.h"
+#include "core/array2d.h"
 
 namespace zsm {
 

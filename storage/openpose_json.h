@@ -5,22 +5,9 @@
 #include <string>
 #include <vector>
 
+#include "core/openpose_frame.h"
+
 namespace zsm {
-
-inline constexpr int kBody25Keypoints = 25;
-inline constexpr int kOpenPoseHandKeypoints = 21;
-
-// One person: keypoints as flat (x, y, confidence) triples in image pixels; confidence 0 means
-// "not detected" (OpenPose writes x = y = 0 then). A hand OpenPose did not run on is all zeros.
-struct OpenPosePerson {
-  std::vector<float> body;        // 25 * 3 (BODY_25)
-  std::vector<float> hand_left;   // 21 * 3
-  std::vector<float> hand_right;  // 21 * 3
-};
-
-struct OpenPoseFrame {
-  std::vector<OpenPosePerson> people;
-};
 
 // Parses one frame's JSON text. `path` only names the source in messages. Throws InputError for
 // text that is not JSON, a missing "people" array, or a body that is not BODY_25 (75 numbers:

@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "storage/pats_interval.h"
+#include "core/pats_interval.h"
 
 namespace zsm {
 

@@ -26,7 +26,7 @@
 #include <vector>
 
 #include "storage/pats_h5.h"
-#include "storage/pats_interval.h"
+#include "core/pats_interval.h"
 
 namespace zsm {
 

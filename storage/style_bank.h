@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "storage/array2d.h"
+#include "core/array2d.h"
 
 namespace zsm {
 

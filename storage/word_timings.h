@@ -10,13 +10,9 @@
 #include <string>
 #include <vector>
 
-namespace zsm {
+#include "core/word_timing.h"
 
-struct WordTiming {
-  std::string word;
-  double start = 0;  // seconds
-  double end = 0;    // seconds, >= start
-};
+namespace zsm {
 
 // Both throw InputError naming the file and, for CSV, the line. The result is sorted by start time.
 std::vector<WordTiming> read_pocketsphinx_alignment(const std::string& path);

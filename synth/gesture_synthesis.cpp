@@ -5,7 +5,7 @@
 #include <numbers>
 
 #include "pose/pose_normalization.h"
-#include "storage/pats_interval.h"
+#include "core/pats_interval.h"
 #include "synth/content_random.h"
 #include "synth/figure_kinematics.h"
 

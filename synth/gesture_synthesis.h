@@ -5,7 +5,7 @@
 // no/not sweeps outward); rest posture, body orientation, idle sway and jitter from the style.
 // Every random number comes from the content (the timeline's seed and the word index), never
 // from the speaker, so the same timeline in another style is that content's exact counterfactual.
-#include "storage/array2d.h"
+#include "core/array2d.h"
 #include "synth/content_timeline.h"
 #include "synth/speaker_style.h"
 

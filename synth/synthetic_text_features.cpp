@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "storage/pats_interval.h"
+#include "core/pats_interval.h"
 #include "synth/content_random.h"
 
 namespace zsm::synth {

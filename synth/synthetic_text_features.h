@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "storage/array2d.h"
+#include "core/array2d.h"
 #include "synth/content_timeline.h"
 
 namespace zsm::synth {

@@ -84,7 +84,7 @@ zsm_add_test_suite(nodes zsm_nodes)
 zsm_add_test_suite(pipeline zsm_pipeline)
 zsm_add_test_suite(synth zsm_synth zsm_eval)
 zsm_add_test_suite(render zsm_render)
-zsm_add_test_suite(pose zsm_pose)
+zsm_add_test_suite(pose zsm_pose zsm_storage)  # the fixtures are read with storage/openpose_json
 zsm_add_test_suite(eval zsm_eval)
 zsm_add_test_suite(study zsm_study)
 zsm_add_test_suite(text zsm_text)

@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "storage/array2d.h"
-#include "storage/word_timings.h"
+#include "core/array2d.h"
+#include "core/word_timing.h"
 
 namespace zsm {
 

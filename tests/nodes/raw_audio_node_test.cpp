@@ -5,7 +5,7 @@
 #include <cmath>
 #include <filesystem>
 
-#include "storage/pats_interval.h"
+#include "core/pats_interval.h"
 #include "tests/support/raw_speaker_folder.h"
 #include "tests/support/temp_dir.h"
 

@@ -12,7 +12,7 @@
 #include "nodes/render_draw_node.h"
 #include "nodes/render_encode_node.h"
 #include "nodes/render_frame_source.h"
-#include "storage/pats_interval.h"
+#include "core/pats_interval.h"
 #include "tests/support/temp_dir.h"
 
 namespace zsm {

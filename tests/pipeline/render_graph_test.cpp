@@ -17,7 +17,7 @@
 #include "media/video_frame_times.h"
 #include "pose/pats_skeleton.h"
 #include "storage/pats_h5.h"
-#include "storage/pats_interval.h"
+#include "core/pats_interval.h"
 #include "tests/support/temp_dir.h"
 
 namespace zsm {

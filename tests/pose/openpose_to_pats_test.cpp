@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "pose/pats_skeleton.h"
+#include "storage/openpose_json.h"
 #include "tests/support/temp_dir.h"
 
 namespace zsm {

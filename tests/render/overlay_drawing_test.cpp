@@ -8,7 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "render/overlay_plan.h"
-#include "storage/pats_interval.h"
+#include "core/pats_interval.h"
 
 namespace zsm {
 namespace {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "storage/pats_interval.h"
+#include "core/pats_interval.h"
 
 namespace zsm {
 namespace {

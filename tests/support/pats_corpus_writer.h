@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "storage/intervals_csv.h"
-#include "storage/pats_interval.h"
+#include "core/pats_interval.h"
 
 namespace zsm::testing {
 

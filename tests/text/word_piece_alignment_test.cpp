@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "core/error.h"
+#include "storage/word_timings.h"
 #include "tests/support/temp_dir.h"
 
 namespace zsm {
