@@ -103,8 +103,17 @@ BENCHMARK(BM_RawIngestSignerFixture)->Arg(8)->Unit(benchmark::kMillisecond)->Use
 // JSON files (the fixture's frames in turn): raw ingest of it beside `ffmpeg -i V -f null -`, the
 // time it takes only to decode it. Raw ingest decodes the audio and demuxes the video (no pixel:
 // the poses come from the JSON), so it should take well under ffmpeg's decode.
+// A folder removed when the program ends (the benchmark's generated inputs).
+struct ScratchDir {
+  fs::path path;
+  ~ScratchDir() {
+    std::error_code ec;
+    if (!path.empty()) fs::remove_all(path, ec);
+  }
+};
+
 const fs::path& minute_of_hd_video() {
-  static const fs::path root = [] {
+  static const ScratchDir root{[] {
     const fs::path tmp = fs::temp_directory_path() / ("zsm_raw_bench_hd_" + std::to_string(std::random_device{}()));
     const fs::path dir = tmp / "raw" / "speaker";
     fs::create_directories(dir / "clip_openpose");
@@ -120,8 +129,8 @@ const fs::path& minute_of_hd_video() {
       fs::copy_file(std::string(ZSM_FIXTURES_DIR) + src, dir / "clip_openpose" / name);
     }
     return tmp;
-  }();
-  return root;
+  }()};
+  return root.path;
 }
 
 void BM_RawIngestMinuteOfHdVideo(benchmark::State& state) {
