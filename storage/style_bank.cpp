@@ -1,5 +1,6 @@
 #include "storage/style_bank.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -7,8 +8,11 @@
 #include <random>
 #include <unordered_map>
 
+#include <nlohmann/json.hpp>
+
 #include "core/error.h"
 #include "core/kill_point.h"
+#include "core/log.h"
 #include "storage/sqlite_db.h"
 
 namespace zsm {
@@ -384,8 +388,15 @@ void StyleBank::put_speakers(const StyleBankModel& model, const std::vector<Styl
     if (r.speaker.empty()) throw Error("style bank: a speaker without a name");
     if (r.condition != "seen" && r.condition != "unseen")
       throw Error("style bank: condition of " + r.speaker + " is \"" + r.condition + "\", not seen or unseen");
+    std::vector<const StyleBankSegmentVector*> ordered;
+    ordered.reserve(r.vectors.size());
+    for (const auto& v : r.vectors) ordered.push_back(&v);
+    std::sort(ordered.begin(), ordered.end(), [](const auto* a, const auto* b) {
+      return a->interval_id != b->interval_id ? a->interval_id < b->interval_id : a->first_frame < b->first_frame;
+    });
     std::vector<const std::vector<float>*> values;
-    for (const auto& v : r.vectors) {
+    for (const auto* vp : ordered) {
+      const auto& v = *vp;
       if (v.values.size() != model.style_dim)
         throw Error("style bank: a vector of " + r.speaker + " has " + std::to_string(v.values.size()) + " values, the model's " +
                     std::to_string(model.style_dim));
@@ -406,7 +417,8 @@ void StyleBank::put_speakers(const StyleBankModel& model, const std::vector<Styl
         .bind(8, model.checkpoint_hash)
         .bind(9, model.style_modalities)
         .run();
-    for (const auto& v : r.vectors)
+    for (const auto* vp : ordered) {
+      const auto& v = *vp;
       add_vector.bind(1, r.speaker)
           .bind(2, v.interval_id)
           .bind(3, static_cast<std::int64_t>(v.first_frame))
@@ -415,6 +427,7 @@ void StyleBank::put_speakers(const StyleBankModel& model, const std::vector<Styl
           .bind(6, model.style_modalities)
           .bind_blob(7, v.values.data(), v.values.size() * sizeof(float))
           .run();
+    }
   }
   tx.commit();
   kill_point("style-bank-speakers-committed");
@@ -430,6 +443,92 @@ bool StyleBank::remove_speaker(const std::string& name) {
     db.exec("DELETE FROM meta WHERE key IN ('checkpoint_hash', 'style_modalities', 'style_dim')");
   tx.commit();
   return removed;
+}
+
+namespace {
+
+
+std::string plan_json(const StyleBankBuildRecord& r) {
+  nlohmann::json plan = nlohmann::json::object();
+  for (const auto& [speaker, p] : r.plan) plan[speaker] = {{"condition", p.condition}, {"source_segments", p.source_segments}};
+  return plan.dump();
+}
+
+}  // namespace
+
+std::optional<StyleBankBuildRecord> StyleBank::build_record() const {
+  const SqliteDb& db = impl_->db;
+  const std::string shard = meta_value(db, "build_shard");
+  if (shard.empty()) return std::nullopt;
+  StyleBankBuildRecord r;
+  r.shard = shard;
+  r.selection = meta_value(db, "build_selection");
+  r.settings = meta_value(db, "build_settings");
+  const auto plan = nlohmann::json::parse(meta_value(db, "build_plan"), nullptr, false);
+  if (!plan.is_object()) throw InputError(impl_->path, "records a sharded build whose plan (meta build_plan) is not JSON: the bank is damaged");
+  try {
+    for (const auto& [speaker, p] : plan.items())
+      r.plan.emplace_back(speaker, StyleBankShardPlanEntry{p.at("condition").get<std::string>(), p.at("source_segments").get<std::size_t>()});
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(impl_->path, std::string("records a sharded build whose plan is damaged (") + e.what() + ")");
+  }
+  const auto state = nlohmann::json::parse(meta_value(db, "build_state"), nullptr, false);
+  if (state.is_object()) {
+    r.complete = state.value("complete", false);
+    r.segments_failed = state.value("segments_failed", std::size_t{0});
+  }
+  return r;
+}
+
+void StyleBank::begin_sharded_build(const StyleBankBuildRecord& record) {
+  SqliteDb& db = impl_->db;
+  SqliteTransaction tx(db);
+  if (const auto have = build_record()) {
+    if (have->shard != record.shard)
+      throw InputError(impl_->path, "is shard " + have->shard + " of a sharded style build, not " + record.shard +
+                                        "; give each shard its own --bank file");
+    if (have->selection != record.selection)
+      throw InputError(impl_->path, "is shard " + have->shard + " of a style build of another selection (" + have->settings +
+                                        "; now " + record.settings +
+                                        "): the catalog or the options changed; rebuild the shards into new --bank files");
+  } else if (db.query_int("SELECT count(*) FROM speakers") > 0) {
+    throw InputError(impl_->path, "already holds speakers of a whole build or of `style add`; a sharded build writes a bank "
+                                  "of its own: pass a new --bank file");
+  }
+  auto set = db.prepare("INSERT OR REPLACE INTO meta(key, value) VALUES (?, ?)");
+  set.bind(1, std::string("build_shard")).bind(2, record.shard).run();
+  set.bind(1, std::string("build_selection")).bind(2, record.selection).run();
+  set.bind(1, std::string("build_settings")).bind(2, record.settings).run();
+  set.bind(1, std::string("build_plan")).bind(2, plan_json(record)).run();
+  set.bind(1, std::string("build_state")).bind(2, nlohmann::json{{"complete", false}}.dump()).run();
+  tx.commit();
+}
+
+void StyleBank::finish_sharded_build(std::size_t segments_failed) {
+  SqliteDb& db = impl_->db;
+  SqliteTransaction tx(db);
+  if (meta_value(db, "build_shard").empty()) throw Error("style bank: finishing a sharded build that was not begun");
+  db.prepare("INSERT OR REPLACE INTO meta(key, value) VALUES ('build_state', ?)")
+      .bind(1, nlohmann::json{{"complete", true}, {"segments_failed", segments_failed}}.dump())
+      .run();
+  tx.commit();
+}
+
+void warn_if_style_bank_shard(const StyleBank& bank, const std::string& reader) {
+  const auto record = bank.build_record();
+  if (!record) return;
+  log_warn(reader + ": " + bank.path() + " is shard " + record->shard + " of a sharded style build" +
+           (record->complete ? "" : " (still incomplete)") +
+           ": its speakers hold that shard's segments only, their means are partial; merge the shards with `zsm-pipeline "
+           "style merge --out BANK SHARD...`");
+}
+
+void StyleBank::require_not_shard(const std::string& doing) const {
+  const std::string shard = meta_value(impl_->db, "build_shard");
+  if (shard.empty()) return;
+  throw InputError(impl_->path, "is shard " + shard + " of a sharded style build (its speakers hold that shard's segments only); " +
+                                    doing + " works on whole banks: merge the shards first with `zsm-pipeline style merge --out BANK "
+                                    "SHARD...` and use BANK");
 }
 
 }  // namespace zsm

@@ -12,6 +12,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "core/array2d.h"
@@ -66,6 +67,25 @@ struct StyleBankMatrix {
 void mean_and_spread(const std::vector<const std::vector<float>*>& vectors, std::size_t dim,
                      std::vector<float>& mean, double& spread);
 
+// What a sharded build (`style build --shard I/N`) records in its bank, so that `style merge` can
+// tell that its inputs are the N shards of one build (pipeline/style_bank_merge.h). A bank that
+// holds one is that shard only: its speakers hold the shard's segments, their means are partial,
+// and nothing but the same build writes into it. Banks of whole builds and `style add` hold none.
+struct StyleBankShardPlanEntry {
+  std::string condition;            // seen | unseen
+  std::size_t source_segments = 0;  // the speaker's segments in this shard
+};
+
+struct StyleBankBuildRecord {
+  std::string shard;      // "I/N"
+  std::string selection;  // hash of the whole build's segment selection: equal for every shard
+  std::string settings;   // what chose the selection (catalog, splits, speakers), for messages
+  // This shard's speakers: also those none of whose segments could be read (absent from speakers()).
+  std::vector<std::pair<std::string, StyleBankShardPlanEntry>> plan;
+  bool complete = false;  // the shard's build ran to its end
+  std::size_t segments_failed = 0;
+};
+
 struct StyleBankVector {
   std::int64_t vector_id = 0;  // the bank's row id (stable in this bank file)
   std::string speaker, interval_id, split;
@@ -117,16 +137,34 @@ class StyleBank {
   std::string content_stamp() const;
 
   // Writer side: writes or replaces each speaker (its vectors, mean, spread, count) in ONE
-  // transaction, so a killed writer leaves whole speakers only. require_model() first (the bank's
+  // transaction, so a killed writer leaves whole speakers only. A speaker's vectors are stored in
+  // (interval id, first frame) order, so its rows and mean do not depend on the order in which its
+  // segments were computed (a build with --jobs, the shards of a merge). require_model() first (the bank's
   // model is set by the first write); every vector must have model.style_dim values.
   void put_speakers(const StyleBankModel& model, const std::vector<StyleBankSpeakerRecord>& speakers);
   // Removes a speaker and its vectors; false when it was not there.
   bool remove_speaker(const std::string& name);
+
+  // ---- sharded builds ----
+  std::optional<StyleBankBuildRecord> build_record() const;
+  // Starts or resumes a sharded build: the record is written with complete = false. InputError
+  // naming the bank when it holds another build's record (another shard, or a selection that
+  // changed: the catalog or the options differ), or speakers without a record.
+  void begin_sharded_build(const StyleBankBuildRecord& record);
+  // The build ran to its end: complete = true, with the count of segments that could not be read.
+  void finish_sharded_build(std::size_t segments_failed);
+  // InputError naming the bank when it is a shard of a sharded build, for writers other than that
+  // build (`doing`: "style add", ...), and what to do instead.
+  void require_not_shard(const std::string& doing) const;
 
  private:
   struct Impl;
   explicit StyleBank(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
+
+// A warning (log) that `reader` reads a shard of a sharded style build, whose speakers hold that
+// shard's segments only; nothing when the bank is whole.
+void warn_if_style_bank_shard(const StyleBank& bank, const std::string& reader);
 
 }  // namespace zsm

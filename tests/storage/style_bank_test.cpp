@@ -6,6 +6,7 @@
 #include <atomic>
 #include <functional>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <thread>
 
@@ -255,6 +256,96 @@ TEST(StyleBank, ContentStampChangesWithEveryWriteByAnyProgram) {
   EXPECT_EQ(bank.content_stamp(), "");
   bank.put_speakers(kModel, {record("c", {{0, 0, 1}})});
   EXPECT_FALSE(bank.content_stamp().empty());
+}
+
+// A speaker's rows and mean do not depend on the order its vectors were given in (a build with
+// several jobs, the shards of a merge): they are stored in (interval, first frame) order.
+TEST(StyleBank, StoresASpeakersVectorsInSegmentOrderWhateverTheOrderGiven) {
+  testing::TempDir dir;
+  StyleBankSpeakerRecord forward;
+  forward.speaker = "a";
+  forward.condition = "seen";
+  forward.origin = "catalog";
+  forward.source_segments = 4;
+  forward.vectors = {{"iv_1", "train", 0, {0.1f, 0.2f, 0.3f}},
+                     {"iv_1", "train", 40, {0.7f, 1e-8f, 3e7f}},
+                     {"iv_2", "dev", 0, {-5.5f, 0.25f, 1.0f / 3}},
+                     {"iv_2", "dev", 8, {1e-3f, -2.f, 9.f}}};
+  StyleBankSpeakerRecord shuffled = forward;
+  std::swap(shuffled.vectors[0], shuffled.vectors[3]);
+  std::swap(shuffled.vectors[1], shuffled.vectors[2]);
+  StyleBank a = StyleBank::open((dir / "a.db").string());
+  StyleBank b = StyleBank::open((dir / "b.db").string());
+  a.put_speakers(kModel, {forward});
+  b.put_speakers(kModel, {shuffled});
+  const auto va = a.vectors("a"), vb = b.vectors("a");
+  ASSERT_EQ(va.size(), 4u);
+  ASSERT_EQ(vb.size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(vb[i].interval_id, forward.vectors[i].interval_id);
+    EXPECT_EQ(vb[i].first_frame, forward.vectors[i].first_frame);
+    EXPECT_EQ(vb[i].values, va[i].values);
+  }
+  const auto ma = a.speaker("a")->mean, mb = b.speaker("a")->mean;
+  ASSERT_EQ(ma.size(), 3u);
+  EXPECT_EQ(0, std::memcmp(ma.data(), mb.data(), 3 * sizeof(float)));
+  EXPECT_EQ(a.speaker("a")->spread, b.speaker("a")->spread);
+}
+
+StyleBankBuildRecord shard_record(const std::string& shard, const std::string& selection = "sel-1") {
+  StyleBankBuildRecord r;
+  r.shard = shard;
+  r.selection = selection;
+  r.settings = "catalog c.db, split all, speakers all";
+  r.plan = {{"a", {"seen", 2}}, {"b", {"unseen", 1}}};
+  return r;
+}
+
+TEST(StyleBank, RecordsAShardedBuildAndRefusesOtherWritersAndOtherBuilds) {
+  testing::TempDir dir;
+  const auto path = (dir / "shard.db").string();
+  StyleBank bank = StyleBank::open(path);
+  EXPECT_FALSE(bank.build_record().has_value());
+  EXPECT_NO_THROW(bank.require_not_shard("style add"));
+  bank.begin_sharded_build(shard_record("1/3"));
+  auto r = bank.build_record();
+  ASSERT_TRUE(r.has_value());
+  EXPECT_EQ(r->shard, "1/3");
+  EXPECT_EQ(r->selection, "sel-1");
+  EXPECT_FALSE(r->complete);
+  ASSERT_EQ(r->plan.size(), 2u);
+  EXPECT_EQ(r->plan[0].first, "a");
+  EXPECT_EQ(r->plan[0].second.condition, "seen");
+  EXPECT_EQ(r->plan[0].second.source_segments, 2u);
+  EXPECT_EQ(r->plan[1].first, "b");
+  EXPECT_EQ(r->plan[1].second.condition, "unseen");
+  bank.put_speakers(kModel, {record("a", {{1, 0, 0}, {3, 0, 0}})});
+  bank.begin_sharded_build(shard_record("1/3"));  // a rerun of the same shard resumes
+  bank.finish_sharded_build(1);
+  r = StyleBank::open_read_only(path).build_record();
+  ASSERT_TRUE(r.has_value());
+  EXPECT_TRUE(r->complete);
+  EXPECT_EQ(r->segments_failed, 1u);
+  EXPECT_EQ(StyleBank::open_read_only(path).speakers().size(), 1u);
+
+  const auto other_shard = error_of([&] { bank.begin_sharded_build(shard_record("2/3")); });
+  EXPECT_NE(other_shard.find(path), std::string::npos) << other_shard;
+  EXPECT_NE(other_shard.find("is shard 1/3"), std::string::npos) << other_shard;
+  const auto other_selection = error_of([&] { bank.begin_sharded_build(shard_record("1/3", "sel-2")); });
+  EXPECT_NE(other_selection.find("another selection"), std::string::npos) << other_selection;
+  const auto add = error_of([&] { bank.require_not_shard("style add"); });
+  EXPECT_NE(add.find(path), std::string::npos) << add;
+  EXPECT_NE(add.find("style merge"), std::string::npos) << add;
+  EXPECT_TRUE(StyleBank::open_read_only(path).build_record()->complete);  // the refusals changed nothing
+
+  // A bank holding speakers of a whole build is not made a shard.
+  const auto whole_path = (dir / "whole.db").string();
+  StyleBank whole = StyleBank::open(whole_path);
+  whole.put_speakers(kModel, {record("a", {{1, 0, 0}})});
+  const auto into_whole = error_of([&] { whole.begin_sharded_build(shard_record("0/3")); });
+  EXPECT_NE(into_whole.find(whole_path), std::string::npos) << into_whole;
+  EXPECT_NE(into_whole.find("new --bank"), std::string::npos) << into_whole;
+  EXPECT_FALSE(whole.build_record().has_value());
 }
 
 }  // namespace
