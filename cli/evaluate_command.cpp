@@ -129,6 +129,7 @@ int run_evaluate(const EvaluateArgs& a) {
   if (!a.corpus_root.empty()) catalog.set_corpus_root(a.corpus_root);
   const std::string root = catalog.corpus_root();
   StyleBank bank = StyleBank::open_read_only(a.bank);
+  warn_if_style_bank_shard(bank, "evaluate");
   std::vector<std::string> failures;
   bool model_runs = true;
   std::unique_ptr<BankStyleResolver> resolver;

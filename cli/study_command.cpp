@@ -77,6 +77,7 @@ int run_study(const StudyArgs& a) {
   Catalog catalog = Catalog::open_read_only(a.db);
   if (!a.corpus_root.empty()) catalog.set_corpus_root(a.corpus_root);
   const StyleBank bank = StyleBank::open_read_only(a.bank);
+  warn_if_style_bank_shard(bank, "study");
   bank.require_model(runner.info().content_hash, style_modalities_to_string(runner.info().style_modalities));
   const BankStyleResolver resolver(bank);
   const SynthesisStyleFn style = [&](const SynthesisJob& job) { return resolver.resolve(job.style_spec, job.style_scale); };

@@ -1,4 +1,4 @@
-// zsm-pipeline style build|add|list|show|query|remove|export|map --bank BANK [--json]
+// zsm-pipeline style build|merge|add|list|show|query|remove|export|map --bank BANK [--json]
 // The style bank (storage/style_bank.h): build it from a catalog (pipeline/style_build_graph.h),
 // enrol a speaker zero-shot from a folder (pipeline/style_add.h), and inspect and query it
 // (pipeline/style_queries.h, style_export.h, style_map.h). Text on stdout, or one JSON object with
@@ -11,12 +11,14 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "cli/shard_option.h"
 #include "core/error.h"
 #include "core/log.h"
 #include "media/npy.h"
 #include "model/checkpoint_info.h"
 #include "model/trainer.h"
 #include "pipeline/style_add.h"
+#include "pipeline/style_bank_merge.h"
 #include "pipeline/style_bank_rows.h"
 #include "pipeline/style_build_graph.h"
 #include "pipeline/style_export.h"
@@ -43,8 +45,9 @@ void add_bank_options(CLI::App* cmd, BankArgs& a, bool with_model = true) {
   cmd->add_flag("--json", a.json, "Print one JSON object on stdout");
 }
 
-StyleBank open_bank(const BankArgs& a) {
+StyleBank open_bank(const BankArgs& a, const std::string& reader) {
   StyleBank bank = StyleBank::open_read_only(a.bank);
+  if (reader != "style list") warn_if_style_bank_shard(bank, reader);  // list says it in its output
   if (!a.model.empty()) {
     const CheckpointInfo info = read_checkpoint_info(a.model);
     bank.require_model(info.content_hash, style_modalities_to_string(info.style_modalities));
@@ -64,12 +67,19 @@ std::string fixed(double x, int digits = 4) {
 struct BuildArgs {
   StyleBuildOptions options;
   std::string split = "all";
+  std::string shard;  // --shard I/N|slurm
   int threads = 0;
   bool json = false;
 };
 
 void run_build(const BuildArgs& a, int& exit_status) {
   StyleBuildOptions o = a.options;
+  const auto shard = resolve_shard_option(a.shard, "style build");
+  if (!shard) {
+    exit_status = kExitUsage;
+    return;
+  }
+  o.shard = *shard;
   if (a.split != "all") o.splits = {a.split};
   o.progress = stderr_is_terminal();
   set_torch_threads(a.threads);
@@ -78,6 +88,22 @@ void run_build(const BuildArgs& a, int& exit_status) {
     for (const auto& p : s.problems) log_warn("style build: " + s.speaker + ": " + p);
   if (a.json) print(style_build_report_json(r));
   exit_status = r.ok() ? kExitOk : kExitFailures;
+}
+
+// ---- merge ----
+struct MergeArgs {
+  std::vector<std::string> shards;
+  std::string out;
+  bool json = false;
+};
+
+void run_merge(const MergeArgs& a, int& exit_status) {
+  const StyleBankMergeReport r = merge_style_bank_shards(a.shards, a.out);
+  log_info("style merge: " + std::to_string(r.shards) + " shards -> " + r.out + ": " + std::to_string(r.speakers) + " speakers, " +
+           std::to_string(r.vectors) + " vectors" +
+           (r.segments_failed ? ", " + std::to_string(r.segments_failed) + " segments failed in the shards' builds" : std::string()));
+  if (a.json) print(style_bank_merge_json(r));
+  exit_status = kExitOk;
 }
 
 // ---- add ----
@@ -98,8 +124,11 @@ void run_add(const AddArgs& a, int& exit_status) {
 
 // ---- list ----
 void run_list(const BankArgs& a, int& exit_status) {
-  const StyleBank bank = open_bank(a);
+  const StyleBank bank = open_bank(a, "style list");
   const auto speakers = bank.speakers();
+  const auto record = bank.build_record();
+  nlohmann::json shard = nullptr;  // a whole bank
+  if (record) shard = {{"shard", record->shard}, {"complete", record->complete}, {"segments_failed", record->segments_failed}};
   if (a.json) {
     nlohmann::json list = nlohmann::json::array();
     for (const auto& s : speakers)
@@ -113,12 +142,17 @@ void run_list(const BankArgs& a, int& exit_status) {
            {"style_modalities", bank.style_modalities()},
            {"style_dim", bank.style_dim()},
            {"vectors", bank.vector_count()},
+           {"shard", shard},
            {"speakers", list}});
   } else {
     std::printf("%s: %zu speakers, %zu vectors of %zu values, checkpoint %s, style from %s\n", bank.path().c_str(),
                 speakers.size(), bank.vector_count(), bank.style_dim(),
                 bank.checkpoint_hash().empty() ? "(none yet)" : bank.checkpoint_hash().c_str(),
                 bank.style_modalities().empty() ? "-" : bank.style_modalities().c_str());
+    if (record)
+      std::printf("shard %s of a sharded `style build` (%s): speakers hold this shard's segments only; merge the shards "
+                  "with `style merge`\n",
+                  record->shard.c_str(), record->complete ? "complete" : "incomplete: killed or still running");
     if (!speakers.empty()) std::printf("%-24s %-9s %9s %9s  %s\n", "speaker", "condition", "segments", "spread", "origin");
     for (const auto& s : speakers)
       std::printf("%-24s %-9s %9zu %9.4f  %s\n", s.speaker.c_str(), s.condition.c_str(), s.segments, s.spread, s.origin.c_str());
@@ -134,7 +168,7 @@ struct ShowArgs {
 };
 
 void run_show(const ShowArgs& a, int& exit_status) {
-  const StyleBank bank = open_bank(a.bank);
+  const StyleBank bank = open_bank(a.bank, "style show");
   require_speakers(bank);
   StyleQuery q;
   q.speaker = a.speaker;
@@ -183,7 +217,7 @@ std::vector<float> read_query_vector(const std::string& path) {
 }
 
 void run_query(QueryArgs a, int& exit_status) {
-  const StyleBank bank = open_bank(a.bank);
+  const StyleBank bank = open_bank(a.bank, "style query");
   if (!a.vector_file.empty()) {
     a.query.vector = read_query_vector(a.vector_file);
     a.query.vector_source = a.vector_file;
@@ -219,7 +253,7 @@ struct RemoveArgs {
 };
 
 void run_remove(const RemoveArgs& a, int& exit_status) {
-  open_bank(a.bank);  // missing, not a bank, other checkpoint: refused before writing
+  open_bank(a.bank, "style remove").require_not_shard("style remove");  // refused before writing
   StyleBank bank = StyleBank::open(a.bank.bank);
   const auto s = bank.speaker(a.speaker);
   if (!s) throw InputError(a.bank.bank, "has no speaker " + a.speaker + " (`style list` shows those it holds)");
@@ -238,7 +272,7 @@ struct ExportArgs {
 };
 
 void run_export(const ExportArgs& a, int& exit_status) {
-  const StyleBank bank = open_bank(a.bank);
+  const StyleBank bank = open_bank(a.bank, "style export");
   const StyleExportReport r = export_style_bank(bank, a.out);
   log_info("style export: " + std::to_string(r.vectors) + " vectors of " + std::to_string(r.speakers) + " speakers -> " +
            r.npy_path + ", " + r.csv_path);
@@ -254,7 +288,7 @@ struct MapArgs {
 };
 
 void run_map(const MapArgs& a, int& exit_status) {
-  const StyleBank bank = open_bank(a.bank);
+  const StyleBank bank = open_bank(a.bank, "style map");
   const StyleMapReport r = write_style_map(bank, a.out, a.width, a.height);
   log_info("style map: " + std::to_string(r.points) + " segment vectors of " + std::to_string(r.speakers) + " speakers (" +
            std::to_string(r.unseen_speakers) + " unseen) -> " + r.png + " (PC1+PC2: " +
@@ -298,8 +332,22 @@ void add_style_command(CLI::App& app, int& exit_status) {
         ->capture_default_str()
         ->check(CLI::PositiveNumber);
     cmd->add_option("--threads", a->threads, "libtorch threads (default: all cores)");
+    add_shard_option(*cmd, a->shard);
     cmd->add_flag("--json", a->json, "Print the report as one JSON object on stdout");
     cmd->callback([a, &exit_status] { run_build(*a, exit_status); });
+  }
+  {
+    auto a = std::make_shared<MergeArgs>();
+    auto* cmd = style->add_subcommand(
+        "merge",
+        "Merge the shard banks of one `style build --shard I/N` run (all N of them, each once) into one bank equal to "
+        "a whole build: every speaker's vectors, and its mean and spread computed again over all of them. Refused, "
+        "naming the file, for an incomplete shard (a killed build: rerun it), a shard given twice or missing, or "
+        "shards of another build (catalog, options, checkpoint). OUT is replaced when the merge is complete");
+    cmd->add_option("shards", a->shards, "The shard banks (SHARD.bank ...)")->required()->check(CLI::ExistingFile);
+    cmd->add_option("--out", a->out, "Merged bank to write (replaced)")->required();
+    cmd->add_flag("--json", a->json, "Print one JSON object on stdout");
+    cmd->callback([a, &exit_status] { run_merge(*a, exit_status); });
   }
   {
     auto a = std::make_shared<AddArgs>();

@@ -145,6 +145,7 @@ int run_synthesize(const SynthesizeArgs& a) {
   std::unique_ptr<BankStyleResolver> resolver;
   if (!a.bank.empty()) {
     bank.emplace(StyleBank::open_read_only(a.bank));
+    warn_if_style_bank_shard(*bank, "synthesize");
     resolver = std::make_unique<BankStyleResolver>(*bank);  // InputError when empty
     bank->require_model(info.content_hash, style_modalities_to_string(info.style_modalities));
   }

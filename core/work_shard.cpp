@@ -78,4 +78,25 @@ std::map<std::string, std::string> slurm_array_environment() {
   return env;
 }
 
+void require_whole_partition(const std::vector<std::pair<std::string, WorkShard>>& files, const std::string& run) {
+  if (files.empty()) return;
+  const auto& [first_path, first] = files.front();
+  std::map<std::size_t, const std::string*> by_index;
+  for (const auto& [path, shard] : files) {
+    if (shard.count != first.count)
+      throw InputError(path, "is shard " + shard.label() + " of another partition than " + first_path + ": its shard count is " +
+                                 std::to_string(shard.count) + ", theirs " + std::to_string(first.count) +
+                                 "; merge only the shards of one `" + run + " --shard I/N` run");
+    const auto [it, inserted] = by_index.emplace(shard.index, &path);
+    if (!inserted) throw InputError(path, "is shard " + shard.label() + ", which " + *it->second + " is too: each shard is merged once");
+  }
+  std::string missing;
+  for (std::size_t i = 0; i < first.count; ++i)
+    if (!by_index.count(i)) missing += (missing.empty() ? "" : ", ") + std::to_string(i);
+  if (!missing.empty())
+    throw InputError(first_path, "is shard " + first.label() + ", but shard(s) " + missing + " of that " + run +
+                                     " are not among the " + std::to_string(files.size()) + " files given; merge all " +
+                                     std::to_string(first.count) + " shards");
+}
+
 }  // namespace zsm

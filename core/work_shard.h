@@ -17,6 +17,8 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace zsm {
 
@@ -36,6 +38,12 @@ std::size_t shard_of(const std::string& stable_name, std::size_t count);
 // environment as name -> value). Error (the message names the flag or variable, the value and the
 // rule) for anything else: junk, N = 0, I >= N, a number past 2^32, missing Slurm variables.
 WorkShard parse_work_shard(const std::string& value, const std::map<std::string, std::string>& environment);
+// Checks that `files` (a path and the shard its run recorded, in the order given) are the whole of
+// one partition, as a merge needs them: all of one count, each index once, none missing. Throws
+// InputError naming the offending file; `run` names the sharded command in messages ("ingest",
+// "style build").
+void require_whole_partition(const std::vector<std::pair<std::string, WorkShard>>& files, const std::string& run);
+
 // Slurm's array variables of this process' environment (SLURM_ARRAY_TASK_*), for parse_work_shard.
 std::map<std::string, std::string> slurm_array_environment();
 

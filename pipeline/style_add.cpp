@@ -24,6 +24,7 @@ void check_bank_before_work(const StyleAddOptions& o, const StyleBankModel& mode
   if (!fs::exists(o.bank_path)) return;
   const StyleBank bank = StyleBank::open_read_only(o.bank_path);
   bank.require_model(model.checkpoint_hash, model.style_modalities);
+  bank.require_not_shard("style add");
   const auto have = bank.speaker(speaker);
   if (!have) return;
   if (!o.replace)
@@ -69,6 +70,7 @@ StyleAddReport run_style_add(const StyleAddOptions& o) {
                               std::move(styles.vectors[i])});
   StyleBank bank = StyleBank::open(o.bank_path);
   bank.require_model(model.checkpoint_hash, model.style_modalities);  // again: a writer may have filled it meanwhile
+  bank.require_not_shard("style add");
   bank.put_speakers(model, {record});
   StyleBankRows::refresh(bank);  // so that the next segment query maps the rows file
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

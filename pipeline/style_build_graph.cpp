@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "core/content_hash.h"
 #include "core/error.h"
 #include "core/log.h"
 #include "model/zsmstm_runner.h"
@@ -85,6 +86,7 @@ StyleBuildReport run_style_build(const StyleBuildOptions& options) {
   if (fs::exists(options.bank_path)) {
     bank.emplace(StyleBank::open(options.bank_path));
     bank->require_model(model.checkpoint_hash, model.style_modalities);
+    if (options.shard.whole()) bank->require_not_shard("a whole `style build` (without --shard)");
   }
   const std::set<std::string> seen = training_speakers(info);
   if (seen.empty())
@@ -95,6 +97,7 @@ StyleBuildReport run_style_build(const StyleBuildOptions& options) {
   report.checkpoint_hash = model.checkpoint_hash;
   report.style_modalities = model.style_modalities;
   report.style_dim = model.style_dim;
+  report.shard = options.shard.label();
 
   // The selection: the segments text/bert covers wholly (the style encoder reads text), of intervals
   // with every input the encoder reads.
@@ -112,17 +115,21 @@ StyleBuildReport run_style_build(const StyleBuildOptions& options) {
     else
       ++report.intervals_without_text;
   }
-  const std::size_t all_segments = catalog.segments(filter).size();
+  std::size_t all_segments = 0;  // of this shard
+  for (const auto& seg : catalog.segments(filter)) all_segments += options.shard.owns(seg.interval_id) ? 1 : 0;
   CatalogFilter text_filter = filter;
   text_filter.with_text = true;
   const auto segments = catalog.segments(text_filter);
   std::vector<StyleBuildInterval> work;
   std::map<std::string, StyleSpeakerPlan> plan;
+  std::string selection;  // every selected segment, whatever the shard: its hash names the build
   {
     std::map<std::string, StyleBuildInterval> by_interval;  // ordered like the catalog: speaker, interval
     std::vector<std::string> order;
     for (const auto& seg : segments) {
       if (!usable.count(seg.interval_id)) continue;
+      selection += seg.speaker + '\t' + seg.interval_id + '\t' + std::to_string(seg.first_frame) + '\t' + seg.split + '\n';
+      if (!options.shard.owns(seg.interval_id)) continue;
       ++report.segments_selected;
       auto [it, added] = by_interval.try_emplace(seg.interval_id);
       if (added) {
@@ -134,6 +141,22 @@ StyleBuildReport run_style_build(const StyleBuildOptions& options) {
       p.condition = seen.count(seg.speaker) ? "seen" : "unseen";
       p.origin = "catalog";
       ++p.source_segments;
+    }
+    if (!options.shard.whole() && !selection.empty()) {
+      // The shard's record goes in before any vector: a killed run leaves it incomplete. The
+      // selection's hash covers the model too, so shards of two checkpoints never merge.
+      StyleBankBuildRecord record;
+      record.shard = options.shard.label();
+      const std::string named = model.checkpoint_hash + '\n' + model.style_modalities + '\n' + selection;
+      record.selection = hash_bytes(named.data(), named.size());
+      std::string splits, speakers;
+      for (const auto& x : options.splits) splits += (splits.empty() ? "" : ",") + x;
+      for (const auto& x : options.speakers) speakers += (speakers.empty() ? "" : ",") + x;
+      record.settings = "catalog " + options.db_path + ", split " + (splits.empty() ? "all" : splits) + ", speakers " +
+                        (speakers.empty() ? "all" : speakers);
+      for (const auto& [speaker, p] : plan) record.plan.emplace_back(speaker, StyleBankShardPlanEntry{p.condition, p.source_segments});
+      if (!bank) bank.emplace(StyleBank::open(options.bank_path));
+      bank->begin_sharded_build(record);
     }
     for (auto it = plan.begin(); it != plan.end();) {
       const auto have = bank ? bank->speaker(it->first) : std::nullopt;
@@ -150,16 +173,18 @@ StyleBuildReport run_style_build(const StyleBuildOptions& options) {
     }
   }
   report.segments_without_text = all_segments - report.segments_selected;
+
   if (report.intervals_without_text || report.segments_without_text)
     log_info("style build: " + std::to_string(report.segments_without_text) + " catalog segments left out (" +
              std::to_string(report.intervals_without_text) + " intervals without text/bert): the style encoder reads text");
   if (!report.skipped.empty())
     log_info("style build: " + std::to_string(report.skipped.size()) + " speakers already in " + options.bank_path +
              " with this model: skipped");
-  if (plan.empty() && report.skipped.empty() && report.problems.empty())
+  if (plan.empty() && report.skipped.empty() && report.problems.empty() && (options.shard.whole() || selection.empty()))
     throw InputError(options.db_path, "has no segments with text for the chosen speakers and splits (run `zsm-pipeline ingest` first)");
 
-  if (plan.empty()) {  // every chosen speaker is already in the bank (or none was found)
+  if (plan.empty()) {  // every chosen speaker is already in the bank (or none was found, or the shard has none)
+    if (!options.shard.whole() && !selection.empty()) bank->finish_sharded_build(0);
     if (bank) StyleBankRows::refresh(*bank);  // a killed run may have left it stale
     for (const auto& p : report.problems) log_warn("style build: " + p);
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -215,6 +240,7 @@ StyleBuildReport run_style_build(const StyleBuildOptions& options) {
   }
   report.vectors_written = tally.vectors_written;
   report.transactions = tally.transactions;
+  if (!options.shard.whole()) bank->finish_sharded_build(report.segments_failed);
   StyleBankRows::refresh(*bank);  // so that the first segment query maps the rows file
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   for (const auto& p : report.problems) log_warn("style build: " + p);
@@ -237,6 +263,7 @@ nlohmann::json style_build_report_json(const StyleBuildReport& r) {
                         {"written", s.written},
                         {"problems", s.problems}});
   return {{"bank", r.bank},
+          {"shard", r.shard},
           {"checkpoint_hash", r.checkpoint_hash},
           {"style_modalities", r.style_modalities},
           {"style_dim", r.style_dim},

@@ -16,6 +16,12 @@
 // catalog segments is skipped; one whose segments changed is rewritten. A killed run leaves whole
 // speakers only, and a rerun completes the rest. A bank of another checkpoint is refused before
 // anything is read.
+//
+// Sharded (`--shard I/N`, core/work_shard.h): the shard's segments are those of the intervals
+// whose id hashes to I (as `ingest --shard`), into a bank of their own that records the shard,
+// the hash of the whole selection and the shard's plan (StyleBankBuildRecord) and whether the run
+// ended; `style merge` (pipeline/style_bank_merge.h) makes the N shard banks one bank equal to a
+// whole build. A whole build into a shard's bank, or a shard into another bank, is refused.
 #include <cstddef>
 #include <set>
 #include <string>
@@ -23,6 +29,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "core/work_shard.h"
 #include "model/checkpoint_info.h"
 #include "nodes/style_bank_writer_node.h"
 
@@ -37,12 +44,14 @@ struct StyleBuildOptions {
   std::size_t jobs = 2;               // concurrency of segment_features
   std::size_t vectors_per_transaction = 4096;
   bool progress = true;
+  WorkShard shard;                    // whole by default
 };
 
 inline constexpr std::size_t kStyleJobsInFlight = 4;
 
 struct StyleBuildReport {
   std::string bank, checkpoint_hash, style_modalities;
+  std::string shard = "0/1";
   std::size_t style_dim = 0;
   std::vector<StyleSpeakerResult> speakers;  // built this run, by name
   std::vector<std::string> skipped;          // already in the bank with this model

@@ -50,36 +50,25 @@ Shard open_shard(const std::string& path) {
   return out;
 }
 
-// Every shard of the same ingest as the first one, each index once, none missing.
+// Every shard of the same ingest as the first one (corpus, listing, settings), each index once,
+// none missing.
 void check_shards_belong_together(const std::vector<Shard>& shards) {
   const Shard& first = shards.front();
   const auto differs = [&](const Shard& s, const std::string& what, const std::string& mine, const std::string& theirs) {
     throw InputError(s.path, "is not a shard of the same ingest as " + first.path + ": its " + what + " is " + mine +
                                  ", theirs " + theirs + "; merge only the shards of one `ingest --shard I/N` run");
   };
-  std::map<std::size_t, const Shard*> by_index;
+  std::vector<std::pair<std::string, WorkShard>> partition;
   for (const Shard& s : shards) {
-    if (s.shard.count != first.shard.count)
-      differs(s, "shard count", std::to_string(s.shard.count), std::to_string(first.shard.count));
     if (s.corpus_root != first.corpus_root) differs(s, "corpus root", s.corpus_root, first.corpus_root);
     if (s.record.corpus_listing != first.record.corpus_listing)
       differs(s, "corpus listing (the corpus changed between the shards' runs, or is another corpus)",
               s.record.corpus_listing, first.record.corpus_listing);
     if (s.record.ingest_settings != first.record.ingest_settings)
       differs(s, "ingest settings", s.record.ingest_settings, first.record.ingest_settings);
-    const auto [it, inserted] = by_index.emplace(s.shard.index, &s);
-    if (!inserted)
-      throw InputError(s.path, "is shard " + s.shard.label() + ", which " + it->second->path +
-                                   " is too: each shard is merged once");
+    partition.emplace_back(s.path, s.shard);
   }
-  std::string missing;
-  for (std::size_t i = 0; i < first.shard.count; ++i)
-    if (!by_index.count(i)) missing += (missing.empty() ? "" : ", ") + std::to_string(i);
-  if (!missing.empty())
-    throw InputError(first.path, "is shard " + first.shard.label() + " of " + std::to_string(first.shard.count) +
-                                     ", but shard(s) " + missing + " of that ingest are not among the " +
-                                     std::to_string(shards.size()) + " files given; merge all " +
-                                     std::to_string(first.shard.count) + " shards");
+  require_whole_partition(partition, "ingest");
 }
 
 }  // namespace

@@ -99,5 +99,28 @@ TEST(WorkShard, SlurmArrayEnvironmentIsReadOnlyWhenAskedFor) {
   }
 }
 
+// What a merge needs of its inputs: one partition, each shard once, none missing, in any order.
+TEST(WorkShard, AWholePartitionIsEveryShardOfOneCountOnce) {
+  const auto message = [](const std::vector<std::pair<std::string, WorkShard>>& files) -> std::string {
+    try {
+      require_whole_partition(files, "style build");
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  EXPECT_EQ(message({{"c", {2, 3}}, {"a", {0, 3}}, {"b", {1, 3}}}), "");
+  EXPECT_EQ(message({{"a", {0, 1}}}), "");
+  const auto missing = message({{"a", {0, 3}}, {"c", {2, 3}}});
+  EXPECT_NE(missing.find("a: "), std::string::npos) << missing;
+  EXPECT_NE(missing.find("shard(s) 1 of that style build are not among the 2 files given"), std::string::npos) << missing;
+  const auto twice = message({{"a", {0, 2}}, {"b", {1, 2}}, {"copy", {1, 2}}});
+  EXPECT_NE(twice.find("copy: is shard 1/2, which b is too"), std::string::npos) << twice;
+  const auto other = message({{"a", {0, 2}}, {"b", {1, 3}}});
+  EXPECT_NE(other.find("b: "), std::string::npos) << other;
+  EXPECT_NE(other.find("shard count is 3, theirs 2"), std::string::npos) << other;
+  EXPECT_NE(other.find("`style build --shard I/N`"), std::string::npos) << other;
+}
+
 }  // namespace
 }  // namespace zsm

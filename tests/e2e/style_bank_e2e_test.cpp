@@ -1,9 +1,12 @@
 // The style bank end to end, with the real binary: synth-corpus -> ingest -> train a tiny model ->
 // `style build`, `style add` (zero-shot, from the corpus folder), list, show, query, export, map,
-// remove; reruns; readers while a writer adds; and the errors a user can cause.
+// remove; reruns; readers while a writer adds; a sharded build and its merge; and the errors a user
+// can cause.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -281,6 +284,102 @@ TEST_F(StyleBankE2e, BuildKilledMidwayLeavesWholeSpeakersAndARerunCompletesIt) {
   }
   // The rows file matches the completed bank (a segment query maps it).
   EXPECT_TRUE(std::filesystem::exists(bank + ".matrix"));
+}
+
+// `style build --shard I/N` three times and `style merge`: the bank a whole build writes (the same
+// speakers, counts, vectors and means; vectors to float rounding, as the shards batch other
+// segments together through the encoder). A killed shard is refused by the merge until its rerun
+// completes it; other writers and a whole build leave a shard's bank alone.
+TEST_F(StyleBankE2e, ShardedBuildMergedEqualsAWholeBuild) {
+  const std::string whole = path("whole_for_shards.db");
+  zsm_json(build_args(whole));
+  const std::string bin = binary_path();
+  std::vector<std::string> shards;
+  for (int i = 0; i < 3; ++i) shards.push_back(path("style_shard_" + std::to_string(i) + ".bank"));
+  // Shard 1 is killed after its first speaker is committed.
+  const pid_t pid = testing::spawn_process({bin, "-q", "style", "build", "--db", db(), "--model", model(), "--bank", shards[1], "--threads",
+                                            "1", "--batch", "1", "--vectors-per-transaction", "1", "--shard", "1/3"},
+                                           {"ZSM_TEST_KILL_AT=style-bank-speakers-committed:1"});
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status) && WTERMSIG(status) == SIGKILL) << "style build ended with status " << status;
+  std::size_t vectors = 0;
+  for (int i : {0, 2}) {
+    const json r = zsm_json(build_args(shards[i]) + " --shard " + std::to_string(i) + "/3");
+    EXPECT_EQ(r["shard"], std::to_string(i) + "/3");
+    vectors += r["vectors_written"].get<std::size_t>();
+  }
+  std::string out, log;
+  const std::string merged = path("merged_shards.bank");
+  EXPECT_EQ(zsm("style merge --out " + merged + " " + shards[0] + " " + shards[1] + " " + shards[2], &out, &log), 1);
+  EXPECT_NE(log.find(shards[1]), std::string::npos) << log;
+  EXPECT_NE(log.find("incomplete shard"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(merged));
+  const json listed = zsm_json("style list --bank " + shards[1]);
+  EXPECT_EQ(listed["shard"]["shard"], "1/3");
+  EXPECT_EQ(listed["shard"]["complete"], false);
+
+  // What only the shard's own build may write: refused, naming the bank, nothing changed.
+  const std::size_t killed_speakers = StyleBank::open_read_only(shards[1]).speakers().size();
+  EXPECT_EQ(zsm(build_args(shards[1]), &out, &log), 1);
+  EXPECT_NE(log.find("is shard 1/3"), std::string::npos) << log;
+  EXPECT_EQ(zsm(build_args(shards[1]) + " --shard 2/3", &out, &log), 1);
+  EXPECT_NE(log.find("not 2/3"), std::string::npos) << log;
+  EXPECT_EQ(zsm("style add --bank " + shards[1] + " --model " + model() + " --speaker syn_ivory --from " + corpus() + " --replace", &out,
+                &log),
+            1);
+  EXPECT_NE(log.find("style merge"), std::string::npos) << log;
+  EXPECT_EQ(zsm(build_args(whole) + " --shard 0/3", &out, &log), 1);  // a whole bank is not made a shard
+  EXPECT_NE(log.find("new --bank"), std::string::npos) << log;
+  EXPECT_EQ(StyleBank::open_read_only(shards[1]).speakers().size(), killed_speakers);
+  EXPECT_FALSE(StyleBank::open_read_only(whole).build_record().has_value());
+  // A reader of a shard is warned that its means are partial.
+  const auto in_shard0 = StyleBank::open_read_only(shards[0]).speakers();
+  ASSERT_FALSE(in_shard0.empty());
+  EXPECT_EQ(zsm("style show " + in_shard0.front().speaker + " --bank " + shards[0], &out, &log), 0) << log;
+  EXPECT_NE(log.find("shard 0/3"), std::string::npos) << log;
+
+  const json rerun = zsm_json(build_args(shards[1]) + " --shard 1/3");
+  EXPECT_EQ(rerun["skipped"].size(), killed_speakers);
+  vectors += rerun["vectors_written"].get<std::size_t>();
+  for (const auto& s : StyleBank::open_read_only(shards[1]).speakers())
+    vectors += std::find(rerun["skipped"].begin(), rerun["skipped"].end(), s.speaker) != rerun["skipped"].end() ? s.segments : 0;
+  const json m = zsm_json("style merge --out " + merged + " " + shards[2] + " " + shards[0] + " " + shards[1]);
+  EXPECT_EQ(m["shards"], 3);
+  EXPECT_EQ(m["vectors"].get<std::size_t>(), vectors);
+
+  const StyleBank a = StyleBank::open_read_only(merged), b = StyleBank::open_read_only(whole);
+  EXPECT_EQ(a.checkpoint_hash(), b.checkpoint_hash());
+  EXPECT_EQ(a.vector_count(), b.vector_count());
+  const auto sa = a.speakers(), sb = b.speakers();
+  ASSERT_EQ(sa.size(), sb.size());
+  ASSERT_GE(sa.size(), 3u);
+  for (std::size_t i = 0; i < sa.size(); ++i) {
+    EXPECT_EQ(sa[i].speaker, sb[i].speaker);
+    EXPECT_EQ(sa[i].condition, sb[i].condition);
+    EXPECT_EQ(sa[i].segments, sb[i].segments) << sa[i].speaker;
+    EXPECT_EQ(a.source_segments(sa[i].speaker), b.source_segments(sb[i].speaker)) << sa[i].speaker;
+    ASSERT_EQ(sa[i].mean.size(), sb[i].mean.size());
+    for (std::size_t k = 0; k < sa[i].mean.size(); ++k) EXPECT_NEAR(sa[i].mean[k], sb[i].mean[k], 1e-5) << sa[i].speaker;
+    EXPECT_NEAR(sa[i].spread, sb[i].spread, 1e-5) << sa[i].speaker;
+    const auto va = a.vectors(sa[i].speaker), vb = b.vectors(sb[i].speaker);
+    ASSERT_EQ(va.size(), vb.size());
+    for (std::size_t r = 0; r < va.size(); ++r) {
+      EXPECT_EQ(va[r].interval_id, vb[r].interval_id);
+      EXPECT_EQ(va[r].first_frame, vb[r].first_frame);
+      ASSERT_EQ(va[r].values.size(), vb[r].values.size());
+      for (std::size_t k = 0; k < va[r].values.size(); ++k) EXPECT_NEAR(va[r].values[k], vb[r].values[k], 1e-5);
+    }
+  }
+  // The merged bank is whole: queries read it without a warning, `style add` may complete it.
+  EXPECT_EQ(zsm("style show " + in_shard0.front().speaker + " --bank " + merged, &out, &log), 0) << log;
+  EXPECT_EQ(log.find("shard"), std::string::npos) << log;
+  std::size_t identical = 0, total = 0;
+  for (const auto& s : sa) {
+    const auto va = a.vectors(s.speaker), vb = b.vectors(s.speaker);
+    for (std::size_t r = 0; r < va.size(); ++r, ++total) identical += va[r].values == vb[r].values ? 1 : 0;
+  }
+  std::printf("sharded vs whole build: %zu of %zu vectors bit-identical\n", identical, total);
 }
 
 // Queries (separate processes) keep answering while another process adds speakers (WAL), and
