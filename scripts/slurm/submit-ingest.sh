@@ -12,6 +12,8 @@
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+# shellcheck source=common.sh
+. "$here/common.sh"
 corpus="" catalog="" shards="" work="" pipeline="" cpus=1 ingest_args=""
 usage() { sed -n '2,11p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//' >&2; exit "${1:-2}"; }
 while [ $# -gt 0 ]; do
@@ -35,21 +37,14 @@ command -v sbatch > /dev/null || { echo "submit-ingest: sbatch not found (Slurm'
 
 corpus="$(cd "$corpus" && pwd)"
 mkdir -p "$(dirname "$catalog")"
-catalog="$(cd "$(dirname "$catalog")" && pwd)/$(basename "$catalog")"
+catalog="$(absolute_file "$catalog")"
 work="${work:-${catalog%.db}.shards}"
 mkdir -p "$work/logs"
 work="$(cd "$work" && pwd)"
-if [ -z "$pipeline" ]; then pipeline="$(command -v zsm-pipeline || true)"; fi
-[ -x "$pipeline" ] || { echo "submit-ingest: no zsm-pipeline binary (pass --pipeline PATH)" >&2; exit 2; }
-pipeline="$(cd "$(dirname "$pipeline")" && pwd)/$(basename "$pipeline")"
+pipeline="$(resolve_pipeline "$pipeline" submit-ingest)"
 
 export ZSM_CORPUS="$corpus" ZSM_SHARD_DIR="$work" ZSM_SHARDS="$shards" ZSM_CATALOG="$catalog" \
   ZSM_PIPELINE="$pipeline" ZSM_INGEST_ARGS="$ingest_args"
-array_job="$(sbatch --parsable --array="0-$((shards - 1))" --cpus-per-task="$cpus" \
-  --output="$work/logs/ingest-%A_%a.out" --export=ALL "$@" "$here/ingest-array.sbatch")"
-array_job="${array_job%%;*}"
-merge_job="$(sbatch --parsable --dependency="afterok:$array_job" --kill-on-invalid-dep=yes \
-  --output="$work/logs/merge-%j.out" --export=ALL "$@" "$here/merge.sbatch")"
-merge_job="${merge_job%%;*}"
-echo "submit-ingest: ingest array job $array_job ($shards tasks), merge job $merge_job -> $catalog" >&2
-echo "$array_job $merge_job"
+jobs="$(submit_array_and_merge "$shards" "$work" "$here/ingest-array.sbatch" "$here/merge.sbatch" "$cpus" ingest "$@")"
+echo "submit-ingest: ingest array job ${jobs% *} ($shards tasks), merge job ${jobs#* } -> $catalog" >&2
+echo "$jobs"

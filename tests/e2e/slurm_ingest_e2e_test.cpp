@@ -2,7 +2,9 @@
 // slurmctld and slurmd as root, ports, state and spool of its own under a temporary folder, the
 // node's CPUs and memory from this machine), scripts/slurm/submit-ingest.sh submitting the
 // ingest array (N = 3) and the dependent merge, and the merged catalog compared with a
-// single-process ingest of the same synthetic corpus. Every daemon started is stopped by its pid,
+// single-process ingest of the same synthetic corpus; then scripts/slurm/submit-style-build.sh
+// the same way (a style build array of N = 3 over that catalog with a tiny model, and its
+// dependent `style merge`) against a whole `style build`. Every daemon started is stopped by its pid,
 // also when the test fails. Skipped, saying so, where Slurm or munge is not installed
 // (scripts/setup.sh installs them) or the test does not run as root (slurmd and munged need it).
 #include <gtest/gtest.h>
@@ -25,7 +27,9 @@
 #include <vector>
 
 #include "storage/catalog.h"
+#include "storage/style_bank.h"
 #include "tests/support/catalog_content.h"
+#include "tests/support/small_model_config.h"
 #include "tests/support/temp_dir.h"
 
 extern char** environ;
@@ -236,7 +240,7 @@ class SlurmCluster {
   std::vector<std::unique_ptr<Daemon>> daemons_;
 };
 
-TEST(SlurmIngestE2E, AnArrayOfThreeShardsAndItsDependentMergeEqualASingleIngest) {
+TEST(SlurmIngestE2E, ArraysOfThreeShardsAndTheirDependentMergesEqualSingleRuns) {
   for (const char* program : {"slurmctld", "slurmd", "munged", "sbatch", "scontrol", "sinfo", "setpriv"})
     if (find_program(program).empty())
       GTEST_SKIP() << program << " is not installed: Slurm's test needs slurmctld, slurmd, slurm-client and munge "
@@ -289,6 +293,50 @@ TEST(SlurmIngestE2E, AnArrayOfThreeShardsAndItsDependentMergeEqualASingleIngest)
   }
   EXPECT_EQ(Catalog::open_read_only(single).failures().size(), 1u);
   EXPECT_EQ(testing::catalog_content(merged), testing::catalog_content(single));
+
+  // The style bank of the merged catalog, sharded the same way, against a whole build.
+  const auto config = (dir / "tiny.json").string(), model = (dir / "tiny.zsm").string();
+  testing::write_small_model_config(config, 32, 32);
+  ASSERT_EQ(run_command(binary_path() + " -q train --db " + quote(merged) + " --config " + quote(config) + " --out " + quote(model) +
+                            " --epochs 1 --threads 1",
+                        nullptr),
+            0);
+  const auto whole = (dir / "whole.bank").string();
+  ASSERT_EQ(run_command(binary_path() + " -q style build --db " + quote(merged) + " --model " + quote(model) + " --bank " +
+                            quote(whole) + " --threads 1",
+                        nullptr),
+            0);
+  const auto bank = (dir / "out" / "styles.bank").string();
+  std::string style_job_ids;
+  ASSERT_EQ(run_command("SLURM_CONF=" + quote(cluster.conf()) + " bash " +
+                            quote(testing::source_dir() + "/scripts/slurm/submit-style-build.sh") + " --catalog " +
+                            quote(merged) + " --model " + quote(model) + " --bank " + quote(bank) + " --shards 3 --pipeline " +
+                            quote(binary_path()),
+                        &style_job_ids),
+            0);
+  std::istringstream style_ids(style_job_ids);
+  style_ids >> array_job >> merge_job;
+  ASSERT_FALSE(merge_job.empty()) << ids;
+  ASSERT_EQ(cluster.wait_until_done(merge_job, 300), "COMPLETED") << "style merge job " << merge_job << "\n" << logs_under(dir.path());
+  for (int i = 0; i < 3; ++i) {
+    const auto shard = dir / "out" / "styles.shards" / ("shard-" + std::to_string(i) + ".bank");
+    ASSERT_TRUE(fs::exists(shard)) << shard << "\n" << logs_under(dir.path());
+    const auto record = StyleBank::open_read_only(shard.string()).build_record();
+    ASSERT_TRUE(record.has_value());
+    EXPECT_EQ(record->shard, std::to_string(i) + "/3");
+    EXPECT_TRUE(record->complete);
+  }
+  const StyleBank a = StyleBank::open_read_only(bank), b = StyleBank::open_read_only(whole);
+  EXPECT_FALSE(a.build_record().has_value());
+  EXPECT_EQ(a.vector_count(), b.vector_count());
+  const auto sa = a.speakers(), sb = b.speakers();
+  ASSERT_EQ(sa.size(), sb.size());
+  for (std::size_t i = 0; i < sa.size(); ++i) {
+    EXPECT_EQ(sa[i].speaker, sb[i].speaker);
+    EXPECT_EQ(sa[i].segments, sb[i].segments);
+    ASSERT_EQ(sa[i].mean.size(), sb[i].mean.size());
+    for (std::size_t k = 0; k < sa[i].mean.size(); ++k) EXPECT_NEAR(sa[i].mean[k], sb[i].mean[k], 1e-5) << sa[i].speaker;
+  }
 }
 
 }  // namespace
