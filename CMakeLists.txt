@@ -92,7 +92,7 @@ add_subdirectory(render)
 add_subdirectory(synth)
 add_subdirectory(model)
 add_subdirectory(nodes)
-add_subdirectory(workers)
+add_subdirectory(ingest_worker)
 add_subdirectory(pipeline)
 add_subdirectory(cli)
 

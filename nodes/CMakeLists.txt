@@ -1,5 +1,6 @@
 # Two libraries from this folder. The ingest nodes (PATS reading, raw video to PATS, the catalog
-# writer) need no libtorch or OpenCV drawing: the ingest worker program links them alone, so it
+# writer) need no libtorch or OpenCV drawing: the ingest worker program (ingest_worker/) links them
+# alone, so it
 # starts in milliseconds (libtorch's link options keep it loaded by anything that links it, which
 # took a worker 1.7 s to start). The others (style bank, synthesis, render) link the model.
 file(GLOB _ingest_nodes CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/catalog_writer_node.cpp"

@@ -17,9 +17,9 @@
 #include "core/error.h"
 #include "core/log.h"
 #include "core/process_pool.h"
-#include "nodes/interval_read_messages.h"
+#include "ingest_worker/program.h"
+#include "ingest_worker/protocol.h"
 #include "nodes/interval_read_node.h"
-#include "pipeline/ingest_worker_program.h"
 #include "storage/pats_corpus_listing.h"
 
 namespace zsm {

@@ -6,7 +6,7 @@
 //     -> in_flight_limit (limiter_node: at most kMessagesInFlightPerJob * jobs messages between
 //        source and writer; the writer's completions decrement it: back-pressure)
 //     -> read_validate: `jobs` zsm-ingest-worker processes (async_node over core/process_pool; each
-//        worker runs nodes/interval_read_node, see nodes/interval_read_service), or, when
+//        worker runs nodes/interval_read_node, see ingest_worker/), or, when
 //        `read_in` is kThreads or no worker program can be started, a function_node of
 //        concurrency `jobs` running nodes/interval_read_node in this process
 //     -> catalog_writer (function_node, serial: nodes/catalog_writer_node, one transaction per batch)
@@ -37,7 +37,7 @@ struct IngestOptions {
   bool progress = true;                  // progress bar (tty) or log lines on stderr
   enum class ReadIn { kWorkerProcesses, kThreads };
   ReadIn read_in = ReadIn::kWorkerProcesses;
-  std::string worker_program;            // empty: locate_ingest_worker() (pipeline/ingest_worker_program.h)
+  std::string worker_program;            // empty: locate_ingest_worker() (ingest_worker/program.h)
   std::size_t worker_timeout_seconds = 600;  // per file; a worker past it is stopped, the file fails
   std::size_t requests_per_worker = 0;      // files sent to a worker ahead of its answers; 0: the pool's default
   // The part of the corpus catalogued (core/work_shard.h): the intervals (and the listing's

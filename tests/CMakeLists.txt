@@ -13,7 +13,7 @@ target_compile_options(zsm_fake_worker PRIVATE ${ZSM_WARNINGS})
 target_link_libraries(zsm_fake_worker PRIVATE zsm_core)
 add_executable(zsm_crashing_ingest_worker programs/crashing_ingest_worker_main.cpp)
 target_compile_options(zsm_crashing_ingest_worker PRIVATE ${ZSM_WARNINGS})
-target_link_libraries(zsm_crashing_ingest_worker PRIVATE zsm_ingest_nodes zsm_storage zsm_core)
+target_link_libraries(zsm_crashing_ingest_worker PRIVATE zsm_ingest_worker)
 target_link_options(zsm_crashing_ingest_worker PRIVATE LINKER:--as-needed)
 # A checkpoint whose metadata and weights disagree (tests/programs), for the e2e tests.
 add_executable(zsm_checkpoint_config_swap programs/checkpoint_config_swap_main.cpp)
@@ -34,9 +34,9 @@ target_compile_definitions(zsm_test_support PUBLIC
 # The checkout itself (configs/, scripts/), for tests that run its scripts; private so that only
 # temp_dir.cpp sees it.
 target_compile_definitions(zsm_test_support PRIVATE ZSM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-# Only the fake worker: the crashing ingest worker links the nodes (and so libtorch), and is built
-# by the suites that run it (pipeline), so that the suites without torch build without it (the
-# sanitizer build, scripts/sanitize.sh).
+# Only the fake worker: the crashing ingest worker links the ingest nodes, and is built by the
+# suites that run it (pipeline), so that the suites without them build without it (the sanitizer
+# build, scripts/sanitize.sh).
 add_dependencies(zsm_test_support zsm_fake_worker)
 
 # zsm_add_test_suite(AREA LIBS...): one executable per area, from tests/AREA/*_test.cpp.
@@ -81,6 +81,7 @@ zsm_add_test_suite(core zsm_core)
 zsm_add_test_suite(media zsm_media PkgConfig::MATIO)
 zsm_add_test_suite(storage zsm_storage)
 zsm_add_test_suite(nodes zsm_nodes)
+zsm_add_test_suite(ingest_worker zsm_ingest_worker)
 zsm_add_test_suite(pipeline zsm_pipeline)
 zsm_add_test_suite(synth zsm_synth zsm_eval)
 zsm_add_test_suite(render zsm_render)
@@ -106,4 +107,4 @@ endif()
 add_test(NAME IngestWorkerLoadsNoLibtorchOrOpenCV
          COMMAND sh -c "readelf -d \"$0\" | grep NEEDED > /dev/null && ! readelf -d \"$0\" | grep -E 'NEEDED.*(libtorch|libc10|libopencv)'"
                  $<TARGET_FILE:zsm-ingest-worker>)
-set_tests_properties(IngestWorkerLoadsNoLibtorchOrOpenCV PROPERTIES LABELS pipeline)
+set_tests_properties(IngestWorkerLoadsNoLibtorchOrOpenCV PROPERTIES LABELS ingest_worker)

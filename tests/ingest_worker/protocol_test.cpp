@@ -1,4 +1,4 @@
-#include "nodes/interval_read_messages.h"
+#include "ingest_worker/protocol.h"
 
 #include <gtest/gtest.h>
 
@@ -7,7 +7,7 @@
 namespace zsm {
 namespace {
 
-TEST(IntervalReadMessages, ARequestComesBackFieldForFieldWithAndWithoutAStamp) {
+TEST(IngestWorkerProtocol, ARequestComesBackFieldForFieldWithAndWithoutAStamp) {
   IntervalReadRequest r;
   r.item = {"123", "oliver", "dev", "/corpus/processed/oliver/123.h5", 12.5, 23.25};
   r.hop = 7;
@@ -32,7 +32,7 @@ TEST(IntervalReadMessages, ARequestComesBackFieldForFieldWithAndWithoutAStamp) {
   EXPECT_EQ(back.stamp->notes, "missing key text/bert");
 }
 
-TEST(IntervalReadMessages, AnOutcomeComesBackForEachKind) {
+TEST(IngestWorkerProtocol, AnOutcomeComesBackForEachKind) {
   IntervalOutcome o;
   o.kind = IntervalOutcome::Kind::kCatalogued;
   o.interval.interval_id = "9";
@@ -67,7 +67,7 @@ TEST(IntervalReadMessages, AnOutcomeComesBackForEachKind) {
   EXPECT_EQ(decode_outcome(encode_outcome(o)).kind, IntervalOutcome::Kind::kUnchanged);
 }
 
-TEST(IntervalReadMessages, BytesThatAreNotAMessageSaySo) {
+TEST(IngestWorkerProtocol, BytesThatAreNotAMessageSaySo) {
   EXPECT_THROW(decode_request("not msgpack at all"), Error);
   EXPECT_THROW(decode_outcome(encode_request({})), Error);  // a request is not an outcome
   try {

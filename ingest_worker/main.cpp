@@ -1,14 +1,24 @@
 // zsm-ingest-worker: the process `zsm-pipeline ingest` starts, one per job, to read and validate
-// PATS interval files (nodes/interval_read_service). Not for direct use: it speaks a binary
-// protocol on its standard input and output, which are a socket to the ingest that started it.
-// Each worker has its own HDF5 library instance and so its own HDF5 lock.
+// PATS interval files. Not for direct use: it speaks a binary protocol on its standard input and
+// output, which are a socket to the ingest that started it. Each worker has its own HDF5 library
+// instance and so its own HDF5 lock (why ingest reads in processes: pipeline/ingest_graph.h).
+//
+// Everything about the worker is in this folder:
+//   protocol.h  the messages (a hello, then one request per interval file, one reply per request)
+//   service.h   what the worker does with them: nodes/interval_read_node on each request
+//   program.h   how ingest finds this program: $ZSM_INGEST_WORKER, else beside the running
+//               program (an installed copy), else the one the build tree made
+//   main.cpp    this program
+// Ingest's side of it is pipeline/ingest_graph (requests out through core/process_pool, replies
+// back into outcomes). The program links the ingest nodes only, no libtorch or OpenCV, so
+// it starts in milliseconds (a ctest checks what it loads).
 #include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 
-#include "nodes/interval_read_service.h"
+#include "ingest_worker/service.h"
 
 int main(int argc, char** argv) {
   if (argc > 1 && (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0)) {

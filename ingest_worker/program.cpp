@@ -1,4 +1,4 @@
-#include "pipeline/ingest_worker_program.h"
+#include "ingest_worker/program.h"
 
 #include <unistd.h>
 

@@ -1,4 +1,4 @@
-#include "nodes/interval_read_service.h"
+#include "ingest_worker/service.h"
 
 #include <gtest/gtest.h>
 #include <sys/socket.h>
@@ -7,7 +7,7 @@
 #include <thread>
 
 #include "core/message_frames.h"
-#include "nodes/interval_read_messages.h"
+#include "ingest_worker/protocol.h"
 #include "nodes/interval_read_node.h"
 #include "storage/pats_h5.h"
 #include "tests/support/pats_corpus_writer.h"
@@ -37,7 +37,7 @@ struct Served {
   }
 };
 
-TEST(IntervalReadService, SaysHelloThenAnswersEachRequestAsTheNodeWould) {
+TEST(IngestWorkerService, SaysHelloThenAnswersEachRequestAsTheNodeWould) {
   testing::TempDir dir;
   const auto good = (dir / "7.h5").string();
   write_pats_interval(good, testing::make_pats_interval(100, 1));
@@ -73,7 +73,7 @@ TEST(IntervalReadService, SaysHelloThenAnswersEachRequestAsTheNodeWould) {
   EXPECT_EQ(s.finish(), 0);
 }
 
-TEST(IntervalReadService, ARequestThatDoesNotDecodeEndsTheServiceWithStatus1) {
+TEST(IngestWorkerService, ARequestThatDoesNotDecodeEndsTheServiceWithStatus1) {
   Served s;
   FrameReader replies(s.ours);
   std::string frame;

@@ -1,9 +1,11 @@
 #pragma once
-// The messages between ingest and its read/validate worker processes (nodes/interval_read_service,
-// workers/ingest_worker_main.cpp): a request names one interval file, with the catalog's stamp of
-// it when there is one (so the worker can tell "unchanged" as the in-process node does), and the
-// reply is the IntervalOutcome. Encoded as MessagePack (nlohmann-json); every field is written, so
-// a decode either gives the whole message or throws Error.
+// The ingest worker's protocol: the messages between `zsm-pipeline ingest` and its zsm-ingest-worker
+// processes (ingest_worker/main.cpp, which runs ingest_worker/service). Each message is one frame
+// (core/message_frames) on the worker's socket. The worker's first frame is kIntervalReadHello;
+// then each request names one interval file, with the catalog's stamp of it when there is one (so
+// the worker can tell "unchanged" as the in-process node does), and each reply is the
+// IntervalOutcome, in the order of the requests. Encoded as MessagePack (nlohmann-json); every
+// field is written, so a decode either gives the whole message or throws Error.
 #include <cstddef>
 #include <optional>
 #include <string>

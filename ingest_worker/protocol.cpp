@@ -1,4 +1,4 @@
-#include "nodes/interval_read_messages.h"
+#include "ingest_worker/protocol.h"
 
 #include <nlohmann/json.hpp>
 

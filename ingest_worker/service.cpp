@@ -1,4 +1,4 @@
-#include "nodes/interval_read_service.h"
+#include "ingest_worker/service.h"
 
 #include <string>
 #include <unordered_map>
@@ -6,12 +6,11 @@
 #include "core/error.h"
 #include "core/log.h"
 #include "core/message_frames.h"
-#include "nodes/interval_read_messages.h"
 #include "nodes/interval_read_node.h"
 
 namespace zsm {
 
-int serve_interval_reads(int in_fd, int out_fd) {
+int serve_interval_reads(int in_fd, int out_fd, const std::function<void(const IntervalReadRequest&)>& before_each) {
   if (!write_frame(out_fd, kIntervalReadHello)) return 1;  // nobody is listening
   std::string frame, problem;
   std::unordered_map<std::string, CatalogFileStamp> stamp;  // at most the one of the current request
@@ -30,6 +29,7 @@ int serve_interval_reads(int in_fd, int out_fd) {
       log_error(std::string("ingest worker: ") + e.what());
       return 1;
     }
+    if (before_each) before_each(request);
     stamp.clear();
     if (request.stamp) stamp.emplace(request.item.interval_id, *request.stamp);
     const IntervalReadNode node(&stamp, request.hop);
