@@ -1,8 +1,9 @@
 #pragma once
-// Flow-graph node "read_validate": PatsWorkItem -> IntervalOutcome. Reads one interval file's bytes,
-// hashes them, skips it when the catalog already has the same file, CSV row and hop, else probes
-// the bytes as an HDF5 file image (probe_pats_image: metadata under HDF5's global lock, finiteness
-// checked on the bytes in place, no dataset copied out) and validates the shapes and counts found.
+// Flow-graph node "read_validate": PatsWorkItem -> IntervalOutcome. Reads and stamps one interval
+// file (storage/file_stamp: size, mtime, content hash), skips it when the catalog's stamp still
+// holds (the same file, CSV row and hop), else probes the bytes as an HDF5 file image
+// (probe_pats_image: metadata under HDF5's global lock, finiteness checked on the bytes in place,
+// no dataset copied out) and validates the shapes and counts found.
 // An optional key that is present but unreadable (wrong rank or type) is left out with a note; the
 // same in a required key fails the interval. Never throws: every problem becomes a kFailed outcome
 // naming the file and the reason.

@@ -82,7 +82,7 @@ struct CatalogFailure {
 };
 
 // What a rerun compares to skip an unchanged interval: the file's identity (size, mtime, content
-// hash), its CSV row and the hop its segments were cut with.
+// hash), its CSV row and the hop its segments were cut with (storage/file_stamp.h compares them).
 struct CatalogFileStamp {
   std::string speaker, split, path;
   double start_time = 0, end_time = 0;

@@ -39,6 +39,7 @@ TEST(IntervalReadNode, CataloguesAGoodFileWithItsModalitiesAndIdentity) {
   EXPECT_NE(out.interval.notes.find("text/bert"), std::string::npos);
 }
 
+// Which changes make a stamp stale is storage/file_stamp's (tests/storage/file_stamp_test.cpp).
 TEST(IntervalReadNode, SkipsAFileTheCatalogAlreadyHasUnlessTheHopChanged) {
   testing::TempDir dir;
   const auto path = (dir / "7.h5").string();
@@ -53,11 +54,6 @@ TEST(IntervalReadNode, SkipsAFileTheCatalogAlreadyHasUnlessTheHopChanged) {
   EXPECT_EQ(unchanged.kind, IntervalOutcome::Kind::kUnchanged);
   EXPECT_EQ(unchanged.notes, (std::vector<std::string>{"missing key text/bert", "missing key text/w2v"}));
   EXPECT_EQ(IntervalReadNode(&stamps, 20)(item_for(path, 100)).kind, IntervalOutcome::Kind::kCatalogued);
-  auto moved = item_for(path, 100);
-  moved.split = "dev";  // the CSV row changed
-  EXPECT_EQ(IntervalReadNode(&stamps, 10)(moved).kind, IntervalOutcome::Kind::kCatalogued);
-  stamps["7"].content_hash = "0123";  // same size and mtime, other content
-  EXPECT_EQ(IntervalReadNode(&stamps, 10)(item_for(path, 100)).kind, IntervalOutcome::Kind::kCatalogued);
 }
 
 TEST(IntervalReadNode, EveryBadFileBecomesAFailureWithAReason) {
@@ -94,9 +90,8 @@ TEST(IntervalReadNode, EveryBadFileBecomesAFailureWithAReason) {
   write_pats_interval(nan, iv);
   EXPECT_NE(reason_for(nan).find("NaN or infinite"), std::string::npos);
 
+  // A file that cannot be stamped (storage/file_stamp's reasons: tests/storage/file_stamp_test.cpp).
   EXPECT_NE(reason_for((dir / "absent.h5").string()).find("cannot be read"), std::string::npos);
-  fs::create_directory(dir / "dir.h5");
-  EXPECT_NE(reason_for((dir / "dir.h5").string()).find("read error"), std::string::npos);
 
   // The CSV row says 100 frames; the file holds 200.
   const auto longer = (dir / "longer.h5").string();
