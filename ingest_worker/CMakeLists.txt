@@ -1,14 +1,21 @@
-# The ingest worker (ingest_worker/main.cpp says what it is). Three targets:
-#  - zsm_ingest_worker: its protocol and service, for the program, for ingest's side of the
-#    protocol (pipeline/ingest_graph) and for the test doubles under tests/programs;
+# The ingest worker (ingest_worker/main.cpp says what it is). Four targets:
+#  - zsm_ingest_worker_protocol: its messages, for both ends: the worker, and ingest's side
+#    (nodes/interval_worker_read_node, in the ingest nodes' library);
+#  - zsm_ingest_worker: its service (over the ingest nodes), for the program and for the test
+#    doubles under tests/programs;
 #  - zsm-ingest-worker: the program. --as-needed: it loads only the shared libraries it calls (HDF5,
 #    xxHash, ...), not those the static libraries' other objects would want; no libtorch, no OpenCV;
 #  - zsm_ingest_worker_program: how ingest finds the program; it knows the program's build path, and
 #    building it builds the program.
-add_library(zsm_ingest_worker STATIC protocol.cpp service.cpp)
+add_library(zsm_ingest_worker_protocol STATIC protocol.cpp)
+target_include_directories(zsm_ingest_worker_protocol PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_options(zsm_ingest_worker_protocol PRIVATE ${ZSM_WARNINGS})
+target_link_libraries(zsm_ingest_worker_protocol PUBLIC zsm_storage zsm_core nlohmann_json::nlohmann_json)
+
+add_library(zsm_ingest_worker STATIC service.cpp)
 target_include_directories(zsm_ingest_worker PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(zsm_ingest_worker PRIVATE ${ZSM_WARNINGS})
-target_link_libraries(zsm_ingest_worker PUBLIC zsm_ingest_nodes zsm_storage zsm_core nlohmann_json::nlohmann_json)
+target_link_libraries(zsm_ingest_worker PUBLIC zsm_ingest_worker_protocol zsm_ingest_nodes zsm_core)
 
 add_executable(zsm-ingest-worker main.cpp)
 target_compile_options(zsm-ingest-worker PRIVATE ${ZSM_WARNINGS})

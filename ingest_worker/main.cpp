@@ -9,8 +9,8 @@
 //   program.h   how ingest finds this program: $ZSM_INGEST_WORKER, else beside the running
 //               program (an installed copy), else the one the build tree made
 //   main.cpp    this program
-// Ingest's side of it is pipeline/ingest_graph (requests out through core/process_pool, replies
-// back into outcomes). The program links the ingest nodes only, no libtorch or OpenCV, so
+// Ingest's side of it is nodes/interval_worker_read_node (requests out through core/process_pool,
+// replies back into outcomes). The program links the ingest nodes only, no libtorch or OpenCV, so
 // it starts in milliseconds (a ctest checks what it loads).
 #include <unistd.h>
 

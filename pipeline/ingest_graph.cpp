@@ -5,12 +5,12 @@
 #include <oneapi/tbb/info.h>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <span>
 #include <tuple>
 #include <vector>
 
@@ -20,6 +20,7 @@
 #include "ingest_worker/program.h"
 #include "ingest_worker/protocol.h"
 #include "nodes/interval_read_node.h"
+#include "nodes/interval_worker_read_node.h"
 #include "storage/pats_corpus_listing.h"
 
 namespace zsm {
@@ -65,27 +66,7 @@ std::unique_ptr<ProcessPool> ready_or_null(std::unique_ptr<ProcessPool> pool) {
 struct ItemRange {
   std::size_t begin = 0, end = 0;
 };
-using Outcomes = std::vector<IntervalOutcome>;
-
-// What a worker's reply says, or why there is none.
-IntervalOutcome outcome_of(const PatsWorkItem& item, ProcessPool::Reply reply) {
-  using Failure = ProcessPool::Failure;
-  if (!reply.ok) {
-    if (reply.failure == Failure::kWorkerDied || reply.failure == Failure::kTimedOut)
-      return failed_outcome(item, "could not be read: " + reply.error +
-                                      "; the HDF5 reader crashed or hung on this file, which is probably damaged");
-    return failed_outcome(item, "was not read: " + reply.error + "; rerun ingest (what is catalogued is kept)");
-  }
-  try {
-    IntervalOutcome out = decode_outcome(reply.payload);
-    if (out.interval.interval_id != item.interval_id || out.interval.path != item.path)
-      return failed_outcome(item, "ingest worker protocol: the answer was for " + out.interval.path +
-                                      ", not this file; rerun ingest");
-    return out;
-  } catch (const Error& e) {
-    return failed_outcome(item, e.what());
-  }
-}
+using Outcomes = IntervalWorkerReadNode::Outcomes;
 
 }  // namespace
 
@@ -115,6 +96,8 @@ IngestReport run_pats_ingest(const IngestOptions& options) {
   CatalogWriterNode writer(catalog, options.hop, options.batch_size, progress.get(), listing.failures.size());
   const IntervalReadNode reader(&catalogued, options.hop);
   workers = ready_or_null(std::move(workers));
+  std::optional<IntervalWorkerReadNode> worker_reader;
+  if (workers) worker_reader.emplace(*workers, &catalogued, options.hop);
   const auto since_start = [&] {
     char ms[32];
     std::snprintf(ms, sizeof ms, "%.1f ms", 1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
@@ -142,9 +125,9 @@ IngestReport run_pats_ingest(const IngestOptions& options) {
       return range;
     });
     tbb::flow::limiter_node<ItemRange> in_flight(g, kMessagesInFlightPerJob * jobs);
-    // read_validate: in worker processes (an async_node: its body hands the items to the pool and
-    // returns; the pool's dispatcher thread puts the outcomes back once the last one is in), or in
-    // this process.
+    // read_validate: in worker processes (an async_node over nodes/interval_worker_read_node: its
+    // body hands the items to the pool and returns; the pool's dispatcher thread puts the outcomes
+    // back once the last one is in), or in this process (nodes/interval_read_node).
     using AsyncRead = tbb::flow::async_node<ItemRange, Outcomes>;
     using ThreadRead = tbb::flow::function_node<ItemRange, Outcomes>;
     std::optional<AsyncRead> read_in_workers;
@@ -153,38 +136,16 @@ IngestReport run_pats_ingest(const IngestOptions& options) {
     tbb::flow::sender<Outcomes>* read_validate_out = nullptr;
     if (workers) {
       read_in_workers.emplace(g, tbb::flow::unlimited, [&](const ItemRange& range, AsyncRead::gateway_type& gateway) {
-        // The outcomes of the range, filled by the dispatcher thread's callbacks (and by this body
-        // for items it could not hand over); whoever fills the last one passes them on.
-        struct Pending {
-          Outcomes outcomes;
-          std::atomic<std::size_t> left;
-          void fill(std::size_t k, IntervalOutcome outcome, AsyncRead::gateway_type& gateway) {
-            outcomes[k] = std::move(outcome);
-            if (left.fetch_sub(1, std::memory_order_acq_rel) == 1) {
-              gateway.try_put(outcomes);
-              gateway.release_wait();
-            }
-          }
-        };
-        const std::size_t n = range.end - range.begin;
-        auto pending = std::make_shared<Pending>();
-        pending->outcomes.resize(n);
-        pending->left = n;
         gateway.reserve_wait();
-        std::size_t handed = 0;
         try {
-          for (; handed < n; ++handed) {
-            const PatsWorkItem& item = listing.items[range.begin + handed];
-            IntervalReadRequest request{item, std::nullopt, options.hop};
-            if (auto it = catalogued.find(item.interval_id); it != catalogued.end()) request.stamp = it->second;
-            workers->submit(encode_request(request), [&gateway, &item, pending, k = handed](ProcessPool::Reply reply) {
-              pending->fill(k, outcome_of(item, std::move(reply)), gateway);
-            });
-          }
-        } catch (const std::exception& e) {  // out of memory: the rest fail, the graph is not left waiting
-          for (std::size_t k = handed; k < n; ++k)
-            pending->fill(k, failed_outcome(listing.items[range.begin + k], std::string("was not read: ") + e.what()),
-                          gateway);
+          (*worker_reader)(std::span(listing.items).subspan(range.begin, range.end - range.begin),
+                           [&gateway](Outcomes outcomes) {
+                             gateway.try_put(outcomes);
+                             gateway.release_wait();
+                           });
+        } catch (...) {  // nothing was handed over, so nothing will be delivered
+          gateway.release_wait();
+          throw;
         }
       });
       read_validate_in = &*read_in_workers;

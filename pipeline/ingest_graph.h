@@ -5,10 +5,11 @@
 //        in messages of up to kMaxItemsPerMessage intervals)
 //     -> in_flight_limit (limiter_node: at most kMessagesInFlightPerJob * jobs messages between
 //        source and writer; the writer's completions decrement it: back-pressure)
-//     -> read_validate: `jobs` zsm-ingest-worker processes (async_node over core/process_pool; each
-//        worker runs nodes/interval_read_node, see ingest_worker/), or, when
-//        `read_in` is kThreads or no worker program can be started, a function_node of
-//        concurrency `jobs` running nodes/interval_read_node in this process
+//     -> read_validate: `jobs` zsm-ingest-worker processes (an async_node whose body is
+//        nodes/interval_worker_read_node, over core/process_pool; each worker runs
+//        nodes/interval_read_node, see ingest_worker/), or, when `read_in` is kThreads or no worker
+//        program can be started, a function_node of concurrency `jobs` running
+//        nodes/interval_read_node in this process
 //     -> catalog_writer (function_node, serial: nodes/catalog_writer_node, one transaction per batch)
 //
 // Why processes: HDF5 (Debian's thread-safe build) runs every call under one global lock, and the
