@@ -1,6 +1,8 @@
-# The ingest worker (ingest_worker/main.cpp says what it is). Four targets:
-#  - zsm_ingest_worker_protocol: its messages, for both ends: the worker, and ingest's side
-#    (nodes/interval_worker_read_node, in the ingest nodes' library);
+# The ingest worker (ingest_worker/main.cpp says what it is), both of its ends. Five targets:
+#  - zsm_ingest_worker_protocol: its messages, for both ends;
+#  - zsm_ingest_worker_client: ingest's end, the flow-graph node that sends the requests to the
+#    worker processes (core/process_pool) and turns their replies into outcomes
+#    (interval_worker_read_node);
 #  - zsm_ingest_worker: its service (over the ingest nodes), for the program and for the test
 #    doubles under tests/programs;
 #  - zsm-ingest-worker: the program. --as-needed: it loads only the shared libraries it calls (HDF5,
@@ -11,6 +13,11 @@ add_library(zsm_ingest_worker_protocol STATIC protocol.cpp)
 target_include_directories(zsm_ingest_worker_protocol PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(zsm_ingest_worker_protocol PRIVATE ${ZSM_WARNINGS})
 target_link_libraries(zsm_ingest_worker_protocol PUBLIC zsm_storage zsm_core nlohmann_json::nlohmann_json)
+
+add_library(zsm_ingest_worker_client STATIC interval_worker_read_node.cpp)
+target_include_directories(zsm_ingest_worker_client PUBLIC ${CMAKE_SOURCE_DIR})
+target_compile_options(zsm_ingest_worker_client PRIVATE ${ZSM_WARNINGS})
+target_link_libraries(zsm_ingest_worker_client PUBLIC zsm_ingest_worker_protocol zsm_ingest_nodes zsm_core)
 
 add_library(zsm_ingest_worker STATIC service.cpp)
 target_include_directories(zsm_ingest_worker PUBLIC ${CMAKE_SOURCE_DIR})

@@ -9,8 +9,9 @@
 //   program.h   how ingest finds this program: $ZSM_INGEST_WORKER, else beside the running
 //               program (an installed copy), else the one the build tree made
 //   main.cpp    this program
-// Ingest's side of it is nodes/interval_worker_read_node (requests out through core/process_pool,
-// replies back into outcomes). The program links the ingest nodes only, no libtorch or OpenCV, so
+//   interval_worker_read_node.h  ingest's end: the flow-graph node that sends the requests
+//               through core/process_pool and turns the replies into outcomes
+// The program links the ingest nodes only, no libtorch or OpenCV, so
 // it starts in milliseconds (a ctest checks what it loads).
 #include <unistd.h>
 

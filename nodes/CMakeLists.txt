@@ -11,8 +11,7 @@ list(REMOVE_ITEM _nodes ${_ingest_nodes})
 add_library(zsm_ingest_nodes STATIC ${_ingest_nodes})
 target_include_directories(zsm_ingest_nodes PUBLIC ${CMAKE_SOURCE_DIR})
 target_compile_options(zsm_ingest_nodes PRIVATE ${ZSM_WARNINGS})
-# interval_worker_read_node speaks the ingest worker's protocol (ingest_worker/protocol.h).
-target_link_libraries(zsm_ingest_nodes PUBLIC zsm_core zsm_media zsm_storage zsm_pose zsm_text zsm_ingest_worker_protocol TBB::tbb)
+target_link_libraries(zsm_ingest_nodes PUBLIC zsm_core zsm_media zsm_storage zsm_pose zsm_text TBB::tbb)
 
 add_library(zsm_nodes STATIC ${_nodes})
 target_include_directories(zsm_nodes PUBLIC ${CMAKE_SOURCE_DIR})

@@ -1,1 +1,1 @@
-zsm_add_library(zsm_pipeline pipeline zsm_core zsm_nodes zsm_ingest_worker_protocol zsm_ingest_worker_program zsm_media zsm_storage zsm_pose zsm_text zsm_model zsm_eval zsm_render zsm_study TBB::tbb)
+zsm_add_library(zsm_pipeline pipeline zsm_core zsm_nodes zsm_ingest_worker_client zsm_ingest_worker_program zsm_media zsm_storage zsm_pose zsm_text zsm_model zsm_eval zsm_render zsm_study TBB::tbb)

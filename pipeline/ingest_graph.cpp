@@ -20,7 +20,7 @@
 #include "ingest_worker/program.h"
 #include "ingest_worker/protocol.h"
 #include "nodes/interval_read_node.h"
-#include "nodes/interval_worker_read_node.h"
+#include "ingest_worker/interval_worker_read_node.h"
 #include "storage/pats_corpus_listing.h"
 
 namespace zsm {
@@ -125,7 +125,7 @@ IngestReport run_pats_ingest(const IngestOptions& options) {
       return range;
     });
     tbb::flow::limiter_node<ItemRange> in_flight(g, kMessagesInFlightPerJob * jobs);
-    // read_validate: in worker processes (an async_node over nodes/interval_worker_read_node: its
+    // read_validate: in worker processes (an async_node over ingest_worker/interval_worker_read_node: its
     // body hands the items to the pool and returns; the pool's dispatcher thread puts the outcomes
     // back once the last one is in), or in this process (nodes/interval_read_node).
     using AsyncRead = tbb::flow::async_node<ItemRange, Outcomes>;

@@ -6,7 +6,7 @@
 //     -> in_flight_limit (limiter_node: at most kMessagesInFlightPerJob * jobs messages between
 //        source and writer; the writer's completions decrement it: back-pressure)
 //     -> read_validate: `jobs` zsm-ingest-worker processes (an async_node whose body is
-//        nodes/interval_worker_read_node, over core/process_pool; each worker runs
+//        ingest_worker/interval_worker_read_node, over core/process_pool; each worker runs
 //        nodes/interval_read_node, see ingest_worker/), or, when `read_in` is kThreads or no worker
 //        program can be started, a function_node of concurrency `jobs` running
 //        nodes/interval_read_node in this process

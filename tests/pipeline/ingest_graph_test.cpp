@@ -163,7 +163,7 @@ TEST(IngestGraph, AReaderThatCrashesOrHangsOnAFileFailsThatIntervalOnly) {
   ASSERT_EQ(r.intervals_failed, 2u);
   std::map<std::string, std::string> reason;
   for (const auto& f : r.failures) reason[f.interval_id] = f.reason;
-  // How a lost reply reads is the worker read node's (tests/nodes/interval_worker_read_node_test.cpp).
+  // How a lost reply reads is the worker read node's (tests/ingest_worker/interval_worker_read_node_test.cpp).
   EXPECT_NE(reason["crash-me"].find("killed by signal 11"), std::string::npos) << reason["crash-me"];
   EXPECT_NE(reason["hang-me"].find("gave no answer within 8 s"), std::string::npos) << reason["hang-me"];
   EXPECT_EQ(Catalog::open_read_only(o.db_path).intervals().size(), 6u);

@@ -1,4 +1,4 @@
-#include "nodes/interval_worker_read_node.h"
+#include "ingest_worker/interval_worker_read_node.h"
 
 #include <gtest/gtest.h>
 
