@@ -10,7 +10,7 @@ ROOT=$PWD
 BUILD_DIR=${ZSM_SANITIZE_BUILD_DIR:-build-sanitize}
 JOBS=${ZSM_JOBS:-$(nproc)}
 # The test areas whose libraries do not link zsm_model (tests/CMakeLists.txt).
-AREAS=(core media storage pose text synth render eval study)
+AREAS=(core media storage ingest_worker pose text synth render eval study)
 
 cmake -S . -B "$BUILD_DIR" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DZSM_SANITIZE=address,undefined \
   -DZSM_BUILD_BENCHMARKS=OFF ${ZSM_CMAKE_ARGS:-} >/dev/null
