@@ -19,7 +19,7 @@ RawAudio RawAudioNode::operator()(const RawVideoJob& job) const {
     try {
       audio = decode_audio(job.video_path);
     } catch (const MissingStreamError&) {
-      r.absent_reason = "the video has no audio stream";
+      r.status = OutcomeStatus::absent_because(kName, "the video has no audio stream");
       return r;
     }
     // The video's clock: first frame time and duration (when the video cannot be read the pose node
@@ -44,10 +44,10 @@ RawAudio RawAudioNode::operator()(const RawVideoJob& job) const {
     if (r.log_mel_400->rows == 0) {
       r.log_mel_400.reset();
       r.log_mel_512.reset();
-      r.absent_reason = "the audio is shorter than one log_mel_400 window (512 samples at 16 kHz)";
+      r.status = OutcomeStatus::absent_because(kName, "the audio is shorter than one log_mel_400 window (512 samples at 16 kHz)");
     }
   } catch (const std::exception& e) {
-    r.error = std::string(kName) + ": " + e.what();
+    r.status = OutcomeStatus::from_exception(kName, e);
   }
   return r;
 }

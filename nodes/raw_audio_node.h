@@ -3,8 +3,9 @@
 // rate, mono), puts it on the video's clock (sample 0 at the first video frame's presentation
 // time: audio that starts later is padded with silence, earlier audio is cut), cuts it to the
 // video's duration, and computes the two PATS log-mel features.
-// A video without an audio stream is not a failure: the audio keys are absent and `absent_reason`
-// says why. Never throws: any other problem is `error` ("<file>: is truncated or damaged ...").
+// A video without an audio stream, or with less audio than one window, is not a failure: `status`
+// is kAbsent and says why. Never throws: any other problem is a failed `status` ("<file>: is
+// truncated or damaged ...").
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -12,6 +13,7 @@
 
 #include "nodes/raw_video_job.h"
 #include "core/array2d.h"
+#include "core/outcome_status.h"
 
 namespace zsm {
 
@@ -21,8 +23,7 @@ struct RawAudio {
   std::optional<Array2D<float>> log_mel_512;
   int native_sample_rate = 0;
   double seconds = 0;         // audio length after alignment and cutting
-  std::string absent_reason;  // set when the video has no audio
-  std::string error;          // set when the audio is unusable
+  OutcomeStatus status;       // kOk, kAbsent (no log-mels, and why), or a failure
 };
 
 class RawAudioNode {

@@ -22,11 +22,11 @@ RawAssembledInterval RawIntervalAssemblyNode::operator()(const RawVideoParts& pa
   o.joints_filled = pose.joints_filled;
   o.unreadable_frames = pose.unreadable_frames;
 
-  for (const std::string* e : {&pose.error, &audio.error, &text.error})
-    if (!e->empty()) o.reason += (o.reason.empty() ? "" : "; ") + *e;
-  if (!o.reason.empty()) return out;
+  for (const OutcomeStatus* s : {&pose.status, &audio.status, &text.status})
+    if (s->failed()) o.failures.push_back(*s);
+  if (!o.failures.empty()) return out;
   if (!pose.pose) {
-    o.reason = std::string(RawPoseNode::kName) + ": no pose computed";
+    o.failures.push_back(OutcomeStatus::failure(OutcomeStatus::Kind::kInternal, RawPoseNode::kName, "no pose computed"));
     return out;
   }
 
@@ -41,21 +41,21 @@ RawAssembledInterval RawIntervalAssemblyNode::operator()(const RawVideoParts& pa
       o.absent.push_back(std::string(key) + ": " + why);
       iv.attributes[std::string(key) + ":absent"] = why;
     };
-    if (audio.log_mel_400) {
+    if (audio.status.absent()) {
+      absent(pats_key::kLogMel400, audio.status.message);
+      absent(pats_key::kLogMel512, audio.status.message);
+    } else {
       iv.log_mel_400 = audio.log_mel_400;
       iv.log_mel_512 = audio.log_mel_512;
-    } else {
-      absent(pats_key::kLogMel400, audio.absent_reason);
-      absent(pats_key::kLogMel512, audio.absent_reason);
     }
     iv.attributes[std::string(pats_key::kSilence) + ":absent"] = "not computed by the raw ingest";
-    if (text.pieces) {
-      AlignedText a = align_word_pieces(text.words, *text.pieces, o.frames, kPatsFps);
+    if (text.status.absent()) {
+      absent(pats_key::kTextBert, text.status.message);
+      absent(pats_key::kTextTokens, text.status.message);
+    } else {
+      AlignedText a = align_word_pieces(text.words, text.pieces.value(), o.frames, kPatsFps);
       iv.text_bert = std::move(a.bert);
       iv.text_tokens = std::move(a.tokens);
-    } else {
-      absent(pats_key::kTextBert, text.absent_reason);
-      absent(pats_key::kTextTokens, text.absent_reason);
     }
     iv.attributes[std::string(pats_key::kTextW2v) + ":absent"] = "not computed by the raw ingest";
     iv.attributes["generator"] = "zsm-pipeline raw ingest";
@@ -67,9 +67,8 @@ RawAssembledInterval RawIntervalAssemblyNode::operator()(const RawVideoParts& pa
     iv.attributes["pose:frames_filled"] = std::to_string(pose.frames_filled);
     if (audio.native_sample_rate > 0) iv.attributes["audio:native_sample_rate"] = std::to_string(audio.native_sample_rate);
     out.interval = std::move(iv);
-    o.ok = true;
   } catch (const std::exception& e) {
-    o.reason = std::string("assembly: ") + e.what();
+    o.failures.push_back(OutcomeStatus::from_exception(kName, e));
   }
   return out;
 }

@@ -3,7 +3,9 @@
 // RawAssembledInterval. Puts the modalities into one PATS interval: pose/* from the pose node,
 // audio/log_mel_* from the audio node, text/bert and text/tokens aligned to the T pose frames by the
 // PATS rule (text/word_piece_alignment); every absent key is listed with its reason, both in the
-// outcome and as a "<key>:absent" attribute of the file. Any stage's error fails the video.
+// outcome and as a "<key>:absent" attribute of the file. Decided on each stage's status kind: a
+// failed one fails the video (all of them are in the outcome's failures), an absent one leaves
+// its keys out.
 #include <optional>
 #include <tuple>
 

@@ -50,8 +50,8 @@ RawVideoOutcome RawIntervalWriterNode::operator()(RawAssembledInterval assembled
   RawVideoOutcome o = std::move(assembled.outcome);
   const std::string path = raw_interval_h5_path(pats_out_, o.speaker, o.interval_id);
   std::error_code ec;
-  if (!o.ok || !assembled.interval) {
-    o.ok = false;
+  if (!o.ok() || !assembled.interval) {
+    if (o.ok()) o.failures.push_back(OutcomeStatus::failure(OutcomeStatus::Kind::kInternal, kName, "nothing was assembled"));
     std::filesystem::remove(path, ec);
     return o;
   }
@@ -60,8 +60,7 @@ RawVideoOutcome RawIntervalWriterNode::operator()(RawAssembledInterval assembled
     write_unless_identical(path, *assembled.interval);
     o.h5_path = path;
   } catch (const std::exception& e) {
-    o.ok = false;
-    o.reason = std::string("write: ") + e.what();
+    o.failures.push_back(OutcomeStatus::failure(OutcomeStatus::Kind::kIo, kName, e.what()));
     std::filesystem::remove(path, ec);
     std::filesystem::remove(path + ".new", ec);
   }

@@ -72,7 +72,7 @@ RawPose RawPoseNode::operator()(const RawVideoJob& job) const {
     r.joints_filled = filled.joints_filled;
     r.pose = pose_sequence_to_pats(resample_pose_sequence(seq, options_.fps));
   } catch (const std::exception& e) {
-    r.error = std::string(kName) + ": " + e.what();
+    r.status = OutcomeStatus::from_exception(kName, e);
   }
   return r;
 }

@@ -9,12 +9,13 @@
 // max_gap_seconds like any gap, counted and named in `unreadable_frames`. The video fails only when
 // more than max_unreadable_share of its frames are unreadable.
 // Never throws: a missing JSON folder, an undecodable video, mismatched frame counts, too many
-// unreadable frames or nobody detected become `error`, naming the file.
+// unreadable frames or nobody detected make `status` a failure, naming the file.
 #include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "core/outcome_status.h"
 #include "nodes/raw_video_job.h"
 #include "pose/pose_sequence.h"
 
@@ -36,7 +37,7 @@ struct RawPose {
   std::vector<std::string> unreadable_frames;  // "<file>: <problem>" for each JSON that could not be read
   double source_fps = 0;               // the video's nominal rate
   int width = 0, height = 0;
-  std::string error;
+  OutcomeStatus status;                // kOk (pose is set) or a failure
 };
 
 class RawPoseNode {

@@ -26,12 +26,12 @@ RawText RawTextNode::operator()(const RawVideoJob& job) const {
       if (any_piece_file)
         throw InputError(job.video_path, "has word pieces but no word timings to align them: add " + stem +
                                              ".words.json (pocketsphinx) or " + stem + ".words.csv (word,start,end)");
-      r.absent_reason = "no word timings (" + stem + ".words.json or .words.csv)";
+      r.status = OutcomeStatus::absent_because(kName, "no word timings (" + stem + ".words.json or .words.csv)");
       return r;
     }
     r.words = read_word_timings(job.word_timings_path);
     if (!all_piece_files) {
-      r.absent_reason = "no word pieces (" + stem + ".bert.npy, .tokens.npy, .word_pieces.csv)";
+      r.status = OutcomeStatus::absent_because(kName, "no word pieces (" + stem + ".bert.npy, .tokens.npy, .word_pieces.csv)");
       return r;
     }
     WordPieces p;
@@ -47,7 +47,7 @@ RawText RawTextNode::operator()(const RawVideoJob& job) const {
                                                  job.word_timings_path + ": " + problem);
     r.pieces = std::move(p);
   } catch (const std::exception& e) {
-    r.error = std::string(kName) + ": " + e.what();
+    r.status = OutcomeStatus::from_exception(kName, e);
   }
   return r;
 }

@@ -5,14 +5,17 @@
 #include <string>
 #include <vector>
 
+#include "core/outcome_status.h"
+
 namespace zsm {
 
 struct RawVideoOutcome {
   std::size_t index = 0;
   std::string speaker, video_fn, video_path, interval_id, split;
   std::string h5_path;  // set once written
-  bool ok = false;
-  std::string reason;               // why it failed ("; "-joined problems, each naming its file)
+  std::vector<OutcomeStatus> failures;  // of the stages that failed it, each naming its node and file
+  bool ok() const { return failures.empty(); }
+  std::string reason() const { return failure_reason(failures); }  // for people: "raw_pose: <dir>: ..."
   std::vector<std::string> absent;  // "audio/log_mel_400: the video has no audio stream", ...
   std::size_t frames = 0;           // T, pose frames at 15 fps
   std::size_t source_frames = 0;    // video frames (= OpenPose JSON files)

@@ -122,8 +122,8 @@ RawIngestReport run_raw_ingest(const RawIngestOptions& options) {
     flow::function_node<RawAssembledInterval, flow::continue_msg> writer(
         g, flow::serial, [&](RawAssembledInterval a) {
           RawVideoOutcome o = writer_body(std::move(a));
-          if (!o.ok) log_warn(o.video_path + ": not ingested: " + o.reason);
-          if (progress) progress->advance(1, o.ok ? "" : "failed: " + o.video_fn);
+          if (!o.ok()) log_warn(o.video_path + ": not ingested: " + o.reason());
+          if (progress) progress->advance(1, o.ok() ? "" : "failed: " + o.video_fn);
           outcomes.push_back(std::move(o));
           return flow::continue_msg{};
         });
@@ -149,11 +149,11 @@ RawIngestReport run_raw_ingest(const RawIngestOptions& options) {
   std::vector<IntervalRow> rows;
   std::set<std::string> written;
   for (const auto& o : outcomes)
-    if (o.ok) written.insert(o.h5_path);
+    if (o.ok()) written.insert(o.h5_path);
   remove_stale_raw_intervals(pats_out, written);
   for (const auto& o : outcomes) {
     report.frames_filled += o.frames_filled;
-    if (!o.ok) {
+    if (!o.ok()) {
       ++report.videos_failed;
       continue;
     }
@@ -193,8 +193,8 @@ nlohmann::json raw_ingest_report_json(const RawIngestReport& r) {
     videos.push_back({{"video", v.video_fn},
                       {"interval_id", v.interval_id},
                       {"split", v.split},
-                      {"ok", v.ok},
-                      {"reason", v.reason},
+                      {"ok", v.ok()},
+                      {"reason", v.reason()},
                       {"h5", v.h5_path},
                       {"frames", v.frames},
                       {"source_frames", v.source_frames},

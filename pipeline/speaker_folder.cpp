@@ -139,7 +139,7 @@ SpeakerFolderSegments read_speaker_folder_segments(const std::string& dir, const
   const RawIngestReport report = run_raw_ingest(options);
   std::vector<std::string> problems = report.problems;
   for (const auto& v : report.videos)
-    if (!v.ok && (speaker.empty() || v.speaker == speaker || holds_videos(dir))) problems.push_back(v.video_path + ": " + v.reason);
+    if (!v.ok() && (speaker.empty() || v.speaker == speaker || holds_videos(dir))) problems.push_back(v.video_path + ": " + v.reason());
   if (report.videos_ok == 0)
     throw InputError(dir, "no video could be read" + (problems.empty() ? std::string() : ": " + problems.front()));
   SpeakerFolderSegments out = read_pats_folder(options.pats_out, dir, holds_videos(dir) ? std::string() : speaker, config, hop);

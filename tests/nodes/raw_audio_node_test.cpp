@@ -25,8 +25,7 @@ RawVideoJob job_for(const std::string& path) {
 TEST(RawAudioNode, GridVideoGivesBothLogMelsOnTheVideoClock) {
   // MPEG-PS, MP2 stereo 44.1 kHz, 2.95 s of audio in a 3 s video (ffprobe).
   const RawAudio a = RawAudioNode{}(job_for(fixtures_dir() + "/video/grid-bbaf2n.mpg"));
-  ASSERT_TRUE(a.error.empty()) << a.error;
-  EXPECT_TRUE(a.absent_reason.empty());
+  ASSERT_TRUE(a.status.ok()) << a.status.reason();
   EXPECT_EQ(a.index, 7u);
   EXPECT_EQ(a.native_sample_rate, 44100);
   ASSERT_TRUE(a.log_mel_400 && a.log_mel_512);
@@ -43,8 +42,9 @@ TEST(RawAudioNode, GridVideoGivesBothLogMelsOnTheVideoClock) {
 
 TEST(RawAudioNode, VideoWithoutAudioIsAbsentNotAnError) {
   const RawAudio a = RawAudioNode{}(job_for(fixtures_dir() + "/video/signer-720p-9f.mp4"));
-  EXPECT_TRUE(a.error.empty()) << a.error;
-  EXPECT_EQ(a.absent_reason, "the video has no audio stream");
+  EXPECT_TRUE(a.status.absent()) << a.status.reason();
+  EXPECT_EQ(a.status.message, "the video has no audio stream");
+  EXPECT_EQ(a.status.node, RawAudioNode::kName);
   EXPECT_FALSE(a.log_mel_400.has_value());
 }
 
@@ -53,7 +53,8 @@ TEST(RawAudioNode, UndecodableFileIsAnErrorNamingIt) {
   const std::string bad = (tmp / "broken.mp4").string();
   write_text_file(bad, "this is not a video");
   const RawAudio a = RawAudioNode{}(job_for(bad));
-  EXPECT_NE(a.error.find(bad), std::string::npos) << a.error;
+  EXPECT_EQ(a.status.kind, OutcomeStatus::Kind::kInvalid);
+  EXPECT_NE(a.status.reason().find(bad), std::string::npos) << a.status.reason();
   EXPECT_FALSE(a.log_mel_400.has_value());
 }
 

@@ -14,7 +14,7 @@ RawVideoParts parts_with_pose(std::size_t frames) {
   job.split = "dev";
   RawAudio audio;
   audio.index = 5;
-  audio.absent_reason = "the video has no audio stream";
+  audio.status = OutcomeStatus::absent_because(RawAudioNode::kName, "the video has no audio stream");
   RawPose pose;
   pose.index = 5;
   pose.source_frames = 9;
@@ -23,13 +23,13 @@ RawVideoParts parts_with_pose(std::size_t frames) {
                              Array2D<double>(frames, 104, 0.5)};
   RawText text;
   text.index = 5;
-  text.absent_reason = "no word timings";
+  text.status = OutcomeStatus::absent_because(RawTextNode::kName, "no word timings");
   return {job, audio, pose, text};
 }
 
 TEST(RawIntervalAssemblyNode, PoseOnlyIntervalRecordsWhatIsAbsent) {
   const auto a = RawIntervalAssemblyNode{}(parts_with_pose(6));
-  ASSERT_TRUE(a.outcome.ok) << a.outcome.reason;
+  ASSERT_TRUE(a.outcome.ok()) << a.outcome.reason();
   ASSERT_TRUE(a.interval.has_value());
   EXPECT_EQ(a.outcome.frames, 6u);
   EXPECT_EQ(a.outcome.split, "dev");
@@ -52,20 +52,24 @@ TEST(RawIntervalAssemblyNode, AlignsTextToThePoseFrames) {
   p.token_ids = {11, 12, 13};
   p.word_index = {0, 1, 1};
   text.pieces = p;
+  text.status = {};
   const auto a = RawIntervalAssemblyNode{}(parts);
-  ASSERT_TRUE(a.outcome.ok) << a.outcome.reason;
+  ASSERT_TRUE(a.outcome.ok()) << a.outcome.reason();
   EXPECT_EQ(*a.interval->text_tokens, (std::vector<std::int64_t>{11, 11, 11, 12, 12, 12, 13, 13, 13, 0}));
   EXPECT_EQ(a.interval->text_bert->rows, 10u);
 }
 
 TEST(RawIntervalAssemblyNode, AnyStageErrorFailsTheVideoWithAllReasons) {
   auto parts = parts_with_pose(6);
-  std::get<2>(parts).error = "raw_pose: /x/clip_openpose: does not exist";
-  std::get<3>(parts).error = "raw_text: /x/clip.words.csv: line 3: bad";
+  using Kind = OutcomeStatus::Kind;
+  std::get<2>(parts).status = OutcomeStatus::failure(Kind::kInvalid, RawPoseNode::kName, "/x/clip_openpose: does not exist");
+  std::get<3>(parts).status = OutcomeStatus::failure(Kind::kInvalid, RawTextNode::kName, "/x/clip.words.csv: line 3: bad");
   const auto a = RawIntervalAssemblyNode{}(parts);
-  EXPECT_FALSE(a.outcome.ok);
+  EXPECT_FALSE(a.outcome.ok());
   EXPECT_FALSE(a.interval.has_value());
-  EXPECT_EQ(a.outcome.reason, "raw_pose: /x/clip_openpose: does not exist; raw_text: /x/clip.words.csv: line 3: bad");
+  ASSERT_EQ(a.outcome.failures.size(), 2u);
+  EXPECT_EQ(a.outcome.failures[0].node, RawPoseNode::kName);
+  EXPECT_EQ(a.outcome.reason(), "raw_pose: /x/clip_openpose: does not exist; raw_text: /x/clip.words.csv: line 3: bad");
 }
 
 }  // namespace

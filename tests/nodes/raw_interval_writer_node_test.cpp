@@ -14,7 +14,6 @@ namespace fs = std::filesystem;
 
 RawAssembledInterval assembled(bool ok) {
   RawAssembledInterval a;
-  a.outcome.ok = ok;
   a.outcome.speaker = "signer";
   a.outcome.interval_id = "raw42";
   if (ok) {
@@ -24,7 +23,7 @@ RawAssembledInterval assembled(bool ok) {
     iv.attributes["audio/log_mel_400:absent"] = "the video has no audio stream";
     a.interval = iv;
   } else {
-    a.outcome.reason = "pose: bad";
+    a.outcome.failures.push_back(OutcomeStatus::failure(OutcomeStatus::Kind::kInvalid, "raw_pose", "bad"));
   }
   return a;
 }
@@ -36,7 +35,7 @@ TEST(RawIntervalWriterNode, WritesTheIntervalAndRemovesItWhenALaterRunFails) {
   EXPECT_EQ(path, (tmp / "processed" / "signer" / "raw42.h5").string());
 
   const RawVideoOutcome ok = writer(assembled(true));
-  ASSERT_TRUE(ok.ok) << ok.reason;
+  ASSERT_TRUE(ok.ok()) << ok.reason();
   EXPECT_EQ(ok.h5_path, path);
   const PatsInterval back = read_pats_interval(path);
   ASSERT_TRUE(back.pose_data.has_value());
@@ -46,8 +45,8 @@ TEST(RawIntervalWriterNode, WritesTheIntervalAndRemovesItWhenALaterRunFails) {
   EXPECT_EQ(back.attributes.at("audio/log_mel_400:absent"), "the video has no audio stream");
 
   const RawVideoOutcome failed = writer(assembled(false));
-  EXPECT_FALSE(failed.ok);
-  EXPECT_EQ(failed.reason, "pose: bad");
+  EXPECT_FALSE(failed.ok());
+  EXPECT_EQ(failed.reason(), "raw_pose: bad");
   EXPECT_FALSE(fs::exists(path));
 }
 

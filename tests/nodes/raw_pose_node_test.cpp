@@ -25,7 +25,7 @@ RawVideoJob signer_job(const fs::path& root) {
 TEST(RawPoseNode, SignerFixtureGivesSixFramesAt15Fps) {
   TempDir tmp;
   const RawPose p = RawPoseNode{}(signer_job(tmp.path()));
-  ASSERT_TRUE(p.error.empty()) << p.error;
+  ASSERT_TRUE(p.status.ok()) << p.status.reason();
   EXPECT_EQ(p.index, 3u);
   EXPECT_EQ(p.source_frames, 9u);
   EXPECT_NEAR(p.source_fps, 24.0, 1e-6);
@@ -61,7 +61,7 @@ TEST(RawPoseNode, BystanderIsIgnoredAndAMissingFrameIsFilled) {
   j.video_path = (dir / "v.mp4").string();
   j.openpose_dir = (dir / "v_openpose").string();
   const RawPose p = RawPoseNode{}(j);
-  ASSERT_TRUE(p.error.empty()) << p.error;
+  ASSERT_TRUE(p.status.ok()) << p.status.reason();
   EXPECT_EQ(p.frames_without_speaker, 1u);
   EXPECT_EQ(p.frames_filled, 1u);
   ASSERT_TRUE(p.pose.has_value());
@@ -80,8 +80,8 @@ TEST(RawPoseNode, BadInputBecomesAnErrorNamingTheFile) {
     RawVideoJob j = signer_job(tmp / "a");
     fs::remove(fs::path(j.openpose_dir) / "clip_000000000008_keypoints.json");
     const RawPose p = RawPoseNode{}(j);
-    EXPECT_NE(p.error.find("has 8 *_keypoints.json files"), std::string::npos) << p.error;
-    EXPECT_NE(p.error.find("has 9 frames"), std::string::npos) << p.error;
+    EXPECT_NE(p.status.reason().find("has 8 *_keypoints.json files"), std::string::npos) << p.status.reason();
+    EXPECT_NE(p.status.reason().find("has 9 frames"), std::string::npos) << p.status.reason();
     EXPECT_FALSE(p.pose.has_value());
   }
   {
@@ -89,27 +89,28 @@ TEST(RawPoseNode, BadInputBecomesAnErrorNamingTheFile) {
     const std::string bad = (fs::path(j.openpose_dir) / "clip_000000000002_keypoints.json").string();
     write_text_file(bad, "{\"people\": [ {");
     const RawPose p = RawPoseNode{}(j);
-    EXPECT_NE(p.error.find(bad), std::string::npos) << p.error;
+    EXPECT_NE(p.status.reason().find(bad), std::string::npos) << p.status.reason();
   }
   {
     RawVideoJob j = signer_job(tmp / "c");
     j.openpose_dir += "_absent";
-    const std::string error = RawPoseNode{}(j).error;
-    EXPECT_NE(error.find("does not exist"), std::string::npos) << error;
-    EXPECT_EQ(error.rfind("raw_pose: ", 0), 0u) << error;  // the node's name first: it is a failure reason
+    const OutcomeStatus status = RawPoseNode{}(j).status;
+    EXPECT_EQ(status.kind, OutcomeStatus::Kind::kInvalid);
+    EXPECT_NE(status.message.find("does not exist"), std::string::npos) << status.message;
+    EXPECT_EQ(status.reason().rfind("raw_pose: ", 0), 0u) << status.reason();  // the node's name first: it is a failure reason
   }
   {
     RawVideoJob j = signer_job(tmp / "d");
     for (int i = 0; i < 9; ++i)
       write_text_file(fs::path(j.openpose_dir) / ("clip_00000000000" + std::to_string(i) + "_keypoints.json"),
                       R"({"version":1.3,"people":[]})");
-    EXPECT_NE(RawPoseNode{}(j).error.find("detects no person"), std::string::npos);
+    EXPECT_NE(RawPoseNode{}(j).status.reason().find("detects no person"), std::string::npos);
   }
   {
     RawVideoJob j = signer_job(tmp / "e");
     write_text_file(j.video_path, "garbage, not a video");
     const RawPose p = RawPoseNode{}(j);
-    EXPECT_NE(p.error.find(j.video_path), std::string::npos) << p.error;
+    EXPECT_NE(p.status.reason().find(j.video_path), std::string::npos) << p.status.reason();
   }
 }
 
@@ -130,7 +131,7 @@ TEST(RawPoseNode, UnreadableJsonFramesAreGapsUpToAShare) {
   RawPoseOptions o;
   o.max_unreadable_share = 0.25;
   RawPose p = RawPoseNode{o}(j);
-  ASSERT_TRUE(p.error.empty()) << p.error;
+  ASSERT_TRUE(p.status.ok()) << p.status.reason();
   ASSERT_EQ(p.unreadable_frames.size(), 2u);
   EXPECT_NE(p.unreadable_frames[0].find(frame(3).string()), std::string::npos) << p.unreadable_frames[0];
   EXPECT_NE(p.unreadable_frames[1].find(frame(5).string()), std::string::npos) << p.unreadable_frames[1];
@@ -145,8 +146,8 @@ TEST(RawPoseNode, UnreadableJsonFramesAreGapsUpToAShare) {
   std::string short_body = R"({"people":[{"pose_keypoints_2d":[1,2,0.5]}]})";
   write_text_file(frame(7), short_body);
   p = RawPoseNode{o}(j);
-  EXPECT_NE(p.error.find("3 of its 9 *_keypoints.json files cannot be read"), std::string::npos) << p.error;
-  EXPECT_NE(p.error.find("--max-unreadable-frames"), std::string::npos) << p.error;
+  EXPECT_NE(p.status.reason().find("3 of its 9 *_keypoints.json files cannot be read"), std::string::npos) << p.status.reason();
+  EXPECT_NE(p.status.reason().find("--max-unreadable-frames"), std::string::npos) << p.status.reason();
   EXPECT_FALSE(p.pose.has_value());
 }
 

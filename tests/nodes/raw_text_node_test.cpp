@@ -45,7 +45,7 @@ RawVideoJob librivox_job(const TempDir& tmp, std::size_t pieces) {
 TEST(RawTextNode, ReadsWordTimingsAndWordPiecesThatFit) {
   TempDir tmp;
   const RawText t = RawTextNode{}(librivox_job(tmp, 44));
-  ASSERT_TRUE(t.error.empty()) << t.error;
+  ASSERT_TRUE(t.status.ok()) << t.status.reason();
   EXPECT_EQ(t.words.size(), 22u);
   ASSERT_TRUE(t.pieces.has_value());
   EXPECT_EQ(t.pieces->vectors.rows, 44u);
@@ -60,12 +60,12 @@ TEST(RawTextNode, AbsentTextIsNotAnError) {
   RawVideoJob none;
   none.video_path = (tmp / "v.mp4").string();
   const RawText a = RawTextNode{}(none);
-  EXPECT_TRUE(a.error.empty());
-  EXPECT_NE(a.absent_reason.find("no word timings"), std::string::npos);
+  EXPECT_TRUE(a.status.absent()) << a.status.reason();
+  EXPECT_NE(a.status.message.find("no word timings"), std::string::npos);
   const RawText b = RawTextNode{}(librivox_job(tmp, 0));
-  EXPECT_TRUE(b.error.empty());
+  EXPECT_TRUE(b.status.absent()) << b.status.reason();
   EXPECT_EQ(b.words.size(), 22u);
-  EXPECT_NE(b.absent_reason.find("no word pieces"), std::string::npos);
+  EXPECT_NE(b.status.message.find("no word pieces"), std::string::npos);
   EXPECT_FALSE(b.pieces.has_value());
 }
 
@@ -73,29 +73,31 @@ TEST(RawTextNode, PiecesThatDoNotFitOrAreIncompleteAreErrors) {
   TempDir tmp;
   RawVideoJob j = librivox_job(tmp, 46);  // pieces 44, 45 point at word 22: there are 22 words
   RawText t = RawTextNode{}(j);
-  EXPECT_NE(t.error.find("the word timings have 22 words"), std::string::npos) << t.error;
-  EXPECT_NE(t.error.find(j.word_pieces_path), std::string::npos) << t.error;
+  EXPECT_EQ(t.status.kind, OutcomeStatus::Kind::kInvalid);
+  EXPECT_EQ(t.status.node, RawTextNode::kName);
+  EXPECT_NE(t.status.reason().find("the word timings have 22 words"), std::string::npos) << t.status.reason();
+  EXPECT_NE(t.status.reason().find(j.word_pieces_path), std::string::npos) << t.status.reason();
 
   j = librivox_job(tmp, 44);
   write_npy_int64(j.tokens_path, {1, 2, 3});
   t = RawTextNode{}(j);
-  EXPECT_NE(t.error.find("token ids have 3 entries but the vectors have 44 rows"), std::string::npos) << t.error;
+  EXPECT_NE(t.status.reason().find("token ids have 3 entries but the vectors have 44 rows"), std::string::npos) << t.status.reason();
 
   j = librivox_job(tmp, 44);
   write_npy_f32(j.bert_path, 2, 3, {1, 2, 3, 4, 5, 6});
-  EXPECT_NE(RawTextNode{}(j).error.find("expected 768"), std::string::npos);
+  EXPECT_NE(RawTextNode{}(j).status.reason().find("expected 768"), std::string::npos);
 
   j = librivox_job(tmp, 44);
   j.tokens_path.clear();
-  EXPECT_NE(RawTextNode{}(j).error.find("reader.tokens.npy"), std::string::npos);
+  EXPECT_NE(RawTextNode{}(j).status.reason().find("reader.tokens.npy"), std::string::npos);
 
   j = librivox_job(tmp, 44);
   j.word_timings_path.clear();
-  EXPECT_NE(RawTextNode{}(j).error.find("no word timings to align"), std::string::npos);
+  EXPECT_NE(RawTextNode{}(j).status.reason().find("no word timings to align"), std::string::npos);
 
   j = librivox_job(tmp, 0);
   write_text_file(j.word_timings_path, "{\"w\": [");
-  EXPECT_NE(RawTextNode{}(j).error.find(j.word_timings_path), std::string::npos);
+  EXPECT_NE(RawTextNode{}(j).status.reason().find(j.word_timings_path), std::string::npos);
 }
 
 }  // namespace

@@ -81,16 +81,16 @@ TEST(RawIngestGraph, WritesGoodVideosRecordsBadOnesAndCataloguesTheWritten) {
   EXPECT_EQ(r.videos_failed, 2u);
 
   const auto& nojson = find(r, "signer/nojson.mp4");
-  EXPECT_FALSE(nojson.ok);
-  EXPECT_NE(nojson.reason.find((b.root / "signer" / "nojson_openpose").string()), std::string::npos) << nojson.reason;
-  EXPECT_NE(nojson.reason.find("does not exist"), std::string::npos) << nojson.reason;
+  EXPECT_FALSE(nojson.ok());
+  EXPECT_NE(nojson.reason().find((b.root / "signer" / "nojson_openpose").string()), std::string::npos) << nojson.reason();
+  EXPECT_NE(nojson.reason().find("does not exist"), std::string::npos) << nojson.reason();
   const auto& corrupt = find(r, "zz/corrupt.mp4");
-  EXPECT_FALSE(corrupt.ok);
-  EXPECT_NE(corrupt.reason.find("corrupt_000000000005_keypoints.json"), std::string::npos) << corrupt.reason;
+  EXPECT_FALSE(corrupt.ok());
+  EXPECT_NE(corrupt.reason().find("corrupt_000000000005_keypoints.json"), std::string::npos) << corrupt.reason();
   EXPECT_FALSE(fs::exists(b.out / "processed" / "zz" / (corrupt.interval_id + ".h5")));
 
   const auto& clip = find(r, "signer/clip.mp4");
-  ASSERT_TRUE(clip.ok) << clip.reason;
+  ASSERT_TRUE(clip.ok()) << clip.reason();
   EXPECT_EQ(clip.frames, 6u);
   EXPECT_EQ(clip.split, "train");
   ASSERT_TRUE(fs::exists(clip.h5_path));
@@ -114,7 +114,7 @@ TEST(RawIngestGraph, AudioAndTextPathOnTheGridVideo) {
   Batch b;
   const RawIngestReport r = b.run();
   const auto& grid = find(r, "grid/bbaf2n.mpg");
-  ASSERT_TRUE(grid.ok) << grid.reason;
+  ASSERT_TRUE(grid.ok()) << grid.reason();
   EXPECT_EQ(grid.frames, 45u);  // 75 frames at 25 fps span 2.96 s: t / 15 for t = 0..44
   EXPECT_EQ(grid.frames_without_speaker, 0u);  // the bystander in the corner is never taken
   const PatsInterval g = read_pats_interval(grid.h5_path);
@@ -156,11 +156,11 @@ TEST(RawIngestGraph, RerunsWriteIdenticalFilesWhateverTheConcurrency) {
   const RawIngestReport one = b.run(1);
   std::vector<std::string> hashes;
   for (const auto& v : one.videos)
-    if (v.ok) hashes.push_back(hash_file(v.h5_path));
+    if (v.ok()) hashes.push_back(hash_file(v.h5_path));
   const RawIngestReport two = b.run(2);
   std::vector<std::string> again;
   for (const auto& v : two.videos)
-    if (v.ok) again.push_back(hash_file(v.h5_path));
+    if (v.ok()) again.push_back(hash_file(v.h5_path));
   EXPECT_EQ(hashes.size(), 2u);
   EXPECT_EQ(hashes, again);
 }
