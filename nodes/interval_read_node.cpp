@@ -1,7 +1,5 @@
 #include "nodes/interval_read_node.h"
 
-#include <algorithm>
-#include <cstring>
 #include <vector>
 
 #include "core/error.h"
@@ -10,11 +8,6 @@
 #include "storage/pats_validation.h"
 
 namespace zsm {
-namespace {
-
-constexpr const char* kNoteSeparator = "; ";
-
-}  // namespace
 
 IntervalOutcome IntervalReadNode::operator()(const PatsWorkItem& item) const {
   IntervalOutcome out = outcome_for(item);
@@ -32,11 +25,7 @@ IntervalOutcome IntervalReadNode::operator()(const PatsWorkItem& item) const {
       if (it != catalogued_->end() && stamp_unchanged(it->second, item, file, hop_)) {
         out.kind = IntervalOutcome::Kind::kUnchanged;
         out.interval.notes = it->second.notes;
-        for (std::size_t pos = 0; pos < it->second.notes.size();) {
-          const std::size_t end = std::min(it->second.notes.find(kNoteSeparator, pos), it->second.notes.size());
-          out.notes.push_back(it->second.notes.substr(pos, end - pos));
-          pos = end + std::strlen(kNoteSeparator);
-        }
+        out.notes = split_catalog_notes(it->second.notes);
         return out;
       }
     }
@@ -61,7 +50,7 @@ IntervalOutcome IntervalReadNode::operator()(const PatsWorkItem& item) const {
     out.interval.has_log_mel_512 = v.has_log_mel_512;
     out.interval.has_bert = v.has_bert;
     out.interval.has_tokens = v.has_tokens;
-    for (std::size_t i = 0; i < v.notes.size(); ++i) out.interval.notes += (i ? kNoteSeparator : "") + v.notes[i];
+    out.interval.notes = join_catalog_notes(v.notes);
     return out;
   } catch (const InputError& e) {
     return fail(e.problem());

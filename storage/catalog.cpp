@@ -1,8 +1,10 @@
 #include "storage/catalog.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <optional>
 #include <sstream>
+#include <string_view>
 
 #include <xxhash.h>
 
@@ -225,6 +227,29 @@ std::string path_in_corpus(const std::string& root, const std::string& path) {
   const fs::path rel = p.lexically_relative(r);
   if (rel.empty() || *rel.begin() == "..") return p.string();
   return rel.string();
+}
+
+namespace {
+constexpr std::string_view kNoteSeparator = "; ";
+}  // namespace
+
+std::string join_catalog_notes(const std::vector<std::string>& notes) {
+  std::string out;
+  for (std::size_t i = 0; i < notes.size(); ++i) {
+    if (i) out += kNoteSeparator;
+    out += notes[i];
+  }
+  return out;
+}
+
+std::vector<std::string> split_catalog_notes(const std::string& notes) {
+  std::vector<std::string> out;
+  for (std::size_t pos = 0; pos < notes.size();) {
+    const std::size_t end = std::min(notes.find(kNoteSeparator, pos), notes.size());
+    out.push_back(notes.substr(pos, end - pos));
+    pos = end + kNoteSeparator.size();
+  }
+  return out;
 }
 
 std::int64_t segment_row_id(const std::string& interval_id, std::size_t first_frame) {

@@ -52,9 +52,14 @@ struct CatalogInterval {
   // File identity for the change check of a rerun.
   std::uint64_t size_bytes = 0;
   std::int64_t mtime_ns = 0;
-  // Absent optional keys, "; "-separated: "missing key text/bert; missing key text/w2v".
+  // Absent optional keys, "; "-separated: "missing key text/bert; missing key text/w2v"
+  // (join_catalog_notes, split_catalog_notes).
   std::string notes;
 };
+
+// The notes of an interval as CatalogInterval::notes stores them (one string), and back.
+std::string join_catalog_notes(const std::vector<std::string>& notes);
+std::vector<std::string> split_catalog_notes(const std::string& notes);
 
 struct CatalogSegment {
   std::int64_t segment_id = 0;  // segment_row_id(interval_id, first_frame), or the next free id after it
