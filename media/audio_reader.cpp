@@ -33,7 +33,9 @@ void append_mono(uint8_t* const* planes, int channels, int n, std::vector<float>
 }  // namespace
 
 struct AudioReader::Impl {
-  explicit Impl(const std::string& p) : decoder(p, AVMEDIA_TYPE_AUDIO, {.threads = 1}), frame(media::make_frame()) {}
+  Impl(const std::string& p, bool watch_video)
+      : decoder(p, AVMEDIA_TYPE_AUDIO, {.threads = 1, .watch = watch_video ? AVMEDIA_TYPE_VIDEO : AVMEDIA_TYPE_UNKNOWN}),
+        frame(media::make_frame()) {}
   ~Impl() { av_channel_layout_uninit(&layout); }
 
   media::StreamDecoder decoder;
@@ -111,7 +113,8 @@ struct AudioReader::Impl {
   }
 };
 
-AudioReader::AudioReader(const std::string& path, int target_rate) : impl_(std::make_unique<Impl>(path)) {
+AudioReader::AudioReader(const std::string& path, int target_rate, bool watch_video)
+    : impl_(std::make_unique<Impl>(path, watch_video)) {
   impl_->target_rate = target_rate;
   if (!impl_->decode_one(impl_->pending))
     throw InputError(path, "has an audio stream with no decodable samples (truncated or damaged?)");
@@ -146,5 +149,17 @@ int AudioReader::sample_rate() const { return impl_->out_rate; }
 int AudioReader::native_sample_rate() const { return impl_->in_rate; }
 double AudioReader::start_seconds() const { return impl_->start; }
 const std::string& AudioReader::path() const { return impl_->path(); }
+
+AudioReader::VideoPackets AudioReader::video_packets() const {
+  const media::StreamDecoder& d = impl_->decoder;
+  const media::WatchedStream& w = d.watched();
+  VideoPackets v;
+  if (w.stream == nullptr) return v;
+  v.has_stream = true;
+  v.all_timed = w.all_timed;
+  if (w.first_pts != AV_NOPTS_VALUE) v.first_seconds = d.seconds_of(w.stream, w.first_pts);
+  v.duration_seconds = media::stream_duration_seconds(d.format(), w.stream);
+  return v;
+}
 
 }  // namespace zsm

@@ -82,9 +82,17 @@ StreamDecoder::StreamDecoder(const std::string& path, AVMediaType type, const St
   if (ret < 0) throw MissingStreamError(path, std::string("has no ") + type_name(type) + " stream");
   stream_index_ = ret;
   stream_ = format_->streams[stream_index_];
+  if (options.watch != AVMEDIA_TYPE_UNKNOWN) {
+    const int watched = av_find_best_stream(format_.get(), options.watch, -1, -1, nullptr, 0);
+    if (watched >= 0 && watched != stream_index_) {
+      watched_index_ = watched;
+      watched_.stream = format_->streams[watched];
+    }
+  }
   // Drop the packets of every other stream at the demuxer.
   for (unsigned i = 0; i < format_->nb_streams; ++i)
-    if (static_cast<int>(i) != stream_index_) format_->streams[i]->discard = AVDISCARD_ALL;
+    if (static_cast<int>(i) != stream_index_ && static_cast<int>(i) != watched_index_)
+      format_->streams[i]->discard = AVDISCARD_ALL;
 
   const AVCodecID id = stream_->codecpar->codec_id;
   const AVCodec* decoder = avcodec_find_decoder(id);
@@ -124,6 +132,7 @@ bool StreamDecoder::read_and_send() {
       return true;
     }
     if (packet_->stream_index != stream_index_) {
+      if (packet_->stream_index == watched_index_) note_watched(*packet_);
       av_packet_unref(packet_.get());
       continue;
     }
@@ -154,6 +163,7 @@ bool StreamDecoder::next_packet(std::int64_t& pts, bool& discarded) {
       return false;
     }
     if (packet_->stream_index != stream_index_) {
+      if (packet_->stream_index == watched_index_) note_watched(*packet_);
       av_packet_unref(packet_.get());
       continue;
     }
@@ -167,6 +177,15 @@ bool StreamDecoder::next_packet(std::int64_t& pts, bool& discarded) {
     av_packet_unref(packet_.get());
     return true;
   }
+}
+
+void StreamDecoder::note_watched(const AVPacket& packet) {
+  if ((packet.flags & AV_PKT_FLAG_DISCARD) != 0) return;
+  if (packet.pts == AV_NOPTS_VALUE) {
+    watched_.all_timed = false;
+    return;
+  }
+  if (watched_.first_pts == AV_NOPTS_VALUE || packet.pts < watched_.first_pts) watched_.first_pts = packet.pts;
 }
 
 double nominal_frame_rate(const AVStream* s) {
@@ -232,9 +251,19 @@ double StreamDecoder::frame_seconds(const AVFrame* frame) const {
   std::int64_t ts = frame->best_effort_timestamp;
   if (ts == AV_NOPTS_VALUE) ts = frame->pts;
   if (ts == AV_NOPTS_VALUE) return std::numeric_limits<double>::quiet_NaN();
-  double t = static_cast<double>(ts) * av_q2d(stream_->time_base);
+  return seconds_of(stream_, ts);
+}
+
+double StreamDecoder::seconds_of(const AVStream* stream, std::int64_t ts) const {
+  double t = static_cast<double>(ts) * av_q2d(stream->time_base);
   if (format_->start_time != AV_NOPTS_VALUE) t -= static_cast<double>(format_->start_time) / AV_TIME_BASE;
   return t;
+}
+
+double stream_duration_seconds(const AVFormatContext* format, const AVStream* s) {
+  if (s->duration != AV_NOPTS_VALUE && s->duration > 0) return static_cast<double>(s->duration) * av_q2d(s->time_base);
+  if (format->duration != AV_NOPTS_VALUE && format->duration > 0) return static_cast<double>(format->duration) / AV_TIME_BASE;
+  return 0.0;
 }
 
 double StreamDecoder::start_seconds() const {

@@ -13,6 +13,19 @@ namespace zsm::media {
 
 struct StreamDecoderOptions {
   int threads = 0;  // decoder threads; 0 = let FFmpeg choose (one per core)
+  // Also demux the best stream of this type, without decoding it, for its first presentation
+  // time (see StreamDecoder::watched()): the audio pass of raw ingest learns the video's clock
+  // in the same read of the file. AVMEDIA_TYPE_UNKNOWN: none.
+  AVMediaType watch = AVMEDIA_TYPE_UNKNOWN;
+};
+
+// What the demuxer has handed so far of the watched stream (StreamDecoderOptions::watch).
+struct WatchedStream {
+  const AVStream* stream = nullptr;  // null: the file has no stream of that type
+  // The smallest presentation time of its packets the demuxer did not mark to be discarded (an
+  // mp4 edit list), in its time base: in presentation order (B-frames reordered), its first frame.
+  std::int64_t first_pts = AV_NOPTS_VALUE;
+  bool all_timed = true;  // every such packet carried a presentation time (MPEG-PS packets may not)
 };
 
 class StreamDecoder {
@@ -45,10 +58,16 @@ class StreamDecoder {
   double start_seconds() const;
   // Count of packets the demuxer read for this stream that the decoder rejected.
   int damaged_packets() const { return damaged_packets_; }
+  // The watched stream's packets read so far (all of them once next() has returned false).
+  const WatchedStream& watched() const { return watched_; }
+  // `ts` of `stream` (in its time base) in seconds relative to the container's start, as
+  // frame_seconds counts.
+  double seconds_of(const AVStream* stream, std::int64_t ts) const;
 
  private:
   bool read_and_send();  // false when there is nothing more to send
   void check_complete() const;  // at the demuxer's end: throws when the file was cut off
+  void note_watched(const AVPacket& packet);
 
   std::string path_;
   FormatContextPtr format_;
@@ -61,10 +80,14 @@ class StreamDecoder {
   int damaged_packets_ = 0;
   int corrupt_packets_ = 0;
   std::int64_t last_packet_end_ = AV_NOPTS_VALUE;  // max pts + duration read, stream time base
+  int watched_index_ = -1;
+  WatchedStream watched_;
 };
 
 // A video stream's nominal frame rate: its average frame rate, else its real base rate; 0 when
 // neither is known.
 double nominal_frame_rate(const AVStream* stream);
+// A stream's duration in seconds: its own, else the container's; 0 when unknown.
+double stream_duration_seconds(const AVFormatContext* format, const AVStream* stream);
 
 }  // namespace zsm::media

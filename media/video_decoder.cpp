@@ -139,11 +139,7 @@ int VideoDecoder::width() const { return impl_->decoder.codec()->width; }
 int VideoDecoder::height() const { return impl_->decoder.codec()->height; }
 
 double VideoDecoder::duration_seconds() const {
-  const AVStream* s = impl_->decoder.stream();
-  if (s->duration != AV_NOPTS_VALUE && s->duration > 0) return static_cast<double>(s->duration) * av_q2d(s->time_base);
-  const AVFormatContext* fmt = impl_->decoder.format();
-  if (fmt->duration != AV_NOPTS_VALUE && fmt->duration > 0) return static_cast<double>(fmt->duration) / AV_TIME_BASE;
-  return 0.0;
+  return media::stream_duration_seconds(impl_->decoder.format(), impl_->decoder.stream());
 }
 
 VideoColourTags VideoDecoder::colour_tags() const {

@@ -1,13 +1,11 @@
 #include "nodes/raw_audio_node.h"
 
-#include <cmath>
 #include <exception>
 
 #include "core/error.h"
 #include "media/audio_decoder.h"
 #include "media/audio_to_video_alignment.h"
 #include "media/pats_features.h"
-#include "media/video_decoder.h"
 
 namespace zsm {
 
@@ -15,28 +13,20 @@ RawAudio RawAudioNode::operator()(const RawVideoJob& job) const {
   RawAudio r;
   r.index = job.index;
   try {
+    // One read of the file: the audio decoded, the video's packets demuxed for its clock (first
+    // frame time and duration). When the video cannot be read the pose node reports it; the audio
+    // then keeps its own clock.
     DecodedAudio audio;
+    VideoStart video;
     try {
-      audio = decode_audio(job.video_path);
+      audio = decode_audio_and_video_start(job.video_path, video);
     } catch (const MissingStreamError&) {
       r.status = OutcomeStatus::absent_because(kName, "the video has no audio stream");
       return r;
     }
-    // The video's clock: first frame time and duration (when the video cannot be read the pose node
-    // reports it; the audio then keeps its own clock).
-    double video_start = audio.start_seconds, duration = 0;
-    try {
-      VideoDecoderOptions o;
-      o.threads = 1;
-      o.convert_to_bgr = false;
-      VideoDecoder video(job.video_path, o);
-      VideoFrame f;
-      if (video.next(f)) video_start = f.pts_seconds;
-      duration = video.duration_seconds();
-    } catch (const InputError&) {
-    }
-    const auto samples = align_audio_to_video(audio.samples, audio.sample_rate, audio.start_seconds, video_start,
-                                              duration);
+    const auto samples = align_audio_to_video(audio.samples, audio.sample_rate, audio.start_seconds,
+                                              video.first_seconds.value_or(audio.start_seconds),
+                                              video.duration_seconds);
     r.native_sample_rate = audio.sample_rate;
     r.seconds = audio.sample_rate > 0 ? static_cast<double>(samples.size()) / audio.sample_rate : 0.0;
     r.log_mel_400 = compute_log_mel_400(samples, audio.sample_rate);

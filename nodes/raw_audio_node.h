@@ -2,7 +2,8 @@
 // Flow-graph node "raw_audio_mel": RawVideoJob -> RawAudio. Decodes the video's audio (native
 // rate, mono), puts it on the video's clock (sample 0 at the first video frame's presentation
 // time: audio that starts later is padded with silence, earlier audio is cut), cuts it to the
-// video's duration, and computes the two PATS log-mel features.
+// video's duration, and computes the two PATS log-mel features. The file is read once: the video's
+// clock comes from its packets, demuxed beside the audio (media/audio_decoder).
 // A video without an audio stream, or with less audio than one window, is not a failure: `status`
 // is kAbsent and says why. Never throws: any other problem is a failed `status` ("<file>: is
 // truncated or damaged ...").

@@ -134,6 +134,57 @@ TEST(VideoFrameTimes, EqualTheDecodersTimes) {
   EXPECT_THROW(video_frame_times(fixture("audio/jfk.wav").string()), InputError);
 }
 
+// The audio pass's view of the video's start (its packets demuxed beside the audio, not decoded)
+// equals what a decoder says: first frame time and duration, exactly, since raw ingest's audio
+// alignment rests on it. Files made with the ffmpeg CLI: a late-starting VFR mkv, mp4 with
+// B-frames and edit lists (MPEG-4 part 2, and H.264 when the CLI has libx264), MPEG-PS (packets
+// without times: decoded), and the audio samples are those decode_audio gives.
+TEST(DecodeAudioAndVideoStart, EqualsTheDecodersFirstFrameAndDuration) {
+  std::string out;
+  if (testing::run_command("ffmpeg -version", &out, true) != 0) GTEST_SKIP() << "ffmpeg CLI not installed";
+  testing::TempDir dir("zsm_media");
+  const std::string src = "-f lavfi -i testsrc=d=2:s=160x120:r=25 -f lavfi -i sine=d=2:r=44100 ";
+  std::vector<std::string> files = {fixture("video/grid-bbaf2n.mpg").string()};
+  const std::vector<std::pair<std::string, std::string>> made = {
+      {"late_vfr.mkv", "-f lavfi -i testsrc=d=2:s=160x120:r=10 -f lavfi -i sine=d=3:r=16000 "
+                       "-vf \"settb=1/1000,setpts='if(lt(N,5),0.5/TB+N*0.1/TB,1.0/TB+(N-5)*0.25/TB)'\" "
+                       "-fps_mode passthrough -enc_time_base 1:1000 -c:v mpeg4 -bf 0 -c:a aac -t 3"},
+      {"bframes.mp4", src + "-c:v mpeg4 -bf 2 -c:a aac"},
+      {"h264.mp4", src + "-c:v libx264 -preset veryfast -bf 2 -c:a aac -pix_fmt yuv420p"},
+      {"offset.mp4", "-f lavfi -i sine=d=2:r=44100 -itsoffset 0.4 -f lavfi -i testsrc=d=1:s=160x120:r=25 "
+                     "-map 0:a -map 1:v -c:v mpeg4 -bf 2 -c:a aac"},
+  };
+  for (const auto& [name, args] : made) {
+    const std::string file = (dir / name).string();
+    if (testing::run_command("ffmpeg -hide_banner -loglevel error -y " + args + " '" + file + "'", &out, true) == 0)
+      files.push_back(file);
+    else
+      ASSERT_EQ(name, "h264.mp4") << out;  // only libx264 may be missing
+  }
+  for (const auto& file : files) {
+    SCOPED_TRACE(file);
+    VideoStart start;
+    const DecodedAudio audio = decode_audio_and_video_start(file, start);
+    VideoDecoderOptions o;
+    o.threads = 1;
+    o.convert_to_bgr = false;
+    VideoDecoder dec(file, o);
+    VideoFrame f;
+    ASSERT_TRUE(dec.next(f));
+    ASSERT_TRUE(start.first_seconds.has_value());
+    EXPECT_EQ(*start.first_seconds, f.pts_seconds);
+    EXPECT_EQ(start.duration_seconds, dec.duration_seconds());
+    const DecodedAudio alone = decode_audio(file);
+    EXPECT_EQ(audio.start_seconds, alone.start_seconds);
+    EXPECT_EQ(audio.sample_rate, alone.sample_rate);
+    EXPECT_EQ(audio.samples, alone.samples);
+  }
+  VideoStart none;
+  decode_audio_and_video_start(fixture("audio/jfk.wav").string(), none);
+  EXPECT_FALSE(none.first_seconds.has_value()) << "no video stream";
+  EXPECT_EQ(none.duration_seconds, 0.0);
+}
+
 TEST(VideoDecoder, DecodeOnlyModeLeavesFramesEmpty) {
   VideoDecoderOptions o;
   o.convert_to_bgr = false;
