@@ -34,6 +34,9 @@ struct Field {
   const char* key;
   std::function<Json(const ModelConfig&)> get;
   std::function<void(ModelConfig&, const Json&, const std::string&)> set;
+  // Keys added after configs and checkpoints were first written: the value a file without the key
+  // meant (what its model was trained with). Null for the keys every file must have.
+  Json absent_means = nullptr;
 };
 
 template <typename T>
@@ -56,6 +59,13 @@ Field field(const char* key, T ModelConfig::*member) {
                    throw InputError(origin, std::string("key \"") + key + "\": " + e.what() + ", got " + j.dump());
                  }
                }};
+}
+
+template <typename T>
+Field added_field(const char* key, T ModelConfig::*member, const T& absent_means) {
+  Field f = field(key, member);
+  f.absent_means = Json(absent_means);
+  return f;
 }
 
 const std::vector<Field>& fields() {
@@ -97,6 +107,7 @@ const std::vector<Field>& fields() {
       field("fader_ridge", &ModelConfig::fader_ridge),
       field("grad_clip", &ModelConfig::grad_clip),
       field("rec_loss", &ModelConfig::rec_loss),
+      added_field("motion_loss", &ModelConfig::motion_loss, 0.0),
   };
   return table;
 }
@@ -144,6 +155,7 @@ void ModelConfig::validate(const std::string& origin) const {
   require(dis_steps > 0, "dis_steps must be > 0");
   require(fader_ridge > 0, "fader_ridge must be > 0");
   require(lambda_step >= 0 && lambda_max >= 0, "lambda_step and lambda_max must be >= 0");
+  require(motion_loss >= 0, "motion_loss must be >= 0");
   require(dropout >= 0 && dropout < 1, "dropout must be in [0, 1)");
 }
 
@@ -151,6 +163,7 @@ ModelConfig ModelConfig::cpu() {
   ModelConfig c;
   c.name = "cpu";
   c.joints = default_model_joints();
+  c.motion_loss = 1.0;  // our addition (model/README.md "Motion")
   return c;
 }
 
@@ -181,6 +194,7 @@ ModelConfig ModelConfig::paper() {
   c.warmup_steps = 20000;
   c.dis_lr = 1e-5;
   c.lambda_max = 1.0;
+  c.motion_loss = 0.0;  // the paper's losses only: reconstruction and the fader
   return c;
 }
 
@@ -210,8 +224,12 @@ ModelConfig model_config_from_json(const std::string& json_text, const std::stri
   for (const auto& f : fields()) {
     known.insert(f.key);
     auto it = j.find(f.key);
-    if (it == j.end())
-      throw InputError(origin, std::string("missing key \"") + f.key + "\" (copy configs/cpu.json and edit it)");
+    if (it == j.end()) {
+      if (f.absent_means.is_null())
+        throw InputError(origin, std::string("missing key \"") + f.key + "\" (copy configs/cpu.json and edit it)");
+      f.set(c, f.absent_means, origin);
+      continue;
+    }
     f.set(c, *it, origin);
   }
   for (auto it = j.begin(); it != j.end(); ++it)

@@ -67,6 +67,11 @@ struct ModelConfig {
   double fader_ridge = 1.0;    // linear: ridge of the closed-form read-out (moments of standardised inputs)
   double grad_clip = 1.0;      // max global gradient norm
   std::string rec_loss = "l1"; // l1 | smooth_l1
+  // Weight of the motion loss added to the reconstruction loss (model/README.md "Motion"): the L1
+  // between the predicted and the true segment's mean absolute frame-to-frame difference, per
+  // pose column. Pose L1 alone regresses to the conditional median, which moves far less than
+  // people do. 0 = none (what configs and checkpoints without the key mean).
+  double motion_loss = 0.0;
 
   // Derived sizes.
   int pose_dim() const { return 2 * static_cast<int>(joints.size()); }

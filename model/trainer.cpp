@@ -120,6 +120,19 @@ void set_torch_threads(int threads) {
   if (threads > 0) torch::set_num_threads(threads);
 }
 
+namespace {
+
+// Per segment and pose column, the mean absolute first and second frame differences (velocity and
+// acceleration): how much and how abruptly the segment moves, whatever the phase of its motion.
+// (B, T, C) -> (B, 2C).
+torch::Tensor motion_per_segment(const torch::Tensor& poses) {
+  const auto diff = [](const torch::Tensor& x) { return x.narrow(1, 1, x.size(1) - 1) - x.narrow(1, 0, x.size(1) - 1); };
+  const auto velocity = diff(poses);
+  return torch::cat({velocity.abs().mean(1), diff(velocity).abs().mean(1)}, 1);
+}
+
+}  // namespace
+
 struct Trainer::Impl {
   TrainerOptions options;
   ModelConfig& config = options.config;
@@ -130,6 +143,8 @@ struct Trainer::Impl {
   FaderDiscriminator dis{nullptr};
   std::unique_ptr<torch::optim::Adam> opt_gen, opt_dis;
   std::int64_t step = 0;
+  double last_dev_motion_ratio = std::nan("");  // of the last dev_l1()
+  double last_dev_acceleration_ratio = std::nan("");
   std::int64_t permutation_epoch = -1;
   std::vector<std::size_t> permutation;
   std::shared_ptr<DataParallelGroup> group;  // null: one process
@@ -331,10 +346,16 @@ struct Trainer::Impl {
     auto l_adv = confusion ? (predicted - predicted.mean(0, true)).pow(2).mean()
                            : 1.0 - torch::clamp(normalised_style_error(predicted, h_style), 0.0, 1.0);
     auto total = l_rec + out.lambda * l_adv;
+    torch::Tensor l_motion = torch::zeros({}, l_rec.options());
+    if (config.motion_loss > 0) {  // how much each segment moves (model/README.md "Motion")
+      l_motion = torch::l1_loss(motion_per_segment(o.poses), motion_per_segment(b.pose));
+      if (group) l_motion = l_motion * (static_cast<double>(last - first) / static_cast<double>(global_rows));
+      total = total + config.motion_loss * l_motion;
+    }
     const auto forward_done = std::chrono::steady_clock::now();
     total.backward();
     const auto backward_done = std::chrono::steady_clock::now();
-    torch::Tensor global_l_rec = l_rec.detach().reshape({1});
+    torch::Tensor global_l_rec = torch::stack({l_rec.detach(), l_motion.detach()});
     if (group) {
       std::vector<torch::Tensor> grads{global_l_rec};
       for (const auto& p : model->parameters())
@@ -350,7 +371,8 @@ struct Trainer::Impl {
     out.seconds.backward = std::chrono::duration<double>(backward_done - forward_done).count();
     out.seconds.all_reduce = forward_communication + std::chrono::duration<double>(all_reduce_done - backward_done).count();
     out.seconds.optimiser = seconds_since(all_reduce_done);
-    out.l_rec = global_l_rec.item<double>();
+    out.l_rec = global_l_rec[0].item<double>();
+    out.l_motion = global_l_rec[1].item<double>();
     out.l_adv = l_adv.item<double>();
     out.l_dis = l_dis.item<double>();
     ++step;
@@ -384,22 +406,34 @@ struct Trainer::Impl {
 
   double dev_l1() {
     if (dev.size() == 0) return std::nan("");
-    double sum = 0, count = 0;
+    double sum = 0, count = 0, motion = 0, true_motion = 0, accel = 0, true_accel = 0;
     auto scale = pose_scale();
     const auto [first, last] = rank_share(dev.size());
+    const auto steps = [](const torch::Tensor& x) { return x.narrow(1, 1, x.size(1) - 1) - x.narrow(1, 0, x.size(1) - 1); };
     over_segments(
         dev,
         [&](const Batch& b, const ZsmstmImpl::Output& o) {
           sum += ((o.poses - b.pose).abs() * scale).sum().item<double>();
           count += static_cast<double>(b.pose.numel());
+          const auto v = steps(o.poses), true_v = steps(b.pose);
+          motion += (v.abs() * scale).sum().item<double>();
+          true_motion += (true_v.abs() * scale).sum().item<double>();
+          accel += (steps(v).abs() * scale).sum().item<double>();
+          true_accel += (steps(true_v).abs() * scale).sum().item<double>();
         },
         /*self_style=*/false, first, last);
     if (group) {  // each rank's part of the dev segments
-      std::vector<torch::Tensor> totals{torch::tensor({sum, count}, torch::kFloat64)};
+      std::vector<torch::Tensor> totals{torch::tensor({sum, count, motion, true_motion, accel, true_accel}, torch::kFloat64)};
       group->all_reduce_sum(totals, "dev L1 after step " + std::to_string(step));
       sum = totals[0][0].item<double>();
       count = totals[0][1].item<double>();
+      motion = totals[0][2].item<double>();
+      true_motion = totals[0][3].item<double>();
+      accel = totals[0][4].item<double>();
+      true_accel = totals[0][5].item<double>();
     }
+    last_dev_motion_ratio = true_motion > 0 ? motion / true_motion : std::nan("");
+    last_dev_acceleration_ratio = true_accel > 0 ? accel / true_accel : std::nan("");
     return sum / count;
   }
 
@@ -598,6 +632,8 @@ const ModelConfig& Trainer::config() const { return impl_->config; }
 const FeatureStats& Trainer::stats() const { return impl_->stats; }
 double Trainer::dev_l1() { return impl_->dev_l1(); }
 double Trainer::mean_pose_dev_l1() const { return impl_->mean_pose_dev_l1(); }
+double Trainer::dev_motion_ratio() const { return impl_->last_dev_motion_ratio; }
+double Trainer::dev_acceleration_ratio() const { return impl_->last_dev_acceleration_ratio; }
 FaderProbeResult Trainer::fader_probe() { return impl_->fader_probe(); }
 
 std::string Trainer::save(const std::string& path) {

@@ -47,6 +47,7 @@ struct StepSeconds {
 
 struct StepLosses {
   double l_rec = 0, l_adv = 0, l_dis = 0, lambda = 0, lr = 0;
+  double l_motion = 0;  // the motion loss (normalised units; 0 with motion_loss 0)
   double dis_r2 = 0;  // the discriminator's R^2 on this batch: 1 - its normalised error
   StepSeconds seconds;
 };
@@ -94,6 +95,11 @@ class Trainer {
   // Data-parallel: each rank evaluates its part of the dev segments; every rank must call it.
   double dev_l1();
   double mean_pose_dev_l1() const;
+  // Of the last dev_l1(): the model's mean frame-to-frame motion on the dev segments over the true
+  // poses' (1 = as much motion as the data; a regressor to the mean moves less). NaN before.
+  double dev_motion_ratio() const;
+  // The same for the frame-to-frame change of motion (second differences): above 1, jitter.
+  double dev_acceleration_ratio() const;
   FaderProbeResult fader_probe();  // this process alone (data-parallel: rank 0, after the others)
 
   // Writes the checkpoint (atomically); returns its content hash.

@@ -190,7 +190,7 @@ TrainingJobResult run_training_job(const TrainingJobOptions& a) {
   if (writer && !fs::path(a.out).parent_path().empty()) fs::create_directories(fs::path(a.out).parent_path());
   if (writer && (!a.resume || !fs::exists(csv_path))) {
     std::ofstream csv(csv_path, std::ios::trunc);
-    csv << "epoch,step,l_rec,l_adv,l_dis,dis_r2,lambda,lr,dev_l1,dev_l1_mean_pose,seconds\n";
+    csv << "epoch,step,l_rec,l_adv,l_dis,dis_r2,lambda,lr,dev_l1,dev_l1_mean_pose,l_motion,dev_motion_ratio,dev_acceleration_ratio,seconds\n";
   }
 
   const double baseline = trainer.mean_pose_dev_l1();
@@ -213,6 +213,7 @@ TrainingJobResult run_training_job(const TrainingJobOptions& a) {
       for (std::size_t s = done_in_epoch; s < spe; ++s) {
         last = trainer.step();
         sum.l_rec += last.l_rec;
+        sum.l_motion += last.l_motion;
         sum.l_adv += last.l_adv;
         sum.l_dis += last.l_dis;
         sum.dis_r2 += last.dis_r2;
@@ -236,12 +237,16 @@ TrainingJobResult run_training_job(const TrainingJobOptions& a) {
         std::ofstream csv(csv_path, std::ios::app);
         csv << epoch + 1 << "," << trainer.steps_done() << "," << fixed_decimals(sum.l_rec / n, 6) << "," << fixed_decimals(sum.l_adv / n, 6) << ","
             << fixed_decimals(sum.l_dis / n, 6) << "," << fixed_decimals(sum.dis_r2 / n, 6) << "," << fixed_decimals(last.lambda, 4) << "," << last.lr << ","
-            << fixed_decimals(last_dev, 4) << "," << fixed_decimals(baseline, 4) << "," << fixed_decimals(seconds, 1) << "\n";
+            << fixed_decimals(last_dev, 4) << "," << fixed_decimals(baseline, 4) << "," << fixed_decimals(sum.l_motion / n, 6) << ","
+            << fixed_decimals(trainer.dev_motion_ratio(), 4) << "," << fixed_decimals(trainer.dev_acceleration_ratio(), 4) << ","
+            << fixed_decimals(seconds, 1) << "\n";
       }
       hash = trainer.save(a.out);
       log_info("train: epoch " + std::to_string(epoch + 1) + "/" + std::to_string(config.epochs) + " l_rec " + fixed_decimals(sum.l_rec / n, 4) +
                ", fader: discriminator R^2 " + fixed_decimals(sum.dis_r2 / n, 3) + ", L_adv " + fixed_decimals(sum.l_adv / n, 4) + " (lambda " +
-               fixed_decimals(last.lambda, 3) + "); dev L1 " + fixed_decimals(last_dev, 3));
+               fixed_decimals(last.lambda, 3) + "); dev L1 " + fixed_decimals(last_dev, 3) + ", dev motion " +
+               fixed_decimals(trainer.dev_motion_ratio(), 3) + "x the data's (acceleration " +
+               fixed_decimals(trainer.dev_acceleration_ratio(), 3) + "x)");
       log_debug("train: checkpoint " + hash);
     }
     bar.finish();
@@ -262,6 +267,8 @@ TrainingJobResult run_training_job(const TrainingJobOptions& a) {
   const FaderProbeResult probe = trainer.fader_probe();
   result.hash = hash;
   result.dev_l1 = last_dev;
+  result.dev_motion_ratio = trainer.dev_motion_ratio();
+  result.dev_acceleration_ratio = trainer.dev_acceleration_ratio();
   result.mean_pose_dev_l1 = baseline;
   result.fader_r2_content = probe.r2_from_content;
   result.fader_r2_style = probe.r2_from_style;

@@ -1,9 +1,10 @@
 // The fader on a toy corpus whose speech and text carry the speaker (tests/model/toy_gesture_corpus.h
 // with a speaker cue): without the adversary (lambda 0) h_content holds the speaker's style, with it
 // (the shipped fader, "linear", here with fader_ridge 0.1) a probe finds much less there, at little
-// cost to the poses. Seen: R^2 0.997 at lambda 0 against 0.29 at lambda 1, dev L1 4.63 against 4.94;
-// with the shipped ridge 1.0 only 0.886 in these 400 steps; the MLP discriminator ("confusion") left
-// it at 0.999 (model/README.md, "Fader").
+// cost to the poses. Seen (2026-12-21, with the shipped motion loss): R^2 0.998 at lambda 0 against
+// 0.375 at lambda 1, dev L1 4.29 against 4.48; before the motion loss 0.997 against 0.29 (4.63,
+// 4.94); with the shipped ridge 1.0 only 0.886 in these 400 steps; the MLP discriminator
+// ("confusion") left it at 0.999 (model/README.md, "Fader").
 #include <gtest/gtest.h>
 
 #include <cstdio>

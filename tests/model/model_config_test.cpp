@@ -113,6 +113,29 @@ TEST(ModelConfig, ParseErrorsNameTheFileAndTheKey) {
   EXPECT_NE(message((dir / "absent.json").string()).find("cannot read config"), std::string::npos);
 }
 
+// A key added after configs and checkpoints were first written reads, when a file lacks it, as
+// what that file's model was trained with; the others stay required.
+TEST(ModelConfig, AKeyAddedLaterReadsAsWhatOlderFilesMeant) {
+  ModelConfig c = ModelConfig::cpu();
+  c.motion_loss = 2.5;
+  auto j = model_config_to_json(c);
+  EXPECT_EQ(model_config_from_json(j, "new.json").motion_loss, 2.5);
+  const std::string key = "\"motion_loss\": 2.5";
+  ASSERT_NE(j.find(key), std::string::npos) << j;
+  std::string older = j;
+  older.erase(older.find(key), key.size());
+  older.erase(older.rfind(','), 1);  // the comma before the key, now the last one
+  EXPECT_EQ(model_config_from_json(older, "old.json").motion_loss, 0.0);
+  std::string negative = j;
+  negative.replace(negative.find(key), key.size(), "\"motion_loss\": -1");
+  try {
+    model_config_from_json(negative, "neg.json");
+    ADD_FAILURE() << "a negative motion_loss was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("motion_loss must be >= 0"), std::string::npos) << e.what();
+  }
+}
+
 // The class of input fuzz/openpose_json_fuzz.cpp found for OpenPose frames: a number past double's
 // range makes nlohmann::json throw out_of_range, not parse_error, and it escaped --config's reader
 // as a plain exception instead of an InputError naming the file.
