@@ -164,6 +164,7 @@ ModelConfig ModelConfig::cpu() {
   c.name = "cpu";
   c.joints = default_model_joints();
   c.motion_loss = 1.0;  // our addition (model/README.md "Motion")
+  c.lambda_max = 1.0;   // with the motion loss, 0.5 left the fader probe at 0.22 (model/README.md "Fader")
   return c;
 }
 
