@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -26,6 +27,7 @@
 #include "eval/gnuplot_charts.h"
 #include "eval/paper_claims.h"
 #include "eval/report_markdown.h"
+#include "eval/style_space.h"
 #include "model/style_modalities.h"
 #include "model/trainer.h"
 #include "model/zsmstm_runner.h"
@@ -260,6 +262,26 @@ int run_evaluate(const EvaluateArgs& a) {
   run["ablations"] = abl;
   report["run"] = run;
   report["claims"] = paper_claims_json(paper_claims(report));
+  {  // Whether the bank's style space generalises (eval/style_space.h); parameters where the corpus has them.
+    const StyleBankMatrix m = bank.matrix();
+    std::vector<std::vector<float>> means;
+    std::map<std::string, std::string> condition_of;
+    for (const auto& name : m.speaker_names) {
+      const auto s = bank.speaker(name);
+      means.push_back(s ? s->mean : std::vector<float>{});
+      condition_of[name] = lo.conditions.count(name) ? lo.conditions.at(name) : (s ? s->condition : "unknown");
+    }
+    const std::string params_path = (fs::path(root) / "style_params.csv").string();
+    const StyleSpaceCheck ss = check_style_space(m.values, m.speaker_of_row, m.speaker_names, means, condition_of,
+                                                 read_gesture_style_parameters(params_path));
+    json nearest = json::object();
+    for (const auto& [cond, n] : ss.segments)
+      nearest[cond] = {{"own", ss.own.at(cond)}, {"segments", n}, {"share", n ? static_cast<double>(ss.own.at(cond)) / static_cast<double>(n) : 0.0}};
+    report["style_space"] = {{"nearest_mean", nearest},
+                             {"spearman", std::isnan(ss.spearman) ? json() : json(ss.spearman)},
+                             {"speaker_pairs", ss.speaker_pairs},
+                             {"style_parameters", fs::exists(params_path) ? params_path : ""}};
+  }
   report["failures"] = failures;
 
   const ChartOutcome charts = cases.empty() ? ChartOutcome{} : draw_distance_charts(report, a.out, a.gnuplot);

@@ -112,6 +112,16 @@ std::string report_markdown(const json& report, const std::string& model) {
          << " |";
     md << "\n";
   }
+  if (report.contains("style_space")) {
+    const auto& ss = report["style_space"];
+    md << "\n## Style space (the bank)\n\nA segment's nearest speaker mean (cosine) is its own speaker's:";
+    for (const auto& [cond, c] : ss["nearest_mean"].items())
+      md << " " << cond << " " << pct(c["share"]) << " of " << c["segments"].dump() << " segments;";
+    md << " Spearman correlation of mean-style distances with style-parameter distances: "
+       << (ss["spearman"].is_number() ? fixed(ss["spearman"], "%.2f") + " over " + ss["speaker_pairs"].dump() + " speaker pairs"
+                                      : std::string("- (no style parameters)"))
+       << ".\n";
+  }
   md << "\n## The paper's claims, as measured here\n\n";
   if (report.contains("claims"))
     for (const auto& c : report["claims"]) md << "- " << c["sentence"].get<std::string>() << "\n";

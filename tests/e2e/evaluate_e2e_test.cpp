@@ -19,6 +19,7 @@
 #include "storage/catalog.h"
 #include "storage/intervals_csv.h"
 #include "storage/pats_h5.h"
+#include "storage/style_bank.h"
 #include "tests/support/small_model_config.h"
 #include "tests/support/temp_dir.h"
 
@@ -193,7 +194,22 @@ TEST_F(EvaluateE2e, EvaluatesTheCorpusPairsAndMatchesHandComputation) {
   EXPECT_NEAR(pair["systems"]["model"]["distance"]["jerk"].get<double>(),
               std::abs(pair["systems"]["model"]["metrics"]["jerk"].get<double>() - pair["target_metrics"]["jerk"].get<double>()), 1e-9);
 
+  // The bank's style space: every vector counted once, under its speaker's condition; the corpus'
+  // style parameters give the correlation over every pair of the bank's speakers.
+  const StyleBank b = StyleBank::open_read_only(bank());
+  std::size_t counted = 0;
+  for (const auto& [cond, c] : r["style_space"]["nearest_mean"].items()) {
+    EXPECT_TRUE(cond == "seen" || cond == "unseen") << cond;
+    EXPECT_LE(c["own"].get<std::size_t>(), c["segments"].get<std::size_t>());
+    counted += c["segments"].get<std::size_t>();
+  }
+  EXPECT_EQ(counted, b.vector_count());
+  const std::size_t n = b.speakers().size();
+  EXPECT_EQ(r["style_space"]["speaker_pairs"].get<std::size_t>(), n * (n - 1) / 2);
+  EXPECT_TRUE(r["style_space"]["spearman"].is_number()) << r["style_space"].dump();
+
   const std::string md = slurp(out_dir / "report.md");
+  EXPECT_NE(md.find("## Style space (the bank)"), std::string::npos);
   EXPECT_NE(md.find("## seen targets (n = "), std::string::npos);
   EXPECT_NE(md.find("Against the counterfactual ground truth"), std::string::npos);
   EXPECT_NE(md.find("The paper's claims, as measured here"), std::string::npos);
