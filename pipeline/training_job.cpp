@@ -20,10 +20,46 @@
 #include "model/trainer.h"
 #include "storage/catalog.h"
 #include "storage/header_csv.h"
+#include "storage/intervals_csv.h"
 
 namespace zsm {
 
 namespace {
+
+constexpr const char* kLossesCsvHeader =
+    "epoch,step,l_rec,l_adv,l_dis,dis_r2,lambda,lr,dev_l1,dev_l1_mean_pose,l_motion,dev_motion_ratio,dev_acceleration_ratio,"
+    "seconds";
+
+// A losses CSV with the columns of an older version is rewritten with today's header, each row's
+// values under their column's name and the columns it lacks empty, so that the rows a resumed run
+// appends line up with the header (through a temporary file renamed over it).
+void upgrade_losses_csv(const std::string& path) {
+  std::ifstream in(path);
+  std::string header;
+  if (!std::getline(in, header) || header == kLossesCsvHeader) return;
+  const auto old_names = split_csv_line(header), new_names = split_csv_line(kLossesCsvHeader);
+  std::vector<int> from(new_names.size(), -1);
+  for (std::size_t k = 0; k < new_names.size(); ++k)
+    for (std::size_t j = 0; j < old_names.size(); ++j)
+      if (old_names[j] == new_names[k]) from[k] = static_cast<int>(j);
+  std::ostringstream out;
+  out << kLossesCsvHeader << "\n";
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty()) continue;
+    const auto fields = split_csv_line(line);
+    for (std::size_t k = 0; k < new_names.size(); ++k) {
+      if (k) out << ",";
+      if (from[k] >= 0 && static_cast<std::size_t>(from[k]) < fields.size()) out << fields[static_cast<std::size_t>(from[k])];
+    }
+    out << "\n";
+  }
+  in.close();
+  const std::string tmp = path + ".tmp";
+  std::ofstream(tmp, std::ios::trunc) << out.str();
+  std::filesystem::rename(tmp, path);
+  log_info("train: " + path + " had the columns of an older zsm-pipeline; rewritten with today's header (new columns empty in its old rows)");
+}
+
 
 namespace fs = std::filesystem;
 
@@ -190,7 +226,9 @@ TrainingJobResult run_training_job(const TrainingJobOptions& a) {
   if (writer && !fs::path(a.out).parent_path().empty()) fs::create_directories(fs::path(a.out).parent_path());
   if (writer && (!a.resume || !fs::exists(csv_path))) {
     std::ofstream csv(csv_path, std::ios::trunc);
-    csv << "epoch,step,l_rec,l_adv,l_dis,dis_r2,lambda,lr,dev_l1,dev_l1_mean_pose,l_motion,dev_motion_ratio,dev_acceleration_ratio,seconds\n";
+    csv << kLossesCsvHeader << "\n";
+  } else if (writer) {
+    upgrade_losses_csv(csv_path);  // a run resumed from a checkpoint an older zsm-pipeline wrote
   }
 
   const double baseline = trainer.mean_pose_dev_l1();

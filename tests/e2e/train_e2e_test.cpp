@@ -84,8 +84,42 @@ TEST_F(TrainE2e, TrainsWritesCheckpointAndLossCurvesThenResumes) {
   ASSERT_EQ(rc, 0) << out;
   EXPECT_EQ(count_lines(csv), 3u);
 
+  // A losses CSV of an older zsm-pipeline (no motion columns) is rewritten with today's header when
+  // a run resumes, its rows' values kept under their names, the missing ones empty.
+  {
+    const std::string text = read_text(csv);
+    const auto header_end = text.find('\n');
+    const auto first_row_end = text.find('\n', header_end + 1);
+    auto drop = [](const std::string& line) {  // the three motion columns, before "seconds"
+      auto fields = std::vector<std::string>();
+      std::string f;
+      for (char c : line + ",") {
+        if (c == ',') fields.push_back(f), f.clear();
+        else f += c;
+      }
+      std::string kept;
+      for (std::size_t i = 0; i < fields.size(); ++i)
+        if (i < 10 || i > 12) kept += (kept.empty() ? "" : ",") + fields[i];
+      return kept;
+    };
+    const std::string old_header = drop(text.substr(0, header_end));
+    ASSERT_EQ(old_header, "epoch,step,l_rec,l_adv,l_dis,dis_r2,lambda,lr,dev_l1,dev_l1_mean_pose,seconds");
+    const std::string old_row = drop(text.substr(header_end + 1, first_row_end - header_end - 1));
+    std::ofstream(csv, std::ios::trunc) << old_header << "\n" << old_row << "\n";
+    rc = run_command(binary_path() + " train --db " + db() + " --threads 1 --config " + config_path() + " --out " + model.string() +
+                         " --epochs 3 --resume",
+                     &out, true);
+    ASSERT_EQ(rc, 0) << out;
+    const std::string now = read_text(csv);
+    EXPECT_EQ(now.substr(0, now.find('\n')), text.substr(0, header_end));
+    const std::string row = now.substr(now.find('\n') + 1, now.find('\n', now.find('\n') + 1) - now.find('\n') - 1);
+    const std::string seconds = old_row.substr(old_row.rfind(',') + 1);
+    EXPECT_EQ(row, old_row.substr(0, old_row.rfind(',')) + ",,,," + seconds) << now;
+    EXPECT_EQ(count_lines(csv), 3u) << now;  // the header, the old row, epoch 3's
+  }
+
   // Resuming with another config is refused with a message naming the checkpoint.
-  rc = run_command(binary_path() + " train --db " + db() + " --threads 1 --config cpu --out " + model.string() + " --epochs 3 --resume",
+  rc = run_command(binary_path() + " train --db " + db() + " --threads 1 --config cpu --out " + model.string() + " --epochs 4 --resume",
                    &out, true);
   EXPECT_EQ(rc, 1) << out;
   EXPECT_NE(out.find(model.string()), std::string::npos) << out;
