@@ -122,13 +122,15 @@ void set_torch_threads(int threads) {
 
 namespace {
 
+// Frame-to-frame differences along time: (B, T, C) -> (B, T - 1, C).
+torch::Tensor frame_differences(const torch::Tensor& x) { return x.narrow(1, 1, x.size(1) - 1) - x.narrow(1, 0, x.size(1) - 1); }
+
 // Per segment and pose column, the mean absolute first and second frame differences (velocity and
 // acceleration): how much and how abruptly the segment moves, whatever the phase of its motion.
 // (B, T, C) -> (B, 2C).
 torch::Tensor motion_per_segment(const torch::Tensor& poses) {
-  const auto diff = [](const torch::Tensor& x) { return x.narrow(1, 1, x.size(1) - 1) - x.narrow(1, 0, x.size(1) - 1); };
-  const auto velocity = diff(poses);
-  return torch::cat({velocity.abs().mean(1), diff(velocity).abs().mean(1)}, 1);
+  const auto velocity = frame_differences(poses);
+  return torch::cat({velocity.abs().mean(1), frame_differences(velocity).abs().mean(1)}, 1);
 }
 
 }  // namespace
@@ -355,9 +357,9 @@ struct Trainer::Impl {
     const auto forward_done = std::chrono::steady_clock::now();
     total.backward();
     const auto backward_done = std::chrono::steady_clock::now();
-    torch::Tensor global_l_rec = torch::stack({l_rec.detach(), l_motion.detach()});
+    torch::Tensor global_losses = torch::stack({l_rec.detach(), l_motion.detach()});  // summed over ranks with the gradients
     if (group) {
-      std::vector<torch::Tensor> grads{global_l_rec};
+      std::vector<torch::Tensor> grads{global_losses};
       for (const auto& p : model->parameters())
         if (p.grad().defined()) grads.push_back(p.mutable_grad());
       group->all_reduce_sum(grads, "gradients of step " + std::to_string(step));
@@ -371,8 +373,8 @@ struct Trainer::Impl {
     out.seconds.backward = std::chrono::duration<double>(backward_done - forward_done).count();
     out.seconds.all_reduce = forward_communication + std::chrono::duration<double>(all_reduce_done - backward_done).count();
     out.seconds.optimiser = seconds_since(all_reduce_done);
-    out.l_rec = global_l_rec[0].item<double>();
-    out.l_motion = global_l_rec[1].item<double>();
+    out.l_rec = global_losses[0].item<double>();
+    out.l_motion = global_losses[1].item<double>();
     out.l_adv = l_adv.item<double>();
     out.l_dis = l_dis.item<double>();
     ++step;
@@ -409,17 +411,16 @@ struct Trainer::Impl {
     double sum = 0, count = 0, motion = 0, true_motion = 0, accel = 0, true_accel = 0;
     auto scale = pose_scale();
     const auto [first, last] = rank_share(dev.size());
-    const auto steps = [](const torch::Tensor& x) { return x.narrow(1, 1, x.size(1) - 1) - x.narrow(1, 0, x.size(1) - 1); };
     over_segments(
         dev,
         [&](const Batch& b, const ZsmstmImpl::Output& o) {
           sum += ((o.poses - b.pose).abs() * scale).sum().item<double>();
           count += static_cast<double>(b.pose.numel());
-          const auto v = steps(o.poses), true_v = steps(b.pose);
+          const auto v = frame_differences(o.poses), true_v = frame_differences(b.pose);
           motion += (v.abs() * scale).sum().item<double>();
           true_motion += (true_v.abs() * scale).sum().item<double>();
-          accel += (steps(v).abs() * scale).sum().item<double>();
-          true_accel += (steps(true_v).abs() * scale).sum().item<double>();
+          accel += (frame_differences(v).abs() * scale).sum().item<double>();
+          true_accel += (frame_differences(true_v).abs() * scale).sum().item<double>();
         },
         /*self_style=*/false, first, last);
     if (group) {  // each rank's part of the dev segments

@@ -122,13 +122,18 @@ StyleBuildReport run_style_build(const StyleBuildOptions& options) {
   const auto segments = catalog.segments(text_filter);
   std::vector<StyleBuildInterval> work;
   std::map<std::string, StyleSpeakerPlan> plan;
-  std::string selection;  // every selected segment, whatever the shard: its hash names the build
+  bool any_selected = false;  // of the whole selection, whatever the shard
+  // Sharded: the model, then every selected segment whatever the shard; its hash names the build,
+  // so shards of two checkpoints never merge.
+  std::string selection = options.shard.whole() ? "" : model.checkpoint_hash + '\n' + model.style_modalities + '\n';
   {
     std::map<std::string, StyleBuildInterval> by_interval;  // ordered like the catalog: speaker, interval
     std::vector<std::string> order;
     for (const auto& seg : segments) {
       if (!usable.count(seg.interval_id)) continue;
-      selection += seg.speaker + '\t' + seg.interval_id + '\t' + std::to_string(seg.first_frame) + '\t' + seg.split + '\n';
+      any_selected = true;
+      if (!options.shard.whole())
+        selection += seg.speaker + '\t' + seg.interval_id + '\t' + std::to_string(seg.first_frame) + '\t' + seg.split + '\n';
       if (!options.shard.owns(seg.interval_id)) continue;
       ++report.segments_selected;
       auto [it, added] = by_interval.try_emplace(seg.interval_id);
@@ -142,13 +147,11 @@ StyleBuildReport run_style_build(const StyleBuildOptions& options) {
       p.origin = "catalog";
       ++p.source_segments;
     }
-    if (!options.shard.whole() && !selection.empty()) {
-      // The shard's record goes in before any vector: a killed run leaves it incomplete. The
-      // selection's hash covers the model too, so shards of two checkpoints never merge.
+    if (!options.shard.whole() && any_selected) {
+      // The shard's record goes in before any vector: a killed run leaves it incomplete.
       StyleBankBuildRecord record;
       record.shard = options.shard.label();
-      const std::string named = model.checkpoint_hash + '\n' + model.style_modalities + '\n' + selection;
-      record.selection = hash_bytes(named.data(), named.size());
+      record.selection = hash_bytes(selection.data(), selection.size());
       std::string splits, speakers;
       for (const auto& x : options.splits) splits += (splits.empty() ? "" : ",") + x;
       for (const auto& x : options.speakers) speakers += (speakers.empty() ? "" : ",") + x;
@@ -173,18 +176,17 @@ StyleBuildReport run_style_build(const StyleBuildOptions& options) {
     }
   }
   report.segments_without_text = all_segments - report.segments_selected;
-
   if (report.intervals_without_text || report.segments_without_text)
     log_info("style build: " + std::to_string(report.segments_without_text) + " catalog segments left out (" +
              std::to_string(report.intervals_without_text) + " intervals without text/bert): the style encoder reads text");
   if (!report.skipped.empty())
     log_info("style build: " + std::to_string(report.skipped.size()) + " speakers already in " + options.bank_path +
              " with this model: skipped");
-  if (plan.empty() && report.skipped.empty() && report.problems.empty() && (options.shard.whole() || selection.empty()))
+  if (plan.empty() && report.skipped.empty() && report.problems.empty() && (options.shard.whole() || !any_selected))
     throw InputError(options.db_path, "has no segments with text for the chosen speakers and splits (run `zsm-pipeline ingest` first)");
 
   if (plan.empty()) {  // every chosen speaker is already in the bank (or none was found, or the shard has none)
-    if (!options.shard.whole() && !selection.empty()) bank->finish_sharded_build(0);
+    if (!options.shard.whole() && any_selected) bank->finish_sharded_build(0);
     if (bank) StyleBankRows::refresh(*bank);  // a killed run may have left it stale
     for (const auto& p : report.problems) log_warn("style build: " + p);
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

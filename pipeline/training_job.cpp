@@ -26,6 +26,8 @@ namespace zsm {
 
 namespace {
 
+namespace fs = std::filesystem;
+
 constexpr const char* kLossesCsvHeader =
     "epoch,step,l_rec,l_adv,l_dis,dis_r2,lambda,lr,dev_l1,dev_l1_mean_pose,l_motion,dev_motion_ratio,dev_acceleration_ratio,"
     "seconds";
@@ -56,12 +58,10 @@ void upgrade_losses_csv(const std::string& path) {
   in.close();
   const std::string tmp = path + ".tmp";
   std::ofstream(tmp, std::ios::trunc) << out.str();
-  std::filesystem::rename(tmp, path);
+  fs::rename(tmp, path);
   log_info("train: " + path + " had the columns of an older zsm-pipeline; rewritten with today's header (new columns empty in its old rows)");
 }
 
-
-namespace fs = std::filesystem;
 
 // speaker -> condition (seen|unseen) from a speakers.csv manifest.
 std::map<std::string, std::string> read_speakers_manifest(const std::string& path) {
