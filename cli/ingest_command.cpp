@@ -35,7 +35,7 @@ struct IngestArgs {
 nlohmann::json report_json(const IngestReport& r) {
   nlohmann::json failures = nlohmann::json::array();
   for (const auto& f : r.failures)
-    failures.push_back({{"interval_id", f.interval_id}, {"path", f.path}, {"reason", f.reason}});
+    failures.push_back({{"interval_id", f.interval_id}, {"path", f.path}, {"stage", f.stage}, {"reason", f.reason}});
   nlohmann::json notes = nlohmann::json::array();
   for (const auto& n : r.notes) notes.push_back({{"interval_id", n.interval_id}, {"path", n.path}, {"note", n.note}});
   return {{"intervals_ok", r.intervals_ok},
@@ -109,7 +109,8 @@ void run(const IngestArgs& args, int& exit_status) {
       log_level() == LogLevel::kQuiet ? 0 : std::min(args.show_failures, report.failures.size());
   for (std::size_t i = 0; i < shown; ++i) {
     const auto& f = report.failures[i];
-    log_warn("failed: " + f.path + (f.interval_id.empty() ? "" : " (interval " + f.interval_id + ")") + ": " + f.reason);
+    log_warn("failed: " + (f.stage.empty() ? "" : f.stage + ": ") + f.path +
+             (f.interval_id.empty() ? "" : " (interval " + f.interval_id + ")") + ": " + f.reason);
   }
   if (shown > 0 && shown < report.failures.size())
     log_warn("... and " + std::to_string(report.failures.size() - shown) +

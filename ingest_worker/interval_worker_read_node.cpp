@@ -30,18 +30,20 @@ IntervalOutcome outcome_of_reply(const PatsWorkItem& item, ProcessPool::Reply re
   using Failure = ProcessPool::Failure;
   if (!reply.ok) {
     if (reply.failure == Failure::kWorkerDied || reply.failure == Failure::kTimedOut)
-      return failed_outcome(item, "could not be read: " + reply.error +
-                                      "; the HDF5 reader crashed or hung on this file, which is probably damaged");
-    return failed_outcome(item, "was not read: " + reply.error + "; rerun ingest (what is catalogued is kept)");
+      return failed_outcome(item, IntervalWorkerReadNode::kName,
+                            "could not be read: " + reply.error +
+                                "; the HDF5 reader crashed or hung on this file, which is probably damaged");
+    return failed_outcome(item, IntervalWorkerReadNode::kName,
+                          "was not read: " + reply.error + "; rerun ingest (what is catalogued is kept)");
   }
   try {
     IntervalOutcome out = decode_outcome(reply.payload);
     if (out.interval.interval_id != item.interval_id || out.interval.path != item.path)
-      return failed_outcome(item, "ingest worker protocol: the answer was for " + out.interval.path +
-                                      ", not this file; rerun ingest");
+      return failed_outcome(item, IntervalWorkerReadNode::kName,
+                            "ingest worker protocol: the answer was for " + out.interval.path + ", not this file; rerun ingest");
     return out;
   } catch (const Error& e) {
-    return failed_outcome(item, e.what());
+    return failed_outcome(item, IntervalWorkerReadNode::kName, e.what());
   }
 }
 
@@ -68,7 +70,7 @@ void IntervalWorkerReadNode::operator()(std::span<const PatsWorkItem> items, Del
     }
   } catch (const std::exception& e) {  // out of memory: the rest fail, the graph is not left waiting
     for (std::size_t k = handed; k < n; ++k)
-      pending->fill(k, failed_outcome(items[k], std::string("was not read: ") + e.what()));
+      pending->fill(k, failed_outcome(items[k], kName, std::string("was not read: ") + e.what()));
   }
 }
 

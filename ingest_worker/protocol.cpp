@@ -14,7 +14,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(CatalogInterval, interval_id, speaker, split,
                                    start_time, end_time,
                                    has_pose, has_log_mel_400, has_log_mel_512, has_bert, has_tokens, content_hash,
                                    size_bytes, mtime_ns, notes)
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(CatalogFailure, interval_id, speaker, path, reason)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(CatalogFailure, interval_id, speaker, path, reason, stage)
 
 namespace {
 

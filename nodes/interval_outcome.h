@@ -35,16 +35,16 @@ inline IntervalOutcome outcome_for(const PatsWorkItem& item) {
   return out;
 }
 
-// Makes `out` (an outcome of `item`) a failure with `reason`.
-inline void mark_failed(IntervalOutcome& out, const PatsWorkItem& item, std::string reason) {
+// Makes `out` (an outcome of `item`) a failure of node `stage` with `reason`.
+inline void mark_failed(IntervalOutcome& out, const PatsWorkItem& item, std::string stage, std::string reason) {
   out.kind = IntervalOutcome::Kind::kFailed;
-  out.failure = {item.interval_id, item.speaker, item.path, std::move(reason)};
+  out.failure = {item.interval_id, item.speaker, item.path, std::move(reason), std::move(stage)};
 }
 
-// The kFailed outcome of `item`, with `reason`.
-inline IntervalOutcome failed_outcome(const PatsWorkItem& item, std::string reason) {
+// The kFailed outcome of `item`: node `stage` failed with `reason`.
+inline IntervalOutcome failed_outcome(const PatsWorkItem& item, std::string stage, std::string reason) {
   IntervalOutcome out = outcome_for(item);
-  mark_failed(out, item, std::move(reason));
+  mark_failed(out, item, std::move(stage), std::move(reason));
   return out;
 }
 

@@ -12,7 +12,7 @@ namespace zsm {
 IntervalOutcome IntervalReadNode::operator()(const PatsWorkItem& item) const {
   IntervalOutcome out = outcome_for(item);
   const auto fail = [&](const std::string& reason) {
-    mark_failed(out, item, reason);
+    mark_failed(out, item, kName, reason);
     return out;
   };
   try {

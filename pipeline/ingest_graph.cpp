@@ -186,6 +186,7 @@ IngestReport run_pats_ingest(const IngestOptions& options) {
   const IngestTally& tally = writer.tally();
   IngestReport report;
   report.failures = listing.failures;
+  for (auto& f : report.failures) f.stage = "corpus_listing";
   report.failures.insert(report.failures.end(), tally.failures.begin(), tally.failures.end());
   report.notes = tally.notes;
   // In file order, not in the order the jobs happened to finish: the same corpus gives the same

@@ -84,6 +84,9 @@ struct CatalogFailure {
   std::string speaker;      // empty when unknown
   std::string path;         // the file (h5 or CSV) at fault
   std::string reason;
+  // The step that failed ("corpus_listing", or the graph node's name, "read_validate"), for the
+  // log and --json. Not stored: the catalog's failures table keeps path, interval, speaker, reason.
+  std::string stage{};
 };
 
 // What a rerun compares to skip an unchanged interval: the file's identity (size, mtime, content

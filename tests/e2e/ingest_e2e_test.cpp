@@ -103,14 +103,19 @@ TEST(IngestE2E, BadInputNeverStopsTheBatchAndEachFailureSaysWhy) {
   EXPECT_EQ(j["intervals_ok"], 5);  // "mismatch" too: an optional key's length is a note (PATS' loader rule)
   EXPECT_EQ(j["intervals_skipped"], 1);
   EXPECT_EQ(j["speakers"], 3);  // seth: its only good interval is "mismatch"
-  // Every bad file is a failure with its path and a reason. The reasons' texts are checked where
-  // they are made (storage/: validation, probing, the corpus listing; nodes/: the read node).
+  // Every bad file is a failure with its path, the step that failed and a reason. The reasons'
+  // texts are checked where they are made (storage/: validation, probing, the corpus listing;
+  // nodes/: the read node).
   std::set<std::string> failed;
+  std::map<std::string, std::string> stage;
   for (const auto& f : j["failures"]) {
     failed.insert(f["interval_id"].get<std::string>());
+    stage[f["interval_id"].get<std::string>()] = f["stage"].get<std::string>();
     EXPECT_FALSE(f["path"].get<std::string>().empty()) << f.dump();
     EXPECT_FALSE(f["reason"].get<std::string>().empty()) << f.dump();
   }
+  EXPECT_EQ(stage["nokey"], "read_validate");   // the file is there, its key is not
+  EXPECT_EQ(stage["nocsv"], "corpus_listing");  // a file the intervals CSV does not list
   const std::set<std::string> expected = {"nokey", "nan", "inf", "truncated", "noth5", "empty", "norow_csv", "nocsv", "unreadable"};
   EXPECT_EQ(j["intervals_failed"], expected.size());
   EXPECT_EQ(failed, expected);

@@ -55,12 +55,13 @@ TEST(IngestWorkerProtocol, AnOutcomeComesBackForEachKind) {
   EXPECT_EQ(back.interval.mtime_ns, -5);
   EXPECT_EQ(back.notes, o.notes);
 
-  const auto failed = failed_outcome({"7", "bee", "train", "/x/7.h5", 0, 5}, "missing key pose/data");
+  const auto failed = failed_outcome({"7", "bee", "train", "/x/7.h5", 0, 5}, "read_validate", "missing key pose/data");
   back = decode_outcome(encode_outcome(failed));
   EXPECT_EQ(back.kind, IntervalOutcome::Kind::kFailed);
   EXPECT_EQ(back.failure.interval_id, "7");
   EXPECT_EQ(back.failure.path, "/x/7.h5");
   EXPECT_EQ(back.failure.reason, "missing key pose/data");
+  EXPECT_EQ(back.failure.stage, "read_validate");
   EXPECT_EQ(back.interval.speaker, "bee");
 
   o.kind = IntervalOutcome::Kind::kUnchanged;

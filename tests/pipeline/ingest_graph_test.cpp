@@ -133,7 +133,7 @@ TEST(IngestGraph, WorkerProcessesAndInProcessThreadsWriteTheSameCatalog) {
   // The same report, in the same order (by file, whatever order the jobs finished in).
   const auto listed = [](const IngestReport& r) {
     std::string out;
-    for (const auto& f : r.failures) out += f.path + " " + f.interval_id + ": " + f.reason + "\n";
+    for (const auto& f : r.failures) out += f.stage + ": " + f.path + " " + f.interval_id + ": " + f.reason + "\n";
     for (const auto& n : r.notes) out += n.path + " " + n.interval_id + ": " + n.note + "\n";
     return out;
   };
@@ -162,7 +162,10 @@ TEST(IngestGraph, AReaderThatCrashesOrHangsOnAFileFailsThatIntervalOnly) {
   EXPECT_EQ(r.intervals_ok, 6u);
   ASSERT_EQ(r.intervals_failed, 2u);
   std::map<std::string, std::string> reason;
-  for (const auto& f : r.failures) reason[f.interval_id] = f.reason;
+  for (const auto& f : r.failures) {
+    reason[f.interval_id] = f.reason;
+    EXPECT_EQ(f.stage, "read_validate") << f.interval_id;  // the node whose work was lost
+  }
   // How a lost reply reads is the worker read node's (tests/ingest_worker/interval_worker_read_node_test.cpp).
   EXPECT_NE(reason["crash-me"].find("killed by signal 11"), std::string::npos) << reason["crash-me"];
   EXPECT_NE(reason["hang-me"].find("gave no answer within 8 s"), std::string::npos) << reason["hang-me"];
