@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "core/log.h"
+#include "media/video_frame_times.h"
 #include "pipeline/raw_ingest_graph.h"
 #include "pose/main_speaker_tracking.h"
 #include "pose/openpose_to_pats.h"
@@ -148,6 +149,16 @@ void BM_RawIngestMinuteOfHdVideo(benchmark::State& state) {
   state.counters["video_s"] = 60;
 }
 BENCHMARK(BM_RawIngestMinuteOfHdVideo)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+
+// The pose clock's own pass over the same video (the demuxer's packets, no pixel): what raw ingest
+// would save by taking the frame times from the audio pass's demux instead of opening the video a
+// second time.
+void BM_VideoClockOfTheSameVideo(benchmark::State& state) {
+  const std::string video = (minute_of_hd_video() / "raw/speaker/clip.mp4").string();
+  for (auto _ : state) benchmark::DoNotOptimize(zsm::read_video_clock(video));
+  state.counters["video_s"] = 60;
+}
+BENCHMARK(BM_VideoClockOfTheSameVideo)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(10);
 
 void BM_FfmpegDecodeOfTheSameVideo(benchmark::State& state) {
   const std::string command = "ffmpeg -v error -i '" + (minute_of_hd_video() / "raw/speaker/clip.mp4").string() + "' -f null -";
