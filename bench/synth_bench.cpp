@@ -1,4 +1,4 @@
-// Times the default synthetic corpus (10 speakers x 3 minutes, no --video; mp3 files included)
+// Times the default synthetic corpus (22 speakers x 1.4 minutes, no --video; mp3 files included)
 // on this machine and prints the figure, then the behaviour metrics of each speaker's poses, so
 // the size of the style differences can be seen next to the speed. Plain main: one run is the
 // measurement (run it on an idle machine; the bar is under 60 s on 2 cores).
@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
   const auto t0 = std::chrono::steady_clock::now();
   const zsm::synth::SynthCorpusReport r = zsm::synth::generate_synthetic_corpus(o);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("synth-corpus default (%d speakers x %.0f min, seed %llu, no video, with mp3), %u hardware threads\n",
+  std::printf("synth-corpus default (%d speakers x %.1f min, seed %llu, no video, with mp3), %u hardware threads\n",
               o.speakers, o.minutes_per_speaker, static_cast<unsigned long long>(o.seed), std::thread::hardware_concurrency());
   std::printf("  wall %.2f s for %zu intervals, %.1f min of speech (%.0fx real time), %zu counterfactuals\n", seconds,
               r.intervals, r.audio_seconds / 60, r.audio_seconds / seconds, r.counterfactuals);

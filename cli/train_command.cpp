@@ -30,12 +30,12 @@ int run_train(TrainArgs& args) {
   const auto fmt = [](double v, int digits) { return fixed_decimals(v, digits); };
   log_info("train: done in " + fmt(r.seconds, 1) + " s; dev L1 " + fmt(r.dev_l1, 3) + " (pose/normalize px) vs mean-pose baseline " +
            fmt(r.mean_pose_dev_l1, 3) + ", motion " + fmt(r.dev_motion_ratio, 3) + "x the data's (acceleration " +
-           fmt(r.dev_acceleration_ratio, 3) + "x); fader probe R^2 of the speaker style from h_content " + fmt(r.fader_r2_content, 3) +
+           fmt(r.dev_acceleration_ratio, 3) + "x, jerk " + fmt(r.dev_jerk_ratio, 3) + "x); fader probe R^2 of the speaker style from h_content " + fmt(r.fader_r2_content, 3) +
            ", from h_style " + fmt(r.fader_r2_style, 3) + " (" + std::to_string(r.fader_probe_segments) + " segments)");
   log_info("train: wrote " + r.model + " (content hash " + r.hash + ") and " + r.losses_csv);
   std::cout << "model " << r.model << "\nhash " << r.hash << "\ndev_l1 " << fmt(r.dev_l1, 4) << "\nmean_pose_dev_l1 "
             << fmt(r.mean_pose_dev_l1, 4) << "\ndev_motion_ratio " << fmt(r.dev_motion_ratio, 4) << "\ndev_acceleration_ratio "
-            << fmt(r.dev_acceleration_ratio, 4) << "\nfader_r2_content " << fmt(r.fader_r2_content, 4) << "\nfader_r2_style "
+            << fmt(r.dev_acceleration_ratio, 4) << "\ndev_jerk_ratio " << fmt(r.dev_jerk_ratio, 4) << "\nfader_r2_content " << fmt(r.fader_r2_content, 4) << "\nfader_r2_style "
             << fmt(r.fader_r2_style, 4) << "\nseconds " << fmt(r.seconds, 1) << "\nlosses " << r.losses_csv << "\n";
   return r.skipped_intervals.empty() ? kExitOk : kExitFailures;
 }
@@ -50,7 +50,7 @@ void add_train_command(CLI::App& app, int& exit_status) {
       "train",
       "Train ZS-MSTM on a catalog's seen speakers. Writes MODEL (one checkpoint file: weights, config, joints,\n"
       "normalisation statistics, training manifest, content hash; rewritten after every epoch) and\n"
-      "MODEL-without-extension.losses.csv (per epoch: step, l_rec, l_adv, l_dis, dis_r2, lambda, lr, dev_l1, dev_l1_mean_pose, l_motion, dev_motion_ratio, dev_acceleration_ratio, seconds).");
+      "MODEL-without-extension.losses.csv (per epoch: step, l_rec, l_adv, l_dis, dis_r2, lambda, lr, dev_l1, dev_l1_mean_pose, l_motion, dev_motion_ratio, dev_acceleration_ratio, dev_jerk_ratio, seconds).");
   cmd->add_option("--db", args->db, "Catalog written by `zsm-pipeline ingest`")->required();
   cmd->add_option("--config", args->config, "cpu, paper, or a JSON file (copy configs/cpu.json and edit it)")->capture_default_str();
   cmd->add_option("--out", args->out, "Checkpoint file to write, e.g. models/cpu.zsm")->required();

@@ -125,12 +125,13 @@ namespace {
 // Frame-to-frame differences along time: (B, T, C) -> (B, T - 1, C).
 torch::Tensor frame_differences(const torch::Tensor& x) { return x.narrow(1, 1, x.size(1) - 1) - x.narrow(1, 0, x.size(1) - 1); }
 
-// Per segment and pose column, the mean absolute first and second frame differences (velocity and
-// acceleration): how much and how abruptly the segment moves, whatever the phase of its motion.
-// (B, T, C) -> (B, 2C).
+// Per segment and pose column, the mean absolute first, second and third frame differences
+// (velocity, acceleration, jerk): how much, how abruptly and how smoothly the segment moves,
+// whatever the phase of its motion. (B, T, C) -> (B, 3C).
 torch::Tensor motion_per_segment(const torch::Tensor& poses) {
   const auto velocity = frame_differences(poses);
-  return torch::cat({velocity.abs().mean(1), frame_differences(velocity).abs().mean(1)}, 1);
+  const auto acceleration = frame_differences(velocity);
+  return torch::cat({velocity.abs().mean(1), acceleration.abs().mean(1), frame_differences(acceleration).abs().mean(1)}, 1);
 }
 
 }  // namespace
@@ -147,6 +148,7 @@ struct Trainer::Impl {
   std::int64_t step = 0;
   double last_dev_motion_ratio = std::nan("");  // of the last dev_l1()
   double last_dev_acceleration_ratio = std::nan("");
+  double last_dev_jerk_ratio = std::nan("");
   std::int64_t permutation_epoch = -1;
   std::vector<std::size_t> permutation;
   std::shared_ptr<DataParallelGroup> group;  // null: one process
@@ -408,7 +410,7 @@ struct Trainer::Impl {
 
   double dev_l1() {
     if (dev.size() == 0) return std::nan("");
-    double sum = 0, count = 0, motion = 0, true_motion = 0, accel = 0, true_accel = 0;
+    double sum = 0, count = 0, motion = 0, true_motion = 0, accel = 0, true_accel = 0, jerk = 0, true_jerk = 0;
     auto scale = pose_scale();
     const auto [first, last] = rank_share(dev.size());
     over_segments(
@@ -419,12 +421,15 @@ struct Trainer::Impl {
           const auto v = frame_differences(o.poses), true_v = frame_differences(b.pose);
           motion += (v.abs() * scale).sum().item<double>();
           true_motion += (true_v.abs() * scale).sum().item<double>();
-          accel += (frame_differences(v).abs() * scale).sum().item<double>();
-          true_accel += (frame_differences(true_v).abs() * scale).sum().item<double>();
+          const auto a = frame_differences(v), true_a = frame_differences(true_v);
+          accel += (a.abs() * scale).sum().item<double>();
+          true_accel += (true_a.abs() * scale).sum().item<double>();
+          jerk += (frame_differences(a).abs() * scale).sum().item<double>();
+          true_jerk += (frame_differences(true_a).abs() * scale).sum().item<double>();
         },
         /*self_style=*/false, first, last);
     if (group) {  // each rank's part of the dev segments
-      std::vector<torch::Tensor> totals{torch::tensor({sum, count, motion, true_motion, accel, true_accel}, torch::kFloat64)};
+      std::vector<torch::Tensor> totals{torch::tensor({sum, count, motion, true_motion, accel, true_accel, jerk, true_jerk}, torch::kFloat64)};
       group->all_reduce_sum(totals, "dev L1 after step " + std::to_string(step));
       sum = totals[0][0].item<double>();
       count = totals[0][1].item<double>();
@@ -432,9 +437,12 @@ struct Trainer::Impl {
       true_motion = totals[0][3].item<double>();
       accel = totals[0][4].item<double>();
       true_accel = totals[0][5].item<double>();
+      jerk = totals[0][6].item<double>();
+      true_jerk = totals[0][7].item<double>();
     }
     last_dev_motion_ratio = true_motion > 0 ? motion / true_motion : std::nan("");
     last_dev_acceleration_ratio = true_accel > 0 ? accel / true_accel : std::nan("");
+    last_dev_jerk_ratio = true_jerk > 0 ? jerk / true_jerk : std::nan("");
     return sum / count;
   }
 
@@ -635,6 +643,7 @@ double Trainer::dev_l1() { return impl_->dev_l1(); }
 double Trainer::mean_pose_dev_l1() const { return impl_->mean_pose_dev_l1(); }
 double Trainer::dev_motion_ratio() const { return impl_->last_dev_motion_ratio; }
 double Trainer::dev_acceleration_ratio() const { return impl_->last_dev_acceleration_ratio; }
+double Trainer::dev_jerk_ratio() const { return impl_->last_dev_jerk_ratio; }
 FaderProbeResult Trainer::fader_probe() { return impl_->fader_probe(); }
 
 std::string Trainer::save(const std::string& path) {

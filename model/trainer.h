@@ -100,6 +100,8 @@ class Trainer {
   double dev_motion_ratio() const;
   // The same for the frame-to-frame change of motion (second differences): above 1, jitter.
   double dev_acceleration_ratio() const;
+  // And for third differences (jerk): above 1, motion rougher than the data's.
+  double dev_jerk_ratio() const;
   FaderProbeResult fader_probe();  // this process alone (data-parallel: rank 0, after the others)
 
   // Writes the checkpoint (atomically); returns its content hash.

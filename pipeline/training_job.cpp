@@ -30,7 +30,7 @@ namespace fs = std::filesystem;
 
 constexpr const char* kLossesCsvHeader =
     "epoch,step,l_rec,l_adv,l_dis,dis_r2,lambda,lr,dev_l1,dev_l1_mean_pose,l_motion,dev_motion_ratio,dev_acceleration_ratio,"
-    "seconds";
+    "dev_jerk_ratio,seconds";
 
 // A losses CSV with the columns of an older version is rewritten with today's header, each row's
 // values under their column's name and the columns it lacks empty, so that the rows a resumed run
@@ -277,14 +277,14 @@ TrainingJobResult run_training_job(const TrainingJobOptions& a) {
             << fixed_decimals(sum.l_dis / n, 6) << "," << fixed_decimals(sum.dis_r2 / n, 6) << "," << fixed_decimals(last.lambda, 4) << "," << last.lr << ","
             << fixed_decimals(last_dev, 4) << "," << fixed_decimals(baseline, 4) << "," << fixed_decimals(sum.l_motion / n, 6) << ","
             << fixed_decimals(trainer.dev_motion_ratio(), 4) << "," << fixed_decimals(trainer.dev_acceleration_ratio(), 4) << ","
-            << fixed_decimals(seconds, 1) << "\n";
+            << fixed_decimals(trainer.dev_jerk_ratio(), 4) << "," << fixed_decimals(seconds, 1) << "\n";
       }
       hash = trainer.save(a.out);
       log_info("train: epoch " + std::to_string(epoch + 1) + "/" + std::to_string(config.epochs) + " l_rec " + fixed_decimals(sum.l_rec / n, 4) +
                ", fader: discriminator R^2 " + fixed_decimals(sum.dis_r2 / n, 3) + ", L_adv " + fixed_decimals(sum.l_adv / n, 4) + " (lambda " +
                fixed_decimals(last.lambda, 3) + "); dev L1 " + fixed_decimals(last_dev, 3) + ", dev motion " +
                fixed_decimals(trainer.dev_motion_ratio(), 3) + "x the data's (acceleration " +
-               fixed_decimals(trainer.dev_acceleration_ratio(), 3) + "x)");
+               fixed_decimals(trainer.dev_acceleration_ratio(), 3) + "x, jerk " + fixed_decimals(trainer.dev_jerk_ratio(), 3) + "x)");
       log_debug("train: checkpoint " + hash);
     }
     bar.finish();
@@ -307,6 +307,7 @@ TrainingJobResult run_training_job(const TrainingJobOptions& a) {
   result.dev_l1 = last_dev;
   result.dev_motion_ratio = trainer.dev_motion_ratio();
   result.dev_acceleration_ratio = trainer.dev_acceleration_ratio();
+  result.dev_jerk_ratio = trainer.dev_jerk_ratio();
   result.mean_pose_dev_l1 = baseline;
   result.fader_r2_content = probe.r2_from_content;
   result.fader_r2_style = probe.r2_from_style;

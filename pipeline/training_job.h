@@ -37,7 +37,7 @@ struct TrainingJobResult {
   std::string model, losses_csv;
   std::string hash;                    // the checkpoint's content hash
   double dev_l1 = 0, mean_pose_dev_l1 = 0;
-  double dev_motion_ratio = 0, dev_acceleration_ratio = 0;  // the model's motion on dev over the data's
+  double dev_motion_ratio = 0, dev_acceleration_ratio = 0, dev_jerk_ratio = 0;  // the model's motion on dev over the data's
   double fader_r2_content = 0, fader_r2_style = 0;
   std::size_t fader_probe_segments = 0;
   double seconds = 0;

@@ -24,9 +24,12 @@ namespace zsm::synth {
 
 struct SynthCorpusOptions {
   std::string out_dir;
-  int speakers = 10;
-  int unseen = 3;
-  double minutes_per_speaker = 3.0;
+  // The default corpus: the paper's 16 seen and 6 unseen speakers (its Table 2), 1.4 minutes each
+  // (31 minutes of speech, as many as 10 x 3 minutes, so training takes as long). With 7 seen
+  // speakers the style space did not generalise to unseen ones (model/README.md "Corpus").
+  int speakers = 22;
+  int unseen = 6;
+  double minutes_per_speaker = 1.4;
   std::uint64_t seed = 1;
   bool video = false;        // raw/<speaker>_cropped/<interval>.mp4: the figure with its speech
   bool audio_files = true;   // raw/<speaker>_cropped/<interval>.mp3

@@ -90,7 +90,7 @@ TEST_F(TrainE2e, TrainsWritesCheckpointAndLossCurvesThenResumes) {
     const std::string text = read_text(csv);
     const auto header_end = text.find('\n');
     const auto first_row_end = text.find('\n', header_end + 1);
-    auto drop = [](const std::string& line) {  // the three motion columns, before "seconds"
+    auto drop = [](const std::string& line) {  // the four motion columns, before "seconds"
       auto fields = std::vector<std::string>();
       std::string f;
       for (char c : line + ",") {
@@ -99,7 +99,7 @@ TEST_F(TrainE2e, TrainsWritesCheckpointAndLossCurvesThenResumes) {
       }
       std::string kept;
       for (std::size_t i = 0; i < fields.size(); ++i)
-        if (i < 10 || i > 12) kept += (kept.empty() ? "" : ",") + fields[i];
+        if (i < 10 || i > 13) kept += (kept.empty() ? "" : ",") + fields[i];
       return kept;
     };
     const std::string old_header = drop(text.substr(0, header_end));
@@ -114,7 +114,7 @@ TEST_F(TrainE2e, TrainsWritesCheckpointAndLossCurvesThenResumes) {
     EXPECT_EQ(now.substr(0, now.find('\n')), text.substr(0, header_end));
     const std::string row = now.substr(now.find('\n') + 1, now.find('\n', now.find('\n') + 1) - now.find('\n') - 1);
     const std::string seconds = old_row.substr(old_row.rfind(',') + 1);
-    EXPECT_EQ(row, old_row.substr(0, old_row.rfind(',')) + ",,,," + seconds) << now;
+    EXPECT_EQ(row, old_row.substr(0, old_row.rfind(',')) + ",,,,," + seconds) << now;
     EXPECT_EQ(count_lines(csv), 3u) << now;  // the header, the old row, epoch 3's
   }
 

@@ -29,7 +29,7 @@ IntervalFeatures jittered_interval(const testing::ToyStyle& style, std::uint32_t
 }
 
 struct Trained {
-  double dev_l1 = 0, motion_ratio = 0;
+  double dev_l1 = 0, motion_ratio = 0, jerk_ratio = 0;
 };
 
 Trained train_toy(double motion_loss) {
@@ -49,8 +49,9 @@ Trained train_toy(double motion_loss) {
   Trained t;
   t.dev_l1 = trainer.dev_l1();
   t.motion_ratio = trainer.dev_motion_ratio();
-  std::printf("[motion toy] motion_loss %.1f, %d steps: dev L1 %.2f, dev motion %.3fx the data's\n", motion_loss, kSteps,
-              t.dev_l1, t.motion_ratio);
+  t.jerk_ratio = trainer.dev_jerk_ratio();
+  std::printf("[motion toy] motion_loss %.1f, %d steps: dev L1 %.2f, dev motion %.3fx the data's, jerk %.3fx\n", motion_loss,
+              kSteps, t.dev_l1, t.motion_ratio, t.jerk_ratio);
   return t;
 }
 
