@@ -17,7 +17,8 @@
 namespace zsm {
 
 // The first frame a worker sends: a worker of another protocol version is refused at start.
-inline constexpr const char* kIntervalReadHello = "zsm-ingest-worker protocol 1";
+// 2: failures carry the step that failed (CatalogFailure::stage).
+inline constexpr const char* kIntervalReadHello = "zsm-ingest-worker protocol 2";
 
 struct IntervalReadRequest {
   PatsWorkItem item;

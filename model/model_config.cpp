@@ -108,6 +108,7 @@ const std::vector<Field>& fields() {
       field("grad_clip", &ModelConfig::grad_clip),
       field("rec_loss", &ModelConfig::rec_loss),
       added_field("motion_loss", &ModelConfig::motion_loss, 0.0),
+      added_field("motion_orders", &ModelConfig::motion_orders, 2),
   };
   return table;
 }
@@ -156,6 +157,7 @@ void ModelConfig::validate(const std::string& origin) const {
   require(fader_ridge > 0, "fader_ridge must be > 0");
   require(lambda_step >= 0 && lambda_max >= 0, "lambda_step and lambda_max must be >= 0");
   require(motion_loss >= 0, "motion_loss must be >= 0");
+  require(motion_orders >= 1 && motion_orders <= 3, "motion_orders must be 1, 2 or 3");
   require(dropout >= 0 && dropout < 1, "dropout must be in [0, 1)");
 }
 

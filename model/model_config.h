@@ -68,10 +68,15 @@ struct ModelConfig {
   double grad_clip = 1.0;      // max global gradient norm
   std::string rec_loss = "l1"; // l1 | smooth_l1
   // Weight of the motion loss added to the reconstruction loss (model/README.md "Motion"): the L1
-  // between the predicted and the true segment's mean absolute frame-to-frame difference, per
-  // pose column. Pose L1 alone regresses to the conditional median, which moves far less than
-  // people do. 0 = none (what configs and checkpoints without the key mean).
+  // between the predicted and the true segment's mean absolute first, second, ... frame
+  // differences (velocity, acceleration, jerk), per pose column. Pose L1 alone regresses to the
+  // conditional median, which moves far less than people do. 0 = none (what configs and
+  // checkpoints without the key mean).
   double motion_loss = 0.0;
+  // How many orders of differences the motion loss matches, 1..3, each weighted 1/orders: 3 =
+  // velocity, acceleration and jerk (since 2026-12-21); 2 (what configs and checkpoints without
+  // the key mean) = velocity and acceleration.
+  int motion_orders = 3;
 
   // Derived sizes.
   int pose_dim() const { return 2 * static_cast<int>(joints.size()); }

@@ -13,6 +13,7 @@
 #include <numeric>
 #include <random>
 #include <sstream>
+#include <vector>
 
 #include "core/error.h"
 #include "model/checkpoint_info.h"
@@ -125,13 +126,17 @@ namespace {
 // Frame-to-frame differences along time: (B, T, C) -> (B, T - 1, C).
 torch::Tensor frame_differences(const torch::Tensor& x) { return x.narrow(1, 1, x.size(1) - 1) - x.narrow(1, 0, x.size(1) - 1); }
 
-// Per segment and pose column, the mean absolute first, second and third frame differences
-// (velocity, acceleration, jerk): how much, how abruptly and how smoothly the segment moves,
-// whatever the phase of its motion. (B, T, C) -> (B, 3C).
-torch::Tensor motion_per_segment(const torch::Tensor& poses) {
-  const auto velocity = frame_differences(poses);
-  const auto acceleration = frame_differences(velocity);
-  return torch::cat({velocity.abs().mean(1), acceleration.abs().mean(1), frame_differences(acceleration).abs().mean(1)}, 1);
+// Per segment and pose column, the mean absolute first, second, ... frame differences up to
+// `orders` (velocity, acceleration, jerk): how much, how abruptly and how smoothly the segment
+// moves, whatever the phase of its motion. (B, T, C) -> (B, orders x C).
+torch::Tensor motion_per_segment(const torch::Tensor& poses, int orders) {
+  std::vector<torch::Tensor> magnitudes;
+  torch::Tensor d = poses;
+  for (int k = 0; k < orders; ++k) {
+    d = frame_differences(d);
+    magnitudes.push_back(d.abs().mean(1));
+  }
+  return torch::cat(magnitudes, 1);
 }
 
 }  // namespace
@@ -352,7 +357,7 @@ struct Trainer::Impl {
     auto total = l_rec + out.lambda * l_adv;
     torch::Tensor l_motion = torch::zeros({}, l_rec.options());
     if (config.motion_loss > 0) {  // how much each segment moves (model/README.md "Motion")
-      l_motion = torch::l1_loss(motion_per_segment(o.poses), motion_per_segment(b.pose));
+      l_motion = torch::l1_loss(motion_per_segment(o.poses, config.motion_orders), motion_per_segment(b.pose, config.motion_orders));
       if (group) l_motion = l_motion * (static_cast<double>(last - first) / static_cast<double>(global_rows));
       total = total + config.motion_loss * l_motion;
     }

@@ -25,7 +25,7 @@ namespace zsm::synth {
 struct SynthCorpusOptions {
   std::string out_dir;
   // The default corpus: the paper's 16 seen and 6 unseen speakers (its Table 2), 1.4 minutes each
-  // (31 minutes of speech, as many as 10 x 3 minutes, so training takes as long). With 7 seen
+  // (32.4 minutes of speech generated, against 30.6 for 10 x 3 minutes: training takes about as long). With 7 seen
   // speakers the style space did not generalise to unseen ones (model/README.md "Corpus").
   int speakers = 22;
   int unseen = 6;

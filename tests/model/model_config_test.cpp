@@ -115,24 +115,40 @@ TEST(ModelConfig, ParseErrorsNameTheFileAndTheKey) {
 
 // A key added after configs and checkpoints were first written reads, when a file lacks it, as
 // what that file's model was trained with; the others stay required.
-TEST(ModelConfig, AKeyAddedLaterReadsAsWhatOlderFilesMeant) {
+TEST(ModelConfig, AKeysAddedLaterReadAsWhatOlderFilesMeant) {
   ModelConfig c = ModelConfig::cpu();
   c.motion_loss = 2.5;
-  auto j = model_config_to_json(c);
-  EXPECT_EQ(model_config_from_json(j, "new.json").motion_loss, 2.5);
-  const std::string key = "\"motion_loss\": 2.5";
-  ASSERT_NE(j.find(key), std::string::npos) << j;
-  std::string older = j;
-  older.erase(older.find(key), key.size());
-  older.erase(older.rfind(','), 1);  // the comma before the key, now the last one
-  EXPECT_EQ(model_config_from_json(older, "old.json").motion_loss, 0.0);
-  std::string negative = j;
-  negative.replace(negative.find(key), key.size(), "\"motion_loss\": -1");
-  try {
-    model_config_from_json(negative, "neg.json");
-    ADD_FAILURE() << "a negative motion_loss was accepted";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("motion_loss must be >= 0"), std::string::npos) << e.what();
+  c.motion_orders = 1;
+  const auto j = model_config_to_json(c);
+  const ModelConfig back = model_config_from_json(j, "new.json");
+  EXPECT_EQ(back.motion_loss, 2.5);
+  EXPECT_EQ(back.motion_orders, 1);
+  // `j` without the line of `key` (and the comma that separated it from its neighbour).
+  const auto without = [&j](const std::string& key) {
+    std::string older = j;
+    const auto at = older.find(key);
+    EXPECT_NE(at, std::string::npos) << key << " in " << j;
+    older.erase(at, key.size());
+    const auto after = older.find_first_not_of(" \n", at);
+    if (after != std::string::npos && older[after] == ',') older.erase(after, 1);  // a key followed it
+    else older.erase(older.rfind(',', at), 1);  // it was the last key
+    return older;
+  };
+  EXPECT_EQ(model_config_from_json(without("\"motion_loss\": 2.5"), "old.json").motion_loss, 0.0);
+  EXPECT_EQ(model_config_from_json(without("\"motion_orders\": 1"), "old.json").motion_orders, 2);  // velocity, acceleration
+  for (const auto& [bad, problem] : {std::pair{std::string("\"motion_loss\": -1"), "motion_loss must be >= 0"},
+                                     {std::string("\"motion_orders\": 4"), "motion_orders must be 1, 2 or 3"}}) {
+    std::string wrong = j;
+    const std::string key = bad.substr(0, bad.find(':'));
+    const auto at = wrong.find(key);
+    ASSERT_NE(at, std::string::npos) << j;
+    wrong.replace(at, wrong.find_first_of(",\n", at) - at, bad);
+    try {
+      model_config_from_json(wrong, "bad.json");
+      ADD_FAILURE() << bad << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(problem), std::string::npos) << e.what();
+    }
   }
 }
 

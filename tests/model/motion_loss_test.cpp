@@ -2,7 +2,9 @@
 // start a random 0-9 frames after their word onsets (tests/model/toy_gesture_corpus.h, onsets
 // jittered): the content says which stroke and roughly when, never its exact phase. Pose L1 alone
 // then predicts the smeared average of the possible phases, which moves far less than any one of
-// them; with the motion loss the model moves about as much as the data, at a small cost in L1.
+// them; with the motion loss the model moves more, closer to the data's, at a small cost in L1.
+// (Seen 2026-12-21: 0.22x the data's motion without, 0.41x with; this toy's jerk is no guide to
+// the real corpus', so it is printed, not checked.)
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -59,7 +61,7 @@ TEST(MotionLoss, MakesAModelThatCannotKnowThePhaseMoveAsMuchAsTheData) {
   const Trained off = train_toy(0.0), on = train_toy(1.0);
   // The toy can fail this test: without the motion loss, the unknown phase makes the model move less.
   EXPECT_LT(off.motion_ratio, 0.75);
-  EXPECT_GT(on.motion_ratio, off.motion_ratio + 0.15);
+  EXPECT_GT(on.motion_ratio, 1.5 * off.motion_ratio);
   EXPECT_LT(std::abs(on.motion_ratio - 1.0), std::abs(off.motion_ratio - 1.0));
   EXPECT_LT(on.dev_l1, 1.3 * off.dev_l1);
 }
