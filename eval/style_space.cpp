@@ -9,6 +9,7 @@
 #include <numeric>
 
 #include "core/error.h"
+#include "eval/cosine_top_k.h"
 #include "storage/header_csv.h"
 
 namespace zsm {
@@ -27,19 +28,6 @@ std::vector<double> ranks(const std::vector<double>& x) {
     i = j + 1;
   }
   return r;
-}
-
-double norm(const float* v, std::size_t n) {
-  double s = 0;
-  for (std::size_t k = 0; k < n; ++k) s += static_cast<double>(v[k]) * v[k];
-  return std::sqrt(s);
-}
-
-double cosine(const float* a, const float* b, std::size_t n, double na, double nb) {
-  if (na == 0 || nb == 0) return 0;
-  double s = 0;
-  for (std::size_t k = 0; k < n; ++k) s += static_cast<double>(a[k]) * b[k];
-  return s / (na * nb);
 }
 
 }  // namespace
@@ -65,16 +53,14 @@ StyleSpaceCheck check_style_space(const Array2D<float>& vectors, const std::vect
                                   const std::map<std::string, std::vector<double>>& parameters) {
   StyleSpaceCheck out;
   const std::size_t dim = vectors.cols;
-  std::vector<double> mean_norm(means.size());
-  for (std::size_t s = 0; s < means.size(); ++s) mean_norm[s] = means[s].size() == dim ? norm(means[s].data(), dim) : 0.0;
   for (std::size_t r = 0; r < vectors.rows; ++r) {
-    const float* v = vectors.values.data() + r * dim;
-    const double nv = norm(v, dim);
+    const auto row = vectors.values.begin() + static_cast<std::ptrdiff_t>(r * dim);
+    const std::vector<float> v(row, row + static_cast<std::ptrdiff_t>(dim));
     std::size_t best = 0;
     double best_cos = -2;
     for (std::size_t s = 0; s < means.size(); ++s) {
       if (means[s].size() != dim) continue;
-      const double c = cosine(v, means[s].data(), dim, nv, mean_norm[s]);
+      const double c = cosine_similarity(v, means[s]);
       if (c > best_cos) best_cos = c, best = s;
     }
     const std::string& own = speakers[speaker_of_row[r]];
@@ -103,9 +89,7 @@ StyleSpaceCheck check_style_space(const Array2D<float>& vectors, const std::vect
   std::vector<double> style_distance, parameter_distance;
   for (std::size_t i = 0; i < with.size(); ++i)
     for (std::size_t j = i + 1; j < with.size(); ++j) {
-      const auto& a = means[with[i]];
-      const auto& b = means[with[j]];
-      style_distance.push_back(1.0 - cosine(a.data(), b.data(), dim, mean_norm[with[i]], mean_norm[with[j]]));
+      style_distance.push_back(1.0 - cosine_similarity(means[with[i]], means[with[j]]));
       double d = 0;
       for (std::size_t k = 0; k < p; ++k) d += (z[i][k] - z[j][k]) * (z[i][k] - z[j][k]);
       parameter_distance.push_back(std::sqrt(d));

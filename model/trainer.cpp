@@ -4,6 +4,7 @@
 #include <torch/cuda.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <functional>
@@ -151,9 +152,10 @@ struct Trainer::Impl {
   FaderDiscriminator dis{nullptr};
   std::unique_ptr<torch::optim::Adam> opt_gen, opt_dis;
   std::int64_t step = 0;
-  double last_dev_motion_ratio = std::nan("");  // of the last dev_l1()
-  double last_dev_acceleration_ratio = std::nan("");
-  double last_dev_jerk_ratio = std::nan("");
+  // Of the last dev_l1(), per order of frame differences (velocity, acceleration, jerk): the
+  // model's summed magnitude over the data's.
+  static constexpr std::size_t kDevMotionOrders = 3;
+  std::array<double, kDevMotionOrders> last_dev_motion_ratios{std::nan(""), std::nan(""), std::nan("")};
   std::int64_t permutation_epoch = -1;
   std::vector<std::size_t> permutation;
   std::shared_ptr<DataParallelGroup> group;  // null: one process
@@ -415,40 +417,32 @@ struct Trainer::Impl {
 
   double dev_l1() {
     if (dev.size() == 0) return std::nan("");
-    double sum = 0, count = 0, motion = 0, true_motion = 0, accel = 0, true_accel = 0, jerk = 0, true_jerk = 0;
+    // [0] the L1 sum, [1] its count, then per order the model's and the data's summed magnitudes.
+    std::vector<double> totals(2 + 2 * kDevMotionOrders, 0.0);
     auto scale = pose_scale();
     const auto [first, last] = rank_share(dev.size());
     over_segments(
         dev,
         [&](const Batch& b, const ZsmstmImpl::Output& o) {
-          sum += ((o.poses - b.pose).abs() * scale).sum().item<double>();
-          count += static_cast<double>(b.pose.numel());
-          const auto v = frame_differences(o.poses), true_v = frame_differences(b.pose);
-          motion += (v.abs() * scale).sum().item<double>();
-          true_motion += (true_v.abs() * scale).sum().item<double>();
-          const auto a = frame_differences(v), true_a = frame_differences(true_v);
-          accel += (a.abs() * scale).sum().item<double>();
-          true_accel += (true_a.abs() * scale).sum().item<double>();
-          jerk += (frame_differences(a).abs() * scale).sum().item<double>();
-          true_jerk += (frame_differences(true_a).abs() * scale).sum().item<double>();
+          totals[0] += ((o.poses - b.pose).abs() * scale).sum().item<double>();
+          totals[1] += static_cast<double>(b.pose.numel());
+          torch::Tensor d = o.poses, true_d = b.pose;
+          for (std::size_t k = 0; k < kDevMotionOrders; ++k) {
+            d = frame_differences(d);
+            true_d = frame_differences(true_d);
+            totals[2 + 2 * k] += (d.abs() * scale).sum().item<double>();
+            totals[3 + 2 * k] += (true_d.abs() * scale).sum().item<double>();
+          }
         },
         /*self_style=*/false, first, last);
     if (group) {  // each rank's part of the dev segments
-      std::vector<torch::Tensor> totals{torch::tensor({sum, count, motion, true_motion, accel, true_accel, jerk, true_jerk}, torch::kFloat64)};
-      group->all_reduce_sum(totals, "dev L1 after step " + std::to_string(step));
-      sum = totals[0][0].item<double>();
-      count = totals[0][1].item<double>();
-      motion = totals[0][2].item<double>();
-      true_motion = totals[0][3].item<double>();
-      accel = totals[0][4].item<double>();
-      true_accel = totals[0][5].item<double>();
-      jerk = totals[0][6].item<double>();
-      true_jerk = totals[0][7].item<double>();
+      std::vector<torch::Tensor> reduced{torch::tensor(totals, torch::kFloat64)};
+      group->all_reduce_sum(reduced, "dev L1 after step " + std::to_string(step));
+      for (std::size_t i = 0; i < totals.size(); ++i) totals[i] = reduced[0][static_cast<std::int64_t>(i)].item<double>();
     }
-    last_dev_motion_ratio = true_motion > 0 ? motion / true_motion : std::nan("");
-    last_dev_acceleration_ratio = true_accel > 0 ? accel / true_accel : std::nan("");
-    last_dev_jerk_ratio = true_jerk > 0 ? jerk / true_jerk : std::nan("");
-    return sum / count;
+    for (std::size_t k = 0; k < kDevMotionOrders; ++k)
+      last_dev_motion_ratios[k] = totals[3 + 2 * k] > 0 ? totals[2 + 2 * k] / totals[3 + 2 * k] : std::nan("");
+    return totals[0] / totals[1];
   }
 
   double mean_pose_dev_l1() const {
@@ -646,9 +640,9 @@ const ModelConfig& Trainer::config() const { return impl_->config; }
 const FeatureStats& Trainer::stats() const { return impl_->stats; }
 double Trainer::dev_l1() { return impl_->dev_l1(); }
 double Trainer::mean_pose_dev_l1() const { return impl_->mean_pose_dev_l1(); }
-double Trainer::dev_motion_ratio() const { return impl_->last_dev_motion_ratio; }
-double Trainer::dev_acceleration_ratio() const { return impl_->last_dev_acceleration_ratio; }
-double Trainer::dev_jerk_ratio() const { return impl_->last_dev_jerk_ratio; }
+double Trainer::dev_motion_ratio() const { return impl_->last_dev_motion_ratios[0]; }
+double Trainer::dev_acceleration_ratio() const { return impl_->last_dev_motion_ratios[1]; }
+double Trainer::dev_jerk_ratio() const { return impl_->last_dev_motion_ratios[2]; }
 FaderProbeResult Trainer::fader_probe() { return impl_->fader_probe(); }
 
 std::string Trainer::save(const std::string& path) {

@@ -62,7 +62,6 @@ void upgrade_losses_csv(const std::string& path) {
   log_info("train: " + path + " had the columns of an older zsm-pipeline; rewritten with today's header (new columns empty in its old rows)");
 }
 
-
 // speaker -> condition (seen|unseen) from a speakers.csv manifest.
 std::map<std::string, std::string> read_speakers_manifest(const std::string& path) {
   const HeaderCsv csv =
