@@ -48,6 +48,8 @@ Field field(const char* key, T ModelConfig::*member) {
                      if (!is_int(j)) throw std::runtime_error("expected an integer (of at most 2147483647)");
                    } else if constexpr (std::is_same_v<T, double>) {
                      if (!j.is_number()) throw std::runtime_error("expected a number");
+                   } else if constexpr (std::is_same_v<T, bool>) {
+                     if (!j.is_boolean()) throw std::runtime_error("expected true or false");
                    } else if constexpr (std::is_same_v<T, std::string>) {
                      if (!j.is_string()) throw std::runtime_error("expected a string");
                    } else {
@@ -109,6 +111,7 @@ const std::vector<Field>& fields() {
       field("rec_loss", &ModelConfig::rec_loss),
       added_field("motion_loss", &ModelConfig::motion_loss, 0.0),
       added_field("motion_orders", &ModelConfig::motion_orders, 2),
+      added_field("style_pose_statistics", &ModelConfig::style_pose_statistics, false),
   };
   return table;
 }
@@ -167,6 +170,7 @@ ModelConfig ModelConfig::cpu() {
   c.joints = default_model_joints();
   c.motion_loss = 1.0;  // our addition (model/README.md "Motion")
   c.lambda_max = 1.0;   // with the motion loss, 0.5 left the fader probe at 0.22 (model/README.md "Fader")
+  c.style_pose_statistics = true;  // our addition (model/README.md "Style statistics")
   return c;
 }
 

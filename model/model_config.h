@@ -77,12 +77,20 @@ struct ModelConfig {
   // velocity, acceleration and jerk (since 2026-12-21); 2 (what configs and checkpoints without
   // the key mean) = velocity and acceleration.
   int motion_orders = 3;
+  // Our addition (model/README.md "Style statistics"): h_style also carries the style reference
+  // poses' per-column mean, standard deviation and mean absolute frame difference (normalised
+  // units) beside the LSTM's state, and the generator adds that mean pose to its output, so it
+  // predicts the deviation from the target's own rest position. The position and the amplitude
+  // are then read, not learnt, and hold for speakers the LSTM never saw. false = the paper's
+  // style encoder and generator (what configs and checkpoints without the key mean).
+  bool style_pose_statistics = false;
 
   // Derived sizes.
   int pose_dim() const { return 2 * static_cast<int>(joints.size()); }
   int text_width() const { return text_proj_dim > 0 ? text_proj_dim : text_dim; }
   int content_dim() const { return speech_dim + text_width(); }          // d_att
-  int style_dim() const { return content_dim() + style_lstm_hidden; }    // h_style width
+  int style_statistics_dim() const { return style_pose_statistics ? 3 * pose_dim() : 0; }
+  int style_dim() const { return content_dim() + style_lstm_hidden + style_statistics_dim(); }  // h_style width
   int speech_tokens_per_frame() const { return mel_bins / speech_freq_patch; }
 
   // Throws zsm::Error naming the setting when sizes do not fit together.

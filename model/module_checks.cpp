@@ -24,6 +24,30 @@ std::map<std::string, std::vector<std::int64_t>> module_output_shapes(const Mode
           {"h_style", shape(o.h_style)},    {"poses", shape(o.poses)},        {"discriminator", shape(dis->forward(o.h_content.mean(1)))}};
 }
 
+std::vector<float> style_statistics_of(const ModelConfig& c, StyleModalities m, const std::vector<float>& pose) {
+  torch::NoGradGuard no_grad;
+  torch::manual_seed(1);
+  Zsmstm model(c, m);
+  model->eval();
+  const std::int64_t frames = static_cast<std::int64_t>(pose.size()) / c.pose_dim();
+  auto poses = torch::tensor(pose).reshape({1, frames, c.pose_dim()});
+  auto h_style = model->style(torch::randn({1, frames, c.text_dim}), torch::randn({1, frames, c.mel_window_frames * c.mel_bins}), poses);
+  auto statistics = h_style.slice(1, c.style_dim() - c.style_statistics_dim()).contiguous();
+  return {statistics.data_ptr<float>(), statistics.data_ptr<float>() + statistics.numel()};
+}
+
+std::vector<float> generator_output_without_its_out_layer(const ModelConfig& c, const std::vector<float>& h_style) {
+  torch::NoGradGuard no_grad;
+  torch::manual_seed(1);
+  Generator g(c);
+  g->eval();
+  g->out->weight.zero_();
+  g->out->bias.zero_();
+  auto poses = g->forward(torch::randn({1, c.segment_frames, c.content_dim()}), torch::tensor(h_style).reshape({1, -1}));
+  auto first = poses.select(1, 0).contiguous();
+  return {first.data_ptr<float>(), first.data_ptr<float>() + first.numel()};
+}
+
 CausalityProbe probe_generator_causality(const ModelConfig& c, int k, std::uint64_t seed) {
   torch::NoGradGuard no_grad;
   torch::manual_seed(seed);

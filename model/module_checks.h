@@ -16,6 +16,15 @@ namespace zsm {
 std::map<std::string, std::vector<std::int64_t>> module_output_shapes(const ModelConfig& config, StyleModalities modalities,
                                                                       std::int64_t batch);
 
+// The style_pose_statistics part of h_style for one segment of poses (frames x pose_dim, row by
+// row), from a freshly initialised model: empty when the config has none.
+std::vector<float> style_statistics_of(const ModelConfig& config, StyleModalities modalities, const std::vector<float>& pose);
+
+// The generator's first output frame for `h_style` (style_dim values) with its last Linear
+// zeroed: what it adds to its prediction whatever the content (the style's mean pose with
+// style_pose_statistics, else 0).
+std::vector<float> generator_output_without_its_out_layer(const ModelConfig& config, const std::vector<float>& h_style);
+
 struct CausalityProbe {
   double max_change_before = 0;  // max |output change| at frames 0..k
   double max_change_after = 0;   // max |output change| at frames k+1..S-1

@@ -51,7 +51,8 @@ torch::Tensor ContentEncoderImpl::forward(const torch::Tensor& speech, const tor
   return norm->forward(x + self_attend(attention, x)).transpose(0, 1);
 }
 
-StyleEncoderImpl::StyleEncoderImpl(const ModelConfig& c, StyleModalities m) : modalities(m), hidden(c.style_lstm_hidden) {
+StyleEncoderImpl::StyleEncoderImpl(const ModelConfig& c, StyleModalities m)
+    : modalities(m), hidden(c.style_lstm_hidden), statistics_dim(c.style_statistics_dim()) {
   lstm = register_module("lstm", torch::nn::LSTM(torch::nn::LSTMOptions(c.pose_dim(), c.style_lstm_hidden)
                                                      .num_layers(c.style_lstm_layers)
                                                      .batch_first(true)));
@@ -81,7 +82,14 @@ torch::Tensor StyleEncoderImpl::forward(const torch::Tensor& pose, const torch::
   }
   auto x = torch::stack(tokens, 0);  // (n, B, A)
   auto pooled = (x + self_attend(attention, x)).mean(0);
-  return torch::cat({pooled, pose_vector}, 1);
+  if (statistics_dim == 0) return torch::cat({pooled, pose_vector}, 1);
+  torch::Tensor statistics;
+  if (modalities.pose) {
+    statistics = torch::cat({pose.mean(1), pose.std(1, /*unbiased=*/false), pose.diff(1, 1).abs().mean(1)}, 1);
+  } else {
+    statistics = torch::zeros({b, statistics_dim}, pose.options());
+  }
+  return torch::cat({pooled, pose_vector, statistics}, 1);
 }
 
 GeneratorImpl::GeneratorImpl(const ModelConfig& c) {
@@ -93,6 +101,7 @@ GeneratorImpl::GeneratorImpl(const ModelConfig& c) {
       torch::nn::TransformerDecoderLayerOptions(c.d_model, c.decoder_heads).dim_feedforward(c.decoder_ff_dim).dropout(c.dropout));
   decoder = register_module("decoder", torch::nn::TransformerDecoder(torch::nn::TransformerDecoderOptions(layer, c.decoder_layers)));
   out = register_module("out", torch::nn::Linear(c.d_model, c.pose_dim()));
+  if (c.style_pose_statistics) mean_pose_at = c.content_dim() + c.style_lstm_hidden;
 }
 
 torch::Tensor GeneratorImpl::forward(const torch::Tensor& h_content, const torch::Tensor& h_style) {
@@ -101,7 +110,9 @@ torch::Tensor GeneratorImpl::forward(const torch::Tensor& h_content, const torch
   auto x = (dense->forward(torch::cat({h_content, style}, 2)) + position.slice(1, 0, s)).transpose(0, 1);
   auto mask = causal_mask.slice(0, 0, s).slice(1, 0, s);
   auto y = decoder->forward(x, x, mask, mask).transpose(0, 1);
-  return out->forward(y);
+  if (mean_pose_at < 0) return out->forward(y);
+  const auto mean_pose = h_style.slice(1, mean_pose_at, mean_pose_at + out->options.out_features());
+  return out->forward(y) + mean_pose.unsqueeze(1);
 }
 
 FaderDiscriminatorImpl::FaderDiscriminatorImpl(const ModelConfig& c) {

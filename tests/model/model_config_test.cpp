@@ -119,10 +119,12 @@ TEST(ModelConfig, AKeysAddedLaterReadAsWhatOlderFilesMeant) {
   ModelConfig c = ModelConfig::cpu();
   c.motion_loss = 2.5;
   c.motion_orders = 1;
+  c.style_pose_statistics = true;
   const auto j = model_config_to_json(c);
   const ModelConfig back = model_config_from_json(j, "new.json");
   EXPECT_EQ(back.motion_loss, 2.5);
   EXPECT_EQ(back.motion_orders, 1);
+  EXPECT_TRUE(back.style_pose_statistics);
   // `j` without the line of `key` (and the comma that separated it from its neighbour).
   const auto without = [&j](const std::string& key) {
     std::string older = j;
@@ -136,8 +138,10 @@ TEST(ModelConfig, AKeysAddedLaterReadAsWhatOlderFilesMeant) {
   };
   EXPECT_EQ(model_config_from_json(without("\"motion_loss\": 2.5"), "old.json").motion_loss, 0.0);
   EXPECT_EQ(model_config_from_json(without("\"motion_orders\": 1"), "old.json").motion_orders, 2);  // velocity, acceleration
+  EXPECT_FALSE(model_config_from_json(without("\"style_pose_statistics\": true"), "old.json").style_pose_statistics);
   for (const auto& [bad, problem] : {std::pair{std::string("\"motion_loss\": -1"), "motion_loss must be >= 0"},
-                                     {std::string("\"motion_orders\": 4"), "motion_orders must be 1, 2 or 3"}}) {
+                                     {std::string("\"motion_orders\": 4"), "motion_orders must be 1, 2 or 3"},
+                                     {std::string("\"style_pose_statistics\": 1"), "expected true or false"}}) {
     std::string wrong = j;
     const std::string key = bad.substr(0, bad.find(':'));
     const auto at = wrong.find(key);
