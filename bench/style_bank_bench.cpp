@@ -144,6 +144,14 @@ double process_seconds(const std::string& command, int repeats) {
 
 int main(int argc, char** argv) {
   const Setup s = parse(argc, argv);
+  // Google Benchmark's flags (and --help, which exits) are read before the bank is written, so
+  // that --help leaves no 2 GB bank behind in the temporary folder.
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]) == "--help")
+      std::printf("style_bank_bench [--vectors N] [--dim D] [--dir DIR] [--keep] [Google Benchmark flags]\n"
+                  "  a bank of N generated style vectors of D floats (default 1000000 x the cpu config's h_style width)\n"
+                  "  in DIR (default a temporary folder, removed at the end unless --keep)\n");
+  benchmark::Initialize(&argc, argv);
   fs::create_directories(s.dir);
   const fs::path bank_path = s.dir / "bank.db";
   fs::remove(bank_path);
@@ -205,7 +213,6 @@ int main(int argc, char** argv) {
   benchmark::RegisterBenchmark("top10_speakers_of_bank", [&](benchmark::State& st) {
     for (auto _ : st) benchmark::DoNotOptimize(zsm::nearest_speakers(bank, q, 10));
   })->Unit(benchmark::kMillisecond)->UseRealTime();
-  benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
 
