@@ -155,7 +155,8 @@ int main(int argc, char** argv) {
   fs::create_directories(s.dir);
   const fs::path bank_path = s.dir / "bank.db";
   fs::remove(bank_path);
-  std::printf("style bank bench: %zu vectors of %zu floats (cpu config style width), %s\n", s.vectors, s.dim, bank_path.c_str());
+  std::printf("style bank bench: %zu vectors of %zu floats (the cpu config's h_style has %d), %s\n", s.vectors, s.dim,
+              zsm::ModelConfig::cpu().style_dim(), bank_path.c_str());
 
   auto t = Clock::now();
   {
