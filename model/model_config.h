@@ -89,8 +89,10 @@ struct ModelConfig {
   int pose_dim() const { return 2 * static_cast<int>(joints.size()); }
   int text_width() const { return text_proj_dim > 0 ? text_proj_dim : text_dim; }
   int content_dim() const { return speech_dim + text_width(); }          // d_att
+  // h_style = [attention pool (d_att) | LSTM state (hidden) | statistics: mean pose, spread, speed (3 x 2J)].
+  int style_statistics_offset() const { return content_dim() + style_lstm_hidden; }
   int style_statistics_dim() const { return style_pose_statistics ? 3 * pose_dim() : 0; }
-  int style_dim() const { return content_dim() + style_lstm_hidden + style_statistics_dim(); }  // h_style width
+  int style_dim() const { return style_statistics_offset() + style_statistics_dim(); }  // h_style width
   int speech_tokens_per_frame() const { return mel_bins / speech_freq_patch; }
 
   // Throws zsm::Error naming the setting when sizes do not fit together.

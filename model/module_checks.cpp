@@ -32,7 +32,7 @@ std::vector<float> style_statistics_of(const ModelConfig& c, StyleModalities m, 
   const std::int64_t frames = static_cast<std::int64_t>(pose.size()) / c.pose_dim();
   auto poses = torch::tensor(pose).reshape({1, frames, c.pose_dim()});
   auto h_style = model->style(torch::randn({1, frames, c.text_dim}), torch::randn({1, frames, c.mel_window_frames * c.mel_bins}), poses);
-  auto statistics = h_style.slice(1, c.style_dim() - c.style_statistics_dim()).contiguous();
+  auto statistics = h_style.slice(1, c.style_statistics_offset()).contiguous();
   return {statistics.data_ptr<float>(), statistics.data_ptr<float>() + statistics.numel()};
 }
 

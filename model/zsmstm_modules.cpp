@@ -101,7 +101,7 @@ GeneratorImpl::GeneratorImpl(const ModelConfig& c) {
       torch::nn::TransformerDecoderLayerOptions(c.d_model, c.decoder_heads).dim_feedforward(c.decoder_ff_dim).dropout(c.dropout));
   decoder = register_module("decoder", torch::nn::TransformerDecoder(torch::nn::TransformerDecoderOptions(layer, c.decoder_layers)));
   out = register_module("out", torch::nn::Linear(c.d_model, c.pose_dim()));
-  if (c.style_pose_statistics) mean_pose_at = c.content_dim() + c.style_lstm_hidden;
+  if (c.style_pose_statistics) mean_pose_at = c.style_statistics_offset();  // the statistics start with the mean pose
 }
 
 torch::Tensor GeneratorImpl::forward(const torch::Tensor& h_content, const torch::Tensor& h_style) {

@@ -41,7 +41,7 @@ TORCH_MODULE(ContentEncoder);
 // E_style: pose -> LSTM -> last hidden state; with the speech [CLS] and pooled text, three tokens
 // -> multi-head self-attention -> mean of the used tokens -> concat the pose vector again, and
 // with style_pose_statistics the pose's per-column mean, standard deviation and mean absolute
-// velocity over the segment (zeros when the ablation leaves pose out).
+// frame difference over the segment (zeros when the ablation leaves pose out).
 struct StyleEncoderImpl : torch::nn::Module {
   StyleEncoderImpl(const ModelConfig& config, StyleModalities modalities);
   // pose (B, S, 2J), speech_cls (B, speech_dim), text (B, S, text_dim) -> h_style (B, style_dim)
@@ -57,14 +57,15 @@ TORCH_MODULE(StyleEncoder);
 
 // G: concat(h_content[t], h_style) -> Dense(d_model) -> + positional embedding -> transformer
 // decoder whose self- and cross-attention are both causal (output t sees inputs 0..t only) ->
-// Linear -> pose (+ the style's mean pose, from h_style, with style_pose_statistics). Training and inference run the same non-autoregressive pass (our reading: no
-// pose feedback, so no exposure bias; see README).
+// Linear -> pose (+ the style's mean pose, from h_style, with style_pose_statistics). Training and
+// inference run the same non-autoregressive pass (our reading: no pose feedback, so no exposure
+// bias; see README).
 struct GeneratorImpl : torch::nn::Module {
   explicit GeneratorImpl(const ModelConfig& config);
   // h_content (B, S, d_att), h_style (B, style_dim) -> poses (B, S, 2J)
   torch::Tensor forward(const torch::Tensor& h_content, const torch::Tensor& h_style);
 
-  int mean_pose_at = -1;  // where h_style holds the style's mean pose (style_pose_statistics), or -1
+  int mean_pose_at = -1;  // ModelConfig::style_statistics_offset() with style_pose_statistics, else -1
   torch::nn::Linear dense{nullptr}, out{nullptr};
   torch::Tensor position, causal_mask;
   torch::nn::TransformerDecoder decoder{nullptr};
