@@ -112,6 +112,7 @@ const std::vector<Field>& fields() {
       added_field("motion_loss", &ModelConfig::motion_loss, 0.0),
       added_field("motion_orders", &ModelConfig::motion_orders, 2),
       added_field("style_pose_statistics", &ModelConfig::style_pose_statistics, false),
+      added_field("output_smoothing", &ModelConfig::output_smoothing, 0),
   };
   return table;
 }
@@ -161,6 +162,7 @@ void ModelConfig::validate(const std::string& origin) const {
   require(lambda_step >= 0 && lambda_max >= 0, "lambda_step and lambda_max must be >= 0");
   require(motion_loss >= 0, "motion_loss must be >= 0");
   require(motion_orders >= 1 && motion_orders <= 3, "motion_orders must be 1, 2 or 3");
+  require(output_smoothing >= 0 && output_smoothing <= 8, "output_smoothing must be 0..8 passes");
   require(dropout >= 0 && dropout < 1, "dropout must be in [0, 1)");
 }
 
@@ -171,6 +173,7 @@ ModelConfig ModelConfig::cpu() {
   c.motion_loss = 1.0;  // our addition (model/README.md "Motion")
   c.lambda_max = 1.0;   // with the motion loss, 0.5 left the fader probe at 0.22 (model/README.md "Fader")
   c.style_pose_statistics = true;  // our addition (model/README.md "Style statistics")
+  c.output_smoothing = 2;          // our addition (model/README.md "Output smoothing")
   return c;
 }
 

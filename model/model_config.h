@@ -84,6 +84,11 @@ struct ModelConfig {
   // are then read, not learnt, and hold for speakers the LSTM never saw. false = the paper's
   // style encoder and generator (what configs and checkpoints without the key mean).
   bool style_pose_statistics = false;
+  // Our addition (model/README.md "Output smoothing"): passes of a [1 2 1] / 4 filter over time on
+  // the generator's output (edges repeated), so that the frame-to-frame jitter of a per-frame
+  // output layer does not add jerk the data does not have. 0 = none (what configs and checkpoints
+  // without the key mean).
+  int output_smoothing = 0;
 
   // Derived sizes.
   int pose_dim() const { return 2 * static_cast<int>(joints.size()); }

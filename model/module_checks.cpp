@@ -48,7 +48,18 @@ std::vector<float> generator_output_without_its_out_layer(const ModelConfig& c, 
   return {first.data_ptr<float>(), first.data_ptr<float>() + first.numel()};
 }
 
-CausalityProbe probe_generator_causality(const ModelConfig& c, int k, std::uint64_t seed) {
+std::vector<float> generator_poses(const ModelConfig& c, std::uint64_t seed) {
+  torch::NoGradGuard no_grad;
+  torch::manual_seed(seed);
+  Generator g(c);
+  g->eval();
+  auto h_content = torch::randn({1, c.segment_frames, c.content_dim()});
+  auto h_style = torch::randn({1, c.style_dim()});
+  auto poses = g->forward(h_content, h_style).contiguous();
+  return {poses.data_ptr<float>(), poses.data_ptr<float>() + poses.numel()};
+}
+
+std::vector<double> generator_change_per_frame(const ModelConfig& c, int frame, std::uint64_t seed) {
   torch::NoGradGuard no_grad;
   torch::manual_seed(seed);
   Generator g(c);
@@ -57,13 +68,9 @@ CausalityProbe probe_generator_causality(const ModelConfig& c, int k, std::uint6
   auto h_style = torch::randn({2, c.style_dim()});
   auto before = g->forward(h_content, h_style);
   auto changed = h_content.clone();
-  changed.select(1, k + 1).add_(torch::randn({2, c.content_dim()}) * 3.0);
-  auto after = g->forward(changed, h_style);
-  auto diff = (after - before).abs();
-  CausalityProbe r;
-  r.max_change_before = diff.slice(1, 0, k + 1).max().item<double>();
-  r.max_change_after = diff.slice(1, k + 1).max().item<double>();
-  return r;
+  changed.select(1, frame).add_(torch::randn({2, c.content_dim()}) * 3.0);
+  auto diff = (g->forward(changed, h_style) - before).abs().amax({0, 2}).to(torch::kFloat64).contiguous();
+  return {diff.data_ptr<double>(), diff.data_ptr<double>() + diff.numel()};
 }
 
 }  // namespace zsm

@@ -1,7 +1,7 @@
 #pragma once
 // Structural checks of the ZS-MSTM modules through a torch-free interface (tests and benches do not
-// include torch headers): output shapes on random inputs, and how far the generator's output at
-// frame t moves when its input at a later frame changes (0 when the mask is really causal).
+// include torch headers): output shapes on random inputs, the style statistics, and how far the
+// generator's output at each frame moves when its input at one frame changes.
 #include <cstdint>
 #include <map>
 #include <string>
@@ -25,11 +25,12 @@ std::vector<float> style_statistics_of(const ModelConfig& config, StyleModalitie
 // style_pose_statistics, else 0).
 std::vector<float> generator_output_without_its_out_layer(const ModelConfig& config, const std::vector<float>& h_style);
 
-struct CausalityProbe {
-  double max_change_before = 0;  // max |output change| at frames 0..k
-  double max_change_after = 0;   // max |output change| at frames k+1..S-1
-};
-// Perturbs the generator's input (h_content) at frame k + 1 only.
-CausalityProbe probe_generator_causality(const ModelConfig& config, int k, std::uint64_t seed = 1);
+// The generator's poses (frames x pose_dim, row by row) for random inputs, weights and inputs
+// drawn from `seed`: configs that differ only in output_smoothing give the same weights and inputs.
+std::vector<float> generator_poses(const ModelConfig& config, std::uint64_t seed = 1);
+
+// Per output frame, the largest |change| of the generator's output when its input (h_content) at
+// `frame` only is perturbed.
+std::vector<double> generator_change_per_frame(const ModelConfig& config, int frame, std::uint64_t seed = 1);
 
 }  // namespace zsm

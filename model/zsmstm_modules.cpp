@@ -102,6 +102,7 @@ GeneratorImpl::GeneratorImpl(const ModelConfig& c) {
   decoder = register_module("decoder", torch::nn::TransformerDecoder(torch::nn::TransformerDecoderOptions(layer, c.decoder_layers)));
   out = register_module("out", torch::nn::Linear(c.d_model, c.pose_dim()));
   if (c.style_pose_statistics) mean_pose_at = c.style_statistics_offset();  // the statistics start with the mean pose
+  smoothing_passes = c.output_smoothing;
 }
 
 torch::Tensor GeneratorImpl::forward(const torch::Tensor& h_content, const torch::Tensor& h_style) {
@@ -110,9 +111,15 @@ torch::Tensor GeneratorImpl::forward(const torch::Tensor& h_content, const torch
   auto x = (dense->forward(torch::cat({h_content, style}, 2)) + position.slice(1, 0, s)).transpose(0, 1);
   auto mask = causal_mask.slice(0, 0, s).slice(1, 0, s);
   auto y = decoder->forward(x, x, mask, mask).transpose(0, 1);
-  if (mean_pose_at < 0) return out->forward(y);
+  auto poses = out->forward(y);
+  for (int k = 0; k < smoothing_passes && s > 1; ++k) {  // [1 2 1] / 4 over frames, edges repeated
+    const auto before = torch::cat({poses.slice(1, 0, 1), poses.slice(1, 0, s - 1)}, 1);
+    const auto after = torch::cat({poses.slice(1, 1), poses.slice(1, s - 1)}, 1);
+    poses = 0.5 * poses + 0.25 * (before + after);
+  }
+  if (mean_pose_at < 0) return poses;
   const auto mean_pose = h_style.slice(1, mean_pose_at, mean_pose_at + out->options.out_features());
-  return out->forward(y) + mean_pose.unsqueeze(1);
+  return poses + mean_pose.unsqueeze(1);
 }
 
 FaderDiscriminatorImpl::FaderDiscriminatorImpl(const ModelConfig& c) {

@@ -57,7 +57,8 @@ TORCH_MODULE(StyleEncoder);
 
 // G: concat(h_content[t], h_style) -> Dense(d_model) -> + positional embedding -> transformer
 // decoder whose self- and cross-attention are both causal (output t sees inputs 0..t only) ->
-// Linear -> pose (+ the style's mean pose, from h_style, with style_pose_statistics). Training and
+// Linear -> `output_smoothing` passes of a [1 2 1] / 4 filter over frames (each pass lets output t
+// see input t + 1) -> pose (+ the style's mean pose, from h_style, with style_pose_statistics). Training and
 // inference run the same non-autoregressive pass (our reading: no pose feedback, so no exposure
 // bias; see README).
 struct GeneratorImpl : torch::nn::Module {
@@ -66,6 +67,7 @@ struct GeneratorImpl : torch::nn::Module {
   torch::Tensor forward(const torch::Tensor& h_content, const torch::Tensor& h_style);
 
   int mean_pose_at = -1;  // ModelConfig::style_statistics_offset() with style_pose_statistics, else -1
+  int smoothing_passes = 0;  // ModelConfig::output_smoothing
   torch::nn::Linear dense{nullptr}, out{nullptr};
   torch::Tensor position, causal_mask;
   torch::nn::TransformerDecoder decoder{nullptr};

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
@@ -79,13 +80,48 @@ TEST(ZsmstmModules, GeneratorAddsTheStylesMeanPoseWithStylePoseStatistics) {
   for (float v : generator_output_without_its_out_layer(c, h_style)) EXPECT_EQ(v, 0.f);
 }
 
-TEST(ZsmstmModules, GeneratorIsCausal) {
-  const ModelConfig c = ModelConfig::cpu();
-  for (int k : {0, 20, 62}) {
-    const CausalityProbe p = probe_generator_causality(c, k);
-    EXPECT_EQ(p.max_change_before, 0.0) << "frame " << k + 1 << " leaked into frames <= " << k;
-    EXPECT_GT(p.max_change_after, 1e-4) << "the perturbation at frame " << k + 1 << " had no effect at all";
+// The decoder's mask is causal: without smoothing, output t moves with inputs 0..t only.
+TEST(ZsmstmModules, GeneratorDecoderIsCausal) {
+  ModelConfig c = ModelConfig::cpu();
+  c.output_smoothing = 0;
+  for (int k : {1, 21, 63}) {
+    const auto change = generator_change_per_frame(c, k);
+    ASSERT_EQ(change.size(), static_cast<std::size_t>(c.segment_frames));
+    for (int t = 0; t < k; ++t) EXPECT_EQ(change[t], 0.0) << "input frame " << k << " leaked into output frame " << t;
+    EXPECT_GT(change[k], 1e-4) << "the perturbation at frame " << k << " had no effect there";
   }
+}
+
+// output_smoothing: each pass is the [1 2 1] / 4 filter over frames with the edges repeated,
+// applied to what the same generator outputs without it; it reaches one frame back per pass.
+TEST(ZsmstmModules, OutputSmoothingIsTheBinomialFilterOverFrames) {
+  ModelConfig c = testing::toy_config();
+  c.style_pose_statistics = false;
+  c.output_smoothing = 0;
+  const auto plain = generator_poses(c);
+  std::vector<double> want(plain.begin(), plain.end());
+  const std::size_t frames = static_cast<std::size_t>(c.segment_frames), columns = static_cast<std::size_t>(c.pose_dim());
+  ASSERT_EQ(want.size(), frames * columns);
+  for (int passes = 1; passes <= 2; ++passes) {
+    const std::vector<double> before = want;
+    for (std::size_t t = 0; t < frames; ++t)
+      for (std::size_t k = 0; k < columns; ++k) {
+        const double prev = before[(t == 0 ? 0 : t - 1) * columns + k], next = before[(t + 1 == frames ? t : t + 1) * columns + k];
+        want[t * columns + k] = 0.25 * prev + 0.5 * before[t * columns + k] + 0.25 * next;
+      }
+    c.output_smoothing = passes;
+    const auto got = generator_poses(c);
+    double largest = 0;
+    for (std::size_t i = 0; i < got.size(); ++i) {
+      EXPECT_NEAR(got[i], want[i], 1e-5) << passes << " passes, frame " << i / columns << ", column " << i % columns;
+      largest = std::max(largest, std::abs(want[i] - before[i]));
+    }
+    EXPECT_GT(largest, 1e-3) << "the filter changed nothing: the check could not fail";
+  }
+  const int k = 20;
+  const auto change = generator_change_per_frame(c, k);
+  for (int t = 0; t < k - c.output_smoothing; ++t) EXPECT_EQ(change[t], 0.0) << "output frame " << t;
+  EXPECT_GT(change[k - c.output_smoothing], 0.0);
 }
 
 TEST(StyleModalities, ParseAndPrint) {
