@@ -173,7 +173,7 @@ ModelConfig ModelConfig::cpu() {
   c.motion_loss = 1.0;  // our addition (model/README.md "Motion")
   c.lambda_max = 1.0;   // with the motion loss, 0.5 left the fader probe at 0.22 (model/README.md "Fader")
   c.style_pose_statistics = true;  // our addition (model/README.md "Style statistics")
-  c.output_smoothing = 2;          // our addition (model/README.md "Output smoothing")
+  c.output_smoothing = 1;          // our addition (model/README.md "Output smoothing")
   return c;
 }
 

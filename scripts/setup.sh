@@ -28,6 +28,8 @@ PACKAGES=(
   libcli11-dev nlohmann-json3-dev
   # evaluation: linear algebra of the Frechet distance; the report's charts (gnuplot as a child process)
   libeigen3-dev gnuplot-nox
+  # what a style bank's distances follow (scripts/style_space_structure.py, standard library only)
+  python3
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev libmatio-dev
   # benchmarks only: style_index_bench compares the bank's exact scan with faiss's indexes
