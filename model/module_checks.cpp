@@ -48,24 +48,33 @@ std::vector<float> generator_output_without_its_out_layer(const ModelConfig& c, 
   return {first.data_ptr<float>(), first.data_ptr<float>() + first.numel()};
 }
 
+namespace {
+// A generator initialised from `seed` (eval mode) and random inputs for `batch` segments drawn
+// after its weights.
+struct SeededGenerator {
+  Generator g;
+  torch::Tensor h_content, h_style;
+};
+SeededGenerator seeded_generator(const ModelConfig& c, std::uint64_t seed, std::int64_t batch) {
+  torch::manual_seed(seed);
+  SeededGenerator s{Generator(c), {}, {}};
+  s.g->eval();
+  s.h_content = torch::randn({batch, c.segment_frames, c.content_dim()});
+  s.h_style = torch::randn({batch, c.style_dim()});
+  return s;
+}
+}  // namespace
+
 std::vector<float> generator_poses(const ModelConfig& c, std::uint64_t seed) {
   torch::NoGradGuard no_grad;
-  torch::manual_seed(seed);
-  Generator g(c);
-  g->eval();
-  auto h_content = torch::randn({1, c.segment_frames, c.content_dim()});
-  auto h_style = torch::randn({1, c.style_dim()});
+  auto [g, h_content, h_style] = seeded_generator(c, seed, 1);
   auto poses = g->forward(h_content, h_style).contiguous();
   return {poses.data_ptr<float>(), poses.data_ptr<float>() + poses.numel()};
 }
 
 std::vector<double> generator_change_per_frame(const ModelConfig& c, int frame, std::uint64_t seed) {
   torch::NoGradGuard no_grad;
-  torch::manual_seed(seed);
-  Generator g(c);
-  g->eval();
-  auto h_content = torch::randn({2, c.segment_frames, c.content_dim()});
-  auto h_style = torch::randn({2, c.style_dim()});
+  auto [g, h_content, h_style] = seeded_generator(c, seed, 2);
   auto before = g->forward(h_content, h_style);
   auto changed = h_content.clone();
   changed.select(1, frame).add_(torch::randn({2, c.content_dim()}) * 3.0);
