@@ -173,8 +173,7 @@ ModelConfig ModelConfig::cpu() {
   c.motion_loss = 1.0;  // our addition (model/README.md "Motion")
   c.lambda_max = 1.0;   // with the motion loss, 0.5 left the fader probe at 0.22 (model/README.md "Fader")
   c.style_pose_statistics = true;  // our addition (model/README.md "Style statistics")
-  c.output_smoothing = 1;          // our addition (model/README.md "Output smoothing")
-  c.fader_ridge = 0.1;             // with the smoothing, 1.0 let the fader probe rise (model/README.md "Output smoothing")
+  // output_smoothing stays 0: opt-in, with fader_ridge 0.1 (model/README.md "Output smoothing")
   return c;
 }
 

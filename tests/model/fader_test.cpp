@@ -1,8 +1,8 @@
 // The fader on a toy corpus whose speech and text carry the speaker (tests/model/toy_gesture_corpus.h
 // with a speaker cue): without the adversary (lambda 0) h_content holds the speaker's style, with it
-// (the shipped fader, "linear", with fader_ridge 0.1) a probe finds much less there, at little
+// (the shipped fader, "linear", here with fader_ridge 0.1) a probe finds much less there, at little
 // cost to the poses. Seen (2026-12-21, motion_loss 0): R^2 0.998 at lambda 0 against 0.385 at
-// lambda 1, dev L1 4.31 against 4.92; with ridge 1.0 (shipped before) only 0.886 in these 400 steps; the
+// lambda 1, dev L1 4.31 against 4.92; with the shipped ridge 1.0 only 0.886 in these 400 steps; the
 // MLP discriminator ("confusion") left it at 0.999 (model/README.md, "Fader").
 #include <gtest/gtest.h>
 
@@ -33,7 +33,7 @@ Trained train_toy(double lambda_max) {
   TrainerOptions o;
   o.config = testing::toy_config();
   EXPECT_EQ(o.config.fader_loss, ModelConfig::cpu().fader_loss);  // the shipped fader
-  o.config.fader_ridge = 0.1;  // the cpu config's since 2026-12-21; stated, as 400 steps need the quick read-out (model/README.md)
+  o.config.fader_ridge = 0.1;  // a quicker read-out than the shipped 1.0, for 400 steps (model/README.md)
   o.config.lambda_max = lambda_max;
   // The fader alone. With the shipped motion loss (velocity, acceleration and jerk) this toy's dev
   // L1 at lambda 1 is 1.5x lambda 0's (6.04 against 3.98), which the default corpus does not show
