@@ -18,7 +18,9 @@ ModelConfig::style_statistics_offset()); default: style_dim - 66 when the bank's
 import argparse
 import csv
 import math
+import pathlib
 import random
+import signal
 import sqlite3
 import struct
 import sys
@@ -29,18 +31,37 @@ PARAMETERS = ['amplitude', 'stroke_duration', 'gesture_rate', 'rest_height', 'el
 HANDS = ['left', 'right', 'both']
 
 
+class InputError(Exception):
+    pass
+
+
 def read_bank(path):
-    con = sqlite3.connect(f'file:{path}?mode=ro', uri=True)
+    if not pathlib.Path(path).is_file():
+        raise InputError('no such file')
+    con = sqlite3.connect(pathlib.Path(path).resolve().as_uri() + '?mode=ro', uri=True)
     rows = con.execute('SELECT speaker, mean FROM speakers ORDER BY speaker').fetchall()
     meta = dict(con.execute('SELECT key, value FROM meta').fetchall())
-    return [r[0] for r in rows], [list(struct.unpack(f'<{len(r[1]) // 4}f', r[1])) for r in rows], meta
+    means = []
+    for speaker, blob in rows:
+        if not isinstance(blob, bytes) or len(blob) == 0 or len(blob) % 4:
+            raise InputError(f'speaker {speaker}: its mean is not a float32 vector')
+        means.append(list(struct.unpack(f'<{len(blob) // 4}f', blob)))
+    if means and any(len(m) != len(means[0]) for m in means):
+        raise InputError('speakers\' mean vectors differ in length')
+    return [r[0] for r in rows], means, meta
 
 
 def read_parameters(path):
     out = {}
     with open(path, newline='') as f:
-        for r in csv.DictReader(f):
-            out[r['speaker']] = [float(r[c]) for c in PARAMETERS] + [float(r['dominant_hand'] == h) for h in HANDS]
+        for line, r in enumerate(csv.DictReader(f), start=2):
+            try:
+                values = [float(r[c]) for c in PARAMETERS]
+            except (KeyError, TypeError, ValueError) as e:
+                raise InputError(f'line {line}: a missing or non-numeric parameter ({e!r})')
+            if not all(math.isfinite(v) for v in values):
+                raise InputError(f'line {line}: a parameter is not a finite number')
+            out[r['speaker']] = values + [float(r.get('dominant_hand') == h) for h in HANDS]
     return out
 
 
@@ -91,6 +112,7 @@ def spearman(a, b):
 
 
 def main():
+    signal.signal(signal.SIGPIPE, signal.SIG_DFL)  # `| head` ends it quietly, like other Unix tools
     ap = argparse.ArgumentParser(description=__doc__.split('\n')[0])
     ap.add_argument('bank')
     ap.add_argument('style_params')
@@ -98,12 +120,12 @@ def main():
     a = ap.parse_args()
     try:
         speakers, means, meta = read_bank(a.bank)
-    except sqlite3.Error as e:
+    except (sqlite3.Error, InputError) as e:
         sys.exit(f'{a.bank}: cannot read it as a style bank ({e})')
     try:
         parameters = read_parameters(a.style_params)
-    except (OSError, KeyError, ValueError) as e:
-        sys.exit(f'{a.style_params}: cannot read it as a synthetic corpus\' style_params.csv ({e!r})')
+    except (OSError, csv.Error, InputError) as e:
+        sys.exit(f'{a.style_params}: cannot read it as a synthetic corpus\' style_params.csv ({e})')
     keep = [i for i, s in enumerate(speakers) if s in parameters]
     if len(keep) < 3:
         sys.exit(f'{a.bank}: fewer than 3 of its speakers are in {a.style_params}')
@@ -112,7 +134,12 @@ def main():
     x = standardise([parameters[s] for s in speakers])
     target = pair_distances(x, cosine=False)
     dim = len(means[0])
-    at = a.statistics_at if a.statistics_at is not None else (dim - 66 if int(meta.get('style_dim', dim)) == 386 else dim)
+    if a.statistics_at is not None:
+        if not 0 < a.statistics_at < dim:
+            sys.exit(f'--statistics-at {a.statistics_at}: must be between 1 and {dim - 1} (h_style has {dim} values)')
+        at = a.statistics_at
+    else:
+        at = dim - 66 if dim == 386 else dim  # the cpu config's layout; other layouts: pass --statistics-at
     print(f'{a.bank}: {len(speakers)} speakers with parameters, {len(target)} pairs, h_style {dim} values')
     print('Spearman of cosine distances against the parameters\' distance:')
     parts = [('all of h_style', 0, dim), ('learned part', 0, at), ('style statistics', at, dim)]

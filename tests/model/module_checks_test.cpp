@@ -120,8 +120,9 @@ TEST(ZsmstmModules, OutputSmoothingIsTheBinomialFilterOverFrames) {
   }
   const int k = 20;
   const auto change = generator_change_per_frame(c, k);
+  ASSERT_EQ(change.size(), frames);
   for (int t = 0; t < k - c.output_smoothing; ++t) EXPECT_EQ(change[t], 0.0) << "output frame " << t;
-  EXPECT_GT(change[k - c.output_smoothing], 0.0);
+  EXPECT_GT(change[k - c.output_smoothing], 1e-6) << "the smoothing did not reach back " << c.output_smoothing << " frames";
 }
 
 TEST(StyleModalities, ParseAndPrint) {
