@@ -142,12 +142,13 @@ def main():
         at = dim - 66 if dim == 386 else dim  # the cpu config's layout; other layouts: pass --statistics-at
     print(f'{a.bank}: {len(speakers)} speakers with parameters, {len(target)} pairs, h_style {dim} values')
     print('Spearman of cosine distances against the parameters\' distance:')
+    full = pair_distances(means, True)
     parts = [('all of h_style', 0, dim), ('learned part', 0, at), ('style statistics', at, dim)]
     for name, lo, hi in parts:
         if hi > lo:
-            print(f'  {f"{name} [{lo}, {hi})":30s} {spearman(pair_distances([m[lo:hi] for m in means], True), target):6.3f}')
+            part = full if (lo, hi) == (0, dim) else pair_distances([m[lo:hi] for m in means], True)
+            print(f'  {f"{name} [{lo}, {hi})":30s} {spearman(part, target):6.3f}')
     print('per parameter: the bank\'s distances against that parameter\'s distance alone')
-    full = pair_distances(means, True)
     for j, name in enumerate(PARAMETERS + [f'dominant_hand={h}' for h in HANDS]):
         alone = [abs(x[i][j] - x[k][j]) for i in range(len(x)) for k in range(i + 1, len(x))]
         print(f'  {name:22s} {spearman(full, alone):6.3f}')
