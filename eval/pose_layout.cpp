@@ -36,4 +36,19 @@ Array2D<double> pats_pose_from_subset(const Array2D<double>& pose, const std::ve
   return out;
 }
 
+Array2D<double> subset_from_pats_pose(const Array2D<double>& pose, const std::vector<int>& joints, std::size_t frames) {
+  if (pose.cols != static_cast<std::size_t>(kPatsPoseColumns))
+    throw Error("pose array has " + std::to_string(pose.cols) + " columns, expected " + std::to_string(kPatsPoseColumns));
+  if (pose.rows < frames)
+    throw Error("pose array has " + std::to_string(pose.rows) + " frames, expected at least " + std::to_string(frames));
+  const std::size_t J = joints.size();
+  Array2D<double> out(frames, 2 * J);
+  for (std::size_t t = 0; t < frames; ++t)
+    for (std::size_t k = 0; k < J; ++k) {
+      out.at(t, k) = pose.at(t, static_cast<std::size_t>(pats_x_column(joints[k])));
+      out.at(t, J + k) = pose.at(t, static_cast<std::size_t>(pats_y_column(joints[k])));
+    }
+  return out;
+}
+
 }  // namespace zsm

@@ -19,4 +19,8 @@ std::vector<std::size_t> xy_columns(const std::vector<std::size_t>& positions, s
 // Throws Error when pose.cols != 2 * joints.size().
 Array2D<double> pats_pose_from_subset(const Array2D<double>& pose, const std::vector<int>& joints);
 
+// (T, 104) -> (frames, 2J): the first `frames` rows of the PATS layout, joint joints[k] in columns k
+// and J + k. Throws Error when pose.cols != 104 or pose.rows < frames.
+Array2D<double> subset_from_pats_pose(const Array2D<double>& pose, const std::vector<int>& joints, std::size_t frames);
+
 }  // namespace zsm

@@ -6,6 +6,7 @@
 
 #include "core/error.h"
 #include "eval/content_features.h"
+#include "eval/pose_layout.h"
 #include "pose/pats_skeleton.h"
 #include "storage/catalog.h"
 #include "storage/intervals_csv.h"
@@ -31,14 +32,10 @@ Array2D<double> read_ground_truth(const std::string& path, const std::vector<int
   const auto& p = *iv.pose_normalize;
   if (p.rows < frames)
     throw InputError(path, "the ground truth has " + std::to_string(p.rows) + " frames, the source " + std::to_string(frames));
-  const std::size_t J = joints.size();
-  Array2D<double> out(frames, 2 * J);
-  for (std::size_t t = 0; t < frames; ++t)
-    for (std::size_t k = 0; k < J; ++k) {
-      out.at(t, k) = p.at(t, static_cast<std::size_t>(pats_x_column(joints[k])));
-      out.at(t, J + k) = p.at(t, static_cast<std::size_t>(pats_y_column(joints[k])));
-    }
-  return out;
+  if (p.cols != static_cast<std::size_t>(kPatsPoseColumns))
+    throw InputError(path, "the ground truth's pose/normalize has " + std::to_string(p.cols) + " columns, expected " +
+                               std::to_string(kPatsPoseColumns));
+  return subset_from_pats_pose(p, joints, frames);
 }
 
 }  // namespace
