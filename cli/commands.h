@@ -11,6 +11,7 @@ void add_ingest_command(CLI::App& app, int& exit_status);
 void add_catalog_command(CLI::App& app, int& exit_status);
 void add_features_command(CLI::App& app, int& exit_status);
 void add_synth_corpus_command(CLI::App& app, int& exit_status);
+void add_corpus_floor_command(CLI::App& app, int& exit_status);
 void add_train_command(CLI::App& app, int& exit_status);
 void add_synthesize_command(CLI::App& app, int& exit_status);
 void add_style_command(CLI::App& app, int& exit_status);

@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   zsm::cli::add_catalog_command(app, exit_status);
   zsm::cli::add_features_command(app, exit_status);
   zsm::cli::add_synth_corpus_command(app, exit_status);
+  zsm::cli::add_corpus_floor_command(app, exit_status);
   zsm::cli::add_train_command(app, exit_status);
   zsm::cli::add_synthesize_command(app, exit_status);
   zsm::cli::add_style_command(app, exit_status);

@@ -87,6 +87,9 @@ fi
 # counterfactuals; ends with its headline table.
 "$BIN" evaluate --db "$OUT/catalog.db" --model "$MODEL" --bank "$BANK" --pairs "$OUT/corpus/manifests/eval_pairs.csv" \
   --out "$OUT/evaluation" --baselines all --threads "$THREADS"
+# What those L1s can be held to: the best any model that reads speech and text can do on these
+# pairs, against one redraw of the target's style and the source (model/README.md "The corpus' floor").
+"$BIN" corpus-floor --corpus "$OUT/corpus" --draws 256
 echo "main job done: corpus $OUT/corpus, catalog $OUT/catalog.db, model $MODEL, style bank $BANK" \
   "(map $OUT/bank-map.png), transfer $OUT/synthesized/${SOURCE}_in_${UNSEEN}.h5 and .mp4," \
   "study kit $OUT/study/kit/index.html (key $OUT/study/key.csv), evaluation $OUT/evaluation/report.md"

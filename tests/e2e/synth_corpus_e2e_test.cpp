@@ -46,6 +46,35 @@ TEST(SynthCorpusE2e, IngestCataloguesTheCorpusWithNoFailure) {
   EXPECT_TRUE(report.at("notes").empty()) << report.at("notes").dump();  // every PATS key is there
 }
 
+// corpus-floor on the corpus synth-corpus wrote: every counterfactual pair measured, exit 0, the
+// figures as JSON; a folder that is not there is a usage error (exit 2).
+TEST(SynthCorpusE2e, CorpusFloorMeasuresEveryPair) {
+  TempDir dir("zsm_e2e_floor");
+  const std::string out = (dir / "corpus").string();
+  std::string text;
+  ASSERT_EQ(run_command(binary_path() + " -q synth-corpus --out " + out +
+                            " --speakers 3 --unseen 1 --minutes-per-speaker 0.2 --seed 5 --no-audio-files --json",
+                        &text),
+            0)
+      << text;
+  const auto pairs = nlohmann::json::parse(text).at("counterfactuals").get<std::size_t>();
+  std::string floor;
+  ASSERT_EQ(run_command(binary_path() + " -q corpus-floor --corpus " + out + " --draws 8 --json", &floor), 0) << floor;
+  const auto f = nlohmann::json::parse(floor);
+  EXPECT_EQ(f.at("pairs").size(), pairs);
+  EXPECT_TRUE(f.at("failures").empty());
+  std::size_t counted = 0;
+  for (const auto& [condition, c] : f.at("conditions").items()) {
+    counted += c.at("pairs").get<std::size_t>();
+    EXPECT_LT(c.at("mean").at("floor_l1").get<double>(), c.at("mean").at("redraw_l1").get<double>()) << condition;
+  }
+  EXPECT_EQ(counted, pairs);
+  std::string table;
+  ASSERT_EQ(run_command(binary_path() + " -q corpus-floor --corpus " + out + " --draws 2", &table), 0) << table;
+  EXPECT_NE(table.find("floor L1"), std::string::npos) << table;
+  EXPECT_EQ(run_command(binary_path() + " -q corpus-floor --corpus " + (dir / "nowhere").string(), &text, true), 2) << text;
+}
+
 TEST(SynthCorpusE2e, VideoFlagWritesAnMp4PerInterval) {
   TempDir dir("zsm_e2e_synth_video");
   const std::string out = (dir / "corpus").string();
