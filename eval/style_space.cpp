@@ -116,11 +116,9 @@ std::map<std::string, std::vector<double>> read_gesture_style_parameters(const s
     std::vector<double> v;
     for (std::size_t k = 0; k < cols.size(); ++k) {
       const std::string text = rec.field(cols[k]);
-      char* end = nullptr;
-      const double x = std::strtod(text.c_str(), &end);
-      if (text.empty() || *end != '\0' || !std::isfinite(x))
-        throw InputError(path, "line " + std::to_string(rec.line) + ": " + kNumeric[k] + " \"" + text + "\" is not a number");
-      v.push_back(x);
+      const auto x = parse_finite_double(text);
+      if (!x) throw InputError(path, "line " + std::to_string(rec.line) + ": " + kNumeric[k] + " \"" + text + "\" is not a number");
+      v.push_back(*x);
     }
     const std::string h = rec.field(hand);
     for (const char* name : {"right", "left", "both"}) v.push_back(h == name ? 1.0 : 0.0);

@@ -1,5 +1,7 @@
 #include "storage/header_csv.h"
 
+#include <cmath>
+#include <cstdlib>
 #include <fstream>
 
 #include "core/error.h"
@@ -34,6 +36,14 @@ HeaderCsv read_header_csv(const std::string& path, const std::string& unreadable
     csv.records.push_back({number, split_csv_line(line)});
   }
   return csv;
+}
+
+std::optional<double> parse_finite_double(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end == nullptr || *end != '\0' || !std::isfinite(v)) return std::nullopt;
+  return v;
 }
 
 }  // namespace zsm

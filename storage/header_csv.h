@@ -4,6 +4,7 @@
 // the pairs files and the study key are read with.
 #include <cstddef>
 #include <initializer_list>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -26,5 +27,8 @@ struct HeaderCsv {
 // InputError(path, unreadable) when the file cannot be opened, InputError(path, empty) when it has
 // no header line.
 HeaderCsv read_header_csv(const std::string& path, const std::string& unreadable, const std::string& empty);
+
+// A CSV field as a finite number: the whole text must be one (strtod), else nullopt.
+std::optional<double> parse_finite_double(const std::string& text);
 
 }  // namespace zsm
