@@ -21,6 +21,7 @@
 
 #include "eval/bootstrap.h"
 #include "eval/evaluation_inputs.h"
+#include "eval/pose_layout.h"
 
 namespace zsm {
 
@@ -28,7 +29,7 @@ struct EvaluationOptions {
   int resamples = 1000;
   std::uint64_t seed = 1;
   double level = 0.95;
-  std::vector<int> masked_joints = {0, 7, 8, 9};  // Mix-StAGE: neck, nose, eyes
+  std::vector<int> masked_joints = mix_stage_masked_joints();  // eval/pose_layout.h
   std::vector<int> wrists = {3, 6};
 };
 

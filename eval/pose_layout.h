@@ -9,6 +9,9 @@
 
 namespace zsm {
 
+// The joints Mix-StAGE leaves out of L1 and PCK, as evaluate does: neck, nose and eyes.
+inline std::vector<int> mix_stage_masked_joints() { return {0, 7, 8, 9}; }
+
 // Positions k in `joints` (PATS ids of the array's joints) whose joint is not in `excluded`.
 std::vector<std::size_t> joint_positions_except(const std::vector<int>& joints, const std::vector<int>& excluded);
 
