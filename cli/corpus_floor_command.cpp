@@ -72,9 +72,11 @@ void add_corpus_floor_command(CLI::App& app, int& exit_status) {
         std::printf("%-8s %5zu %10.2f %15.2f (%.2fx) %15.2f (%.2fx) %11.2fx\n", c.condition.c_str(), c.pairs, m.source_l1,
                     m.floor_l1, m.floor_l1 / m.source_l1, m.redraw_l1, m.redraw_l1 / m.source_l1, m.floor_speed_ratio);
       }
-      std::printf("(median of %d redraws per pair; L1 in pose/normalize px over %s's joints less 0, 7, 8, 9; floor speed: its mean\n"
+      std::string masked;
+      for (int j : o.masked_joints) masked += (masked.empty() ? "" : ", ") + std::to_string(j);
+      std::printf("(median of %d redraws per pair; L1 in pose/normalize px over %s's joints less %s; floor speed: its mean\n"
                   " |frame difference| against the ground truth's)\n",
-                  a->draws, a->config.c_str());
+                  a->draws, a->config.c_str(), masked.c_str());
     }
     exit_status = f.failures.empty() && !f.pairs.empty() ? kExitOk : kExitFailures;
     if (f.pairs.empty() && f.failures.empty()) log_error("corpus-floor: " + a->corpus + ": counterfactuals.csv lists no pairs");

@@ -1,6 +1,7 @@
 #include "synth/counterfactual_floor.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -9,6 +10,7 @@
 #include "core/error.h"
 #include "eval/pose_accuracy.h"
 #include "eval/pose_layout.h"
+#include "pose/pats_skeleton.h"
 #include "pose/pose_normalization.h"
 #include "storage/header_csv.h"
 #include "storage/pats_h5.h"
@@ -52,12 +54,7 @@ Table read_table(const fs::path& path, const std::vector<std::string>& columns) 
 }
 
 double number_at(const fs::path& path, std::size_t line, const std::string& text) {
-  try {
-    std::size_t used = 0;
-    const double v = std::stod(text, &used);
-    if (used == text.size() && std::isfinite(v)) return v;
-  } catch (const std::exception&) {
-  }
+  if (const auto v = parse_finite_double(text)) return *v;
   throw InputError(path.string(), "line " + std::to_string(line) + ": \"" + text + "\" is not a number");
 }
 
@@ -75,6 +72,8 @@ std::map<std::string, std::vector<TimedWord>> read_word_timings(const fs::path& 
     w.number_value = v.number_value;
     w.start_s = number_at(path, t.lines[i], r[2]);
     w.end_s = number_at(path, t.lines[i], r[3]);
+    if (r[4] != "0" && r[4] != "1")
+      throw InputError(path.string(), "line " + std::to_string(t.lines[i]) + ": stressed is \"" + r[4] + "\", expected 0 or 1");
     w.stressed = r[4] == "1";
     w.energy = number_at(path, t.lines[i], r[5]);
     out[r[0]].push_back(w);
@@ -85,11 +84,25 @@ std::map<std::string, std::vector<TimedWord>> read_word_timings(const fs::path& 
 std::uint64_t attribute_u64(const PatsInterval& iv, const std::string& path, const std::string& key) {
   const auto it = iv.attributes.find(key);
   if (it == iv.attributes.end()) throw InputError(path, "no attribute " + key + " (not written by synth-corpus)");
-  try {
-    return std::stoull(it->second);
-  } catch (const std::exception&) {
-    throw InputError(path, "attribute " + key + " is not a number: " + it->second);
-  }
+  const std::string& text = it->second;
+  std::uint64_t v = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+  if (text.empty() || ec != std::errc() || end != text.data() + text.size())
+    throw InputError(path, "attribute " + key + " is not an unsigned integer: \"" + text + "\"");
+  return v;
+}
+
+// pose/normalize of a file, checked: present, 104 columns, at least `frames` rows, finite.
+const Array2D<double>& checked_pose(const PatsInterval& iv, const std::string& path, std::size_t frames) {
+  if (!iv.pose_normalize) throw InputError(path, "no pose/normalize");
+  const auto& p = *iv.pose_normalize;
+  if (p.cols != static_cast<std::size_t>(kPatsPoseColumns))
+    throw InputError(path, "pose/normalize has " + std::to_string(p.cols) + " columns, expected " + std::to_string(kPatsPoseColumns));
+  if (p.rows < frames)
+    throw InputError(path, "pose/normalize has " + std::to_string(p.rows) + " frames, the source " + std::to_string(frames));
+  for (double v : p.values)
+    if (!std::isfinite(v)) throw InputError(path, "pose/normalize holds a non-finite value (NaN or infinity)");
+  return p;
 }
 
 double mean_speed(const Array2D<double>& pose, const std::vector<std::size_t>& columns) {
@@ -108,46 +121,55 @@ double mean_speed(const Array2D<double>& pose, const std::vector<std::size_t>& c
 CounterfactualFloor counterfactual_floor(const std::string& corpus_root, const CounterfactualFloorOptions& o) {
   if (o.draws < 1) throw Error("counterfactual floor: draws must be >= 1");
   const fs::path root(corpus_root);
-  const fs::path params_path = root / kStyleParamsFile;
+  const std::string params_path = (root / kStyleParamsFile).string(), pairs_path = (root / kCounterfactualsFile).string(),
+                    words_path = (root / kWordTimingsManifest).string();
   const Table params = read_table(params_path, {"speaker", "condition"});
-  const Table pairs = read_table(root / kCounterfactualsFile, {"source_interval", "source_speaker", "target_speaker", "condition", "file"});
-  const auto words = read_word_timings(root / kWordTimingsManifest);
+  const Table pairs = read_table(pairs_path, {"source_interval", "source_speaker", "target_speaker", "condition", "file"});
+  const auto words = read_word_timings(words_path);
   const auto evaluated = joint_positions_except(o.joints, o.masked_joints);
   const auto columns = xy_columns(evaluated, o.joints.size());
+  int unseen = 0;
+  for (const auto& p : params.rows) unseen += p[1] == "unseen";
 
   CounterfactualFloor out;
-  std::vector<SpeakerStyle> styles;  // from the corpus seed, once the first source file gives it
-  std::map<std::string, std::size_t> condition_at;
-  for (const auto& r : pairs.rows) {
+  // The speakers, from the first source whose corpus_seed gives style_params.csv's names.
+  std::vector<SpeakerStyle> styles;
+  std::uint64_t styles_seed = 0;
+  for (std::size_t i = 0; i < pairs.rows.size(); ++i) {
+    const auto& r = pairs.rows[i];
     const std::string source_path = (root / "processed" / r[1] / (r[0] + ".h5")).string();
     const std::string truth_path = (root / r[4]).string();
     try {
       const PatsInterval source = read_pats_interval(source_path, {"pose/normalize"});
-      if (!source.pose_normalize) throw InputError(source_path, "no pose/normalize");
+      const std::size_t T = source.pose_normalize ? source.pose_normalize->rows : 0;
+      const Array2D<double>& source_pose = checked_pose(source, source_path, T);
+      const std::uint64_t seed = attribute_u64(source, source_path, "corpus_seed");
       if (styles.empty()) {
-        int unseen = 0;
-        for (const auto& p : params.rows) unseen += p[1] == "unseen";
-        styles = sample_speaker_styles(static_cast<int>(params.rows.size()), unseen, attribute_u64(source, source_path, "corpus_seed"));
-        for (std::size_t s = 0; s < styles.size(); ++s)
-          if (styles[s].name != params.rows[s][0])
-            throw InputError(params_path.string(), "speaker " + params.rows[s][0] + " is not the generator's speaker " +
-                                                      std::to_string(s + 1) + " for this corpus seed (" + styles[s].name + ")");
+        auto drawn = sample_speaker_styles(static_cast<int>(params.rows.size()), unseen, seed);
+        for (std::size_t s = 0; s < drawn.size(); ++s)
+          if (drawn[s].name != params.rows[s][0])
+            throw InputError(source_path, "its corpus_seed " + std::to_string(seed) + " does not give the speakers of " + params_path +
+                                              " (speaker " + std::to_string(s + 1) + " is " + params.rows[s][0] + " there, " +
+                                              drawn[s].name + " for this seed)");
+        styles = std::move(drawn);
+        styles_seed = seed;
+      } else if (seed != styles_seed) {
+        throw InputError(source_path, "its corpus_seed " + std::to_string(seed) + " is not the other files' " + std::to_string(styles_seed));
       }
       const SpeakerStyle* style = nullptr;
       for (const auto& s : styles)
         if (s.name == r[2]) style = &s;
-      if (!style) throw InputError((root / kCounterfactualsFile).string(), "target speaker " + r[2] + " is not in " + kStyleParamsFile);
+      if (!style) throw InputError(pairs_path, "line " + std::to_string(pairs.lines[i]) + ": target speaker " + r[2] + " is not in " + params_path);
+      const auto w = words.find(r[0]);
+      if (w == words.end()) throw InputError(words_path, "no words of interval " + r[0]);
       const PatsInterval truth_file = read_pats_interval(truth_path, {"pose/normalize"});
-      if (!truth_file.pose_normalize) throw InputError(truth_path, "no pose/normalize");
+      const auto subset = [&](const Array2D<double>& pats) { return subset_from_pats_pose(pats, o.joints, T); };
+      const Array2D<double> truth = subset(checked_pose(truth_file, truth_path, T));
 
       ContentTimeline timeline;
       timeline.content_seed = attribute_u64(source, source_path, "content_seed");
-      timeline.frames = source.pose_normalize->rows;
-      if (const auto w = words.find(r[0]); w != words.end()) timeline.words = w->second;
-      const std::size_t T = timeline.frames;
-      const auto subset = [&](const Array2D<double>& pats) { return subset_from_pats_pose(pats, o.joints, T); };
-      const Array2D<double> truth = subset(*truth_file.pose_normalize);
-
+      timeline.frames = T;
+      timeline.words = w->second;
       FloorPair p{r[0], r[1], r[2], r[3], T, 0, {}};
       p.reproduction_l1 = pose_l1(subset(normalize_pats_pose(synthesize_gestures(timeline, *style).data)), truth, evaluated);
       if (!(p.reproduction_l1 <= kReproductionTolerancePx)) {
@@ -156,25 +178,24 @@ CounterfactualFloor counterfactual_floor(const std::string& corpus_root, const C
             << " px): not written by this version of synth-corpus, or the manifests do not match it";
         throw InputError(truth_path, msg.str());
       }
-      const Array2D<double> floor = subset(median_of_redraws(timeline, *style, o.draws));
+      std::vector<Array2D<double>> redraws;
+      for (int k = 1; k <= o.draws; ++k) redraws.push_back(subset(redrawn_pose(timeline, *style, static_cast<std::uint64_t>(k))));
+      const Array2D<double> floor = per_entry_median(redraws);
       p.figures.floor_l1 = pose_l1(floor, truth, evaluated);
-      const int sampled = std::min(kSampledRedraws, o.draws);
-      for (int k = 1; k <= sampled; ++k)
-        p.figures.redraw_l1 += pose_l1(subset(redrawn_pose(timeline, *style, static_cast<std::uint64_t>(k))), truth, evaluated) / sampled;
-      p.figures.source_l1 = pose_l1(subset(*source.pose_normalize), truth, evaluated);
+      const std::size_t sampled = std::min<std::size_t>(kSampledRedraws, redraws.size());
+      for (std::size_t k = 0; k < sampled; ++k) p.figures.redraw_l1 += pose_l1(redraws[k], truth, evaluated) / static_cast<double>(sampled);
+      p.figures.source_l1 = pose_l1(subset(source_pose), truth, evaluated);
       const double truth_speed = mean_speed(truth, columns);
       p.figures.floor_speed_ratio = truth_speed > 0 ? mean_speed(floor, columns) / truth_speed : 0.0;
       out.pairs.push_back(p);
-    } catch (const InputError& e) {
-      if (e.path() == params_path.string()) throw;  // the speakers are not the generator's: no pair can be right
-      out.failures.push_back(std::string("pair (") + r[0] + ", " + r[2] + "): " + e.what());
-      continue;
     } catch (const Error& e) {
-      out.failures.push_back(std::string("pair (") + r[0] + ", " + r[2] + "): " + e.what());
-      continue;
+      out.failures.push_back("pair (" + r[0] + ", " + r[2] + "): " + e.what());
     }
-    const auto& p = out.pairs.back();
-    auto [it, added] = condition_at.try_emplace(p.condition, out.conditions.size());
+  }
+
+  std::map<std::string, std::size_t> condition_at;
+  for (const auto& p : out.pairs) {
+    const auto [it, added] = condition_at.try_emplace(p.condition, out.conditions.size());
     if (added) out.conditions.push_back({p.condition, 0, {}});
     auto& c = out.conditions[it->second];
     ++c.pairs;

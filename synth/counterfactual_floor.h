@@ -1,30 +1,34 @@
 #pragma once
 // The L1 floor of a synthetic corpus' evaluation pairs: how close to the counterfactual ground
 // truth any model can get that sees the source's speech and text and knows the target's style
-// exactly, but not the generator's per-interval random draws (synth/redrawn_gestures.h). Per pair:
+// exactly, but not the generator's per-interval random draws (synth/redrawn_gestures.h), on
+// average over those draws and as far as N redraws estimate it (more draws, a lower floor). Per pair:
 // - floor: the median of `draws` redraws (the best L1 prediction from what the inputs carry);
 // - one redraw: the mean L1 of single redraws (the first 8, or `draws` when fewer), what a perfect
-//   sampler of the target's style would score;
+//   sampler of the target's style would score on average;
 // - source: the source speaker's own gestures (evaluate's "source" baseline);
 // - the floor's speed against the truth's (mean |frame difference|), since the median moves less.
 // L1 is evaluate's (eval/pose_accuracy.h): pose/normalize px over `joints` less `masked_joints`.
 //
 // It reads what synth-corpus writes (docs/synthetic-corpus.md): counterfactuals.csv, style_params.csv,
 // manifests/word_timings.csv, processed/<speaker>/<interval>.h5 (pose/normalize and the
-// corpus_seed and content_seed attributes) and the counterfactual files. Each pair's own draws
-// must reproduce its counterfactual (to 0.01 px), which checks that the corpus is this
-// generator's; a pair that fails that, or whose files cannot be read, is listed in `failures`
-// and left out. A missing or malformed manifest, or speakers that are not those of the corpus
-// seed, throw InputError naming the file.
+// corpus_seed and content_seed attributes) and the counterfactual files. The speakers are drawn
+// again from the corpus seed and must have style_params.csv's names; each pair's own draws must
+// reproduce its counterfactual (to 0.01 px): both check that the corpus is this generator's. A pair
+// that fails either, or whose files cannot be read or hold non-finite poses, is listed in
+// `failures` (with the file and the problem) and left out; the others are measured. A missing or
+// malformed manifest throws InputError naming the file.
 #include <cstddef>
 #include <string>
 #include <vector>
+
+#include "eval/pose_layout.h"
 
 namespace zsm::synth {
 
 struct CounterfactualFloorOptions {
   std::vector<int> joints = {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 31};  // the `cpu` config's
-  std::vector<int> masked_joints = {0, 7, 8, 9};                  // evaluate's (Mix-StAGE's)
+  std::vector<int> masked_joints = mix_stage_masked_joints();      // evaluate's
   int draws = 64;
 };
 

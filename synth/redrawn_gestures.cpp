@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <string>
-#include <vector>
 
 #include "core/error.h"
 #include "pose/pose_normalization.h"
@@ -17,11 +16,12 @@ Array2D<double> redrawn_pose(const ContentTimeline& content, const SpeakerStyle&
   return normalize_pats_pose(synthesize_gestures(redrawn, style).data);
 }
 
-Array2D<double> median_of_redraws(const ContentTimeline& content, const SpeakerStyle& style, int draws) {
-  if (draws < 1) throw Error("median_of_redraws: draws must be >= 1, got " + std::to_string(draws));
-  std::vector<Array2D<double>> poses;
-  poses.reserve(static_cast<std::size_t>(draws));
-  for (int k = 1; k <= draws; ++k) poses.push_back(redrawn_pose(content, style, static_cast<std::uint64_t>(k)));
+Array2D<double> per_entry_median(const std::vector<Array2D<double>>& poses) {
+  if (poses.empty()) throw Error("per_entry_median: no poses");
+  for (const auto& p : poses)
+    if (p.rows != poses[0].rows || p.cols != poses[0].cols)
+      throw Error("per_entry_median: poses of " + std::to_string(p.rows) + " x " + std::to_string(p.cols) + " and " +
+                  std::to_string(poses[0].rows) + " x " + std::to_string(poses[0].cols));
   Array2D<double> median(poses[0].rows, poses[0].cols);
   std::vector<double> values(poses.size());
   const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);

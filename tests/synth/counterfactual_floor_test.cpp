@@ -116,7 +116,42 @@ TEST_F(CounterfactualFloorTest, AGroundTruthTheGeneratorDidNotWriteIsReportedAnd
   EXPECT_EQ(f.pairs.size(), rows.size() - 1);
 }
 
-// A missing manifest, or speakers that are not the corpus seed's, stop the run with the file named.
+// A source with a NaN, or one that is gone, fails its own pairs, named with the file; the rest are
+// measured.
+TEST_F(CounterfactualFloorTest, ABadSourceFailsItsOwnPairsOnly) {
+  const fs::path root = copy("bad_source");
+  const auto rows = pairs_of(root);
+  const std::string nan_source = (root / "processed" / rows[0][1] / (rows[0][0] + ".h5")).string();
+  PatsInterval iv = read_pats_interval(nan_source);
+  iv.pose_normalize->at(3, 4) = std::nan("");
+  write_pats_interval(nan_source, iv);
+  std::size_t broken = 0, gone = 0;
+  std::string gone_source;
+  for (const auto& r : rows) {
+    const std::string source = (root / "processed" / r[1] / (r[0] + ".h5")).string();
+    if (source == nan_source) {
+      ++broken;
+    } else if (gone_source.empty() || source == gone_source) {
+      gone_source = source;
+      ++gone;
+    }
+  }
+  ASSERT_GT(gone, 0u) << "the corpus has pairs of one source only";
+  fs::remove(gone_source);
+  const CounterfactualFloor f = counterfactual_floor(root.string(), options(2));
+  ASSERT_EQ(f.failures.size(), broken + gone);
+  EXPECT_EQ(f.pairs.size(), rows.size() - broken - gone);
+  std::size_t named_nan = 0, named_gone = 0;
+  for (const auto& m : f.failures) {
+    named_nan += m.find(nan_source) != std::string::npos && m.find("non-finite") != std::string::npos;
+    named_gone += m.find(gone_source) != std::string::npos;
+  }
+  EXPECT_EQ(named_nan, broken) << f.failures.front();
+  EXPECT_EQ(named_gone, gone) << f.failures.back();
+}
+
+// A missing manifest stops the run with the file named; speakers that are not the corpus seed's
+// fail every pair, each naming style_params.csv.
 TEST_F(CounterfactualFloorTest, WrongManifestsNameTheirFile) {
   {
     const fs::path root = copy("no_words");
@@ -135,16 +170,12 @@ TEST_F(CounterfactualFloorTest, WrongManifestsNameTheirFile) {
     text << in.rdbuf();
     in.close();
     std::string s = text.str();
-    const auto first_row = s.find('\n') + 1;
-    s.insert(first_row, "x");  // the first speaker's name no longer matches the seed's
+    s.insert(s.find('\n') + 1, "x");  // the first speaker's name no longer matches the seed's
     std::ofstream(root / kStyleParamsFile) << s;
-    try {
-      counterfactual_floor(root.string(), options(2));
-      ADD_FAILURE() << "no error with a renamed speaker";
-    } catch (const InputError& e) {
-      EXPECT_EQ(e.path(), (root / kStyleParamsFile).string());
-      EXPECT_NE(std::string(e.what()).find("not the generator's"), std::string::npos) << e.what();
-    }
+    const CounterfactualFloor f = counterfactual_floor(root.string(), options(2));
+    EXPECT_TRUE(f.pairs.empty());
+    ASSERT_EQ(f.failures.size(), pairs_of(root).size());
+    for (const auto& m : f.failures) EXPECT_NE(m.find((root / kStyleParamsFile).string()), std::string::npos) << m;
   }
   EXPECT_THROW(counterfactual_floor((dir_->path() / "nowhere").string(), options(2)), InputError);
 }
