@@ -42,7 +42,8 @@ struct PatsInterval {
   std::optional<Array2D<float>> text_bert;            // (T, 768)
   std::optional<std::vector<std::int64_t>> text_tokens;  // (T,)
   std::optional<Array2D<double>> text_w2v;            // (T, 300)
-  // Attributes on the file's root group, as strings ("generator", "text/bert:note", ...).
+  // Attributes on the file's root group, as strings ("generator", "text/bert:note", ...; scalar numbers
+  // in decimal, as h5py writes Python ints and floats).
   std::map<std::string, std::string> attributes;
 
   // Number of pose frames T (0 when the interval has no pose).

@@ -2,6 +2,7 @@
 
 #include <H5Cpp.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -180,15 +181,35 @@ std::vector<std::int64_t> read_1d_int(const H5::H5File& file, const std::string&
   return out;
 }
 
+// Root attributes as text: strings as they are, scalar integers and floats (what h5py writes for
+// a Python int or float) in decimal; arrays and other types are left out.
 void read_attributes(const H5::H5File& file, std::map<std::string, std::string>& out) {
   H5::Group root = file.openGroup("/");
   const int n = root.getNumAttrs();
   for (int i = 0; i < n; ++i) {
     H5::Attribute attr = root.openAttribute(static_cast<unsigned>(i));
-    if (attr.getTypeClass() != H5T_STRING) continue;
-    std::string value;
-    attr.read(attr.getStrType(), value);
-    out[attr.getName()] = value;
+    const H5T_class_t type = attr.getTypeClass();
+    if (type == H5T_STRING) {
+      std::string value;
+      attr.read(attr.getStrType(), value);
+      out[attr.getName()] = value;
+    } else if ((type == H5T_INTEGER || type == H5T_FLOAT) && attr.getSpace().getSimpleExtentNpoints() == 1) {
+      if (type == H5T_INTEGER && attr.getIntType().getSign() == H5T_SGN_NONE) {
+        std::uint64_t v = 0;
+        attr.read(H5::PredType::NATIVE_UINT64, &v);
+        out[attr.getName()] = std::to_string(v);
+      } else if (type == H5T_INTEGER) {
+        std::int64_t v = 0;
+        attr.read(H5::PredType::NATIVE_INT64, &v);
+        out[attr.getName()] = std::to_string(v);
+      } else {
+        double v = 0;
+        attr.read(H5::PredType::NATIVE_DOUBLE, &v);
+        char text[32];
+        std::snprintf(text, sizeof text, "%.17g", v);
+        out[attr.getName()] = text;
+      }
+    }
   }
 }
 

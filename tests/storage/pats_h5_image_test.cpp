@@ -2,6 +2,7 @@
 #include <H5Cpp.h>
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <fstream>
 #include <iterator>
 #include <vector>
@@ -39,6 +40,38 @@ TEST(PatsH5Image, ReadsTheSameAsFromTheFile) {
   // The same bytes opened twice at once (HDF5 must not mistake them for one open file).
   const auto again = read_pats_interval_image(path, bytes.data(), bytes.size());
   EXPECT_EQ(again.frames(), 90u);
+}
+
+// h5py writes a Python int or float attribute as a numeric scalar: it reads as decimal text, from
+// the file and from its image; string attributes stay as they are; arrays are left out.
+TEST(PatsH5Image, NumericRootAttributesReadAsDecimalText) {
+  testing::TempDir dir;
+  const auto path = (dir / "attrs.h5").string();
+  auto written = testing::make_pats_interval(20, 1);
+  written.attributes = {{"speaker", "x"}};
+  write_pats_interval(path, written);
+  {
+    H5::H5File file(path, H5F_ACC_RDWR);
+    H5::Group root = file.openGroup("/");
+    const H5::DataSpace scalar(H5S_SCALAR);
+    const std::int64_t negative = -42;
+    const std::uint64_t seed = 15334551404853448ULL;
+    const double rate = 0.1;
+    root.createAttribute("offset", H5::PredType::STD_I64LE, scalar).write(H5::PredType::NATIVE_INT64, &negative);
+    root.createAttribute("content_seed", H5::PredType::STD_U64LE, scalar).write(H5::PredType::NATIVE_UINT64, &seed);
+    root.createAttribute("rate", H5::PredType::IEEE_F64LE, scalar).write(H5::PredType::NATIVE_DOUBLE, &rate);
+    const hsize_t three = 3;
+    const std::int32_t values[3] = {1, 2, 3};
+    root.createAttribute("list", H5::PredType::STD_I32LE, H5::DataSpace(1, &three)).write(H5::PredType::NATIVE_INT32, values);
+  }
+  const auto bytes = file_bytes(path);
+  for (const auto& iv : {read_pats_interval(path), read_pats_interval_image(path, bytes.data(), bytes.size())}) {
+    EXPECT_EQ(iv.attributes.at("speaker"), "x");
+    EXPECT_EQ(iv.attributes.at("offset"), "-42");
+    EXPECT_EQ(iv.attributes.at("content_seed"), "15334551404853448");
+    EXPECT_EQ(std::stod(iv.attributes.at("rate")), 0.1);
+    EXPECT_EQ(iv.attributes.count("list"), 0u);
+  }
 }
 
 // h5py-style files may be chunked, compressed or stored in another type: HDF5 reads those itself.
