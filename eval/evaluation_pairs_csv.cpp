@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "core/error.h"
+#include "storage/csv_record_reader.h"
 #include "storage/intervals_csv.h"
 
 namespace zsm {
@@ -26,14 +27,14 @@ EvaluationPairsCsv read_evaluation_pairs_csv(const std::string& path) {
   int source_col = 0, target_col = 1, condition_col = 2;
   bool header_seen = false, first = true;
   std::map<std::pair<std::string, std::string>, std::size_t> seen_pairs;
+  CsvRecordReader records(in);
   std::string line;
   std::size_t number = 0;
   const auto bad = [&](const std::string& problem) {
     out.bad_rows.push_back(path + ":" + std::to_string(number) + ": " + problem);
   };
-  while (std::getline(in, line)) {
-    ++number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+  while (records.next(line)) {
+    number = records.line();
     if (trim(line).empty() || trim(line)[0] == '#') continue;
     std::vector<std::string> fields = split_csv_line(line);
     for (auto& f : fields) f = trim(f);

@@ -10,6 +10,7 @@
 
 #include "core/content_hash.h"
 #include "core/error.h"
+#include "storage/csv_record_reader.h"
 #include "storage/intervals_csv.h"
 
 namespace zsm {
@@ -27,12 +28,11 @@ std::map<std::string, std::string> read_splits(const fs::path& path, std::vector
   std::map<std::string, std::string> splits;
   std::ifstream in(path);
   if (!in) return splits;
+  CsvRecordReader records(in);
   std::string line;
-  std::size_t n = 0;
   int c_video = -1, c_split = -1;
-  while (std::getline(in, line)) {
-    ++n;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+  while (records.next(line)) {
+    const std::size_t n = records.line();
     if (trim_whitespace(line).empty()) continue;
     const auto f = split_csv_line(line);
     if (c_video < 0) {
@@ -41,11 +41,8 @@ std::map<std::string, std::string> read_splits(const fs::path& path, std::vector
         if (h == "video") c_video = static_cast<int>(i);
         if (h == "dataset" || h == "split") c_split = static_cast<int>(i);
       }
-      if (c_video < 0 || c_split < 0) {
-        problems.push_back(path.string() + ":" + std::to_string(n) +
-                           ": the header must name the columns video and dataset; every video is train");
-        return {};
-      }
+      if (c_video < 0 || c_split < 0)  // ignoring the file would train on its test videos
+        throw InputError(path.string(), "line " + std::to_string(n) + ": the header must name both columns, video and dataset");
       continue;
     }
     const auto need = static_cast<std::size_t>(std::max(c_video, c_split));
@@ -91,6 +88,10 @@ RawVideoListing list_raw_videos(const std::string& root) {
   std::sort(speakers.begin(), speakers.end());
   for (const auto& dir : speakers) {
     const std::string speaker = dir.filename().string();
+    if (!is_utf8(speaker)) {  // the speaker's name goes into checkpoints, banks and JSON
+      listing.problems.push_back(dir.string() + ": the folder's name is not UTF-8 text: rename it; its videos are not ingested");
+      continue;
+    }
     std::vector<fs::path> videos;
     for (const auto& e : fs::directory_iterator(dir, ec))
       if (e.is_regular_file() && is_raw_video_file(e.path().filename().string())) videos.push_back(e.path());

@@ -27,7 +27,8 @@ struct RawVideoListing {
   std::vector<std::string> problems;  // "<root>/splits.csv:3: unknown split 'val'" etc.
 };
 
-// Throws InputError when `root` is not a folder or holds no video in any speaker folder.
+// Throws InputError when `root` is not a folder or holds no video in any speaker folder, or when its
+// splits.csv does not name both columns (video, dataset).
 RawVideoListing list_raw_videos(const std::string& root);
 
 // Flow-graph node "raw_video_source": hands out the listing's jobs one by one.

@@ -2,14 +2,13 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <fstream>
 
 #include "core/error.h"
 #include "eval/content_features.h"
 #include "eval/pose_layout.h"
 #include "pose/pats_skeleton.h"
 #include "storage/catalog.h"
-#include "storage/intervals_csv.h"
+#include "storage/header_csv.h"
 #include "storage/pats_h5.h"
 
 namespace zsm {
@@ -43,28 +42,18 @@ Array2D<double> read_ground_truth(const std::string& path, const std::vector<int
 std::map<std::pair<std::string, std::string>, std::string> read_ground_truth_index(const std::string& csv_path,
                                                                                   const std::string& root) {
   std::map<std::pair<std::string, std::string>, std::string> out;
-  std::ifstream in(csv_path);
-  if (!in) return out;
-  std::string line;
-  if (!std::getline(in, line)) return out;
-  if (!line.empty() && line.back() == '\r') line.pop_back();
-  const auto header = split_csv_line(line);
-  int s = -1, t = -1, f = -1;
-  for (std::size_t i = 0; i < header.size(); ++i) {
-    if (header[i] == "source_interval") s = static_cast<int>(i);
-    if (header[i] == "target_speaker") t = static_cast<int>(i);
-    if (header[i] == "file") f = static_cast<int>(i);
-  }
+  std::error_code ec;
+  if (!fs::exists(csv_path, ec)) return out;
+  const HeaderCsv csv = read_header_csv(csv_path, "cannot be read", "is empty: expected the header source_interval,target_speaker,file");
+  const int s = csv.column({"source_interval"}), t = csv.column({"target_speaker"}), f = csv.column({"file"});
   if (s < 0 || t < 0 || f < 0)
     throw InputError(csv_path, "the counterfactuals file needs the columns source_interval, target_speaker and file");
   const auto need = static_cast<std::size_t>(std::max({s, t, f}));
-  while (std::getline(in, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    const auto v = split_csv_line(line);
-    if (v.size() <= need) continue;
-    fs::path file = v[static_cast<std::size_t>(f)];
+  for (const auto& r : csv.records) {
+    if (r.fields.size() <= need) continue;
+    fs::path file = r.field(f);
     if (file.is_relative()) file = fs::path(root) / file;
-    out[{v[static_cast<std::size_t>(s)], v[static_cast<std::size_t>(t)]}] = file.string();
+    out[{r.field(s), r.field(t)}] = file.string();
   }
   return out;
 }

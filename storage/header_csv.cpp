@@ -5,6 +5,8 @@
 #include <fstream>
 
 #include "core/error.h"
+#include "core/text_case.h"
+#include "storage/csv_record_reader.h"
 #include "storage/intervals_csv.h"
 
 namespace zsm {
@@ -23,18 +25,14 @@ int HeaderCsv::column(std::initializer_list<const char*> names) const {
 HeaderCsv read_header_csv(const std::string& path, const std::string& unreadable, const std::string& empty) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, unreadable);
+  CsvRecordReader records(in);
   std::string line;
-  if (!std::getline(in, line)) throw InputError(path, empty);
-  if (!line.empty() && line.back() == '\r') line.pop_back();
+  if (!records.next(line)) throw InputError(path, empty);
   HeaderCsv csv;
   csv.header = split_csv_line(line);
-  std::size_t number = 1;
-  while (std::getline(in, line)) {
-    ++number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    csv.records.push_back({number, split_csv_line(line)});
-  }
+  for (auto& name : csv.header) name = trim_whitespace(name);
+  while (records.next(line))
+    if (!line.empty()) csv.records.push_back({records.line(), split_csv_line(line)});
   return csv;
 }
 

@@ -7,13 +7,15 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/text_case.h"
+#include "storage/csv_record_reader.h"
 
 namespace zsm {
 
 std::vector<std::string> split_csv_line(const std::string& line) {
   std::vector<std::string> fields;
   std::string field;
-  bool quoted = false;
+  bool quoted = false, at_start = true;  // at_start: nothing of this field read yet
   for (std::size_t i = 0; i < line.size(); ++i) {
     const char c = line[i];
     if (quoted) {
@@ -27,13 +29,16 @@ std::vector<std::string> split_csv_line(const std::string& line) {
       } else {
         field += c;
       }
-    } else if (c == '"') {
+    } else if (c == '"' && at_start) {  // a quote opens a field only at its start (RFC 4180, Python's csv)
       quoted = true;
+      at_start = false;
     } else if (c == ',') {
       fields.push_back(std::move(field));
       field.clear();
+      at_start = true;
     } else if (c != '\r') {
       field += c;
+      at_start = false;
     }
   }
   fields.push_back(std::move(field));
@@ -88,11 +93,12 @@ std::string format_timedelta(double seconds) {
 IntervalsCsv read_intervals_csv(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path, "cannot be opened (is this a PATS data folder?)");
+  CsvRecordReader records(in);
   std::string line;
-  if (!std::getline(in, line)) throw InputError(path, "is empty; expected a header row");
+  if (!records.next(line)) throw InputError(path, "is empty; expected a header row");
   const auto header = split_csv_line(line);
   std::map<std::string, std::size_t> col;
-  for (std::size_t i = 0; i < header.size(); ++i) col[header[i]] = i;
+  for (std::size_t i = 0; i < header.size(); ++i) col[trim_whitespace(header[i])] = i;
   for (const char* required : {"interval_id", "speaker", "start_time", "end_time", "dataset"})
     if (!col.count(required)) throw InputError(path, std::string("has no column '") + required + "'");
   const auto get = [&](const std::vector<std::string>& f, const char* name) -> std::string {
@@ -100,10 +106,9 @@ IntervalsCsv read_intervals_csv(const std::string& path) {
     return it != col.end() && it->second < f.size() ? f[it->second] : std::string();
   };
   IntervalsCsv out;
-  std::size_t line_no = 1;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (line.empty() || line == "\r") continue;
+  while (records.next(line)) {
+    const std::size_t line_no = records.line();
+    if (line.empty()) continue;
     const auto f = split_csv_line(line);
     const auto where = path + ":" + std::to_string(line_no) + ": ";
     if (f.size() < header.size()) {
@@ -117,11 +122,19 @@ IntervalsCsv read_intervals_csv(const std::string& path) {
     row.speaker = get(f, "speaker");
     row.video_link = get(f, "video_link");
     row.video_fn = get(f, "video_fn");
-    row.split = get(f, "dataset");
+    row.split = to_lower_ascii(trim_whitespace(get(f, "dataset")));
     const auto start = parse_timedelta_seconds(get(f, "start_time"));
     const auto end = parse_timedelta_seconds(get(f, "end_time"));
     if (row.interval_id.empty() || row.speaker.empty()) {
       out.bad_rows.push_back(where + "empty interval_id or speaker");
+      continue;
+    }
+    if (!is_utf8(row.interval_id) || !is_utf8(row.speaker)) {  // names go into checkpoints, banks and JSON
+      out.bad_rows.push_back(where + "interval_id or speaker is not UTF-8 text (save the CSV as UTF-8)");
+      continue;
+    }
+    if (row.split != "train" && row.split != "dev" && row.split != "test") {
+      out.bad_rows.push_back(where + "dataset '" + get(f, "dataset") + "' is not train, dev or test");
       continue;
     }
     if (!start || !end) {

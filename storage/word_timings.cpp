@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "storage/csv_record_reader.h"
 #include "storage/intervals_csv.h"
 
 namespace zsm {
@@ -113,13 +114,12 @@ std::vector<WordTiming> read_pocketsphinx_alignment(const std::string& path) {
 std::vector<WordTiming> read_word_timings_csv(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path, "cannot be read");
+  CsvRecordReader records(in);
   std::string line;
-  std::size_t line_no = 0;
   int c_word = -1, c_start = -1, c_end = -1;
   std::vector<WordTiming> words;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+  while (records.next(line)) {
+    const std::size_t line_no = records.line();
     if (trim_whitespace(line).empty()) continue;
     const auto fields = split_csv_line(line);
     if (c_word < 0) {

@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -10,35 +9,26 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
-#include "storage/intervals_csv.h"
+#include "storage/header_csv.h"
 
 namespace zsm {
 
 std::vector<StudyResponse> read_study_responses(const std::string& path, std::vector<std::string>& problems) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "cannot read the responses file");
-  std::string line;
-  if (!std::getline(in, line)) throw InputError(path, "empty responses file (expected the study page's export)");
-  if (!line.empty() && line.back() == '\r') line.pop_back();
-  const auto header = split_csv_line(line);
+  const HeaderCsv csv = read_header_csv(path, "cannot read the responses file", "empty responses file (expected the study page's export)");
   auto column = [&](std::string_view name) {
-    for (std::size_t i = 0; i < header.size(); ++i)
-      if (header[i] == name) return static_cast<int>(i);
-    throw InputError(path, "no column " + std::string(name) + " (is this the study page's export?)");
+    const std::string n(name);
+    const int c = csv.column({n.c_str()});
+    if (c < 0) throw InputError(path, "no column " + n + " (is this the study page's export?)");
+    return c;
   };
   const int participant = column("participant"), session = column("session"), stimulus = column("stimulus");
   std::array<int, kStudyFactors.size()> factor{};
   for (std::size_t f = 0; f < kStudyFactors.size(); ++f) factor[f] = column(kStudyFactors[f].key);
   std::vector<StudyResponse> rows;
-  std::size_t number = 1;
-  while (std::getline(in, line)) {
-    ++number;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    if (line.empty()) continue;
-    const auto cells = split_csv_line(line);
-    auto get = [&](int c) { return static_cast<std::size_t>(c) < cells.size() ? cells[static_cast<std::size_t>(c)] : std::string(); };
+  for (const CsvRecord& record : csv.records) {
+    auto get = [&](int c) { return record.field(c); };
     StudyResponse r;
-    r.where = path + ": line " + std::to_string(number);
+    r.where = path + ": line " + std::to_string(record.line);
     r.participant = get(participant);
     r.session = get(session);
     r.stimulus = get(stimulus);

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "core/error.h"
+#include "storage/csv_record_reader.h"
 #include "storage/intervals_csv.h"
 
 namespace zsm {
@@ -88,13 +89,12 @@ AlignedText align_word_pieces(const std::vector<WordTiming>& words, const WordPi
 std::vector<std::int64_t> read_word_piece_word_index_csv(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path, "cannot be read");
+  CsvRecordReader records(in);
   std::string line;
-  std::size_t line_no = 0;
   int col = -1;
   std::vector<std::int64_t> out;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+  while (records.next(line)) {
+    const std::size_t line_no = records.line();
     if (trim_whitespace(line).empty()) continue;
     const auto fields = split_csv_line(line);
     if (col < 0) {

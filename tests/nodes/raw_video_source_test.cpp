@@ -24,7 +24,8 @@ TEST(RawVideoSource, ListsVideosPerSpeakerWithTheFilesBesideThem) {
   write_text_file(root / "bob" / "talk1.words.csv", "word,start,end\n");
   write_text_file(root / "bob" / "talk1.bert.npy", "x");
   write_text_file(root / "bob" / "notes.txt", "not a video");
-  write_text_file(root / "splits.csv", "video,dataset\nbob/talk2.mkv,test\nsigner/clip.mp4,valid\n");
+  // As a spreadsheet saves it: byte-order mark, CRLF.
+  write_text_file(root / "splits.csv", "\xEF\xBB\xBFvideo,dataset\r\nbob/talk2.mkv,test\r\nsigner/clip.mp4,valid\r\n");
 
   const RawVideoListing listing = list_raw_videos(root.string());
   ASSERT_EQ(listing.jobs.size(), 3u);
@@ -51,6 +52,22 @@ TEST(RawVideoSource, ListsVideosPerSpeakerWithTheFilesBesideThem) {
   source.next();
   source.next();
   EXPECT_FALSE(source.next().has_value());
+}
+
+TEST(RawVideoSource, ASplitsFileWithoutItsColumnsIsRefusedNotIgnored) {
+  TempDir tmp;
+  const fs::path root = tmp / "raw";
+  add_signer_video(root, "signer", "clip");
+  for (const char* header : {"file;split\nsigner/clip.mp4;test\n", "video,set\nsigner/clip.mp4,test\n"}) {
+    write_text_file(root / "splits.csv", header);
+    try {
+      list_raw_videos(root.string());
+      ADD_FAILURE() << "a splits.csv without both columns was accepted: " << header;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.path(), (root / "splits.csv").string());
+      EXPECT_EQ(e.problem(), "line 1: the header must name both columns, video and dataset");
+    }
+  }
 }
 
 TEST(RawVideoSource, IntervalIdsAreDeterministicAndDistinct) {

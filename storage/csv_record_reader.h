@@ -1,0 +1,28 @@
+#pragma once
+// A CSV file read record by record, for split_csv_line. A record is one line, or several when a
+// quoted field spans line breaks (RFC 4180; pandas writes such fields). As in split_csv_line (and
+// Python's csv module), a quote opens a field only at the field's start: 5" in the middle of a
+// field, or a # comment, is text. A UTF-8 byte-order mark at the start (Excel, pandas'
+// "utf-8-sig") is dropped and a trailing CR is stripped. A quoted field never closed before the end
+// of the file ends its record at its own line, so that it costs that row, not every row after it.
+#include <cstddef>
+#include <istream>
+#include <string>
+#include <vector>
+
+namespace zsm {
+
+class CsvRecordReader {
+ public:
+  explicit CsvRecordReader(std::istream& in);  // reads the whole stream
+  // The next record (line breaks inside quotes kept as '\n'); false after the last one.
+  bool next(std::string& record);
+  // The 1-based line on which the last record began, for messages.
+  std::size_t line() const { return line_; }
+
+ private:
+  std::vector<std::string> lines_;
+  std::size_t at_ = 0, line_ = 0;
+};
+
+}  // namespace zsm

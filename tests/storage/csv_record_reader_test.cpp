@@ -1,0 +1,64 @@
+#include "storage/csv_record_reader.h"
+
+#include <gtest/gtest.h>
+
+#include <sstream>
+#include <utility>
+
+#include "storage/intervals_csv.h"
+
+namespace zsm {
+namespace {
+
+std::vector<std::pair<std::size_t, std::string>> records_of(const std::string& text) {
+  std::istringstream in(text);
+  CsvRecordReader reader(in);
+  std::vector<std::pair<std::size_t, std::string>> out;
+  for (std::string r; reader.next(r);) out.emplace_back(reader.line(), r);
+  return out;
+}
+
+TEST(CsvRecordReader, DropsTheByteOrderMarkAndCarriageReturns) {
+  const auto r = records_of("\xEF\xBB\xBFvideo,dataset\r\na.mp4,test\r\n");
+  ASSERT_EQ(r.size(), 2u);
+  EXPECT_EQ(split_csv_line(r[0].second), (std::vector<std::string>{"video", "dataset"}));
+  EXPECT_EQ(r[1], (std::pair<std::size_t, std::string>{2, "a.mp4,test"}));
+}
+
+TEST(CsvRecordReader, AQuotedLineBreakStaysInItsField) {
+  const auto r = records_of("id,note,split\n1,\"two\r\nlines, and \"\"quotes\"\"\",train\n2,plain,dev\n\n3,x,test");
+  ASSERT_EQ(r.size(), 5u);
+  EXPECT_EQ(split_csv_line(r[1].second), (std::vector<std::string>{"1", "two\nlines, and \"quotes\"", "train"}));
+  EXPECT_EQ(r[2], (std::pair<std::size_t, std::string>{4, "2,plain,dev"}));  // line numbers count physical lines
+  EXPECT_EQ(r[3], (std::pair<std::size_t, std::string>{5, ""}));
+  EXPECT_EQ(r[4], (std::pair<std::size_t, std::string>{6, "3,x,test"}));
+}
+
+// A quote inside a field is text, as Python's csv module reads it: a # comment or a 5" screen
+// neither opens a field nor joins the lines after it.
+TEST(CsvRecordReader, AQuoteInsideAFieldIsText) {
+  const auto r = records_of("a,b\n# 5\" screen\n1,5\" screen\n2,x\n");
+  ASSERT_EQ(r.size(), 4u);
+  EXPECT_EQ(r[1], (std::pair<std::size_t, std::string>{2, "# 5\" screen"}));
+  EXPECT_EQ(split_csv_line(r[2].second), (std::vector<std::string>{"1", "5\" screen"}));
+  EXPECT_EQ(r[3], (std::pair<std::size_t, std::string>{4, "2,x"}));
+  EXPECT_EQ(split_csv_line("\"ab\"cd,e\"f\"\"g,\"\""), (std::vector<std::string>{"abcd", "e\"f\"\"g", ""}));
+}
+
+TEST(CsvRecordReader, AQuoteNeverClosedCostsOnlyItsLine) {
+  const auto r = records_of("a,b\n1,\"oops\n2,fine\n3,fine\n");
+  ASSERT_EQ(r.size(), 4u);
+  EXPECT_EQ(r[1], (std::pair<std::size_t, std::string>{2, "1,\"oops"}));
+  EXPECT_EQ(r[2], (std::pair<std::size_t, std::string>{3, "2,fine"}));
+  EXPECT_EQ(r[3], (std::pair<std::size_t, std::string>{4, "3,fine"}));
+  EXPECT_TRUE(records_of("").empty());
+  // Two of them: the first quoted field runs to the second's quote, which closes it (what any
+  // RFC 4180 reader does); the rows after are read.
+  const auto two = records_of("a,b\n1,\"oops\n2,fine\n3,\"again\n4,fine\n");
+  ASSERT_EQ(two.size(), 3u);
+  EXPECT_EQ(two[1].first, 2u);
+  EXPECT_EQ(two[2], (std::pair<std::size_t, std::string>{5, "4,fine"}));
+}
+
+}  // namespace
+}  // namespace zsm
