@@ -13,10 +13,11 @@
 
 #include "cli/commands.h"
 #include "core/error.h"
+#include "core/json_text.h"
 #include "core/log.h"
+#include "core/pats_interval.h"
 #include "storage/catalog.h"
 #include "storage/catalog_merge.h"
-#include "core/pats_interval.h"
 
 namespace zsm::cli {
 namespace {
@@ -77,7 +78,7 @@ void run_stats(const StatsArgs& args, int& exit_status) {
                           {"seconds", total.seconds},
                           {"groups", groups},
                           {"failures", f}};
-    std::cout << out.dump() << std::endl;
+    std::cout << json_text(out) << std::endl;
   } else {
     std::printf("%-24s %-6s %10s %10s %10s %10s %10s\n", "speaker", "split", "intervals", "segments", "with text", "notes",
                 "seconds");
@@ -112,10 +113,13 @@ void run_merge(const MergeArgs& args, int& exit_status) {
            " intervals, " + std::to_string(r.segments) + " segments, " + std::to_string(r.speakers) + " speakers, " +
            std::to_string(r.failures) + " failures (corpus " + r.corpus_root + ")");
   if (args.json)
-    std::cout << nlohmann::json{{"out", args.out},           {"shards", r.shards},   {"intervals", r.intervals},
-                                {"segments", r.segments},    {"speakers", r.speakers}, {"failures", r.failures},
-                                {"corpus_root", r.corpus_root}}
-                     .dump()
+    std::cout << json_text(nlohmann::json{{"out", args.out},
+                                          {"shards", r.shards},
+                                          {"intervals", r.intervals},
+                                          {"segments", r.segments},
+                                          {"speakers", r.speakers},
+                                          {"failures", r.failures},
+                                          {"corpus_root", r.corpus_root}})
               << std::endl;
   exit_status = kExitOk;
 }

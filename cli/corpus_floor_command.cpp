@@ -11,6 +11,7 @@
 
 #include "cli/commands.h"
 #include "core/error.h"
+#include "core/json_text.h"
 #include "core/log.h"
 #include "model/model_config.h"
 #include "synth/counterfactual_floor.h"
@@ -63,7 +64,7 @@ void add_corpus_floor_command(CLI::App& app, int& exit_status) {
       j["conditions"] = conditions;
       j["pairs"] = pairs;
       j["failures"] = f.failures;
-      std::cout << j.dump(2) << '\n';
+      std::cout << json_text(j, 2) << '\n';
     } else {
       std::printf("%-8s %5s %10s %22s %22s %12s\n", "target", "pairs", "source L1", "floor L1 (x source)", "one redraw (x source)",
                   "floor speed");

@@ -20,6 +20,7 @@
 
 #include "cli/commands.h"
 #include "core/error.h"
+#include "core/json_text.h"
 #include "core/log.h"
 #include "eval/baseline_systems.h"
 #include "eval/evaluation_pairs_csv.h"
@@ -35,7 +36,7 @@
 #include "pipeline/evaluation_loader.h"
 #include "pipeline/model_pose_systems.h"
 #include "storage/catalog.h"
-#include "storage/intervals_csv.h"
+#include "storage/header_csv.h"
 #include "storage/style_bank.h"
 
 namespace zsm::cli {
@@ -58,21 +59,13 @@ struct EvaluateArgs {
 // speaker -> condition from a speakers.csv (speaker,condition); empty when the file is missing.
 std::map<std::string, std::string> read_conditions(const std::string& path) {
   std::map<std::string, std::string> out;
-  std::ifstream in(path);
-  std::string line;
-  if (!in || !std::getline(in, line)) return out;
-  const auto header = split_csv_line(line);
-  int s = -1, c = -1;
-  for (std::size_t i = 0; i < header.size(); ++i) {
-    if (header[i] == "speaker") s = static_cast<int>(i);
-    if (header[i] == "condition") c = static_cast<int>(i);
-  }
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return out;
+  const HeaderCsv csv = read_header_csv(path, "cannot be read", "is empty: expected the header speaker,condition");
+  const int s = csv.column({"speaker"}), c = csv.column({"condition"});
   if (s < 0 || c < 0) return out;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
-    const auto f = split_csv_line(line);
-    if (f.size() > static_cast<std::size_t>(std::max(s, c))) out[f[static_cast<std::size_t>(s)]] = f[static_cast<std::size_t>(c)];
-  }
+  for (const auto& r : csv.records)
+    if (r.fields.size() > static_cast<std::size_t>(std::max(s, c))) out[r.field(s)] = r.field(c);
   return out;
 }
 
@@ -290,18 +283,17 @@ int run_evaluate(const EvaluateArgs& a) {
     report["charts"]["note"] = "Charts not drawn: " + charts.problem;
     log_error("evaluate: charts not drawn: " + charts.problem);
   }
-  std::ofstream(fs::path(a.out) / "report.json") << report.dump(2) << "\n";
+  std::ofstream(fs::path(a.out) / "report.json") << json_text(report, 2) << "\n";
   std::ofstream(fs::path(a.out) / "report.md") << report_markdown(report);
 
   const bool ok = failures.empty() && charts.problem.empty();
   log_info("evaluate: " + std::to_string(cases.size()) + " pairs evaluated, " + std::to_string(failures.size()) + " problems");
   if (a.json_out) {
-    std::cout << json{{"ok", ok},
-                      {"report", (fs::path(a.out) / "report.json").string()},
-                      {"pairs_evaluated", cases.size()},
-                      {"failures", failures},
-                      {"charts", charts.files}}
-                     .dump()
+    std::cout << json_text(json{{"ok", ok},
+                                {"report", (fs::path(a.out) / "report.json").string()},
+                                {"pairs_evaluated", cases.size()},
+                                {"failures", failures},
+                                {"charts", charts.files}})
               << "\n";
   } else {
     std::cout << headline(report, a.out);

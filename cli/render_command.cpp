@@ -13,6 +13,7 @@
 
 #include "cli/commands.h"
 #include "core/error.h"
+#include "core/json_text.h"
 #include "core/log.h"
 #include "pipeline/render_graph.h"
 
@@ -55,15 +56,15 @@ void run(RenderArgs& args, int& exit_status) {
     o.canvas_fit = args.fit_text == "identity" ? PoseFit::kIdentity : PoseFit::kBox;
     o.progress = stderr_is_terminal();  // a bar on a terminal only, never in logs
     const RenderReport report = run_render(o);
-    if (args.json) std::cout << render_report_json(report).dump() << std::endl;
+    if (args.json) std::cout << json_text(render_report_json(report)) << std::endl;
     exit_status = kExitOk;
   } catch (const std::invalid_argument& e) {
     log_error("render: " + std::string(e.what()));
-    if (args.json) std::cout << nlohmann::json{{"ok", false}, {"error", e.what()}}.dump() << std::endl;
+    if (args.json) std::cout << json_text(nlohmann::json{{"ok", false}, {"error", e.what()}}) << std::endl;
     exit_status = kExitUsage;
   } catch (const Error& e) {
     log_error("render: " + std::string(e.what()));
-    if (args.json) std::cout << nlohmann::json{{"ok", false}, {"error", e.what()}}.dump() << std::endl;
+    if (args.json) std::cout << json_text(nlohmann::json{{"ok", false}, {"error", e.what()}}) << std::endl;
     exit_status = kExitFailures;
   }
 }

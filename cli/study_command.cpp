@@ -14,6 +14,7 @@
 
 #include "cli/commands.h"
 #include "core/error.h"
+#include "core/json_text.h"
 #include "core/log.h"
 #include "model/style_modalities.h"
 #include "model/trainer.h"
@@ -90,7 +91,7 @@ int run_study(const StudyArgs& a) {
            " sessions, " + std::to_string(report.videos) + " videos; open " + report.page_path + " (give participants " + a.out +
            "/kit; keep " + report.key_path + ")");
   if (a.json) {
-    std::cout << study_kit_report_json(report).dump() << std::endl;
+    std::cout << json_text(study_kit_report_json(report)) << std::endl;
   } else {
     std::cout << report.page_path << "\n" << report.key_path << "\n";
   }
@@ -109,7 +110,7 @@ int run_score(const ScoreArgs& a) {
   scores.problems.insert(scores.problems.begin(), problems.begin(), problems.end());
   for (const auto& p : scores.problems) log_warn("study score: " + p);
   if (a.json)
-    std::cout << study_scores_json(scores).dump() << std::endl;
+    std::cout << json_text(study_scores_json(scores)) << std::endl;
   else
     std::cout << study_scores_text(scores);
   if (scores.included == 0) {

@@ -13,6 +13,7 @@
 #include "cli/commands.h"
 #include "cli/shard_option.h"
 #include "core/error.h"
+#include "core/json_text.h"
 #include "core/log.h"
 #include "media/npy.h"
 #include "model/checkpoint_info.h"
@@ -55,7 +56,7 @@ StyleBank open_bank(const BankArgs& a, const std::string& reader) {
   return bank;
 }
 
-void print(const nlohmann::json& j) { std::cout << j.dump() << std::endl; }
+void print(const nlohmann::json& j) { std::cout << json_text(j) << std::endl; }
 
 std::string fixed(double x, int digits = 4) {
   char buf[64];

@@ -10,6 +10,7 @@
 
 #include "cli/commands.h"
 #include "core/error.h"
+#include "core/json_text.h"
 #include "core/log.h"
 #include "synth/synthetic_corpus.h"
 
@@ -69,7 +70,7 @@ void add_synth_corpus_command(CLI::App& app, int& exit_status) {
                           {"videos", r.videos},
                           {"wall_seconds", r.wall_seconds},
                           {"manifests", r.manifests}};
-      std::cout << j.dump(2) << '\n';
+      std::cout << json_text(j, 2) << '\n';
     }
     exit_status = kExitOk;
   });

@@ -22,6 +22,7 @@
 #include "cli/commands.h"
 #include "cli/shard_option.h"
 #include "core/error.h"
+#include "core/json_text.h"
 #include "core/log.h"
 #include "model/style_modalities.h"
 #include "model/style_spec.h"
@@ -32,8 +33,8 @@
 #include "pipeline/speaker_folder_styles.h"
 #include "pipeline/synthesis_graph.h"
 #include "storage/catalog.h"
-#include "storage/intervals_csv.h"
 #include "storage/header_csv.h"
+#include "storage/intervals_csv.h"
 #include "storage/style_bank.h"
 
 namespace zsm::cli {
@@ -239,7 +240,7 @@ int run_synthesize(const SynthesizeArgs& a) {
     j["checkpoint"] = info.content_hash;
     j["windowing"] = synthesis_windowing_text(runner);
     j["problems"] = problems;
-    std::cout << j.dump() << "\n";
+    std::cout << json_text(j) << "\n";
   } else {
     for (const auto& o : report.outcomes)
       if (o.ok) std::cout << o.job.out_path << "\n";

@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include "core/json_text.h"
+
 namespace zsm {
 namespace {
 
@@ -44,7 +46,7 @@ std::string report_markdown(const json& report, const std::string& model) {
   md << "# Objective evaluation\n\n";
   if (report.contains("run")) {
     const auto& r = report["run"];
-    for (const auto& [k, v] : r.items()) md << "- " << k << ": " << (v.is_string() ? v.get<std::string>() : v.dump()) << "\n";
+    for (const auto& [k, v] : r.items()) md << "- " << k << ": " << (v.is_string() ? v.get<std::string>() : json_text(v)) << "\n";
     md << "\n";
   }
   md << "Shares are Dist.(X, Target) / (Dist.(Source, Target) + Dist.(X, Target)) of the averaged distances, as the "

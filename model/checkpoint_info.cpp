@@ -9,6 +9,7 @@
 
 #include "core/content_hash.h"
 #include "core/error.h"
+#include "core/json_text.h"
 
 namespace zsm {
 
@@ -113,7 +114,7 @@ std::string feature_stats_to_json(const FeatureStats& s) {
   j["mel_std"] = s.mel_std;
   j["pose_mean"] = s.pose_mean;
   j["pose_std"] = s.pose_std;
-  return j.dump();
+  return json_text(j);
 }
 
 void parse_checkpoint_metadata(const std::string& metadata_json, const std::string& path, CheckpointInfo& info) {
@@ -124,7 +125,7 @@ void parse_checkpoint_metadata(const std::string& metadata_json, const std::stri
     if (config.is_object() && !config.contains("fader_loss")) config["fader_loss"] = "paper_clamp";
     if (config.is_object() && !config.contains("dis_steps")) config["dis_steps"] = 1;
     if (config.is_object() && !config.contains("fader_ridge")) config["fader_ridge"] = 1.0;
-    info.config = model_config_from_json(config.dump(), path + " (config in checkpoint)");
+    info.config = model_config_from_json(json_text(config), path + " (config in checkpoint)");
     info.joints = info.config.joints;
     info.style_modalities = parse_style_modalities(j.at("style_modalities").get<std::string>());
     const auto& s = j.at("normalization");

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/json_text.h"
 #include "model/checkpoint_info.h"
 #include "model/data_parallel_group.h"
 #include "model/segment_dataset.h"
@@ -541,7 +542,7 @@ struct Trainer::Impl {
                            {"epochs", static_cast<int>(static_cast<std::size_t>(step) / steps_per_epoch())},
                            {"seed", options.seed},
                            {"steps_per_epoch", steps_per_epoch()}};
-    return j.dump(1);
+    return json_text(j, 1);
   }
 
   // {weights archive (model + discriminator), optimiser archive (both Adam states)}.
@@ -617,7 +618,7 @@ Trainer Trainer::resume(const std::string& checkpoint, const ModelConfig& expect
   options.style_modalities = info.style_modalities;
   options.seed = meta.at("training_state").at("seed").get<std::uint64_t>();
   options.device = device;
-  options.manifest_json = meta.at("manifest").dump();
+  options.manifest_json = json_text(meta.at("manifest"));
   options.group = std::move(group);
   auto impl = std::make_unique<Impl>(std::move(options), info.stats, std::move(train), std::move(dev));
   impl->load_weights(file.weights, file.optimizer_state, checkpoint);

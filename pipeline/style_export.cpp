@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/json_text.h"
 #include "media/npy.h"
 #include "pipeline/style_queries.h"
 #include "storage/intervals_csv.h"
@@ -73,7 +74,7 @@ StyleExportReport export_style_bank(const StyleBank& bank, const std::string& ou
                                {"style_dim", dim},
                                {"vectors", vectors.size()},
                                {"speakers", speakers.size()}};
-  write_text_atomically(r.json_path, meta.dump(2) + "\n");
+  write_text_atomically(r.json_path, json_text(meta, 2) + "\n");
   return r;
 }
 

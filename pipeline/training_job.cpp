@@ -12,6 +12,7 @@
 #include "core/blas_check.h"
 #include "core/error.h"
 #include "core/fixed_decimals.h"
+#include "core/json_text.h"
 #include "core/log.h"
 #include "model/checkpoint_info.h"
 #include "model/interval_features.h"
@@ -218,7 +219,7 @@ TrainingJobResult run_training_job(const TrainingJobOptions& a) {
     o.style_modalities = modalities;
     o.seed = a.seed;
     o.device = a.device;
-    o.manifest_json = manifest.dump();
+    o.manifest_json = json_text(manifest);
     o.group = group;
     return Trainer(o, std::move(loaded.train), std::move(loaded.dev));
   }();

@@ -451,7 +451,7 @@ namespace {
 std::string plan_json(const StyleBankBuildRecord& r) {
   nlohmann::json plan = nlohmann::json::object();
   for (const auto& [speaker, p] : r.plan) plan[speaker] = {{"condition", p.condition}, {"source_segments", p.source_segments}};
-  return plan.dump();
+  return plan.dump();  // strict: the plan is read back, and its names must match the bank's bytes
 }
 
 }  // namespace

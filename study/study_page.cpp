@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/json_text.h"
 #include "study/study_page_script.h"
 #include "study/study_questions.h"
 
@@ -49,7 +50,7 @@ std::string study_stimuli_script(const StudyDesign& design, const StudyPageOptio
   }
   j["sessions"] = sessions;
   // JSON is JavaScript; "</" escaped so that no string can close a script element.
-  std::string text = j.dump(1);
+  std::string text = json_text(j, 1);
   std::string safe;
   for (std::size_t i = 0; i < text.size(); ++i) {
     if (text[i] == '<' && i + 1 < text.size() && text[i + 1] == '/') {
