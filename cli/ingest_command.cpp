@@ -13,6 +13,7 @@
 #include "cli/commands.h"
 #include "cli/shard_option.h"
 #include "core/error.h"
+#include "core/json_text.h"
 #include "core/log.h"
 #include "pipeline/ingest_graph.h"
 #include "pipeline/raw_ingest_graph.h"
@@ -83,12 +84,19 @@ void run(const IngestArgs& args, int& exit_status) {
     try {
       raw = run_raw_ingest(raw_options);
     } catch (const InputError& e) {
+      if (e.path() != root) {  // a raw folder whose manifest (splits.csv) or output is at fault
+        log_error("ingest: " + std::string(e.what()));
+        exit_status = kExitFailures;
+        return;
+      }
       log_error("ingest: ROOT has no " + std::string(kIntervalsCsvName) +
                 ": not a PATS folder, nor a raw speaker folder: " + e.what());
       exit_status = kExitUsage;
       return;
     }
     options.root = raw->pats_out;
+    for (const auto& v : raw->videos)
+      if (!v.ok()) options.upstream_failures.push_back({v.interval_id, v.speaker, v.video_path, v.reason(), "raw_video"});
   }
   const IngestReport report = run_pats_ingest(options);
   char timing[64];
@@ -118,9 +126,9 @@ void run(const IngestArgs& args, int& exit_status) {
   if (args.json) {
     nlohmann::json j = report_json(report);
     if (raw) j["raw_ingest"] = raw_ingest_report_json(*raw);
-    std::cout << j.dump() << std::endl;
+    std::cout << json_text(j) << std::endl;
   }
-  exit_status = report.intervals_failed || (raw && raw->videos_failed) ? kExitFailures : kExitOk;
+  exit_status = report.intervals_failed ? kExitFailures : kExitOk;
 }
 
 }  // namespace

@@ -188,6 +188,7 @@ IngestReport run_pats_ingest(const IngestOptions& options) {
   report.failures = listing.failures;
   for (auto& f : report.failures) f.stage = "corpus_listing";
   report.failures.insert(report.failures.end(), tally.failures.begin(), tally.failures.end());
+  report.failures.insert(report.failures.end(), options.upstream_failures.begin(), options.upstream_failures.end());
   report.notes = tally.notes;
   // In file order, not in the order the jobs happened to finish: the same corpus gives the same
   // report (--json, the failures listed on stderr) whatever --jobs.

@@ -45,6 +45,9 @@ struct IngestOptions {
   // failures and skipped ids) this shard owns; the catalog records the shard, the whole corpus'
   // listing hash and the settings, for `catalog merge` (storage/catalog_merge.h).
   WorkShard shard;
+  // Failures of a step before this one (the raw-video conversion: videos that became no PATS
+  // file): recorded in the catalog and the report with this run's own, and counted as failed.
+  std::vector<CatalogFailure> upstream_failures;
 };
 
 

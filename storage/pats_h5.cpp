@@ -49,6 +49,37 @@ bool link_exists(const H5::H5File& file, const std::string& key) {
   }
 }
 
+// Why `key` (present) did not read, for the message: what is at the key when it is not a dataset
+// in this file, a compression filter this HDF5 library lacks, else HDF5's own words and the most
+// likely cause.
+std::string unreadable_key_problem(const H5::H5File& file, const std::string& key, const H5::Exception& e) {
+  const std::string generic = "cannot read " + key + " (" + e.getDetailMsg() + "); the file may be truncated";
+  H5L_info_t link{};
+  if (H5Lget_info(file.getId(), key.c_str(), &link, H5P_DEFAULT) >= 0 && link.type == H5L_TYPE_EXTERNAL)
+    return key + " is an external link to another file, which is not followed here: store the data in this file";
+  const hid_t object = H5Oopen(file.getId(), key.c_str(), H5P_DEFAULT);
+  if (object < 0) return generic;
+  const H5I_type_t type = H5Iget_type(object);
+  std::string problem;
+  if (type == H5I_GROUP) problem = key + " is a group, not a dataset";
+  if (type == H5I_DATASET) {
+    const hid_t plist = H5Dget_create_plist(object);
+    const int filters = plist < 0 ? 0 : H5Pget_nfilters(plist);
+    for (int i = 0; i < filters && problem.empty(); ++i) {
+      unsigned flags = 0, config = 0;
+      std::size_t values = 0;
+      char name[64] = {};
+      const H5Z_filter_t id = H5Pget_filter2(plist, static_cast<unsigned>(i), &flags, &values, nullptr, sizeof name, name, &config);
+      if (id >= 0 && H5Zfilter_avail(id) <= 0)
+        problem = key + " is compressed with HDF5 filter " + std::to_string(id) + (name[0] ? std::string(" (") + name + ")" : "") +
+                  ", which this HDF5 library does not have: rewrite it with gzip (h5py: compression=\"gzip\")";
+    }
+    if (plist >= 0) H5Pclose(plist);
+  }
+  H5Oclose(object);
+  return problem.empty() ? generic : problem;
+}
+
 H5::H5File open_for_reading(const std::string& path) {
   quiet_hdf5();
   if (!std::filesystem::exists(path)) throw InputError(path, "file does not exist");
@@ -189,11 +220,15 @@ void read_attributes(const H5::H5File& file, std::map<std::string, std::string>&
   for (int i = 0; i < n; ++i) {
     H5::Attribute attr = root.openAttribute(static_cast<unsigned>(i));
     const H5T_class_t type = attr.getTypeClass();
+    // One value only: an array (h5py writes a list of strings as one) or an empty attribute
+    // (h5py.Empty) has no single text, and reading one into a string would overrun it.
+    const H5::DataSpace space = attr.getSpace();
+    if (space.getSimpleExtentType() == H5S_NULL || space.getSimpleExtentNpoints() != 1) continue;
     if (type == H5T_STRING) {
       std::string value;
       attr.read(attr.getStrType(), value);
       out[attr.getName()] = value;
-    } else if ((type == H5T_INTEGER || type == H5T_FLOAT) && attr.getSpace().getSimpleExtentNpoints() == 1) {
+    } else if (type == H5T_INTEGER || type == H5T_FLOAT) {
       if (type == H5T_INTEGER && attr.getIntType().getSign() == H5T_SGN_NONE) {
         std::uint64_t v = 0;
         attr.read(H5::PredType::NATIVE_UINT64, &v);
@@ -288,7 +323,9 @@ PatsInterval read_open_interval(const H5::H5File& file, const std::string& path,
     current = "root attributes";
     read_attributes(file, out.attributes);
   } catch (const H5::Exception& e) {
-    throw InputError(path, "cannot read " + current + " (" + e.getDetailMsg() + "); the file may be truncated");
+    if (current == "root attributes")
+      throw InputError(path, "cannot read root attributes (" + e.getDetailMsg() + "); the file may be truncated");
+    throw InputError(path, unreadable_key_problem(file, current, e));
   }
   return out;
 }
@@ -481,12 +518,11 @@ PatsImageFacts probe_pats_image(const std::string& path, const void* data, std::
     } catch (const InputError& e) {
       out.unreadable.emplace_back(key, e.problem());
     } catch (const H5::Exception& e) {
-      out.unreadable.emplace_back(key, "cannot read " + key + " (" + e.getDetailMsg() + "); the file may be truncated");
+      out.unreadable.emplace_back(key, unreadable_key_problem(file, key, e));
     }
   }
   try {
-    std::map<std::string, std::string> attributes;
-    read_attributes(file, attributes);
+    read_attributes(file, out.attributes);
   } catch (const H5::Exception& e) {
     out.attributes_problem = "cannot read root attributes (" + e.getDetailMsg() + "); the file may be truncated";
   }

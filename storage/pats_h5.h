@@ -48,6 +48,7 @@ struct PatsImageFacts {
   std::map<std::string, PatsDatasetFacts> datasets;              // present keys that read
   std::vector<std::pair<std::string, std::string>> unreadable;  // (key, problem), in key order
   std::string attributes_problem;  // non-empty when the root attributes do not read
+  std::map<std::string, std::string> attributes;  // the root attributes, as PatsInterval::attributes
 };
 
 // The checks of read_pats_interval_image (the same problems, the same messages) without copying

@@ -85,6 +85,7 @@ PatsValidation validate_pats_interval(const PatsInterval& iv, std::optional<doub
   add_facts(facts, iv.text_bert, pats_key::kTextBert);
   add_facts(facts, iv.text_tokens, pats_key::kTextTokens);
   add_facts(facts, iv.text_w2v, pats_key::kTextW2v);
+  facts.attributes = iv.attributes;
   return validate_pats_facts(facts, csv_seconds);
 }
 
@@ -95,6 +96,17 @@ std::optional<std::string> unreadable_problem(const PatsImageFacts& facts, const
   for (const auto& [k, problem] : facts.unreadable)
     if (k == key) return problem;
   return std::nullopt;
+}
+
+// "missing key K", with why when the file says (the raw ingest writes "<key>:absent" and the video
+// it came from).
+std::string missing_key_text(const PatsImageFacts& facts, const std::string& key) {
+  std::string text = "missing key " + key;
+  const auto why = facts.attributes.find(key + ":absent");
+  if (why == facts.attributes.end()) return text;
+  text += " (absent: " + why->second;
+  if (const auto video = facts.attributes.find("source_video"); video != facts.attributes.end()) text += ", in video " + video->second;
+  return text + ")";
 }
 
 }  // namespace
@@ -120,12 +132,12 @@ PatsValidation validate_pats_facts(const PatsImageFacts& facts, std::optional<do
     const auto shape = shape_of(facts, rule);
     if (!shape) {
       if (rule.required) {
-        v.problems.push_back(std::string("missing key ") + rule.key);
+        v.problems.push_back(missing_key_text(facts, rule.key));
         required_present = false;
       } else if (const auto problem = unreadable_problem(facts, rule.key)) {
         unreadable_notes.push_back(std::string(rule.key) + " unreadable, left out: " + *problem);
       } else {
-        v.notes.push_back(std::string("missing key ") + rule.key);
+        v.notes.push_back(missing_key_text(facts, rule.key));
       }
       continue;
     }

@@ -116,7 +116,9 @@ TEST(RawIngestE2E, SignerVideoPoseMatchesTheOpenPoseJsonAfterMappingAndResamplin
   EXPECT_FALSE(iv.log_mel_400.has_value());
   EXPECT_EQ(iv.attributes.at("audio/log_mel_400:absent"), "the video has no audio stream");
   EXPECT_EQ(status, 1) << out;
-  EXPECT_NE(out.find("missing key audio/log_mel_400"), std::string::npos) << out;
+  EXPECT_NE(out.find("missing key audio/log_mel_400 (absent: the video has no audio stream, in video signer/clip.mp4)"),
+            std::string::npos)
+      << out;
 }
 
 TEST(RawIngestE2E, JsonReportAndBadVideosAreRecordedAndTheBatchGoesOn) {
@@ -144,6 +146,23 @@ TEST(RawIngestE2E, JsonReportAndBadVideosAreRecordedAndTheBatchGoesOn) {
   EXPECT_NE(bad["reason"].get<std::string>().find("has 8 *_keypoints.json files"), std::string::npos) << bad;
   EXPECT_EQ(raw["videos"][0]["frames"], 6);
   EXPECT_TRUE(fs::exists(pats / "cmu_intervals_df.csv"));
+
+  // The video that became no PATS file is a failure of the ingest like any other: in its failures
+  // (beside clip, which has no audio) and in the catalog's.
+  const auto names_short = [](const json& failures) {
+    for (const auto& f : failures)
+      if (f["path"].get<std::string>().find("short.mp4") != std::string::npos &&
+          f["reason"].get<std::string>().find("has 8 *_keypoints.json files") != std::string::npos)
+        return true;
+    return false;
+  };
+  EXPECT_EQ(report["intervals_failed"], 2) << report["failures"];
+  EXPECT_TRUE(names_short(report["failures"])) << report["failures"];
+  std::string stats;
+  ASSERT_EQ(run_command(binary_path() + " -q catalog stats --db " + (tmp / "c.db").string() + " --json", &stats), 0) << stats;
+  const json catalogued = json::parse(stats);
+  EXPECT_EQ(catalogued["failures"].size(), 2u) << stats;
+  EXPECT_TRUE(names_short(catalogued["failures"])) << stats;
 }
 
 TEST(RawIngestE2E, FolderWithNeitherCsvNorVideosIsAUsageError) {

@@ -4,7 +4,10 @@
 
 #include <cstdint>
 #include <fstream>
+#include <functional>
 #include <iterator>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "core/error.h"
@@ -43,8 +46,9 @@ TEST(PatsH5Image, ReadsTheSameAsFromTheFile) {
 }
 
 // h5py writes a Python int or float attribute as a numeric scalar: it reads as decimal text, from
-// the file and from its image; string attributes stay as they are; arrays are left out.
-TEST(PatsH5Image, NumericRootAttributesReadAsDecimalText) {
+// the file and from its image; string attributes stay as they are. Arrays (numbers or strings)
+// and empty attributes are left out: a list of 16 strings read as one string overran it.
+TEST(PatsH5Image, RootAttributesWithOneValueAreReadArraysAndEmptyOnesLeftOut) {
   testing::TempDir dir;
   const auto path = (dir / "attrs.h5").string();
   auto written = testing::make_pats_interval(20, 1);
@@ -63,6 +67,18 @@ TEST(PatsH5Image, NumericRootAttributesReadAsDecimalText) {
     const hsize_t three = 3;
     const std::int32_t values[3] = {1, 2, 3};
     root.createAttribute("list", H5::PredType::STD_I32LE, H5::DataSpace(1, &three)).write(H5::PredType::NATIVE_INT32, values);
+    // What h5py writes for f.attrs['names'] = ['j0', ..., 'j15'] (variable-length strings), for
+    // h5py.Empty(h5py.string_dtype()), and for a one-element list.
+    const H5::StrType vlen(H5::PredType::C_S1, H5T_VARIABLE);
+    std::vector<std::string> names;
+    for (int k = 0; k < 16; ++k) names.push_back(std::to_string(k).insert(0, 1, 'j'));
+    std::vector<const char*> pointers;
+    for (const auto& n : names) pointers.push_back(n.c_str());
+    const hsize_t sixteen = 16, one = 1;
+    root.createAttribute("names", vlen, H5::DataSpace(1, &sixteen)).write(vlen, pointers.data());
+    root.createAttribute("empty", vlen, H5::DataSpace(H5S_NULL));
+    const char* only = "solo";
+    root.createAttribute("one", vlen, H5::DataSpace(1, &one)).write(vlen, &only);
   }
   const auto bytes = file_bytes(path);
   for (const auto& iv : {read_pats_interval(path), read_pats_interval_image(path, bytes.data(), bytes.size())}) {
@@ -71,6 +87,9 @@ TEST(PatsH5Image, NumericRootAttributesReadAsDecimalText) {
     EXPECT_EQ(iv.attributes.at("content_seed"), "15334551404853448");
     EXPECT_EQ(std::stod(iv.attributes.at("rate")), 0.1);
     EXPECT_EQ(iv.attributes.count("list"), 0u);
+    EXPECT_EQ(iv.attributes.count("names"), 0u);
+    EXPECT_EQ(iv.attributes.count("empty"), 0u);
+    EXPECT_EQ(iv.attributes.at("one"), "solo");
   }
 }
 
@@ -97,6 +116,61 @@ TEST(PatsH5Image, ChunkedCompressedAndConvertedDatasetsAreReadByHdf5) {
   ASSERT_TRUE(from_image.pose_data);
   ASSERT_EQ(from_image.pose_data->values.size(), pose.size());
   for (std::size_t i = 0; i < pose.size(); ++i) ASSERT_EQ(from_image.pose_data->values[i], static_cast<double>(pose[i])) << i;
+}
+
+std::size_t identity_filter(unsigned, std::size_t, const unsigned[], std::size_t nbytes, std::size_t*, void**) { return nbytes; }
+
+// A key that is there but is no dataset this library can read is named for what it is (h5py
+// makes each of these in a line: a group, an ExternalLink, compression="lzf"), not as a file
+// that "may be truncated".
+TEST(PatsH5Image, AKeyThatDoesNotReadSaysWhatItIs) {
+  testing::TempDir dir;
+  const auto base = testing::make_pats_interval(90, 4);
+  const auto variant = [&](const std::string& name, const std::function<void(H5::H5File&)>& edit) {
+    const auto path = (dir / (name + ".h5")).string();
+    auto iv = base;
+    iv.pose_data.reset();
+    write_pats_interval(path, iv);
+    H5::H5File file(path, H5F_ACC_RDWR);
+    edit(file);
+    return path;
+  };
+  const auto group = variant("group", [](H5::H5File& f) { f.createGroup("pose/data"); });
+  const auto external = variant("external", [](H5::H5File& f) {
+    ASSERT_GE(H5Lcreate_external("other.h5", "/pose/data", f.getId(), "pose/data", H5P_DEFAULT, H5P_DEFAULT), 0);
+  });
+  // A filter this process knows while writing and no longer knows while reading, as LZF is to a
+  // library built without it.
+  const H5Z_filter_t kFilter = 305;
+  const H5Z_class2_t filter_class = {H5Z_CLASS_T_VERS, kFilter, 1, 1, "zsm-test-identity", nullptr, nullptr, identity_filter};
+  ASSERT_GE(H5Zregister(&filter_class), 0);
+  const auto filtered = variant("filtered", [&](H5::H5File& f) {
+    const hsize_t dims[2] = {90, static_cast<hsize_t>(kPatsPoseColumns)}, chunk[2] = {30, static_cast<hsize_t>(kPatsPoseColumns)};
+    H5::DSetCreatPropList props;
+    props.setChunk(2, chunk);
+    ASSERT_GE(H5Pset_filter(props.getId(), kFilter, H5Z_FLAG_MANDATORY, 0, nullptr), 0);
+    f.createDataSet("pose/data", H5::PredType::IEEE_F64LE, H5::DataSpace(2, dims), props)
+        .write(base.pose_data->values.data(), H5::PredType::NATIVE_DOUBLE);
+  });
+  ASSERT_GE(H5Zunregister(kFilter), 0);
+
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {group, "pose/data is a group, not a dataset"},
+      {external, "pose/data is an external link to another file, which is not followed here: store the data in this file"},
+      {filtered, "pose/data is compressed with HDF5 filter 305 (zsm-test-identity), which this HDF5 library does not have: "
+                 "rewrite it with gzip (h5py: compression=\"gzip\")"}};
+  for (const auto& [path, problem] : cases) {
+    const auto bytes = file_bytes(path);
+    try {
+      read_pats_interval_image(path, bytes.data(), bytes.size());
+      ADD_FAILURE() << path << " read";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.problem(), problem) << path;
+    }
+    const PatsImageFacts facts = probe_pats_image(path, bytes.data(), bytes.size());
+    ASSERT_EQ(facts.unreadable.size(), 1u) << path;
+    EXPECT_EQ(facts.unreadable[0], (std::pair<std::string, std::string>{"pose/data", problem}));
+  }
 }
 
 TEST(PatsH5Image, TruncatedOrForeignBytesAreInputErrors) {

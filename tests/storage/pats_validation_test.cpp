@@ -49,6 +49,24 @@ TEST(PatsValidation, MissingRequiredKeyFails) {
   }
 }
 
+// The raw ingest writes a video without audio as a file without audio/log_mel_400 and says why in
+// its attributes: the failure repeats the why and names the video, not only the h5 file.
+TEST(PatsValidation, AMissingKeysFailureSaysWhyWhenTheFileDoes) {
+  auto iv = make_pats_interval(100, 3);
+  iv.log_mel_400.reset();
+  iv.attributes["audio/log_mel_400:absent"] = "the video has no audio stream";
+  iv.attributes["source_video"] = "signer/clip.mp4";
+  EXPECT_EQ(validate_pats_interval(iv).reason(),
+            "missing key audio/log_mel_400 (absent: the video has no audio stream, in video signer/clip.mp4)");
+  iv.log_mel_400 = make_pats_interval(100, 3).log_mel_400;  // optional keys' notes say why too
+  iv.text_bert.reset();
+  iv.attributes["text/bert:absent"] = "no word timings";
+  const auto with_audio = validate_pats_interval(iv);
+  EXPECT_TRUE(with_audio.ok()) << with_audio.reason();
+  EXPECT_NE(joined(with_audio.notes).find("missing key text/bert (absent: no word timings, in video signer/clip.mp4)"), std::string::npos)
+      << joined(with_audio.notes);
+}
+
 TEST(PatsValidation, NonFiniteValuesFailWithTheirPlace) {
   auto iv = make_pats_interval(100, 4);
   iv.pose_normalize->at(10, 5) = std::numeric_limits<double>::quiet_NaN();
