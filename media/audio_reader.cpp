@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "core/error.h"
+#include "core/fixed_decimals.h"
 #include "media/libav_raii.h"
 #include "media/stream_decoder.h"
 #include "media/swr_setup.h"
@@ -54,8 +55,32 @@ struct AudioReader::Impl {
   std::vector<uint8_t*> planes;
   std::vector<std::vector<float>> plane_storage;
   std::vector<float> pending;  // samples converted while peeking at the first frame
+  std::size_t samples_given = 0;  // by read(), so far
 
   const std::string& path() const { return decoder.path(); }
+
+  // The next samples, before read()'s check.
+  bool read_block(std::vector<float>& out) {
+    if (!pending.empty()) {
+      out.insert(out.end(), pending.begin(), pending.end());
+      pending.clear();
+      return true;
+    }
+    const std::size_t before = out.size();
+    while (!decoder_done) {
+      if (!decode_one(out)) {
+        decoder_done = true;
+        break;
+      }
+      if (out.size() > before) return true;
+    }
+    if (!flushed && swr) {
+      flushed = true;
+      while (convert(nullptr, 0, out) > 0) {
+      }
+    }
+    return out.size() > before;
+  }
 
   int convert(const uint8_t** in, int in_samples, std::vector<float>& out) {
     const int capacity = swr_get_out_samples(swr.get(), in_samples);
@@ -124,25 +149,17 @@ AudioReader::~AudioReader() = default;
 
 bool AudioReader::read(std::vector<float>& out) {
   Impl& m = *impl_;
-  if (!m.pending.empty()) {
-    out.insert(out.end(), m.pending.begin(), m.pending.end());
-    m.pending.clear();
-    return true;
-  }
   const std::size_t before = out.size();
-  while (!m.decoder_done) {
-    if (!m.decode_one(out)) {
-      m.decoder_done = true;
-      break;
-    }
-    if (out.size() > before) return true;
+  const bool more = m.read_block(out);
+  // A float WAV can hold NaN or infinity; every feature computed over it would be NaN.
+  const auto bad = std::find_if(out.begin() + static_cast<std::ptrdiff_t>(before), out.end(), [](float v) { return !std::isfinite(v); });
+  if (bad != out.end()) {
+    const auto at = m.samples_given + static_cast<std::size_t>(bad - out.begin()) - before;
+    throw InputError(m.path(), "has a sample that is not a number (NaN or infinity) at " +
+                                   fixed_decimals(m.start + static_cast<double>(at) / m.out_rate, 3) + " s");
   }
-  if (!m.flushed && m.swr) {
-    m.flushed = true;
-    while (m.convert(nullptr, 0, out) > 0) {
-    }
-  }
-  return out.size() > before;
+  m.samples_given += out.size() - before;
+  return more;
 }
 
 int AudioReader::sample_rate() const { return impl_->out_rate; }
@@ -159,6 +176,8 @@ AudioReader::VideoPackets AudioReader::video_packets() const {
   v.all_timed = w.all_timed;
   if (w.first_pts != AV_NOPTS_VALUE) v.first_seconds = d.seconds_of(w.stream, w.first_pts);
   v.duration_seconds = media::stream_duration_seconds(d.format(), w.stream);
+  if (w.first_pts != AV_NOPTS_VALUE && w.end_pts != AV_NOPTS_VALUE)  // the frames' own span, when longer
+    v.duration_seconds = std::max(v.duration_seconds, d.seconds_of(w.stream, w.end_pts) - d.seconds_of(w.stream, w.first_pts));
   return v;
 }
 

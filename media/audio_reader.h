@@ -23,7 +23,9 @@ class AudioReader {
   AudioReader& operator=(const AudioReader&) = delete;
 
   // Appends the next mono samples ([-1, 1], the channels' mean) to `out`; false at the end (and
-  // nothing appended). Throws InputError "is truncated or damaged" mid-stream.
+  // nothing appended). Throws InputError "is truncated or damaged" mid-stream, and "has a sample
+  // that is not a number (NaN or infinity) at T s" (T in the file's time) for a float file that
+  // holds one: every feature over it, and any encoded audio, would be garbage.
   bool read(std::vector<float>& out);
 
   int sample_rate() const;       // of the samples read() gives

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <limits>
@@ -136,7 +137,8 @@ bool StreamDecoder::read_and_send() {
       av_packet_unref(packet_.get());
       continue;
     }
-    if ((packet_->flags & AV_PKT_FLAG_CORRUPT) != 0) ++corrupt_packets_;
+    last_packet_corrupt_ = (packet_->flags & AV_PKT_FLAG_CORRUPT) != 0;
+    if (last_packet_corrupt_) ++corrupt_packets_;
     if (packet_->pts != AV_NOPTS_VALUE) {
       const std::int64_t end = packet_->pts + std::max<std::int64_t>(packet_->duration, 0);
       if (end > last_packet_end_) last_packet_end_ = end;
@@ -167,7 +169,8 @@ bool StreamDecoder::next_packet(std::int64_t& pts, bool& discarded) {
       av_packet_unref(packet_.get());
       continue;
     }
-    if ((packet_->flags & AV_PKT_FLAG_CORRUPT) != 0) ++corrupt_packets_;
+    last_packet_corrupt_ = (packet_->flags & AV_PKT_FLAG_CORRUPT) != 0;
+    if (last_packet_corrupt_) ++corrupt_packets_;
     pts = packet_->pts;
     discarded = (packet_->flags & AV_PKT_FLAG_DISCARD) != 0;
     if (pts != AV_NOPTS_VALUE) {
@@ -186,7 +189,34 @@ void StreamDecoder::note_watched(const AVPacket& packet) {
     return;
   }
   if (watched_.first_pts == AV_NOPTS_VALUE || packet.pts < watched_.first_pts) watched_.first_pts = packet.pts;
+  const std::int64_t end = packet.pts + std::max<std::int64_t>(packet.duration, 0);
+  if (watched_.end_pts == AV_NOPTS_VALUE || end > watched_.end_pts) watched_.end_pts = end;
 }
+
+namespace {
+
+// A RIFF/WAVE file whose RIFF and data chunk sizes are both 0xFFFFFFFF: "unknown", what ffmpeg
+// writes when its output cannot seek (a pipe). Its chunks before the data are looked for in the
+// first 64 KiB.
+bool is_wav_of_unstated_length(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::vector<unsigned char> h(64 * 1024);
+  in.read(reinterpret_cast<char*>(h.data()), static_cast<std::streamsize>(h.size()));
+  const auto n = static_cast<std::size_t>(in.gcount());
+  const auto le32 = [&](std::size_t at) {
+    return h[at] | (h[at + 1] << 8) | (h[at + 2] << 16) | (static_cast<std::uint32_t>(h[at + 3]) << 24);
+  };
+  if (n < 12 || std::memcmp(h.data(), "RIFF", 4) != 0 || std::memcmp(h.data() + 8, "WAVE", 4) != 0 || le32(4) != 0xFFFFFFFFu)
+    return false;
+  for (std::size_t at = 12; at + 8 <= n;) {
+    const std::uint32_t size = le32(at + 4);
+    if (std::memcmp(h.data() + at, "data", 4) == 0) return size == 0xFFFFFFFFu;
+    at += 8 + static_cast<std::size_t>(size) + (size & 1);
+  }
+  return false;
+}
+
+}  // namespace
 
 double nominal_frame_rate(const AVStream* s) {
   if (s->avg_frame_rate.num > 0 && s->avg_frame_rate.den > 0) return av_q2d(s->avg_frame_rate);
@@ -198,7 +228,10 @@ void StreamDecoder::check_complete() const {
   // The demuxer reached the end of the file. When the header states the stream's length exactly
   // (not estimated from the bit rate) and the packets stop well short of it, or the last read was
   // short, the file was cut off.
-  if (corrupt_packets_ > 0) throw InputError(path_, "is truncated or damaged (the data ends inside a packet)");
+  // A short last read is where the stream ends when the header states no length: ffmpeg and sox
+  // write a WAV to a pipe with 0xFFFFFFFF bytes, and its last block is whatever is left.
+  const bool short_end_only = corrupt_packets_ == 1 && last_packet_corrupt_ && is_wav_of_unstated_length(path_);
+  if (corrupt_packets_ > 0 && !short_end_only) throw InputError(path_, "is truncated or damaged (the data ends inside a packet)");
   if (format_->duration_estimation_method != AVFMT_DURATION_FROM_STREAM) return;
   if (last_packet_end_ == AV_NOPTS_VALUE) return;
   const double tb = av_q2d(stream_->time_base);

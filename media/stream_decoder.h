@@ -25,6 +25,9 @@ struct WatchedStream {
   // The smallest presentation time of its packets the demuxer did not mark to be discarded (an
   // mp4 edit list), in its time base: in presentation order (B-frames reordered), its first frame.
   std::int64_t first_pts = AV_NOPTS_VALUE;
+  // The largest presentation time + duration of those packets: where its last frame ends, which a
+  // variable-frame-rate file's header may put earlier.
+  std::int64_t end_pts = AV_NOPTS_VALUE;
   bool all_timed = true;  // every such packet carried a presentation time (MPEG-PS packets may not)
 };
 
@@ -79,6 +82,7 @@ class StreamDecoder {
   bool decoder_done_ = false; // decoder returned AVERROR_EOF
   int damaged_packets_ = 0;
   int corrupt_packets_ = 0;
+  bool last_packet_corrupt_ = false;  // the last packet read of this stream
   std::int64_t last_packet_end_ = AV_NOPTS_VALUE;  // max pts + duration read, stream time base
   int watched_index_ = -1;
   WatchedStream watched_;

@@ -53,6 +53,10 @@ class VideoDecoder {
   int width() const;
   int height() const;
   double duration_seconds() const;  // stream duration, else container duration; 0 if unknown
+  // The rotation the file's display matrix asks players for, counterclockwise in degrees as ffprobe
+  // prints it (av_display_rotation_get), to the nearest of 0, 90, 180, 270; phones store portrait
+  // video this way. Frames are given as stored, unrotated.
+  int rotation_degrees() const;
   VideoColourTags colour_tags() const;
   const std::string& path() const;
 

@@ -27,6 +27,12 @@ cv::Size RenderFrameSource::frame_size() const {
   return {decoder_->width() & ~1, decoder_->height() & ~1};
 }
 
+cv::Size RenderFrameSource::source_size() const {
+  return decoder_ ? cv::Size(decoder_->width(), decoder_->height()) : options_.canvas;
+}
+
+int RenderFrameSource::source_rotation() const { return decoder_ ? decoder_->rotation_degrees() : 0; }
+
 VideoColourTags RenderFrameSource::colour_tags() const { return decoder_ ? decoder_->colour_tags() : VideoColourTags{}; }
 
 double RenderFrameSource::nominal_fps() const { return decoder_ ? decoder_->nominal_fps() : options_.canvas_fps; }

@@ -40,6 +40,8 @@ class RenderFrameSource {
   std::optional<RenderFrame> next();
 
   cv::Size frame_size() const;         // even (an odd-sized video is cropped by one pixel)
+  cv::Size source_size() const;        // the video's own size (the canvas without one)
+  int source_rotation() const;         // VideoDecoder::rotation_degrees (0 without a video)
   VideoColourTags colour_tags() const;
   double nominal_fps() const;
 

@@ -127,6 +127,17 @@ RenderReport run_render(const RenderOptions& o) {
   so.pose_start = o.pose_start;
   so.pose_end = pose_end;
   RenderFrameSource source_body(so);
+  if (const int rotation = source_body.source_rotation(); rotation != 0)
+    report.notes.push_back(o.video + " asks players to rotate it by " + std::to_string(rotation) +
+                           " degrees counterclockwise: it is drawn as stored, unrotated, and so is the output (poses found on the rotated "
+                           "picture will not line up; rotate the video first, e.g. ffmpeg -i IN -c:a copy OUT)");
+  if (const cv::Size in = source_body.source_size(), drawn = source_body.frame_size(); in != drawn)
+    report.notes.push_back(o.video + " is " + std::to_string(in.width) + "x" + std::to_string(in.height) +
+                           ": H.264 in yuv420p needs an even size, so its last " +
+                           (in.width != drawn.width && in.height != drawn.height ? "column and row are"
+                            : in.width != drawn.width                             ? "column is"
+                                                                                  : "row is") +
+                           " cropped (output " + std::to_string(drawn.width) + "x" + std::to_string(drawn.height) + ")");
 
   OverlayPlanOptions po;
   po.layout = o.layout;

@@ -143,6 +143,61 @@ TEST(AudioDecoder, TruncatedFilesAreReported) {
   expect_input_error((dir / "cut.wav").string(), "truncated or damaged");
 }
 
+// ffmpeg (and sox) writing a WAV to a pipe cannot go back to fill in its sizes: RIFF and data say
+// 0xFFFFFFFF. The samples run to the end of the file, and the last block is short (jfk.wav's
+// 352000 bytes are no whole number of the demuxer's 4096-byte blocks): that is not a truncation.
+TEST(AudioDecoder, AWavOfUnstatedLengthIsReadToTheEndOfTheFile) {
+  testing::TempDir dir("zsm_media");
+  auto bytes = read_bytes(fixture("audio/jfk.wav"));
+  const unsigned char unknown[4] = {0xff, 0xff, 0xff, 0xff};
+  std::memcpy(bytes.data() + 4, unknown, 4);
+  std::size_t pos = 12;
+  while (pos + 8 <= bytes.size() && std::string(bytes.data() + pos, 4) != "data") pos += 8 + le32(bytes.data() + pos + 4);
+  ASSERT_LT(pos + 8, bytes.size());
+  std::memcpy(bytes.data() + pos + 4, unknown, 4);
+  const auto path = (dir / "piped.wav").string();
+  std::ofstream(path, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  const DecodedAudio piped = decode_audio(path), original = decode_audio(fixture("audio/jfk.wav").string());
+  ASSERT_EQ(piped.samples.size(), original.samples.size());
+  EXPECT_EQ(piped.samples, original.samples);
+  // Only both sizes unknown say so: an exact data size cut short is still a truncation.
+  bytes = read_bytes(fixture("audio/jfk.wav"));
+  std::memcpy(bytes.data() + 4, unknown, 4);
+  std::ofstream(path, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size() * 2 / 5));
+  expect_input_error(path, "truncated or damaged");
+}
+
+// A float WAV can hold NaN or infinity, which would make every feature over it NaN.
+TEST(AudioDecoder, ASampleThatIsNotANumberIsRefusedWithItsTime) {
+  testing::TempDir dir("zsm_media");
+  const std::uint32_t rate = 16000, n = rate;  // 1 s, mono, 32-bit float
+  std::vector<float> samples(n);
+  for (std::uint32_t i = 0; i < n; ++i) samples[i] = 0.5f * static_cast<float>(std::sin(0.05 * i));
+  samples[rate / 2] = std::nanf("");
+  const auto put32 = [](std::string& s, std::uint32_t v) { s.append(reinterpret_cast<const char*>(&v), 4); };
+  const auto put16 = [](std::string& s, std::uint16_t v) { s.append(reinterpret_cast<const char*>(&v), 2); };
+  std::string wav = "RIFF";
+  put32(wav, 36 + n * 4);
+  wav += "WAVEfmt ";
+  put32(wav, 16);
+  put16(wav, 3);  // WAVE_FORMAT_IEEE_FLOAT, as torchaudio writes float tensors
+  put16(wav, 1);
+  put32(wav, rate);
+  put32(wav, rate * 4);
+  put16(wav, 4);
+  put16(wav, 32);
+  wav += "data";
+  put32(wav, n * 4);
+  wav.append(reinterpret_cast<const char*>(samples.data()), n * 4);
+  const auto path = (dir / "nan.wav").string();
+  std::ofstream(path, std::ios::binary) << wav;
+  expect_input_error(path, "has a sample that is not a number (NaN or infinity) at 0.500 s");
+  samples[rate / 2] = 0.0f;  // the same file without it decodes
+  std::memcpy(wav.data() + 44 + (rate / 2) * 4, &samples[rate / 2], 4);
+  std::ofstream(path, std::ios::binary) << wav;
+  EXPECT_EQ(decode_audio(path).samples.size(), n);
+}
+
 TEST(AudioDecoder, UnknownCodecNamesTheFile) {
   testing::TempDir dir("zsm_media");
   // A RIFF/WAVE header whose format tag 0x1234 no FFmpeg decoder handles, then 4 KiB of data.

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -138,7 +139,10 @@ TEST(VideoFrameTimes, EqualTheDecodersTimes) {
 // equals what a decoder says: first frame time and duration, exactly, since raw ingest's audio
 // alignment rests on it. Files made with the ffmpeg CLI: a late-starting VFR mkv, mp4 with
 // B-frames and edit lists (MPEG-4 part 2, and H.264 when the CLI has libx264), MPEG-PS (packets
-// without times: decoded), and the audio samples are those decode_audio gives.
+// without times: decoded), and the audio samples are those decode_audio gives. One exception: an
+// mp4 with B-frames and gaps between frames (ffmpeg's select filter, -fps_mode vfr) has a header
+// duration that ends before its last frames (11.07 s, frames up to 11.5 s); there the duration is
+// the frames' own span, or the audio would be cut short of the poses.
 TEST(DecodeAudioAndVideoStart, EqualsTheDecodersFirstFrameAndDuration) {
   std::string out;
   if (testing::run_command("ffmpeg -version", &out, true) != 0) GTEST_SKIP() << "ffmpeg CLI not installed";
@@ -153,6 +157,8 @@ TEST(DecodeAudioAndVideoStart, EqualsTheDecodersFirstFrameAndDuration) {
       {"h264.mp4", src + "-c:v libx264 -preset veryfast -bf 2 -c:a aac -pix_fmt yuv420p"},
       {"offset.mp4", "-f lavfi -i sine=d=2:r=44100 -itsoffset 0.4 -f lavfi -i testsrc=d=1:s=160x120:r=25 "
                      "-map 0:a -map 1:v -c:v mpeg4 -bf 2 -c:a aac"},
+      {"gaps.mp4", "-f lavfi -i testsrc=d=12:s=160x120:r=30 -f lavfi -i sine=d=12 "
+                   "-vf \"select='lt(n\\,30)+not(mod(n\\,15))'\" -fps_mode vfr -c:v mpeg4 -bf 2 -c:a aac"},
   };
   for (const auto& [name, args] : made) {
     const std::string file = (dir / name).string();
@@ -173,7 +179,14 @@ TEST(DecodeAudioAndVideoStart, EqualsTheDecodersFirstFrameAndDuration) {
     ASSERT_TRUE(dec.next(f));
     ASSERT_TRUE(start.first_seconds.has_value());
     EXPECT_EQ(*start.first_seconds, f.pts_seconds);
-    EXPECT_EQ(start.duration_seconds, dec.duration_seconds());
+    double last = f.pts_seconds;
+    while (dec.next(f)) last = std::max(last, f.pts_seconds);
+    if (file.find("gaps.mp4") == std::string::npos) {
+      EXPECT_EQ(start.duration_seconds, dec.duration_seconds());
+    } else {
+      ASSERT_LT(dec.duration_seconds(), last - *start.first_seconds) << "the header no longer ends early";
+      EXPECT_NEAR(start.duration_seconds, last - *start.first_seconds + 1.0 / 30, 1e-3);
+    }
     const DecodedAudio alone = decode_audio(file);
     EXPECT_EQ(audio.start_seconds, alone.start_seconds);
     EXPECT_EQ(audio.sample_rate, alone.sample_rate);

@@ -191,6 +191,49 @@ TEST(RenderGraph, VideoWithoutAudioGivesASilentVideoAndSaysSo) {
   EXPECT_EQ(d.pts.size(), 15u);
 }
 
+// H.264 in yuv420p has no odd sizes: a 161x121 video (ffv1 from the ffmpeg CLI) is drawn at
+// 160x120, and the report says what was cut.
+TEST(RenderGraph, AnOddSizedVideoIsCroppedToEvenAndSaysSo) {
+  TempDir tmp;
+  const std::string video = (tmp / "odd.mkv").string();
+  std::string log;
+  if (testing::run_command("ffmpeg -version", &log, true) != 0) GTEST_SKIP() << "ffmpeg CLI not installed";
+  ASSERT_EQ(testing::run_command("ffmpeg -hide_banner -loglevel error -y -f lavfi -i testsrc=d=1:s=161x121:r=15 -c:v ffv1 "
+                                 "-pix_fmt yuv444p '" + video + "'",
+                                 &log, true),
+            0)
+      << log;
+  const std::string pose = write_arm_pose(tmp / "pose.h5", 15);
+  const std::string out = (tmp / "out.mp4").string();
+  const RenderReport r = run_render(options(pose, video, out));
+  EXPECT_TRUE(has_note(r, "odd.mkv is 161x121: H.264 in yuv420p needs an even size, so its last column and row are cropped (output 160x120)"))
+      << ::testing::PrintToString(r.notes);
+  const Decoded d = decode_output(out);
+  ASSERT_FALSE(d.bgr.empty());
+  EXPECT_EQ(d.bgr[0].cols, 160);
+  EXPECT_EQ(d.bgr[0].rows, 120);
+}
+
+// A phone's portrait video is stored landscape with a display matrix that players apply. Frames
+// are drawn as stored; the report says so, since poses found on the rotated picture will not fit.
+TEST(RenderGraph, AVideoThatAsksToBeRotatedSaysItIsDrawnAsStored) {
+  TempDir tmp;
+  std::string log;
+  if (testing::run_command("ffmpeg -version", &log, true) != 0) GTEST_SKIP() << "ffmpeg CLI not installed";
+  const std::string plain = (tmp / "plain.mp4").string(), video = (tmp / "rotated.mp4").string();
+  write_cfr_video(plain, 160, 120, 15, 15, 0);
+  ASSERT_EQ(testing::run_command("ffmpeg -hide_banner -loglevel error -y -i '" + plain + "' -c copy -metadata:s:v:0 rotate=90 '" + video + "'",
+                                 &log, true),
+            0)
+      << log;
+  const std::string pose = write_arm_pose(tmp / "pose.h5", 15);
+  const RenderReport rotated = run_render(options(pose, video, (tmp / "out.mp4").string()));
+  EXPECT_TRUE(has_note(rotated, "rotated.mp4 asks players to rotate it by 90 degrees counterclockwise: it is drawn as stored, unrotated"))
+      << ::testing::PrintToString(rotated.notes);
+  const RenderReport as_stored = run_render(options(pose, plain, (tmp / "out2.mp4").string()));
+  EXPECT_FALSE(has_note(as_stored, "asks players to rotate")) << ::testing::PrintToString(as_stored.notes);
+}
+
 TEST(RenderGraph, VariableFrameRateSourceKeepsEveryFrameAtItsOwnTime) {
   TempDir tmp;
   const std::string video = (tmp / "vfr.mp4").string();
