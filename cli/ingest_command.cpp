@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "cli/commands.h"
+#include "cli/count_validators.h"
 #include "cli/shard_option.h"
 #include "core/error.h"
 #include "core/json_text.h"
@@ -151,21 +152,21 @@ void add_ingest_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--jobs,-j", args->options.jobs,
                   "Intervals read and validated in parallel, each job a zsm-ingest-worker process (0 = all cores)")
       ->default_val(0)
-      ->check(CLI::NonNegativeNumber);
+      ->check(thread_count(true));
   cmd->add_option("--file-timeout", args->options.worker_timeout_seconds,
                   "Seconds a worker may take over one file; past it the worker is stopped and the file recorded "
                   "as failed (a hung read on a damaged file or a stalled network share)")
       ->default_val(600)
-      ->check(CLI::PositiveNumber);
+      ->check(at_least_one());
   cmd->add_flag("--in-process", args->in_process,
                 "Read the files in threads of this process instead of worker processes (for a debugger; HDF5's "
                 "one global lock then keeps --jobs from speeding it up, and a crash on a file ends the run)");
   cmd->add_option("--hop", args->options.hop, "Frames between the starts of consecutive 64-frame segments")
       ->default_val(kDefaultSegmentHop)
-      ->check(CLI::PositiveNumber);
+      ->check(at_least_one());
   cmd->add_option("--batch-size", args->options.batch_size, "Intervals per database transaction")
       ->default_val(64)
-      ->check(CLI::PositiveNumber);
+      ->check(at_least_one());
   cmd->add_option("--show-failures", args->show_failures, "Failures listed on stderr (all are in --json)")
       ->default_val(20);
   cmd->add_flag("--json", args->json, "Print the report as one JSON object on stdout");

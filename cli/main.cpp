@@ -4,12 +4,52 @@
 
 #include <exception>
 #include <iostream>
+#include <string>
 
 #include "cli/commands.h"
 #include "cli/omp_wait_policy.h"
 #include "core/blas_check.h"
 #include "core/error.h"
+#include "core/json_text.h"
 #include "core/log.h"
+
+namespace {
+
+// For CLI11's "A subcommand is required" when a word was given (`zsm-pipeline ingst`, `style lst`):
+// the word that is no command, and the commands there are. Empty when no such word.
+std::string unknown_command(CLI::App& app, int argc, char** argv) {
+  const auto all = [](CLI::App*) { return true; };
+  CLI::App* at = &app;
+  std::string path = "zsm-pipeline";
+  for (int i = 1; i < argc; ++i) {
+    const std::string word = argv[i];
+    if (word.empty() || word[0] == '-') continue;
+    const auto subs = at->get_subcommands(all);
+    if (subs.empty()) return "";  // a positional argument of a command
+    CLI::App* next = nullptr;
+    std::string names;
+    for (CLI::App* s : subs) {
+      if (s->get_name() == word) next = s;
+      names += (names.empty() ? "" : ", ") + s->get_name();
+    }
+    if (next == nullptr) return path + ": \"" + word + "\" is no command (the commands: " + names + ")";
+    at = next;
+    path += " " + word;
+  }
+  return "";
+}
+
+// With --json, a command that fails as a whole still prints one JSON object on stdout, so that a
+// script reading it gets the reason rather than nothing.
+void print_json_failure(int argc, char** argv, const std::string& error) {
+  for (int i = 1; i < argc; ++i)
+    if (std::string(argv[i]) == "--json") {
+      std::cout << zsm::json_text(nlohmann::json{{"ok", false}, {"error", error}}) << std::endl;
+      return;
+    }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   zsm::cli::reexec_with_passive_omp_wait_policy_if_needed(argc, argv);
@@ -50,13 +90,20 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
+    if (const std::string unknown = dynamic_cast<const CLI::RequiredError*>(&e) != nullptr ? unknown_command(app, argc, argv) : "";
+        !unknown.empty()) {
+      std::cerr << unknown << "\nRun with --help for more information.\n";
+      return zsm::kExitUsage;
+    }
     app.exit(e);
     return zsm::kExitUsage;
   } catch (const zsm::Error& e) {
     zsm::log_error(e.what());
+    print_json_failure(argc, argv, e.what());
     return zsm::kExitFailures;
   } catch (const std::exception& e) {
     zsm::log_error(std::string("internal error: ") + e.what());
+    print_json_failure(argc, argv, std::string("internal error: ") + e.what());
     return zsm::kExitFailures;
   }
   return exit_status;

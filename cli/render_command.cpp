@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
+#include "cli/count_validators.h"
 #include "core/error.h"
 #include "core/json_text.h"
 #include "core/log.h"
@@ -117,7 +118,7 @@ void add_render_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--preset", o.preset, "x264 preset")
       ->check(CLI::IsMember({"ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow", "slower"}))
       ->capture_default_str();
-  cmd->add_option("-j,--jobs", o.jobs, "Frames drawn in parallel (and TBB threads); 0 = all cores")->capture_default_str();
+  cmd->add_option("-j,--jobs", o.jobs, "Frames drawn in parallel (and TBB threads); 0 = all cores")->capture_default_str()->check(thread_count(true));
   cmd->add_flag("--json", args->json, "Print one JSON object (frames, durations, tracks, notes) on stdout");
   cmd->callback([args, &exit_status] { run(*args, exit_status); });
 }

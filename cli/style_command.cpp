@@ -11,6 +11,7 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "cli/count_validators.h"
 #include "cli/shard_option.h"
 #include "core/error.h"
 #include "core/json_text.h"
@@ -326,13 +327,13 @@ void add_style_command(CLI::App& app, int& exit_status) {
         ->check(CLI::IsMember({"train", "dev", "test", "all"}))
         ->capture_default_str();
     cmd->add_option("--speakers", a->options.speakers, "Comma-separated speakers (default: all of the catalog)")->delimiter(',');
-    cmd->add_option("--batch", a->options.batch, "Segments per style-encoder call")->capture_default_str()->check(CLI::PositiveNumber);
-    cmd->add_option("--jobs,-j", a->options.jobs, "Intervals read in parallel")->capture_default_str()->check(CLI::PositiveNumber);
+    cmd->add_option("--batch", a->options.batch, "Segments per style-encoder call")->capture_default_str()->check(at_least_one());
+    cmd->add_option("--jobs,-j", a->options.jobs, "Intervals read in parallel")->capture_default_str()->check(thread_count());
     cmd->add_option("--vectors-per-transaction", a->options.vectors_per_transaction,
                     "Complete speakers are written together until a transaction holds about this many vectors")
         ->capture_default_str()
-        ->check(CLI::PositiveNumber);
-    cmd->add_option("--threads", a->threads, "libtorch threads (default: all cores)");
+        ->check(at_least_one());
+    cmd->add_option("--threads", a->threads, "libtorch threads (default: all cores)")->check(thread_count());
     add_shard_option(*cmd, a->shard);
     cmd->add_flag("--json", a->json, "Print the report as one JSON object on stdout");
     cmd->callback([a, &exit_status] { run_build(*a, exit_status); });
@@ -364,10 +365,10 @@ void add_style_command(CLI::App& app, int& exit_status) {
                     "Speaker to read from the folder and its name in the bank (default: the folder's only speaker)");
     cmd->add_option("--hop", a->options.hop, "Frames between segment starts (as `ingest --hop`, for equal segments)")
         ->default_val(kDefaultSegmentHop)
-        ->check(CLI::PositiveNumber);
-    cmd->add_option("--batch", a->options.batch, "Segments per style-encoder call")->capture_default_str()->check(CLI::PositiveNumber);
+        ->check(at_least_one());
+    cmd->add_option("--batch", a->options.batch, "Segments per style-encoder call")->capture_default_str()->check(at_least_one());
     cmd->add_flag("--replace", a->options.replace, "Replace a speaker of that name already in the bank");
-    cmd->add_option("--threads", a->threads, "libtorch threads (default: all cores)");
+    cmd->add_option("--threads", a->threads, "libtorch threads (default: all cores)")->check(thread_count());
     cmd->add_flag("--json", a->json, "Print the report as one JSON object on stdout");
     cmd->callback([a, &exit_status] { run_add(*a, exit_status); });
   }
@@ -382,7 +383,7 @@ void add_style_command(CLI::App& app, int& exit_status) {
     auto* cmd = style->add_subcommand("show", "One speaker: its mean style vector, spread, and nearest speakers");
     cmd->add_option("speaker", a->speaker, "Speaker in the bank")->required();
     add_bank_options(cmd, a->bank);
-    cmd->add_option("--k", a->k, "Nearest speakers shown")->capture_default_str()->check(CLI::PositiveNumber);
+    cmd->add_option("--k", a->k, "Nearest speakers shown")->capture_default_str()->check(at_least_one());
     cmd->callback([a, &exit_status] { run_show(*a, exit_status); });
   }
   {
@@ -399,7 +400,7 @@ void add_style_command(CLI::App& app, int& exit_status) {
     what->add_option("--vector", a->vector_file, "A .npy file of one float vector of the bank's width")->check(CLI::ExistingFile);
     what->require_option(1);
     cmd->add_option("--of", a->query.segment_speaker, "With --segment: the speaker, when several hold that segment");
-    cmd->add_option("--k", a->query.k, "Results")->capture_default_str()->check(CLI::PositiveNumber);
+    cmd->add_option("--k", a->query.k, "Results")->capture_default_str()->check(at_least_one());
     cmd->add_flag("--segments", a->query.over_segments, "Rank segment vectors instead of speakers");
     cmd->callback([a, &exit_status] { run_query(*a, exit_status); });
   }

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
+#include "cli/count_validators.h"
 #include "core/error.h"
 #include "core/json_text.h"
 #include "core/log.h"
@@ -38,7 +39,7 @@ void add_synth_corpus_command(CLI::App& app, int& exit_status) {
                   "Evaluation pairs per test interval of a seen speaker: this many seen and as many unseen targets")
       ->capture_default_str()
       ->check(CLI::Range(1, 50));
-  cmd->add_option("--threads", opts->threads, "Worker threads (0: all cores)")->capture_default_str()->check(CLI::NonNegativeNumber);
+  cmd->add_option("--threads", opts->threads, "Worker threads (0: all cores)")->capture_default_str()->check(thread_count(true));
   cmd->add_flag("--video", opts->video, "Also write raw/<speaker>_cropped/<interval>.mp4 (the figure, H.264 + AAC)");
   cmd->add_flag("--no-audio-files", *no_audio, "Do not write raw/<speaker>_cropped/<interval>.mp3 (the h5 files are written anyway)");
   cmd->add_flag("--manifests-only", opts->manifests_only,

@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "cli/commands.h"
+#include "cli/count_validators.h"
 #include "core/error.h"
 #include "core/fixed_decimals.h"
 #include "core/log.h"
@@ -54,8 +55,8 @@ void add_train_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--db", args->db, "Catalog written by `zsm-pipeline ingest`")->required();
   cmd->add_option("--config", args->config, "cpu, paper, or a JSON file (copy configs/cpu.json and edit it)")->capture_default_str();
   cmd->add_option("--out", args->out, "Checkpoint file to write, e.g. models/cpu.zsm")->required();
-  cmd->add_option("--epochs", args->epochs, "Epochs in total (default: the config's)");
-  cmd->add_option("--threads", args->threads, "libtorch threads (default: all cores)");
+  cmd->add_option("--epochs", args->epochs, "Epochs in total (default: the config's)")->check(at_least_one());
+  cmd->add_option("--threads", args->threads, "libtorch threads (default: all cores)")->check(thread_count());
   cmd->add_option("--device", args->device, "cpu or cuda (cuda needs a libtorch built with CUDA)")
       ->check(CLI::IsMember({"cpu", "cuda"}))
       ->capture_default_str();

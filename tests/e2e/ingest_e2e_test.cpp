@@ -169,9 +169,23 @@ TEST(IngestE2E, ExitStatusesAndHumanOutput) {
   EXPECT_EQ(run_command(binary_path() + " ingest " + quote(dir.str()) + " --db " + quote(db), &out, true), 2);
   EXPECT_NE(out.find("ROOT has no cmu_intervals_df.csv: not a PATS folder"), std::string::npos) << out;
   EXPECT_EQ(run_command(binary_path() + " ingest " + quote(root) + " --db x --hop 0", &out, true), 2);  // bad hop
+  EXPECT_NE(out.find("--hop: needs a whole number of at least 1, got \"0\""), std::string::npos) << out;
+  EXPECT_EQ(run_command(binary_path() + " ingest " + quote(root) + " --db x --jobs 100000", &out, true), 2);  // a typo, not 100000 workers
+  EXPECT_NE(out.find("--jobs: needs 0 (all cores) or a count of 1 to 1024"), std::string::npos) << out;
+  // A mistyped command is named, with the commands there are.
+  EXPECT_EQ(run_command(binary_path() + " ingst " + quote(root), &out, true), 2);
+  EXPECT_NE(out.find("\"ingst\" is no command (the commands: ingest, catalog"), std::string::npos) << out;
+  EXPECT_EQ(run_command(binary_path() + " catalog stat --db x", &out, true), 2);
+  EXPECT_NE(out.find("zsm-pipeline catalog: \"stat\" is no command"), std::string::npos) << out;
   out.clear();
   EXPECT_NE(run_command(binary_path() + " catalog stats --db " + quote((dir / "none.db").string()), &out, true), 0);
   EXPECT_NE(out.find("does not exist"), std::string::npos) << out;
+  // With --json a command that fails as a whole still prints one JSON object: the reason.
+  out.clear();
+  EXPECT_EQ(run_command(binary_path() + " -q catalog stats --db " + quote((dir / "none.db").string()) + " --json", &out), 1);
+  const auto failure = nlohmann::json::parse(out);
+  EXPECT_EQ(failure["ok"], false);
+  EXPECT_NE(failure["error"].get<std::string>().find("none.db: catalog does not exist"), std::string::npos) << out;
 }
 
 // A smaller file per interval (no BERT, no log_mel_512) so a corpus of many intervals stays small.

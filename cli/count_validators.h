@@ -1,0 +1,16 @@
+#pragma once
+// CLI11 validators for the counts users give (threads, jobs, epochs, batch sizes, k), with messages
+// a user can read: CLI::PositiveNumber prints its range up to 1.8e308, and nothing bounded a
+// thread count, so a typo (--threads 100000) started that many threads.
+#include <CLI/CLI.hpp>
+
+namespace zsm {
+
+inline constexpr long long kMaxThreads = 1024;
+
+// A whole number of at least 1.
+CLI::Validator at_least_one();
+// Threads or worker processes: 1 to kMaxThreads; with zero_means_all, 0 too (all cores).
+CLI::Validator thread_count(bool zero_means_all = false);
+
+}  // namespace zsm
