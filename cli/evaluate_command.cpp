@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
+#include "cli/count_validators.h"
 #include "core/error.h"
 #include "core/json_text.h"
 #include "core/log.h"
@@ -109,7 +110,14 @@ int run_evaluate(const EvaluateArgs& a) {
     const auto eq = spec.find('=');
     if (eq == std::string::npos || eq == 0 || eq + 1 == spec.size())
       throw CLI::ValidationError("--ablation", "\"" + spec + "\" is not NAME=MODEL (e.g. no_text=models/no_text.zsm)");
-    ablations.emplace_back(spec.substr(0, eq), spec.substr(eq + 1));
+    const std::string name = spec.substr(0, eq);
+    // The report keys every system by its name: a clash would put one system's results under another's.
+    static const std::set<std::string> kSystemNames = {"model", "model_no_transfer", "source", "target_mean_pose", "nearest_neighbour"};
+    if (kSystemNames.count(name) != 0)
+      throw CLI::ValidationError("--ablation", "\"" + name + "\" is the name of one of evaluate's own systems; name the ablation otherwise (e.g. no_text)");
+    for (const auto& [other, path] : ablations)
+      if (other == name) throw CLI::ValidationError("--ablation", "\"" + name + "\" is given twice; give each ablation its own name");
+    ablations.emplace_back(name, spec.substr(eq + 1));
   }
   if (a.baselines != "all" && a.baselines != "none")
     throw CLI::ValidationError("--baselines", "\"" + a.baselines + "\": give all or none");
@@ -328,14 +336,14 @@ void add_evaluate_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--speakers-manifest", args->speakers_manifest,
                   "speaker,condition CSV for pairs without a condition (default: <corpus root>/manifests/speakers.csv, then the bank)");
   cmd->add_option("--corpus-root", args->corpus_root, "Where the catalog's corpus is now, when it has moved");
-  cmd->add_option("--bootstrap", args->resamples, "Bootstrap resamples for the 95 % intervals")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--bootstrap", args->resamples, "Bootstrap resamples for the 95 % intervals")->capture_default_str()->check(at_least_one());
   cmd->add_option("--seed", args->seed, "Seed of the bootstrap resamples")->capture_default_str();
   cmd->add_option("--target-segments", args->max_target_segments, "At most this many segments per target speaker")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--batch-windows", args->batch_windows, "64-frame windows per model call")->capture_default_str()->check(CLI::PositiveNumber);
+      ->check(at_least_one());
+  cmd->add_option("--batch-windows", args->batch_windows, "64-frame windows per model call")->capture_default_str()->check(at_least_one());
   cmd->add_option("--gnuplot", args->gnuplot, "The gnuplot program (name in PATH or a path)")->capture_default_str();
-  cmd->add_option("--threads", args->threads, "libtorch threads (default: all cores)");
+  cmd->add_option("--threads", args->threads, "libtorch threads (default: all cores)")->check(thread_count());
   cmd->add_flag("--json", args->json_out, "Print one JSON object on stdout instead of the headline table");
   cmd->callback([args, &exit_status] { exit_status = run_evaluate(*args); });
 }

@@ -6,6 +6,7 @@
 #include "core/error.h"
 #include "eval/content_features.h"
 #include "eval/pose_layout.h"
+#include "eval/target_condition.h"
 #include "pose/pats_skeleton.h"
 #include "storage/catalog.h"
 #include "storage/header_csv.h"
@@ -161,6 +162,13 @@ EvaluationLoad load_evaluation(const Catalog& catalog, const std::vector<Evaluat
     if (!cond) {
       fail("no condition for target " + p.target_speaker +
            ": give a condition column (seen|unseen) or a speakers manifest that lists the speaker");
+      continue;
+    }
+    // Seen means trained on: a condition that says otherwise would file the pair under the wrong group.
+    if (const bool trained = o.training_speakers.count(p.target_speaker) != 0;
+        !o.training_speakers.empty() && (*cond == TargetCondition::seen) != trained) {
+      fail(std::string("the condition says ") + condition_name(*cond) + ", but the model was " + (trained ? "" : "not ") +
+           "trained on " + p.target_speaker + " (seen means trained on): correct the pairs file or the speakers manifest");
       continue;
     }
     if (const std::string problem = target_ready(p.target_speaker); !problem.empty()) {

@@ -219,14 +219,15 @@ TEST_F(EvaluateE2e, EvaluatesTheCorpusPairsAndMatchesHandComputation) {
 
 TEST_F(EvaluateE2e, BadPairsAreReportedOneByOneAndTheRestEvaluated) {
   const fs::path out_dir = dir_->path() / "bad";
-  std::string first_good;
+  std::string first_good, second_good;
   {
     std::ifstream in(corpus() / "manifests/eval_pairs.csv");
     std::string line;
     std::getline(in, line);
     std::getline(in, first_good);
+    std::getline(in, second_good);
   }
-  const auto f = split_csv_line(first_good);
+  const auto f = split_csv_line(first_good), g = split_csv_line(second_good);
   // A train-split interval of a seen (trained) speaker as a source.
   std::string train_source;
   const Catalog catalog = Catalog::open_read_only(db());
@@ -238,15 +239,17 @@ TEST_F(EvaluateE2e, BadPairsAreReportedOneByOneAndTheRestEvaluated) {
                        << f[0] << "," << f[2] << "," << f[3] << "\n"
                        << "999999," << f[2] << ",seen\n"
                        << f[0] << ",nobody,unseen\n"
-                       << train_source << "," << f[2] << ",seen\n";
+                       << train_source << "," << f[2] << ",seen\n"
+                       << g[0] << "," << g[2] << "," << (g[3] == "seen" ? "unseen" : "seen") << "\n";  // seen means trained on
   std::string out;
   EXPECT_EQ(evaluate("--bank " + bank() + " --pairs " + pairs.string() + " --out " + out_dir.string() + " --baselines none", &out), 1)
       << out;
   const json r = json::parse(slurp(out_dir / "report.json"));
   ASSERT_EQ(r["pairs"].size(), 1u);
   EXPECT_EQ(r["pairs"][0]["source_interval"], f[0]);
-  ASSERT_EQ(r["failures"].size(), 3u) << r["failures"].dump();
+  ASSERT_EQ(r["failures"].size(), 4u) << r["failures"].dump();
   const std::string all = r["failures"].dump();
+  EXPECT_NE(all.find("(seen means trained on)"), std::string::npos) << all;
   EXPECT_NE(all.find("no source interval \\\"999999\\\""), std::string::npos) << all;
   EXPECT_NE(all.find("nobody"), std::string::npos) << all;
   EXPECT_NE(all.find("never training material"), std::string::npos) << all;
@@ -273,6 +276,15 @@ TEST_F(EvaluateE2e, BadPairsAreReportedOneByOneAndTheRestEvaluated) {
   EXPECT_NE(out.find("charts not drawn"), std::string::npos) << out;
   EXPECT_TRUE(fs::exists(out3 / "report.md"));
   EXPECT_FALSE(fs::exists(out3 / "figure5_seen.png"));
+
+  // An ablation named like one of evaluate's systems, or two of one name, would file one system's
+  // results under another's: a usage error, before anything is computed.
+  for (const std::string& clash : {"--ablation model=" + no_text_model(), "--ablation x=" + no_text_model() + " --ablation x=" + no_text_model()}) {
+    const fs::path out4 = dir_->path() / "clash";
+    EXPECT_EQ(evaluate("--bank " + bank() + " --pairs " + pairs.string() + " --out " + out4.string() + " " + clash, &out), 2) << out;
+    EXPECT_NE(out.find("--ablation"), std::string::npos) << out;
+    EXPECT_FALSE(fs::exists(out4 / "report.json"));
+  }
 }
 
 // The default synthetic corpus' evaluation pairs (data_manifests/synthetic-default/eval_pairs.csv)
