@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <cstdlib>
 #include <optional>
 
 #include <filesystem>
@@ -20,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
+#include "cli/count_validators.h"
 #include "cli/shard_option.h"
 #include "core/error.h"
 #include "core/json_text.h"
@@ -78,9 +81,9 @@ std::vector<PairRow> read_pairs_csv(const std::string& path, double default_scal
       try {
         std::size_t used = 0;
         r.scale = std::stod(s, &used);
-        if (used != s.size()) throw std::invalid_argument(s);
+        if (used != s.size() || !std::isfinite(r.scale)) throw std::invalid_argument(s);
       } catch (const std::exception&) {
-        problems.push_back(path + ": line " + std::to_string(rec.line) + ": style_scale \"" + s + "\" is not a number");
+        problems.push_back(path + ": line " + std::to_string(rec.line) + ": style_scale \"" + s + "\" is not a finite number");
         continue;
       }
     }
@@ -150,6 +153,7 @@ int run_synthesize(const SynthesizeArgs& a) {
     resolver = std::make_unique<BankStyleResolver>(*bank);  // InputError when empty
     bank->require_model(info.content_hash, style_modalities_to_string(info.style_modalities));
   }
+  std::vector<std::string> problems;  // rows of --pairs, files of --style-from that could not be used
   std::vector<float> folder_style;
   std::string folder_spec;
   if (!a.style_from.empty()) {
@@ -157,7 +161,10 @@ int run_synthesize(const SynthesizeArgs& a) {
     // speaker's is.
     const auto styles = speaker_folder_styles(runner, a.style_from, a.style_speaker, kDefaultSegmentHop);
     const auto& seg = styles.folder;
-    for (const auto& p : seg.problems) log_warn("synthesize: --style-from: " + p);
+    for (const auto& p : seg.problems) {  // the style is the rest's mean, as `style add` enrols it; not a full success
+      log_warn("synthesize: --style-from: " + p);
+      problems.push_back("--style-from: " + p);
+    }
     std::vector<const std::vector<float>*> vectors;
     for (const auto& v : styles.vectors) vectors.push_back(&v);
     double spread = 0;
@@ -175,7 +182,6 @@ int run_synthesize(const SynthesizeArgs& a) {
   // The jobs; pairs whose source is unknown or whose output repeats another's are failures already.
   std::vector<SynthesisJob> jobs;
   std::vector<SynthesisOutcome> early;
-  std::vector<std::string> problems;
   std::vector<PairRow> rows;
   if (pairs_mode) {
     rows = read_pairs_csv(a.pairs, a.style_scale, problems);
@@ -271,15 +277,22 @@ void add_synthesize_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--style-speaker", args->style_speaker, "Speaker of --style-from (needed when the folder holds several)");
   cmd->add_option("--style-scale", args->style_scale,
                   "Move the style from the bank's mean style: mean + S * (style - mean); 1 keeps it, 0 is the average style, >1 exaggerates")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::Validator(
+          [](std::string& s) -> std::string {
+            char* end = nullptr;
+            const double v = std::strtod(s.c_str(), &end);
+            return !s.empty() && end != nullptr && *end == '\0' && std::isfinite(v) ? std::string() : "needs a finite number, got \"" + s + "\"";
+          },
+          "finite", "finite"));
   cmd->add_option("--out", args->out, "Output file (--source) or folder (--pairs: <source>__<style>[__x<scale>].h5)")->required();
   cmd->add_option("--corpus-root", args->corpus_root,
                   "Where the catalog's corpus is now, when it was moved without its catalog (default: the root ingest recorded)");
-  cmd->add_option("--threads", args->threads, "libtorch threads (default: all cores)");
+  cmd->add_option("--threads", args->threads, "libtorch threads (default: all cores)")->check(thread_count());
   add_shard_option(*cmd, args->shard);
-  cmd->add_option("--jobs", args->jobs, "Pairs read concurrently")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--batch-pairs", args->batch_pairs, "Pairs per inference batch")->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--batch-windows", args->max_windows, "64-frame windows per model call")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--jobs", args->jobs, "Pairs read concurrently")->capture_default_str()->check(thread_count());
+  cmd->add_option("--batch-pairs", args->batch_pairs, "Pairs per inference batch")->capture_default_str()->check(at_least_one());
+  cmd->add_option("--batch-windows", args->max_windows, "64-frame windows per model call")->capture_default_str()->check(at_least_one());
   cmd->add_flag("--json", args->json, "Print one JSON object on stdout");
   cmd->callback([args, &exit_status] { exit_status = run_synthesize(*args); });
 }

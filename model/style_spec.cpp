@@ -1,5 +1,6 @@
 #include "model/style_spec.h"
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
@@ -83,8 +84,11 @@ StyleSpec parse_style_spec(const std::string& text) {
 
 std::vector<float> mix_style(const StyleSpec& spec, const StyleLookup& lookup) {
   if (spec.terms.empty()) bad_spec(spec.text, "no term");
+  // Weights relative to the largest, so that their sum cannot overflow (1e308 + 1e308).
+  double largest = 0;
+  for (const auto& t : spec.terms) largest = std::max(largest, t.weight);
   double total = 0;
-  for (const auto& t : spec.terms) total += t.weight;
+  for (const auto& t : spec.terms) total += t.weight / largest;
   std::vector<double> sum;
   for (const auto& t : spec.terms) {
     const std::vector<float> v = lookup(t);
@@ -92,7 +96,7 @@ std::vector<float> mix_style(const StyleSpec& spec, const StyleLookup& lookup) {
     if (v.size() != sum.size() || v.empty())
       throw Error("style spec \"" + spec.text + "\": " + t.text() + " has " + std::to_string(v.size()) +
                   " values, the first term " + std::to_string(sum.size()));
-    for (std::size_t k = 0; k < v.size(); ++k) sum[k] += t.weight / total * v[k];
+    for (std::size_t k = 0; k < v.size(); ++k) sum[k] += t.weight / largest / total * v[k];
   }
   return std::vector<float>(sum.begin(), sum.end());
 }
@@ -101,9 +105,12 @@ std::vector<float> scale_style(const std::vector<float>& style, const std::vecto
   if (style.size() != mean.size())
     throw Error("style scale: the style has " + std::to_string(style.size()) + " values, the mean style " +
                 std::to_string(mean.size()));
+  if (!std::isfinite(scale)) throw Error("style scale " + format_number(scale) + ": give a finite number");
   std::vector<float> out(style.size());
-  for (std::size_t k = 0; k < style.size(); ++k)
+  for (std::size_t k = 0; k < style.size(); ++k) {
     out[k] = static_cast<float>(mean[k] + scale * (static_cast<double>(style[k]) - mean[k]));
+    if (!std::isfinite(out[k])) throw Error("style scale " + format_number(scale) + " is too large: the scaled style is no longer finite");
+  }
   return out;
 }
 

@@ -581,7 +581,13 @@ void write_pats_interval(const std::string& path, const PatsInterval& interval) 
     std::filesystem::remove(tmp);
     throw InputError(path, "cannot write HDF5 (" + e.getDetailMsg() + ")");
   }
-  std::filesystem::rename(tmp, path);
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {  // a folder of that name, a read-only target: nothing half-written is left
+    std::filesystem::remove(tmp);
+    throw InputError(path, "cannot be written (" + ec.message() + ")" +
+                               (std::filesystem::is_directory(path) ? ": it is a folder; give a file name" : ""));
+  }
 }
 
 }  // namespace zsm

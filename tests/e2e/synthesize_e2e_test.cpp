@@ -5,6 +5,7 @@
 // written half).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -12,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "storage/intervals_csv.h"
 #include "storage/pats_h5.h"
 #include "tests/support/small_model_config.h"
 #include "tests/support/temp_dir.h"
@@ -112,6 +114,42 @@ TEST_F(SynthesizeE2e, StyleFromAFolderIsTheEnrolledStyle) {
   ASSERT_TRUE(a.pose_data && b.pose_data);
   ASSERT_EQ(a.pose_data->values.size(), b.pose_data->values.size());
   for (std::size_t i = 0; i < a.pose_data->values.size(); ++i) ASSERT_NEAR(a.pose_data->values[i], b.pose_data->values[i], 1e-3) << i;
+}
+
+// A folder with a file that cannot be used: the style is the other files' mean (as `style add`
+// enrols it), the output is written, and the file is named: exit 1, not a full success.
+TEST_F(SynthesizeE2e, StyleFromAFolderWithABadFileSaysSoAndExitsOne) {
+  const fs::path folder = dir() / "folder_with_bad";
+  fs::remove_all(folder);
+  fs::create_directories(folder / "processed" / unseen_[0]);
+  std::ifstream csv_in(fs::path(corpus()) / "cmu_intervals_df.csv");
+  std::ofstream csv_out(folder / "cmu_intervals_df.csv");
+  std::string line, broken_id;
+  std::getline(csv_in, line);
+  csv_out << line << "\n";
+  const auto header = split_csv_line(line);
+  const auto col = [&](const char* name) { return static_cast<std::size_t>(std::find(header.begin(), header.end(), name) - header.begin()); };
+  while (std::getline(csv_in, line)) {
+    const auto f = split_csv_line(line);
+    if (f.size() <= col("speaker") || f[col("speaker")] != unseen_[0]) continue;
+    csv_out << line << "\n";
+    const fs::path from = fs::path(corpus()) / "processed" / unseen_[0] / (f[col("interval_id")] + ".h5");
+    const fs::path to = folder / "processed" / unseen_[0] / from.filename();
+    if (broken_id.empty()) {
+      broken_id = f[col("interval_id")];
+      std::ofstream(to) << "not HDF5";
+    } else {
+      fs::copy_file(from, to);
+    }
+  }
+  csv_out.close();
+  ASSERT_FALSE(broken_id.empty());
+  const std::string out_h5 = (dir() / "from_bad_folder.h5").string();
+  std::string out;
+  EXPECT_EQ(zsm(synth("--source " + source_ + " --style-from " + folder.string() + " --out " + out_h5 + " --json"), &out), 1) << out;
+  EXPECT_TRUE(fs::exists(out_h5));
+  EXPECT_NE(out.find(broken_id + ".h5"), std::string::npos) << out;
+  EXPECT_NE(out.find("\"problems\":[\"--style-from: "), std::string::npos) << out;
 }
 
 TEST_F(SynthesizeE2e, PairsWriteOneFilePerPairAndABadPairIsRecordedWhileTheRestGoOn) {

@@ -1,6 +1,8 @@
 // Style specs (model/style_spec.h): parsing, mixing through a lookup, scaling; no bank needed.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <map>
 
 #include "core/error.h"
@@ -58,6 +60,8 @@ TEST(StyleSpec, MixNormalisesTheWeights) {
   EXPECT_EQ(mix_style(parse_style_spec("oliver*5"), lookup), (std::vector<float>{1, 0}));
   EXPECT_EQ(mix_style(parse_style_spec("#42"), lookup), (std::vector<float>{4, 8}));
   EXPECT_THROW(mix_style(parse_style_spec("oliver+nobody"), lookup), Error);
+  // Weights whose sum overflows a double are still the same mix (relative to the largest).
+  EXPECT_EQ(mix_style(parse_style_spec("oliver*1e308+seth*1e308"), lookup), half);
 }
 
 TEST(StyleSpec, ScaleMovesAwayFromTheMean) {
@@ -67,6 +71,10 @@ TEST(StyleSpec, ScaleMovesAwayFromTheMean) {
   EXPECT_EQ(scale_style(style, mean, 2.0), (std::vector<float>{3, -1}));
   EXPECT_EQ(scale_style(style, mean, -1.0), (std::vector<float>{0, 2}));
   EXPECT_THROW(scale_style(style, {1}, 2.0), Error);
+  // A scale that is not finite, or so large the style overflows a float, gives no style at all
+  // (it gave a file of NaN poses).
+  for (double bad : {std::nan(""), HUGE_VAL, -HUGE_VAL, 1e300}) EXPECT_THROW(scale_style(style, mean, bad), Error) << bad;
+  EXPECT_EQ(scale_style(style, mean, 1e6)[0], 1e6f + 1);
 }
 
 }  // namespace

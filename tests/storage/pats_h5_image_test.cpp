@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <iterator>
@@ -171,6 +172,22 @@ TEST(PatsH5Image, AKeyThatDoesNotReadSaysWhatItIs) {
     ASSERT_EQ(facts.unreadable.size(), 1u) << path;
     EXPECT_EQ(facts.unreadable[0], (std::pair<std::string, std::string>{"pose/data", problem}));
   }
+}
+
+// Written to PATH.tmp and renamed: where the rename cannot happen (PATH is a folder), the error
+// says so and no PATH.tmp is left behind.
+TEST(PatsH5Image, AWriteOntoAFolderFailsAndLeavesNothing) {
+  testing::TempDir dir;
+  const auto path = dir / "out.h5";
+  std::filesystem::create_directories(path);
+  try {
+    write_pats_interval(path.string(), testing::make_pats_interval(70, 1));
+    FAIL() << "wrote over a folder";
+  } catch (const InputError& e) {
+    EXPECT_NE(e.problem().find("it is a folder; give a file name"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(path.string() + ".tmp"));
+  EXPECT_TRUE(std::filesystem::is_directory(path));
 }
 
 TEST(PatsH5Image, TruncatedOrForeignBytesAreInputErrors) {
