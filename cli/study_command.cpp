@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
+#include "cli/count_validators.h"
 #include "core/error.h"
 #include "core/json_text.h"
 #include "core/log.h"
@@ -117,7 +118,8 @@ int run_score(const ScoreArgs& a) {
     log_error("study score: no participant left to score (" + std::to_string(scores.participants) + " read)");
     return kExitFailures;
   }
-  return kExitOk;
+  // Rows left out (an answer outside 1-5, an unknown stimulus, a repeated answer): scored without them, not a full success.
+  return scores.problems.empty() ? kExitOk : kExitFailures;
 }
 
 }  // namespace
@@ -144,8 +146,8 @@ void add_study_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--per-session", args->per_session, "Stimuli per session (0: one session of all)")->capture_default_str();
   cmd->add_option("--canvas", args->canvas, "Size of each animation (WIDTHxHEIGHT, even)")->capture_default_str();
   cmd->add_option("--corpus-root", args->corpus_root, "Where the catalog's corpus is now, when it was moved");
-  cmd->add_option("--threads", args->threads, "libtorch threads (default: all cores)");
-  cmd->add_option("-j,--jobs", args->jobs, "Frames drawn in parallel per render; 0 = all cores")->capture_default_str();
+  cmd->add_option("--threads", args->threads, "libtorch threads (default: all cores)")->check(thread_count());
+  cmd->add_option("-j,--jobs", args->jobs, "Frames drawn in parallel per render; 0 = all cores")->capture_default_str()->check(thread_count(true));
   cmd->add_flag("--json", args->json, "Print one JSON object on stdout");
 
   auto* sc = cmd->add_subcommand("score",

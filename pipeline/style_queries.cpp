@@ -1,6 +1,7 @@
 #include "pipeline/style_queries.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 
 #include <nlohmann/json.hpp>
@@ -105,6 +106,8 @@ StyleQueryResult query_style_bank(const StyleBank& bank, const StyleQuery& q) {
     if (v.size() != bank.style_dim())
       throw InputError(r.query_label, "has " + std::to_string(v.size()) + " values; the bank " + bank.path() + " holds vectors of " +
                                           std::to_string(bank.style_dim()));
+    if (const auto bad = std::find_if(v.begin(), v.end(), [](float x) { return !std::isfinite(x); }); bad != v.end())
+      throw InputError(r.query_label, "value " + std::to_string(bad - v.begin()) + " is not a number (NaN or infinity)");
     if (std::all_of(v.begin(), v.end(), [](float x) { return x == 0.f; }))
       throw InputError(r.query_label, "is all zeros: it has no direction to compare by cosine");
   }

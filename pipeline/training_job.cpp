@@ -175,6 +175,11 @@ TrainingJobResult run_training_job(const TrainingJobOptions& a) {
     if (dp.rank != 0 && log_level() == LogLevel::kInfo) set_log_level(LogLevel::kQuiet);
   }
   const bool writer = dp.rank == 0;
+  // A new run over a checkpoint would replace it, and with it what every style bank built with it
+  // refers to: only --resume continues one.
+  if (writer && !a.resume && fs::exists(a.out))
+    throw InputError(a.out, "exists: --resume continues its run; to train anew, remove it or give another --out (style banks "
+                            "built with it hold its vectors only)");
 
   ModelConfig config = load_model_config(a.config);
   if (a.epochs >= 0) config.epochs = a.epochs;

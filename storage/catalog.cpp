@@ -190,6 +190,15 @@ bool has_meta_table(const SqliteDb& db) {
   return db.query_int("SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = 'meta'") == 1;
 }
 
+// A style bank (storage/style_bank.h) has a vectors table and no intervals: not a catalog to migrate.
+void refuse_style_bank(const SqliteDb& db, const std::string& db_path) {
+  const auto has = [&](const char* table) {
+    return db.query_int(std::string("SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = '") + table + "'") == 1;
+  };
+  if (has("vectors") && !has("intervals"))
+    throw InputError(db_path, "is a style bank, not a catalog (the catalog is what `zsm-pipeline ingest ROOT --db CATALOG` wrote); pass the catalog to --db");
+}
+
 // " WHERE i.split IN (?,..) AND i.speaker IN (?,..)", binding from index 1.
 struct FilterSql {
   std::string where;
@@ -282,6 +291,7 @@ Catalog Catalog::open(const std::string& db_path) {
     throw InputError(db_path, "catalog schema version " + std::to_string(version) +
                                   " is newer than this zsm-pipeline understands (" +
                                   std::to_string(kCatalogSchemaVersion) + "); use a newer build");
+  refuse_style_bank(db, db_path);
   if (version == 0 && db.query_int("SELECT count(*) FROM sqlite_master WHERE type = 'table'") > 0 &&
       !has_meta_table(db))
     throw InputError(db_path, "is an SQLite database but not a zsm-pipeline catalog; choose another --db path");
@@ -308,6 +318,7 @@ Catalog Catalog::open_read_only(const std::string& db_path) {
     handle = std::make_unique<Handle>(Handle{SqliteDb(db_path, SqliteDb::Mode::kReadOnly)});
     SqliteDb& db = handle->db;
     configure(db, false);
+    refuse_style_bank(db, db_path);
     auto version = db.query_int("PRAGMA user_version");
     if (version >= 1 && version < kCatalogSchemaVersion && has_meta_table(db)) {
       // An older catalog: migrate it in place (one transaction), then read it.

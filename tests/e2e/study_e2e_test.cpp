@@ -400,6 +400,12 @@ TEST_F(StudyE2e, ScoresHandMadeAnswersFromTheKitsKey) {
   ASSERT_EQ(zsm("-q study score --key " + kit() + "/key.csv --responses " + responses.string(), &out), 0) << out;
   EXPECT_NE(out.find("P4: failed the attention check"), std::string::npos) << out;
   EXPECT_NE(out.find("condition unseen: 1 stimulus, rated by 3"), std::string::npos) << out;
+  // A row with an answer outside 1-5 is left out and named: the rest is scored, exit 1.
+  const fs::path with_bad = dir() / "with_bad.csv";
+  std::ofstream(with_bad) << slurp(responses) << "P5,1," << key.front().id << ",7,3,3,3,3,3\n";
+  EXPECT_EQ(zsm("-q study score --key " + kit() + "/key.csv --responses " + with_bad.string(), &out), 1) << out;
+  EXPECT_NE(out.find("overall_resemblance \"7\" is not an answer from 1 to 5"), std::string::npos) << out;
+  EXPECT_NE(out.find("condition unseen: 1 stimulus, rated by 3"), std::string::npos) << out;
   const fs::path empty = dir() / "empty.csv";
   std::ofstream(empty) << "participant,session,stimulus,overall_resemblance,arms_gesturing,body_orientation,gesture_amplitude,gesture_frequency,gesture_velocity\n";
   EXPECT_EQ(zsm("-q study score --key " + kit() + "/key.csv --responses " + empty.string(), &out), 1) << out;

@@ -78,6 +78,15 @@ TEST_F(TrainE2e, TrainsWritesCheckpointAndLossCurvesThenResumes) {
   EXPECT_NE(out.find("2 seen speakers of 3"), std::string::npos) << out;  // the unseen one is not trained on
   EXPECT_NE(out.find("threads"), std::string::npos) << out;
 
+  // Training again into it without --resume would replace it (and orphan its banks): refused.
+  const std::string before = read_text(model);
+  rc = run_command(binary_path() + " train --db " + db() + " --threads 1 --config " + config_path() + " --out " + model.string() +
+                       " --epochs 1 --seed 4",
+                   &out, true);
+  EXPECT_EQ(rc, 1) << out;
+  EXPECT_NE(out.find(model.string() + ": exists: --resume continues its run"), std::string::npos) << out;
+  EXPECT_EQ(read_text(model), before);
+
   rc = run_command(binary_path() + " train --db " + db() + " --threads 1 --config " + config_path() + " --out " + model.string() +
                        " --epochs 2 --resume",
                    &out, true);

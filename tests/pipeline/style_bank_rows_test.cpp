@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <random>
 
+#include "core/error.h"
 #include "eval/cosine_top_k.h"
 #include "pipeline/style_queries.h"
 #include "tests/support/temp_dir.h"
@@ -125,6 +126,32 @@ TEST(StyleBankRows, AFileThatCannotBeWrittenOnlySlowsTheScan) {
   for (const auto& e : fs::directory_iterator(dir.path()))
     if (e.path().string().find(".tmp.") != std::string::npos) ++leftovers;
   EXPECT_EQ(leftovers, 0u);
+}
+
+// A query vector with a NaN or an infinity has no cosine to anything: refused with the value's
+// place (it gave null scores and exit 0), like an all-zero one.
+TEST(StyleQueries, AVectorThatIsNotFiniteIsRefused) {
+  testing::TempDir dir;
+  StyleBank bank = StyleBank::open((dir / "bank.db").string());
+  bank.put_speakers(kModel, {speaker("a", 3, 1), speaker("b", 3, 2)});
+  StyleQuery q;
+  q.vector_source = "q.npy";
+  for (float bad : {std::nanf(""), INFINITY}) {
+    q.vector = {1.f, 2.f, bad, 4.f};
+    for (bool segments : {false, true}) {
+      q.over_segments = segments;
+      try {
+        query_style_bank(bank, q);
+        ADD_FAILURE() << "queried with " << bad;
+      } catch (const InputError& e) {
+        EXPECT_EQ(e.path(), "q.npy");
+        EXPECT_EQ(e.problem(), "value 2 is not a number (NaN or infinity)");
+      }
+    }
+  }
+  q.vector = {1.f, 2.f, 3.f, 4.f};
+  q.over_segments = false;
+  EXPECT_EQ(query_style_bank(bank, q).matches.size(), 2u);  // the two speakers
 }
 
 }  // namespace

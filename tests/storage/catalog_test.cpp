@@ -7,6 +7,7 @@
 
 #include "core/error.h"
 #include "storage/sqlite_db.h"
+#include "storage/style_bank.h"
 #include "tests/support/temp_dir.h"
 
 namespace zsm {
@@ -139,6 +140,21 @@ TEST(Catalog, ReadOnlyOpenRejectsMissingAndForeignFiles) {
   EXPECT_THROW(Catalog::open_read_only(other), InputError);
   EXPECT_THROW(Catalog::open(other), InputError);
   EXPECT_THROW(Catalog::open((dir / "no_such_folder" / "c.db").string()), InputError);
+  // A style bank given as the catalog: said so (it was taken for an old catalog to migrate, and the
+  // advice was to ingest into the bank), and the bank is left as it was.
+  const auto bank_path = (dir / "bank.db").string();
+  StyleBank::open(bank_path).put_speakers({"0123456789abcdef0123456789abcdef", "text,speech,pose", 2},
+                                          {{"a", "seen", "catalog", 1, {{"iv", "train", 0, {1.f, 0.f}}}}});
+  for (bool read_only : {true, false}) {
+    try {
+      if (read_only) Catalog::open_read_only(bank_path);
+      else Catalog::open(bank_path);
+      ADD_FAILURE() << "a bank opened as a catalog";
+    } catch (const InputError& e) {
+      EXPECT_NE(e.problem().find("is a style bank, not a catalog"), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_TRUE(StyleBank::open_read_only(bank_path).speaker("a"));
 }
 
 TEST(CatalogPaths, PathInCorpusIsRelativeUnderTheRootAbsoluteElsewhere) {

@@ -119,6 +119,19 @@ TEST(StyleBank, ReplacingASpeakerReplacesAllItsVectorsAndRemovingTheLastEmptiesT
   EXPECT_NO_THROW(bank.put_speakers(other, {record("c", {{1, 1, 1}})}));
 }
 
+// A style spec names speakers as they are ('#' a vector id, '+' and '*' join and weigh terms):
+// a name holding those could be enrolled but never asked for, or "#1" would give vector 1.
+TEST(StyleBank, SpeakerNamesAStyleSpecCannotNameAreRefused) {
+  testing::TempDir dir;
+  StyleBank bank = StyleBank::open((dir / "bank.db").string());
+  for (const char* name : {"#1", "o+k", "x*2", " padded", ""}) {
+    const auto message = error_of([&] { bank.put_speakers(kModel, {record("a", {{1, 0, 0}}), record(name, {{0, 1, 0}})}); });
+    EXPECT_NE(message.find("could not be named in a style spec"), std::string::npos) << name << ": " << message;
+  }
+  EXPECT_FALSE(bank.speaker("a"));  // nothing of the batch written
+  EXPECT_NO_THROW(bank.put_speakers(kModel, {record("lec_cosmic|mirror", {{1, 0, 0}}), record("J\xc3\xbcrgen O.", {{0, 1, 0}})}));
+}
+
 TEST(StyleBank, VectorsOfAnotherCheckpointAreRefusedAndNothingIsWritten) {
   testing::TempDir dir;
   const auto path = (dir / "bank.db").string();
