@@ -70,7 +70,7 @@ int run_study(const StudyArgs& a) {
   o.progress = stderr_is_terminal();
 
   std::vector<std::string> problems;
-  const auto pairs = read_study_pairs(a.pairs, problems);
+  auto pairs = read_study_pairs(a.pairs, problems);
   for (const auto& p : problems) log_warn("study: " + p);
 
   const int threads = a.threads > 0 ? a.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -81,6 +81,11 @@ int run_study(const StudyArgs& a) {
   const StyleBank bank = StyleBank::open_read_only(a.bank);
   warn_if_style_bank_shard(bank, "study");
   bank.require_model(runner.info().content_hash, style_modalities_to_string(runner.info().style_modalities));
+  // A pair without a condition takes its target's from the bank (seen: trained on), so that the
+  // key and the scores can be split by condition.
+  for (auto& p : pairs)
+    if (p.condition.empty())
+      if (const auto s = bank.speaker(p.target_speaker)) p.condition = s->condition;
   const BankStyleResolver resolver(bank);
   const SynthesisStyleFn style = [&](const SynthesisJob& job) { return resolver.resolve(job.style_spec, job.style_scale); };
 

@@ -14,8 +14,9 @@ struct StudyPairRow {
   std::string source_id, target_speaker, reference_id, condition;
 };
 
-// Rows that lack a source or a target go to `problems` ("<file>: line N: ..."). Throws InputError
-// naming the file when it cannot be read or has no source or target column.
+// Rows that lack a source or a target, and repeats of a (source, target) pair, go to `problems`
+// ("<file>: line N: ..."). Throws InputError naming the file when it cannot be read or has no
+// source or target column.
 std::vector<StudyPairRow> read_study_pairs(const std::string& path, std::vector<std::string>& problems);
 
 }  // namespace zsm

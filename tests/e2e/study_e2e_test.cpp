@@ -42,7 +42,7 @@ std::string slurp(const fs::path& p) {
 struct KeyRow {
   std::string id, kind, side;
   std::size_t session = 0, position = 0;
-  std::string a_video, b_video, reference_video;
+  std::string a_video, b_video, reference_video, condition;
 };
 
 std::vector<KeyRow> read_key(const fs::path& p) {
@@ -56,7 +56,7 @@ std::vector<KeyRow> read_key(const fs::path& p) {
   while (std::getline(in, line)) {
     const auto f = split_csv_line(line);
     rows.push_back({f[col["stimulus"]], f[col["kind"]], f[col["model_side"]], std::stoul(f[col["session"]]), std::stoul(f[col["position"]]),
-                    f[col["a_video"]], f[col["b_video"]], f[col["reference_video"]]});
+                    f[col["a_video"]], f[col["b_video"]], f[col["reference_video"]], f[col["condition"]]});
   }
   return rows;
 }
@@ -521,6 +521,31 @@ TEST_F(StudyE2e, BadPairsAreReportedAndNoPairAtAllIsAFailure) {
   EXPECT_NE(out.find("999999"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(dir() / "bad_kit"));  // nothing written
   EXPECT_EQ(zsm("study --db " + db() + " --out x", &out), 2) << out;  // usage: --bank, --model, --pairs missing
+
+  // No condition column: each pair takes its target's from the bank, so the key (and the scores)
+  // can be split by condition; the same pair twice is one stimulus and a problem (exit 1).
+  std::ifstream in(pairs());
+  std::string line;
+  std::getline(in, line);
+  std::getline(in, line);
+  const auto seen = split_csv_line(line);  // source_interval,source_speaker,target_speaker,condition,...
+  const fs::path plain = dir() / "plain_pairs.csv";
+  std::ofstream(plain) << "source,target_speaker\n" << seen[0] << "," << seen[2] << "\n" << seen[0] << "," << seen[2] << "\n";
+  const fs::path kit_dir = dir() / "plain_kit";
+  EXPECT_EQ(zsm("-q study --db " + db() + " --bank " + bank() + " --model " + model() + " --pairs " + plain.string() + " --out " +
+                    kit_dir.string() + " --threads 1 --canvas 160x120",
+                &out),
+            1)
+      << out;
+  EXPECT_NE(out.find("repeats the pair of line 2"), std::string::npos) << out;
+  const auto key = read_key(kit_dir / "key.csv");
+  std::size_t transfers = 0;
+  for (const auto& r : key)
+    if (r.kind == "transfer") {
+      ++transfers;
+      EXPECT_EQ(r.condition, seen[3]) << r.id;
+    }
+  EXPECT_EQ(transfers, 1u);
 }
 
 }  // namespace

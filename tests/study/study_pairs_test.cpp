@@ -30,10 +30,13 @@ TEST(StudyPairs, ReadsEvalPairsAndOwnColumnsAndReportsBadRows) {
   EXPECT_NE(problems[0].find("line 3"), std::string::npos);
 
   const std::string own = (dir / "own.csv").string();
-  std::ofstream(own) << "style,source,reference\nseth,42,77\n";
+  std::ofstream(own) << "style,source,reference\nseth,42,77\nseth,42,78\n";  // the same pair again: left out
   problems.clear();
   const auto mine = read_study_pairs(own, problems);
   ASSERT_EQ(mine.size(), 1u);
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].find("line 3: repeats the pair of line 2 (42, seth): left out"), std::string::npos) << problems[0];
+  problems.clear();
   EXPECT_EQ(mine[0].source_id, "42");
   EXPECT_EQ(mine[0].target_speaker, "seth");
   EXPECT_EQ(mine[0].reference_id, "77");
