@@ -98,12 +98,21 @@ std::string distance_chart_script(const json& report, const std::string& conditi
 ChartOutcome draw_distance_charts(const json& report, const std::string& dir, const std::string& gnuplot,
                                   const std::string& model) {
   ChartOutcome out;
+  constexpr std::pair<const char*, const char*> kCharts[] = {{"seen", "figure5_seen"}, {"unseen", "figure6_unseen"}};
+  // An earlier run's charts in a reused folder would pass for this report's (a condition it lacks,
+  // or no gnuplot now): gone before anything is drawn.
+  for (const auto& [cond, file] : kCharts)
+    for (const char* ext : {".png", ".gp", ".gnuplot.log"}) {
+      std::error_code ec;
+      fs::remove(fs::path(dir) / (std::string(file) + ext), ec);
+    }
   const std::string program = find_program(gnuplot);
   if (program.empty()) {
     out.problem = "gnuplot (" + gnuplot + ") was not found: no charts drawn (install it: scripts/setup.sh, Debian package gnuplot-nox)";
     return out;
   }
-  for (const auto& [cond, file] : {std::pair<std::string, std::string>{"seen", "figure5_seen"}, {"unseen", "figure6_unseen"}}) {
+  for (const auto& [cond, name] : kCharts) {
+    const std::string file = name;
     const std::string png = (fs::path(dir) / (file + ".png")).string();
     const std::string script = distance_chart_script(report, cond, png, model);
     if (script.empty()) continue;

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include <filesystem>
 
 #include "eval/gnuplot_charts.h"
@@ -121,6 +123,15 @@ TEST(EvaluationReport, ChartScriptHasOneBarPairPerMetricAndGnuplotDrawsIt) {
   EXPECT_EQ(drawn.problem, "");
   ASSERT_EQ(drawn.files, std::vector<std::string>{"figure5_seen.png"});
   EXPECT_GT(std::filesystem::file_size(dir.path() / "figure5_seen.png"), 1000u);
+  // The folder reused for a report without unseen pairs (or without gnuplot): no earlier chart is
+  // left to pass for this report's.
+  std::ofstream(dir.path() / "figure6_unseen.png") << "an earlier run's chart";
+  std::ofstream(dir.path() / "figure6_unseen.gp") << "plot 1";
+  EXPECT_EQ(draw_distance_charts(r, dir.path().string()).files, std::vector<std::string>{"figure5_seen.png"});
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "figure6_unseen.png"));
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "figure6_unseen.gp"));
+  draw_distance_charts(r, dir.path().string(), "/nonexistent/gnuplot");
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "figure5_seen.png"));
 }
 
 }  // namespace
