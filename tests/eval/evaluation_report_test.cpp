@@ -2,9 +2,8 @@
 
 #include <gtest/gtest.h>
 
-#include <fstream>
-
 #include <filesystem>
+#include <fstream>
 
 #include "eval/gnuplot_charts.h"
 #include "eval/paper_claims.h"
