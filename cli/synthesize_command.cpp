@@ -6,8 +6,6 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cmath>
-#include <cstdlib>
 #include <optional>
 
 #include <filesystem>
@@ -78,14 +76,12 @@ std::vector<PairRow> read_pairs_csv(const std::string& path, double default_scal
       continue;
     }
     if (const std::string s = rec.field(scale_col); !s.empty()) {
-      try {
-        std::size_t used = 0;
-        r.scale = std::stod(s, &used);
-        if (used != s.size() || !std::isfinite(r.scale)) throw std::invalid_argument(s);
-      } catch (const std::exception&) {
+      const auto scale = parse_finite_double(s);
+      if (!scale) {
         problems.push_back(path + ": line " + std::to_string(rec.line) + ": style_scale \"" + s + "\" is not a finite number");
         continue;
       }
+      r.scale = *scale;
     }
     rows.push_back(std::move(r));
   }
@@ -280,9 +276,7 @@ void add_synthesize_command(CLI::App& app, int& exit_status) {
       ->capture_default_str()
       ->check(CLI::Validator(
           [](std::string& s) -> std::string {
-            char* end = nullptr;
-            const double v = std::strtod(s.c_str(), &end);
-            return !s.empty() && end != nullptr && *end == '\0' && std::isfinite(v) ? std::string() : "needs a finite number, got \"" + s + "\"";
+            return parse_finite_double(s) ? std::string() : "needs a finite number, got \"" + s + "\"";
           },
           "finite", "finite"));
   cmd->add_option("--out", args->out, "Output file (--source) or folder (--pairs: <source>__<style>[__x<scale>].h5)")->required();
