@@ -228,8 +228,8 @@ void StreamDecoder::check_complete() const {
   // The demuxer reached the end of the file. When the header states the stream's length exactly
   // (not estimated from the bit rate) and the packets stop well short of it, or the last read was
   // short, the file was cut off.
-  // A short last read is where the stream ends when the header states no length: ffmpeg and sox
-  // write a WAV to a pipe with 0xFFFFFFFF bytes, and its last block is whatever is left.
+  // A short last read is where the stream ends when the header states no length: ffmpeg writes a
+  // WAV to a pipe with sizes of 0xFFFFFFFF, and its last block is whatever is left.
   const bool short_end_only = corrupt_packets_ == 1 && last_packet_corrupt_ && is_wav_of_unstated_length(path_);
   if (corrupt_packets_ > 0 && !short_end_only) throw InputError(path_, "is truncated or damaged (the data ends inside a packet)");
   if (format_->duration_estimation_method != AVFMT_DURATION_FROM_STREAM) return;
