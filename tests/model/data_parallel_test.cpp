@@ -1,7 +1,7 @@
 // Data-parallel training (model/data_parallel_group.h, model/trainer.h) on loopback: ranks are
 // processes of tests/programs/data_parallel_training_main.cpp, started together by the test. With
 // dropout 0, W ranks that split a global batch B reach the weights of one process with batch B (to
-// float rounding), every rank holds the same weights, a resume continues at another world size,
+// float rounding, as Adam amplifies it), every rank holds the same weights, a resume continues at another world size,
 // and a rank that dies or hangs makes the others exit with a message instead of hanging.
 #include <gtest/gtest.h>
 
@@ -36,11 +36,11 @@ std::string read_text(const std::filesystem::path& p) {
   return s.str();
 }
 
-double max_abs_difference(const std::vector<float>& a, const std::vector<float>& b) {
+double l2_distance(const std::vector<float>& a, const std::vector<float>& b) {
   EXPECT_EQ(a.size(), b.size());
   double d = 0;
-  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) d = std::max(d, static_cast<double>(std::abs(a[i] - b[i])));
-  return d;
+  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) d += (static_cast<double>(a[i]) - b[i]) * (static_cast<double>(a[i]) - b[i]);
+  return std::sqrt(d);
 }
 
 class DataParallelTest : public ::testing::Test {
@@ -80,9 +80,16 @@ class DataParallelTest : public ::testing::Test {
   testing::TempDir dir{"zsm_data_parallel"};
 };
 
-// 1e-4 is far below what one step moves (checked against the untrained weights) and far above
-// float rounding in 6 steps.
-constexpr double kTolerance = 1e-4;
+// How far two runs' weights are apart, as a fraction of how far training moved them (L2 over all
+// weights). Float rounding does not stay small per weight: Adam divides each gradient by its own
+// magnitude, so a weight whose gradient is near 0 follows the rounding, and its change feeds the
+// next steps. Measured 2026-12-23 on an AMD EPYC (AVX-512), 6 steps, one process: OpenBLAS's
+// SkylakeX kernels instead of its default Haswell ones (OPENBLAS_CORETYPE) put the weights 1.1 %
+// of training's movement away (the largest single weight 0.0023 of 0.018 moved), exactly where 2
+// ranks land; 3 ranks 0.01 %. The ranks' losses weighted equally instead of by their shares of the
+// batch (a trial): 2 ranks 20 %, 3 ranks 17 %. A rank that trained on its own 4 samples without the
+// all-reduce: 66 %. 5 % lies between.
+constexpr double kTolerance = 0.05;
 
 TEST_F(DataParallelTest, TwoAndThreeRanksReachTheWeightsOfOneProcessWithTheSameGlobalBatch) {
   ASSERT_EQ(run_ranks("untrained", 1, "--steps 0 --batch 7"), std::vector<int>{0});
@@ -94,10 +101,11 @@ TEST_F(DataParallelTest, TwoAndThreeRanksReachTheWeightsOfOneProcessWithTheSameG
     ASSERT_EQ(run_ranks("three_" + fader, 3, args), (std::vector<int>{0, 0, 0})) << log("three_" + fader, 0);
     const auto one = weights("one_" + fader, 0);
     ASSERT_FALSE(one.empty());
-    EXPECT_GT(max_abs_difference(one, weights("untrained", 0)), 100 * kTolerance) << "training moved nothing";
-    const double two = max_abs_difference(one, weights("two_" + fader, 0)), three = max_abs_difference(one, weights("three_" + fader, 0));
-    std::cout << fader << ": max |weight difference| to one process: 2 ranks " << two << ", 3 ranks " << three << "; moved by training "
-              << max_abs_difference(one, weights("untrained", 0)) << "\n";
+    const double moved = l2_distance(one, weights("untrained", 0));
+    ASSERT_GT(moved, 0.1) << "training moved nothing";
+    const double two = l2_distance(one, weights("two_" + fader, 0)) / moved, three = l2_distance(one, weights("three_" + fader, 0)) / moved;
+    std::cout << fader << ": weight distance to one process, of training's movement (" << moved << "): 2 ranks " << two << ", 3 ranks "
+              << three << "\n";
     EXPECT_LT(two, kTolerance);
     EXPECT_LT(three, kTolerance);
     // Every rank holds exactly the same weights, the discriminator's and its running state included
@@ -114,7 +122,10 @@ TEST_F(DataParallelTest, AResumeContinuesAtAnotherWorldSize) {
   ASSERT_EQ(run_ranks("straight", 1, "--steps 6"), std::vector<int>{0}) << log("straight", 0);
   ASSERT_EQ(run_ranks("first_half", 1, "--steps 3 --save " + ckpt), std::vector<int>{0}) << log("first_half", 0);
   ASSERT_EQ(run_ranks("second_half", 2, "--steps 3 --resume " + ckpt), (std::vector<int>{0, 0})) << log("second_half", 0);
-  EXPECT_LT(max_abs_difference(weights("straight", 0), weights("second_half", 0)), kTolerance);
+  ASSERT_EQ(run_ranks("untrained", 1, "--steps 0"), std::vector<int>{0});
+  const double moved = l2_distance(weights("straight", 0), weights("untrained", 0));
+  ASSERT_GT(moved, 0.1) << "training moved nothing";
+  EXPECT_LT(l2_distance(weights("straight", 0), weights("second_half", 0)) / moved, kTolerance);
   EXPECT_EQ(weights("second_half", 0), weights("second_half", 1));
 }
 
