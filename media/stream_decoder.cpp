@@ -1,6 +1,7 @@
 #include "media/stream_decoder.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdint>
 #include <cstring>
@@ -13,6 +14,7 @@
 #include "core/log.h"
 
 extern "C" {
+#include <libavutil/display.h>
 #include <libavutil/log.h>
 }
 
@@ -217,6 +219,34 @@ bool is_wav_of_unstated_length(const std::string& path) {
 }
 
 }  // namespace
+
+namespace {
+
+const std::int32_t* display_matrix(const AVStream* stream) {
+#if LIBAVFORMAT_VERSION_MAJOR >= 61  // FFmpeg 7 moved stream side data into codecpar
+  const AVPacketSideData* side = av_packet_side_data_get(stream->codecpar->coded_side_data, stream->codecpar->nb_coded_side_data,
+                                                         AV_PKT_DATA_DISPLAYMATRIX);
+  return side != nullptr ? reinterpret_cast<const std::int32_t*>(side->data) : nullptr;
+#else
+  return reinterpret_cast<const std::int32_t*>(av_stream_get_side_data(stream, AV_PKT_DATA_DISPLAYMATRIX, nullptr));
+#endif
+}
+
+}  // namespace
+
+int display_rotation_degrees(const AVStream* stream) {
+  const std::int32_t* matrix = display_matrix(stream);
+  if (matrix == nullptr) return 0;
+  const double degrees = av_display_rotation_get(matrix);
+  if (!std::isfinite(degrees)) return 0;
+  const long whole = std::lround(degrees);
+  return static_cast<int>(((whole % 360) + 360) % 360);
+}
+
+std::optional<FrameOrientation> display_orientation(const AVStream* stream) {
+  const std::int32_t* matrix = display_matrix(stream);
+  return matrix != nullptr ? orientation_of_display_matrix(matrix) : std::optional<FrameOrientation>(FrameOrientation{});
+}
 
 double nominal_frame_rate(const AVStream* s) {
   if (s->avg_frame_rate.num > 0 && s->avg_frame_rate.den > 0) return av_q2d(s->avg_frame_rate);

@@ -5,8 +5,10 @@
 // with a null packet. The audio and video decoders both use this; nothing else talks to libavcodec.
 // Every failure a user can cause is a zsm::InputError naming the file.
 #include <cstdint>
+#include <optional>
 #include <string>
 
+#include "media/frame_orientation.h"
 #include "media/libav_raii.h"
 
 namespace zsm::media {
@@ -93,5 +95,11 @@ class StreamDecoder {
 double nominal_frame_rate(const AVStream* stream);
 // A stream's duration in seconds: its own, else the container's; 0 when unknown.
 double stream_duration_seconds(const AVFormatContext* format, const AVStream* stream);
+// The rotation a video stream's display matrix asks players for, counterclockwise in degrees as
+// ffprobe prints it (av_display_rotation_get), to the nearest whole degree in [0, 360); 0 without one.
+int display_rotation_degrees(const AVStream* stream);
+// How the stream's frames turn into the picture players show (media/frame_orientation.h):
+// identity without a display matrix, nullopt for one that is no quarter turn or mirror.
+std::optional<FrameOrientation> display_orientation(const AVStream* stream);
 
 }  // namespace zsm::media

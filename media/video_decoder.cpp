@@ -7,10 +7,6 @@
 #include "media/libav_raii.h"
 #include "media/stream_decoder.h"
 
-extern "C" {
-#include <libavutil/display.h>
-}
-
 namespace zsm {
 
 namespace {
@@ -142,21 +138,8 @@ double VideoDecoder::nominal_fps() const { return media::nominal_frame_rate(impl
 int VideoDecoder::width() const { return impl_->decoder.codec()->width; }
 int VideoDecoder::height() const { return impl_->decoder.codec()->height; }
 
-int VideoDecoder::rotation_degrees() const {
-  const AVStream* stream = impl_->decoder.stream();
-#if LIBAVFORMAT_VERSION_MAJOR >= 61  // FFmpeg 7 moved stream side data into codecpar
-  const AVPacketSideData* side = av_packet_side_data_get(stream->codecpar->coded_side_data, stream->codecpar->nb_coded_side_data,
-                                                         AV_PKT_DATA_DISPLAYMATRIX);
-  const uint8_t* matrix = side != nullptr ? side->data : nullptr;
-#else
-  const uint8_t* matrix = av_stream_get_side_data(stream, AV_PKT_DATA_DISPLAYMATRIX, nullptr);
-#endif
-  if (matrix == nullptr) return 0;
-  const double degrees = av_display_rotation_get(reinterpret_cast<const int32_t*>(matrix));
-  if (!std::isfinite(degrees)) return 0;
-  const long quarter = std::lround(degrees / 90.0);
-  return static_cast<int>(((quarter % 4) + 4) % 4) * 90;
-}
+int VideoDecoder::rotation_degrees() const { return media::display_rotation_degrees(impl_->decoder.stream()); }
+std::optional<FrameOrientation> VideoDecoder::orientation() const { return media::display_orientation(impl_->decoder.stream()); }
 
 double VideoDecoder::duration_seconds() const {
   return media::stream_duration_seconds(impl_->decoder.format(), impl_->decoder.stream());

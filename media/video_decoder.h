@@ -2,9 +2,12 @@
 // Decoding the video frames of any file FFmpeg handles, as BGR cv::Mat with presentation
 // timestamps (variable frame rates and late-starting streams are handled by timestamps).
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <opencv2/core.hpp>
+
+#include "media/frame_orientation.h"
 
 #include "media/yuv420_image.h"
 
@@ -53,10 +56,12 @@ class VideoDecoder {
   int width() const;
   int height() const;
   double duration_seconds() const;  // stream duration, else container duration; 0 if unknown
-  // The rotation the file's display matrix asks players for, counterclockwise in degrees as ffprobe
-  // prints it (av_display_rotation_get), to the nearest of 0, 90, 180, 270; phones store portrait
-  // video this way. Frames are given as stored, unrotated.
+  // The rotation the file's display matrix asks players for, counterclockwise in whole degrees in
+  // [0, 360) as ffprobe prints it (media::display_rotation_degrees); phones store portrait video
+  // this way. Frames are given as stored, unturned: orientation() says how to turn them
+  // (oriented_yuv420), nullopt for a matrix that is no quarter turn or mirror.
   int rotation_degrees() const;
+  std::optional<FrameOrientation> orientation() const;
   VideoColourTags colour_tags() const;
   const std::string& path() const;
 

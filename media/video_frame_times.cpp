@@ -29,8 +29,11 @@ VideoClock read_video_clock(const std::string& path) {
   const AVStream* stream = opened.stream();
   VideoClock clock;
   clock.nominal_fps = media::nominal_frame_rate(stream);
-  clock.width = opened.codec()->width;
-  clock.height = opened.codec()->height;
+  clock.rotation_degrees = media::display_rotation_degrees(stream);
+  const auto orientation = media::display_orientation(stream);
+  const bool turned = orientation && orientation->transpose;
+  clock.width = turned ? opened.codec()->height : opened.codec()->width;
+  clock.height = turned ? opened.codec()->width : opened.codec()->height;
   const double tb = av_q2d(stream->time_base);
   const double offset = format->start_time == AV_NOPTS_VALUE ? 0.0 : static_cast<double>(format->start_time) / AV_TIME_BASE;
   std::vector<std::int64_t> pts;

@@ -13,11 +13,14 @@ namespace zsm {
 std::vector<double> video_frame_times(const std::string& path);
 
 // What raw ingest needs of a video when its poses come from OpenPose JSON, from one demux pass and
-// no pixel: the frame times above, the stream's nominal rate and its frame size.
+// no pixel: the frame times above, the stream's nominal rate and the size of the picture players
+// show, on which keypoint tools that read video through OpenCV (4.5 and later) or the ffmpeg CLI
+// find the poses.
 struct VideoClock {
   std::vector<double> frame_times;  // presentation times, sorted, as video_frame_times gives them
   double nominal_fps = 0;           // as VideoDecoder::nominal_fps; 0 if unknown
-  int width = 0, height = 0;
+  int rotation_degrees = 0;         // as VideoDecoder::rotation_degrees
+  int width = 0, height = 0;        // as shown: the stored size, swapped by a quarter turn (media/frame_orientation.h)
 };
 VideoClock read_video_clock(const std::string& path);
 

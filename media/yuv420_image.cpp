@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
+#include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
 namespace zsm {
@@ -94,6 +96,22 @@ void paste_yuv420(const Yuv420Image& src, Yuv420Image& dst, int x, int y) {
   src.y.copyTo(y_dst);
   src.u.copyTo(u_dst);
   src.v.copyTo(v_dst);
+}
+
+Yuv420Image oriented_yuv420(const Yuv420Image& image, const FrameOrientation& o) {
+  Yuv420Image out = o.transpose ? make_yuv420_image(image.height(), image.width()) : make_yuv420_image(image.width(), image.height());
+  const int flip_code = o.flip_x && o.flip_y ? -1 : o.flip_x ? 1 : 0;  // cv::flip: 1 about the y axis, 0 about the x axis
+  cv::Mat transposed;
+  for (auto [from, to] : {std::pair{&image.y, &out.y}, std::pair{&image.u, &out.u}, std::pair{&image.v, &out.v}}) {
+    const cv::Mat* src = from;
+    if (o.transpose) {
+      cv::transpose(*from, transposed);
+      src = &transposed;
+    }
+    if (o.flip_x || o.flip_y) cv::flip(*src, *to, flip_code);  // into the plane's own rows of out.buffer
+    else src->copyTo(*to);
+  }
+  return out;
 }
 
 }  // namespace zsm

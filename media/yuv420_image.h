@@ -5,6 +5,8 @@
 // rectangles it draws into, so the rest of each frame stays bit-for-bit the decoded source.
 #include <opencv2/core.hpp>
 
+#include "media/frame_orientation.h"
+
 namespace zsm {
 
 struct Yuv420Image {
@@ -35,5 +37,10 @@ void bgr_to_yuv420_region(const cv::Mat& bgr, Yuv420Image& image, const cv::Rect
 
 // Copies `src` into `dst` with its top-left corner at (x, y) (both even; src must fit).
 void paste_yuv420(const Yuv420Image& src, Yuv420Image& dst, int x, int y);
+
+// The image transposed and mirrored as `o` says (a transpose swaps width and height): a video
+// frame turned by its display matrix's orientation (VideoDecoder::orientation) is the picture
+// players show.
+Yuv420Image oriented_yuv420(const Yuv420Image& image, const FrameOrientation& o);
 
 }  // namespace zsm

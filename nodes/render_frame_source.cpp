@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "core/error.h"
+#include "media/yuv420_image.h"
 
 namespace zsm {
 
@@ -16,6 +17,7 @@ RenderFrameSource::RenderFrameSource(const RenderSourceOptions& options) : optio
     vo.threads = options_.decoder_threads;
     vo.yuv420 = true;
     decoder_ = std::make_unique<VideoDecoder>(options_.video, vo);
+    orientation_ = decoder_->orientation();
   } else if (options_.canvas.width <= 0 || options_.canvas.height <= 0 || options_.canvas.width % 2 ||
              options_.canvas.height % 2 || !(options_.canvas_fps > 0)) {
     throw Error("canvas size must be positive and even and its frame rate positive");
@@ -24,7 +26,8 @@ RenderFrameSource::RenderFrameSource(const RenderSourceOptions& options) : optio
 
 cv::Size RenderFrameSource::frame_size() const {
   if (!decoder_) return options_.canvas;
-  return {decoder_->width() & ~1, decoder_->height() & ~1};
+  const cv::Size stored{decoder_->width() & ~1, decoder_->height() & ~1};
+  return orientation_ && orientation_->transpose ? cv::Size(stored.height, stored.width) : stored;
 }
 
 cv::Size RenderFrameSource::source_size() const {
@@ -32,6 +35,8 @@ cv::Size RenderFrameSource::source_size() const {
 }
 
 int RenderFrameSource::source_rotation() const { return decoder_ ? decoder_->rotation_degrees() : 0; }
+
+std::optional<FrameOrientation> RenderFrameSource::source_orientation() const { return orientation_; }
 
 VideoColourTags RenderFrameSource::colour_tags() const { return decoder_ ? decoder_->colour_tags() : VideoColourTags{}; }
 
@@ -55,7 +60,7 @@ bool RenderFrameSource::decode(RenderFrame& out) {
   }
   out.source_pts = f.pts_seconds;
   out.pose_time = (f.pts_seconds - first_video_pts_) - options_.pose_start;
-  out.image = std::move(f.yuv);
+  out.image = orientation_ && !orientation_->identity() ? oriented_yuv420(f.yuv, *orientation_) : std::move(f.yuv);
   return true;
 }
 

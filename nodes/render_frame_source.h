@@ -1,7 +1,8 @@
 #pragma once
 // The render graph's source: the frames of a video (decoded as yuv420p, in presentation order,
-// variable frame rates kept: each frame keeps its own time and lasts until the next one), or blank
-// canvas frames at a fixed rate; only those whose time falls inside the poses' span.
+// variable frame rates kept: each frame keeps its own time and lasts until the next one; turned and
+// mirrored as its display matrix asks, so that they are the picture players show), or blank canvas
+// frames at a fixed rate; only those whose time falls inside the poses' span.
 #include <cstddef>
 #include <limits>
 #include <memory>
@@ -39,9 +40,14 @@ class RenderFrameSource {
   // The next frame to render; nullopt after the last. Throws InputError on a damaged video.
   std::optional<RenderFrame> next();
 
-  cv::Size frame_size() const;         // even (an odd-sized video is cropped by one pixel)
-  cv::Size source_size() const;        // the video's own size (the canvas without one)
+  // The frames' size: even (an odd-sized video loses its last stored column or row), and turned
+  // with the picture (a quarter turn swaps width and height).
+  cv::Size frame_size() const;
+  cv::Size source_size() const;        // the video's own size as stored (the canvas without one)
   int source_rotation() const;         // VideoDecoder::rotation_degrees (0 without a video)
+  // How the frames are turned (VideoDecoder::orientation; identity without a video); nullopt: the
+  // display matrix is no quarter turn or mirror, and the frames are drawn as stored.
+  std::optional<FrameOrientation> source_orientation() const;
   VideoColourTags colour_tags() const;
   double nominal_fps() const;
 
@@ -51,6 +57,7 @@ class RenderFrameSource {
   RenderSourceOptions options_;
   std::unique_ptr<VideoDecoder> decoder_;
   std::optional<RenderFrame> pending_;  // in the window, waiting for the next frame's time (its duration)
+  std::optional<FrameOrientation> orientation_ = FrameOrientation{};  // how each decoded frame is turned
   bool started_ = false;
   bool done_ = false;
   double first_video_pts_ = 0;          // the video's first frame

@@ -10,12 +10,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
 #include "core/log.h"
 #include "media/audio_reader.h"
+#include "media/frame_orientation.h"
 #include "media/video_frame_times.h"
 #include "nodes/render_draw_node.h"
 #include "nodes/render_encode_node.h"
@@ -127,21 +129,28 @@ RenderReport run_render(const RenderOptions& o) {
   so.pose_start = o.pose_start;
   so.pose_end = pose_end;
   RenderFrameSource source_body(so);
-  if (const int rotation = source_body.source_rotation(); rotation != 0)
-    report.notes.push_back(o.video + " asks players to rotate it by " + std::to_string(rotation) +
-                           " degrees counterclockwise: it is drawn as stored, unrotated, and so is the output (poses found on the rotated "
-                           "picture will not line up; rotate the video first, e.g. ffmpeg -i IN -c:a copy OUT)");
-  if (const cv::Size in = source_body.source_size(), drawn = source_body.frame_size(); in != drawn)
+  const cv::Size drawn = source_body.frame_size();
+  const std::optional<FrameOrientation> orientation = source_body.source_orientation();
+  if (!orientation)
+    report.notes.push_back(o.video + " asks players to rotate it by " + std::to_string(source_body.source_rotation()) +
+                           " degrees, which is no quarter turn: its frames are drawn as stored (as the ffmpeg CLI does)");
+  else if (!orientation->identity())
+    report.notes.push_back(o.video + " asks players to show it with " + describe(*orientation) +
+                           ": its frames are turned so, as players show them, before the poses are drawn (pose coordinates are read on "
+                           "the shown picture, " + std::to_string(drawn.width) + "x" + std::to_string(drawn.height) +
+                           "), and the output is upright with nothing to apply");
+  if (const cv::Size in = source_body.source_size(); in.width % 2 != 0 || in.height % 2 != 0)
     report.notes.push_back(o.video + " is " + std::to_string(in.width) + "x" + std::to_string(in.height) +
+                           (orientation && !orientation->identity() ? " as stored" : "") +
                            ": H.264 in yuv420p needs an even size, so its last " +
-                           (in.width != drawn.width && in.height != drawn.height ? "column and row are"
-                            : in.width != drawn.width                             ? "column is"
-                                                                                  : "row is") +
+                           (in.width % 2 != 0 && in.height % 2 != 0 ? "column and row are"
+                            : in.width % 2 != 0                     ? "column is"
+                                                                    : "row is") +
                            " cropped (output " + std::to_string(drawn.width) + "x" + std::to_string(drawn.height) + ")");
 
   OverlayPlanOptions po;
   po.layout = o.layout;
-  po.panel = source_body.frame_size();
+  po.panel = drawn;
   po.fit = o.video.empty() ? o.canvas_fit : PoseFit::kIdentity;
   po.fingers = o.fingers;
   po.blind = o.blind;

@@ -131,6 +131,7 @@ TEST(VideoFrameTimes, EqualTheDecodersTimes) {
     EXPECT_EQ(clock.nominal_fps, dec.nominal_fps());
     EXPECT_EQ(clock.width, dec.width());
     EXPECT_EQ(clock.height, dec.height());
+    EXPECT_EQ(clock.rotation_degrees, 0);
   }
   EXPECT_THROW(video_frame_times(fixture("audio/jfk.wav").string()), InputError);
 }
@@ -249,6 +250,46 @@ TEST(VideoFrameTimes, ACutOffFileIsAnErrorNamingIt) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.path(), cut);
     EXPECT_NE(e.problem().find("truncated or damaged"), std::string::npos) << e.what();
+  }
+}
+
+// A phone's portrait video: stored 160x120 with a display matrix (made by the ffmpeg CLI's rotate
+// tag, whose rotation ffprobe prints). The decoder gives its frames as stored; the clock raw
+// ingest reads gives the size of the picture players show, on which keypoint tools find poses.
+TEST(VideoFrameTimes, ARotatedVideosSizeIsThePictureShown) {
+  std::string out;
+  if (testing::run_command("ffmpeg -version", &out, true) != 0 || testing::run_command("ffprobe -version", &out, true) != 0)
+    GTEST_SKIP() << "ffmpeg/ffprobe CLI not installed";
+  testing::TempDir dir("zsm_media_rotated");
+  const std::string plain = (dir / "plain.mp4").string();
+  ASSERT_EQ(testing::run_command("ffmpeg -hide_banner -loglevel error -y -f lavfi -i testsrc=d=0.5:s=160x120:r=10 -c:v libx264 -pix_fmt yuv420p '" +
+                                     plain + "'",
+                                 &out, true),
+            0)
+      << out;
+  for (const int rotate : {90, 180, 270}) {
+    SCOPED_TRACE(rotate);
+    const std::string video = (dir / ("rotated" + std::to_string(rotate) + ".mp4")).string();
+    ASSERT_EQ(testing::run_command("ffmpeg -hide_banner -loglevel error -y -i '" + plain + "' -c copy -metadata:s:v:0 rotate=" +
+                                       std::to_string(rotate) + " '" + video + "'",
+                                   &out, true),
+              0)
+        << out;
+    out.clear();
+    ASSERT_EQ(testing::run_command("ffprobe -v error -select_streams v -show_entries stream_side_data=rotation -of csv=p=0 '" + video + "'",
+                                   &out, false),
+              0)
+        << out;
+    if (out.find_first_of("0123456789") == std::string::npos) GTEST_SKIP() << "this ffmpeg CLI writes no display matrix for a rotate tag";
+    const int ffprobe_rotation = ((std::stoi(out) % 360) + 360) % 360;  // ffprobe prints 180 as -180
+    const VideoDecoder dec(video);
+    EXPECT_EQ(dec.rotation_degrees(), ffprobe_rotation);
+    EXPECT_EQ(dec.width(), 160);
+    const VideoClock clock = read_video_clock(video);
+    EXPECT_EQ(clock.rotation_degrees, ffprobe_rotation);
+    EXPECT_EQ(clock.width, ffprobe_rotation == 180 ? 160 : 120);
+    EXPECT_EQ(clock.height, ffprobe_rotation == 180 ? 120 : 160);
+    EXPECT_EQ(clock.frame_times.size(), 5u);
   }
 }
 

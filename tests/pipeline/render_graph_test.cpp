@@ -214,24 +214,73 @@ TEST(RenderGraph, AnOddSizedVideoIsCroppedToEvenAndSaysSo) {
   EXPECT_EQ(d.bgr[0].rows, 120);
 }
 
-// A phone's portrait video is stored landscape with a display matrix that players apply. Frames
-// are drawn as stored; the report says so, since poses found on the rotated picture will not fit.
-TEST(RenderGraph, AVideoThatAsksToBeRotatedSaysItIsDrawnAsStored) {
+// A phone's portrait video is stored landscape with a display matrix that players apply. Its frames
+// are drawn turned as players show them: the output's first frame matches the ffmpeg CLI's own
+// autorotated decode of the source (away from the drawn pose), and not the other turns.
+TEST(RenderGraph, AVideoThatAsksToBeRotatedIsDrawnAsPlayersShowIt) {
   TempDir tmp;
   std::string log;
   if (testing::run_command("ffmpeg -version", &log, true) != 0) GTEST_SKIP() << "ffmpeg CLI not installed";
-  const std::string plain = (tmp / "plain.mp4").string(), video = (tmp / "rotated.mp4").string();
-  write_cfr_video(plain, 160, 120, 15, 15, 0);
-  ASSERT_EQ(testing::run_command("ffmpeg -hide_banner -loglevel error -y -i '" + plain + "' -c copy -metadata:s:v:0 rotate=90 '" + video + "'",
+  const std::string plain = (tmp / "plain.mp4").string();
+  ASSERT_EQ(testing::run_command("ffmpeg -hide_banner -loglevel error -y -f lavfi -i testsrc=d=1:s=160x120:r=15 -c:v libx264 -crf 10 "
+                                 "-pix_fmt yuv420p '" + plain + "'",
                                  &log, true),
             0)
       << log;
   const std::string pose = write_arm_pose(tmp / "pose.h5", 15);
-  const RenderReport rotated = run_render(options(pose, video, (tmp / "out.mp4").string()));
-  EXPECT_TRUE(has_note(rotated, "rotated.mp4 asks players to rotate it by 90 degrees counterclockwise: it is drawn as stored, unrotated"))
-      << ::testing::PrintToString(rotated.notes);
-  const RenderReport as_stored = run_render(options(pose, plain, (tmp / "out2.mp4").string()));
-  EXPECT_FALSE(has_note(as_stored, "asks players to rotate")) << ::testing::PrintToString(as_stored.notes);
+  const RenderReport as_stored = run_render(options(pose, plain, (tmp / "plain_out.mp4").string()));
+  EXPECT_FALSE(has_note(as_stored, "asks players to")) << ::testing::PrintToString(as_stored.notes);
+
+  // rotate=N tags ask players to turn the picture; the angle is ffprobe's (counterclockwise: 90 for
+  // rotate=90 with Debian's FFmpeg 5.1, whose CLI shows the stored top-left corner at the bottom left).
+  for (const int rotate : {90, 180, 270}) {
+    SCOPED_TRACE("rotate=" + std::to_string(rotate));
+    const std::string tag = std::to_string(rotate);
+    const std::string video = (tmp / ("rotated" + tag + ".mp4")).string(), shown = (tmp / ("shown" + tag + ".bgr")).string();
+    ASSERT_EQ(testing::run_command("ffmpeg -hide_banner -loglevel error -y -i '" + plain + "' -c copy -metadata:s:v:0 rotate=" + tag +
+                                       " '" + video + "' && ffmpeg -hide_banner -loglevel error -y -i '" + video +
+                                       "' -frames:v 1 -f rawvideo -pix_fmt bgr24 '" + shown + "'",
+                                   &log, true),
+              0)
+        << log;
+    std::string probed;
+    ASSERT_EQ(testing::run_command("ffprobe -v error -select_streams v -show_entries stream_side_data=rotation -of csv=p=0 '" + video + "'",
+                                   &probed, false),
+              0)
+        << probed;
+    if (probed.find_first_of("0123456789") == std::string::npos) GTEST_SKIP() << "this ffmpeg CLI writes no display matrix for a rotate tag";
+    const int angle = ((std::stoi(probed) % 360) + 360) % 360;
+    ASSERT_TRUE(angle == 90 || angle == 180 || angle == 270) << probed;
+    const bool swaps = angle != 180;
+    const int w = swaps ? 120 : 160, h = swaps ? 160 : 120;
+    std::ifstream in(shown, std::ios::binary);
+    cv::Mat reference(h, w, CV_8UC3);
+    in.read(reinterpret_cast<char*>(reference.data), static_cast<std::streamsize>(reference.total() * reference.elemSize()));
+    ASSERT_EQ(in.gcount(), static_cast<std::streamsize>(reference.total() * 3)) << "ffmpeg's autorotated frame is not " << w << "x" << h;
+
+    const std::string out = (tmp / ("out" + tag + ".mp4")).string();
+    const RenderReport r = run_render(options(pose, video, out));
+    const std::string turn = angle == 90 ? "a 90-degree counterclockwise turn" : angle == 180 ? "a 180-degree turn" : "a 90-degree clockwise turn";
+    EXPECT_TRUE(has_note(r, "rotated" + tag + ".mp4 asks players to show it with " + turn +
+                                ": its frames are turned so, as players show them, before the poses are drawn "
+                                "(pose coordinates are read on the shown picture, " + std::to_string(w) + "x" + std::to_string(h) + ")"))
+        << ::testing::PrintToString(r.notes);
+    EXPECT_EQ(r.width, w);
+    EXPECT_EQ(r.height, h);
+    const Decoded d = decode_output(out);
+    ASSERT_FALSE(d.bgr.empty());
+    ASSERT_EQ(d.bgr[0].size(), reference.size());
+    // Away from what is drawn: the legend (top left), the time strip (bottom) and the arm (from the
+    // neck at (100, 80) rightwards and down).
+    const cv::Rect away(0, 30, 90, h - 60);
+    const double shown_error = cv::norm(d.bgr[0](away), reference(away), cv::NORM_L1) / static_cast<double>(away.area() * 3);
+    EXPECT_LT(shown_error, 6.0) << "mean absolute difference to ffmpeg's autorotated frame";
+    // The other turn of the same size (270 for 90, 90 for 270, none for 180) is the picture turned by 180.
+    cv::Mat wrong;
+    cv::rotate(reference, wrong, cv::ROTATE_180);
+    const double wrong_error = cv::norm(d.bgr[0](away), wrong(away), cv::NORM_L1) / static_cast<double>(away.area() * 3);
+    EXPECT_GT(wrong_error, 4 * shown_error) << "the output matches the picture turned by another 180 degrees as well";
+  }
 }
 
 TEST(RenderGraph, VariableFrameRateSourceKeepsEveryFrameAtItsOwnTime) {
