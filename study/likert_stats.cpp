@@ -85,13 +85,13 @@ double student_t_quantile(double p, double df) {
 
 MeanInterval mean_interval(const std::vector<double>& x, double level) {
   if (!(level > 0) || !(level < 1)) throw std::invalid_argument("mean_interval: the level must be in (0, 1)");
+  constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
   MeanInterval r;
   r.n = x.size();
-  if (x.empty()) return r;
-  r.mean = sample_mean(x);
-  r.sd = sample_sd(x, r.mean);
-  r.low = r.high = r.mean;
+  r.mean = x.empty() ? kNone : sample_mean(x);
+  r.sd = r.low = r.high = kNone;
   if (x.size() >= 2) {
+    r.sd = sample_sd(x, r.mean);
     const double half = student_t_quantile(0.5 + level / 2, static_cast<double>(x.size() - 1)) * r.sd /
                         std::sqrt(static_cast<double>(x.size()));
     r.low = r.mean - half;
@@ -101,11 +101,14 @@ MeanInterval mean_interval(const std::vector<double>& x, double level) {
 }
 
 TTest one_sample_t_test(const std::vector<double>& x, double mu) {
+  constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
   TTest r;
   r.n = x.size();
-  if (x.empty()) return r;
-  r.mean_difference = sample_mean(x) - mu;
-  if (x.size() < 2) return r;
+  r.mean_difference = x.empty() ? kNone : sample_mean(x) - mu;
+  if (x.size() < 2) {
+    r.t = r.df = r.p = kNone;
+    return r;
+  }
   r.df = static_cast<double>(x.size() - 1);
   const double se = sample_sd(x, r.mean_difference + mu) / std::sqrt(static_cast<double>(x.size()));
   if (se == 0) {
@@ -126,13 +129,14 @@ TTest paired_t_test(const std::vector<double>& a, const std::vector<double>& b) 
 }
 
 std::vector<double> holm_adjust(const std::vector<double>& p) {
-  std::vector<std::size_t> order(p.size());
-  std::iota(order.begin(), order.end(), 0);
+  std::vector<double> adjusted(p.size(), std::numeric_limits<double>::quiet_NaN());
+  std::vector<std::size_t> order;  // the tests that ran
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (!std::isnan(p[i])) order.push_back(i);
   std::stable_sort(order.begin(), order.end(), [&](std::size_t x, std::size_t y) { return p[x] < p[y]; });
-  std::vector<double> adjusted(p.size());
   double running = 0;
   for (std::size_t rank = 0; rank < order.size(); ++rank) {
-    running = std::max(running, std::min(1.0, static_cast<double>(p.size() - rank) * p[order[rank]]));
+    running = std::max(running, std::min(1.0, static_cast<double>(order.size() - rank) * p[order[rank]]));
     adjusted[order[rank]] = running;
   }
   return adjusted;

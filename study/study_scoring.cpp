@@ -1,6 +1,8 @@
 #include "study/study_scoring.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <map>
 #include <set>
@@ -211,9 +213,13 @@ StudyScores score_study(const std::vector<StudyStimulus>& key, const std::vector
 }
 
 namespace {
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(v > 0 ? "inf" : "-inf"); }
+// null: too few values for the figure (likert_stats.h); "inf": a t over a zero spread.
+nlohmann::json number(double v) {
+  if (std::isnan(v)) return nullptr;
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(v > 0 ? "inf" : "-inf");
+}
 nlohmann::json test_json(const TTest& t) {
-  return {{"n", t.n}, {"mean_difference", t.mean_difference}, {"t", number(t.t)}, {"df", t.df}, {"p", t.p}};
+  return {{"n", t.n}, {"mean_difference", number(t.mean_difference)}, {"t", number(t.t)}, {"df", number(t.df)}, {"p", number(t.p)}};
 }
 }  // namespace
 
@@ -222,8 +228,8 @@ namespace {
 nlohmann::json factors_json(const std::vector<FactorScore>& factors) {
   nlohmann::json j = nlohmann::json::array();
   for (const auto& f : factors)
-    j.push_back({{"factor", f.key}, {"name", f.name}, {"n", f.mean.n}, {"mean", f.mean.mean}, {"sd", f.mean.sd}, {"ci_low", f.mean.low},
-                 {"ci_high", f.mean.high}, {"ratings", f.ratings}, {"vs_3", test_json(f.vs_neutral)}});
+    j.push_back({{"factor", f.key}, {"name", f.name}, {"n", f.mean.n}, {"mean", number(f.mean.mean)}, {"sd", number(f.mean.sd)},
+                 {"ci_low", number(f.mean.low)}, {"ci_high", number(f.mean.high)}, {"ratings", f.ratings}, {"vs_3", test_json(f.vs_neutral)}});
   return j;
 }
 
@@ -233,10 +239,18 @@ nlohmann::json comparisons_json(const std::vector<FactorComparison>& comparisons
     nlohmann::json t = test_json(c.test);
     t["a"] = c.a;
     t["b"] = c.b;
-    t["p_holm"] = c.p_holm;
+    t["p_holm"] = number(c.p_holm);
     j.push_back(t);
   }
   return j;
+}
+
+// A figure of the text table: printf's `spec`, or "-" when the sample was too small for it (NaN).
+std::string cell(const char* spec, double v) {
+  if (std::isnan(v)) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, spec, v);
+  return buf;
 }
 
 void factors_text(std::ostringstream& out, const std::vector<FactorScore>& factors, const std::vector<FactorComparison>& comparisons,
@@ -245,14 +259,24 @@ void factors_text(std::ostringstream& out, const std::vector<FactorScore>& facto
   std::snprintf(buf, sizeof buf, "%-20s %4s %6s %18s %8s %10s\n", "factor", "n", "mean", "CI", "ratings", "p (vs 3)");
   out << buf;
   for (const auto& f : factors) {
-    std::snprintf(buf, sizeof buf, "%-20s %4zu %6.2f   [%5.2f, %5.2f] %8zu %10.4g\n", f.name.c_str(), f.mean.n, f.mean.mean, f.mean.low,
-                  f.mean.high, f.ratings, f.vs_neutral.p);
+    std::string ci = "-";
+    if (!std::isnan(f.mean.low)) {
+      char interval[64];
+      std::snprintf(interval, sizeof interval, "[%5.2f, %5.2f]", f.mean.low, f.mean.high);
+      ci = interval;
+    }
+    std::snprintf(buf, sizeof buf, "%-20s %4zu %6s %18s %8zu %10s\n", f.name.c_str(), f.mean.n, cell("%.2f", f.mean.mean).c_str(), ci.c_str(),
+                  f.ratings, cell("%.4g", f.vs_neutral.p).c_str());
     out << buf;
   }
-  out << "paired t-tests between factors (participants' means, Holm over " << holm_family << "):\n";
+  const auto ran = std::count_if(comparisons.begin(), comparisons.end(), [](const FactorComparison& c) { return !std::isnan(c.test.p); });
+  out << "paired t-tests between factors (participants' means, Holm over " << holm_family << ran << (ran == 1 ? " test" : " tests");
+  if (ran < static_cast<std::ptrdiff_t>(comparisons.size())) out << " that ran; - where fewer than 2 participants rated both factors";
+  out << "):\n";
   for (const auto& c : comparisons) {
-    std::snprintf(buf, sizeof buf, "  %-19s - %-19s diff %6.3f  t %8.3f  df %3.0f  p %8.4g  Holm %8.4g\n", c.a.c_str(), c.b.c_str(),
-                  c.test.mean_difference, c.test.t, c.test.df, c.test.p, c.p_holm);
+    std::snprintf(buf, sizeof buf, "  %-19s - %-19s diff %6s  t %8s  df %3s  p %8s  Holm %8s\n", c.a.c_str(), c.b.c_str(),
+                  cell("%.3f", c.test.mean_difference).c_str(), cell("%.3f", c.test.t).c_str(), cell("%.0f", c.test.df).c_str(),
+                  cell("%.4g", c.test.p).c_str(), cell("%.4g", c.p_holm).c_str());
     out << buf;
   }
 }
@@ -280,11 +304,11 @@ std::string study_scores_text(const StudyScores& s) {
       << " for a failed attention check and " << s.excluded_unchecked << " for answering none\n";
   for (const auto& e : s.excluded) out << "  excluded " << e << "\n";
   out << "scores over all stimuli (1..5, higher = the Reference closer to the model, " << static_cast<int>(s.level * 100) << "% CI):\n";
-  factors_text(out, s.factors, s.comparisons, "the 15 tests");
+  factors_text(out, s.factors, s.comparisons, "the ");
   for (const auto& c : s.conditions) {
     out << "\ncondition " << (c.condition.empty() ? "(none)" : c.condition) << ": " << c.stimuli << (c.stimuli == 1 ? " stimulus" : " stimuli") << ", rated by " << c.participants
         << " of the included participants\n";
-    factors_text(out, c.factors, c.comparisons, "the condition's 15 tests");
+    factors_text(out, c.factors, c.comparisons, "the condition's ");
   }
   for (const auto& p : s.problems) out << "problem: " << p << "\n";
   return out.str();

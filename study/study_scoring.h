@@ -7,7 +7,9 @@
 // fails one is excluded; so is one who answered no check (nothing shows they attended); both counted.
 // Per factor, over the included participants: each participant's mean over their stimuli, the mean
 // of those with its Student-t confidence interval, a one-sample t-test against 3, and paired t-tests
-// between every two factors (on the participants' means; Holm-adjusted p over the 15 tests). The
+// between every two factors (on the participants' means; Holm-adjusted p over those of the 15
+// tests that ran: a test needs two participants who rated both factors, and a figure the sample is
+// too small for is NaN, null in the JSON and "-" in the text; study/likert_stats.h). The
 // same figures once over all stimuli and once per condition of key.csv (seen / unseen targets, as
 // the paper reports them), each from the participants' means over that condition's stimuli alone;
 // attention checks decide inclusion for every condition alike.

@@ -28,11 +28,6 @@ TEST(LikertStats, MeanIntervalIsTheStudentTInterval) {
   EXPECT_NEAR(r.sd, 0.7071067811865476, 1e-12);
   EXPECT_NEAR(r.low, 3.122010966914917, 1e-9);
   EXPECT_NEAR(r.high, 4.877989033085083, 1e-9);
-  const MeanInterval one = mean_interval({2.5});
-  EXPECT_EQ(one.n, 1u);
-  EXPECT_DOUBLE_EQ(one.low, 2.5);
-  EXPECT_DOUBLE_EQ(one.high, 2.5);
-  EXPECT_EQ(mean_interval({}).n, 0u);
   EXPECT_THROW(mean_interval({1, 2}, 1.0), std::invalid_argument);
 }
 
@@ -60,7 +55,17 @@ TEST(LikertStats, DegenerateSamplesGiveDefinedResults) {
   const TTest equal = paired_t_test({2, 3, 4}, {2, 3, 4});
   EXPECT_DOUBLE_EQ(equal.t, 0);
   EXPECT_DOUBLE_EQ(equal.p, 1);
-  EXPECT_DOUBLE_EQ(one_sample_t_test({5}, 3).p, 1);
+  // Too few values for a figure: NaN, not a number that looks like a result.
+  const TTest one = one_sample_t_test({5}, 3);
+  EXPECT_DOUBLE_EQ(one.mean_difference, 2);
+  EXPECT_TRUE(std::isnan(one.t) && std::isnan(one.df) && std::isnan(one.p));
+  EXPECT_TRUE(std::isnan(one_sample_t_test({}, 3).mean_difference));
+  const MeanInterval single = mean_interval({4});
+  EXPECT_DOUBLE_EQ(single.mean, 4);
+  EXPECT_TRUE(std::isnan(single.sd) && std::isnan(single.low) && std::isnan(single.high));
+  const MeanInterval none = mean_interval({});
+  EXPECT_EQ(none.n, 0u);
+  EXPECT_TRUE(std::isnan(none.mean) && std::isnan(none.low));
 }
 
 TEST(LikertStats, HolmAdjustmentIsStepDownAndMonotone) {
@@ -72,6 +77,12 @@ TEST(LikertStats, HolmAdjustmentIsStepDownAndMonotone) {
   EXPECT_NEAR(adjusted[0], 0.06, 1e-15);
   EXPECT_NEAR(adjusted[1], 0.5, 1e-15);
   EXPECT_DOUBLE_EQ(holm_adjust({0.6, 0.7})[0], 1.0);  // 2 * 0.6, capped at 1
+  // A test that could not run (NaN) stays NaN and is not in the family: 2 * 0.01, max(0.02, 0.02).
+  const double nan = std::nan("");
+  const auto partial = holm_adjust({0.02, nan, 0.01, nan});
+  EXPECT_NEAR(partial[2], 0.02, 1e-15);
+  EXPECT_NEAR(partial[0], 0.02, 1e-15);
+  EXPECT_TRUE(std::isnan(partial[1]) && std::isnan(partial[3]));
 }
 
 }  // namespace

@@ -190,8 +190,14 @@ TEST(StudyScoring, EachConditionIsScoredOnItsOwnStimuli) {
   EXPECT_NEAR(seen.comparisons[0].test.mean_difference, 4.0 / 3, 1e-12);
   EXPECT_NEAR(seen.comparisons[0].test.t, 8.0, 1e-9);
   EXPECT_NEAR(seen.comparisons[0].test.p, p_df2(8.0), 1e-9);
-  // Only one of the 15 tests has pairs: Holm multiplies its p by 15 (the others have p = 1).
-  EXPECT_NEAR(seen.comparisons[0].p_holm, std::min(1.0, 15 * p_df2(8.0)), 1e-9);
+  // Arms' comparisons with the four factors no one rated are no tests (NaN), so Holm's family is
+  // the one test that ran and its p stays as it is.
+  EXPECT_NEAR(seen.comparisons[0].p_holm, p_df2(8.0), 1e-9);
+  for (std::size_t i = 1; i < seen.comparisons.size(); ++i) {
+    EXPECT_EQ(seen.comparisons[i].test.n, 0u) << seen.comparisons[i].a << " - " << seen.comparisons[i].b;
+    EXPECT_TRUE(std::isnan(seen.comparisons[i].test.p));
+    EXPECT_TRUE(std::isnan(seen.comparisons[i].p_holm));
+  }
   // unseen
   const StudyConditionScores& unseen = s.conditions[1];
   EXPECT_EQ(unseen.condition, "unseen");
@@ -219,6 +225,12 @@ TEST(StudyScoring, ConditionsAreInTheJsonAndTheText) {
   EXPECT_EQ(j["conditions"][1]["condition"], "unseen");
   EXPECT_NEAR(j["conditions"][1]["factors"][0]["mean"].get<double>(), 2.0, 1e-12);
   EXPECT_NEAR(j["factors"][0]["mean"].get<double>(), 19.0 / 6, 1e-12);  // all stimuli, as before
+  // Body orientation was never rated: no mean, no interval, no test, written as null (not 0 or 1).
+  const nlohmann::json& body = j["conditions"][0]["factors"][2];
+  EXPECT_EQ(body["n"], 0);
+  for (const char* key : {"mean", "sd", "ci_low", "ci_high"}) EXPECT_TRUE(body[key].is_null()) << key << ": " << body.dump();
+  EXPECT_TRUE(body["vs_3"]["p"].is_null()) << body.dump();
+  EXPECT_TRUE(j["conditions"][0]["paired_t_tests"][1]["p_holm"].is_null());
   const std::string text = study_scores_text(s);
   const auto seen = text.find("condition seen: 2 stimuli, rated by 3 of the included participants");
   const auto unseen = text.find("condition unseen: 2 stimuli");
@@ -227,6 +239,30 @@ TEST(StudyScoring, ConditionsAreInTheJsonAndTheText) {
   EXPECT_LT(text.find("scores over all stimuli"), seen);
   EXPECT_NE(text.find("Overall resemblance     3   4.33", seen), std::string::npos) << text;
   EXPECT_NE(text.find("Overall resemblance     3   2.00", unseen), std::string::npos) << text;
+  EXPECT_NE(text.find("Body orientation        0      -                  -        0          -", seen), std::string::npos) << text;
+  EXPECT_NE(text.find("Holm over the condition's 1 test that ran", seen), std::string::npos) << text;
+}
+
+// One participant: the text gives a mean, but no interval or test ("-"), never a zero-width
+// interval around the mean and a p of 1; Holm's family is empty.
+TEST(StudyScoring, OneParticipantGivesAMeanWithoutAnInterval) {
+  testing::TempDir dir("zsm_study_scoring_one");
+  const std::string path = (dir / "responses.csv").string();
+  std::ofstream(path) << "participant,session,stimulus,overall_resemblance,arms_gesturing,body_orientation,gesture_amplitude,"
+                         "gesture_frequency,gesture_velocity\n"
+                         "P1,1,check1-1,3,3,3,3,3,3\n"
+                         "P1,1,p01,1,2,,,,\n";
+  std::vector<std::string> problems;
+  const StudyScores s = score_study(conditions_key(), read_study_responses(path, problems));
+  ASSERT_TRUE(problems.empty());
+  ASSERT_EQ(s.included, 1u);
+  EXPECT_DOUBLE_EQ(s.comparisons[0].test.mean_difference, 1.0);  // 5 - 4
+  EXPECT_TRUE(std::isnan(s.comparisons[0].p_holm));
+  const std::string text = study_scores_text(s);
+  EXPECT_NE(text.find("Overall resemblance     1   5.00                  -        1          -"), std::string::npos) << text;
+  EXPECT_NE(text.find("Holm over the 0 tests that ran"), std::string::npos) << text;
+  EXPECT_NE(text.find("overall_resemblance - arms_gesturing      diff  1.000  t        -  df   -  p        -  Holm        -"), std::string::npos)
+      << text;
 }
 
 TEST(StudyScoring, StimuliWithoutAConditionAreGroupedLastOrNotAtAll) {
