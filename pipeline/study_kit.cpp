@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <set>
 
 #include <nlohmann/json.hpp>
 
@@ -18,6 +19,7 @@
 #include "render/pose_track.h"
 #include "storage/catalog.h"
 #include "study/skeleton_svg.h"
+#include "study/study_design.h"
 #include "study/study_page.h"
 
 namespace zsm {
@@ -45,6 +47,47 @@ std::string training_picture(const std::string& pose_path) {
     if (complete) return skeleton_svg(frame, joints);
   }
   return "";
+}
+
+// The transfer file of a pair: <out>/poses/<source>__<target>.h5.
+fs::path transfer_path(const fs::path& out, const std::string& source_id, const std::string& target_speaker) {
+  return out / "poses" / (slug(source_id) + "__" + slug(target_speaker) + ".h5");
+}
+
+// What an earlier kit in `out` wrote, by its key.csv: its videos and transfers (lexically normal
+// paths). Empty when there is no key; a key that cannot be read names nothing (its files stay).
+struct EarlierKit {
+  std::set<fs::path> videos, transfers;
+  std::string unreadable;  // why the key could not be read, for a note
+};
+
+EarlierKit earlier_kit(const fs::path& out) {
+  EarlierKit k;
+  const fs::path key = out / "key.csv";
+  if (!fs::exists(key)) return k;
+  try {
+    for (const auto& s : read_study_key(key.string())) {
+      for (const std::string* v : {&s.a_video, &s.b_video, &s.reference_video, &s.triplet_video})
+        if (!v->empty()) k.videos.insert((out / "kit" / *v).lexically_normal());
+      if (!s.attention) k.transfers.insert(transfer_path(out, s.pair_info.source_id, s.pair_info.target_speaker).lexically_normal());
+    }
+  } catch (const std::exception& e) {
+    k = {};
+    k.unreadable = e.what();
+  }
+  return k;
+}
+
+// Removes the files of `earlier` that are not in `keep` and exist; returns how many.
+std::size_t remove_earlier_files(const std::set<fs::path>& earlier, const std::set<fs::path>& keep) {
+  std::size_t removed = 0;
+  for (const auto& p : earlier) {
+    std::error_code ec;
+    if (keep.count(p) || !fs::is_regular_file(fs::symlink_status(p, ec))) continue;
+    if (!fs::remove(p, ec)) throw Error("cannot remove " + p.string() + " (an earlier kit's, which this one does not use): " + ec.message());
+    ++removed;
+  }
+  return removed;
 }
 
 }  // namespace
@@ -107,11 +150,12 @@ StudyKitReport build_study_kit(const ZsmstmRunner& runner, const Catalog& catalo
     job.source_speaker = src->second->speaker;
     job.source_path = catalog.resolve_path(src->second->path);
     job.style_spec = row.target_speaker;
-    job.out_path = (out / "poses" / (slug(row.source_id) + "__" + slug(row.target_speaker) + ".h5")).string();
+    job.out_path = transfer_path(out, row.source_id, row.target_speaker).string();
     jobs.push_back(job);
     wanted.push_back({row.source_id, src->second->speaker, row.target_speaker, reference, row.condition});
   }
   if (jobs.empty()) throw InputError(o.out, "no pair of the study could be made" + (report.problems.empty() ? std::string() : ": " + report.problems.front()));
+  const EarlierKit earlier = earlier_kit(out);  // before this kit's key replaces it
   fs::create_directories(out / "poses");
   fs::create_directories(out / "kit" / "videos");
   SynthesisGraphOptions so;
@@ -178,6 +222,26 @@ StudyKitReport build_study_kit(const ZsmstmRunner& runner, const Catalog& catalo
   page.training_video = first.reference_video;
   write_study_page((out / "kit").string(), report.design, page);
   report.page_path = (out / "kit" / "index.html").string();
+
+  // 5. What an earlier kit in the same folder named in its key and this one does not (a rerun with
+  // fewer pairs): removed, so that the folder a study serves holds this design's videos only. A
+  // pair tried now keeps its transfer file, whether its synthesis worked or not.
+  std::set<fs::path> videos, transfers;
+  for (const auto& s : report.design.stimuli)
+    for (const std::string* v : {&s.a_video, &s.b_video, &s.reference_video, &s.triplet_video}) videos.insert((out / "kit" / *v).lexically_normal());
+  for (const auto& j : jobs) transfers.insert(fs::path(j.out_path).lexically_normal());
+  std::set<fs::path> partial;  // a killed render's OUT.tmp (pipeline/render_graph.h), of either kit's videos
+  for (const std::set<fs::path>* set : {&earlier.videos, static_cast<const std::set<fs::path>*>(&videos)})
+    for (const auto& v : *set) partial.insert(fs::path(v.string() + ".tmp"));
+  remove_earlier_files(partial, {});
+  const std::size_t stale_videos = remove_earlier_files(earlier.videos, videos);
+  const std::size_t stale_poses = remove_earlier_files(earlier.transfers, transfers);
+  if (stale_videos + stale_poses > 0)
+    report.notes.push_back("removed " + std::to_string(stale_videos) + " video(s) and " + std::to_string(stale_poses) +
+                           " transfer(s) that the earlier kit in " + o.out + " named in its key.csv and this one does not use");
+  if (!earlier.unreadable.empty())
+    report.notes.push_back("the earlier key.csv in " + o.out + " could not be read (" + earlier.unreadable +
+                           "), so files of that kit that this one does not use are left in place");
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return report;
 }

@@ -10,6 +10,9 @@
 //      its own speech) and the three side by side (A | Reference | B, the source's speech)
 //      -> <out>/kit/videos/<pair>_{A,B,reference,triplet}.mp4;
 //   4. the page (study/study_page.h) -> <out>/kit/index.html, study.js, study.css, stimuli.js.
+//   5. the videos and transfers an earlier kit's key.csv in <out> names that this one does not use
+//      are removed (a rerun with fewer pairs), with a note saying how many; files no key names
+//      are never touched.
 // <out>/kit/ is what participants get; key.csv and poses/ stay with the researchers.
 #include <cstddef>
 #include <cstdint>

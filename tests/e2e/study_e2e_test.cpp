@@ -16,6 +16,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -531,7 +532,13 @@ TEST_F(StudyE2e, BadPairsAreReportedAndNoPairAtAllIsAFailure) {
   const auto seen = split_csv_line(line);  // source_interval,source_speaker,target_speaker,condition,...
   const fs::path plain = dir() / "plain_pairs.csv";
   std::ofstream(plain) << "source,target_speaker\n" << seen[0] << "," << seen[2] << "\n" << seen[0] << "," << seen[2] << "\n";
+  // Written over the two-pair kit: what the earlier key names and this one-pair kit does not use
+  // goes; files no key names stay, and so does a killed render's partial file of another name.
   const fs::path kit_dir = dir() / "plain_kit";
+  fs::copy(kit(), kit_dir, fs::copy_options::recursive);
+  std::ofstream(kit_dir / "kit" / "videos" / "README.txt") << "the researchers' own file\n";
+  std::ofstream(kit_dir / "kit" / "videos" / "mine.mp4") << "not the kit's\n";
+  std::ofstream(kit_dir / "poses" / "mine.h5") << "not the kit's\n";
   EXPECT_EQ(zsm("-q study --db " + db() + " --bank " + bank() + " --model " + model() + " --pairs " + plain.string() + " --out " +
                     kit_dir.string() + " --threads 1 --canvas 160x120",
                 &out),
@@ -546,6 +553,22 @@ TEST_F(StudyE2e, BadPairsAreReportedAndNoPairAtAllIsAFailure) {
       EXPECT_EQ(r.condition, seen[3]) << r.id;
     }
   EXPECT_EQ(transfers, 1u);
+  EXPECT_NE(out.find("removed 4 video(s) and 1 transfer(s) that the earlier kit in " + kit_dir.string() + " named in its key.csv"),
+            std::string::npos)
+      << out;
+  std::set<std::string> named;
+  for (const auto& r : key)
+    if (r.kind == "transfer")
+      for (const char* part : {"A", "B", "reference", "triplet"}) named.insert(r.id + "_" + part + ".mp4");
+  std::set<std::string> videos;
+  for (const auto& e : fs::directory_iterator(kit_dir / "kit" / "videos")) videos.insert(e.path().filename().string());
+  named.insert("README.txt");
+  named.insert("mine.mp4");
+  EXPECT_EQ(videos, named);
+  std::set<std::string> poses;
+  for (const auto& e : fs::directory_iterator(kit_dir / "poses")) poses.insert(e.path().filename().string());
+  EXPECT_EQ(poses.size(), 2u);
+  EXPECT_EQ(poses.count("mine.h5"), 1u);
 }
 
 }  // namespace
