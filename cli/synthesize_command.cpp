@@ -35,6 +35,7 @@
 #include "pipeline/synthesis_graph.h"
 #include "storage/catalog.h"
 #include "storage/header_csv.h"
+#include "storage/pair_columns.h"
 #include "storage/intervals_csv.h"
 #include "storage/style_bank.h"
 
@@ -59,11 +60,16 @@ struct PairRow {
   double scale = 1.0;
 };
 
-// source,style[,style_scale] with a header line; `problems` gets the rows that do not parse.
+// source,style[,style_scale] with a header line (or the other names of storage/pair_columns.h:
+// source_interval, target_speaker, target), so that evaluate's and a study's pairs read too;
+// `problems` gets the rows that do not parse.
 std::vector<PairRow> read_pairs_csv(const std::string& path, double default_scale, std::vector<std::string>& problems) {
   const HeaderCsv csv = read_header_csv(path, "cannot read the pairs file", "empty pairs file (expected the header source,style[,style_scale])");
-  const int source_col = csv.column({"source"}), style_col = csv.column({"style"}), scale_col = csv.column({"style_scale"});
-  if (source_col < 0 || style_col < 0) throw InputError(path, "the pairs file needs the columns source and style (and optionally style_scale)");
+  const int source_col = find_pair_column(csv.header, kPairSourceColumns), style_col = find_pair_column(csv.header, kPairTargetColumns);
+  const int scale_col = csv.column({"style_scale"});
+  if (const std::string repeated = repeated_pair_column(csv.header); !repeated.empty()) throw InputError(path, repeated);
+  if (source_col < 0 || style_col < 0)
+    throw InputError(path, "the pairs file needs the columns source (or source_interval) and style (or target_speaker, target), and optionally style_scale");
   std::vector<PairRow> rows;
   for (const auto& rec : csv.records) {
     PairRow r;

@@ -3,11 +3,14 @@
 #include <algorithm>
 #include <fstream>
 #include <map>
+#include <span>
+#include <string_view>
 #include <utility>
 
 #include "core/error.h"
 #include "storage/csv_record_reader.h"
 #include "storage/intervals_csv.h"
+#include "storage/pair_columns.h"
 
 namespace zsm {
 namespace {
@@ -40,18 +43,20 @@ EvaluationPairsCsv read_evaluation_pairs_csv(const std::string& path) {
     for (auto& f : fields) f = trim(f);
     if (first) {
       first = false;
-      if (std::find(fields.begin(), fields.end(), "source_interval") != fields.end()) {
+      // A first row that names a column is the header (a row of ids would have to call an interval
+      // "source" or a speaker "target_speaker").
+      const auto names_a_column = [&](std::span<const std::string_view> names) { return find_pair_column(fields, names) >= 0; };
+      if (names_a_column(kPairSourceColumns) || names_a_column(kPairTargetColumns) || names_a_column(kPairConditionColumns)) {
         header_seen = true;
-        source_col = target_col = condition_col = -1;
-        for (std::size_t i = 0; i < fields.size(); ++i) {
-          if (fields[i] == "source_interval") source_col = static_cast<int>(i);
-          if (fields[i] == "target_speaker") target_col = static_cast<int>(i);
-          if (fields[i] == "condition") condition_col = static_cast<int>(i);
-        }
-        if (target_col < 0)
-          throw InputError(path, "line " + std::to_string(number) +
-                                     ": the header has source_interval but no target_speaker column; name the "
-                                     "columns source_interval,target_speaker[,condition]");
+        if (const std::string repeated = repeated_pair_column(fields); !repeated.empty())
+          throw InputError(path, "line " + std::to_string(number) + ": " + repeated);
+        source_col = find_pair_column(fields, kPairSourceColumns);
+        target_col = find_pair_column(fields, kPairTargetColumns);
+        condition_col = find_pair_column(fields, kPairConditionColumns);
+        if (source_col < 0 || target_col < 0)
+          throw InputError(path, "line " + std::to_string(number) + ": the header (" + line + ") has no " +
+                                     (source_col < 0 ? "source_interval (or source)" : "target_speaker (or target, style)") +
+                                     " column; name the columns source_interval,target_speaker[,condition], or leave the header out");
         continue;
       }
     }

@@ -1,9 +1,10 @@
 #pragma once
 // PAIRS.csv: the (source interval, target speaker[, condition]) pairs to evaluate, one a row.
-// With a header row, columns are found by name (source_interval, target_speaker, optional
-// condition; other columns such as source_speaker or file are ignored), so the synthetic corpus'
-// counterfactuals.csv and eval_pairs.csv read as they are. Without one (the first row has no
-// column named source_interval) the columns are source_interval,target_speaker[,condition].
+// With a header row, columns are found by name (source_interval or source, target_speaker or
+// target or style, optional condition: storage/pair_columns.h; other columns such as
+// source_speaker or file are ignored), so the synthetic corpus' counterfactuals.csv and
+// eval_pairs.csv, and a study's pairs, read as they are. Without one (the first row names none of
+// those columns) the columns are source_interval,target_speaker[,condition].
 // Blank lines and lines starting with '#' are skipped.
 #include <cstddef>
 #include <optional>

@@ -5,16 +5,18 @@
 
 #include "core/error.h"
 #include "storage/header_csv.h"
+#include "storage/pair_columns.h"
 
 namespace zsm {
 
 std::vector<StudyPairRow> read_study_pairs(const std::string& path, std::vector<std::string>& problems) {
   const HeaderCsv csv =
       read_header_csv(path, "cannot read the pairs file", "empty pairs file (expected a header with source and target_speaker columns)");
-  const int source = csv.column({"source", "source_interval"}), target = csv.column({"style", "target_speaker", "target"});
-  const int reference = csv.column({"reference", "reference_interval"}), condition = csv.column({"condition"});
+  const int source = find_pair_column(csv.header, kPairSourceColumns), target = find_pair_column(csv.header, kPairTargetColumns);
+  const int reference = find_pair_column(csv.header, kPairReferenceColumns), condition = find_pair_column(csv.header, kPairConditionColumns);
+  if (const std::string repeated = repeated_pair_column(csv.header); !repeated.empty()) throw InputError(path, repeated);
   if (source < 0 || target < 0)
-    throw InputError(path, "the pairs file needs a source (or source_interval) and a target_speaker (or style) column");
+    throw InputError(path, "the pairs file needs a source_interval (or source) and a target_speaker (or target, style) column");
   std::vector<StudyPairRow> rows;
   std::map<std::pair<std::string, std::string>, std::size_t> line_of;  // (source, target) -> its first line
   for (const auto& rec : csv.records) {

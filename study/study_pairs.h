@@ -1,8 +1,9 @@
 #pragma once
-// The pairs a study is made of, from a CSV with a header line: the source interval (column source
-// or source_interval), the target style speaker (style, target_speaker or target), and optionally
-// the Reference interval (reference or reference_interval) and a condition (condition). A corpus'
-// manifests/eval_pairs.csv (source_interval,source_speaker,target_speaker,condition,file) reads as is.
+// The pairs a study is made of, from a CSV with a header line: the source interval (column
+// source_interval or source), the target style speaker (target_speaker, target or style), and
+// optionally the Reference interval (reference_interval or reference) and a condition (condition);
+// storage/pair_columns.h. A corpus' manifests/eval_pairs.csv
+// (source_interval,source_speaker,target_speaker,condition,file) and evaluate's pairs read as they are.
 #include <cstddef>
 #include <string>
 #include <vector>

@@ -170,6 +170,19 @@ TEST_F(SynthesizeE2e, PairsWriteOneFilePerPairAndABadPairIsRecordedWhileTheRestG
   std::size_t files = 0;
   for (const auto& e : fs::directory_iterator(outdir)) files += e.path().extension() == ".h5";
   EXPECT_EQ(files, 2u);
+
+  // evaluate's layout (and a corpus' eval_pairs.csv) reads as it is: source_interval, target_speaker.
+  const fs::path eval_pairs = dir() / "eval_layout_pairs.csv";
+  std::ofstream(eval_pairs) << "source_interval,source_speaker,target_speaker,condition\n" << source_ << ",someone," << unseen_[0] << ",unseen\n";
+  const fs::path eval_out = dir() / "eval_layout_out";
+  out.clear();
+  EXPECT_EQ(run_command(binary_path() + " -q " + synth("--pairs " + eval_pairs.string() + " --bank " + bank() + " --out " + eval_out.string()),
+                        &out, true),
+            0)
+      << out;
+  std::size_t eval_files = 0;
+  for (const auto& e : fs::directory_iterator(eval_out)) eval_files += e.path().extension() == ".h5";
+  EXPECT_EQ(eval_files, 1u) << out;
 }
 
 // --shard: every pair is written by exactly one of the shards, and together they write what one

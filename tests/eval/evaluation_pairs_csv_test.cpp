@@ -31,6 +31,17 @@ TEST(EvaluationPairsCsv, ReadsTheCounterfactualsLayoutByColumnName) {
   EXPECT_EQ(csv.rows[1].line, 3u);
 }
 
+// A study's pairs file (source, style, reference) reads here too: its header is not a pair.
+TEST(EvaluationPairsCsv, AStudysColumnNamesReadAsTheHeader) {
+  testing::TempDir dir("zsm_pairs_csv");
+  const auto csv = read_evaluation_pairs_csv(write(dir, "reference,style,source\n100002,spk1,100001\n"));
+  EXPECT_TRUE(csv.bad_rows.empty());
+  ASSERT_EQ(csv.rows.size(), 1u);
+  EXPECT_EQ(csv.rows[0].source_interval, "100001");
+  EXPECT_EQ(csv.rows[0].target_speaker, "spk1");
+  EXPECT_EQ(csv.rows[0].line, 2u);
+}
+
 TEST(EvaluationPairsCsv, HeaderlessRowsAndBadRowsAreListedNotFatal) {
   testing::TempDir dir("zsm_pairs_csv");
   const auto p = write(dir,
@@ -51,10 +62,25 @@ TEST(EvaluationPairsCsv, HeaderlessRowsAndBadRowsAreListedNotFatal) {
   EXPECT_NE(csv.bad_rows[2].find("repeats"), std::string::npos);
 }
 
+void expect_input_error(const std::string& path, const std::string& message) {
+  try {
+    read_evaluation_pairs_csv(path);
+    ADD_FAILURE() << "no error for " << path;
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+  }
+}
+
 TEST(EvaluationPairsCsv, MissingFileOrColumnIsAnInputError) {
   testing::TempDir dir("zsm_pairs_csv");
   EXPECT_THROW(read_evaluation_pairs_csv((dir.path() / "none.csv").string()), InputError);
   EXPECT_THROW(read_evaluation_pairs_csv(write(dir, "source_interval,speaker\n1,a\n")), InputError);
+  // One column under two of its names: which one was meant is not guessed.
+  expect_input_error(write(dir, "source_interval,style,target_speaker\n1,a,b\n"),
+                     "line 1: the header names the target speaker twice (style and target_speaker); keep one");
+  // A header that names the target but not the source is a header, not the first pair.
+  expect_input_error(write(dir, "interval,target_speaker\n1,a\n"),
+                     "line 1: the header (interval,target_speaker) has no source_interval (or source) column");
   EXPECT_THROW(read_evaluation_pairs_csv(write(dir, "")), InputError);
 }
 

@@ -1,0 +1,47 @@
+#pragma once
+// The names a pairs file's header may give its columns, shared by evaluate's PAIRS.csv
+// (eval/evaluation_pairs_csv.h), a study's --pairs (study/study_pairs.h) and synthesize --pairs
+// (cli/synthesize_command.cpp), so that a file with a header written for one command reads in the
+// others. A header that gives one column two of its names is refused (repeated_pair_column): which
+// one a command meant is not for the reader to guess.
+#include <array>
+#include <span>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace zsm {
+
+inline constexpr std::array<std::string_view, 2> kPairSourceColumns{"source_interval", "source"};
+inline constexpr std::array<std::string_view, 3> kPairTargetColumns{"target_speaker", "target", "style"};
+inline constexpr std::array<std::string_view, 2> kPairReferenceColumns{"reference_interval", "reference"};
+inline constexpr std::array<std::string_view, 1> kPairConditionColumns{"condition"};
+
+// The index in `header` of the first of `names` it has; -1 when none.
+inline int find_pair_column(const std::vector<std::string>& header, std::span<const std::string_view> names) {
+  for (const std::string_view n : names)
+    for (std::size_t i = 0; i < header.size(); ++i)
+      if (header[i] == n) return static_cast<int>(i);
+  return -1;
+}
+
+// "the header names the target speaker twice (target_speaker and style); keep one" when `header`
+// gives a column two of its names (or one name twice), else empty.
+inline std::string repeated_pair_column(const std::vector<std::string>& header) {
+  const std::pair<const char*, std::span<const std::string_view>> columns[] = {{"source interval", kPairSourceColumns},
+                                                                               {"target speaker", kPairTargetColumns},
+                                                                               {"reference interval", kPairReferenceColumns},
+                                                                               {"condition", kPairConditionColumns}};
+  for (const auto& [what, names] : columns) {
+    std::vector<std::string> found;
+    for (const auto& h : header)
+      for (const std::string_view n : names)
+        if (h == n) found.push_back(h);
+    if (found.size() > 1)
+      return std::string("the header names the ") + what + " twice (" + found[0] + " and " + found[1] + "); keep one";
+  }
+  return "";
+}
+
+}  // namespace zsm
