@@ -21,7 +21,7 @@ std::vector<float> BankStyleResolver::lookup(const StyleSpecTerm& term) const {
     std::string known;
     for (const auto& k : bank_.speakers()) known += (known.empty() ? "" : ", ") + k.speaker;
     throw Error(bank_.path() + ": no speaker \"" + term.speaker + "\" in the style bank (it holds: " + known +
-                "; enrol a new one with `zsm-pipeline style add` or use --style-from DIR)");
+                "; enrol a new one zero-shot with `zsm-pipeline style add`)");
   }
   return s->mean;
 }

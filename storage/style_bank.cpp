@@ -301,7 +301,8 @@ std::optional<StyleBankVector> StyleBank::segment_vector(const std::string& inte
   StyleBankVector out = vector_row(s);
   if (s.step())
     throw InputError(impl_->path, "segment " + interval_id + ":" + std::to_string(first_frame) + " is held by speakers " +
-                                      out.speaker + " and " + s.column_text(1) + "; name the vector by its id instead");
+                                      out.speaker + " and " + s.column_text(1) + "; pick one with --of " + out.speaker +
+                                      " (or --of " + s.column_text(1) + "), or name the vector by its id");
   return out;
 }
 

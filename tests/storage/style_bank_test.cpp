@@ -183,14 +183,16 @@ TEST(StyleBank, RefusesMissingFilesOtherSchemasAndOtherDatabases) {
             std::string::npos);
 }
 
-TEST(StyleBank, AmbiguousSegmentNamesAskForTheVectorId) {
+TEST(StyleBank, AmbiguousSegmentNamesAskForTheSpeakerOrTheVectorId) {
   testing::TempDir dir;
   StyleBank bank = StyleBank::open((dir / "bank.db").string());
   auto a = record("a", {{1, 0, 0}});
   auto b = record("b", {{0, 1, 0}});
   b.vectors[0].interval_id = a.vectors[0].interval_id;
   bank.put_speakers(kModel, {a, b});
-  EXPECT_NE(error_of([&] { bank.segment_vector("iv_a", 0); }).find("vector by its id"), std::string::npos);
+  const std::string ambiguous = error_of([&] { bank.segment_vector("iv_a", 0); });
+  EXPECT_NE(ambiguous.find("is held by speakers a and b; pick one with --of a (or --of b), or name the vector by its id"), std::string::npos)
+      << ambiguous;
   EXPECT_EQ(bank.segment_vector("iv_a", 0, "b")->values, (std::vector<float>{0, 1, 0}));
 }
 
