@@ -558,7 +558,8 @@ Array2D<float> read_pats_rows(const std::string& path, const std::string& key, s
 void write_pats_interval(const std::string& path, const PatsInterval& interval) {
   quiet_hdf5();
   const std::string tmp = path + ".tmp";
-  std::filesystem::create_directories(std::filesystem::path(path).parent_path());
+  // A bare file name has no folder to create (create_directories("") throws).
+  if (const auto folder = std::filesystem::path(path).parent_path(); !folder.empty()) std::filesystem::create_directories(folder);
   try {
     H5::H5File file(tmp, H5F_ACC_TRUNC);
     if (interval.pose_data) write_2d(file, pats_key::kPoseData, *interval.pose_data);

@@ -190,6 +190,17 @@ TEST(PatsH5Image, AWriteOntoAFolderFailsAndLeavesNothing) {
   EXPECT_TRUE(std::filesystem::is_directory(path));
 }
 
+// A bare file name (synthesize --out s1.h5) is written in the working directory: it has no folder
+// to create.
+TEST(PatsH5Image, ABareFileNameIsWrittenInTheWorkingDirectory) {
+  testing::TempDir dir;
+  const auto before = std::filesystem::current_path();
+  std::filesystem::current_path(dir.path());
+  EXPECT_NO_THROW(write_pats_interval("bare.h5", testing::make_pats_interval(70, 1)));
+  std::filesystem::current_path(before);
+  EXPECT_EQ(read_pats_interval((dir / "bare.h5").string()).frames(), 70u);
+}
+
 TEST(PatsH5Image, TruncatedOrForeignBytesAreInputErrors) {
   testing::TempDir dir;
   const auto path = (dir / "1.h5").string();
