@@ -18,10 +18,10 @@ struct FrameOrientation {
 };
 
 // The orientation of a display matrix (9 values, 16.16 fixed point as FFmpeg stores them);
-// nullopt when it is not a quarter turn or a mirror (a 45-degree rotation, a zero matrix).
-// For the turns and for mirrors after a turn of 90 or 270 degrees it matches the ffmpeg CLI's
-// autorotation (transpose, hflip, vflip filters); the CLI leaves a pure top-bottom mirror out,
-// which this applies.
+// nullopt when it is not a quarter turn or a mirror (a 45-degree rotation, which the ffmpeg CLI
+// turns with its rotate filter, corners filled; a zero matrix). For the turns and for mirrors after
+// a turn of 90 or 270 degrees it matches the ffmpeg CLI's autorotation (transpose, hflip, vflip
+// filters); the CLI leaves a pure top-bottom mirror out, which this applies.
 std::optional<FrameOrientation> orientation_of_display_matrix(const std::int32_t* matrix);
 
 // In words, for messages: "a 90-degree counterclockwise turn", "a left-right mirror", ...

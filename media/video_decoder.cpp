@@ -39,7 +39,8 @@ struct VideoDecoder::Impl {
 };
 
 // yuv420p frames are copied plane by plane (cropped to even sizes); anything else (other chroma
-// layouts, full-range yuvj420p, RGB, 10-bit) goes through libswscale to limited-range yuv420p.
+// layouts, full-range yuvj420p, RGB, 10-bit) goes through libswscale to limited-range yuv420p,
+// from the same even-sized top-left part of the frame: cropped too, never rescaled.
 void VideoDecoder::Impl::to_yuv420(const AVFrame* f, Yuv420Image& out) {
   Impl& d = *this;
   const int w = f->width & ~1, h = f->height & ~1;
@@ -52,8 +53,8 @@ void VideoDecoder::Impl::to_yuv420(const AVFrame* f, Yuv420Image& out) {
     return;
   }
   if (!d.sws || f->width != d.sws_width || f->height != d.sws_height || f->format != d.sws_format) {
-    d.sws.reset(sws_getContext(f->width, f->height, static_cast<AVPixelFormat>(f->format), w, h, AV_PIX_FMT_YUV420P,
-                               SWS_BICUBIC, nullptr, nullptr, nullptr));
+    d.sws.reset(sws_getContext(w, h, static_cast<AVPixelFormat>(f->format), w, h, AV_PIX_FMT_YUV420P, SWS_BICUBIC, nullptr, nullptr,
+                               nullptr));
     if (!d.sws) {
       const char* name = av_get_pix_fmt_name(static_cast<AVPixelFormat>(f->format));
       throw InputError(d.decoder.path(), std::string("has video in pixel format ") + (name ? name : "?") +
@@ -65,7 +66,7 @@ void VideoDecoder::Impl::to_yuv420(const AVFrame* f, Yuv420Image& out) {
   }
   uint8_t* dst[4] = {out.y.data, out.u.data, out.v.data, nullptr};
   int dst_stride[4] = {static_cast<int>(out.y.step[0]), static_cast<int>(out.u.step[0]), static_cast<int>(out.v.step[0]), 0};
-  sws_scale(d.sws.get(), f->data, f->linesize, 0, f->height, dst, dst_stride);
+  sws_scale(d.sws.get(), f->data, f->linesize, 0, h, dst, dst_stride);
 }
 
 VideoDecoder::VideoDecoder(const std::string& path) : VideoDecoder(path, VideoDecoderOptions{}) {}

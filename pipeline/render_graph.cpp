@@ -22,6 +22,8 @@
 #include "nodes/render_draw_node.h"
 #include "nodes/render_encode_node.h"
 #include "nodes/render_frame_source.h"
+#include "pose/pats_skeleton.h"
+#include "render/pose_extent.h"
 #include "render/pose_track.h"
 #include "core/pats_interval.h"
 
@@ -133,20 +135,29 @@ RenderReport run_render(const RenderOptions& o) {
   const std::optional<FrameOrientation> orientation = source_body.source_orientation();
   if (!orientation)
     report.notes.push_back(o.video + " asks players to rotate it by " + std::to_string(source_body.source_rotation()) +
-                           " degrees, which is no quarter turn: its frames are drawn as stored (as the ffmpeg CLI does)");
+                           " degrees, which is no quarter turn: its frames are drawn as stored, unturned (players, and the ffmpeg "
+                           "CLI, may show it turned; poses found on a turned picture will not line up)");
   else if (!orientation->identity())
     report.notes.push_back(o.video + " asks players to show it with " + describe(*orientation) +
                            ": its frames are turned so, as players show them, before the poses are drawn (pose coordinates are read on "
                            "the shown picture, " + std::to_string(drawn.width) + "x" + std::to_string(drawn.height) +
                            "), and the output is upright with nothing to apply");
-  if (const cv::Size in = source_body.source_size(); in.width % 2 != 0 || in.height % 2 != 0)
+  // An odd size loses the stored last column or row; turned, that edge may show first, and then the
+  // shown picture is 1 px off the pose coordinates.
+  const cv::Size stored = source_body.source_size();
+  const bool odd_edge_shows_first = orientation && ((stored.width % 2 != 0 && (orientation->transpose ? orientation->flip_y : orientation->flip_x)) ||
+                                                    (stored.height % 2 != 0 && (orientation->transpose ? orientation->flip_x : orientation->flip_y)));
+  if (const cv::Size in = stored; in.width % 2 != 0 || in.height % 2 != 0)
     report.notes.push_back(o.video + " is " + std::to_string(in.width) + "x" + std::to_string(in.height) +
                            (orientation && !orientation->identity() ? " as stored" : "") +
                            ": H.264 in yuv420p needs an even size, so its last " +
                            (in.width % 2 != 0 && in.height % 2 != 0 ? "column and row are"
                             : in.width % 2 != 0                     ? "column is"
                                                                     : "row is") +
-                           " cropped (output " + std::to_string(drawn.width) + "x" + std::to_string(drawn.height) + ")");
+                           " cropped (output " + std::to_string(drawn.width) + "x" + std::to_string(drawn.height) + ")" +
+                           (odd_edge_shows_first ? "; turned, that stored edge is the shown picture's first row or column, so the "
+                                                   "picture is 1 px off the pose coordinates"
+                                                 : ""));
 
   OverlayPlanOptions po;
   po.layout = o.layout;
@@ -155,6 +166,23 @@ RenderReport run_render(const RenderOptions& o) {
   po.fingers = o.fingers;
   po.blind = o.blind;
   const OverlayPlan plan = make_overlay_plan(tracks, po);
+  // Pose pixels are the video's pixels: poses found on a picture of another size miss the figure.
+  // Counted on the head and shoulders, which a talking-head picture holds (hands and elbows may
+  // leave it in a close-up).
+  constexpr int kHeadAndShoulders[] = {pats_joint::kNeck, pats_joint::kRShoulder, pats_joint::kLShoulder,
+                                       pats_joint::kNose, pats_joint::kREye, pats_joint::kLEye};
+  if (!o.video.empty())
+    for (const auto& t : tracks) {
+      const PoseExtent e = pose_extent(t.absolute, drawn, kHeadAndShoulders);
+      if (e.outside_share() >= 0.25) {
+        char span[192];
+        std::snprintf(span, sizeof span,
+                      "%.0f%% of its head and shoulder positions lie outside the %dx%d picture (they span x %.0f..%.0f, y %.0f..%.0f)",
+                      100 * e.outside_share(), drawn.width, drawn.height, e.min_x, e.max_x, e.min_y, e.max_y);
+        report.notes.push_back(t.path + ": " + span + ": " + t.pose_key + " must be in this video's pixels; were the poses found on a picture "
+                               "of another size?");
+      }
+    }
   for (const auto& t : plan.tracks) {
     RenderTrackReport r;
     r.path = t.track->path;
@@ -232,9 +260,11 @@ RenderReport run_render(const RenderOptions& o) {
   report.video_seconds = stats.video_seconds;
   report.audio_seconds = stats.audio_seconds;
   report.audio_silence_seconds = stats.audio_silence_seconds;
-  if (stats.audio_silence_seconds > 0.05)
+  if (stats.audio_silence_seconds > 0.05) {
     report.notes.push_back("the audio does not cover the whole video: " + seconds_text(stats.audio_silence_seconds) +
                            " of silence added");
+    log_warn("render: " + report.notes.back());  // the notes before encoding were logged there
+  }
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   log_info("render: wrote " + o.out + ": " + std::to_string(report.frames) + " frames, " +
            seconds_text(report.video_seconds) + (report.audio_source.empty() ? ", silent" : ", with audio") + ", in " +

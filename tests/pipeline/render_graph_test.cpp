@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 
 #include "core/error.h"
 #include "media/audio_decoder.h"
@@ -191,8 +192,9 @@ TEST(RenderGraph, VideoWithoutAudioGivesASilentVideoAndSaysSo) {
   EXPECT_EQ(d.pts.size(), 15u);
 }
 
-// H.264 in yuv420p has no odd sizes: a 161x121 video (ffv1 from the ffmpeg CLI) is drawn at
-// 160x120, and the report says what was cut.
+// H.264 in yuv420p has no odd sizes: a 161x121 video (ffv1 in yuv444p from the ffmpeg CLI, so it
+// goes through libswscale) is drawn at 160x120, cropped and not rescaled (its picture is the ffmpeg
+// CLI's crop of it, not its scale), and the report says what was cut.
 TEST(RenderGraph, AnOddSizedVideoIsCroppedToEvenAndSaysSo) {
   TempDir tmp;
   const std::string video = (tmp / "odd.mkv").string();
@@ -205,13 +207,29 @@ TEST(RenderGraph, AnOddSizedVideoIsCroppedToEvenAndSaysSo) {
       << log;
   const std::string pose = write_arm_pose(tmp / "pose.h5", 15);
   const std::string out = (tmp / "out.mp4").string();
-  const RenderReport r = run_render(options(pose, video, out));
+  RenderOptions o = options(pose, video, out);
+  o.crf = 0;  // lossless: what differs from the references is the decoder's crop or scale
+  const RenderReport r = run_render(o);
   EXPECT_TRUE(has_note(r, "odd.mkv is 161x121: H.264 in yuv420p needs an even size, so its last column and row are cropped (output 160x120)"))
       << ::testing::PrintToString(r.notes);
   const Decoded d = decode_output(out);
   ASSERT_FALSE(d.bgr.empty());
   EXPECT_EQ(d.bgr[0].cols, 160);
   EXPECT_EQ(d.bgr[0].rows, 120);
+  std::map<std::string, double> error;  // mean absolute difference away from the legend, strip and arm
+  for (const char* filter : {"crop=160:120:0:0", "scale=160:120"}) {  // then 4:2:0, as the output
+    const std::string raw = (tmp / "reference.bgr").string();
+    ASSERT_EQ(testing::run_command("ffmpeg -hide_banner -loglevel error -y -i '" + video + "' -frames:v 1 -vf " + filter +
+                                       ",format=yuv420p -f rawvideo -pix_fmt bgr24 '" + raw + "'",
+                                   &log, true),
+              0)
+        << log;
+    cv::Mat reference(120, 160, CV_8UC3);
+    std::ifstream(raw, std::ios::binary).read(reinterpret_cast<char*>(reference.data), static_cast<std::streamsize>(reference.total() * 3));
+    const cv::Rect away(0, 30, 90, 60);
+    error[filter] = cv::norm(d.bgr[0](away), reference(away), cv::NORM_L1) / static_cast<double>(away.area() * 3);
+  }
+  EXPECT_LT(error["crop=160:120:0:0"], 0.5 * error["scale=160:120"]) << "crop " << error["crop=160:120:0:0"] << ", scale " << error["scale=160:120"];
 }
 
 // A phone's portrait video is stored landscape with a display matrix that players apply. Its frames
@@ -281,6 +299,63 @@ TEST(RenderGraph, AVideoThatAsksToBeRotatedIsDrawnAsPlayersShowIt) {
     const double wrong_error = cv::norm(d.bgr[0](away), wrong(away), cv::NORM_L1) / static_cast<double>(away.area() * 3);
     EXPECT_GT(wrong_error, 4 * shown_error) << "the output matches the picture turned by another 180 degrees as well";
   }
+}
+
+// An odd width turned: counterclockwise, the cropped stored last column is the shown first row (1 px
+// off, said); clockwise it is the shown last row (nothing off, nothing said). A 45-degree matrix
+// is no quarter turn: drawn as stored, said.
+TEST(RenderGraph, AnOddSizedTurnedVideoSaysWhenThePictureIsOffAndOtherAnglesAreDrawnAsStored) {
+  TempDir tmp;
+  std::string log;
+  if (testing::run_command("ffmpeg -version", &log, true) != 0) GTEST_SKIP() << "ffmpeg CLI not installed";
+  const std::string plain = (tmp / "odd.mov").string();
+  ASSERT_EQ(testing::run_command("ffmpeg -hide_banner -loglevel error -y -f lavfi -i testsrc=d=1:s=161x120:r=15 -c:v ffv1 -pix_fmt yuv420p '" +
+                                     plain + "'",
+                                 &log, true),
+            0)
+      << log;
+  const std::string pose = write_arm_pose(tmp / "pose.h5", 15);
+  std::map<int, RenderReport> reports;
+  for (const int rotate : {90, 270, 45}) {
+    const std::string video = (tmp / ("odd" + std::to_string(rotate) + ".mov")).string();
+    ASSERT_EQ(testing::run_command("ffmpeg -hide_banner -loglevel error -y -i '" + plain + "' -c copy -metadata:s:v:0 rotate=" +
+                                       std::to_string(rotate) + " '" + video + "'",
+                                   &log, true),
+              0)
+        << log;
+    std::string probed;
+    ASSERT_EQ(testing::run_command("ffprobe -v error -select_streams v -show_entries stream_side_data=rotation -of csv=p=0 '" + video + "'",
+                                   &probed, false),
+              0);
+    if (probed.find_first_of("0123456789") == std::string::npos) GTEST_SKIP() << "this ffmpeg CLI writes no display matrix for a rotate tag";
+    reports[rotate] = run_render(options(pose, video, (tmp / ("out" + std::to_string(rotate) + ".mp4")).string()));
+  }
+  const std::string off = "turned, that stored edge is the shown picture's first row or column, so the picture is 1 px off";
+  EXPECT_TRUE(has_note(reports[90], "odd90.mov is 161x120 as stored: H.264 in yuv420p needs an even size, so its last column is cropped (output "
+                                    "120x160); " + off))
+      << ::testing::PrintToString(reports[90].notes);
+  EXPECT_TRUE(has_note(reports[270], "odd270.mov is 161x120 as stored")) << ::testing::PrintToString(reports[270].notes);
+  EXPECT_FALSE(has_note(reports[270], off)) << ::testing::PrintToString(reports[270].notes);
+  EXPECT_TRUE(has_note(reports[45], "odd45.mov asks players to rotate it by 45 degrees, which is no quarter turn: its frames are drawn as stored"))
+      << ::testing::PrintToString(reports[45].notes);
+  EXPECT_EQ(reports[45].width, 160);
+  EXPECT_EQ(reports[45].height, 120);
+}
+
+// Pose pixels are the video's pixels: a pose that mostly misses the picture (found on a picture of
+// another size) is noted with its span; one inside it is not.
+TEST(RenderGraph, PosesOutsideTheVideosPictureAreNoted) {
+  TempDir tmp;
+  const std::string small = (tmp / "small.mp4").string(), large = (tmp / "large.mp4").string();
+  write_cfr_video(small, 160, 120, 15, 15, 0);
+  write_cfr_video(large, 320, 240, 15, 15, 0);
+  const std::string pose = write_arm_pose(tmp / "pose.h5", 15);  // neck (100, 80), shoulder (180, 80): one of two outside 160x120
+  const RenderReport missed = run_render(options(pose, small, (tmp / "out_small.mp4").string()));
+  EXPECT_TRUE(has_note(missed, "pose.h5: 50% of its head and shoulder positions lie outside the 160x120 picture (they span x 100..180, "
+                               "y 80..80): pose/data must be in this video's pixels"))
+      << ::testing::PrintToString(missed.notes);
+  const RenderReport inside = run_render(options(pose, large, (tmp / "out_large.mp4").string()));
+  EXPECT_FALSE(has_note(inside, "lie outside")) << ::testing::PrintToString(inside.notes);
 }
 
 TEST(RenderGraph, VariableFrameRateSourceKeepsEveryFrameAtItsOwnTime) {
