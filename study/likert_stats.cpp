@@ -44,6 +44,10 @@ double sample_mean(const std::vector<double>& x) {
   return x.empty() ? 0.0 : std::accumulate(x.begin(), x.end(), 0.0) / static_cast<double>(x.size());
 }
 
+// A spread that is rounding, not data: values that are equal but for the last bits of their
+// computation (participants' means of different answer counts, 4/3 as 1 + 1/3).
+bool no_spread(double sd, double mean) { return !(sd > 1e-9 * std::max(1.0, std::fabs(mean))); }
+
 double sample_sd(const std::vector<double>& x, double mean) {
   if (x.size() < 2) return 0;
   double ss = 0;
@@ -90,8 +94,8 @@ MeanInterval mean_interval(const std::vector<double>& x, double level) {
   r.n = x.size();
   r.mean = x.empty() ? kNone : sample_mean(x);
   r.sd = r.low = r.high = kNone;
-  if (x.size() >= 2) {
-    r.sd = sample_sd(x, r.mean);
+  if (x.size() >= 2) r.sd = sample_sd(x, r.mean);
+  if (x.size() >= 2 && !no_spread(r.sd, r.mean)) {
     const double half = student_t_quantile(0.5 + level / 2, static_cast<double>(x.size() - 1)) * r.sd /
                         std::sqrt(static_cast<double>(x.size()));
     r.low = r.mean - half;
@@ -110,10 +114,10 @@ TTest one_sample_t_test(const std::vector<double>& x, double mu) {
     return r;
   }
   r.df = static_cast<double>(x.size() - 1);
-  const double se = sample_sd(x, r.mean_difference + mu) / std::sqrt(static_cast<double>(x.size()));
-  if (se == 0) {
-    r.t = r.mean_difference == 0 ? 0 : std::copysign(std::numeric_limits<double>::infinity(), r.mean_difference);
-    r.p = r.mean_difference == 0 ? 1 : 0;
+  const double mean = r.mean_difference + mu, sd = sample_sd(x, mean);
+  const double se = sd / std::sqrt(static_cast<double>(x.size()));
+  if (no_spread(sd, mean)) {  // every value the same: the t statistic is 0 / 0 or x / 0, no test (as R's t.test refuses)
+    r.t = r.p = kNone;
     return r;
   }
   r.t = r.mean_difference / se;

@@ -1,9 +1,10 @@
 #pragma once
 // The statistics of a perceptual study's 5-point ratings: a mean with its Student-t confidence
 // interval, one-sample and paired t-tests (two-sided), and Holm's step-down adjustment for the
-// family of pairwise tests. Plain functions on plain numbers. A figure a sample is too small for
-// (a spread from one value, a test of fewer than two) is NaN, never a number that looks like a
-// result: a zero-width interval or a p of 1 would read as certainty and as a test that ran.
+// family of pairwise tests. Plain functions on plain numbers. A figure a sample cannot give (a
+// spread from one value; an interval or a test from fewer than two values, or from values that are
+// all the same, to 1e-9 of their size: rounding is no spread) is NaN, never a number that looks like a result: a zero-width interval, or a p of
+// 0 or 1, would read as certainty and as a test that ran.
 #include <cstddef>
 #include <vector>
 
@@ -13,16 +14,16 @@ struct MeanInterval {
   std::size_t n = 0;
   double mean = 0;  // NaN when n = 0
   double sd = 0;    // sample standard deviation (n - 1); NaN when n < 2
-  double low = 0;   // confidence interval; NaN when n < 2 (no spread known)
+  double low = 0;   // confidence interval; NaN when n < 2 or sd = 0 (no spread known)
   double high = 0;
 };
 
 struct TTest {
   std::size_t n = 0;
   double mean_difference = 0;  // mean(x) - mu, or mean(a - b); NaN when n = 0
-  double t = 0;                // t, df and p are NaN when n < 2 (no test)
+  double t = 0;                // t, df and p are NaN when n < 2, t and p when the values are all equal (no test)
   double df = 0;
-  double p = 1;  // two-sided; 0 when the differences are all equal and non-zero, 1 when all zero
+  double p = 1;                // two-sided
 };
 
 // Regularised incomplete beta function I_x(a, b), a, b > 0, x in [0, 1].

@@ -213,11 +213,8 @@ StudyScores score_study(const std::vector<StudyStimulus>& key, const std::vector
 }
 
 namespace {
-// null: too few values for the figure (likert_stats.h); "inf": a t over a zero spread.
-nlohmann::json number(double v) {
-  if (std::isnan(v)) return nullptr;
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(v > 0 ? "inf" : "-inf");
-}
+// null: a figure the values cannot give (NaN, likert_stats.h).
+nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 nlohmann::json test_json(const TTest& t) {
   return {{"n", t.n}, {"mean_difference", number(t.mean_difference)}, {"t", number(t.t)}, {"df", number(t.df)}, {"p", number(t.p)}};
 }
@@ -303,6 +300,11 @@ std::string study_scores_text(const StudyScores& s) {
   out << "participants: " << s.participants << ", included " << s.included << ", excluded " << s.excluded_attention
       << " for a failed attention check and " << s.excluded_unchecked << " for answering none\n";
   for (const auto& e : s.excluded) out << "  excluded " << e << "\n";
+  if (s.included == 0) {  // no figures to show: no table of dashes
+    out << "no participant left to score\n";
+    for (const auto& p : s.problems) out << "problem: " << p << "\n";
+    return out.str();
+  }
   out << "scores over all stimuli (1..5, higher = the Reference closer to the model, " << static_cast<int>(s.level * 100) << "% CI):\n";
   factors_text(out, s.factors, s.comparisons, "the ");
   for (const auto& c : s.conditions) {

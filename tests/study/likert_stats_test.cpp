@@ -49,12 +49,23 @@ TEST(LikertStats, OneSampleAndPairedTTestsMatchReferenceValues) {
 }
 
 TEST(LikertStats, DegenerateSamplesGiveDefinedResults) {
+  // All values the same: no spread, so no interval and no test (t would be x / 0 or 0 / 0).
   const TTest constant = one_sample_t_test({4, 4, 4}, 3);
-  EXPECT_TRUE(std::isinf(constant.t));
-  EXPECT_DOUBLE_EQ(constant.p, 0);
+  EXPECT_DOUBLE_EQ(constant.mean_difference, 1);
+  EXPECT_DOUBLE_EQ(constant.df, 2);
+  EXPECT_TRUE(std::isnan(constant.t) && std::isnan(constant.p));
   const TTest equal = paired_t_test({2, 3, 4}, {2, 3, 4});
-  EXPECT_DOUBLE_EQ(equal.t, 0);
-  EXPECT_DOUBLE_EQ(equal.p, 1);
+  EXPECT_TRUE(std::isnan(equal.t) && std::isnan(equal.p));
+  const MeanInterval flat = mean_interval({4, 4});
+  EXPECT_DOUBLE_EQ(flat.sd, 0);
+  EXPECT_TRUE(std::isnan(flat.low) && std::isnan(flat.high));
+  // Equal but for rounding (4/3 computed two ways, a last bit apart) is no spread either; paired
+  // samples whose differences are all 1 but for rounding give no test.
+  const double third = 4.0 / 3, other = std::nextafter(third, 2.0);
+  ASSERT_NE(third, other);
+  EXPECT_TRUE(std::isnan(mean_interval({third, other, third}).low));
+  EXPECT_TRUE(std::isnan(one_sample_t_test({third, other, third}, 1).p));
+  EXPECT_TRUE(std::isnan(paired_t_test({13.0 / 3, 11.0 / 3}, {10.0 / 3, 8.0 / 3}).p));
   // Too few values for a figure: NaN, not a number that looks like a result.
   const TTest one = one_sample_t_test({5}, 3);
   EXPECT_DOUBLE_EQ(one.mean_difference, 2);

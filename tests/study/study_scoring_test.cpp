@@ -80,9 +80,9 @@ TEST(StudyScoring, HandMadeAnswersGiveTheKnownFigures) {
   const double half = 4.302652729749464 * 0.5 / std::sqrt(3.0);
   EXPECT_NEAR(overall.mean.low, 4.5 - half, 1e-9);
   EXPECT_NEAR(overall.mean.high, 4.5 + half, 1e-9);
-  // Arms: always 3 -> 3 for everyone.
+  // Arms: always 3 -> 3 for everyone: no spread, so no test against 3.
   EXPECT_NEAR(s.factors[1].mean.mean, 3.0, 1e-12);
-  EXPECT_DOUBLE_EQ(s.factors[1].vs_neutral.p, 1.0);
+  EXPECT_TRUE(std::isnan(s.factors[1].vs_neutral.p));
   EXPECT_EQ(s.factors[2].mean.n, 0u);  // never answered
   // Overall - arms: differences 1.5, 1, 2 -> t = sqrt(27), df 2, p = 1 - t / sqrt(2 + t^2).
   ASSERT_EQ(s.comparisons.size(), 15u);
@@ -261,6 +261,14 @@ TEST(StudyScoring, OneParticipantGivesAMeanWithoutAnInterval) {
   const std::string text = study_scores_text(s);
   EXPECT_NE(text.find("Overall resemblance     1   5.00                  -        1          -"), std::string::npos) << text;
   EXPECT_NE(text.find("Holm over the 0 tests that ran"), std::string::npos) << text;
+
+  // Nobody left (P1's check answered 1): the text says so, with no table of dashes.
+  std::ofstream(path) << "participant,session,stimulus,overall_resemblance,arms_gesturing,body_orientation,gesture_amplitude,"
+                         "gesture_frequency,gesture_velocity\n"
+                         "P1,1,check1-1,1,3,3,3,3,3\n";
+  const std::string none = study_scores_text(score_study(conditions_key(), read_study_responses(path, problems)));
+  EXPECT_NE(none.find("no participant left to score"), std::string::npos) << none;
+  EXPECT_EQ(none.find("factor"), std::string::npos) << none;
   EXPECT_NE(text.find("overall_resemblance - arms_gesturing      diff  1.000  t        -  df   -  p        -  Holm        -"), std::string::npos)
       << text;
 }
