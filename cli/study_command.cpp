@@ -83,15 +83,25 @@ int run_study(const StudyArgs& a) {
   bank.require_model(runner.info().content_hash, style_modalities_to_string(runner.info().style_modalities));
   // A pair without a condition takes its target's from the bank (seen: trained on), so that the
   // key and the scores can be split by condition.
+  // One given that contradicts the bank (seen means trained on) is a problem, as in evaluate.
   for (auto& p : pairs)
-    if (p.condition.empty())
-      if (const auto s = bank.speaker(p.target_speaker)) p.condition = s->condition;
+    if (const auto s = bank.speaker(p.target_speaker); s && p.condition.empty()) p.condition = s->condition;
+  std::erase_if(pairs, [&](const StudyPairRow& p) {
+    const auto s = bank.speaker(p.target_speaker);
+    if (!s || p.condition == s->condition) return false;  // the kit reports an unknown target
+    problems.push_back(a.pairs + ": line " + std::to_string(p.line) + ": condition " + p.condition + ", but the bank's " + p.target_speaker +
+                       " is " + s->condition + (s->condition == "seen" ? " (the model trained on it)" : " (the model never saw it)") +
+                       ": left out");
+    log_warn("study: " + problems.back());
+    return true;
+  });
+  if (pairs.empty()) throw InputError(a.pairs, "no pair of the study is left" + (problems.empty() ? std::string() : ": " + problems.front()));
   const BankStyleResolver resolver(bank);
   const SynthesisStyleFn style = [&](const SynthesisJob& job) { return resolver.resolve(job.style_spec, job.style_scale); };
 
   StudyKitReport report = build_study_kit(runner, catalog, style, pairs, o);
+  for (const auto& p : report.problems) log_warn("study: " + p);  // the pairs file's were logged as read
   report.problems.insert(report.problems.begin(), problems.begin(), problems.end());
-  for (const auto& p : report.problems) log_warn("study: " + p);
   for (const auto& n : report.notes) log_warn("study: " + n);
   log_info("study: " + std::to_string(report.design.pairs.size()) + " stimuli in " + std::to_string(report.design.sessions) +
            " sessions, " + std::to_string(report.videos) + " videos; open " + report.page_path + " (give participants " + a.out +

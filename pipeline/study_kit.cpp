@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
 
@@ -54,28 +55,66 @@ fs::path transfer_path(const fs::path& out, const std::string& source_id, const 
   return out / "poses" / (slug(source_id) + "__" + slug(target_speaker) + ".h5");
 }
 
-// What an earlier kit in `out` wrote, by its key.csv: its videos and transfers (lexically normal
-// paths). Empty when there is no key; a key that cannot be read names nothing (its files stay).
-struct EarlierKit {
-  std::set<fs::path> videos, transfers;
-  std::string unreadable;  // why the key could not be read, for a note
+// The files a kit in `out` may have written: those its key.csv names, and those kit-files.txt
+// lists (written before a run synthesises and renders, removed when it is done: a killed run leaves
+// it, with what it may have written). Only videos in kit/videos/ and transfers in poses/ count,
+// never a path out of them; a key.csv that is not a study's key is refused, never replaced.
+struct KitFiles {
+  std::set<fs::path> videos, transfers;  // lexically normal
 };
 
-EarlierKit earlier_kit(const fs::path& out) {
-  EarlierKit k;
-  const fs::path key = out / "key.csv";
-  if (!fs::exists(key)) return k;
-  try {
-    for (const auto& s : read_study_key(key.string())) {
-      for (const std::string* v : {&s.a_video, &s.b_video, &s.reference_video, &s.triplet_video})
-        if (!v->empty()) k.videos.insert((out / "kit" / *v).lexically_normal());
-      if (!s.attention) k.transfers.insert(transfer_path(out, s.pair_info.source_id, s.pair_info.target_speaker).lexically_normal());
+fs::path tracked_files_path(const fs::path& out) { return out / "kit-files.txt"; }
+
+void add_kit_file(KitFiles& k, const fs::path& out, const fs::path& file) {
+  const fs::path p = file.lexically_normal();
+  if (p.parent_path() == (out / "kit" / "videos").lexically_normal() && p.extension() == ".mp4") k.videos.insert(p);
+  if (p.parent_path() == (out / "poses").lexically_normal() && p.extension() == ".h5") k.transfers.insert(p);
+}
+
+bool file_exists(const fs::path& p) {
+  std::error_code ec;
+  return fs::exists(p, ec);
+}
+
+KitFiles earlier_kit_files(const fs::path& out) {
+  KitFiles k;
+  if (const fs::path key = out / "key.csv"; file_exists(key)) {
+    std::vector<StudyStimulus> stimuli;
+    try {
+      stimuli = read_study_key(key.string());
+    } catch (const std::exception& e) {
+      throw InputError(key.string(), std::string("is not a study's key (") + e.what() +
+                                         "), and a study writes its key there: give another --out, or move the file");
     }
-  } catch (const std::exception& e) {
-    k = {};
-    k.unreadable = e.what();
+    for (const auto& s : stimuli) {
+      for (const std::string* v : {&s.a_video, &s.b_video, &s.reference_video, &s.triplet_video}) add_kit_file(k, out, out / "kit" / *v);
+      if (!s.attention) add_kit_file(k, out, transfer_path(out, s.pair_info.source_id, s.pair_info.target_speaker));
+    }
   }
+  std::ifstream tracked(tracked_files_path(out));
+  for (std::string line; std::getline(tracked, line);)
+    if (!line.empty()) add_kit_file(k, out, out / line);
   return k;
+}
+
+// kit-files.txt := `files` (paths relative to `out`), written whole or not at all.
+void write_tracked_files(const fs::path& out, const KitFiles& files) {
+  const fs::path path = tracked_files_path(out), tmp = path.string() + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::trunc);
+    for (const auto* set : {&files.videos, &files.transfers})
+      for (const auto& p : *set) f << p.lexically_relative(out.lexically_normal()).generic_string() << "\n";
+    if (!f) throw Error("cannot write " + tmp.string());
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) throw Error("cannot write " + path.string() + ": " + ec.message());
+}
+
+void remove_file(const fs::path& p, const std::string& why) {
+  std::error_code ec;
+  fs::remove(p, ec);
+  if (ec) throw Error("cannot remove " + p.string() + " (" + why + "): " + ec.message());
 }
 
 // Removes the files of `earlier` that are not in `keep` and exist; returns how many.
@@ -84,7 +123,7 @@ std::size_t remove_earlier_files(const std::set<fs::path>& earlier, const std::s
   for (const auto& p : earlier) {
     std::error_code ec;
     if (keep.count(p) || !fs::is_regular_file(fs::symlink_status(p, ec))) continue;
-    if (!fs::remove(p, ec)) throw Error("cannot remove " + p.string() + " (an earlier kit's, which this one does not use): " + ec.message());
+    remove_file(p, "an earlier kit's, which this one does not use");
     ++removed;
   }
   return removed;
@@ -155,8 +194,14 @@ StudyKitReport build_study_kit(const ZsmstmRunner& runner, const Catalog& catalo
     wanted.push_back({row.source_id, src->second->speaker, row.target_speaker, reference, row.condition});
   }
   if (jobs.empty()) throw InputError(o.out, "no pair of the study could be made" + (report.problems.empty() ? std::string() : ": " + report.problems.front()));
-  const EarlierKit earlier = earlier_kit(out);  // before this kit's key replaces it
+  // What an earlier kit here wrote (refusing a key.csv that is not a study's before anything is
+  // written), and what this run may write, tracked before it writes.
+  KitFiles tracked = earlier_kit_files(out);
+  KitFiles kept_files;  // this kit's: every pair tried keeps its transfer, whether its synthesis worked or not
+  for (const auto& j : jobs) add_kit_file(kept_files, out, j.out_path);
   fs::create_directories(out / "poses");
+  tracked.transfers.insert(kept_files.transfers.begin(), kept_files.transfers.end());
+  write_tracked_files(out, tracked);
   fs::create_directories(out / "kit" / "videos");
   SynthesisGraphOptions so;
   so.progress = o.progress;
@@ -178,6 +223,15 @@ StudyKitReport build_study_kit(const ZsmstmRunner& runner, const Catalog& catalo
   // 2. The design and the key.
   const std::size_t n = kept.size();
   report.design = design_study(kept, o.per_session, o.seed);
+
+  for (const auto& s : report.design.stimuli)
+    for (const std::string* v : {&s.a_video, &s.b_video, &s.reference_video, &s.triplet_video}) add_kit_file(kept_files, out, out / "kit" / *v);
+  tracked.videos.insert(kept_files.videos.begin(), kept_files.videos.end());
+  write_tracked_files(out, tracked);
+  // The earlier key and page go before the videos change: a run killed while rendering leaves no
+  // key or page that would pass its videos off as a finished kit (kit-files.txt says what to clean).
+  remove_file(out / "key.csv", "the earlier kit's key");
+  for (const char* page_file : {"index.html", "stimuli.js"}) remove_file(out / "kit" / page_file, "the earlier kit's page");
 
   // 3. The videos.
   auto pose_path = [&](const std::string& id) { return catalog.resolve_path(by_id.at(id)->path); };
@@ -223,25 +277,17 @@ StudyKitReport build_study_kit(const ZsmstmRunner& runner, const Catalog& catalo
   write_study_page((out / "kit").string(), report.design, page);
   report.page_path = (out / "kit" / "index.html").string();
 
-  // 5. What an earlier kit in the same folder named in its key and this one does not (a rerun with
-  // fewer pairs): removed, so that the folder a study serves holds this design's videos only. A
-  // pair tried now keeps its transfer file, whether its synthesis worked or not.
-  std::set<fs::path> videos, transfers;
-  for (const auto& s : report.design.stimuli)
-    for (const std::string* v : {&s.a_video, &s.b_video, &s.reference_video, &s.triplet_video}) videos.insert((out / "kit" / *v).lexically_normal());
-  for (const auto& j : jobs) transfers.insert(fs::path(j.out_path).lexically_normal());
-  std::set<fs::path> partial;  // a killed render's OUT.tmp (pipeline/render_graph.h), of either kit's videos
-  for (const std::set<fs::path>* set : {&earlier.videos, static_cast<const std::set<fs::path>*>(&videos)})
-    for (const auto& v : *set) partial.insert(fs::path(v.string() + ".tmp"));
+  // 5. What an earlier kit, or a killed run, in the same folder wrote and this kit does not use (a
+  // rerun with fewer pairs): removed, so that the folder a study serves holds this design only.
+  std::set<fs::path> partial;  // a killed render's OUT.tmp (pipeline/render_graph.h)
+  for (const auto& v : tracked.videos) partial.insert(fs::path(v.string() + ".tmp"));
   remove_earlier_files(partial, {});
-  const std::size_t stale_videos = remove_earlier_files(earlier.videos, videos);
-  const std::size_t stale_poses = remove_earlier_files(earlier.transfers, transfers);
+  const std::size_t stale_videos = remove_earlier_files(tracked.videos, kept_files.videos);
+  const std::size_t stale_poses = remove_earlier_files(tracked.transfers, kept_files.transfers);
   if (stale_videos + stale_poses > 0)
     report.notes.push_back("removed " + std::to_string(stale_videos) + " video(s) and " + std::to_string(stale_poses) +
-                           " transfer(s) that the earlier kit in " + o.out + " named in its key.csv and this one does not use");
-  if (!earlier.unreadable.empty())
-    report.notes.push_back("the earlier key.csv in " + o.out + " could not be read (" + earlier.unreadable +
-                           "), so files of that kit that this one does not use are left in place");
+                           " transfer(s) that an earlier run in " + o.out + " wrote and this kit does not use");
+  remove_file(tracked_files_path(out), "the list of files this run might have written");
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return report;
 }

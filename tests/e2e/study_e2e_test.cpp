@@ -532,10 +532,41 @@ TEST_F(StudyE2e, BadPairsAreReportedAndNoPairAtAllIsAFailure) {
   const auto seen = split_csv_line(line);  // source_interval,source_speaker,target_speaker,condition,...
   const fs::path plain = dir() / "plain_pairs.csv";
   std::ofstream(plain) << "source,target_speaker\n" << seen[0] << "," << seen[2] << "\n" << seen[0] << "," << seen[2] << "\n";
-  // Written over the two-pair kit: what the earlier key names and this one-pair kit does not use
-  // goes; files no key names stay, and so does a killed render's partial file of another name.
+  // A condition that contradicts the bank (seen means trained on) leaves the pair out, as in evaluate.
+  const fs::path contradicting = dir() / "contradicting_pairs.csv";
+  std::ofstream(contradicting) << "source,target_speaker,condition\n" << seen[0] << "," << seen[2] << ",unseen\n";
+  EXPECT_EQ(zsm("-q study --db " + db() + " --bank " + bank() + " --model " + model() + " --pairs " + contradicting.string() + " --out " +
+                    (dir() / "contradicting_kit").string(),
+                &out),
+            1)
+      << out;
+  EXPECT_NE(out.find("line 2: condition unseen, but the bank's " + seen[2] + " is seen (the model trained on it): left out"), std::string::npos)
+      << out;
+
+  // A key.csv in --out that is no study's key is refused before anything is written, and kept.
+  const fs::path foreign = dir() / "foreign_out";
+  fs::create_directories(foreign);
+  std::ofstream(foreign / "key.csv") << "my,notes\n1,2\n";
+  EXPECT_EQ(zsm("-q study --db " + db() + " --bank " + bank() + " --model " + model() + " --pairs " + pairs() + " --out " + foreign.string(),
+                &out),
+            1)
+      << out;
+  EXPECT_NE(out.find((foreign / "key.csv").string() + ": is not a study's key"), std::string::npos) << out;
+  EXPECT_EQ(slurp(foreign / "key.csv"), "my,notes\n1,2\n");
+  EXPECT_FALSE(fs::exists(foreign / "kit"));
+
+  // Written over the two-pair kit as a run killed while rendering its own design could leave it
+  // (kit-files.txt lists a video of that run, its page is gone): what the earlier key and the list
+  // name and this one-pair kit does not use goes; files neither names stay, and so do files out
+  // of the kit that a key row or a list line points at.
   const fs::path kit_dir = dir() / "plain_kit";
   fs::copy(kit(), kit_dir, fs::copy_options::recursive);
+  fs::remove(kit_dir / "kit" / "index.html");
+  std::ofstream(kit_dir / "key.csv", std::ios::app)
+      << "check9-9,9,1,attention,-,x,y,z,w,,../../victim.mp4,../../victim.mp4,../../victim.mp4,../../victim.mp4\n";
+  std::ofstream(dir() / "victim.mp4") << "the user's\n";
+  std::ofstream(kit_dir / "kit" / "videos" / "p09_A.mp4") << "a killed run's\n";
+  std::ofstream(kit_dir / "kit-files.txt") << "kit/videos/p09_A.mp4\n../victim.mp4\n";
   std::ofstream(kit_dir / "kit" / "videos" / "README.txt") << "the researchers' own file\n";
   std::ofstream(kit_dir / "kit" / "videos" / "mine.mp4") << "not the kit's\n";
   std::ofstream(kit_dir / "poses" / "mine.h5") << "not the kit's\n";
@@ -553,9 +584,12 @@ TEST_F(StudyE2e, BadPairsAreReportedAndNoPairAtAllIsAFailure) {
       EXPECT_EQ(r.condition, seen[3]) << r.id;
     }
   EXPECT_EQ(transfers, 1u);
-  EXPECT_NE(out.find("removed 4 video(s) and 1 transfer(s) that the earlier kit in " + kit_dir.string() + " named in its key.csv"),
+  EXPECT_NE(out.find("removed 5 video(s) and 1 transfer(s) that an earlier run in " + kit_dir.string() + " wrote and this kit does not use"),
             std::string::npos)
       << out;
+  EXPECT_TRUE(fs::exists(dir() / "victim.mp4"));
+  EXPECT_FALSE(fs::exists(kit_dir / "kit-files.txt"));
+  EXPECT_TRUE(fs::exists(kit_dir / "kit" / "index.html"));
   std::set<std::string> named;
   for (const auto& r : key)
     if (r.kind == "transfer")
