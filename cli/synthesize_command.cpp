@@ -35,7 +35,7 @@
 #include "pipeline/synthesis_graph.h"
 #include "storage/catalog.h"
 #include "storage/header_csv.h"
-#include "storage/pair_columns.h"
+#include "storage/synthesis_pairs_csv.h"
 #include "storage/intervals_csv.h"
 #include "storage/style_bank.h"
 
@@ -53,46 +53,6 @@ struct SynthesizeArgs {
   std::size_t jobs = 1, batch_pairs = 8, max_windows = 32;
   bool json = false;
 };
-
-struct PairRow {
-  std::size_t line = 0;
-  std::string source, style;
-  double scale = 1.0;
-};
-
-// source,style[,style_scale] with a header line (or the other names of storage/pair_columns.h:
-// source_interval, target_speaker, target), so that evaluate's and a study's pairs read too;
-// `problems` gets the rows that do not parse.
-std::vector<PairRow> read_pairs_csv(const std::string& path, double default_scale, std::vector<std::string>& problems) {
-  const HeaderCsv csv = read_header_csv(path, "cannot read the pairs file", "empty pairs file (expected the header source,style[,style_scale])");
-  const int source_col = find_pair_column(csv.header, kPairSourceColumns), style_col = find_pair_column(csv.header, kPairTargetColumns);
-  const int scale_col = csv.column({"style_scale"});
-  if (const std::string repeated = repeated_pair_column(csv.header); !repeated.empty()) throw InputError(path, repeated);
-  if (source_col < 0 || style_col < 0)
-    throw InputError(path, "the pairs file needs the columns source (or source_interval) and style (or target_speaker, target), and optionally style_scale");
-  std::vector<PairRow> rows;
-  for (const auto& rec : csv.records) {
-    PairRow r;
-    r.line = rec.line;
-    r.scale = default_scale;
-    r.source = rec.field(source_col);
-    r.style = rec.field(style_col);
-    if (r.source.empty() || r.style.empty()) {
-      problems.push_back(path + ": line " + std::to_string(rec.line) + ": needs a source and a style");
-      continue;
-    }
-    if (const std::string s = rec.field(scale_col); !s.empty()) {
-      const auto scale = parse_finite_double(s);
-      if (!scale) {
-        problems.push_back(path + ": line " + std::to_string(rec.line) + ": style_scale \"" + s + "\" is not a finite number");
-        continue;
-      }
-      r.scale = *scale;
-    }
-    rows.push_back(std::move(r));
-  }
-  return rows;
-}
 
 // A file name for a pair in --out DIR: <source>__<style with every other character as _>[__x<scale>].h5
 std::string pair_file_name(const std::string& source, const std::string& style, double scale) {
@@ -184,13 +144,13 @@ int run_synthesize(const SynthesizeArgs& a) {
   // The jobs; pairs whose source is unknown or whose output repeats another's are failures already.
   std::vector<SynthesisJob> jobs;
   std::vector<SynthesisOutcome> early;
-  std::vector<PairRow> rows;
+  std::vector<SynthesisPairRow> rows;
   if (pairs_mode) {
-    rows = read_pairs_csv(a.pairs, a.style_scale, problems);
+    rows = read_synthesis_pairs_csv(a.pairs, a.style_scale, problems);
     if (!shard->whole()) {
       // A pair belongs to the shard of its output file's name; the CSV's bad lines to shard 0.
       const std::size_t listed = rows.size();
-      std::erase_if(rows, [&](const PairRow& r) { return !shard->owns(pair_file_name(r.source, r.style, r.scale)); });
+      std::erase_if(rows, [&](const SynthesisPairRow& r) { return !shard->owns(pair_file_name(r.source, r.style, r.scale)); });
       if (shard->index != 0) problems.clear();
       log_info("synthesize: shard " + shard->label() + ": " + std::to_string(rows.size()) + " of the " +
                std::to_string(listed) + " pairs of " + a.pairs);

@@ -8,20 +8,12 @@
 #include <utility>
 
 #include "core/error.h"
+#include "core/text_case.h"
 #include "storage/csv_record_reader.h"
 #include "storage/intervals_csv.h"
 #include "storage/pair_columns.h"
 
 namespace zsm {
-namespace {
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t");
-  if (b == std::string::npos) return "";
-  return s.substr(b, s.find_last_not_of(" \t") - b + 1);
-}
-
-}  // namespace
 
 EvaluationPairsCsv read_evaluation_pairs_csv(const std::string& path) {
   std::ifstream in(path);
@@ -38,9 +30,9 @@ EvaluationPairsCsv read_evaluation_pairs_csv(const std::string& path) {
   };
   while (records.next(line)) {
     number = records.line();
-    if (trim(line).empty() || trim(line)[0] == '#') continue;
+    if (trim_whitespace(line).empty() || trim_whitespace(line)[0] == '#') continue;
     std::vector<std::string> fields = split_csv_line(line);
-    for (auto& f : fields) f = trim(f);
+    for (auto& f : fields) f = trim_whitespace(f);
     if (first) {
       first = false;
       // A first row that names a column is the header (a row of ids would have to call an interval
@@ -83,6 +75,11 @@ EvaluationPairsCsv read_evaluation_pairs_csv(const std::string& path) {
       bad("the target_speaker is empty; give the name of the target speaker");
       continue;
     }
+    if (row.target_speaker.find_first_of("+*#") != std::string::npos) {
+      bad("the target \"" + row.target_speaker + "\" is a style mix or a vector, not one speaker; evaluate measures transfer to a " +
+          "speaker against that speaker's counterfactual");
+      continue;
+    }
     if (condition_col >= 0 && static_cast<std::size_t>(condition_col) < fields.size() &&
         !fields[static_cast<std::size_t>(condition_col)].empty()) {
       const std::string& c = fields[static_cast<std::size_t>(condition_col)];
@@ -103,6 +100,7 @@ EvaluationPairsCsv read_evaluation_pairs_csv(const std::string& path) {
     out.rows.push_back(std::move(row));
   }
   if (first) throw InputError(path, "the pairs file is empty (expected rows source_interval,target_speaker[,condition])");
+  if (out.rows.empty() && out.bad_rows.empty()) throw InputError(path, "has a header and no pair (add rows source_interval,target_speaker[,condition])");
   return out;
 }
 

@@ -4,6 +4,7 @@
 // (cli/synthesize_command.cpp), so that a file with a header written for one command reads in the
 // others. A header that gives one column two of its names is refused (repeated_pair_column): which
 // one a command meant is not for the reader to guess.
+#include <algorithm>
 #include <array>
 #include <span>
 #include <string>
@@ -18,11 +19,18 @@ inline constexpr std::array<std::string_view, 3> kPairTargetColumns{"target_spea
 inline constexpr std::array<std::string_view, 2> kPairReferenceColumns{"reference_interval", "reference"};
 inline constexpr std::array<std::string_view, 1> kPairConditionColumns{"condition"};
 
+// A header name is one of these whatever its case (Source_Interval, as spreadsheets write it).
+inline bool is_pair_column_name(std::string_view header_name, std::string_view name) {
+  return header_name.size() == name.size() && std::equal(name.begin(), name.end(), header_name.begin(), [](char a, char b) {
+           return a == (b >= 'A' && b <= 'Z' ? static_cast<char>(b - 'A' + 'a') : b);
+         });
+}
+
 // The index in `header` of the first of `names` it has; -1 when none.
 inline int find_pair_column(const std::vector<std::string>& header, std::span<const std::string_view> names) {
   for (const std::string_view n : names)
     for (std::size_t i = 0; i < header.size(); ++i)
-      if (header[i] == n) return static_cast<int>(i);
+      if (is_pair_column_name(header[i], n)) return static_cast<int>(i);
   return -1;
 }
 
@@ -37,7 +45,7 @@ inline std::string repeated_pair_column(const std::vector<std::string>& header) 
     std::vector<std::string> found;
     for (const auto& h : header)
       for (const std::string_view n : names)
-        if (h == n) found.push_back(h);
+        if (is_pair_column_name(h, n)) found.push_back(h);
     if (found.size() > 1)
       return std::string("the header names the ") + what + " twice (" + found[0] + " and " + found[1] + "); keep one";
   }

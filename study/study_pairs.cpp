@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "core/error.h"
+#include "core/text_case.h"
 #include "storage/header_csv.h"
 #include "storage/pair_columns.h"
 
@@ -20,9 +21,22 @@ std::vector<StudyPairRow> read_study_pairs(const std::string& path, std::vector<
   std::vector<StudyPairRow> rows;
   std::map<std::pair<std::string, std::string>, std::size_t> line_of;  // (source, target) -> its first line
   for (const auto& rec : csv.records) {
-    StudyPairRow r{rec.line, rec.field(source), rec.field(target), rec.field(reference), rec.field(condition)};
+    StudyPairRow r{rec.line, trim_whitespace(rec.field(source)), trim_whitespace(rec.field(target)), trim_whitespace(rec.field(reference)),
+                   to_lower_ascii(trim_whitespace(rec.field(condition)))};
+    const std::string where = path + ": line " + std::to_string(rec.line) + ": ";
     if (r.source_id.empty() || r.target_speaker.empty()) {
-      problems.push_back(path + ": line " + std::to_string(rec.line) + ": needs a source interval and a target speaker");
+      problems.push_back(where + "needs a source interval and a target speaker");
+      continue;
+    }
+    if (r.target_speaker.find_first_of("+*#") != std::string::npos) {
+      problems.push_back(where + "the target \"" + r.target_speaker + "\" is a style mix or a vector, not one speaker: a study shows " +
+                         "one target speaker's own gestures as the Reference");
+      continue;
+    }
+    // The key's figures are split by condition: a misspelt one would be a condition of its own.
+    if (!r.condition.empty() && r.condition != "seen" && r.condition != "unseen") {
+      problems.push_back(where + "condition \"" + r.condition + "\" is neither seen nor unseen; write one of the two, or leave it " +
+                         "empty to take the bank's");
       continue;
     }
     // The same pair twice would be two identical stimuli, and count twice in the scores.
@@ -33,6 +47,7 @@ std::vector<StudyPairRow> read_study_pairs(const std::string& path, std::vector<
     }
     rows.push_back(std::move(r));
   }
+  if (csv.records.empty()) throw InputError(path, "has a header and no pair (add rows with a source_interval and a target_speaker)");
   return rows;
 }
 

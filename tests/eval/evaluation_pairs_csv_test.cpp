@@ -31,15 +31,20 @@ TEST(EvaluationPairsCsv, ReadsTheCounterfactualsLayoutByColumnName) {
   EXPECT_EQ(csv.rows[1].line, 3u);
 }
 
-// A study's pairs file (source, style, reference) reads here too: its header is not a pair.
+// A study's pairs file (source, style, reference) reads here too, and a spreadsheet's capitals:
+// such a header is not a pair. A style mix is no target speaker.
 TEST(EvaluationPairsCsv, AStudysColumnNamesReadAsTheHeader) {
   testing::TempDir dir("zsm_pairs_csv");
-  const auto csv = read_evaluation_pairs_csv(write(dir, "reference,style,source\n100002,spk1,100001\n"));
-  EXPECT_TRUE(csv.bad_rows.empty());
-  ASSERT_EQ(csv.rows.size(), 1u);
-  EXPECT_EQ(csv.rows[0].source_interval, "100001");
-  EXPECT_EQ(csv.rows[0].target_speaker, "spk1");
-  EXPECT_EQ(csv.rows[0].line, 2u);
+  for (const char* header : {"reference,style,source", "Reference,Style,SOURCE"}) {
+    const auto csv = read_evaluation_pairs_csv(write(dir, std::string(header) + "\n100002,spk1,100001\n100002,spk1*0.5+spk2*0.5,100001\n"));
+    ASSERT_EQ(csv.rows.size(), 1u) << header;
+    EXPECT_EQ(csv.rows[0].source_interval, "100001");
+    EXPECT_EQ(csv.rows[0].target_speaker, "spk1");
+    EXPECT_EQ(csv.rows[0].line, 2u);
+    ASSERT_EQ(csv.bad_rows.size(), 1u);
+    EXPECT_NE(csv.bad_rows[0].find(":3: the target \"spk1*0.5+spk2*0.5\" is a style mix or a vector, not one speaker"), std::string::npos)
+        << csv.bad_rows[0];
+  }
 }
 
 TEST(EvaluationPairsCsv, HeaderlessRowsAndBadRowsAreListedNotFatal) {
@@ -82,6 +87,7 @@ TEST(EvaluationPairsCsv, MissingFileOrColumnIsAnInputError) {
   expect_input_error(write(dir, "interval,target_speaker\n1,a\n"),
                      "line 1: the header (interval,target_speaker) has no source_interval (or source) column");
   EXPECT_THROW(read_evaluation_pairs_csv(write(dir, "")), InputError);
+  expect_input_error(write(dir, "source_interval,target_speaker\n"), "has a header and no pair");
 }
 
 }  // namespace

@@ -42,8 +42,30 @@ TEST(StudyPairs, ReadsEvalPairsAndOwnColumnsAndReportsBadRows) {
   EXPECT_EQ(mine[0].reference_id, "77");
   EXPECT_TRUE(problems.empty());
 
+  // Spaces around a value are not part of it; a misspelt condition or a style mix is a bad row.
+  const std::string spaced = (dir / "spaced.csv").string();
+  std::ofstream(spaced) << "source,target\n 42 , seth ,\n43,seth\n44,seth*0.5+ann*0.5\n";
+  const std::string conditioned = (dir / "conditioned.csv").string();
+  std::ofstream(conditioned) << "Source_Interval,Target_Speaker,Condition\n42,seth, Unseen \n43,seth,sen\n";
+  problems.clear();
+  const auto trimmed = read_study_pairs(spaced, problems);
+  ASSERT_EQ(trimmed.size(), 2u);
+  EXPECT_EQ(trimmed[0].source_id, "42");
+  EXPECT_EQ(trimmed[0].target_speaker, "seth");
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].find("line 4: the target \"seth*0.5+ann*0.5\" is a style mix or a vector, not one speaker"), std::string::npos)
+      << problems[0];
+  problems.clear();
+  const auto with_condition = read_study_pairs(conditioned, problems);
+  ASSERT_EQ(with_condition.size(), 1u);
+  EXPECT_EQ(with_condition[0].condition, "unseen");
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].find("line 3: condition \"sen\" is neither seen nor unseen"), std::string::npos) << problems[0];
+
   const std::string bad = (dir / "bad.csv").string();
   std::ofstream(bad) << "source,speaker\n1,a\n";
+  EXPECT_THROW(read_study_pairs(bad, problems), InputError);
+  std::ofstream(bad) << "source,target\n";
   EXPECT_THROW(read_study_pairs(bad, problems), InputError);
   EXPECT_THROW(read_study_pairs((dir / "none.csv").string(), problems), InputError);
 }

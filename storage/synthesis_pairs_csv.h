@@ -1,0 +1,23 @@
+#pragma once
+// synthesize --pairs PAIRS.csv: one (source interval, style SPEC[, style scale]) a row, with a header
+// naming the columns source, style and optionally style_scale, or the other names of
+// storage/pair_columns.h (source_interval, target_speaker, target), so that evaluate's and a study's
+// pairs read too. Names in any case; spaces around values dropped.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace zsm {
+
+struct SynthesisPairRow {
+  std::size_t line = 0;  // 1-based, for messages
+  std::string source, style;
+  double scale = 1.0;
+};
+
+// Rows without a source or a style, or with a style_scale that is no finite number, go to
+// `problems` ("<path>: line N: ...") and are left out. Throws InputError naming the file when it
+// cannot be read, has no header, lacks a column, names one twice, or has a header and no row.
+std::vector<SynthesisPairRow> read_synthesis_pairs_csv(const std::string& path, double default_scale, std::vector<std::string>& problems);
+
+}  // namespace zsm

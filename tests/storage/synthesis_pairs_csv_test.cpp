@@ -1,0 +1,52 @@
+// synthesize's pairs file (storage/synthesis_pairs_csv.h): its own columns and evaluate's, in any
+// case, values trimmed, bad rows listed, files without a usable header or row refused.
+#include "storage/synthesis_pairs_csv.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "core/error.h"
+#include "tests/support/temp_dir.h"
+
+namespace zsm {
+namespace {
+
+std::string write(const testing::TempDir& dir, const std::string& text) {
+  const auto p = (dir / "pairs.csv").string();
+  std::ofstream(p) << text;
+  return p;
+}
+
+TEST(SynthesisPairsCsv, ReadsItsOwnAndEvaluatesColumnsInAnyCase) {
+  testing::TempDir dir;
+  std::vector<std::string> problems;
+  const auto own = read_synthesis_pairs_csv(write(dir, "Source,STYLE,Style_Scale\n 42 , ann*0.5+bob*0.5 , 1.5 \n43,ann,\n"), 1.0, problems);
+  ASSERT_EQ(own.size(), 2u);
+  EXPECT_TRUE(problems.empty());
+  EXPECT_EQ(own[0].source, "42");
+  EXPECT_EQ(own[0].style, "ann*0.5+bob*0.5");
+  EXPECT_DOUBLE_EQ(own[0].scale, 1.5);
+  EXPECT_DOUBLE_EQ(own[1].scale, 1.0);  // empty: the default
+  const auto evaluates = read_synthesis_pairs_csv(write(dir, "source_interval,source_speaker,target_speaker,condition\n42,x,ann,seen\n"), 2.0, problems);
+  ASSERT_EQ(evaluates.size(), 1u);
+  EXPECT_EQ(evaluates[0].style, "ann");
+  EXPECT_DOUBLE_EQ(evaluates[0].scale, 2.0);
+}
+
+TEST(SynthesisPairsCsv, BadRowsAreListedAndBadFilesRefused) {
+  testing::TempDir dir;
+  std::vector<std::string> problems;
+  const auto rows = read_synthesis_pairs_csv(write(dir, "source,style,style_scale\n42,,1\n43,ann,nan\n44,ann,2\n"), 1.0, problems);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].line, 4u);
+  ASSERT_EQ(problems.size(), 2u);
+  EXPECT_NE(problems[0].find("line 2: needs a source and a style"), std::string::npos) << problems[0];
+  EXPECT_NE(problems[1].find("line 3: style_scale \"nan\" is not a finite number"), std::string::npos) << problems[1];
+  for (const char* text : {"42,ann\n", "source,style\n", "source,style,target_speaker\n42,a,b\n"}) {
+    EXPECT_THROW(read_synthesis_pairs_csv(write(dir, text), 1.0, problems), InputError) << text;
+  }
+}
+
+}  // namespace
+}  // namespace zsm
