@@ -134,9 +134,10 @@ RenderReport run_render(const RenderOptions& o) {
   const cv::Size drawn = source_body.frame_size();
   const std::optional<FrameOrientation> orientation = source_body.source_orientation();
   if (!orientation)
-    report.notes.push_back(o.video + " asks players to rotate it by " + std::to_string(source_body.source_rotation()) +
-                           " degrees, which is no quarter turn: its frames are drawn as stored, unturned (players, and the ffmpeg "
-                           "CLI, may show it turned; poses found on a turned picture will not line up)");
+    report.notes.push_back(o.video + " has a display matrix that is no quarter turn or mirror (a rotation of about " +
+                           std::to_string(source_body.source_rotation()) +
+                           " degrees): its frames are drawn as stored, unturned (players, and the ffmpeg CLI, may show it turned; poses "
+                           "found on a turned picture will not line up)");
   else if (!orientation->identity())
     report.notes.push_back(o.video + " asks players to show it with " + describe(*orientation) +
                            ": its frames are turned so, as players show them, before the poses are drawn (pose coordinates are read on "
@@ -155,7 +156,7 @@ RenderReport run_render(const RenderOptions& o) {
                             : in.width % 2 != 0                     ? "column is"
                                                                     : "row is") +
                            " cropped (output " + std::to_string(drawn.width) + "x" + std::to_string(drawn.height) + ")" +
-                           (odd_edge_shows_first ? "; turned, that stored edge is the shown picture's first row or column, so the "
+                           (odd_edge_shows_first ? "; turned or mirrored, that stored edge is the shown picture's first row or column, so the "
                                                    "picture is 1 px off the pose coordinates"
                                                  : ""));
 

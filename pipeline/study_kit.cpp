@@ -197,10 +197,8 @@ StudyKitReport build_study_kit(const ZsmstmRunner& runner, const Catalog& catalo
   // What an earlier kit here wrote (refusing a key.csv that is not a study's before anything is
   // written), and what this run may write, tracked before it writes.
   KitFiles tracked = earlier_kit_files(out);
-  KitFiles kept_files;  // this kit's: every pair tried keeps its transfer, whether its synthesis worked or not
-  for (const auto& j : jobs) add_kit_file(kept_files, out, j.out_path);
+  for (const auto& j : jobs) add_kit_file(tracked, out, j.out_path);
   fs::create_directories(out / "poses");
-  tracked.transfers.insert(kept_files.transfers.begin(), kept_files.transfers.end());
   write_tracked_files(out, tracked);
   fs::create_directories(out / "kit" / "videos");
   SynthesisGraphOptions so;
@@ -224,6 +222,8 @@ StudyKitReport build_study_kit(const ZsmstmRunner& runner, const Catalog& catalo
   const std::size_t n = kept.size();
   report.design = design_study(kept, o.per_session, o.seed);
 
+  KitFiles kept_files;  // this kit's: its pairs' transfers and its videos
+  for (const auto& t : transfer_paths) add_kit_file(kept_files, out, t);
   for (const auto& s : report.design.stimuli)
     for (const std::string* v : {&s.a_video, &s.b_video, &s.reference_video, &s.triplet_video}) add_kit_file(kept_files, out, out / "kit" / *v);
   tracked.videos.insert(kept_files.videos.begin(), kept_files.videos.end());
@@ -267,7 +267,20 @@ StudyKitReport build_study_kit(const ZsmstmRunner& runner, const Catalog& catalo
     log_info("study: " + s.id + " rendered (" + std::to_string(s.pair + 1) + " of " + std::to_string(n) + ")");
   }
 
-  // 4. Key and page.
+  // 4. What an earlier kit, or a killed or failed run, in the same folder wrote and this kit does
+  // not use (a rerun with fewer pairs): removed before the key and page exist, so that the folder a
+  // study serves holds this design only.
+  std::set<fs::path> partial;  // a killed render's or synthesis' OUT.tmp (pipeline/render_graph.h, storage/pats_h5.h)
+  for (const auto* set : {&tracked.videos, &tracked.transfers})
+    for (const auto& f : *set) partial.insert(fs::path(f.string() + ".tmp"));
+  remove_earlier_files(partial, {});
+  const std::size_t stale_videos = remove_earlier_files(tracked.videos, kept_files.videos);
+  const std::size_t stale_poses = remove_earlier_files(tracked.transfers, kept_files.transfers);
+  if (stale_videos + stale_poses > 0)
+    report.notes.push_back("removed " + std::to_string(stale_videos) + " video(s) and " + std::to_string(stale_poses) +
+                           " transfer(s) that an earlier run in " + o.out + " wrote and this kit does not use");
+
+  // 5. Key and page.
   report.key_path = (out / "key.csv").string();
   write_study_key(report.key_path, report.design);
   StudyPageOptions page;
@@ -277,16 +290,6 @@ StudyKitReport build_study_kit(const ZsmstmRunner& runner, const Catalog& catalo
   write_study_page((out / "kit").string(), report.design, page);
   report.page_path = (out / "kit" / "index.html").string();
 
-  // 5. What an earlier kit, or a killed run, in the same folder wrote and this kit does not use (a
-  // rerun with fewer pairs): removed, so that the folder a study serves holds this design only.
-  std::set<fs::path> partial;  // a killed render's OUT.tmp (pipeline/render_graph.h)
-  for (const auto& v : tracked.videos) partial.insert(fs::path(v.string() + ".tmp"));
-  remove_earlier_files(partial, {});
-  const std::size_t stale_videos = remove_earlier_files(tracked.videos, kept_files.videos);
-  const std::size_t stale_poses = remove_earlier_files(tracked.transfers, kept_files.transfers);
-  if (stale_videos + stale_poses > 0)
-    report.notes.push_back("removed " + std::to_string(stale_videos) + " video(s) and " + std::to_string(stale_poses) +
-                           " transfer(s) that an earlier run in " + o.out + " wrote and this kit does not use");
   remove_file(tracked_files_path(out), "the list of files this run might have written");
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return report;

@@ -10,12 +10,13 @@
 //      its own speech) and the three side by side (A | Reference | B, the source's speech)
 //      -> <out>/kit/videos/<pair>_{A,B,reference,triplet}.mp4;
 //   4. the page (study/study_page.h) -> <out>/kit/index.html, study.js, study.css, stimuli.js.
-//   5. the videos and transfers an earlier run in <out> wrote (its key.csv names them, or
-//      kit-files.txt, which a run writes before it writes anything else and removes when done: a
-//      killed run leaves it) and this kit does not use are removed, with a note saying how many;
-//      files neither names are never touched. The earlier key and page are removed before the
-//      videos change, so a killed run leaves no kit that looks finished; a key.csv that is not a
-//      study key is refused (InputError) before anything is written.
+//   5. before the key and page: the videos and transfers an earlier run in <out> wrote (its
+//      key.csv names them, or kit-files.txt, which a run writes before it writes anything else and
+//      removes when done: a killed or failed run leaves it) and this kit does not use are removed,
+//      with a note saying how many; files neither names are never touched. The earlier key and
+//      page are removed before the videos change, so a killed run leaves no kit that looks
+//      finished; a key.csv that is not a study key is refused (InputError) before anything is
+//      written.
 // <out>/kit/ is what participants get; key.csv and poses/ stay with the researchers.
 #include <cstddef>
 #include <cstdint>

@@ -14,7 +14,7 @@ struct MeanInterval {
   std::size_t n = 0;
   double mean = 0;  // NaN when n = 0
   double sd = 0;    // sample standard deviation (n - 1); NaN when n < 2
-  double low = 0;   // confidence interval; NaN when n < 2 or sd = 0 (no spread known)
+  double low = 0;   // confidence interval; NaN when n < 2 or the values have no spread
   double high = 0;
 };
 

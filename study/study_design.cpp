@@ -1,6 +1,7 @@
 #include "study/study_design.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -117,7 +118,9 @@ StudyDesign design_study(std::vector<StudyPair> pairs, std::size_t per_session, 
 }
 
 void write_study_key(const std::string& path, const StudyDesign& design) {
-  std::ofstream out(path, std::ios::binary);
+  // Written to PATH.tmp and renamed: a key is whole or absent, never cut off by a kill.
+  const std::string tmp = path + ".tmp";
+  std::ofstream out(tmp, std::ios::binary);
   if (!out) throw Error(path + ": cannot write the study key");
   std::string header;
   for (const char* c : kKeyColumns) {
@@ -147,8 +150,11 @@ void write_study_key(const std::string& path, const StudyDesign& design) {
     }
     out << line << "\n";
   }
-  out.flush();
+  out.close();
   if (!out) throw Error(path + ": cannot write the study key");
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw Error(path + ": cannot write the study key (" + ec.message() + ")");
 }
 
 std::vector<StudyStimulus> read_study_key(const std::string& path) {

@@ -268,7 +268,7 @@ void factors_text(std::ostringstream& out, const std::vector<FactorScore>& facto
   }
   const auto ran = std::count_if(comparisons.begin(), comparisons.end(), [](const FactorComparison& c) { return !std::isnan(c.test.p); });
   out << "paired t-tests between factors (participants' means, Holm over " << holm_family << ran << (ran == 1 ? " test" : " tests");
-  if (ran < static_cast<std::ptrdiff_t>(comparisons.size())) out << " that ran; - where fewer than 2 participants rated both factors";
+  if (ran < static_cast<std::ptrdiff_t>(comparisons.size())) out << " that ran; - where none could: fewer than 2 participants rated both factors, or their differences do not vary";
   out << "):\n";
   for (const auto& c : comparisons) {
     std::snprintf(buf, sizeof buf, "  %-19s - %-19s diff %6s  t %8s  df %3s  p %8s  Holm %8s\n", c.a.c_str(), c.b.c_str(),

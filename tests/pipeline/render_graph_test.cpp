@@ -330,13 +330,14 @@ TEST(RenderGraph, AnOddSizedTurnedVideoSaysWhenThePictureIsOffAndOtherAnglesAreD
     if (probed.find_first_of("0123456789") == std::string::npos) GTEST_SKIP() << "this ffmpeg CLI writes no display matrix for a rotate tag";
     reports[rotate] = run_render(options(pose, video, (tmp / ("out" + std::to_string(rotate) + ".mp4")).string()));
   }
-  const std::string off = "turned, that stored edge is the shown picture's first row or column, so the picture is 1 px off";
+  const std::string off = "turned or mirrored, that stored edge is the shown picture's first row or column, so the picture is 1 px off";
   EXPECT_TRUE(has_note(reports[90], "odd90.mov is 161x120 as stored: H.264 in yuv420p needs an even size, so its last column is cropped (output "
                                     "120x160); " + off))
       << ::testing::PrintToString(reports[90].notes);
   EXPECT_TRUE(has_note(reports[270], "odd270.mov is 161x120 as stored")) << ::testing::PrintToString(reports[270].notes);
   EXPECT_FALSE(has_note(reports[270], off)) << ::testing::PrintToString(reports[270].notes);
-  EXPECT_TRUE(has_note(reports[45], "odd45.mov asks players to rotate it by 45 degrees, which is no quarter turn: its frames are drawn as stored"))
+  EXPECT_TRUE(has_note(reports[45], "odd45.mov has a display matrix that is no quarter turn or mirror (a rotation of about 45 degrees): its "
+                                    "frames are drawn as stored"))
       << ::testing::PrintToString(reports[45].notes);
   EXPECT_EQ(reports[45].width, 160);
   EXPECT_EQ(reports[45].height, 120);
