@@ -9,12 +9,41 @@ namespace zsm {
 void SqliteDb::Closer::operator()(sqlite3* db) const { sqlite3_close_v2(db); }
 void SqliteStatement::Finalizer::operator()(sqlite3_stmt* stmt) const { sqlite3_finalize(stmt); }
 
+namespace {
+
+// `path` as an SQLite URI file name with `query` ("immutable=1"): '%', '?' and '#' escaped.
+std::string file_uri(const std::string& path, const std::string& query) {
+  std::string uri = "file:";
+  for (const char ch : path) {
+    if (ch == '%') uri += "%25";
+    else if (ch == '?') uri += "%3f";
+    else if (ch == '#') uri += "%23";
+    else uri += ch;
+  }
+  return uri + "?" + query;
+}
+
+}  // namespace
+
 SqliteDb::SqliteDb(const std::string& path, Mode mode) : path_(path) {
   sqlite3* raw = nullptr;
   const int flags = mode == Mode::kReadOnly ? SQLITE_OPEN_READONLY
                                             : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
-  const int rc = sqlite3_open_v2(path.c_str(), &raw, flags | SQLITE_OPEN_NOMUTEX, nullptr);
+  int rc = sqlite3_open_v2(path.c_str(), &raw, flags | SQLITE_OPEN_NOMUTEX, nullptr);
   db_.reset(raw);
+  if (rc == SQLITE_OK && mode == Mode::kReadOnly) {
+    // A WAL database (the catalog's and the bank's mode) in a folder this process cannot write:
+    // reading needs its -shm index, which SQLite cannot create there ("attempt to write a readonly
+    // database", on a shared corpus or a read-only mount). No writer holds it then (a writer's
+    // index would exist), so the file is read as immutable: no locks, no index.
+    const int probe = sqlite3_exec(raw, "SELECT count(*) FROM sqlite_master", nullptr, nullptr, nullptr) & 0xff;
+    if (probe == SQLITE_READONLY || probe == SQLITE_CANTOPEN) {
+      db_.reset();
+      raw = nullptr;
+      rc = sqlite3_open_v2(file_uri(path, "immutable=1").c_str(), &raw, flags | SQLITE_OPEN_NOMUTEX | SQLITE_OPEN_URI, nullptr);
+      db_.reset(raw);
+    }
+  }
   if (rc != SQLITE_OK) {
     const std::string message = raw ? sqlite3_errmsg(raw) : sqlite3_errstr(rc);
     throw InputError(path, "cannot open the SQLite database (" + message + ")");

@@ -256,6 +256,43 @@ TEST_F(StyleBankE2e, ListShowQueryExportMapRemove) {
 // Killed by SIGKILL once its first speaker is committed (core/kill_point.h; one speaker a
 // transaction here), `style build` leaves that whole speaker only, and a rerun completes the bank
 // to what one straight build writes.
+// A bank and a catalog shared read-only (a lab's corpus folder, a read-only mount): both are WAL
+// databases, whose readers need an -shm index that cannot be created there. They are read all the
+// same, and nothing is written into the folder. As root (who may write anywhere) the commands run
+// as nobody.
+TEST_F(StyleBankE2e, ABankAndACatalogInAReadOnlyFolderAreRead) {
+  const fs::path ro = path("read_only");
+  const std::string bank = path("shared.db");
+  zsm_json(build_args(bank));
+  fs::create_directories(ro);
+  fs::copy_file(bank, ro / "bank.db");
+  fs::copy_file(db(), ro / "catalog.db");
+  // What the copies hold is all there is: the logs, when readers left them, are empty.
+  for (const std::string& f : {bank, db()}) ASSERT_TRUE(!fs::exists(f + "-wal") || fs::file_size(f + "-wal") == 0) << f;
+  std::string as;
+  if (::geteuid() == 0) {
+    std::string out;
+    if (run_command("setpriv --version", &out, true) != 0) GTEST_SKIP() << "running as root without setpriv: root reads any folder";
+    as = "setpriv --reuid=65534 --regid=65534 --clear-groups ";
+    for (fs::path p = ro; p != p.parent_path(); p = p.parent_path())  // nobody must reach the folder
+      fs::permissions(p, fs::perms::others_read | fs::perms::others_exec, fs::perm_options::add);
+  }
+  for (const char* f : {"bank.db", "catalog.db"}) fs::permissions(ro / f, fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
+  fs::permissions(ro, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read | fs::perms::group_exec |
+                          fs::perms::others_read | fs::perms::others_exec);
+  std::string out;
+  const int listed = run_command(as + binary_path() + " style list --bank " + (ro / "bank.db").string(), &out, true);
+  const int stats = run_command(as + binary_path() + " catalog stats --db " + (ro / "catalog.db").string(), &out, true);
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(ro)) files.push_back(e.path().filename().string());
+  fs::permissions(ro, fs::perms::owner_all, fs::perm_options::add);  // for the temporary folder's removal
+  EXPECT_EQ(listed, 0) << out;
+  EXPECT_EQ(stats, 0) << out;
+  EXPECT_NE(out.find("syn_ivory"), std::string::npos) << out;
+  std::sort(files.begin(), files.end());
+  EXPECT_EQ(files, (std::vector<std::string>{"bank.db", "catalog.db"}));
+}
+
 TEST_F(StyleBankE2e, BuildKilledMidwayLeavesWholeSpeakersAndARerunCompletesIt) {
   const std::string bank = path("killed.db");
   const std::string bin = binary_path();
