@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "core/error.h"
+#include "core/style_spec_operators.h"
 #include "core/text_case.h"
 #include "storage/csv_record_reader.h"
 #include "storage/intervals_csv.h"
@@ -75,7 +76,7 @@ EvaluationPairsCsv read_evaluation_pairs_csv(const std::string& path) {
       bad("the target_speaker is empty; give the name of the target speaker");
       continue;
     }
-    if (row.target_speaker.find_first_of("+*#") != std::string::npos) {
+    if (holds_style_spec_operator(row.target_speaker)) {
       bad("the target \"" + row.target_speaker + "\" is a style mix or a vector, not one speaker; evaluate measures transfer to a " +
           "speaker against that speaker's counterfactual");
       continue;

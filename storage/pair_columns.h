@@ -1,16 +1,17 @@
 #pragma once
 // The names a pairs file's header may give its columns, shared by evaluate's PAIRS.csv
 // (eval/evaluation_pairs_csv.h), a study's --pairs (study/study_pairs.h) and synthesize --pairs
-// (cli/synthesize_command.cpp), so that a file with a header written for one command reads in the
+// (storage/synthesis_pairs_csv.h), so that a file with a header written for one command reads in the
 // others. A header that gives one column two of its names is refused (repeated_pair_column): which
 // one a command meant is not for the reader to guess.
-#include <algorithm>
 #include <array>
 #include <span>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
+
+#include "core/text_case.h"
 
 namespace zsm {
 
@@ -21,9 +22,7 @@ inline constexpr std::array<std::string_view, 1> kPairConditionColumns{"conditio
 
 // A header name is one of these whatever its case (Source_Interval, as spreadsheets write it).
 inline bool is_pair_column_name(std::string_view header_name, std::string_view name) {
-  return header_name.size() == name.size() && std::equal(name.begin(), name.end(), header_name.begin(), [](char a, char b) {
-           return a == (b >= 'A' && b <= 'Z' ? static_cast<char>(b - 'A' + 'a') : b);
-         });
+  return to_lower_ascii(std::string(header_name)) == name;
 }
 
 // The index in `header` of the first of `names` it has; -1 when none.

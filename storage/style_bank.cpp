@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "core/kill_point.h"
 #include "core/log.h"
+#include "core/style_spec_operators.h"
 #include "core/text_case.h"
 #include "storage/sqlite_db.h"
 
@@ -367,9 +368,9 @@ std::string StyleBank::content_stamp() const {
 
 void StyleBank::put_speakers(const StyleBankModel& model, const std::vector<StyleBankSpeakerRecord>& records) {
   if (model.checkpoint_hash.empty() || model.style_dim == 0) throw Error("style bank: writing without a model");
-  // A style spec names speakers as they are: '#' starts a vector id, '+' and '*' join and weigh terms.
+  // A style spec names speakers as they are (core/style_spec_operators.h).
   for (const auto& r : records)
-    if (r.speaker.empty() || r.speaker.find_first_of("#+*") != std::string::npos || r.speaker != trim_whitespace(r.speaker))
+    if (r.speaker.empty() || holds_style_spec_operator(r.speaker) || r.speaker != trim_whitespace(r.speaker))
       throw InputError(impl_->path, "speaker name \"" + r.speaker +
                                         "\" could not be named in a style spec (--style): it is empty, holds '#', '+' or '*', or "
                                         "starts or ends with a space; rename the speaker in its corpus");

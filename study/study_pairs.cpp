@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "core/error.h"
+#include "core/style_spec_operators.h"
 #include "core/text_case.h"
 #include "storage/header_csv.h"
 #include "storage/pair_columns.h"
@@ -29,7 +30,7 @@ std::vector<StudyPairRow> read_study_pairs(const std::string& path, std::vector<
       problems.push_back(where + "needs a source interval and a target speaker");
       continue;
     }
-    if (r.target_speaker.find_first_of("+*#") != std::string::npos) {
+    if (holds_style_spec_operator(r.target_speaker)) {
       problems.push_back(where + "the target \"" + r.target_speaker + "\" is a style mix or a vector, not one speaker: a study shows " +
                          "one target speaker's own gestures as the Reference");
       continue;
