@@ -17,6 +17,14 @@ std::string trim_whitespace(const std::string& s) {
   return s.substr(b, e - b);
 }
 
+std::string whole_number_id(const std::string& s) {
+  const std::size_t dot = s.find('.');
+  if (dot == 0 || dot == std::string::npos || dot + 1 == s.size()) return s;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    if (i < dot ? !std::isdigit(static_cast<unsigned char>(s[i])) : i > dot && s[i] != '0') return s;
+  return s.substr(0, dot);
+}
+
 bool is_utf8(const std::string& s) {
   std::size_t i = 0;
   while (i < s.size()) {

@@ -11,5 +11,9 @@ std::string trim_whitespace(const std::string& s);
 // Whether `s` is well-formed UTF-8 (no overlong forms, surrogates or code points past U+10FFFF):
 // names that go into JSON (checkpoints, banks, --json) must be; a Latin-1 CSV's are not.
 bool is_utf8(const std::string& s);
+// An id written as a whole number with a zero fraction ("102000.0", as pandas writes an integer
+// column that has a missing value) as the whole number ("102000"); any other text as it is. PATS
+// interval ids are whole numbers or cmu...-style names, never decimals.
+std::string whole_number_id(const std::string& s);
 
 }  // namespace zsm

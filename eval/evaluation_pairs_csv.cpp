@@ -20,7 +20,7 @@ EvaluationPairsCsv read_evaluation_pairs_csv(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path, "cannot read the pairs file (expected CSV rows source_interval,target_speaker[,condition])");
   EvaluationPairsCsv out;
-  int source_col = 0, target_col = 1, condition_col = 2;
+  int source_col = 0, target_col = 1, condition_col = 2, scale_col = -1;
   bool header_seen = false, first = true;
   std::map<std::pair<std::string, std::string>, std::size_t> seen_pairs;
   CsvRecordReader records(in);
@@ -46,6 +46,7 @@ EvaluationPairsCsv read_evaluation_pairs_csv(const std::string& path) {
         source_col = find_pair_column(fields, kPairSourceColumns);
         target_col = find_pair_column(fields, kPairTargetColumns);
         condition_col = find_pair_column(fields, kPairConditionColumns);
+        scale_col = find_pair_column(fields, kPairScaleColumns);
         if (source_col < 0 || target_col < 0)
           throw InputError(path, "line " + std::to_string(number) + ": the header (" + line + ") has no " +
                                      (source_col < 0 ? "source_interval (or source)" : "target_speaker (or target, style)") +
@@ -66,7 +67,7 @@ EvaluationPairsCsv read_evaluation_pairs_csv(const std::string& path) {
     }
     EvaluationPairRow row;
     row.line = number;
-    row.source_interval = fields[static_cast<std::size_t>(source_col)];
+    row.source_interval = whole_number_id(fields[static_cast<std::size_t>(source_col)]);
     row.target_speaker = fields[static_cast<std::size_t>(target_col)];
     if (row.source_interval.empty()) {
       bad("the source_interval is empty; give the interval id of the source");
@@ -80,6 +81,12 @@ EvaluationPairsCsv read_evaluation_pairs_csv(const std::string& path) {
       bad("the target \"" + row.target_speaker + "\" is a style mix or a vector, not one speaker; evaluate measures transfer to a " +
           "speaker against that speaker's counterfactual");
       continue;
+    }
+    if (scale_col >= 0 && static_cast<std::size_t>(scale_col) < fields.size()) {
+      if (const std::string scaled = unscaled_pair_problem(fields[static_cast<std::size_t>(scale_col)], "evaluate"); !scaled.empty()) {
+        bad(scaled);
+        continue;
+      }
     }
     if (condition_col >= 0 && static_cast<std::size_t>(condition_col) < fields.size() &&
         !fields[static_cast<std::size_t>(condition_col)].empty()) {

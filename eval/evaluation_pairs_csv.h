@@ -5,7 +5,9 @@
 // source_speaker or file are ignored), so the synthetic corpus' counterfactuals.csv and
 // eval_pairs.csv, and a study's pairs, read as they are. Without one (the first row names none of
 // those columns) the columns are source_interval,target_speaker[,condition].
-// Blank lines and lines starting with '#' are skipped.
+// Blank lines and lines starting with '#' are skipped. A style_scale column (synthesize --pairs')
+// must hold 1 or nothing: a counterfactual is the target's own style. Source ids written as floats
+// by pandas ("102000.0") read as the whole numbers they are (storage/pair_columns.h).
 #include <cstddef>
 #include <optional>
 #include <string>

@@ -118,7 +118,7 @@ IntervalsCsv read_intervals_csv(const std::string& path) {
     }
     IntervalRow row;
     row.line = line_no;
-    row.interval_id = get(f, "interval_id");
+    row.interval_id = whole_number_id(trim_whitespace(get(f, "interval_id")));
     row.speaker = get(f, "speaker");
     row.video_link = get(f, "video_link");
     row.video_fn = get(f, "video_fn");

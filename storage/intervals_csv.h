@@ -1,7 +1,9 @@
 #pragma once
 // cmu_intervals_df.csv (and cmu_intervals_df_transforms.csv): one row per PATS interval.
 // Columns are found by header name, so pandas' leading unnamed index column and column order
-// do not matter. Times are pandas Timedelta text ("0 days 00:01:23.456000") or plain seconds.
+// do not matter. Times are pandas Timedelta text ("0 days 00:01:23.456000") or plain seconds. An
+// interval_id written as a float ("120145.0", pandas' way with a numeric column that has a gap)
+// reads as the whole number its file is named by.
 #include <optional>
 #include <string>
 #include <vector>

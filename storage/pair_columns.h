@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "core/text_case.h"
+#include "storage/header_csv.h"
 
 namespace zsm {
 
@@ -19,11 +20,17 @@ inline constexpr std::array<std::string_view, 2> kPairSourceColumns{"source_inte
 inline constexpr std::array<std::string_view, 3> kPairTargetColumns{"target_speaker", "target", "style"};
 inline constexpr std::array<std::string_view, 2> kPairReferenceColumns{"reference_interval", "reference"};
 inline constexpr std::array<std::string_view, 1> kPairConditionColumns{"condition"};
+// synthesize --pairs scales each row's style by it; evaluate and study measure a speaker's own style.
+inline constexpr std::array<std::string_view, 1> kPairScaleColumns{"style_scale"};
 
 // A header name is one of these whatever its case (Source_Interval, as spreadsheets write it).
 inline bool is_pair_column_name(std::string_view header_name, std::string_view name) {
   return to_lower_ascii(std::string(header_name)) == name;
 }
+
+// An interval id as a pairs file gives it: trimmed, and a whole number written as a float by
+// pandas ("102000.0") read as the id it is (core/text_case.h).
+inline std::string pair_interval_id(const std::string& field) { return whole_number_id(trim_whitespace(field)); }
 
 // The index in `header` of the first of `names` it has; -1 when none.
 inline int find_pair_column(const std::vector<std::string>& header, std::span<const std::string_view> names) {
@@ -49,6 +56,16 @@ inline std::string repeated_pair_column(const std::vector<std::string>& header) 
       return std::string("the header names the ") + what + " twice (" + found[0] + " and " + found[1] + "); keep one";
   }
   return "";
+}
+
+// For evaluate and study, which measure transfer to a speaker's own style: empty when a
+// style_scale field is empty or 1, else why the row is left out.
+inline std::string unscaled_pair_problem(const std::string& style_scale, std::string_view command) {
+  const std::string s = trim_whitespace(style_scale);
+  if (s.empty()) return "";
+  if (const auto scale = parse_finite_double(s); scale && *scale == 1.0) return "";
+  return "style_scale \"" + s + "\" is not 1: " + std::string(command) +
+         " measures transfer to the target speaker's own style (synthesize --pairs renders scaled styles)";
 }
 
 }  // namespace zsm

@@ -1,8 +1,5 @@
 #include "storage/synthesis_pairs_csv.h"
 
-#include <array>
-#include <string_view>
-
 #include "core/error.h"
 #include "core/text_case.h"
 #include "storage/header_csv.h"
@@ -12,9 +9,8 @@ namespace zsm {
 
 std::vector<SynthesisPairRow> read_synthesis_pairs_csv(const std::string& path, double default_scale, std::vector<std::string>& problems) {
   const HeaderCsv csv = read_header_csv(path, "cannot read the pairs file", "empty pairs file (expected the header source,style[,style_scale])");
-  constexpr std::array<std::string_view, 1> kScaleColumns{"style_scale"};
   const int source_col = find_pair_column(csv.header, kPairSourceColumns), style_col = find_pair_column(csv.header, kPairTargetColumns);
-  const int scale_col = find_pair_column(csv.header, kScaleColumns);
+  const int scale_col = find_pair_column(csv.header, kPairScaleColumns);
   if (const std::string repeated = repeated_pair_column(csv.header); !repeated.empty()) throw InputError(path, repeated);
   if (source_col < 0 || style_col < 0)
     throw InputError(path, "the pairs file needs a header naming the columns source (or source_interval) and style (or target_speaker, "
@@ -25,7 +21,7 @@ std::vector<SynthesisPairRow> read_synthesis_pairs_csv(const std::string& path, 
     SynthesisPairRow r;
     r.line = rec.line;
     r.scale = default_scale;
-    r.source = trim_whitespace(rec.field(source_col));
+    r.source = pair_interval_id(rec.field(source_col));
     r.style = trim_whitespace(rec.field(style_col));
     const std::string where = path + ": line " + std::to_string(rec.line) + ": ";
     if (r.source.empty() || r.style.empty()) {

@@ -2,7 +2,8 @@
 // synthesize --pairs PAIRS.csv: one (source interval, style SPEC[, style scale]) a row, with a header
 // naming the columns source, style and optionally style_scale, or the other names of
 // storage/pair_columns.h (source_interval, target_speaker, target), so that evaluate's and a study's
-// pairs read too. Names in any case; spaces around values dropped.
+// pairs read too. Names in any case; spaces around values dropped; source ids written as floats by
+// pandas ("102000.0") read as the whole numbers they are.
 #include <cstddef>
 #include <string>
 #include <vector>

@@ -15,7 +15,9 @@ struct StudyPairRow {
   std::string source_id, target_speaker, reference_id, condition;
 };
 
-// Rows that lack a source or a target, and repeats of a (source, target) pair, go to `problems`
+// A style_scale column (synthesize --pairs') must hold 1 or nothing: the Reference shows the
+// target's own style. Interval ids written as floats by pandas ("102000.0") read as whole numbers.
+// Rows that lack a source or a target, a scale other than 1, and repeats of a (source, target) pair, go to `problems`
 // ("<file>: line N: ..."). Throws InputError naming the file when it cannot be read or has no
 // source or target column.
 std::vector<StudyPairRow> read_study_pairs(const std::string& path, std::vector<std::string>& problems);

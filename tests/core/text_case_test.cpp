@@ -25,5 +25,12 @@ TEST(TextCase, LowerCaseAndTrim) {
   EXPECT_EQ(trim_whitespace("   "), "");
 }
 
+TEST(TextCase, WholeNumberIdsLoseAZeroFraction) {
+  EXPECT_EQ(whole_number_id("102000.0"), "102000");
+  EXPECT_EQ(whole_number_id("7.000"), "7");
+  for (const char* kept : {"102000", "cmu0000025735", "102000.5", "102000.", ".0", "1.0.0", "-1.0", "1e5", "a.0", "12.0a", ""})
+    EXPECT_EQ(whole_number_id(kept), kept) << kept;
+}
+
 }  // namespace
 }  // namespace zsm

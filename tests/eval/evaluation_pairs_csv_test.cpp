@@ -47,6 +47,22 @@ TEST(EvaluationPairsCsv, AStudysColumnNamesReadAsTheHeader) {
   }
 }
 
+// pandas' to_csv: an unnamed index column, and float ids when the column had a gap. A counterfactual
+// is the target's own style: a synthesize pairs file's style_scale other than 1 is a bad row.
+TEST(EvaluationPairsCsv, PandasFloatIdsReadAndScaledStylesAreBadRows) {
+  testing::TempDir dir("zsm_pairs_csv");
+  const auto csv = read_evaluation_pairs_csv(
+      write(dir, ",source,style,style_scale\n0,100001.0,spk1,1\n1,100002,spk1,\n2,100003,spk1,1.5\n3,100004,spk1,x\n"));
+  ASSERT_EQ(csv.rows.size(), 2u);
+  EXPECT_EQ(csv.rows[0].source_interval, "100001");
+  EXPECT_EQ(csv.rows[1].source_interval, "100002");
+  ASSERT_EQ(csv.bad_rows.size(), 2u);
+  EXPECT_NE(csv.bad_rows[0].find(":4: style_scale \"1.5\" is not 1: evaluate measures transfer to the target speaker's own style"),
+            std::string::npos)
+      << csv.bad_rows[0];
+  EXPECT_NE(csv.bad_rows[1].find(":5: style_scale \"x\" is not 1"), std::string::npos) << csv.bad_rows[1];
+}
+
 TEST(EvaluationPairsCsv, HeaderlessRowsAndBadRowsAreListedNotFatal) {
   testing::TempDir dir("zsm_pairs_csv");
   const auto p = write(dir,

@@ -62,5 +62,18 @@ TEST(IntervalsCsv, ReadsSpreadsheetExportsAndRefusesUnknownSplits) {
   EXPECT_EQ(csv.bad_rows[2], path + ":7: interval_id or speaker is not UTF-8 text (save the CSV as UTF-8)");
 }
 
+// pandas writes a numeric id column that has a gap as floats: the file is still 120145.h5.
+TEST(IntervalsCsv, AnIdWrittenAsAFloatIsTheWholeNumber) {
+  testing::TempDir dir;
+  const auto path = (dir / "cmu_intervals_df.csv").string();
+  std::ofstream(path) << ",interval_id,speaker,start_time,end_time,dataset\n"
+                         "0,120145.0,oliver,1.0,2.0,train\n"
+                         "1, cmu0000025735 ,oliver,1.0,2.0,dev\n";
+  const IntervalsCsv csv = read_intervals_csv(path);
+  ASSERT_EQ(csv.rows.size(), 2u);
+  EXPECT_EQ(csv.rows[0].interval_id, "120145");
+  EXPECT_EQ(csv.rows[1].interval_id, "cmu0000025735");
+}
+
 }  // namespace
 }  // namespace zsm

@@ -32,6 +32,10 @@ TEST(SynthesisPairsCsv, ReadsItsOwnAndEvaluatesColumnsInAnyCase) {
   ASSERT_EQ(evaluates.size(), 1u);
   EXPECT_EQ(evaluates[0].style, "ann");
   EXPECT_DOUBLE_EQ(evaluates[0].scale, 2.0);
+  // pandas' to_csv: an unnamed index column, and float ids when the column had a gap.
+  const auto pandas = read_synthesis_pairs_csv(write(dir, ",source,style\n0,42.0,ann\n"), 1.0, problems);
+  ASSERT_EQ(pandas.size(), 1u);
+  EXPECT_EQ(pandas[0].source, "42");
 }
 
 TEST(SynthesisPairsCsv, BadRowsAreListedAndBadFilesRefused) {

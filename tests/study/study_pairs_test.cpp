@@ -70,5 +70,20 @@ TEST(StudyPairs, ReadsEvalPairsAndOwnColumnsAndReportsBadRows) {
   EXPECT_THROW(read_study_pairs((dir / "none.csv").string(), problems), InputError);
 }
 
+// A synthesize pairs file written by pandas: float ids read as whole numbers; a scaled style is not
+// the target's own, which the Reference shows, so that row is left out with the reason.
+TEST(StudyPairs, PandasFloatIdsReadAndScaledStylesAreLeftOut) {
+  testing::TempDir dir("zsm_study_pairs");
+  const std::string path = (dir / "pairs.csv").string();
+  std::ofstream(path) << ",source,style,reference,style_scale\n0,42.0,seth,77.0,1.0\n1,43,seth,,2\n";
+  std::vector<std::string> problems;
+  const auto rows = read_study_pairs(path, problems);
+  ASSERT_EQ(rows.size(), 1u);
+  EXPECT_EQ(rows[0].source_id, "42");
+  EXPECT_EQ(rows[0].reference_id, "77");
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].find("line 3: style_scale \"2\" is not 1: a study measures transfer"), std::string::npos) << problems[0];
+}
+
 }  // namespace
 }  // namespace zsm
