@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/text_case.h"
 
 namespace zsm {
 
@@ -19,9 +20,16 @@ std::unordered_set<std::string> read_missing_intervals(const std::string& path) 
     if (H5Lexists(file.getId(), "intervals", H5P_DEFAULT) <= 0)
       throw InputError(path, "has no dataset 'intervals' (expected the ids of missing intervals)");
     H5::DataSet ds = file.openDataSet("intervals");
-    if (ds.getTypeClass() != H5T_STRING) throw InputError(path, "dataset 'intervals' does not hold strings");
     H5::DataSpace space = ds.getSpace();
     const auto n = static_cast<std::size_t>(space.getSimpleExtentNpoints());
+    // PATS ids are whole numbers for ten speakers: np.array([100002, ...]) is integers.
+    if (ds.getTypeClass() == H5T_INTEGER) {
+      std::vector<long long> numbers(n);
+      if (n) ds.read(numbers.data(), H5::PredType::NATIVE_LLONG);
+      for (const long long id : numbers) ids.insert(std::to_string(id));
+      return ids;
+    }
+    if (ds.getTypeClass() != H5T_STRING) throw InputError(path, "dataset 'intervals' holds neither strings nor integers");
     H5::StrType type = ds.getStrType();
     if (n == 0) return ids;
     // HDF5 converts neither way between ASCII and UTF-8 strings: the memory type takes the file's
@@ -33,7 +41,7 @@ std::unordered_set<std::string> read_missing_intervals(const std::string& path) 
       std::vector<char*> raw(n, nullptr);
       ds.read(raw.data(), mem);
       for (char* s : raw)
-        if (s) ids.insert(s);
+        if (s) ids.insert(trim_whitespace(s));
       H5Dvlen_reclaim(mem.getId(), space.getId(), H5P_DEFAULT, raw.data());
     } else {
       const std::size_t width = type.getSize();
@@ -45,7 +53,7 @@ std::unordered_set<std::string> read_missing_intervals(const std::string& path) 
       for (std::size_t i = 0; i < n; ++i) {
         std::string s(buf.data() + i * width, width);
         s.erase(s.find_last_not_of(std::string("\0 ", 2)) + 1);
-        ids.insert(s);
+        ids.insert(trim_whitespace(s));
       }
     }
   } catch (const H5::Exception& e) {

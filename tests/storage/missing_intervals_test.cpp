@@ -78,6 +78,22 @@ TEST(MissingIntervals, ReadsUtf8AndAsciiStringsVariableAndFixed) {
     }
 }
 
+// h5py given np.array([100002, 999999]) writes 64-bit integers; hand-edited strings may carry spaces.
+TEST(MissingIntervals, ReadsIntegerIdsAndTrimsStringIds) {
+  testing::TempDir dir;
+  const auto numbers = (dir / "numbers.h5").string();
+  {
+    H5::H5File file(numbers, H5F_ACC_TRUNC);
+    const hsize_t dims[1] = {2};
+    const long long data[2] = {100002, 999999};
+    file.createDataSet("intervals", H5::PredType::STD_I64LE, H5::DataSpace(1, dims)).write(data, H5::PredType::NATIVE_LLONG);
+  }
+  EXPECT_EQ(read_missing_intervals(numbers), (std::unordered_set<std::string>{"100002", "999999"}));
+  const auto spaced = (dir / "spaced.h5").string();
+  write_string_dataset(spaced, true, H5T_CSET_UTF8, {" 100002", "100003\n"});
+  EXPECT_EQ(read_missing_intervals(spaced), (std::unordered_set<std::string>{"100002", "100003"}));
+}
+
 TEST(MissingIntervals, RejectsNonHdf5AndWrongLayout) {
   testing::TempDir dir;
   const auto text = (dir / "missing_intervals.h5").string();
@@ -94,6 +110,18 @@ TEST(MissingIntervals, RejectsNonHdf5AndWrongLayout) {
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("no dataset 'intervals'"), std::string::npos);
+  }
+  const auto floats = (dir / "floats.h5").string();
+  {
+    H5::H5File file(floats, H5F_ACC_TRUNC);
+    const hsize_t dims[1] = {1};
+    file.createDataSet("intervals", H5::PredType::NATIVE_DOUBLE, H5::DataSpace(1, dims));
+  }
+  try {
+    read_missing_intervals(floats);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("holds neither strings nor integers"), std::string::npos) << e.what();
   }
 }
 
