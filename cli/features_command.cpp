@@ -15,6 +15,7 @@
 #include "cli/commands.h"
 #include "core/error.h"
 #include "core/log.h"
+#include "core/output_over_input.h"
 #include "media/audio_decoder.h"
 #include "media/kaldi_fbank.h"
 #include "media/npy.h"
@@ -63,6 +64,7 @@ void run(const FeaturesArgs& args, int& exit_status) {
     if (features.empty())
       throw InputError(args.input, "is too short for " + std::string(kind_name(args.kind)) + " (" +
                                        std::to_string(audio.duration_seconds()) + " s of audio gives no frame)");
+    refuse_output_over_inputs(args.output, {{"audio", args.input}});
     write_npy_float32(args.output, features);
     char duration[32];
     std::snprintf(duration, sizeof duration, "%.2f s", audio.duration_seconds());

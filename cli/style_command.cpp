@@ -16,6 +16,7 @@
 #include "core/error.h"
 #include "core/json_text.h"
 #include "core/log.h"
+#include "core/output_over_input.h"
 #include "media/npy.h"
 #include "model/checkpoint_info.h"
 #include "model/trainer.h"
@@ -290,6 +291,7 @@ struct MapArgs {
 };
 
 void run_map(const MapArgs& a, int& exit_status) {
+  refuse_output_over_inputs(a.out, {{"style bank", a.bank.bank}});
   const StyleBank bank = open_bank(a.bank, "style map");
   const StyleMapReport r = write_style_map(bank, a.out, a.width, a.height);
   log_info("style map: " + std::to_string(r.points) + " segment vectors of " + std::to_string(r.speakers) + " speakers (" +

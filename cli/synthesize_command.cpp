@@ -25,6 +25,7 @@
 #include "core/error.h"
 #include "core/json_text.h"
 #include "core/log.h"
+#include "core/output_over_input.h"
 #include "model/style_modalities.h"
 #include "model/style_spec.h"
 #include "model/trainer.h"
@@ -35,9 +36,9 @@
 #include "pipeline/synthesis_graph.h"
 #include "storage/catalog.h"
 #include "storage/header_csv.h"
-#include "storage/synthesis_pairs_csv.h"
 #include "storage/intervals_csv.h"
 #include "storage/style_bank.h"
+#include "storage/synthesis_pairs_csv.h"
 
 namespace zsm::cli {
 
@@ -94,6 +95,8 @@ int run_synthesize(const SynthesizeArgs& a) {
       throw CLI::ValidationError("--style", e.what());
     }
   }
+
+  refuse_output_over_inputs(a.out, {{"catalog", a.db}, {"style bank", a.bank}, {"checkpoint", a.model}, {"pairs file", a.pairs}});
 
   const int threads = a.threads > 0 ? a.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   set_torch_threads(threads);
@@ -184,6 +187,15 @@ int run_synthesize(const SynthesizeArgs& a) {
     }
     job.source_speaker = it->second.speaker;
     job.source_path = catalog.resolve_path(it->second.path);
+    if (same_file(job.out_path, job.source_path)) {
+      SynthesisOutcome o;
+      o.job = job;
+      o.failed = SynthesisStage::kSource;
+      o.reason = job.out_path + ": is the source interval's own file; choose another --out";
+      log_warn("synthesize: " + o.reason);
+      early.push_back(std::move(o));
+      continue;
+    }
     jobs.push_back(std::move(job));
   }
 

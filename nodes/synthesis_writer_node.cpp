@@ -1,5 +1,7 @@
 #include "nodes/synthesis_writer_node.h"
 
+#include <algorithm>
+#include <cmath>
 #include <exception>
 #include <filesystem>
 
@@ -28,6 +30,15 @@ SynthesisOutcome SynthesisWriterNode::operator()(const SynthesisResult& result) 
   o.note = in.note;
   o.source_frames = in.source.frames();
   if (in.failed != SynthesisStage::kNone) return o;
+  // A style scaled far out of the bank's range (--style-scale 1e20) overflows the generator: such
+  // poses are no result, and ingest would refuse the file.
+  const auto& g = result.generated.values;
+  if (std::any_of(g.begin(), g.end(), [](float v) { return !std::isfinite(v); })) {
+    o.failed = SynthesisStage::kModel;
+    o.reason = in.job.out_path + ": not written: the generated poses hold NaN or infinite values (style scale " +
+               format_style_scale(in.job.style_scale) + ": is the style far outside the bank's?)";
+    return o;
+  }
   try {
     SynthesisProvenance p;
     p.source_interval = in.job.source_id;

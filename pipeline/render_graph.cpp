@@ -16,6 +16,8 @@
 
 #include "core/error.h"
 #include "core/log.h"
+#include "core/output_over_input.h"
+#include "core/pats_interval.h"
 #include "media/audio_reader.h"
 #include "media/frame_orientation.h"
 #include "media/video_frame_times.h"
@@ -25,7 +27,6 @@
 #include "pose/pats_skeleton.h"
 #include "render/pose_extent.h"
 #include "render/pose_track.h"
-#include "core/pats_interval.h"
 
 namespace zsm {
 namespace {
@@ -56,6 +57,8 @@ RenderReport run_render(const RenderOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   if (o.poses.empty()) throw Error("render: no pose file given");
   if (o.out.empty()) throw Error("render: no output file given");
+  for (const auto& poses : o.poses) refuse_output_over_inputs(o.out, {{"pose file", poses}});
+  refuse_output_over_inputs(o.out, {{"video", o.video}, {"audio", o.audio}});
   const std::size_t jobs = o.jobs ? o.jobs : static_cast<std::size_t>(std::max(1, tbb::info::default_concurrency()));
   RenderReport report;
   report.out = o.out;
@@ -167,6 +170,9 @@ RenderReport run_render(const RenderOptions& o) {
   po.fingers = o.fingers;
   po.blind = o.blind;
   const OverlayPlan plan = make_overlay_plan(tracks, po);
+  if (plan.box_outliers > 0)
+    report.notes.push_back(std::to_string(plan.box_outliers) + " joint position" + (plan.box_outliers == 1 ? " lies" : "s lie") +
+                           " far outside the others (beyond 3 interquartile ranges): left out of the canvas fit, drawn off the panel");
   // Pose pixels are the video's pixels: poses found on a picture of another size miss the figure.
   // Counted on the head and shoulders, which a talking-head picture holds (hands and elbows may
   // leave it in a close-up).

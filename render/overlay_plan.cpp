@@ -38,18 +38,51 @@ std::vector<int> track_joints(const PoseTrack& track, bool fingers) {
   return have;
 }
 
+namespace {
+
+// Tukey's far-out fences of `v` (sorted here): [Q1 - 3 IQR, Q3 + 3 IQR], the IQR at least 1 px.
+std::pair<double, double> far_out_fences(std::vector<double>& v) {
+  std::sort(v.begin(), v.end());
+  const auto quantile = [&](double q) {
+    const double at = q * static_cast<double>(v.size() - 1);
+    const std::size_t i = static_cast<std::size_t>(at);
+    const double f = at - static_cast<double>(i);
+    return i + 1 < v.size() ? v[i] + f * (v[i + 1] - v[i]) : v[i];
+  };
+  const double q1 = quantile(0.25), q3 = quantile(0.75), iqr = std::max(q3 - q1, 1.0);
+  return {q1 - 3 * iqr, q3 + 3 * iqr};
+}
+
+}  // namespace
+
 void fit_box(const std::vector<const PoseTrack*>& tracks, const std::vector<std::vector<int>>& joints,
-             const cv::Rect& target, double& scale, cv::Point2d& offset) {
-  double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
+             const cv::Rect& target, double& scale, cv::Point2d& offset, std::size_t* left_out) {
+  std::vector<cv::Point2d> points;
   for (std::size_t k = 0; k < tracks.size(); ++k) {
     const Array2D<double>& a = tracks[k]->absolute;
     for (std::size_t t = 0; t < a.rows; ++t)
       for (int j : joints[k]) {
         const double x = a.at(t, pats_x_column(j)), y = a.at(t, pats_y_column(j));
-        if (!std::isfinite(x) || !std::isfinite(y)) continue;
-        x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+        if (std::isfinite(x) && std::isfinite(y)) points.emplace_back(x, y);
       }
   }
+  std::pair<double, double> fx{-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()}, fy = fx;
+  if (!points.empty()) {
+    std::vector<double> xs, ys;
+    for (const auto& p : points) xs.push_back(p.x), ys.push_back(p.y);
+    fx = far_out_fences(xs);
+    fy = far_out_fences(ys);
+  }
+  double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
+  std::size_t outliers = 0;
+  for (const auto& [x, y] : points) {
+    if (x < fx.first || x > fx.second || y < fy.first || y > fy.second) {
+      ++outliers;
+      continue;
+    }
+    x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+  }
+  if (left_out) *left_out = outliers;
   scale = 1.0;
   offset = {0, 0};
   if (!(x1 >= x0) || !(y1 >= y0)) return;
@@ -136,7 +169,7 @@ OverlayPlan make_overlay_plan(const std::vector<PoseTrack>& tracks, const Overla
     const cv::Rect target(mx, my, W - 2 * mx, H - 2 * my - plan.line_height - pad);
     double scale = 1;
     cv::Point2d offset;
-    fit_box(all, joints, target, scale, offset);  // one mapping for all panels: same scale to compare
+    fit_box(all, joints, target, scale, offset, &plan.box_outliers);  // one mapping for all panels: same scale to compare
     for (auto& t : plan.tracks) {
       t.style.scale = scale;
       t.style.offset = offset;

@@ -53,6 +53,7 @@ struct OverlayPlan {
   double font_scale = 0.5;
   int line_height = 20;              // of a legend or strip line, pixels
   int pad = 4;                       // space around the legend's and the strip's text, pixels
+  std::size_t box_outliers = 0;      // PoseFit::kBox: joint positions left out of the fit (fit_box)
 };
 
 // The colour of track i (BGR): magenta, cyan, yellow, green, orange, blue, then around again.
@@ -63,9 +64,12 @@ cv::Scalar track_colour(std::size_t i);
 std::vector<int> track_joints(const PoseTrack& track, bool fingers);
 
 // Scale and offset that fit the joints' bounding box over every frame of `tracks` into `target`
-// (kept aspect ratio, centred); identity when no joint is known.
+// (kept aspect ratio, centred); identity when no joint is known. Joint positions beyond Tukey's
+// far-out fences of all of them (3 interquartile ranges past the quartiles, in x or in y) are left
+// out of the box, so that one wild value (a 1e5 in a file) does not shrink the figure to a dot;
+// `left_out` gets their count.
 void fit_box(const std::vector<const PoseTrack*>& tracks, const std::vector<std::vector<int>>& joints,
-             const cv::Rect& target, double& scale, cv::Point2d& offset);
+             const cv::Rect& target, double& scale, cv::Point2d& offset, std::size_t* left_out = nullptr);
 
 // Throws std::invalid_argument on an empty track list or an odd panel size.
 OverlayPlan make_overlay_plan(const std::vector<PoseTrack>& tracks, const OverlayPlanOptions& options);

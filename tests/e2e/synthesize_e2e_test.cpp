@@ -101,6 +101,18 @@ TEST_F(SynthesizeE2e, WholeIntervalInAnUnseenSpeakersBankStyleIsAPatsFileNamingI
   EXPECT_NE(interval.pose_data->values, source.pose_data->values);
 }
 
+// -q works after the command too, as users put it at the end of a line they already have.
+TEST_F(SynthesizeE2e, QuietAfterTheCommandSilencesItsInfoLines) {
+  std::string out;
+  ASSERT_EQ(zsm(synth("--source " + source_ + " --style " + unseen_[0] + " --bank " + bank() + " --out " + (dir() / "quiet.h5").string() +
+                      " -q"),
+                &out),
+            0)
+      << out;
+  EXPECT_EQ(out.find("synthesize:"), std::string::npos) << out;
+  EXPECT_TRUE(fs::exists(dir() / "quiet.h5"));
+}
+
 TEST_F(SynthesizeE2e, StyleFromAFolderIsTheEnrolledStyle) {
   // --style-from reads the folder as `style add` did: the same style vector, so the same output.
   const std::string from_bank = (dir() / "bank_style.h5").string(), from_folder = (dir() / "folder_style.h5").string();
@@ -293,6 +305,27 @@ TEST_F(SynthesizeE2e, BadInputsSayWhatAndWriteNothing) {
             1)
       << out;
   EXPECT_NE(out.find("style build"), std::string::npos) << out;
+  // --out naming a file the command reads: the bank, or the source interval's own file. Both are
+  // refused and left as they were.
+  const std::string source_file = (fs::path(corpus()) / "processed" / seen_[0] / (source_ + ".h5")).string();
+  const auto bytes = [](const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string bank_before = bytes(bank()), source_before = bytes(source_file);
+  out.clear();
+  EXPECT_EQ(zsm(synth("--source " + source_ + " --style " + unseen_[0] + " --bank " + bank() + " --out " + bank()), &out), 1) << out;
+  EXPECT_NE(out.find("is also the style bank this command reads"), std::string::npos) << out;
+  out.clear();
+  EXPECT_EQ(zsm(synth("--source " + source_ + " --style " + unseen_[0] + " --bank " + bank() + " --out " + source_file), &out), 1) << out;
+  EXPECT_NE(out.find("is the source interval's own file"), std::string::npos) << out;
+  EXPECT_EQ(bytes(bank()), bank_before);
+  EXPECT_EQ(bytes(source_file), source_before);
+  // A style scaled past what the generator's arithmetic holds: no file of NaN poses.
+  out.clear();
+  EXPECT_EQ(zsm(synth("--source " + source_ + " --style " + unseen_[0] + " --style-scale 1e30 --bank " + bank() + " --out " + out_h5), &out), 1)
+      << out;
+  EXPECT_NE(out.find("NaN or infinite"), std::string::npos) << out;
   // Usage errors: no style at all, both --style and --style-from.
   EXPECT_EQ(zsm(synth("--source " + source_ + " --out " + out_h5), &out), 2) << out;
   EXPECT_EQ(zsm(synth("--source " + source_ + " --style a --style-from " + corpus() + " --bank " + bank() + " --out " + out_h5), &out), 2)

@@ -126,6 +126,25 @@ TEST(OverlayPlan, CanvasBoxFitMapsTheJointsBoundingBoxInsideTheCanvasKeepingTheA
   EXPECT_NEAR((right - left) / (bottom - top), 0.8, 1e-9);
 }
 
+// One wild value (1e5 where the arm is) must not shrink the figure to a dot: it is left out of the fit.
+TEST(OverlayPlan, CanvasBoxFitLeavesFarOutValuesOut) {
+  PoseTrack track = arm_track(100, 100, "a");
+  Array2D<double> frames(40, kPatsPoseColumns, kNaN);
+  for (std::size_t t = 0; t < frames.rows; ++t)  // the arm drifts by half a pixel a frame
+    for (std::size_t c = 0; c < frames.cols; ++c) frames.at(t, c) = track.absolute.at(0, c) + 0.5 * static_cast<double>(t);
+  frames.at(17, pats_x_column(pats_joint::kRElbow)) = 1e5;
+  track.absolute = frames;
+  OverlayPlanOptions po;
+  po.panel = {640, 480};
+  po.fit = PoseFit::kBox;
+  const OverlayPlan plan = make_overlay_plan({track}, po);
+  EXPECT_EQ(plan.box_outliers, 1u);
+  const SkeletonDrawStyle& s = plan.tracks[0].style;
+  // The box is the arm's (x 100..199.5, y 100..219.5): its height fills the canvas less the margins.
+  EXPECT_GT(119.5 * s.scale, 0.7 * 480);
+  EXPECT_NEAR(100 * s.scale + s.offset.y, 480 / 20, 1e-9);
+}
+
 TEST(OverlayPlan, StripNamesSpeakerStyleAndCheckpoint) {
   std::vector<PoseTrack> tracks = {arm_track(100, 100, "transfer")};
   tracks[0].speaker = "oliver";
