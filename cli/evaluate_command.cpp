@@ -121,6 +121,8 @@ int run_evaluate(const EvaluateArgs& a) {
   }
   if (a.baselines != "all" && a.baselines != "none")
     throw CLI::ValidationError("--baselines", "\"" + a.baselines + "\": give all or none");
+  // Said before the model runs, not after: the report is a folder.
+  if (fs::exists(a.out) && !fs::is_directory(a.out)) throw InputError(a.out, "--out: is a file; give a folder for the report");
 
   const int threads = a.threads > 0 ? a.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   set_torch_threads(threads);
@@ -159,6 +161,10 @@ int run_evaluate(const EvaluateArgs& a) {
   for (const auto& s : bank.speakers())
     if (!lo.conditions.count(s.speaker)) lo.conditions[s.speaker] = s.condition;
   const std::string cf = !a.counterfactuals.empty() ? a.counterfactuals : (fs::path(root) / "counterfactuals.csv").string();
+  // The default is looked for (a real corpus has none); a file named on the line must be there, or a
+  // typo would drop the L1 and PCK study without a word.
+  if (!a.counterfactuals.empty() && !fs::exists(a.counterfactuals))
+    throw InputError(a.counterfactuals, "--counterfactuals: no such file");
   lo.ground_truth_files = read_ground_truth_index(cf, a.counterfactuals.empty() ? root : fs::path(cf).parent_path().string());
   log_info("evaluate: " + std::to_string(pairs.rows.size()) + " pairs, " + std::to_string(lo.ground_truth_files.size()) +
            " counterfactuals (" + cf + ")");

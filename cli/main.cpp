@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <exception>
+#include <filesystem>
 #include <iostream>
 #include <string>
 
@@ -60,8 +61,10 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "zsm-pipeline 0.1.0");
   bool quiet = false;
   bool verbose = false;
-  app.add_flag("-q,--quiet", quiet, "Only errors on stderr");
+  app.add_flag("-q,--quiet", quiet, "No progress or info lines on stderr: only warnings and errors");
   app.add_flag("-v,--verbose", verbose, "Debug logging on stderr");
+  // -q and -v anywhere on the line (`zsm-pipeline synthesize ... -q`), not only before the command.
+  app.fallthrough();
   app.parse_complete_callback([&] {
     zsm::set_log_level(quiet ? zsm::LogLevel::kQuiet : (verbose ? zsm::LogLevel::kDebug : zsm::LogLevel::kInfo));
     // libtorch runs on whatever libblas.so.3 resolves to: say so when it is the slow reference one.
@@ -90,14 +93,22 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    if (const std::string unknown = dynamic_cast<const CLI::RequiredError*>(&e) != nullptr ? unknown_command(app, argc, argv) : "";
-        !unknown.empty()) {
+    // Only CLI11's "A subcommand is required" can mean a mistyped command; a missing option's
+    // RequiredError ("--pairs is required") is said as it is.
+    const bool wants_command =
+        dynamic_cast<const CLI::RequiredError*>(&e) != nullptr && std::string(e.what()).find("subcommand") != std::string::npos;
+    if (const std::string unknown = wants_command ? unknown_command(app, argc, argv) : ""; !unknown.empty()) {
       std::cerr << unknown << "\nRun with --help for more information.\n";
       return zsm::kExitUsage;
     }
     app.exit(e);
     return zsm::kExitUsage;
   } catch (const zsm::Error& e) {
+    zsm::log_error(e.what());
+    print_json_failure(argc, argv, e.what());
+    return zsm::kExitFailures;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A folder that cannot be made or written (--out naming a file, no permission): the user's to fix.
     zsm::log_error(e.what());
     print_json_failure(argc, argv, e.what());
     return zsm::kExitFailures;

@@ -34,7 +34,7 @@ struct StudyArgs {
   std::uint64_t seed = 1;
   std::size_t per_session = 0, jobs = 0;
   int threads = 0;
-  bool json = false;
+  bool json = false, replace_key = false;
 };
 
 struct ScoreArgs {
@@ -68,6 +68,7 @@ int run_study(const StudyArgs& a) {
   o.canvas = parse_canvas(a.canvas);
   o.jobs = a.jobs;
   o.progress = stderr_is_terminal();
+  o.replace_key = a.replace_key;
 
   std::vector<std::string> problems;
   auto pairs = read_study_pairs(a.pairs, problems);
@@ -163,6 +164,9 @@ void add_study_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--corpus-root", args->corpus_root, "Where the catalog's corpus is now, when it was moved");
   cmd->add_option("--threads", args->threads, "libtorch threads (default: all cores)")->check(thread_count());
   cmd->add_option("-j,--jobs", args->jobs, "Frames drawn in parallel per render; 0 = all cores")->capture_default_str()->check(thread_count(true));
+  cmd->add_flag("--replace-key", args->replace_key,
+                "Replace a key.csv of another design already in --out (answers collected with it no longer score); without it "
+                "such a kit is refused");
   cmd->add_flag("--json", args->json, "Print one JSON object on stdout");
 
   auto* sc = cmd->add_subcommand("score",

@@ -9,11 +9,13 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <tuple>
 
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
 #include "core/log.h"
+#include "model/zsmstm_runner.h"
 #include "pipeline/render_graph.h"
 #include "pipeline/synthesis_graph.h"
 #include "render/overlay_plan.h"
@@ -76,10 +78,12 @@ bool file_exists(const fs::path& p) {
   return fs::exists(p, ec);
 }
 
-KitFiles earlier_kit_files(const fs::path& out) {
+// `earlier_key` gets the stimuli of the key.csv there (none without one).
+KitFiles earlier_kit_files(const fs::path& out, std::vector<StudyStimulus>& earlier_key) {
   KitFiles k;
+  earlier_key.clear();
   if (const fs::path key = out / "key.csv"; file_exists(key)) {
-    std::vector<StudyStimulus> stimuli;
+    std::vector<StudyStimulus>& stimuli = earlier_key;
     try {
       stimuli = read_study_key(key.string());
     } catch (const std::exception& e) {
@@ -115,6 +119,27 @@ void remove_file(const fs::path& p, const std::string& why) {
   std::error_code ec;
   fs::remove(p, ec);
   if (ec) throw Error("cannot remove " + p.string() + " (" + why + "): " + ec.message());
+}
+
+// Whether a key with `stimuli` is the key of `design`: the same stimuli in the same order, each with
+// the same pair, Reference and model side (what scoring the answers depends on).
+bool same_key(const std::vector<StudyStimulus>& stimuli, const StudyDesign& design) {
+  const auto fields = [](const StudyStimulus& s) {
+    return std::tuple(s.id, s.session, s.position, s.attention, s.model_side, s.pair_info.source_id, s.pair_info.target_speaker,
+                      s.pair_info.reference_id, s.pair_info.condition);
+  };
+  return std::equal(stimuli.begin(), stimuli.end(), design.stimuli.begin(), design.stimuli.end(),
+                    [&](const StudyStimulus& a, const StudyStimulus& b) { return fields(a) == fields(b); });
+}
+
+// Answers may already have been collected with the key in `out`: a kit of another design (another
+// seed, other pairs, a pair that failed this time) is not written over it unless asked.
+void refuse_another_design(const fs::path& out, const std::vector<StudyStimulus>& earlier_key, const StudyDesign& design,
+                           bool replace_key, const std::string& why) {
+  if (earlier_key.empty() || replace_key || same_key(earlier_key, design)) return;
+  throw InputError((out / "key.csv").string(),
+                   "holds a study of another design (" + why + "): answers collected with it would be scored against the wrong " +
+                       "sides. Give another --out, or --replace-key to make this design and retire that key");
 }
 
 // Removes the files of `earlier` that are not in `keep` and exist; returns how many.
@@ -161,6 +186,13 @@ StudyKitReport build_study_kit(const ZsmstmRunner& runner, const Catalog& catalo
   for (const auto& iv : all) by_id[iv.interval_id] = &iv;
   const std::string root = catalog.corpus_root();
 
+  // The speakers the model trained on (their train and dev intervals were its training material).
+  std::set<std::string> trained_on;
+  for (const auto& s : nlohmann::json::parse(runner.info().metadata_json)
+                           .value("manifest", nlohmann::json::object())
+                           .value("speakers", std::vector<std::string>{}))
+    trained_on.insert(s);
+
   // 1. The transfers.
   std::vector<SynthesisJob> jobs;
   std::vector<StudyPair> wanted;
@@ -183,6 +215,10 @@ StudyKitReport build_study_kit(const ZsmstmRunner& runner, const Catalog& catalo
       report.problems.push_back(where + "the Reference " + reference + " is " + ref->second->speaker + "'s, not the target speaker's");
       continue;
     }
+    // Not refused (a pilot may want it), but no test of the model: evaluate refuses such sources.
+    if (trained_on.count(src->second->speaker) && (src->second->split == "train" || src->second->split == "dev"))
+      report.notes.push_back(where + "the source is in the " + src->second->split + " split of " + src->second->speaker +
+                             ", whose gestures the model trained on: a study's sources should be test intervals");
     SynthesisJob job;
     job.index = jobs.size();
     job.source_id = row.source_id;
@@ -196,7 +232,10 @@ StudyKitReport build_study_kit(const ZsmstmRunner& runner, const Catalog& catalo
   if (jobs.empty()) throw InputError(o.out, "no pair of the study could be made" + (report.problems.empty() ? std::string() : ": " + report.problems.front()));
   // What an earlier kit here wrote (refusing a key.csv that is not a study's before anything is
   // written), and what this run may write, tracked before it writes.
-  KitFiles tracked = earlier_kit_files(out);
+  std::vector<StudyStimulus> earlier_key;
+  KitFiles tracked = earlier_kit_files(out, earlier_key);
+  refuse_another_design(out, earlier_key, design_study(wanted, o.per_session, o.seed), o.replace_key,
+                        "other pairs, seed or sessions");
   for (const auto& j : jobs) add_kit_file(tracked, out, j.out_path);
   fs::create_directories(out / "poses");
   write_tracked_files(out, tracked);
@@ -221,6 +260,7 @@ StudyKitReport build_study_kit(const ZsmstmRunner& runner, const Catalog& catalo
   // 2. The design and the key.
   const std::size_t n = kept.size();
   report.design = design_study(kept, o.per_session, o.seed);
+  refuse_another_design(out, earlier_key, report.design, o.replace_key, report.problems.empty() ? "pairs failed this time" : "pairs failed this time: " + report.problems.back());
 
   KitFiles kept_files;  // this kit's: its pairs' transfers and its videos
   for (const auto& t : transfer_paths) add_kit_file(kept_files, out, t);

@@ -42,6 +42,9 @@ struct StudyKitOptions {
   cv::Size canvas{640, 480};       // each animation's panel (even sizes)
   std::size_t jobs = 0;            // render drawing concurrency; 0 = all cores
   bool progress = false;
+  // A key.csv already in `out` of another design (answers may have been collected with it) is
+  // refused, naming it; true replaces it. A rerun of the same design completes the kit either way.
+  bool replace_key = false;
 };
 
 struct StudyKitReport {

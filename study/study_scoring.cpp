@@ -147,12 +147,14 @@ StudyScores score_study(const std::vector<StudyStimulus>& key, const std::vector
       continue;
     }
     if (it->second->attention) {
-      p.checked = true;
-      for (const auto& a : r.answers)
-        if (a && *a != kStudyNeutralAnswer) {
-          p.failed.push_back(r.stimulus);
-          break;
-        }
+      // A check left blank (a hand-merged file; the page asks for every answer) is no check passed.
+      bool answered = false, neutral = true;
+      for (const auto& a : r.answers) {
+        answered = answered || a.has_value();
+        neutral = neutral && (!a || *a == kStudyNeutralAnswer);
+      }
+      p.checked = p.checked || answered;
+      if (!neutral) p.failed.push_back(r.stimulus);
       continue;
     }
     FactorRatings& in_condition = p.by_condition[it->second->pair_info.condition];

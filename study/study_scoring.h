@@ -3,8 +3,9 @@
 // key.csv, each oriented so that higher means the Reference is closer to the model (model on B:
 // the answer; model on A: 6 - answer), so 3 is "no closer to either" and 5 "the model, clearly".
 //
-// Attention checks (A and B the same video): passed when every answer given is 3. A participant who
-// fails one is excluded; so is one who answered no check (nothing shows they attended); both counted.
+// Attention checks (A and B the same video): passed when every answer given is 3; a check with no
+// answer at all is not answered. A participant who fails one is excluded; so is one who answered no
+// check (nothing shows they attended); both counted.
 // Per factor, over the included participants: each participant's mean over their stimuli, the mean
 // of those with its Student-t confidence interval, a one-sample t-test against 3, and paired t-tests
 // between every two factors (on the participants' means; Holm-adjusted p over those of the 15

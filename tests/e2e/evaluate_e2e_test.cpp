@@ -277,6 +277,19 @@ TEST_F(EvaluateE2e, BadPairsAreReportedOneByOneAndTheRestEvaluated) {
   EXPECT_TRUE(fs::exists(out3 / "report.md"));
   EXPECT_FALSE(fs::exists(out3 / "figure5_seen.png"));
 
+  // A --counterfactuals file that is not there is an error, not an evaluation without L1 and PCK;
+  // an --out that is a file is said as the user's problem, not an internal error.
+  const fs::path out5 = dir_->path() / "no_counterfactuals";
+  EXPECT_EQ(evaluate("--bank " + bank() + " --pairs " + pairs.string() + " --out " + out5.string() + " --baselines none --counterfactuals " +
+                         (dir_->path() / "typo.csv").string(),
+                     &out),
+            1)
+      << out;
+  EXPECT_NE(out.find("typo.csv: --counterfactuals: no such file"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(out5 / "report.json"));
+  EXPECT_EQ(evaluate("--bank " + bank() + " --pairs " + pairs.string() + " --out " + pairs.string() + " --baselines none", &out), 1) << out;
+  EXPECT_NE(out.find("--out: is a file; give a folder for the report"), std::string::npos) << out;
+
   // An ablation named like one of evaluate's systems, or two of one name, would file one system's
   // results under another's: a usage error, before anything is computed.
   for (const std::string& clash : {"--ablation model=" + no_text_model(), "--ablation x=" + no_text_model() + " --ablation x=" + no_text_model()}) {

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "media/video_decoder.h"
+#include "storage/catalog.h"
 #include "storage/intervals_csv.h"
 #include "study/study_questions.h"
 #include "tests/support/headless_chromium.h"
@@ -351,8 +352,10 @@ TEST_F(StudyE2e, KitHoldsTheVideosTheKeyAndThePage) {
   EXPECT_EQ(j["pairs"], 2);
   EXPECT_EQ(j["videos"], 8);
   EXPECT_TRUE(j["problems"].empty()) << report_;
-  // The same seed makes the same key; another seed is allowed to differ but still balanced.
+  // The same seed makes the same key, and a rerun of it over its own kit (after a kill, say) is no
+  // other design: it completes.
   std::string out;
+  fs::copy(k, dir() / "kit_again", fs::copy_options::recursive);
   ASSERT_EQ(zsm(study("--out " + (dir() / "kit_again").string() + " --seed 4 --per-session 2"), &out), 0) << out;
   EXPECT_EQ(slurp(k / "key.csv"), slurp(dir() / "kit_again" / "key.csv"));
 }
@@ -522,6 +525,7 @@ TEST_F(StudyE2e, BadPairsAreReportedAndNoPairAtAllIsAFailure) {
   EXPECT_NE(out.find("999999"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(dir() / "bad_kit"));  // nothing written
   EXPECT_EQ(zsm("study --db " + db() + " --out x", &out), 2) << out;  // usage: --bank, --model, --pairs missing
+  EXPECT_NE(out.find("--bank is required"), std::string::npos) << out;
 
   // No condition column: each pair takes its target's from the bank, so the key (and the scores)
   // can be split by condition; the same pair twice is one stimulus and a problem (exit 1).
@@ -533,15 +537,24 @@ TEST_F(StudyE2e, BadPairsAreReportedAndNoPairAtAllIsAFailure) {
   const fs::path plain = dir() / "plain_pairs.csv";
   std::ofstream(plain) << "source,target_speaker\n" << seen[0] << "," << seen[2] << "\n" << seen[0] << "," << seen[2] << "\n";
   // A condition that contradicts the bank (seen means trained on) leaves the pair out, as in evaluate.
+  // A source the model trained on is kept (a pilot may want it) with a warning saying so.
+  std::string train_source;
+  for (const auto& iv : Catalog::open_read_only(db()).intervals())
+    if (iv.split == "train" && iv.speaker == seen[1]) train_source = iv.interval_id;
+  ASSERT_FALSE(train_source.empty());
   const fs::path contradicting = dir() / "contradicting_pairs.csv";
-  std::ofstream(contradicting) << "source,target_speaker,condition\n" << seen[0] << "," << seen[2] << ",unseen\n";
+  std::ofstream(contradicting) << "source,target_speaker,condition\n"
+                               << seen[0] << "," << seen[2] << ",unseen\n"
+                               << train_source << "," << seen[2] << ",seen\n";
   EXPECT_EQ(zsm("-q study --db " + db() + " --bank " + bank() + " --model " + model() + " --pairs " + contradicting.string() + " --out " +
-                    (dir() / "contradicting_kit").string(),
+                    (dir() / "contradicting_kit").string() + " --canvas 160x120",
                 &out),
             1)
       << out;
   EXPECT_NE(out.find("line 2: condition unseen, but the bank's " + seen[2] + " is seen (the model trained on it): left out"), std::string::npos)
       << out;
+  EXPECT_NE(out.find("the source is in the train split of " + seen[1] + ", whose gestures the model trained on"), std::string::npos) << out;
+  EXPECT_TRUE(fs::exists(dir() / "contradicting_kit" / "key.csv"));
 
   // A key.csv in --out that is no study's key is refused before anything is written, and kept.
   const fs::path foreign = dir() / "foreign_out";
@@ -570,8 +583,20 @@ TEST_F(StudyE2e, BadPairsAreReportedAndNoPairAtAllIsAFailure) {
   std::ofstream(kit_dir / "kit" / "videos" / "README.txt") << "the researchers' own file\n";
   std::ofstream(kit_dir / "kit" / "videos" / "mine.mp4") << "not the kit's\n";
   std::ofstream(kit_dir / "poses" / "mine.h5") << "not the kit's\n";
+  // Answers may have been collected with the two-pair key: a kit of another design is refused,
+  // and nothing is touched, unless --replace-key says so.
+  const std::string key_before = slurp(kit_dir / "key.csv");
   EXPECT_EQ(zsm("-q study --db " + db() + " --bank " + bank() + " --model " + model() + " --pairs " + plain.string() + " --out " +
                     kit_dir.string() + " --threads 1 --canvas 160x120",
+                &out),
+            1)
+      << out;
+  EXPECT_NE(out.find((kit_dir / "key.csv").string() + ": holds a study of another design"), std::string::npos) << out;
+  EXPECT_EQ(slurp(kit_dir / "key.csv"), key_before);
+  EXPECT_EQ(slurp(kit_dir / "kit" / "videos" / "p09_A.mp4"), "a killed run's\n");
+  EXPECT_TRUE(fs::exists(kit_dir / "kit-files.txt"));
+  EXPECT_EQ(zsm("-q study --db " + db() + " --bank " + bank() + " --model " + model() + " --pairs " + plain.string() + " --out " +
+                    kit_dir.string() + " --threads 1 --canvas 160x120 --replace-key",
                 &out),
             1)
       << out;

@@ -45,7 +45,9 @@ const char* kResponses =
     "P4,1,p01,1,1,,,,\n"
     "P5,1,p01,1,1,,,,\n"   // answered no check
     "P6,1,p01,7,3,,,,\n"   // not an answer
-    "P6,1,zz9,3,3,,,,\n";  // not in the key
+    "P6,1,zz9,3,3,,,,\n"   // not in the key
+    "P7,1,check1-1,,,,,,\n"  // a check left blank is no check answered
+    "P7,1,p01,1,3,,,,\n";
 
 TEST(StudyScoring, OrientsAnswersTowardsTheModel) {
   EXPECT_EQ(oriented_score(5, 'B'), 5);
@@ -64,10 +66,10 @@ TEST(StudyScoring, HandMadeAnswersGiveTheKnownFigures) {
   ASSERT_EQ(problems.size(), 1u);  // P6's 7
   EXPECT_NE(problems[0].find("line 15"), std::string::npos) << problems[0];
   const StudyScores s = score_study(key(), responses);
-  EXPECT_EQ(s.participants, 5u);  // not P6: its one readable row names a stimulus not in the key
+  EXPECT_EQ(s.participants, 6u);  // not P6: its one readable row names a stimulus not in the key
   EXPECT_EQ(s.included, 3u);
   EXPECT_EQ(s.excluded_attention, 1u);
-  EXPECT_EQ(s.excluded_unchecked, 1u);  // P5
+  EXPECT_EQ(s.excluded_unchecked, 2u);  // P5, P7
   ASSERT_EQ(s.problems.size(), 2u);     // the repeat and the unknown stimulus
   ASSERT_EQ(s.factors.size(), 6u);
   // Overall: participants' means 4.5, 4, 5.
