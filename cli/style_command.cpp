@@ -347,9 +347,10 @@ void add_style_command(CLI::App& app, int& exit_status) {
         "Merge the shard banks of one `style build --shard I/N` run (all N of them, each once) into one bank equal to "
         "a whole build: every speaker's vectors, and its mean and spread computed again over all of them. Refused, "
         "naming the file, for an incomplete shard (a killed build: rerun it), a shard given twice or missing, or "
-        "shards of another build (catalog, options, checkpoint). OUT is replaced when the merge is complete");
+        "shards of another build (catalog, options, checkpoint). OUT is replaced when the merge is complete, unless it "
+        "holds speakers the shards do not (then refused: they would be lost)");
     cmd->add_option("shards", a->shards, "The shard banks (SHARD.bank ...)")->required()->check(CLI::ExistingFile);
-    cmd->add_option("--out", a->out, "Merged bank to write (replaced)")->required();
+    cmd->add_option("--out", a->out, "Merged bank to write (replaced; a bank with other speakers is refused)")->required();
     cmd->add_flag("--json", a->json, "Print one JSON object on stdout");
     cmd->callback([a, &exit_status] { run_merge(*a, exit_status); });
   }

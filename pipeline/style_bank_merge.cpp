@@ -64,7 +64,12 @@ StyleBankMergeReport merge_style_bank_shards(const std::vector<std::string>& sha
   for (const auto& p : shard_paths)
     if (fs::exists(out_path, ec) && fs::equivalent(p, out_path, ec))
       throw InputError(out_path, "is one of the shards given (" + p + "); choose another --out");
-  if (fs::exists(out_path, ec)) StyleBank::open_read_only(out_path);  // replaced only when it is a bank (a typo never loses a catalog)
+  // Replaced only when it is a bank (a typo never loses a catalog), and only by a merge that holds
+  // all of its speakers (a rerun of the merge): a bank with speakers the shards lack (`style add`
+  // enrolments, another build) is not lost to a mistyped --out.
+  std::vector<std::string> earlier_speakers;
+  if (fs::exists(out_path, ec))
+    for (const auto& s : StyleBank::open_read_only(out_path).speakers()) earlier_speakers.push_back(s.speaker);
   std::vector<Shard> shards;
   for (const auto& p : shard_paths) shards.push_back(open_shard(p));
   check_shards_belong_together(shards);
@@ -103,6 +108,16 @@ StyleBankMergeReport merge_style_bank_shards(const std::vector<std::string>& sha
       }
       sp.record.source_segments += entry.source_segments;
     }
+  }
+  std::vector<std::string> lost;
+  for (const auto& name : earlier_speakers)
+    if (!speakers.count(name)) lost.push_back(name);
+  if (!lost.empty()) {
+    std::string names;
+    for (std::size_t i = 0; i < lost.size() && i < 5; ++i) names += (i ? ", " : "") + lost[i];
+    if (lost.size() > 5) names += ", ...";
+    throw InputError(out_path, "is a bank with " + std::to_string(lost.size()) + " speaker(s) the shards do not hold (" + names +
+                                   "): the merge would replace it and lose them; give another --out, or remove the file first");
   }
   std::map<std::string, std::vector<const Shard*>> holders;  // speaker -> the shards holding vectors of it
   for (const Shard& s : shards)

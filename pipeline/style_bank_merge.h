@@ -11,7 +11,9 @@
 //   - an incomplete shard (its build was killed or is still running: rerun it, it completes);
 //   - shards of another partition (N differs) or another build (another selection: catalog,
 //     options or checkpoint), a shard given twice (the same I in two files), a missing shard;
-//   - `out` being one of the shards.
+//   - `out` being one of the shards;
+//   - `out` being a bank with a speaker the shards do not hold (a `style add` enrolment, another
+//     build's bank): replacing it would lose that speaker. A rerun of the merge replaces its own.
 // The merged bank is written beside `out` under a temporary name and renamed over it when
 // complete (its rows file, pipeline/style_bank_rows.h, rewritten), so a killed merge leaves `out`
 // as it was.

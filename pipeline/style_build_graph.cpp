@@ -166,6 +166,16 @@ StyleBuildReport run_style_build(const StyleBuildOptions& options) {
       if (have && bank->source_segments(it->first) == it->second.source_segments && have->origin == "catalog") {
         report.skipped.push_back(it->first);
         it = plan.erase(it);
+      } else if (have && have->origin != "catalog") {
+        // Enrolled by `style add` from a folder (a zero-shot speaker): not rebuilt from the catalog
+        // unasked, as `style add` does not replace without --replace.
+        const std::string why = it->first + " is in the bank from `style add` (" + have->origin +
+                                "): left as it is; `style remove " + it->first + "` first to build it from the catalog";
+        if (options.speakers.empty())
+          report.skipped.push_back(it->first), log_info("style build: " + why);
+        else
+          report.problems.push_back(why);
+        it = plan.erase(it);
       } else {
         ++it;
       }

@@ -155,6 +155,17 @@ TEST_F(StyleBankE2e, ZeroShotEnrolmentFromTheFolderEqualsStyleBuild) {
   double diff = 0;
   for (std::size_t c = 0; c < i["mean"].size(); ++c) diff = std::max(diff, std::abs(i["mean"][c].get<double>() - f["mean"][c].get<double>()));
   EXPECT_GT(diff, 1e-2);
+
+  // `style build` leaves a speaker enrolled from a folder as it is: named, it is a failure that
+  // says what to do; in a build of every speaker, it is skipped.
+  std::string log;
+  const json before = zsm_json("style list --bank " + added);
+  EXPECT_EQ(zsm(build_args(added) + " --speakers syn_ivory", &out, &log), 1) << log;
+  EXPECT_NE(log.find("syn_ivory is in the bank from `style add`"), std::string::npos) << log;
+  EXPECT_EQ(zsm_json("style list --bank " + added), before);
+  const json all = zsm_json(build_args(added));
+  EXPECT_NE(std::find(all["skipped"].begin(), all["skipped"].end(), "syn_ivory"), all["skipped"].end()) << all.dump();
+  EXPECT_EQ(zsm_json("style show syn_ivory --bank " + added)["origin"], sa["origin"]);
 }
 
 // A partial build (one speaker, as a killed build leaves whole speakers) is completed by a rerun,

@@ -213,6 +213,27 @@ TEST(StyleBankMerge, RefusesWhatIsNotTheShardsOfOneBuildAndLeavesOutAsItWas) {
   std::string line;
   std::getline(in, line);
   EXPECT_EQ(line, "not a bank");
+
+  // A bank holding a speaker the shards do not (a `style add` enrolment) is not replaced; a rerun
+  // of the merge over its own output is.
+  const std::string enrolled = (other_dir / "enrolled.bank").string();
+  fs::copy_file(out, enrolled);
+  {
+    StyleBank bank = StyleBank::open(enrolled);
+    StyleBankSpeakerRecord dee;
+    dee.speaker = "dee";
+    dee.condition = "unseen";
+    dee.origin = "/data/dee";
+    dee.source_segments = 1;
+    dee.vectors.push_back({"dee_iv0", "test", 0, {1, 2, 3, 4}});
+    bank.put_speakers(kModel, {dee});
+  }
+  const auto enrolled_before = StyleBank::open_read_only(enrolled).content_stamp();
+  const std::string lost = refusal([&] { merge_style_bank_shards(shards, enrolled); });
+  EXPECT_NE(lost.find(enrolled + ": is a bank with 1 speaker(s) the shards do not hold (dee)"), std::string::npos) << lost;
+  EXPECT_EQ(StyleBank::open_read_only(enrolled).content_stamp(), enrolled_before);
+  EXPECT_NO_THROW(merge_style_bank_shards(shards, out));
+  expect_same_bank(out, write_whole(third));
 }
 
 }  // namespace
