@@ -1,6 +1,8 @@
 // zsm-pipeline catalog stats --db PATH [--json]
 // Per speaker and split: intervals, segments and seconds (pose frames / 15); and the failures of
 // the last ingest.
+// zsm-pipeline catalog intervals --db PATH [--speaker S...] [--split X...] [--json]
+// One line per catalogued interval: the ids synthesize, evaluate and study take.
 // zsm-pipeline catalog merge --out PATH SHARD.db... [--json]
 // The shards of `ingest --shard I/N` as one catalog (storage/catalog_merge.h).
 #include <CLI/CLI.hpp>
@@ -101,6 +103,39 @@ void run_stats(const StatsArgs& args, int& exit_status) {
   exit_status = kExitOk;
 }
 
+struct IntervalsArgs {
+  std::string db_path;
+  std::vector<std::string> speakers, splits;
+  bool json = false;
+};
+
+void run_intervals(const IntervalsArgs& args, int& exit_status) {
+  const Catalog catalog = Catalog::open_read_only(args.db_path);
+  CatalogFilter filter;
+  filter.speakers = args.speakers;
+  filter.splits = args.splits;
+  const auto intervals = catalog.intervals(filter);
+  if (args.json) {
+    nlohmann::json rows = nlohmann::json::array();
+    for (const auto& iv : intervals)
+      rows.push_back({{"interval_id", iv.interval_id}, {"speaker", iv.speaker}, {"split", iv.split}, {"frames", iv.frames},
+                      {"seconds", static_cast<double>(iv.frames) / kPatsFps}, {"text", iv.has_bert}, {"path", iv.path}});
+    std::cout << json_text(nlohmann::json{{"db", args.db_path}, {"intervals", rows}}) << std::endl;
+  } else {
+    std::printf("%-16s %-24s %-6s %8s %5s  %s\n", "interval", "speaker", "split", "seconds", "text", "file (in the corpus)");
+    for (const auto& iv : intervals)
+      std::printf("%-16s %-24s %-6s %8.1f %5s  %s\n", iv.interval_id.c_str(), iv.speaker.c_str(), iv.split.c_str(),
+                  static_cast<double>(iv.frames) / kPatsFps, iv.has_bert ? "yes" : "no", iv.path.c_str());
+  }
+  // A filter that matches nothing is said: a misspelt speaker is not an empty corpus.
+  if (intervals.empty() && (!args.speakers.empty() || !args.splits.empty())) {
+    log_error("catalog intervals: no interval of the speakers and splits given in " + args.db_path + " (see `zsm-pipeline catalog stats`)");
+    exit_status = kExitFailures;
+    return;
+  }
+  exit_status = kExitOk;
+}
+
 struct MergeArgs {
   std::vector<std::string> shards;
   std::string out;
@@ -135,6 +170,17 @@ void add_catalog_command(CLI::App& app, int& exit_status) {
   stats->add_option("--db", args->db_path, "Catalog database")->required();
   stats->add_flag("--json", args->json, "Print one JSON object on stdout");
   stats->callback([args, &exit_status] { run_stats(*args, exit_status); });
+
+  auto list_args = std::make_shared<IntervalsArgs>();
+  auto* list = cmd->add_subcommand("intervals", "One line per interval (id, speaker, split, seconds, text, file relative to the corpus root): the ids that synthesize, "
+                                                "evaluate and study take");
+  list->add_option("--db", list_args->db_path, "Catalog database")->required();
+  list->add_option("--speaker", list_args->speakers, "Only these speakers (repeat, or comma-separated)")->delimiter(',');
+  list->add_option("--split", list_args->splits, "Only these splits: train, dev, test (repeat, or comma-separated)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"train", "dev", "test"}));
+  list->add_flag("--json", list_args->json, "Print one JSON object on stdout");
+  list->callback([list_args, &exit_status] { run_intervals(*list_args, exit_status); });
 
   auto merge_args = std::make_shared<MergeArgs>();
   auto* merge = cmd->add_subcommand(

@@ -220,6 +220,8 @@ std::vector<float> read_query_vector(const std::string& path) {
 }
 
 void run_query(QueryArgs a, int& exit_status) {
+  if (!a.query.segment_speaker.empty() && a.query.segment.empty())
+    throw CLI::ValidationError("--of", "names the speaker of a --segment; give it with --segment only");
   const StyleBank bank = open_bank(a.bank, "style query");
   if (!a.vector_file.empty()) {
     a.query.vector = read_query_vector(a.vector_file);
@@ -405,6 +407,8 @@ void add_style_command(CLI::App& app, int& exit_status) {
     cmd->add_option("--of", a->query.segment_speaker, "With --segment: the speaker, when several hold that segment");
     cmd->add_option("--k", a->query.k, "Results")->capture_default_str()->check(at_least_one());
     cmd->add_flag("--segments", a->query.over_segments, "Rank segment vectors instead of speakers");
+    cmd->add_option("--condition", a->query.condition, "Only matches of seen (trained-on) or unseen speakers")
+        ->check(CLI::IsMember({"seen", "unseen"}));
     cmd->callback([a, &exit_status] { run_query(*a, exit_status); });
   }
   {

@@ -173,7 +173,7 @@ int run_synthesize(const SynthesizeArgs& a) {
     const auto it = intervals.find(job.source_id);
     std::string problem;
     if (it == intervals.end())
-      problem = a.db + ": no interval \"" + job.source_id + "\" in the catalog (list them with `zsm-pipeline catalog stats`)";
+      problem = a.db + ": no interval \"" + job.source_id + "\" in the catalog (list them with `zsm-pipeline catalog intervals`)";
     else if (!outputs.insert(job.out_path).second)
       problem = a.pairs + ": line " + std::to_string(rows[i].line) + " repeats an earlier pair (same output " + job.out_path + ")";
     if (!problem.empty()) {

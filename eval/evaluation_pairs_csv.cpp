@@ -36,6 +36,8 @@ EvaluationPairsCsv read_evaluation_pairs_csv(const std::string& path) {
     for (auto& f : fields) f = trim_whitespace(f);
     if (first) {
       first = false;
+      if (const std::string hint = separator_hint(fields); !hint.empty())
+        throw InputError(path, "line " + std::to_string(number) + " is one field" + hint);
       // A first row that names a column is the header (a row of ids would have to call an interval
       // "source" or a speaker "target_speaker").
       const auto names_a_column = [&](std::span<const std::string_view> names) { return find_pair_column(fields, names) >= 0; };

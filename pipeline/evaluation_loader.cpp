@@ -141,7 +141,7 @@ EvaluationLoad load_evaluation(const Catalog& catalog, const std::vector<Evaluat
     const auto it = intervals.find(p.source_interval);
     if (it == intervals.end()) {
       fail("no source interval \"" + p.source_interval + "\" in the catalog " + catalog.path() +
-           " (list them with `zsm-pipeline catalog stats`)");
+           " (list them with `zsm-pipeline catalog intervals`)");
       continue;
     }
     const CatalogInterval& iv = it->second;

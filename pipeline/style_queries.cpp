@@ -27,6 +27,7 @@ bool all_digits(const std::string& s) {
 
 StyleBankVector find_segment(const StyleBank& bank, const StyleQuery& q) {
   if (all_digits(q.segment)) {
+    if (q.segment.size() > 18) throw InputError(bank.path(), "has no vector id " + q.segment + " (see `style export` for the ids)");
     auto v = bank.vector(std::stoll(q.segment));
     if (!v) throw InputError(bank.path(), "has no vector id " + q.segment + " (see `style export` for the ids)");
     return *v;
@@ -35,6 +36,7 @@ StyleBankVector find_segment(const StyleBank& bank, const StyleQuery& q) {
   if (colon == std::string::npos || colon == 0 || !all_digits(q.segment.substr(colon + 1)))
     throw InputError(bank.path(), "--segment " + q.segment + ": expected INTERVAL_ID:FIRST_FRAME or a vector id");
   const std::string interval = q.segment.substr(0, colon);
+  if (q.segment.size() - colon - 1 > 18) throw InputError(bank.path(), "--segment " + q.segment + ": no interval is that long");
   const auto first = static_cast<std::size_t>(std::stoull(q.segment.substr(colon + 1)));
   auto v = bank.segment_vector(interval, first, q.segment_speaker);
   if (!v)
@@ -52,9 +54,10 @@ void require_speakers(const StyleBank& bank) {
 }
 
 std::vector<StyleMatch> nearest_speakers(const StyleBank& bank, const std::vector<float>& v, std::size_t k,
-                                         const std::string& exclude) {
+                                         const std::string& exclude, const std::string& condition) {
   std::vector<StyleBankSpeaker> speakers = bank.speakers();
-  speakers.erase(std::remove_if(speakers.begin(), speakers.end(), [&](const auto& s) { return s.speaker == exclude; }),
+  speakers.erase(std::remove_if(speakers.begin(), speakers.end(),
+                                [&](const auto& s) { return s.speaker == exclude || (!condition.empty() && s.condition != condition); }),
                  speakers.end());
   if (speakers.empty()) return {};
   Array2D<float> means(speakers.size(), v.size());
@@ -112,18 +115,21 @@ StyleQueryResult query_style_bank(const StyleBank& bank, const StyleQuery& q) {
       throw InputError(r.query_label, "is all zeros: it has no direction to compare by cosine");
   }
   if (!q.over_segments) {
-    r.matches = nearest_speakers(bank, v, q.k, exclude_speaker);
+    r.matches = nearest_speakers(bank, v, q.k, exclude_speaker, q.condition);
     return r;
   }
   const StyleBankRows rows = StyleBankRows::load(bank);
   std::map<std::string, std::string> condition;
   for (const auto& s : bank.speakers()) condition[s.speaker] = s.condition;
-  // One more than asked, so that leaving the query's own vector out still gives k.
-  for (const auto& hit : cosine_top_k(rows.unit_rows(), rows.rows(), rows.cols(), v, q.k + (exclude_vector >= 0 ? 1 : 0))) {
+  // One more than asked, so that leaving the query's own vector out still gives k; with a condition,
+  // every row ranked (the scan is exact either way), to fill k from that condition's speakers.
+  const std::size_t ranked = q.condition.empty() ? q.k + (exclude_vector >= 0 ? 1 : 0) : rows.rows();
+  for (const auto& hit : cosine_top_k(rows.unit_rows(), rows.rows(), rows.cols(), v, ranked)) {
     const std::int64_t id = rows.vector_id(hit.row);
     if (id == exclude_vector || r.matches.size() == q.k) continue;
     const auto full = bank.vector(id);
     if (!full) continue;  // removed since the scan (a writer at work)
+    if (!q.condition.empty() && condition[full->speaker] != q.condition) continue;
     StyleMatch match;
     match.speaker = full->speaker;
     match.condition = condition[full->speaker];

@@ -22,6 +22,7 @@ struct StyleQuery {
   std::string vector_source;    // where `vector` came from (shown)
   std::size_t k = 10;
   bool over_segments = false;   // rank segments (vectors) instead of speakers (their means)
+  std::string condition;        // "seen" or "unseen": only matches of such speakers; empty: all
 };
 
 struct StyleMatch {
@@ -46,9 +47,10 @@ void require_speakers(const StyleBank& bank);
 // InputError naming the bank for an unknown speaker or segment, or a vector of another width.
 StyleQueryResult query_style_bank(const StyleBank& bank, const StyleQuery& query);
 
-// The k speakers whose mean is most similar to `v`, best first, `exclude` left out.
+// The k speakers whose mean is most similar to `v`, best first, `exclude` left out, and with a
+// `condition` only that condition's speakers.
 std::vector<StyleMatch> nearest_speakers(const StyleBank& bank, const std::vector<float>& v, std::size_t k,
-                                         const std::string& exclude = {});
+                                         const std::string& exclude = {}, const std::string& condition = {});
 
 nlohmann::json style_match_json(const StyleMatch& m, bool segment);
 nlohmann::json style_query_json(const StyleQueryResult& r);

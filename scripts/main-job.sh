@@ -45,7 +45,7 @@ for OTHER in $(awk -F, 'NR > 1 && $2 == "unseen" { print $1 }' "$SPEAKERS" | tai
   "$BIN" style add --bank "$BANK" --model "$MODEL" --speaker "$OTHER" --from "$OUT/corpus" --replace
 done
 echo "seen speakers nearest to $UNSEEN:"
-"$BIN" style query --bank "$BANK" --speaker "$UNSEEN" --k 3
+"$BIN" style query --bank "$BANK" --speaker "$UNSEEN" --k 3 --condition seen
 "$BIN" style map --bank "$BANK" --out "$OUT/bank-map.png"
 
 # Zero-shot transfer: the first seen speaker's first interval, gestured in the unseen style.

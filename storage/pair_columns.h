@@ -58,6 +58,16 @@ inline std::string repeated_pair_column(const std::vector<std::string>& header) 
   return "";
 }
 
+// When `header` is one field holding tabs or semicolons (a TSV, or a spreadsheet saved with ';'),
+// "; its fields are separated by tabs: separate them with commas", else empty: said after the
+// reader's own complaint about the header.
+inline std::string separator_hint(const std::vector<std::string>& header) {
+  if (header.size() != 1) return "";
+  if (header[0].find('\t') != std::string::npos) return "; its fields are separated by tabs: a pairs file separates them with commas";
+  if (header[0].find(';') != std::string::npos) return "; its fields are separated by semicolons: a pairs file separates them with commas";
+  return "";
+}
+
 // For evaluate and study, which measure transfer to a speaker's own style: empty when a
 // style_scale field is empty or 1, else why the row is left out.
 inline std::string unscaled_pair_problem(const std::string& style_scale, std::string_view command) {

@@ -14,7 +14,7 @@ std::vector<SynthesisPairRow> read_synthesis_pairs_csv(const std::string& path, 
   if (const std::string repeated = repeated_pair_column(csv.header); !repeated.empty()) throw InputError(path, repeated);
   if (source_col < 0 || style_col < 0)
     throw InputError(path, "the pairs file needs a header naming the columns source (or source_interval) and style (or target_speaker, "
-                           "target), and optionally style_scale");
+                           "target), and optionally style_scale" + separator_hint(csv.header));
   if (csv.records.empty()) throw InputError(path, "has a header and no pair (add rows source,style[,style_scale])");
   std::vector<SynthesisPairRow> rows;
   for (const auto& rec : csv.records) {

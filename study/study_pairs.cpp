@@ -20,7 +20,7 @@ std::vector<StudyPairRow> read_study_pairs(const std::string& path, std::vector<
   if (const std::string repeated = repeated_pair_column(csv.header); !repeated.empty()) throw InputError(path, repeated);
   if (source < 0 || target < 0)
     throw InputError(path, "the pairs file needs a header naming a source_interval (or source) and a target_speaker (or target, style) "
-                           "column");
+                           "column" + separator_hint(csv.header));
   std::vector<StudyPairRow> rows;
   std::map<std::pair<std::string, std::string>, std::size_t> line_of;  // (source, target) -> its first line
   for (const auto& rec : csv.records) {

@@ -164,6 +164,19 @@ TEST(IngestE2E, ExitStatusesAndHumanOutput) {
   EXPECT_EQ(j["notes"].size(), 2u);  // text/w2v absent from both, reported again on a rerun
   EXPECT_EQ(j["intervals_ok"], 2);
   EXPECT_TRUE(j["failures"].empty());
+  // The ids the other commands take, listed; a filter that matches nothing is a failure.
+  out.clear();
+  EXPECT_EQ(run_command(binary_path() + " catalog intervals --db " + quote(db) + " --split dev --json", &out), 0) << out;
+  const auto listed = nlohmann::json::parse(out);
+  ASSERT_EQ(listed["intervals"].size(), 1u) << out;
+  EXPECT_EQ(listed["intervals"][0]["interval_id"], "2");
+  EXPECT_EQ(listed["intervals"][0]["speaker"], "jon");
+  EXPECT_EQ(listed["intervals"][0]["path"], "processed/jon/2.h5");
+  out.clear();
+  EXPECT_EQ(run_command(binary_path() + " catalog intervals --db " + quote(db), &out), 0) << out;
+  EXPECT_NE(out.find("oliver"), std::string::npos) << out;
+  EXPECT_EQ(run_command(binary_path() + " catalog intervals --db " + quote(db) + " --speaker olivr", &out, true), 1) << out;
+  EXPECT_NE(out.find("no interval of the speakers and splits given"), std::string::npos) << out;
 
   out.clear();
   EXPECT_EQ(run_command(binary_path() + " ingest " + quote(dir.str()) + " --db " + quote(db), &out, true), 2);

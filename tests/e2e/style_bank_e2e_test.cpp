@@ -214,6 +214,13 @@ TEST_F(StyleBankE2e, ListShowQueryExportMapRemove) {
   const json show = zsm_json("style show syn_ivory --bank " + bank);
   EXPECT_EQ(show["mean"].size(), dim);
   EXPECT_EQ(show["nearest"][0]["speaker"], q["matches"][0]["speaker"]);
+  // Only one condition's speakers: the seen speakers nearest an unseen one, say; segments too.
+  const json seen_only = zsm_json("style query --bank " + bank + " --speaker syn_fiery --k 5 --condition seen");
+  ASSERT_EQ(seen_only["matches"].size(), 1u);
+  EXPECT_EQ(seen_only["matches"][0]["speaker"], "syn_upbeat");
+  const json unseen_segments = zsm_json("style query --bank " + bank + " --speaker syn_fiery --segments --k 4 --condition unseen");
+  ASSERT_EQ(unseen_segments["matches"].size(), 4u);
+  for (const auto& m : unseen_segments["matches"]) EXPECT_EQ(m["speaker"], "syn_ivory");
 
   // Export, then query by one exported vector: that vector itself is the best match, score 1.
   std::string out;
@@ -480,6 +487,10 @@ TEST_F(StyleBankE2e, UserErrorsSayWhatAndWhereAndWriteNothing) {
   // Usage errors: exit 2.
   EXPECT_EQ(zsm("style query --bank " + bank, &out, &log), 2);
   EXPECT_EQ(zsm("style query --bank " + bank + " --speaker a --segment b:0", &out, &log), 2);
+  EXPECT_EQ(zsm("style query --bank " + bank + " --speaker syn_ivory --of syn_fiery", &out, &log), 2);  // --of is for --segment
+  EXPECT_NE(log.find("--of"), std::string::npos) << log;
+  EXPECT_EQ(zsm("style query --bank " + bank + " --segment 123456789012345678901234 --segments", &out, &log), 1);
+  EXPECT_NE(log.find("has no vector id"), std::string::npos) << log;
   EXPECT_EQ(zsm(build_args(bank) + " --split validation", &out, &log), 2);
 
   // A vector of another width.

@@ -104,6 +104,10 @@ TEST(EvaluationPairsCsv, MissingFileOrColumnIsAnInputError) {
                      "line 1: the header (interval,target_speaker) has no source_interval (or source) column");
   EXPECT_THROW(read_evaluation_pairs_csv(write(dir, "")), InputError);
   expect_input_error(write(dir, "source_interval,target_speaker\n"), "has a header and no pair");
+  // A TSV, or a European spreadsheet's ';', is said as such, not read as one-field pairs.
+  expect_input_error(write(dir, "source_interval\ttarget_speaker\n1\ta\n"),
+                     "line 1 is one field; its fields are separated by tabs: a pairs file separates them with commas");
+  expect_input_error(write(dir, "1;a\n"), "line 1 is one field; its fields are separated by semicolons");
 }
 
 }  // namespace

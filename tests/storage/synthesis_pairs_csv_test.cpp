@@ -50,6 +50,12 @@ TEST(SynthesisPairsCsv, BadRowsAreListedAndBadFilesRefused) {
   for (const char* text : {"42,ann\n", "source,style\n", "source,style,target_speaker\n42,a,b\n"}) {
     EXPECT_THROW(read_synthesis_pairs_csv(write(dir, text), 1.0, problems), InputError) << text;
   }
+  try {
+    read_synthesis_pairs_csv(write(dir, "source\tstyle\n42\tann\n"), 1.0, problems);
+    ADD_FAILURE() << "a TSV was read";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("separated by tabs"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace
