@@ -4,6 +4,7 @@
 // browser-playable H.264 + AAC mp4 (pipeline/render_graph.h).
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -90,7 +91,7 @@ void add_render_command(CLI::App& app, int& exit_status) {
                                 "each frame shows the pose frame covering its timestamp, variable frame rates kept)");
   auto* canvas = cmd->add_option("--canvas", args->canvas_text,
                                  "Draw on a plain WIDTHxHEIGHT canvas instead of a video (default when no --video: "
-                                 "1280x720)");
+                                 "1280x720); the size of each panel: side-by-side, N tracks make a video N canvases wide");
   video->excludes(canvas);
   cmd->add_option("--audio", o.audio,
                   "Audio for the output (any FFmpeg input; its time 0 is pose time 0). Default: the video's own audio; "
@@ -113,7 +114,15 @@ void add_render_command(CLI::App& app, int& exit_status) {
                   "same video)")
       ->check(CLI::Range(0.0, 1e7))
       ->capture_default_str();
-  cmd->add_option("-o,--out", o.out, "Output .mp4 (written to OUT.tmp, renamed when complete)")->required();
+  cmd->add_option("-o,--out", o.out, "Output .mp4 (written to OUT.tmp, renamed when complete)")
+      ->required()
+      ->check(CLI::Validator(
+          [](const std::string& out) {
+            // The file is MP4 whatever its name: an .avi or .webm name would tell players the wrong format.
+            const std::string ext = std::filesystem::path(out).extension().string();
+            return ext == ".mp4" || ext == ".m4v" || ext == ".mov" ? std::string() : "render writes MP4 (H.264 + AAC): name it .mp4";
+          },
+          "", ""));
   cmd->add_option("--crf", o.crf, "x264 constant rate factor (lower = better)")->check(CLI::Range(0, 51))->capture_default_str();
   cmd->add_option("--preset", o.preset, "x264 preset")
       ->check(CLI::IsMember({"ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow", "slower"}))

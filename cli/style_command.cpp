@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -435,7 +436,13 @@ void add_style_command(CLI::App& app, int& exit_status) {
         "PNG of the bank's segment vectors in 2-D (PCA), coloured by speaker, seen as discs and unseen as triangles, "
         "with a legend: whether styles separate, at a glance (drawn with OpenCV)");
     add_bank_options(cmd, a->bank);
-    cmd->add_option("--out", a->out, "PNG file to write, e.g. map.png")->required();
+    cmd->add_option("--out", a->out, "PNG file to write, e.g. map.png")
+        ->required()
+        ->check(CLI::Validator(
+            [](const std::string& out) {
+              return std::filesystem::path(out).extension() == ".png" ? std::string() : "the map is a PNG: name it .png";
+            },
+            "", ""));
     cmd->add_option("--width", a->width, "Image width in pixels")->capture_default_str()->check(CLI::Range(300, 8000));
     cmd->add_option("--height", a->height, "Image height in pixels")->capture_default_str()->check(CLI::Range(200, 8000));
     cmd->callback([a, &exit_status] { run_map(*a, exit_status); });

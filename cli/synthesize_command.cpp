@@ -181,7 +181,7 @@ int run_synthesize(const SynthesizeArgs& a) {
       o.job = job;
       o.failed = SynthesisStage::kSource;
       o.reason = problem;
-      log_warn("synthesize: " + problem);
+      if (pairs_mode) log_warn("synthesize: " + problem);  // one pair: said once, as the error below
       early.push_back(std::move(o));
       continue;
     }
@@ -192,7 +192,7 @@ int run_synthesize(const SynthesizeArgs& a) {
       o.job = job;
       o.failed = SynthesisStage::kSource;
       o.reason = job.out_path + ": is the source interval's own file; choose another --out";
-      log_warn("synthesize: " + o.reason);
+      if (pairs_mode) log_warn("synthesize: " + o.reason);
       early.push_back(std::move(o));
       continue;
     }
@@ -203,6 +203,7 @@ int run_synthesize(const SynthesizeArgs& a) {
   options.jobs = a.jobs;
   options.batch_pairs = a.batch_pairs;
   options.max_windows = a.max_windows;
+  options.warn_failures = pairs_mode;
   SynthesisReport report = run_synthesis_graph(runner, std::move(jobs), style_fn, options);
   for (const auto& o : report.outcomes) print_outcome(o);
   for (auto& o : early) {

@@ -61,7 +61,7 @@ SynthesisReport run_synthesis_graph(const ZsmstmRunner& runner, std::vector<Synt
     flow::function_node<SynthesisResultBatch, flow::continue_msg> writer(g, flow::serial, [&](const SynthesisResultBatch& batch) {
       for (const auto& r : batch) {
         SynthesisOutcome o = writer_body(r);
-        if (!o.ok) log_warn(std::string("synthesize: ") + o.job.source_id + " in style " + o.job.style_spec + ": " + o.reason);
+        if (!o.ok && options.warn_failures) log_warn(std::string("synthesize: ") + o.job.source_id + " in style " + o.job.style_spec + ": " + o.reason);
         if (progress) progress->advance(1, o.ok ? "" : "failed: " + o.job.source_id);
         report.outcomes.push_back(std::move(o));
       }

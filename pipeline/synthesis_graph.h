@@ -27,6 +27,7 @@ struct SynthesisGraphOptions {
   std::size_t batch_pairs = 8;   // pairs per inference batch
   std::size_t max_windows = 32;  // windows per generate_batch call
   bool progress = true;
+  bool warn_failures = true;     // a warning per failed pair as it fails (a batch); false: the caller says it
 };
 
 struct SynthesisReport {

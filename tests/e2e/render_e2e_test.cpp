@@ -170,6 +170,20 @@ TEST(RenderE2E, UnreadableFilesExitOneNamingTheFileAndLeaveNoMp4) {
                            " 2>&1",
                        &text);
   EXPECT_EQ(status, 2) << text;
+  // The output is MP4 whatever its name: another extension is a usage error.
+  status = run_command(binary_path() + " render --poses " + h5.string() + " --out " + (tmp / "out.avi").string() + " 2>&1", &text);
+  EXPECT_EQ(status, 2) << text;
+  EXPECT_NE(text.find("name it .mp4"), std::string::npos) << text;
+  // Drawing over a video into that same video is refused, and the video is left as it was.
+  const fs::path source = tmp / "source.mp4";
+  fs::copy_file(video, source);
+  const auto size = fs::file_size(source);
+  status = run_command(binary_path() + " render --poses " + h5.string() + " --video " + source.string() + " --out " +
+                           (tmp / "." / "source.mp4").string() + " 2>&1",
+                       &text);
+  EXPECT_EQ(status, 1) << text;
+  EXPECT_NE(text.find("is also the video this command reads"), std::string::npos) << text;
+  EXPECT_EQ(fs::file_size(source), size);
 }
 
 }  // namespace

@@ -487,6 +487,8 @@ TEST_F(StyleBankE2e, UserErrorsSayWhatAndWhereAndWriteNothing) {
   // Usage errors: exit 2.
   EXPECT_EQ(zsm("style query --bank " + bank, &out, &log), 2);
   EXPECT_EQ(zsm("style query --bank " + bank + " --speaker a --segment b:0", &out, &log), 2);
+  EXPECT_EQ(zsm("style map --bank " + bank + " --out " + path("map.jpg"), &out, &log), 2);  // the map is a PNG
+  EXPECT_FALSE(fs::exists(path("map.jpg")));
   EXPECT_EQ(zsm("style query --bank " + bank + " --speaker syn_ivory --of syn_fiery", &out, &log), 2);  // --of is for --segment
   EXPECT_NE(log.find("--of"), std::string::npos) << log;
   EXPECT_EQ(zsm("style query --bank " + bank + " --segment 123456789012345678901234 --segments", &out, &log), 1);
