@@ -9,9 +9,8 @@
 #include "media/video_decoder.h"
 
 namespace zsm {
-namespace {
 
-std::vector<double> decoded_times(const std::string& path) {
+std::vector<double> decoded_video_frame_times(const std::string& path) {
   VideoDecoderOptions o;
   o.convert_to_bgr = false;
   VideoDecoder dec(path, o);
@@ -20,8 +19,6 @@ std::vector<double> decoded_times(const std::string& path) {
   while (dec.next(f)) times.push_back(f.pts_seconds);
   return times;
 }
-
-}  // namespace
 
 VideoClock read_video_clock(const std::string& path) {
   media::StreamDecoder opened(path, AVMEDIA_TYPE_VIDEO, {.threads = 1});
@@ -42,7 +39,7 @@ VideoClock read_video_clock(const std::string& path) {
   while (opened.next_packet(p, discarded)) {
     if (discarded) continue;
     if (p == AV_NOPTS_VALUE) {
-      clock.frame_times = decoded_times(path);
+      clock.frame_times = decoded_video_frame_times(path);
       return clock;
     }
     pts.push_back(p);

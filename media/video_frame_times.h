@@ -12,6 +12,11 @@ namespace zsm {
 // Throws zsm::InputError naming the file, as VideoDecoder does.
 std::vector<double> video_frame_times(const std::string& path);
 
+// The presentation times of the frames the decoder gives, decoding every one (no pixel
+// converted): a damaged stretch whose packets do not decode gives no frame, as for the tools
+// that number frames by decoding (OpenPose, the ffmpeg CLI). Slower than the packets' times.
+std::vector<double> decoded_video_frame_times(const std::string& path);
+
 // What raw ingest needs of a video when its poses come from OpenPose JSON, from one demux pass and
 // no pixel: the frame times above, the stream's nominal rate and the size of the picture players
 // show, on which keypoint tools that read video through OpenCV (4.5 and later) or the ffmpeg CLI

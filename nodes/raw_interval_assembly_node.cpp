@@ -21,6 +21,7 @@ RawAssembledInterval RawIntervalAssemblyNode::operator()(const RawVideoParts& pa
   o.frames_filled = pose.frames_filled;
   o.joints_filled = pose.joints_filled;
   o.unreadable_frames = pose.unreadable_frames;
+  o.undecodable_frames = pose.undecodable_frames;
 
   for (const OutcomeStatus* s : {&pose.status, &audio.status, &text.status})
     if (s->failed()) o.failures.push_back(*s);
@@ -65,6 +66,7 @@ RawAssembledInterval RawIntervalAssemblyNode::operator()(const RawVideoParts& pa
     iv.attributes["pose:source_frames"] = std::to_string(pose.source_frames);
     iv.attributes["pose:frames_without_speaker"] = std::to_string(pose.frames_without_speaker);
     iv.attributes["pose:frames_filled"] = std::to_string(pose.frames_filled);
+    if (pose.undecodable_frames) iv.attributes["pose:undecodable_video_frames"] = std::to_string(pose.undecodable_frames);
     if (audio.native_sample_rate > 0) iv.attributes["audio:native_sample_rate"] = std::to_string(audio.native_sample_rate);
     out.interval = std::move(iv);
   } catch (const std::exception& e) {

@@ -24,6 +24,21 @@ RawPose RawPoseNode::operator()(const RawVideoJob& job) const {
     r.width = clock.width;
     r.height = clock.height;
     std::vector<double> times = std::move(clock.frame_times);
+    const auto files = list_openpose_frames(job.openpose_dir);
+    // Damaged packets keep their timestamps but decode to no frame, and OpenPose numbers the
+    // frames it decodes: when the counts differ, the decoded frames' times are the ones to match.
+    if (files.size() != times.size()) {
+      std::vector<double> decoded = decoded_video_frame_times(job.video_path);
+      if (decoded.size() == files.size() && decoded.size() < times.size()) {
+        r.undecodable_frames = times.size() - decoded.size();
+        times = std::move(decoded);
+      } else {
+        throw InputError(job.openpose_dir, "has " + std::to_string(files.size()) + " *_keypoints.json files but " + job.video_path +
+                                               " has " + std::to_string(times.size()) + " frames" +
+                                               (decoded.size() != times.size() ? " (" + std::to_string(decoded.size()) + " of them decode)" : "") +
+                                               ": rerun OpenPose on this video");
+      }
+    }
     if (times.empty()) throw InputError(job.video_path, "has no decodable video frame");
     for (std::size_t i = 1; i < times.size(); ++i)
       if (!(times[i] > times[i - 1]))
@@ -31,12 +46,6 @@ RawPose RawPoseNode::operator()(const RawVideoJob& job) const {
                                              "): remux it, e.g. ffmpeg -i in -c copy out.mp4");
     const double t0 = times.front();
     for (double& t : times) t -= t0;
-
-    const auto files = list_openpose_frames(job.openpose_dir);
-    if (files.size() != times.size())
-      throw InputError(job.openpose_dir, "has " + std::to_string(files.size()) + " *_keypoints.json files but " +
-                                             job.video_path + " has " + std::to_string(times.size()) +
-                                             " frames: rerun OpenPose on this video");
     std::vector<OpenPoseFrame> frames;
     frames.reserve(files.size());
     for (const auto& f : files) {

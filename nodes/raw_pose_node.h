@@ -7,7 +7,10 @@
 // A frame whose JSON cannot be read (truncated by a full disk or a killed OpenPose run, garbage
 // bytes, keypoint lists of the wrong length or type) is a frame with no detection: filled within
 // max_gap_seconds like any gap, counted and named in `unreadable_frames`. The video fails only when
-// more than max_unreadable_share of its frames are unreadable.
+// more than max_unreadable_share of its frames are unreadable. When the JSON files are fewer than
+// the video's packets and as many as the frames that decode (damaged packets keep a timestamp but
+// decode to nothing, and OpenPose numbers what it decodes), the poses follow the decoded frames'
+// times and `undecodable_frames` counts the difference.
 // Never throws: a missing JSON folder, an undecodable video, mismatched frame counts, too many
 // unreadable frames or nobody detected make `status` a failure, naming the file.
 #include <cstddef>
@@ -35,6 +38,7 @@ struct RawPose {
   std::size_t frames_filled = 0;       // of those, filled by interpolation (confidence 0)
   std::size_t joints_filled = 0;
   std::vector<std::string> unreadable_frames;  // "<file>: <problem>" for each JSON that could not be read
+  std::size_t undecodable_frames = 0;  // video packets that decode to no frame (damage): the JSON follow the decoded frames
   double source_fps = 0;               // the video's nominal rate
   int width = 0, height = 0;
   OutcomeStatus status;                // kOk (pose is set) or a failure

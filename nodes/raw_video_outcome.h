@@ -23,6 +23,7 @@ struct RawVideoOutcome {
   std::size_t frames_filled = 0;    // of those, filled by interpolation
   std::size_t joints_filled = 0;
   std::vector<std::string> unreadable_frames;  // OpenPose JSON files read as no detection, with why
+  std::size_t undecodable_frames = 0;  // video packets that decode to no frame (RawPose)
 };
 
 }  // namespace zsm

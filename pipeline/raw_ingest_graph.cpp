@@ -159,6 +159,9 @@ RawIngestReport run_raw_ingest(const RawIngestOptions& options) {
     }
     report.unreadable_frames += o.unreadable_frames.size();
     for (const auto& u : o.unreadable_frames) log_warn(o.video_fn + ": unreadable OpenPose frame, read as no detection: " + u);
+    if (o.undecodable_frames)
+      log_warn(o.video_fn + ": " + std::to_string(o.undecodable_frames) + " damaged video packet(s) decode to no frame: the " +
+               std::to_string(o.source_frames) + " OpenPose frames are matched to the frames that decode");
     ++report.videos_ok;
     IntervalRow row;
     row.interval_id = o.interval_id;
@@ -201,6 +204,7 @@ nlohmann::json raw_ingest_report_json(const RawIngestReport& r) {
                       {"frames_without_speaker", v.frames_without_speaker},
                       {"frames_filled", v.frames_filled},
                       {"unreadable_frames", v.unreadable_frames},
+                      {"undecodable_frames", v.undecodable_frames},
                       {"absent", v.absent}});
   return {{"pats_out", r.pats_out},         {"videos_ok", r.videos_ok}, {"videos_failed", r.videos_failed},
           {"frames_filled", r.frames_filled}, {"unreadable_frames", r.unreadable_frames}, {"problems", r.problems}, {"jobs", r.jobs},

@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "media/audio_decoder.h"
 #include "media/video_frame_times.h"
+#include "tests/support/damaged_video.h"
 #include "tests/support/temp_dir.h"
 
 namespace zsm {
@@ -251,6 +252,22 @@ TEST(VideoFrameTimes, ACutOffFileIsAnErrorNamingIt) {
     EXPECT_EQ(e.path(), cut);
     EXPECT_NE(e.problem().find("truncated or damaged"), std::string::npos) << e.what();
   }
+}
+
+// A stretch of damaged bytes inside the video data (a bad copy, a failing disk): its packets keep
+// their timestamps but do not decode. The decoded frames are what the ffmpeg CLI (ffprobe
+// -count_frames) decodes, the packets what it counts as packets, and the decoder goes on past them.
+TEST(VideoFrameTimes, DamagedPacketsKeepTheirTimesButDecodeToNoFrame) {
+  testing::TempDir dir("zsm_media");
+  const std::string damaged = (dir / "damaged.mp4").string();
+  const auto video = testing::write_damaged_video(damaged);
+  if (!video) GTEST_SKIP() << "ffmpeg/ffprobe CLI not installed";
+  if (video->decoded_frames == video->packets) GTEST_SKIP() << "this FFmpeg decodes every damaged packet";
+  EXPECT_EQ(video->packets, 100u);
+  EXPECT_EQ(video_frame_times(damaged).size(), video->packets);
+  const std::vector<double> decoded = decoded_video_frame_times(damaged);
+  EXPECT_EQ(decoded.size(), video->decoded_frames);
+  EXPECT_TRUE(std::is_sorted(decoded.begin(), decoded.end()));
 }
 
 // A phone's portrait video: stored 160x120 with a display matrix (made by the ffmpeg CLI's rotate

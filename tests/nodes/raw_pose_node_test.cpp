@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "pose/pats_skeleton.h"
+#include "tests/support/damaged_video.h"
 #include "tests/support/raw_speaker_folder.h"
 #include "tests/support/temp_dir.h"
 
@@ -112,6 +113,39 @@ TEST(RawPoseNode, BadInputBecomesAnErrorNamingTheFile) {
     const RawPose p = RawPoseNode{}(j);
     EXPECT_NE(p.status.reason().find(j.video_path), std::string::npos) << p.status.reason();
   }
+}
+
+// A video with damaged packets: OpenPose (which decodes) writes one JSON per frame that decodes,
+// fewer than the packets. The poses follow the decoded frames, and the damage is counted; as many
+// JSON as packets (a tool that counted packets) still match the packets.
+TEST(RawPoseNode, DamagedVideoPacketsAreMatchedAsTheDecoderSkipsThem) {
+  TempDir tmp;
+  const fs::path dir = tmp / "spk";
+  fs::create_directories(dir);
+  const auto video = write_damaged_video((dir / "v.mp4").string());
+  if (!video) GTEST_SKIP() << "ffmpeg/ffprobe CLI not installed";
+  if (video->decoded_frames == video->packets) GTEST_SKIP() << "this FFmpeg decodes every damaged packet";
+  RawVideoJob j;
+  j.video_path = (dir / "v.mp4").string();
+  j.openpose_dir = (dir / "v_openpose").string();
+  write_synthetic_openpose(j.openpose_dir, "v", video->decoded_frames, /*bystander=*/false);
+  RawPose p = RawPoseNode{}(j);
+  ASSERT_TRUE(p.status.ok()) << p.status.reason();
+  EXPECT_EQ(p.source_frames, video->decoded_frames);
+  EXPECT_EQ(p.undecodable_frames, video->packets - video->decoded_frames);
+  fs::remove_all(j.openpose_dir);
+  write_synthetic_openpose(j.openpose_dir, "v", video->packets, /*bystander=*/false);
+  p = RawPoseNode{}(j);
+  ASSERT_TRUE(p.status.ok()) << p.status.reason();
+  EXPECT_EQ(p.undecodable_frames, 0u);
+  // Neither count: the message gives both.
+  fs::remove_all(j.openpose_dir);
+  write_synthetic_openpose(j.openpose_dir, "v", 20, /*bystander=*/false);
+  p = RawPoseNode{}(j);
+  EXPECT_NE(p.status.reason().find("has " + std::to_string(video->packets) + " frames (" + std::to_string(video->decoded_frames) +
+                                   " of them decode)"),
+            std::string::npos)
+      << p.status.reason();
 }
 
 // OpenPose runs over hours of video leave damaged files behind (a full disk, a killed job): each is
