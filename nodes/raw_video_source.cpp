@@ -92,10 +92,19 @@ RawVideoListing list_raw_videos(const std::string& root) {
       listing.problems.push_back(dir.string() + ": the folder's name is not UTF-8 text: rename it; its videos are not ingested");
       continue;
     }
-    std::vector<fs::path> videos;
-    for (const auto& e : fs::directory_iterator(dir, ec))
-      if (e.is_regular_file() && is_raw_video_file(e.path().filename().string())) videos.push_back(e.path());
+    std::vector<fs::path> videos, not_videos;
+    for (const auto& e : fs::directory_iterator(dir, ec)) {
+      if (!e.is_regular_file()) continue;
+      if (is_raw_video_file(e.path().filename().string()))
+        videos.push_back(e.path());
+      else if (fs::is_directory(dir / (e.path().stem().string() + "_openpose"), ec))
+        not_videos.push_back(e.path());  // keypoints beside it: meant as a video
+    }
     std::sort(videos.begin(), videos.end());
+    std::sort(not_videos.begin(), not_videos.end());
+    for (const auto& f : not_videos)
+      listing.problems.push_back(f.string() + ": has OpenPose keypoints beside it but is no video file (" + f.extension().string() +
+                                 "): not ingested; the raw ingest reads .mp4, .mkv, .mov, .avi, .webm, .mpg, .m4v, .flv and .ts");
     for (const auto& v : videos) {
       RawVideoJob job;
       job.index = listing.jobs.size();

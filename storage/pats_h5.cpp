@@ -111,10 +111,28 @@ const H5::PredType& native_type<double>() { return H5::PredType::NATIVE_DOUBLE; 
 template <>
 const H5::PredType& native_type<float>() { return H5::PredType::NATIVE_FLOAT; }
 
+// What an HDF5 type class is, as the error says it (h5py's bool arrays are enums, its strings
+// strings, a NumPy record array compound).
+const char* type_class_name(H5T_class_t cls) {
+  switch (cls) {
+    case H5T_STRING: return "strings";
+    case H5T_COMPOUND: return "a compound type (a record array)";
+    case H5T_ENUM: return "an enum type (h5py writes bool arrays so)";
+    case H5T_BITFIELD: return "a bitfield type";
+    case H5T_OPAQUE: return "an opaque type";
+    case H5T_REFERENCE: return "references";
+    case H5T_VLEN: return "variable-length sequences";
+    case H5T_ARRAY: return "an array type";
+    case H5T_TIME: return "a time type";
+    default: return "a non-numeric type";
+  }
+}
+
 void require_numeric(const std::string& path, const std::string& key, const H5::DataSet& ds) {
   const H5T_class_t cls = ds.getTypeClass();
   if (cls != H5T_FLOAT && cls != H5T_INTEGER)
-    throw InputError(path, key + " is not numeric (HDF5 type class " + std::to_string(static_cast<int>(cls)) + ")");
+    throw InputError(path, key + " is not numeric: it holds " + type_class_name(cls) + " (HDF5 type class " +
+                               std::to_string(static_cast<int>(cls)) + ")");
 }
 
 // The bytes of the whole file when it is read from memory (read_pats_interval_image); data is null

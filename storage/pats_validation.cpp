@@ -186,7 +186,7 @@ PatsValidation validate_pats_facts(const PatsImageFacts& facts, std::optional<do
         if (rows < lo || rows > hi) {
           std::ostringstream s;
           s << rule.key << " has " << shape->rows << " frames, but " << seconds_text(pose_seconds)
-            << " of pose at any sample rate from 8 to 48 kHz (hop 512) needs " << static_cast<long>(std::ceil(lo))
+            << " of pose at any sample rate from 8 to 192 kHz (hop 512) needs " << static_cast<long>(std::ceil(lo))
             << " to " << static_cast<long>(std::floor(hi));
           length_note(s.str());
         }

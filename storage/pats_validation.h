@@ -15,7 +15,7 @@
 // each, and as many windows are used as the modalities allow. So a length that disagrees with the
 // pose (T = pose/data rows) is a note, never a failure by itself: pose/normalize, pose/confidence
 // and the text keys at 15 rows per second, audio/log_mel_400 at 100 per second (by time, within
-// kAudioToleranceSeconds), log_mel_512 at any native_sr / 512 for native_sr in 8..48 kHz,
+// kAudioToleranceSeconds), log_mel_512 at any native_sr / 512 for native_sr in 8..192 kHz,
 // audio/silence at 2 values per pose frame. `covered_frames` is how many pose frames the required
 // keys (pose/data, pose/normalize, log_mel_400) all cover: segments are cut there. `text_frames` is
 // how many frames text/bert covers (0 without it): consumers that need text use the segments that
@@ -35,7 +35,7 @@ enum class PatsRows {
   kPoseFrames,   // T rows (15 per second)
   kTwoPerFrame,  // 2T values (audio/silence)
   kMel400Rate,   // 100 rows per second of T / 15 s
-  kMel512Rates,  // native_sr / 512 rows per second, native_sr in [8 kHz, 48 kHz]
+  kMel512Rates,  // native_sr / 512 rows per second, native_sr in [8 kHz, 192 kHz]
 };
 
 struct PatsKeyRule {
@@ -59,7 +59,7 @@ inline constexpr PatsKeyRule kPatsKeyRules[] = {
 
 inline constexpr double kMel400FramesPerSecond = 100.0;
 inline constexpr double kMinNativeSampleRate = 8000.0;
-inline constexpr double kMaxNativeSampleRate = 48000.0;
+inline constexpr double kMaxNativeSampleRate = 192000.0;  // studio audio is recorded at 96 and 192 kHz
 inline constexpr double kAudioToleranceSeconds = 0.1;  // 10 log_mel_400 frames, 1.5 pose frames
 inline constexpr double kCsvToleranceSeconds = 0.25;
 

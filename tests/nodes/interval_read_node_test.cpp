@@ -136,7 +136,7 @@ TEST(IntervalReadNode, AnUnreadableOptionalKeyIsLeftOutWithANote) {
   const auto normalize = write_with_text_key("normalize.h5", false, pats_key::kPoseNormalize);
   const auto bad = node(item_for(normalize, 100));
   ASSERT_EQ(bad.kind, IntervalOutcome::Kind::kFailed);
-  EXPECT_NE(bad.failure.reason.find("pose/normalize is not numeric"), std::string::npos) << bad.failure.reason;
+  EXPECT_NE(bad.failure.reason.find("pose/normalize is not numeric: it holds strings"), std::string::npos) << bad.failure.reason;
 }
 
 }  // namespace

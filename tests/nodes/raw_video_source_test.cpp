@@ -24,6 +24,8 @@ TEST(RawVideoSource, ListsVideosPerSpeakerWithTheFilesBesideThem) {
   write_text_file(root / "bob" / "talk1.words.csv", "word,start,end\n");
   write_text_file(root / "bob" / "talk1.bert.npy", "x");
   write_text_file(root / "bob" / "notes.txt", "not a video");
+  write_text_file(root / "bob" / "voice.m4a", "audio only");  // with keypoints beside it: said, not ingested
+  fs::create_directories(root / "bob" / "voice_openpose");
   // As a spreadsheet saves it: byte-order mark, CRLF.
   write_text_file(root / "splits.csv", "\xEF\xBB\xBFvideo,dataset\r\nbob/talk2.mkv,test\r\nsigner/clip.mp4,valid\r\n");
 
@@ -36,8 +38,11 @@ TEST(RawVideoSource, ListsVideosPerSpeakerWithTheFilesBesideThem) {
   EXPECT_EQ(listing.jobs[0].split, "train");
   EXPECT_EQ(listing.jobs[1].split, "test");
   EXPECT_EQ(listing.jobs[2].split, "train");  // "valid" is refused, with a problem recorded
-  ASSERT_EQ(listing.problems.size(), 1u);
+  ASSERT_EQ(listing.problems.size(), 2u);
   EXPECT_NE(listing.problems[0].find("splits.csv:3"), std::string::npos) << listing.problems[0];
+  EXPECT_EQ(listing.problems[1].find((root / "bob" / "voice.m4a").string() + ": has OpenPose keypoints beside it but is no video file (.m4a)"),
+            0u)
+      << listing.problems[1];
 
   EXPECT_EQ(listing.jobs[0].word_timings_path, (root / "bob" / "talk1.words.csv").string());
   EXPECT_EQ(listing.jobs[0].bert_path, (root / "bob" / "talk1.bert.npy").string());

@@ -154,14 +154,14 @@ TEST(PatsValidation, LogMel400LengthIsCheckedByTime) {
 TEST(PatsValidation, LogMel512AcceptsAnyPlausibleNativeRate) {
   auto iv = make_pats_interval(150, 8);  // 10 s
   // librosa center=True frames: 1 + floor(sr * 10 / 512).
-  for (double sr : {8000.0, 16000.0, 22050.0, 44100.0, 48000.0}) {
+  for (double sr : {8000.0, 16000.0, 22050.0, 44100.0, 48000.0, 96000.0, 192000.0}) {  // studio recordings too
     iv.log_mel_512 = Array2D<float>(1 + static_cast<std::size_t>(sr * 10 / 512), kLogMel512Bins);
     const auto v = validate_pats_interval(iv);
     EXPECT_TRUE(v.ok()) << sr;
     EXPECT_EQ(v.length_notes, 0u) << sr;
   }
   // An implausible length is noted (log_mel_512 is optional and nothing cuts windows from it).
-  for (double sr : {4000.0, 96000.0}) {
+  for (double sr : {4000.0, 384000.0}) {
     iv.log_mel_512 = Array2D<float>(1 + static_cast<std::size_t>(sr * 10 / 512), kLogMel512Bins);
     const auto v = validate_pats_interval(iv);
     EXPECT_TRUE(v.ok()) << sr;
