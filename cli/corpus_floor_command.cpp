@@ -64,6 +64,7 @@ void add_corpus_floor_command(CLI::App& app, int& exit_status) {
       j["conditions"] = conditions;
       j["pairs"] = pairs;
       j["failures"] = f.failures;
+      j["ok"] = f.failures.empty() && !f.pairs.empty();  // as the exit status
       std::cout << json_text(j, 2) << '\n';
     } else {
       std::printf("%-8s %5s %10s %22s %22s %12s\n", "target", "pairs", "source L1", "floor L1 (x source)", "one redraw (x source)",

@@ -126,10 +126,13 @@ int run_score(const ScoreArgs& a) {
   StudyScores scores = score_study(key, responses, a.level);
   scores.problems.insert(scores.problems.begin(), problems.begin(), problems.end());
   for (const auto& p : scores.problems) log_warn("study score: " + p);
-  if (a.json)
-    std::cout << json_text(study_scores_json(scores)) << std::endl;
-  else
+  if (a.json) {
+    nlohmann::json j = study_scores_json(scores);
+    j["ok"] = scores.included > 0 && scores.problems.empty();  // as the exit status
+    std::cout << json_text(j) << std::endl;
+  } else {
     std::cout << study_scores_text(scores);
+  }
   if (scores.included == 0) {
     log_error("study score: no participant left to score (" + std::to_string(scores.participants) + " read)");
     return kExitFailures;

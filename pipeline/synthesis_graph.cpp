@@ -99,7 +99,8 @@ nlohmann::json synthesis_report_json(const SynthesisReport& r) {
                        {"note", o.note},
                        {"frames", o.frames},
                        {"source_frames", o.source_frames}});
-  return {{"ok", r.ok}, {"failed", r.failed}, {"frames", r.frames}, {"seconds", r.seconds}, {"outputs", outputs}};
+  return {{"ok", r.failed == 0}, {"written", r.ok},        {"failed", r.failed},
+          {"frames", r.frames},    {"seconds", r.seconds}, {"outputs", outputs}};
 }
 
 }  // namespace zsm

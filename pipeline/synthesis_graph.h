@@ -44,7 +44,8 @@ SynthesisReport run_synthesis_graph(const ZsmstmRunner& runner, std::vector<Synt
 // "segment 64, warm-up 16, cross-fade 16, hop 32" for the runner's model (the windowing attribute).
 std::string synthesis_windowing_text(const ZsmstmRunner& runner);
 
-// {ok, failed, frames, seconds, outputs: [{source, style, style_scale, out, ok, stage, reason, note,
+// {ok (true: no pair failed, as in every command's --json), written, failed, frames, seconds,
+// outputs: [{source, style, style_scale, out, ok, stage, reason, note,
 // frames, source_frames}]}.
 nlohmann::json synthesis_report_json(const SynthesisReport& report);
 

@@ -380,6 +380,7 @@ TEST_F(StudyE2e, ScoresHandMadeAnswersFromTheKitsKey) {
   std::string out;
   ASSERT_EQ(zsm_stdout("-q study score --key " + kit() + "/key.csv --responses " + responses.string() + " --json", &out), 0) << out;
   const auto j = nlohmann::json::parse(out);
+  EXPECT_EQ(j["ok"], true);
   EXPECT_EQ(j["participants"]["total"], 4);
   EXPECT_EQ(j["participants"]["included"], 3);
   EXPECT_EQ(j["participants"]["excluded_attention"], 1);

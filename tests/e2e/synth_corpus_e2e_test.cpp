@@ -63,6 +63,7 @@ TEST(SynthCorpusE2e, CorpusFloorMeasuresEveryPair) {
   const auto f = nlohmann::json::parse(floor);
   EXPECT_EQ(f.at("pairs").size(), pairs);
   EXPECT_TRUE(f.at("failures").empty());
+  EXPECT_EQ(f.at("ok"), true);
   std::size_t counted = 0;
   for (const auto& [condition, c] : f.at("conditions").items()) {
     counted += c.at("pairs").get<std::size_t>();

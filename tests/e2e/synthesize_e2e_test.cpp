@@ -177,7 +177,8 @@ TEST_F(SynthesizeE2e, PairsWriteOneFilePerPairAndABadPairIsRecordedWhileTheRestG
             1)
       << out;
   const auto j = nlohmann::json::parse(out);
-  EXPECT_EQ(j["ok"], 2);
+  EXPECT_EQ(j["ok"], false);  // a boolean, as in every command's --json
+  EXPECT_EQ(j["written"], 2);
   EXPECT_EQ(j["failed"], 1);
   std::size_t files = 0;
   for (const auto& e : fs::directory_iterator(outdir)) files += e.path().extension() == ".h5";
