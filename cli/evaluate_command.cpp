@@ -152,9 +152,7 @@ int run_evaluate(const EvaluateArgs& a) {
   EvaluationLoadOptions lo;
   lo.config = info.config;
   lo.max_target_segments = a.max_target_segments;
-  for (const auto& s : nlohmann::json::parse(info.metadata_json).value("manifest", nlohmann::json::object()).value(
-           "speakers", std::vector<std::string>{}))
-    lo.training_speakers.insert(s);
+  lo.training_speakers = training_speakers(info);
   const std::string manifest =
       !a.speakers_manifest.empty() ? a.speakers_manifest : (fs::path(root) / "manifests" / "speakers.csv").string();
   lo.conditions = read_conditions(manifest);

@@ -17,6 +17,7 @@
 #include "core/error.h"
 #include "core/json_text.h"
 #include "core/log.h"
+#include "core/text_case.h"
 #include "pipeline/render_graph.h"
 
 namespace zsm::cli {
@@ -119,7 +120,7 @@ void add_render_command(CLI::App& app, int& exit_status) {
       ->check(CLI::Validator(
           [](const std::string& out) {
             // The file is MP4 whatever its name: an .avi or .webm name would tell players the wrong format.
-            const std::string ext = std::filesystem::path(out).extension().string();
+            const std::string ext = to_lower_ascii(std::filesystem::path(out).extension().string());
             return ext == ".mp4" || ext == ".m4v" || ext == ".mov" ? std::string() : "render writes MP4 (H.264 + AAC): name it .mp4";
           },
           "", ""));

@@ -180,7 +180,14 @@ void add_study_command(CLI::App& app, int& exit_status) {
   sc->add_option("--responses", score->responses, "Answers exported by the study page (one or more CSV files)")->required()->expected(1, -1);
   sc->add_option("--level", score->level, "Confidence level of the intervals")->check(CLI::Range(0.5, 0.999))->capture_default_str();
   sc->add_flag("--json", score->json, "Print one JSON object on stdout");
-  sc->callback([score, &exit_status] { exit_status = run_score(*score); });
+  sc->callback([cmd, score, &exit_status] {
+    // Options after `score` that score lacks fall through to `study` (for -q anywhere): a kit's
+    // option there is a mistake, not something to ignore.
+    for (const CLI::Option* opt : cmd->get_options())
+      if (opt->count() > 0 && opt->get_name() != "--help")
+        throw CLI::ValidationError(opt->get_name(), "is an option of `study` (making a kit), not of `study score`");
+    exit_status = run_score(*score);
+  });
   cmd->callback([cmd, sc, args, &exit_status] {
     if (sc->parsed()) return;
     exit_status = run_study(*args);

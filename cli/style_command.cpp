@@ -18,6 +18,7 @@
 #include "core/json_text.h"
 #include "core/log.h"
 #include "core/output_over_input.h"
+#include "core/text_case.h"
 #include "media/npy.h"
 #include "model/checkpoint_info.h"
 #include "model/trainer.h"
@@ -229,6 +230,8 @@ void run_query(QueryArgs a, int& exit_status) {
     a.query.vector_source = a.vector_file;
   }
   const StyleQueryResult r = query_style_bank(bank, a.query);
+  if (r.matches.empty() && !a.query.condition.empty())
+    log_warn("style query: no " + a.query.condition + " speaker in " + a.bank.bank + " to compare with (--condition " + a.query.condition + ")");
   if (a.bank.json) {
     print(style_query_json(r));
   } else {
@@ -440,7 +443,8 @@ void add_style_command(CLI::App& app, int& exit_status) {
         ->required()
         ->check(CLI::Validator(
             [](const std::string& out) {
-              return std::filesystem::path(out).extension() == ".png" ? std::string() : "the map is a PNG: name it .png";
+              return to_lower_ascii(std::filesystem::path(out).extension().string()) == ".png" ? std::string()
+                                                                                              : "the map is a PNG: name it .png";
             },
             "", ""));
     cmd->add_option("--width", a->width, "Image width in pixels")->capture_default_str()->check(CLI::Range(300, 8000));

@@ -69,7 +69,7 @@ EvaluationPairsCsv read_evaluation_pairs_csv(const std::string& path) {
     }
     EvaluationPairRow row;
     row.line = number;
-    row.source_interval = whole_number_id(fields[static_cast<std::size_t>(source_col)]);
+    row.source_interval = pair_interval_id(fields[static_cast<std::size_t>(source_col)]);
     row.target_speaker = fields[static_cast<std::size_t>(target_col)];
     if (row.source_interval.empty()) {
       bad("the source_interval is empty; give the interval id of the source");

@@ -161,4 +161,15 @@ CheckpointInfo read_checkpoint_info(const std::string& path) {
   return info;
 }
 
+std::set<std::string> training_speakers(const CheckpointInfo& info) {
+  std::set<std::string> out;
+  const auto meta = nlohmann::json::parse(info.metadata_json, nullptr, false);
+  if (meta.is_discarded() || !meta.is_object() || !meta.contains("manifest")) return out;
+  const auto& manifest = meta["manifest"];
+  if (!manifest.is_object() || !manifest.contains("speakers") || !manifest["speakers"].is_array()) return out;
+  for (const auto& s : manifest["speakers"])
+    if (s.is_string()) out.insert(s.get<std::string>());
+  return out;
+}
+
 }  // namespace zsm

@@ -11,6 +11,7 @@
 // state. The content hash is what every later output (style bank, synthesis, evaluation) names.
 // Torch-free: reading the metadata does not need libtorch.
 #include <cstdint>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -54,5 +55,9 @@ std::string write_checkpoint_file(const std::string& path, const std::string& me
 void parse_checkpoint_metadata(const std::string& metadata_json, const std::string& path, CheckpointInfo& info);
 // JSON of normalisation statistics (object with text_mean, text_std, mel_mean, ...).
 std::string feature_stats_to_json(const FeatureStats& stats);
+
+// The speakers a checkpoint was trained on (its metadata manifest's "speakers"): "seen" speakers,
+// whose train and dev intervals were its training material. Empty when it names none.
+std::set<std::string> training_speakers(const CheckpointInfo& info);
 
 }  // namespace zsm

@@ -24,10 +24,13 @@ RawPose RawPoseNode::operator()(const RawVideoJob& job) const {
     r.width = clock.width;
     r.height = clock.height;
     std::vector<double> times = std::move(clock.frame_times);
+    if (times.empty()) throw InputError(job.video_path, "has no decodable video frame");
+    // Pose time 0 is the first packet's time, to which the audio and the words are aligned too.
+    const double t0 = times.front();
     const auto files = list_openpose_frames(job.openpose_dir);
     // Damaged packets keep their timestamps but decode to no frame, and OpenPose numbers the
-    // frames it decodes: when the counts differ, the decoded frames' times are the ones to match.
-    if (files.size() != times.size()) {
+    // frames it decodes: when the JSON are fewer, the decoded frames' times may be the ones to match.
+    if (files.size() < times.size()) {
       std::vector<double> decoded = decoded_video_frame_times(job.video_path);
       if (decoded.size() == files.size() && decoded.size() < times.size()) {
         r.undecodable_frames = times.size() - decoded.size();
@@ -38,13 +41,15 @@ RawPose RawPoseNode::operator()(const RawVideoJob& job) const {
                                                (decoded.size() != times.size() ? " (" + std::to_string(decoded.size()) + " of them decode)" : "") +
                                                ": rerun OpenPose on this video");
       }
+    } else if (files.size() > times.size()) {
+      throw InputError(job.openpose_dir, "has " + std::to_string(files.size()) + " *_keypoints.json files but " + job.video_path +
+                                             " has " + std::to_string(times.size()) + " frames: rerun OpenPose on this video");
     }
     if (times.empty()) throw InputError(job.video_path, "has no decodable video frame");
     for (std::size_t i = 1; i < times.size(); ++i)
       if (!(times[i] > times[i - 1]))
         throw InputError(job.video_path, "has video timestamps that do not increase (frame " + std::to_string(i) +
                                              "): remux it, e.g. ffmpeg -i in -c copy out.mp4");
-    const double t0 = times.front();
     for (double& t : times) t -= t0;
     std::vector<OpenPoseFrame> frames;
     frames.reserve(files.size());
@@ -66,13 +71,21 @@ RawPose RawPoseNode::operator()(const RawVideoJob& job) const {
                                              "): rerun OpenPose on this video");
     }
 
+    // The video's first frames did not decode (damage at its start): they have no pose. A frame
+    // with no detection at time 0 keeps the resampled poses starting where the audio starts.
+    const std::size_t lead = times.front() > 1e-9 ? 1 : 0;
+    if (lead) {
+      frames.insert(frames.begin(), OpenPoseFrame{});
+      times.insert(times.begin(), 0.0);
+    }
+
     SpeakerTrackingOptions track;
     track.image_width = r.width;
     track.image_height = r.height;
     const std::vector<int> chosen = track_main_speaker(frames, track);
-    for (int c : chosen) r.frames_without_speaker += c < 0 ? 1 : 0;
-    if (r.frames_without_speaker == frames.size())
-      throw InputError(job.openpose_dir, "detects no person in any of its " + std::to_string(frames.size()) +
+    for (std::size_t i = lead; i < chosen.size(); ++i) r.frames_without_speaker += chosen[i] < 0 ? 1 : 0;
+    if (r.frames_without_speaker == r.source_frames)
+      throw InputError(job.openpose_dir, "detects no person in any of its " + std::to_string(r.source_frames) +
                                              " frames");
 
     PoseSequence seq = map_openpose_track(frames, chosen, times);

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 
 #include "core/content_hash.h"
 #include "core/error.h"
@@ -102,9 +103,12 @@ RawVideoListing list_raw_videos(const std::string& root) {
     }
     std::sort(videos.begin(), videos.end());
     std::sort(not_videos.begin(), not_videos.end());
+    std::set<std::string> video_stems;
+    for (const auto& v : videos) video_stems.insert(v.stem().string());
     for (const auto& f : not_videos)
-      listing.problems.push_back(f.string() + ": has OpenPose keypoints beside it but is no video file (" + f.extension().string() +
-                                 "): not ingested; the raw ingest reads .mp4, .mkv, .mov, .avi, .webm, .mpg, .m4v, .flv and .ts");
+      if (!video_stems.count(f.stem().string()))  // talk.wav beside talk.mp4 is not the video
+        listing.problems.push_back(f.string() + ": has OpenPose keypoints beside it but is no video file (" + f.extension().string() +
+                                   "): not ingested; the raw ingest reads .mp4, .mkv, .mov, .avi, .webm, .mpg, .mpeg, .m4v, .flv and .ts");
     for (const auto& v : videos) {
       RawVideoJob job;
       job.index = listing.jobs.size();
@@ -129,7 +133,8 @@ RawVideoListing list_raw_videos(const std::string& root) {
   if (ec) throw InputError(root, "cannot be listed: " + ec.message());
   if (listing.jobs.empty())
     throw InputError(root, "holds no video in a speaker folder (expected <root>/<speaker>/<video>.mp4 with the "
-                           "OpenPose JSON folder <video>_openpose/ beside it)");
+                           "OpenPose JSON folder <video>_openpose/ beside it)" +
+                               (listing.problems.empty() ? std::string() : "; " + listing.problems.back()));
   return listing;
 }
 

@@ -10,6 +10,7 @@
 #include "pose/pats_skeleton.h"
 #include "storage/catalog.h"
 #include "storage/header_csv.h"
+#include "storage/pair_columns.h"
 #include "storage/pats_h5.h"
 
 namespace zsm {
@@ -54,7 +55,8 @@ std::map<std::pair<std::string, std::string>, std::string> read_ground_truth_ind
     if (r.fields.size() <= need) continue;
     fs::path file = r.field(f);
     if (file.is_relative()) file = fs::path(root) / file;
-    out[{r.field(s), r.field(t)}] = file.string();
+    // Read as the pairs are (storage/pair_columns.h): a pandas-written 100001.0 is interval 100001.
+    out[{pair_interval_id(r.field(s)), trim_whitespace(r.field(t))}] = file.string();
   }
   return out;
 }

@@ -187,11 +187,7 @@ StudyKitReport build_study_kit(const ZsmstmRunner& runner, const Catalog& catalo
   const std::string root = catalog.corpus_root();
 
   // The speakers the model trained on (their train and dev intervals were its training material).
-  std::set<std::string> trained_on;
-  for (const auto& s : nlohmann::json::parse(runner.info().metadata_json)
-                           .value("manifest", nlohmann::json::object())
-                           .value("speakers", std::vector<std::string>{}))
-    trained_on.insert(s);
+  const std::set<std::string> trained_on = training_speakers(runner.info());
 
   // 1. The transfers.
   std::vector<SynthesisJob> jobs;
@@ -234,8 +230,18 @@ StudyKitReport build_study_kit(const ZsmstmRunner& runner, const Catalog& catalo
   // written), and what this run may write, tracked before it writes.
   std::vector<StudyStimulus> earlier_key;
   KitFiles tracked = earlier_kit_files(out, earlier_key);
-  refuse_another_design(out, earlier_key, design_study(wanted, o.per_session, o.seed), o.replace_key,
-                        "other pairs, seed or sessions");
+  // Refused before anything is written, unless the earlier kit is this design less pairs that
+  // failed then (a rerun): whether they fail again decides after the synthesis, below.
+  {
+    std::set<std::pair<std::string, std::string>> asked;
+    for (const auto& p : wanted) asked.emplace(p.source_id, p.target_speaker);
+    const bool earlier_is_part = std::all_of(earlier_key.begin(), earlier_key.end(), [&](const StudyStimulus& s) {
+      return asked.count({s.pair_info.source_id, s.pair_info.target_speaker}) != 0;
+    });
+    if (!earlier_is_part)
+      refuse_another_design(out, earlier_key, design_study(wanted, o.per_session, o.seed), o.replace_key,
+                            "other pairs, seed or sessions");
+  }
   for (const auto& j : jobs) add_kit_file(tracked, out, j.out_path);
   fs::create_directories(out / "poses");
   write_tracked_files(out, tracked);
@@ -260,7 +266,9 @@ StudyKitReport build_study_kit(const ZsmstmRunner& runner, const Catalog& catalo
   // 2. The design and the key.
   const std::size_t n = kept.size();
   report.design = design_study(kept, o.per_session, o.seed);
-  refuse_another_design(out, earlier_key, report.design, o.replace_key, report.problems.empty() ? "pairs failed this time" : "pairs failed this time: " + report.problems.back());
+  refuse_another_design(out, earlier_key, report.design, o.replace_key,
+                        "other pairs than this run made, another seed or other sessions" +
+                            (report.problems.empty() ? std::string() : "; this run: " + report.problems.back()));
 
   KitFiles kept_files;  // this kit's: its pairs' transfers and its videos
   for (const auto& t : transfer_paths) add_kit_file(kept_files, out, t);

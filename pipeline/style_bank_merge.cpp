@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/output_over_input.h"
 #include "core/work_shard.h"
 #include "pipeline/style_bank_rows.h"
 #include "storage/style_bank.h"
@@ -62,14 +63,17 @@ StyleBankMergeReport merge_style_bank_shards(const std::vector<std::string>& sha
   if (shard_paths.empty()) throw Error("style merge: no shard banks given");
   std::error_code ec;
   for (const auto& p : shard_paths)
-    if (fs::exists(out_path, ec) && fs::equivalent(p, out_path, ec))
-      throw InputError(out_path, "is one of the shards given (" + p + "); choose another --out");
+    if (same_file(p, out_path)) throw InputError(out_path, "is one of the shards given (" + p + "); choose another --out");
   // Replaced only when it is a bank (a typo never loses a catalog), and only by a merge that holds
   // all of its speakers (a rerun of the merge): a bank with speakers the shards lack (`style add`
   // enrolments, another build) is not lost to a mistyped --out.
-  std::vector<std::string> earlier_speakers;
-  if (fs::exists(out_path, ec))
-    for (const auto& s : StyleBank::open_read_only(out_path).speakers()) earlier_speakers.push_back(s.speaker);
+  std::vector<StyleBankSpeaker> earlier_speakers;
+  std::string earlier_checkpoint;
+  if (fs::exists(out_path, ec)) {
+    const StyleBank earlier = StyleBank::open_read_only(out_path);
+    earlier_speakers = earlier.speakers();
+    earlier_checkpoint = earlier.checkpoint_hash();
+  }
   std::vector<Shard> shards;
   for (const auto& p : shard_paths) shards.push_back(open_shard(p));
   check_shards_belong_together(shards);
@@ -109,14 +113,20 @@ StyleBankMergeReport merge_style_bank_shards(const std::vector<std::string>& sha
       sp.record.source_segments += entry.source_segments;
     }
   }
+  if (!earlier_speakers.empty() && earlier_checkpoint != model.checkpoint_hash)
+    throw InputError(out_path, "is a bank of another checkpoint (" + earlier_checkpoint + ", the shards' " + model.checkpoint_hash +
+                                   "): the merge would replace it; give another --out, or remove the file first");
+  // Lost: speakers the shards lack, and speakers `style add` enrolled (from a folder), whose vectors
+  // the shards' catalog build would replace.
   std::vector<std::string> lost;
-  for (const auto& name : earlier_speakers)
-    if (!speakers.count(name)) lost.push_back(name);
+  for (const auto& s : earlier_speakers)
+    if (!speakers.count(s.speaker) || s.origin != "catalog") lost.push_back(s.speaker);
   if (!lost.empty()) {
     std::string names;
     for (std::size_t i = 0; i < lost.size() && i < 5; ++i) names += (i ? ", " : "") + lost[i];
     if (lost.size() > 5) names += ", ...";
-    throw InputError(out_path, "is a bank with " + std::to_string(lost.size()) + " speaker(s) the shards do not hold (" + names +
+    throw InputError(out_path, "is a bank with " + std::to_string(lost.size()) + " speaker(s) the shards do not hold, or hold " +
+                                   "from the catalog where this bank has them from `style add` (" + names +
                                    "): the merge would replace it and lose them; give another --out, or remove the file first");
   }
   std::map<std::string, std::vector<const Shard*>> holders;  // speaker -> the shards holding vectors of it

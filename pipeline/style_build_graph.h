@@ -64,9 +64,6 @@ struct StyleBuildReport {
   bool ok() const;  // every selected speaker written whole, no problem
 };
 
-// The speakers a checkpoint was trained on (its manifest's "speakers"); empty when it names none.
-std::set<std::string> training_speakers(const CheckpointInfo& info);
-
 // Throws InputError for a missing catalog, checkpoint or bank of another model; every problem with
 // a segment is recorded in the report instead.
 StyleBuildReport run_style_build(const StyleBuildOptions& options);

@@ -36,7 +36,7 @@ StyleBankVector find_segment(const StyleBank& bank, const StyleQuery& q) {
   if (colon == std::string::npos || colon == 0 || !all_digits(q.segment.substr(colon + 1)))
     throw InputError(bank.path(), "--segment " + q.segment + ": expected INTERVAL_ID:FIRST_FRAME or a vector id");
   const std::string interval = q.segment.substr(0, colon);
-  if (q.segment.size() - colon - 1 > 18) throw InputError(bank.path(), "--segment " + q.segment + ": no interval is that long");
+  if (q.segment.size() - colon - 1 > 18) throw InputError(bank.path(), "--segment " + q.segment + ": the first frame is too large for any interval");
   const auto first = static_cast<std::size_t>(std::stoull(q.segment.substr(colon + 1)));
   auto v = bank.segment_vector(interval, first, q.segment_speaker);
   if (!v)

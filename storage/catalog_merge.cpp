@@ -6,6 +6,7 @@
 #include <unordered_set>
 
 #include "core/error.h"
+#include "core/output_over_input.h"
 #include "core/work_shard.h"
 #include "storage/catalog.h"
 
@@ -77,8 +78,7 @@ CatalogMergeReport merge_catalog_shards(const std::vector<std::string>& shard_pa
   if (shard_paths.empty()) throw Error("catalog merge: no shard catalogs given");
   std::error_code ec;
   for (const auto& p : shard_paths)
-    if (fs::exists(out_path, ec) && fs::equivalent(p, out_path, ec))
-      throw InputError(out_path, "is one of the shards given (" + p + "); choose another --out");
+    if (same_file(p, out_path)) throw InputError(out_path, "is one of the shards given (" + p + "); choose another --out");
   std::vector<Shard> shards;
   for (const auto& p : shard_paths) shards.push_back(open_shard(p));
   check_shards_belong_together(shards);

@@ -414,6 +414,10 @@ TEST_F(StudyE2e, ScoresHandMadeAnswersFromTheKitsKey) {
   const fs::path empty = dir() / "empty.csv";
   std::ofstream(empty) << "participant,session,stimulus,overall_resemblance,arms_gesturing,body_orientation,gesture_amplitude,gesture_frequency,gesture_velocity\n";
   EXPECT_EQ(zsm("-q study score --key " + kit() + "/key.csv --responses " + empty.string(), &out), 1) << out;
+  // A kit's option given to score is a usage error, not ignored; -q after the command is fine.
+  EXPECT_EQ(zsm("study score --key " + kit() + "/key.csv --responses " + responses.string() + " --seed 3", &out), 2) << out;
+  EXPECT_NE(out.find("--seed: is an option of `study`"), std::string::npos) << out;
+  EXPECT_EQ(zsm("study score --key " + kit() + "/key.csv --responses " + responses.string() + " -q", &out), 0) << out;
 }
 
 TEST_F(StudyE2e, HeadlessChromiumAnswersExportsAndTheExportIsScored) {

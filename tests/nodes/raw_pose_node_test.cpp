@@ -4,7 +4,9 @@
 
 #include <filesystem>
 
+#include "media/video_frame_times.h"
 #include "pose/pats_skeleton.h"
+#include "pose/pose_resampling.h"
 #include "tests/support/damaged_video.h"
 #include "tests/support/raw_speaker_folder.h"
 #include "tests/support/temp_dir.h"
@@ -146,6 +148,30 @@ TEST(RawPoseNode, DamagedVideoPacketsAreMatchedAsTheDecoderSkipsThem) {
                                    " of them decode)"),
             std::string::npos)
       << p.status.reason();
+}
+
+// Damage at the start: the first second decodes to nothing. The poses still start at the video's
+// first packet, where the audio and the words start: frames with no pose, then the decoded ones.
+TEST(RawPoseNode, AVideoWhoseStartDoesNotDecodeKeepsPoseTimeZeroAtItsStart) {
+  TempDir tmp;
+  const fs::path dir = tmp / "spk";
+  fs::create_directories(dir);
+  const std::string path = (dir / "v.mp4").string();
+  const auto video = write_damaged_video(path, Damage::kStart);
+  if (!video) GTEST_SKIP() << "ffmpeg/ffprobe CLI not installed";
+  const std::vector<double> packets = video_frame_times(path), decoded = decoded_video_frame_times(path);
+  if (decoded.empty() || !(decoded.front() > packets.front() + 0.1)) GTEST_SKIP() << "this FFmpeg decodes the damaged start";
+  RawVideoJob j;
+  j.video_path = path;
+  j.openpose_dir = (dir / "v_openpose").string();
+  write_synthetic_openpose(j.openpose_dir, "v", decoded.size(), /*bystander=*/false);
+  const RawPose p = RawPoseNode{}(j);
+  ASSERT_TRUE(p.status.ok()) << p.status.reason();
+  ASSERT_TRUE(p.pose.has_value());
+  EXPECT_EQ(p.source_frames, decoded.size());
+  EXPECT_EQ(p.frames_without_speaker, 0u);  // the frame standing for the undecoded start is not one of the video's
+  EXPECT_EQ(p.pose->data.rows, resampled_frame_count(decoded.back() - packets.front(), 15.0));
+  EXPECT_GT(p.pose->data.rows, resampled_frame_count(decoded.back() - decoded.front(), 15.0));
 }
 
 // OpenPose runs over hours of video leave damaged files behind (a full disk, a killed job): each is

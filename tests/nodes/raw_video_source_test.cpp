@@ -26,6 +26,7 @@ TEST(RawVideoSource, ListsVideosPerSpeakerWithTheFilesBesideThem) {
   write_text_file(root / "bob" / "notes.txt", "not a video");
   write_text_file(root / "bob" / "voice.m4a", "audio only");  // with keypoints beside it: said, not ingested
   fs::create_directories(root / "bob" / "voice_openpose");
+  write_text_file(root / "signer" / "clip.wav", "the video's audio");  // beside its video and keypoints: nothing to say
   // As a spreadsheet saves it: byte-order mark, CRLF.
   write_text_file(root / "splits.csv", "\xEF\xBB\xBFvideo,dataset\r\nbob/talk2.mkv,test\r\nsigner/clip.mp4,valid\r\n");
 

@@ -230,8 +230,26 @@ TEST(StyleBankMerge, RefusesWhatIsNotTheShardsOfOneBuildAndLeavesOutAsItWas) {
   }
   const auto enrolled_before = StyleBank::open_read_only(enrolled).content_stamp();
   const std::string lost = refusal([&] { merge_style_bank_shards(shards, enrolled); });
-  EXPECT_NE(lost.find(enrolled + ": is a bank with 1 speaker(s) the shards do not hold (dee)"), std::string::npos) << lost;
+  EXPECT_NE(lost.find(enrolled + ": is a bank with 1 speaker(s) the shards do not hold"), std::string::npos) << lost;
+  EXPECT_NE(lost.find("(dee)"), std::string::npos) << lost;
   EXPECT_EQ(StyleBank::open_read_only(enrolled).content_stamp(), enrolled_before);
+  // So is one where a shard speaker's name was enrolled by `style add`, and one of another checkpoint.
+  const auto bank_with = [&](const std::string& name, const StyleBankModel& model, const std::string& origin) {
+    const std::string path = (other_dir / name).string();
+    StyleBank bank = StyleBank::open(path);
+    StyleBankSpeakerRecord ana;
+    ana.speaker = "ana";
+    ana.condition = "seen";
+    ana.origin = origin;
+    ana.source_segments = 1;
+    ana.vectors.push_back({"ana_iv0", "train", 0, {1, 2, 3, 4}});
+    bank.put_speakers(model, {ana});
+    return path;
+  };
+  const std::string added_ana = bank_with("added_ana.bank", kModel, "/data/ana");
+  EXPECT_NE(refusal([&] { merge_style_bank_shards(shards, added_ana); }).find("(ana)"), std::string::npos);
+  const std::string other_model = bank_with("other_model.bank", {"0123456789abcdef0123456789abcdef", "text,speech,pose", 4}, "catalog");
+  EXPECT_NE(refusal([&] { merge_style_bank_shards(shards, other_model); }).find("is a bank of another checkpoint"), std::string::npos);
   EXPECT_NO_THROW(merge_style_bank_shards(shards, out));
   expect_same_bank(out, write_whole(third));
 }

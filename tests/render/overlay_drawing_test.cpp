@@ -7,6 +7,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "pose/pats_skeleton.h"
 #include "render/overlay_plan.h"
 #include "core/pats_interval.h"
 
@@ -143,6 +144,36 @@ TEST(OverlayPlan, CanvasBoxFitLeavesFarOutValuesOut) {
   // The box is the arm's (x 100..199.5, y 100..219.5): its height fills the canvas less the margins.
   EXPECT_GT(119.5 * s.scale, 0.7 * 480);
   EXPECT_NEAR(100 * s.scale + s.offset.y, 480 / 20, 1e-9);
+}
+
+// With the fingers drawn most points are hands: a calm speaker's head and shoulders, far from the
+// hands, are still in the box (the fences are each joint's own).
+TEST(OverlayPlan, CanvasBoxFitKeepsTheHeadWhenMostPointsAreFingers) {
+  PoseTrack track;
+  track.label = "calm";
+  track.pose_key = "pose/data";
+  track.absolute = Array2D<double>(60, kPatsPoseColumns, kNaN);
+  auto set = [&](std::size_t t, int j, double x, double y) {
+    track.absolute.at(t, pats_x_column(j)) = x;
+    track.absolute.at(t, pats_y_column(j)) = y;
+    track.present[static_cast<std::size_t>(j)] = true;
+  };
+  for (std::size_t t = 0; t < track.absolute.rows; ++t) {
+    const double wobble = 8.0 * std::sin(0.7 * static_cast<double>(t));
+    set(t, pats_joint::kNose, 640, 200);
+    set(t, pats_joint::kNeck, 640, 300);
+    set(t, pats_joint::kRShoulder, 560, 310);
+    set(t, pats_joint::kLShoulder, 720, 310);
+    for (int j = pats_joint::kLHandRoot; j < kPatsSkeletonJoints; ++j) set(t, j, 600 + 2.0 * (j % 20), 600 + wobble + (j % 7));
+  }
+  OverlayPlanOptions po;
+  po.panel = {640, 480};
+  po.fit = PoseFit::kBox;
+  po.fingers = true;
+  const OverlayPlan plan = make_overlay_plan({track}, po);
+  EXPECT_EQ(plan.box_outliers, 0u);
+  const SkeletonDrawStyle& s = plan.tracks[0].style;
+  EXPECT_NEAR(200 * s.scale + s.offset.y, 480 / 20, 1e-9);  // the nose is the box's top
 }
 
 TEST(OverlayPlan, StripNamesSpeakerStyleAndCheckpoint) {

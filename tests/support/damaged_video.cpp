@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
@@ -12,7 +13,7 @@
 
 namespace zsm::testing {
 
-std::optional<DamagedVideo> write_damaged_video(const std::string& path) {
+std::optional<DamagedVideo> write_damaged_video(const std::string& path, Damage where) {
   std::string out;
   if (run_command("ffmpeg -version", &out, true) != 0 || run_command("ffprobe -version", &out, true) != 0) return std::nullopt;
   const std::string clean = path + ".clean.mp4";
@@ -29,8 +30,18 @@ std::optional<DamagedVideo> write_damaged_video(const std::string& path) {
     bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
   }
   std::remove(clean.c_str());
+  std::size_t from = bytes.size() / 3, count = 6000;
+  if (where == Damage::kStart) {
+    const std::string tag = "mdat";  // the box of the packets' bytes: 8 bytes of header, then the first packet
+    const auto at = std::search(bytes.begin(), bytes.end(), tag.begin(), tag.end());
+    if (at == bytes.end()) {
+      ADD_FAILURE() << clean << " has no mdat box";
+      return std::nullopt;
+    }
+    from = static_cast<std::size_t>(at - bytes.begin()) + 4 + 50, count = 3000;
+  }
   std::uint32_t x = 7;  // xorshift32
-  for (std::size_t i = bytes.size() / 3; i < bytes.size() / 3 + 6000 && i < bytes.size(); ++i) {
+  for (std::size_t i = from; i < from + count && i < bytes.size(); ++i) {
     x ^= x << 13, x ^= x >> 17, x ^= x << 5;
     bytes[i] = static_cast<char>(x & 0xFF);
   }
