@@ -120,7 +120,8 @@ void run_intervals(const IntervalsArgs& args, int& exit_status) {
     for (const auto& iv : intervals)
       rows.push_back({{"interval_id", iv.interval_id}, {"speaker", iv.speaker}, {"split", iv.split}, {"frames", iv.frames},
                       {"seconds", static_cast<double>(iv.frames) / kPatsFps}, {"text", iv.has_bert}, {"path", iv.path}});
-    std::cout << json_text(nlohmann::json{{"db", args.db_path}, {"intervals", rows}}) << std::endl;
+    const bool ok = !intervals.empty() || (args.speakers.empty() && args.splits.empty());  // as the exit status below
+    std::cout << json_text(nlohmann::json{{"ok", ok}, {"db", args.db_path}, {"intervals", rows}}) << std::endl;
   } else {
     std::printf("%-16s %-24s %-6s %8s %5s  %s\n", "interval", "speaker", "split", "seconds", "text", "file (in the corpus)");
     for (const auto& iv : intervals)

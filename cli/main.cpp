@@ -99,9 +99,11 @@ int main(int argc, char** argv) {
         dynamic_cast<const CLI::RequiredError*>(&e) != nullptr && std::string(e.what()).find("subcommand") != std::string::npos;
     if (const std::string unknown = wants_command ? unknown_command(app, argc, argv) : ""; !unknown.empty()) {
       std::cerr << unknown << "\nRun with --help for more information.\n";
+      print_json_failure(argc, argv, unknown);
       return zsm::kExitUsage;
     }
     app.exit(e);
+    print_json_failure(argc, argv, e.what());
     return zsm::kExitUsage;
   } catch (const zsm::Error& e) {
     zsm::log_error(e.what());

@@ -230,17 +230,17 @@ StudyKitReport build_study_kit(const ZsmstmRunner& runner, const Catalog& catalo
   // written), and what this run may write, tracked before it writes.
   std::vector<StudyStimulus> earlier_key;
   KitFiles tracked = earlier_kit_files(out, earlier_key);
-  // Refused before anything is written, unless the earlier kit is this design less pairs that
-  // failed then (a rerun): whether they fail again decides after the synthesis, below.
-  {
-    std::set<std::pair<std::string, std::string>> asked;
-    for (const auto& p : wanted) asked.emplace(p.source_id, p.target_speaker);
-    const bool earlier_is_part = std::all_of(earlier_key.begin(), earlier_key.end(), [&](const StudyStimulus& s) {
-      return asked.count({s.pair_info.source_id, s.pair_info.target_speaker}) != 0;
-    });
-    if (!earlier_is_part)
-      refuse_another_design(out, earlier_key, design_study(wanted, o.per_session, o.seed), o.replace_key,
-                            "other pairs, seed or sessions");
+  // Refused before anything is written, unless the earlier key is this design of its own pairs, a
+  // part of this run's (a rerun after pairs failed): whether they fail again decides after the
+  // synthesis, below.
+  if (!earlier_key.empty() && !o.replace_key) {
+    std::set<std::pair<std::string, std::string>> in_key;
+    for (const auto& s : earlier_key) in_key.emplace(s.pair_info.source_id, s.pair_info.target_speaker);
+    std::vector<StudyPair> part;
+    for (const auto& p : wanted)
+      if (in_key.count({p.source_id, p.target_speaker})) part.push_back(p);
+    if (part.empty() || !same_key(earlier_key, design_study(part, o.per_session, o.seed)))
+      refuse_another_design(out, earlier_key, design_study(wanted, o.per_session, o.seed), false, "other pairs, seed or sessions");
   }
   for (const auto& j : jobs) add_kit_file(tracked, out, j.out_path);
   fs::create_directories(out / "poses");

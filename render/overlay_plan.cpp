@@ -40,64 +40,44 @@ std::vector<int> track_joints(const PoseTrack& track, bool fingers) {
 
 namespace {
 
-// The first and third quartiles of `v` (sorted here; linear interpolation between ranks).
-std::pair<double, double> quartiles(std::vector<double>& v) {
+// The q-quantile of `v` (sorted here; linear interpolation between ranks); v not empty.
+double quantile(std::vector<double>& v, double q) {
   std::sort(v.begin(), v.end());
-  const auto quantile = [&](double q) {
-    const double at = q * static_cast<double>(v.size() - 1);
-    const std::size_t i = static_cast<std::size_t>(at);
-    const double f = at - static_cast<double>(i);
-    return i + 1 < v.size() ? v[i] + f * (v[i + 1] - v[i]) : v[i];
-  };
-  return {quantile(0.25), quantile(0.75)};
-}
-
-// Tukey's far-out fences of `v`: [Q1 - 3 IQR, Q3 + 3 IQR], the IQR at least `min_iqr`.
-std::pair<double, double> far_out_fences(std::vector<double> v, double min_iqr) {
-  const auto [q1, q3] = quartiles(v);
-  const double iqr = std::max(q3 - q1, min_iqr);
-  return {q1 - 3 * iqr, q3 + 3 * iqr};
+  const double at = q * static_cast<double>(v.size() - 1);
+  const std::size_t i = static_cast<std::size_t>(at);
+  const double f = at - static_cast<double>(i);
+  return i + 1 < v.size() ? v[i] + f * (v[i + 1] - v[i]) : v[i];
 }
 
 }  // namespace
 
 void fit_box(const std::vector<const PoseTrack*>& tracks, const std::vector<std::vector<int>>& joints,
              const cv::Rect& target, double& scale, cv::Point2d& offset, std::size_t* left_out) {
-  // Each joint of each track over its frames: a wild value stands out from that joint's own
-  // positions, where it would not from all joints' (with the fingers drawn, most points are hands).
-  struct JointPoints {
-    std::vector<double> xs, ys;
-  };
-  std::vector<JointPoints> per_joint;
-  std::vector<double> all_x, all_y;
-  for (std::size_t k = 0; k < tracks.size(); ++k) {
-    const Array2D<double>& a = tracks[k]->absolute;
-    for (int j : joints[k]) {
-      JointPoints p;
-      for (std::size_t t = 0; t < a.rows; ++t) {
-        const double x = a.at(t, pats_x_column(j)), y = a.at(t, pats_y_column(j));
-        if (std::isfinite(x) && std::isfinite(y)) p.xs.push_back(x), p.ys.push_back(y);
-      }
-      all_x.insert(all_x.end(), p.xs.begin(), p.xs.end());
-      all_y.insert(all_y.end(), p.ys.begin(), p.ys.end());
-      if (!p.xs.empty()) per_joint.push_back(std::move(p));
-    }
-  }
-  // A joint that hardly moves (the neck) has an IQR of a pixel or two: its fences are widened to
-  // a tenth of the spread of all points, so that a real lean is not taken for a wild value.
-  double min_iqr_x = 1.0, min_iqr_y = 1.0;
-  if (!all_x.empty()) {
-    const auto [x1, x3] = quartiles(all_x);
-    const auto [y1, y3] = quartiles(all_y);
-    min_iqr_x = std::max(1.0, 0.1 * (x3 - x1)), min_iqr_y = std::max(1.0, 0.1 * (y3 - y1));
-  }
   double x0 = std::numeric_limits<double>::infinity(), y0 = x0, x1 = -x0, y1 = -x0;
   std::size_t outliers = 0;
-  for (const auto& p : per_joint) {
-    const auto fx = far_out_fences(p.xs, min_iqr_x), fy = far_out_fences(p.ys, min_iqr_y);
-    for (std::size_t i = 0; i < p.xs.size(); ++i) {
-      const double x = p.xs[i], y = p.ys[i];
-      if (x < fx.first || x > fx.second || y < fy.first || y > fy.second) {
+  for (std::size_t k = 0; k < tracks.size(); ++k) {
+    const Array2D<double>& a = tracks[k]->absolute;
+    std::vector<cv::Point2d> points;
+    std::vector<double> xs, ys, extents;  // extents: each frame's own span (its larger side)
+    for (std::size_t t = 0; t < a.rows; ++t) {
+      double fx0 = std::numeric_limits<double>::infinity(), fy0 = fx0, fx1 = -fx0, fy1 = -fx0;
+      for (int j : joints[k]) {
+        const double x = a.at(t, pats_x_column(j)), y = a.at(t, pats_y_column(j));
+        if (!std::isfinite(x) || !std::isfinite(y)) continue;
+        points.emplace_back(x, y), xs.push_back(x), ys.push_back(y);
+        fx0 = std::min(fx0, x), fx1 = std::max(fx1, x), fy0 = std::min(fy0, y), fy1 = std::max(fy1, y);
+      }
+      if (fx1 >= fx0) extents.push_back(std::max(fx1 - fx0, fy1 - fy0));
+    }
+    if (points.empty()) continue;
+    // The figure's size: its typical frame's span, or the central 80 % of its positions where a
+    // frame holds one joint; neither moves for one wild value. A position more than 3 sizes from
+    // the track's median is no pose (gestures reach about one size out), and is left out.
+    const double size = std::max({1.0, quantile(extents, 0.5), quantile(xs, 0.9) - quantile(xs, 0.1),
+                                  quantile(ys, 0.9) - quantile(ys, 0.1)});
+    const double cx = quantile(xs, 0.5), cy = quantile(ys, 0.5);
+    for (const auto& [x, y] : points) {
+      if (std::abs(x - cx) > 3 * size || std::abs(y - cy) > 3 * size) {
         ++outliers;
         continue;
       }

@@ -64,11 +64,11 @@ cv::Scalar track_colour(std::size_t i);
 std::vector<int> track_joints(const PoseTrack& track, bool fingers);
 
 // Scale and offset that fit the joints' bounding box over every frame of `tracks` into `target`
-// (kept aspect ratio, centred); identity when no joint is known. A joint position beyond Tukey's
-// far-out fences of that joint's own positions over the frames (3 interquartile ranges past its
-// quartiles, in x or in y; the range at least a tenth of all points' spread) is left out of the
-// box, so that one wild value (a 1e5 in a file) does not shrink the figure to a dot; `left_out`
-// gets their count.
+// (kept aspect ratio, centred); identity when no joint is known. A joint position more than three
+// figure sizes from its track's median position (in x or in y; the size is the median frame's span,
+// or the central 80 % of the positions when that is larger) is no pose and is left out of the box,
+// so that one wild value (a 1e5 in a file) does not shrink the figure to a dot, while a gesture,
+// which reaches about one size out, stays in; `left_out` gets their count.
 void fit_box(const std::vector<const PoseTrack*>& tracks, const std::vector<std::vector<int>>& joints,
              const cv::Rect& target, double& scale, cv::Point2d& offset, std::size_t* left_out = nullptr);
 

@@ -169,6 +169,7 @@ TEST(IngestE2E, ExitStatusesAndHumanOutput) {
   EXPECT_EQ(run_command(binary_path() + " catalog intervals --db " + quote(db) + " --split dev --json", &out), 0) << out;
   const auto listed = nlohmann::json::parse(out);
   ASSERT_EQ(listed["intervals"].size(), 1u) << out;
+  EXPECT_EQ(listed["ok"], true);
   EXPECT_EQ(listed["intervals"][0]["interval_id"], "2");
   EXPECT_EQ(listed["intervals"][0]["speaker"], "jon");
   EXPECT_EQ(listed["intervals"][0]["path"], "processed/jon/2.h5");
@@ -198,6 +199,10 @@ TEST(IngestE2E, ExitStatusesAndHumanOutput) {
   EXPECT_EQ(run_command(binary_path() + " -q catalog stats --db " + quote((dir / "none.db").string()) + " --json", &out), 1);
   const auto failure = nlohmann::json::parse(out);
   EXPECT_EQ(failure["ok"], false);
+  // A usage error too (exit 2), for a script that reads stdout.
+  out.clear();
+  EXPECT_EQ(run_command(binary_path() + " ingest " + quote(root) + " --db x --hop 0 --json", &out), 2);
+  EXPECT_EQ(nlohmann::json::parse(out)["ok"], false) << out;
   EXPECT_NE(failure["error"].get<std::string>().find("none.db: catalog does not exist"), std::string::npos) << out;
 }
 

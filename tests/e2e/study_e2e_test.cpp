@@ -358,6 +358,11 @@ TEST_F(StudyE2e, KitHoldsTheVideosTheKeyAndThePage) {
   fs::copy(k, dir() / "kit_again", fs::copy_options::recursive);
   ASSERT_EQ(zsm(study("--out " + (dir() / "kit_again").string() + " --seed 4 --per-session 2"), &out), 0) << out;
   EXPECT_EQ(slurp(k / "key.csv"), slurp(dir() / "kit_again" / "key.csv"));
+  // Another seed is another design: refused before anything is written (answers may exist).
+  EXPECT_EQ(zsm(study("--out " + (dir() / "kit_again").string() + " --seed 5 --per-session 2"), &out), 1) << out;
+  EXPECT_NE(out.find("holds a study of another design (other pairs, seed or sessions)"), std::string::npos) << out;
+  EXPECT_EQ(slurp(k / "key.csv"), slurp(dir() / "kit_again" / "key.csv"));
+  EXPECT_FALSE(fs::exists(dir() / "kit_again" / "kit-files.txt"));
 }
 
 TEST_F(StudyE2e, ScoresHandMadeAnswersFromTheKitsKey) {
