@@ -115,21 +115,21 @@ void run_intervals(const IntervalsArgs& args, int& exit_status) {
   filter.speakers = args.speakers;
   filter.splits = args.splits;
   const auto intervals = catalog.intervals(filter);
+  // A filter that matches nothing is a failure: a misspelt speaker is not an empty corpus.
+  const bool nothing_matched = intervals.empty() && (!args.speakers.empty() || !args.splits.empty());
   if (args.json) {
     nlohmann::json rows = nlohmann::json::array();
     for (const auto& iv : intervals)
       rows.push_back({{"interval_id", iv.interval_id}, {"speaker", iv.speaker}, {"split", iv.split}, {"frames", iv.frames},
                       {"seconds", static_cast<double>(iv.frames) / kPatsFps}, {"text", iv.has_bert}, {"path", iv.path}});
-    const bool ok = !intervals.empty() || (args.speakers.empty() && args.splits.empty());  // as the exit status below
-    std::cout << json_text(nlohmann::json{{"ok", ok}, {"db", args.db_path}, {"intervals", rows}}) << std::endl;
+    std::cout << json_text(nlohmann::json{{"ok", !nothing_matched}, {"db", args.db_path}, {"intervals", rows}}) << std::endl;
   } else {
     std::printf("%-16s %-24s %-6s %8s %5s  %s\n", "interval", "speaker", "split", "seconds", "text", "file (in the corpus)");
     for (const auto& iv : intervals)
       std::printf("%-16s %-24s %-6s %8.1f %5s  %s\n", iv.interval_id.c_str(), iv.speaker.c_str(), iv.split.c_str(),
                   static_cast<double>(iv.frames) / kPatsFps, iv.has_bert ? "yes" : "no", iv.path.c_str());
   }
-  // A filter that matches nothing is said: a misspelt speaker is not an empty corpus.
-  if (intervals.empty() && (!args.speakers.empty() || !args.splits.empty())) {
+  if (nothing_matched) {
     log_error("catalog intervals: no interval of the speakers and splits given in " + args.db_path + " (see `zsm-pipeline catalog stats`)");
     exit_status = kExitFailures;
     return;

@@ -28,6 +28,10 @@ RawPose RawPoseNode::operator()(const RawVideoJob& job) const {
     // Pose time 0 is the first packet's time, to which the audio and the words are aligned too.
     const double t0 = times.front();
     const auto files = list_openpose_frames(job.openpose_dir);
+    const auto count_mismatch = [&](const std::string& decoding) {
+      return InputError(job.openpose_dir, "has " + std::to_string(files.size()) + " *_keypoints.json files but " + job.video_path + " has " +
+                                              std::to_string(times.size()) + " frames" + decoding + ": rerun OpenPose on this video");
+    };
     // Damaged packets keep their timestamps but decode to no frame, and OpenPose numbers the
     // frames it decodes: when the JSON are fewer, the decoded frames' times may be the ones to match.
     if (files.size() < times.size()) {
@@ -36,14 +40,10 @@ RawPose RawPoseNode::operator()(const RawVideoJob& job) const {
         r.undecodable_frames = times.size() - decoded.size();
         times = std::move(decoded);
       } else {
-        throw InputError(job.openpose_dir, "has " + std::to_string(files.size()) + " *_keypoints.json files but " + job.video_path +
-                                               " has " + std::to_string(times.size()) + " frames" +
-                                               (decoded.size() != times.size() ? " (" + std::to_string(decoded.size()) + " of them decode)" : "") +
-                                               ": rerun OpenPose on this video");
+        throw count_mismatch(decoded.size() != times.size() ? " (" + std::to_string(decoded.size()) + " of them decode)" : "");
       }
     } else if (files.size() > times.size()) {
-      throw InputError(job.openpose_dir, "has " + std::to_string(files.size()) + " *_keypoints.json files but " + job.video_path +
-                                             " has " + std::to_string(times.size()) + " frames: rerun OpenPose on this video");
+      throw count_mismatch("");
     }
     if (times.empty()) throw InputError(job.video_path, "has no decodable video frame");
     for (std::size_t i = 1; i < times.size(); ++i)

@@ -40,9 +40,8 @@ std::vector<int> track_joints(const PoseTrack& track, bool fingers) {
 
 namespace {
 
-// The q-quantile of `v` (sorted here; linear interpolation between ranks); v not empty.
-double quantile(std::vector<double>& v, double q) {
-  std::sort(v.begin(), v.end());
+// The q-quantile of sorted, non-empty `v` (linear interpolation between ranks).
+double quantile(const std::vector<double>& v, double q) {
   const double at = q * static_cast<double>(v.size() - 1);
   const std::size_t i = static_cast<std::size_t>(at);
   const double f = at - static_cast<double>(i);
@@ -70,6 +69,7 @@ void fit_box(const std::vector<const PoseTrack*>& tracks, const std::vector<std:
       if (fx1 >= fx0) extents.push_back(std::max(fx1 - fx0, fy1 - fy0));
     }
     if (points.empty()) continue;
+    for (auto* v : {&xs, &ys, &extents}) std::sort(v->begin(), v->end());
     // The figure's size: its typical frame's span, or the central 80 % of its positions where a
     // frame holds one joint; neither moves for one wild value. A position more than 3 sizes from
     // the track's median is no pose (gestures reach about one size out), and is left out.
