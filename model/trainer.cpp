@@ -20,6 +20,7 @@
 #include "core/json_text.h"
 #include "model/checkpoint_info.h"
 #include "model/data_parallel_group.h"
+#include "model/heap_retention.h"
 #include "model/segment_dataset.h"
 #include "model/zsmstm_modules.h"
 
@@ -120,6 +121,7 @@ std::string torch_build_summary() {
 }
 
 void set_torch_threads(int threads) {
+  retain_freed_heap_memory();  // a training step's tensors are reused, not mapped anew (heap_retention.h)
   if (threads > 0) torch::set_num_threads(threads);
 }
 

@@ -64,7 +64,8 @@ struct FaderProbeResult {
 void check_torch_device(const std::string& device);
 // "libtorch 1.13.1, CUDA: no" (for start-up logs).
 std::string torch_build_summary();
-// Sets libtorch's intra-op threads.
+// Sets libtorch's intra-op threads, and keeps freed memory in the heap for the next tensors
+// (model/heap_retention.h). Every command that runs libtorch calls it first.
 void set_torch_threads(int threads);
 
 class Trainer {
