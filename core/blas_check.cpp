@@ -30,6 +30,20 @@ std::string blas_implementation_of(const std::string& library) {
 
 std::string detect_blas_implementation() { return blas_implementation_of("libblas.so.3"); }
 
+std::string openblas_core_name(const std::string& library) {
+  void* handle = dlopen(library.c_str(), RTLD_LAZY | RTLD_NOLOAD);
+  if (handle == nullptr) handle = dlopen(library.c_str(), RTLD_LAZY);
+  if (handle == nullptr) return "";
+  // Through the handle dlsym also searches what the library links: Debian's libblas.so.3 of
+  // OpenBLAS forwards to libopenblas.so.0, which exports the function.
+  using CoreName = char* (*)();
+  const auto core_name = reinterpret_cast<CoreName>(dlsym(handle, "openblas_get_corename"));
+  const char* name = core_name != nullptr ? core_name() : nullptr;
+  std::string result = name != nullptr ? name : "";
+  dlclose(handle);
+  return result;
+}
+
 bool warn_if_reference_blas() { return warn_if_reference_blas(detect_blas_implementation()); }
 
 bool warn_if_reference_blas(const std::string& implementation) {

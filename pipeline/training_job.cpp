@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -162,7 +163,10 @@ TrainingJobResult run_training_job(const TrainingJobOptions& a) {
   const int threads = a.threads > 0 ? a.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   set_torch_threads(threads);
   check_torch_device(a.device);
-  log_info("train: " + std::to_string(threads) + " threads, device " + a.device + " (" + torch_build_summary() + ")");
+  const std::string blas_core = openblas_core_name();
+  const bool core_set = std::getenv("OPENBLAS_CORETYPE") != nullptr;
+  log_info("train: " + std::to_string(threads) + " threads, device " + a.device + " (" + torch_build_summary() +
+           (blas_core.empty() ? std::string() : ", OpenBLAS " + blas_core + " kernels" + (core_set ? ", set by OPENBLAS_CORETYPE" : "")) + ")");
   // Data-parallel: joined first, so that a rank that fails later (a catalog it cannot read) breaks
   // the others' collectives at once instead of leaving them waiting for the timeout.
   std::shared_ptr<DataParallelGroup> group;

@@ -19,6 +19,12 @@ TEST(BlasCheck, TellsOpenBlasFromTheReferenceBlas) {
   EXPECT_EQ(blas_implementation_of("/nonexistent/libblas.so.3"), "none");
 }
 
+TEST(BlasCheck, NamesTheKernelsOnlyOfOpenBlas) {
+  EXPECT_FALSE(openblas_core_name(kOpenBlas).empty());
+  EXPECT_EQ(openblas_core_name(kReferenceBlas), "");
+  EXPECT_EQ(openblas_core_name("/nonexistent/libblas.so.3"), "");
+}
+
 TEST(BlasCheck, WarnsWithTheFixOnlyForTheReferenceBlas) {
   ::testing::internal::CaptureStderr();
   EXPECT_TRUE(warn_if_reference_blas("reference"));
