@@ -102,19 +102,23 @@ void add_render_command(CLI::App& app, int& exit_status) {
       ->check(CLI::IsMember({"overlay", "side-by-side"}))
       ->capture_default_str();
   cmd->add_flag("--fingers", o.fingers, "Also draw the finger joints, where a track has them");
+  // The canvas options mean nothing over a video, nor --pose-start without one: refused, not ignored.
   cmd->add_option("--fit", args->fit_text,
                   "Canvas only: box fits the tracks' bounding box (all frames) into the canvas with a margin; identity "
                   "draws pose pixels as canvas pixels (a canvas of the source video's size)")
       ->check(CLI::IsMember({"box", "identity"}))
-      ->capture_default_str();
+      ->capture_default_str()
+      ->excludes(video);
   cmd->add_option("--fps", o.canvas_fps, "Canvas only: frame rate (15 = one frame per pose frame)")
       ->check(CLI::Range(1.0, 120.0))
-      ->capture_default_str();
+      ->capture_default_str()
+      ->excludes(video);
   cmd->add_option("--pose-start", o.pose_start,
-                  "Seconds after the video's first frame where pose frame 0 begins (0 for raw-ingest output of the "
-                  "same video)")
+                  "Video only: seconds after the video's first frame where pose frame 0 begins (0 for raw-ingest "
+                  "output of the same video)")
       ->check(CLI::Range(0.0, 1e7))
-      ->capture_default_str();
+      ->capture_default_str()
+      ->needs(video);
   cmd->add_option("-o,--out", o.out, "Output .mp4 (written to OUT.tmp, renamed when complete)")
       ->required()
       ->check(CLI::Validator(
