@@ -447,8 +447,8 @@ void add_style_command(CLI::App& app, int& exit_status) {
                                                                                               : "the map is a PNG: name it .png";
             },
             "", ""));
-    cmd->add_option("--width", a->width, "Image width in pixels")->capture_default_str()->check(CLI::Range(300, 8000));
-    cmd->add_option("--height", a->height, "Image height in pixels")->capture_default_str()->check(CLI::Range(200, 8000));
+    cmd->add_option("--width", a->width, "Image width in pixels (600 or more: the legend and labels need it)")->capture_default_str()->check(CLI::Range(600, 8000));
+    cmd->add_option("--height", a->height, "Image height in pixels (450 or more)")->capture_default_str()->check(CLI::Range(450, 8000));
     cmd->callback([a, &exit_status] { run_map(*a, exit_status); });
   }
 }

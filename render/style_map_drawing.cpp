@@ -37,6 +37,62 @@ cv::Scalar style_map_colour(std::size_t g, std::size_t n) {
   return {static_cast<double>(c[0]), static_cast<double>(c[1]), static_cast<double>(c[2])};
 }
 
+namespace {
+
+constexpr const char* kLegendHeader = "disc: seen, triangle: unseen";
+constexpr double kSmallestScale = 0.3;  // Hershey simplex below this is no longer legible
+constexpr int kLeft = 70, kTop = 64, kBottom = 60;
+
+int text_width(const std::string& text, double scale) {
+  int base = 0;
+  return cv::getTextSize(text, kFont, scale, 1, &base).width;
+}
+
+std::string legend_label(const StyleMapGroup& g) { return g.label + (g.unseen ? " (unseen)" : ""); }
+
+std::string more_label(std::size_t k) { return "+ " + std::to_string(k) + " more"; }
+
+// The largest scale, from `scale` down by tenths to the floor, at which `text` is at most `width`.
+double fitting_scale(const std::string& text, double scale, int width) {
+  while (scale > kSmallestScale && text_width(text, scale) > width) scale = std::max(kSmallestScale, scale * 0.9);
+  return scale;
+}
+
+}  // namespace
+
+StyleMapLayout style_map_layout(const StyleMapPlot& plot) {
+  StyleMapLayout l;
+  const std::size_t n = plot.groups.size();
+  // The legend: rows of 40 px per unit of scale, under a header; the scale shrinks until every group
+  // fits the height and the widest label half the image, or the floor is reached.
+  const int legend_top = kTop, legend_bottom = plot.height - 10;
+  const auto rows_height = [&](double scale, std::size_t rows) {
+    return static_cast<int>(std::lround(44 * scale)) + static_cast<int>(rows) * static_cast<int>(std::lround(40 * scale));
+  };
+  const auto legend_width = [&](double scale) {
+    int w = text_width(kLegendHeader, 0.8 * scale);
+    for (const auto& g : plot.groups) w = std::max(w, 22 + text_width(legend_label(g), scale));
+    return w + 20;
+  };
+  double scale = 0.5;
+  while (scale > kSmallestScale && (rows_height(scale, n) > legend_bottom - legend_top || legend_width(scale) > plot.width / 2))
+    scale = std::max(kSmallestScale, scale * 0.9);
+  l.legend_scale = scale;
+  l.legend_row_height = static_cast<int>(std::lround(40 * scale));
+  l.legend_rows = n;
+  if (rows_height(scale, n) > legend_bottom - legend_top) {  // the rest goes in a "+ K more" row
+    const int room = legend_bottom - legend_top - rows_height(scale, 0);
+    l.legend_rows = static_cast<std::size_t>(std::max(0, room / l.legend_row_height - 1));
+  }
+  const int lw = std::min(legend_width(scale), plot.width / 2);
+  l.legend = cv::Rect(plot.width - lw, legend_top, lw, rows_height(scale, l.legend_rows + (l.legend_rows < n ? 1 : 0)));
+  l.plot_area = cv::Rect(kLeft, kTop, std::max(10, plot.width - kLeft - lw - 10), std::max(10, plot.height - kTop - kBottom));
+  l.title_scale = fitting_scale(plot.title, 0.65, plot.width - kLeft - 10);
+  l.axis_label_scale = fitting_scale(plot.x_label, 0.55, l.plot_area.width);
+  l.axis_label_scale = std::min(l.axis_label_scale, fitting_scale(plot.y_label, 0.55, plot.width - 10));
+  return l;
+}
+
 cv::Mat draw_style_map(const StyleMapPlot& plot) {
   if (plot.points.cols != 2 && plot.points.rows > 0) throw Error("style map: points must have 2 columns");
   if (plot.group_of.size() != plot.points.rows) throw Error("style map: one group per point needed");
@@ -44,21 +100,8 @@ cv::Mat draw_style_map(const StyleMapPlot& plot) {
     if (g >= plot.groups.size()) throw Error("style map: a point names group " + std::to_string(g) + " of " +
                                              std::to_string(plot.groups.size()));
   cv::Mat image(plot.height, plot.width, CV_8UC3, cv::Scalar(255, 255, 255));
-  // Legend width from the longest label.
-  constexpr const char* kLegendHeader = "disc: seen, triangle: unseen";
-  int legend_w = 0;
-  {
-    int base = 0;
-    legend_w = cv::getTextSize(kLegendHeader, kFont, 0.4, 1, &base).width - 20;
-  }
-  for (const auto& g : plot.groups) {
-    int base = 0;
-    legend_w = std::max(legend_w, cv::getTextSize(g.label + (g.unseen ? " (unseen)" : ""), kFont, 0.5, 1, &base).width);
-  }
-  legend_w = std::min(legend_w + 50, plot.width / 2);
-  const int left = 70, top = 64, bottom = 60;
-  const int right = legend_w + 20;
-  const cv::Rect area(left, top, std::max(10, plot.width - left - right), std::max(10, plot.height - top - bottom));
+  const StyleMapLayout layout = style_map_layout(plot);
+  const cv::Rect& area = layout.plot_area;
 
   float x0 = 0, x1 = 1, y0 = 0, y1 = 1;
   if (plot.points.rows > 0) {
@@ -98,9 +141,11 @@ cv::Mat draw_style_map(const StyleMapPlot& plot) {
   cv::putText(image, tick, {5, area.y + area.height}, kFont, 0.4, ink, 1, cv::LINE_AA);
   std::snprintf(tick, sizeof tick, "%.2g", static_cast<double>(y1));
   cv::putText(image, tick, {5, area.y + 10}, kFont, 0.4, ink, 1, cv::LINE_AA);
-  cv::putText(image, plot.x_label, {area.x + area.width / 2 - 60, plot.height - 20}, kFont, 0.55, ink, 1, cv::LINE_AA);
-  cv::putText(image, plot.y_label, {5, area.y - 8}, kFont, 0.55, ink, 1, cv::LINE_AA);
-  cv::putText(image, plot.title, {left, 24}, kFont, 0.65, ink, 1, cv::LINE_AA);
+  const double axis = layout.axis_label_scale;
+  cv::putText(image, plot.x_label, {area.x + (area.width - text_width(plot.x_label, axis)) / 2, plot.height - 20}, kFont, axis, ink,
+              1, cv::LINE_AA);
+  cv::putText(image, plot.y_label, {5, area.y - 8}, kFont, axis, ink, 1, cv::LINE_AA);
+  cv::putText(image, plot.title, {kLeft, 24}, kFont, layout.title_scale, ink, 1, cv::LINE_AA);
 
   // Points, seen first so that the (usually few) unseen ones stay visible on top.
   const std::size_t n = plot.groups.size();
@@ -111,16 +156,18 @@ cv::Mat draw_style_map(const StyleMapPlot& plot) {
       draw_marker(image, to_pixel(plot.points.at(i, 0), plot.points.at(i, 1)), style_map_colour(plot.group_of[i], n), g.unseen);
     }
 
-  // Legend: one line per group, as many as fit.
-  const int lx = plot.width - right + 10;
-  int ly = top + 10;
-  cv::putText(image, kLegendHeader, {lx, ly}, kFont, 0.4, ink, 1, cv::LINE_AA);
-  ly += 22;
-  for (std::size_t g = 0; g < n && ly < plot.height - 10; ++g, ly += 20) {
-    draw_marker(image, {lx + 8, ly - 5}, style_map_colour(g, n), plot.groups[g].unseen);
-    cv::putText(image, plot.groups[g].label + (plot.groups[g].unseen ? " (unseen)" : ""), {lx + 22, ly}, kFont, 0.5, ink, 1,
-                cv::LINE_AA);
+  // Legend: the header, then one row per listed group, then "+ K more" for the rest.
+  const double ls = layout.legend_scale;
+  const int row = layout.legend_row_height;
+  const int lx = layout.legend.x + 10;
+  int ly = layout.legend.y + static_cast<int>(std::lround(20 * ls));
+  cv::putText(image, kLegendHeader, {lx, ly}, kFont, 0.8 * ls, ink, 1, cv::LINE_AA);
+  ly += static_cast<int>(std::lround(44 * ls));
+  for (std::size_t g = 0; g < layout.legend_rows; ++g, ly += row) {
+    draw_marker(image, {lx + 8, ly - row / 4}, style_map_colour(g, n), plot.groups[g].unseen);
+    cv::putText(image, legend_label(plot.groups[g]), {lx + 22, ly}, kFont, ls, ink, 1, cv::LINE_AA);
   }
+  if (layout.legend_rows < n) cv::putText(image, more_label(n - layout.legend_rows), {lx + 22, ly}, kFont, ls, ink, 1, cv::LINE_AA);
   return image;
 }
 

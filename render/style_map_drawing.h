@@ -26,6 +26,18 @@ struct StyleMapPlot {
   int width = 1200, height = 900;        // the whole image, legend included
 };
 
+// Where the parts go in a plot's image. Text shrinks to fit (down to a legible floor), so that at
+// any size the title, the axis labels and the legend stay inside the image and apart; a legend that
+// still cannot list every group lists what fits and sums up the rest in a last "+ K more" line.
+struct StyleMapLayout {
+  cv::Rect plot_area;                 // the scatter's frame
+  cv::Rect legend;                    // its header and rows, right of the plot area
+  double title_scale = 0.65, axis_label_scale = 0.55, legend_scale = 0.5;  // Hershey font scales
+  int legend_row_height = 20;         // pixels per legend row
+  std::size_t legend_rows = 0;        // groups listed (the first ones); the rest in the "more" line
+};
+StyleMapLayout style_map_layout(const StyleMapPlot& plot);
+
 // Colour (BGR) of group g of n: hues spread evenly, alternating two brightnesses.
 cv::Scalar style_map_colour(std::size_t g, std::size_t n);
 
