@@ -10,8 +10,10 @@
 namespace zsm {
 
 // From now on blocks up to 32 MiB come from the heap, and freed heap memory is kept for reuse
-// (returned to the system only above 1 GiB free). Peak memory does not grow: only memory already
-// allocated is kept. Returns false when malloc refused a setting.
+// (returned to the system only above 1 GiB free), so the process' resident memory stays near its
+// peak instead of falling back between steps; fragmentation can raise the peak a little (`train
+// --epochs 2` on the default corpus: 483 MB against 479 MB). Returns false when malloc refused a
+// setting.
 bool retain_freed_heap_memory();
 
 }  // namespace zsm

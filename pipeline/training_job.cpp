@@ -163,10 +163,14 @@ TrainingJobResult run_training_job(const TrainingJobOptions& a) {
   const int threads = a.threads > 0 ? a.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   set_torch_threads(threads);
   check_torch_device(a.device);
+  // The kernels, and the variable that may have chosen them (OpenBLAS falls back to its own choice
+  // when it does not know the value): "OpenBLAS Haswell kernels, OPENBLAS_CORETYPE=Haswell".
   const std::string blas_core = openblas_core_name();
-  const bool core_set = std::getenv("OPENBLAS_CORETYPE") != nullptr;
+  const char* coretype = std::getenv("OPENBLAS_CORETYPE");
   log_info("train: " + std::to_string(threads) + " threads, device " + a.device + " (" + torch_build_summary() +
-           (blas_core.empty() ? std::string() : ", OpenBLAS " + blas_core + " kernels" + (core_set ? ", set by OPENBLAS_CORETYPE" : "")) + ")");
+           (blas_core.empty() ? std::string()
+                              : ", OpenBLAS " + blas_core + " kernels" + (coretype ? ", OPENBLAS_CORETYPE=" + std::string(coretype) : "")) +
+           ")");
   // Data-parallel: joined first, so that a rank that fails later (a catalog it cannot read) breaks
   // the others' collectives at once instead of leaving them waiting for the timeout.
   std::shared_ptr<DataParallelGroup> group;

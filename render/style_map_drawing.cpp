@@ -17,12 +17,12 @@ namespace {
 constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
 constexpr int kMarker = 5;  // marker radius in pixels
 
-void draw_marker(cv::Mat& image, cv::Point p, const cv::Scalar& colour, bool unseen) {
+void draw_marker(cv::Mat& image, cv::Point p, const cv::Scalar& colour, bool unseen, int r = kMarker) {
   if (unseen) {
-    const std::vector<cv::Point> tri = {{p.x, p.y - kMarker - 1}, {p.x - kMarker - 1, p.y + kMarker}, {p.x + kMarker + 1, p.y + kMarker}};
+    const std::vector<cv::Point> tri = {{p.x, p.y - r - 1}, {p.x - r - 1, p.y + r}, {p.x + r + 1, p.y + r}};
     cv::polylines(image, tri, true, colour, 2, cv::LINE_AA);
   } else {
-    cv::circle(image, p, kMarker, colour, cv::FILLED, cv::LINE_AA);
+    cv::circle(image, p, r, colour, cv::FILLED, cv::LINE_AA);
   }
 }
 
@@ -60,32 +60,56 @@ double fitting_scale(const std::string& text, double scale, int width) {
 
 }  // namespace
 
+// `text` cut short with "..." to at most `width` pixels at `scale` (whole when it fits).
+std::string fitted_text(const std::string& text, double scale, int width) {
+  if (text_width(text, scale) <= width) return text;
+  std::string cut = text;
+  while (!cut.empty() && text_width(cut + "...", scale) > width) cut.pop_back();
+  return cut + "...";
+}
+
 StyleMapLayout style_map_layout(const StyleMapPlot& plot) {
   StyleMapLayout l;
   const std::size_t n = plot.groups.size();
   // The legend: rows of 40 px per unit of scale, under a header; the scale shrinks until every group
   // fits the height and the widest label half the image, or the floor is reached.
   const int legend_top = kTop, legend_bottom = plot.height - 10;
+  const int available = std::max(0, legend_bottom - legend_top);
+  const auto header_scale = [](double scale) { return std::max(kSmallestScale, 0.8 * scale); };
   const auto rows_height = [&](double scale, std::size_t rows) {
     return static_cast<int>(std::lround(44 * scale)) + static_cast<int>(rows) * static_cast<int>(std::lround(40 * scale));
   };
+  constexpr int kTextInset = 32;  // from the legend's left edge to its labels: margin and marker
   const auto legend_width = [&](double scale) {
-    int w = text_width(kLegendHeader, 0.8 * scale);
-    for (const auto& g : plot.groups) w = std::max(w, 22 + text_width(legend_label(g), scale));
-    return w + 20;
+    int w = text_width(kLegendHeader, header_scale(scale)) - (kTextInset - 10);
+    for (const auto& g : plot.groups) w = std::max(w, text_width(legend_label(g), scale));
+    return w + kTextInset + 10;
   };
   double scale = 0.5;
-  while (scale > kSmallestScale && (rows_height(scale, n) > legend_bottom - legend_top || legend_width(scale) > plot.width / 2))
+  while (scale > kSmallestScale && (rows_height(scale, n) > available || legend_width(scale) > plot.width / 2))
     scale = std::max(kSmallestScale, scale * 0.9);
   l.legend_scale = scale;
+  l.legend_header_scale = header_scale(scale);
   l.legend_row_height = static_cast<int>(std::lround(40 * scale));
+  l.legend_marker_radius = std::max(3, static_cast<int>(std::lround(10 * scale)));
   l.legend_rows = n;
-  if (rows_height(scale, n) > legend_bottom - legend_top) {  // the rest goes in a "+ K more" row
-    const int room = legend_bottom - legend_top - rows_height(scale, 0);
+  if (rows_height(scale, n) > available) {  // the rest goes in a "+ K more" row
+    const int room = available - rows_height(scale, 0);
     l.legend_rows = static_cast<std::size_t>(std::max(0, room / l.legend_row_height - 1));
   }
   const int lw = std::min(legend_width(scale), plot.width / 2);
-  l.legend = cv::Rect(plot.width - lw, legend_top, lw, rows_height(scale, l.legend_rows + (l.legend_rows < n ? 1 : 0)));
+  const std::size_t lines = l.legend_rows + (l.legend_rows < n ? 1 : 0);
+  // The last row's descenders ("g", "_") reach below its baseline, which is 10 px per unit of scale
+  // above the rows' end: the rectangle holds them.
+  int descent = 0;
+  cv::getTextSize("gjpqy_", kFont, scale, 1, &descent);
+  const int below_last = std::max(0, descent + 1 - static_cast<int>(std::lround(10 * scale)));
+  l.legend = cv::Rect(plot.width - lw, legend_top, lw, std::min(available, rows_height(scale, lines) + below_last));
+  l.legend_header_baseline = legend_top + static_cast<int>(std::lround(20 * scale));
+  l.legend_first_baseline = legend_top + rows_height(scale, 1) - static_cast<int>(std::lround(10 * scale));
+  const int label_width = lw - kTextInset - 4;
+  for (std::size_t g = 0; g < l.legend_rows; ++g) l.legend_labels.push_back(fitted_text(legend_label(plot.groups[g]), scale, label_width));
+  if (l.legend_rows < n) l.legend_labels.push_back(fitted_text(more_label(n - l.legend_rows), scale, label_width));
   l.plot_area = cv::Rect(kLeft, kTop, std::max(10, plot.width - kLeft - lw - 10), std::max(10, plot.height - kTop - kBottom));
   l.title_scale = fitting_scale(plot.title, 0.65, plot.width - kLeft - 10);
   l.axis_label_scale = fitting_scale(plot.x_label, 0.55, l.plot_area.width);
@@ -157,17 +181,15 @@ cv::Mat draw_style_map(const StyleMapPlot& plot) {
     }
 
   // Legend: the header, then one row per listed group, then "+ K more" for the rest.
-  const double ls = layout.legend_scale;
-  const int row = layout.legend_row_height;
   const int lx = layout.legend.x + 10;
-  int ly = layout.legend.y + static_cast<int>(std::lround(20 * ls));
-  cv::putText(image, kLegendHeader, {lx, ly}, kFont, 0.8 * ls, ink, 1, cv::LINE_AA);
-  ly += static_cast<int>(std::lround(44 * ls));
-  for (std::size_t g = 0; g < layout.legend_rows; ++g, ly += row) {
-    draw_marker(image, {lx + 8, ly - row / 4}, style_map_colour(g, n), plot.groups[g].unseen);
-    cv::putText(image, legend_label(plot.groups[g]), {lx + 22, ly}, kFont, ls, ink, 1, cv::LINE_AA);
+  cv::putText(image, kLegendHeader, {lx, layout.legend_header_baseline}, kFont, layout.legend_header_scale, ink, 1, cv::LINE_AA);
+  const int row = layout.legend_row_height;
+  for (std::size_t k = 0; k < layout.legend_labels.size(); ++k) {
+    const int ly = layout.legend_first_baseline + static_cast<int>(k) * row;
+    if (k < layout.legend_rows)
+      draw_marker(image, {lx + 8, ly - row / 4}, style_map_colour(k, n), plot.groups[k].unseen, layout.legend_marker_radius);
+    cv::putText(image, layout.legend_labels[k], {lx + 22, ly}, kFont, layout.legend_scale, ink, 1, cv::LINE_AA);
   }
-  if (layout.legend_rows < n) cv::putText(image, more_label(n - layout.legend_rows), {lx + 22, ly}, kFont, ls, ink, 1, cv::LINE_AA);
   return image;
 }
 

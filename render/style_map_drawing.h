@@ -26,15 +26,22 @@ struct StyleMapPlot {
   int width = 1200, height = 900;        // the whole image, legend included
 };
 
-// Where the parts go in a plot's image. Text shrinks to fit (down to a legible floor), so that at
-// any size the title, the axis labels and the legend stay inside the image and apart; a legend that
-// still cannot list every group lists what fits and sums up the rest in a last "+ K more" line.
+// Where the parts go in a plot's image, for the sizes `style map` takes (600x450 and up). Text
+// shrinks to fit, down to a legible floor (Hershey scale 0.3), so that the title, the axis labels
+// and the legend stay inside the image and apart; a legend label still too wide at the floor is cut
+// short with "..."; a legend that cannot list every group lists the first ones and sums up the rest
+// in a last "+ K more" line. Smaller images keep every part inside the image, the legend cut short.
 struct StyleMapLayout {
   cv::Rect plot_area;                 // the scatter's frame
   cv::Rect legend;                    // its header and rows, right of the plot area
-  double title_scale = 0.65, axis_label_scale = 0.55, legend_scale = 0.5;  // Hershey font scales
+  double title_scale = 0.65, axis_label_scale = 0.55;  // Hershey font scales
+  double legend_scale = 0.5, legend_header_scale = 0.4;
+  int legend_header_baseline = 0;     // y of the header's baseline
+  int legend_first_baseline = 0;      // y of the first row's baseline
   int legend_row_height = 20;         // pixels per legend row
+  int legend_marker_radius = 5;
   std::size_t legend_rows = 0;        // groups listed (the first ones); the rest in the "more" line
+  std::vector<std::string> legend_labels;  // what each row says (fitted), the "+ K more" line last
 };
 StyleMapLayout style_map_layout(const StyleMapPlot& plot);
 

@@ -175,11 +175,13 @@ TEST(RenderE2E, UnreadableFilesExitOneNamingTheFileAndLeaveNoMp4) {
   EXPECT_EQ(status, 2) << text;
   EXPECT_NE(text.find("name it .mp4"), std::string::npos) << text;
   // Options of a canvas over a video, or of a video on a canvas, are usage errors, not ignored.
-  for (const std::string& misplaced : {" --video " + video + " --fps 30", " --video " + video + " --fit identity",
-                                       std::string(" --pose-start 1.5"), std::string(" --canvas 640x480 --pose-start 1")}) {
+  for (const auto& [misplaced, said] : {std::pair{" --video " + video + " --fps 30", std::string("--video excludes --fps")},
+                                        std::pair{" --video " + video + " --fit identity", std::string("--video excludes --fit")},
+                                        std::pair{std::string(" --pose-start 1.5"), std::string("--pose-start requires --video")},
+                                        std::pair{std::string(" --canvas 640x480 --pose-start 1"), std::string("--pose-start requires --video")}}) {
     status = run_command(binary_path() + " render --poses " + h5.string() + misplaced + " --out " + out.string() + " 2>&1", &text);
     EXPECT_EQ(status, 2) << misplaced << ": " << text;
-    EXPECT_TRUE(text.find("excludes") != std::string::npos || text.find("requires") != std::string::npos) << misplaced << ": " << text;
+    EXPECT_NE(text.find(said), std::string::npos) << misplaced << ": " << text;
     EXPECT_FALSE(fs::exists(out)) << misplaced;
   }
   // Drawing over a video into that same video is refused, and the video is left as it was.
