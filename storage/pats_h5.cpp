@@ -436,6 +436,25 @@ std::size_t non_finite_bits(const unsigned char* bytes, std::size_t count, std::
   return n;
 }
 
+// Finite doubles beyond float32's range among `count` at `bytes` (unaligned): magnitudes above
+// FLT_MAX's (0x47EFFFFFE0000000 as a double) and below infinity's. One pass that vectorizes, a
+// second only when there is something to count.
+std::size_t beyond_float32_bits(const unsigned char* bytes, std::size_t count, std::uint64_t& first) {
+  constexpr std::uint64_t kMagnitude = 0x7fffffffffffffffULL, kFloatMax = 0x47efffffe0000000ULL, kInfinity = 0x7ff0000000000000ULL;
+  const auto beyond = [&](std::size_t i) {
+    std::uint64_t b;
+    std::memcpy(&b, bytes + i * sizeof b, sizeof b);
+    return (b & kMagnitude) - (kFloatMax + 1) < kInfinity - (kFloatMax + 1);  // kFloatMax < |b| < kInfinity
+  };
+  bool any = false;
+  for (std::size_t i = 0; i < count; ++i) any |= beyond(i);
+  if (!any) return 0;
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < count; ++i)
+    if (beyond(i) && n++ == 0) first = i;
+  return n;
+}
+
 enum class StoredAs { kDouble, kFloat, kInteger, kOther };
 
 StoredAs stored_as(const H5::DataSet& ds) {
@@ -478,15 +497,20 @@ PatsDatasetFacts probe_2d(const H5::H5File& file, const std::string& path, const
   if (exact) {
     if (const unsigned char* bytes = bytes_in_image(ds, count * stored_type_size(ds), image)) {
       facts.in_place = true;
-      if (as == StoredAs::kDouble) facts.non_finite = non_finite_bits<double, std::uint64_t>(bytes, count, facts.first_non_finite);
-      else if (as == StoredAs::kFloat) facts.non_finite = non_finite_bits<float, std::uint32_t>(bytes, count, facts.first_non_finite);
+      if (as == StoredAs::kDouble) {
+        facts.non_finite = non_finite_bits<double, std::uint64_t>(bytes, count, facts.first_non_finite);
+        facts.beyond_float32 = beyond_float32_bits(bytes, count, facts.first_beyond_float32);
+      } else if (as == StoredAs::kFloat) {
+        facts.non_finite = non_finite_bits<float, std::uint32_t>(bytes, count, facts.first_non_finite);
+      }
       return facts;
     }
   }
   std::vector<T> values(count);
   ds.read(values.data(), native_type<T>());
-  facts.non_finite = non_finite_bits<T, std::conditional_t<sizeof(T) == 8, std::uint64_t, std::uint32_t>>(
-      reinterpret_cast<const unsigned char*>(values.data()), count, facts.first_non_finite);
+  const auto* bytes = reinterpret_cast<const unsigned char*>(values.data());
+  facts.non_finite = non_finite_bits<T, std::conditional_t<sizeof(T) == 8, std::uint64_t, std::uint32_t>>(bytes, count, facts.first_non_finite);
+  if constexpr (std::is_same_v<T, double>) facts.beyond_float32 = beyond_float32_bits(bytes, count, facts.first_beyond_float32);
   return facts;
 }
 

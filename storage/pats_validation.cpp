@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 #include <sstream>
+#include <type_traits>
 
 #include "storage/catalog.h"
 
@@ -52,7 +53,15 @@ void add_facts(PatsImageFacts& facts, const std::optional<Array2D<T>>& a, const 
   if (!a) return;
   PatsDatasetFacts& f = facts.datasets[key];
   f.dims = {a->rows, a->cols};
-  if (!a->values.empty()) f.non_finite = count_non_finite(a->values.data(), a->values.size(), &f.first_non_finite);
+  if (a->values.empty()) return;
+  f.non_finite = count_non_finite(a->values.data(), a->values.size(), &f.first_non_finite);
+  if constexpr (std::is_same_v<T, double>) {
+    constexpr double kFloatMax = std::numeric_limits<float>::max();
+    for (std::size_t i = 0; i < a->values.size(); ++i) {
+      const double m = std::abs(a->values[i]);
+      if (m > kFloatMax && std::isfinite(m) && f.beyond_float32++ == 0) f.first_beyond_float32 = i;
+    }
+  }
 }
 
 void add_facts(PatsImageFacts& facts, const std::optional<std::vector<std::int64_t>>& v, const char* key) {
@@ -213,13 +222,22 @@ PatsValidation validate_pats_facts(const PatsImageFacts& facts, std::optional<do
   for (const auto& rule : kPatsKeyRules) {
     if (rule.columns == 0) continue;  // the 1-D keys are integers
     const auto it = facts.datasets.find(rule.key);
-    if (it == facts.datasets.end() || it->second.non_finite == 0) continue;
+    if (it == facts.datasets.end()) continue;
     const auto& f = it->second;
     const std::uint64_t cols = f.dims.size() > 1 && f.dims[1] > 0 ? f.dims[1] : 1;
-    std::ostringstream s;
-    s << rule.key << " has " << f.non_finite << " NaN or infinite value" << (f.non_finite == 1 ? "" : "s")
-      << " (first at row " << f.first_non_finite / cols << ", column " << f.first_non_finite % cols << ")";
-    v.problems.push_back(s.str());
+    if (f.non_finite > 0) {
+      std::ostringstream s;
+      s << rule.key << " has " << f.non_finite << " NaN or infinite value" << (f.non_finite == 1 ? "" : "s")
+        << " (first at row " << f.first_non_finite / cols << ", column " << f.first_non_finite % cols << ")";
+      v.problems.push_back(s.str());
+    }
+    if (f.beyond_float32 > 0) {
+      std::ostringstream s;
+      s << rule.key << " has " << f.beyond_float32 << " value" << (f.beyond_float32 == 1 ? "" : "s")
+        << " beyond float32's range, |v| > 3.4e38 (first at row " << f.first_beyond_float32 / cols << ", column "
+        << f.first_beyond_float32 % cols << "): the model reads float32, where such a value is infinite";
+      v.problems.push_back(s.str());
+    }
   }
 
   v.has_pose = present(pats_key::kPoseData) && present(pats_key::kPoseNormalize);

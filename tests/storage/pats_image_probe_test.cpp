@@ -88,13 +88,17 @@ TEST(PatsImageProbe, ANaNInAContiguousDatasetIsFoundInPlaceAndNamed) {
   EXPECT_EQ(v.problems, validate_pats_interval(read_pats_interval(path)).problems);
 }
 
-TEST(PatsImageProbe, ExtremeFiniteValuesPassAndANaNInTheLastElementIsFound) {
+TEST(PatsImageProbe, ExtremeFiniteValuesAreNotNaNAndOnlyThoseBeyondFloat32AreRefused) {
   testing::TempDir dir;
   const auto path = (dir / "edges.h5").string();
   auto iv = testing::make_pats_interval(100, 7);
   // Finite values whose exponent is all ones but one bit, zero, or denormal: none is NaN or inf.
+  // The two largest are beyond float32's range, which is its own problem (float32's own largest is
+  // not).
   const double doubles[] = {std::numeric_limits<double>::max(), std::numeric_limits<double>::lowest(),
-                            std::numeric_limits<double>::denorm_min(), -0.0, -std::numeric_limits<double>::min()};
+                            std::numeric_limits<double>::denorm_min(), -0.0, -std::numeric_limits<double>::min(),
+                            static_cast<double>(std::numeric_limits<float>::max()),
+                            -static_cast<double>(std::numeric_limits<float>::max())};
   const float floats[] = {std::numeric_limits<float>::max(), std::numeric_limits<float>::lowest(),
                           std::numeric_limits<float>::denorm_min(), -0.0f};
   for (std::size_t i = 0; i < std::size(doubles); ++i) iv.pose_data->values[i] = doubles[i];
@@ -104,7 +108,15 @@ TEST(PatsImageProbe, ExtremeFiniteValuesPassAndANaNInTheLastElementIsFound) {
   write_pats_interval(path, iv);
   const auto facts = probe(path);
   EXPECT_EQ(facts.datasets.at(pats_key::kPoseData).non_finite, 0u);
+  EXPECT_EQ(facts.datasets.at(pats_key::kPoseData).beyond_float32, 2u);
+  EXPECT_EQ(facts.datasets.at(pats_key::kPoseData).first_beyond_float32, 0u);
   EXPECT_EQ(facts.datasets.at(pats_key::kLogMel400).non_finite, 0u);
+  EXPECT_EQ(facts.datasets.at(pats_key::kLogMel400).beyond_float32, 0u);
+  EXPECT_EQ(facts.datasets.at(pats_key::kPoseNormalize).beyond_float32, 0u);  // a NaN is not beyond the range
+  EXPECT_NE(validate_pats_facts(facts).reason().find("pose/data has 2 values beyond float32's range, |v| > 3.4e38 (first at row 0, "
+                                                     "column 0)"),
+            std::string::npos)
+      << validate_pats_facts(facts).reason();
   const auto& normalize = facts.datasets.at(pats_key::kPoseNormalize);
   EXPECT_TRUE(normalize.in_place);
   EXPECT_EQ(normalize.non_finite, 1u);
