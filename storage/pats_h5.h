@@ -40,8 +40,8 @@ struct PatsDatasetFacts {
   std::vector<std::uint64_t> dims;     // as stored: {T, 104}; {T} or {T, 1} for the 1-D keys
   std::size_t non_finite = 0;          // NaN or infinite values (2-D keys; the 1-D keys are integers)
   std::uint64_t first_non_finite = 0;  // flat (row-major) index of the first one
-  // Finite values beyond float32's range (|v| > 3.4e38; only doubles can be), which the model's
-  // float32 features would hold as infinite; the flat index of the first one.
+  // Finite values beyond float32's range (|v| > 3.4028235e38; only doubles can be), which float32
+  // cannot hold (the model's features are float32); the flat index of the first one.
   std::size_t beyond_float32 = 0;
   std::uint64_t first_beyond_float32 = 0;
   bool in_place = false;               // checked on the image's bytes, HDF5 read no data

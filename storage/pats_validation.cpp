@@ -234,8 +234,8 @@ PatsValidation validate_pats_facts(const PatsImageFacts& facts, std::optional<do
     if (f.beyond_float32 > 0) {
       std::ostringstream s;
       s << rule.key << " has " << f.beyond_float32 << " value" << (f.beyond_float32 == 1 ? "" : "s")
-        << " beyond float32's range, |v| > 3.4e38 (first at row " << f.first_beyond_float32 / cols << ", column "
-        << f.first_beyond_float32 % cols << "): the model reads float32, where such a value is infinite";
+        << " beyond float32's range, |v| > 3.4028235e38 (first at row " << f.first_beyond_float32 / cols << ", column "
+        << f.first_beyond_float32 % cols << "), which float32 cannot hold";
       v.problems.push_back(s.str());
     }
   }

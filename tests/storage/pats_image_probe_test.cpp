@@ -3,6 +3,7 @@
 #include <H5Cpp.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <iterator>
 #include <limits>
@@ -93,12 +94,12 @@ TEST(PatsImageProbe, ExtremeFiniteValuesAreNotNaNAndOnlyThoseBeyondFloat32AreRef
   const auto path = (dir / "edges.h5").string();
   auto iv = testing::make_pats_interval(100, 7);
   // Finite values whose exponent is all ones but one bit, zero, or denormal: none is NaN or inf.
-  // The two largest are beyond float32's range, which is its own problem (float32's own largest is
-  // not).
+  // The two largest, and the next double above float32's largest, are beyond float32's range, which
+  // is its own problem (float32's own largest is not).
+  constexpr double kFloatMax = std::numeric_limits<float>::max();
   const double doubles[] = {std::numeric_limits<double>::max(), std::numeric_limits<double>::lowest(),
                             std::numeric_limits<double>::denorm_min(), -0.0, -std::numeric_limits<double>::min(),
-                            static_cast<double>(std::numeric_limits<float>::max()),
-                            -static_cast<double>(std::numeric_limits<float>::max())};
+                            kFloatMax, -kFloatMax, std::nextafter(kFloatMax, 0.0), -std::nextafter(kFloatMax, 1e300)};
   const float floats[] = {std::numeric_limits<float>::max(), std::numeric_limits<float>::lowest(),
                           std::numeric_limits<float>::denorm_min(), -0.0f};
   for (std::size_t i = 0; i < std::size(doubles); ++i) iv.pose_data->values[i] = doubles[i];
@@ -108,13 +109,13 @@ TEST(PatsImageProbe, ExtremeFiniteValuesAreNotNaNAndOnlyThoseBeyondFloat32AreRef
   write_pats_interval(path, iv);
   const auto facts = probe(path);
   EXPECT_EQ(facts.datasets.at(pats_key::kPoseData).non_finite, 0u);
-  EXPECT_EQ(facts.datasets.at(pats_key::kPoseData).beyond_float32, 2u);
+  EXPECT_EQ(facts.datasets.at(pats_key::kPoseData).beyond_float32, 3u);
   EXPECT_EQ(facts.datasets.at(pats_key::kPoseData).first_beyond_float32, 0u);
   EXPECT_EQ(facts.datasets.at(pats_key::kLogMel400).non_finite, 0u);
   EXPECT_EQ(facts.datasets.at(pats_key::kLogMel400).beyond_float32, 0u);
   EXPECT_EQ(facts.datasets.at(pats_key::kPoseNormalize).beyond_float32, 0u);  // a NaN is not beyond the range
-  EXPECT_NE(validate_pats_facts(facts).reason().find("pose/data has 2 values beyond float32's range, |v| > 3.4e38 (first at row 0, "
-                                                     "column 0)"),
+  EXPECT_NE(validate_pats_facts(facts).reason().find("pose/data has 3 values beyond float32's range, |v| > 3.4028235e38 (first at "
+                                                     "row 0, column 0), which float32 cannot hold"),
             std::string::npos)
       << validate_pats_facts(facts).reason();
   const auto& normalize = facts.datasets.at(pats_key::kPoseNormalize);
