@@ -8,10 +8,18 @@
 #include "core/log.h"
 
 namespace zsm {
+namespace {
+
+// `library` as loaded already, else loaded now; null when it cannot be. dlclose it after use.
+void* open_library(const std::string& library) {
+  void* handle = dlopen(library.c_str(), RTLD_LAZY | RTLD_NOLOAD);
+  return handle != nullptr ? handle : dlopen(library.c_str(), RTLD_LAZY);
+}
+
+}  // namespace
 
 std::string blas_implementation_of(const std::string& library) {
-  void* handle = dlopen(library.c_str(), RTLD_LAZY | RTLD_NOLOAD);
-  if (handle == nullptr) handle = dlopen(library.c_str(), RTLD_LAZY);
+  void* handle = open_library(library);
   if (handle == nullptr) return "none";
   std::string resolved;
   link_map* map = nullptr;
@@ -31,8 +39,7 @@ std::string blas_implementation_of(const std::string& library) {
 std::string detect_blas_implementation() { return blas_implementation_of("libblas.so.3"); }
 
 std::string openblas_core_name(const std::string& library) {
-  void* handle = dlopen(library.c_str(), RTLD_LAZY | RTLD_NOLOAD);
-  if (handle == nullptr) handle = dlopen(library.c_str(), RTLD_LAZY);
+  void* handle = open_library(library);
   if (handle == nullptr) return "";
   // Through the handle dlsym also searches what the library links: Debian's libblas.so.3 of
   // OpenBLAS forwards to libopenblas.so.0, which exports the function.

@@ -6,8 +6,10 @@
 #include <cctype>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <set>
+#include <string>
 
 #include "core/content_hash.h"
 #include "core/error.h"
@@ -63,14 +65,23 @@ std::map<std::string, std::string> read_splits(const fs::path& path, std::vector
   return splits;
 }
 
+constexpr const char* kVideoExtensions[] = {".mp4", ".mkv", ".mov", ".avi", ".webm", ".mpg", ".mpeg", ".m4v", ".flv", ".ts"};
+
+// ".mp4, .mkv, ... and .ts", for messages.
+std::string video_extensions_text() {
+  std::string text;
+  const std::size_t n = std::size(kVideoExtensions);
+  for (std::size_t i = 0; i < n; ++i) text += (i == 0 ? "" : i + 1 == n ? " and " : ", ") + std::string(kVideoExtensions[i]);
+  return text;
+}
+
 }  // namespace
 
 bool is_raw_video_file(const std::string& filename) {
   const auto dot = filename.rfind('.');
   if (dot == std::string::npos || dot == 0) return false;
-  static const char* kExt[] = {".mp4", ".mkv", ".mov", ".avi", ".webm", ".mpg", ".mpeg", ".m4v", ".flv", ".ts"};
   const std::string ext = to_lower_ascii(filename.substr(dot));
-  return std::any_of(std::begin(kExt), std::end(kExt), [&](const char* e) { return ext == e; });
+  return std::any_of(std::begin(kVideoExtensions), std::end(kVideoExtensions), [&](const char* e) { return ext == e; });
 }
 
 std::string raw_interval_id(const std::string& speaker, const std::string& filename) {
@@ -108,7 +119,7 @@ RawVideoListing list_raw_videos(const std::string& root) {
     for (const auto& f : not_videos)
       if (!video_stems.count(f.stem().string()))  // talk.wav beside talk.mp4 is not the video
         listing.problems.push_back(f.string() + ": has OpenPose keypoints beside it but is no video file (" + f.extension().string() +
-                                   "): not ingested; the raw ingest reads .mp4, .mkv, .mov, .avi, .webm, .mpg, .mpeg, .m4v, .flv and .ts");
+                                   "): not ingested; the raw ingest reads " + video_extensions_text());
     for (const auto& v : videos) {
       RawVideoJob job;
       job.index = listing.jobs.size();

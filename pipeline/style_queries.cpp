@@ -125,8 +125,9 @@ StyleQueryResult query_style_bank(const StyleBank& bank, const StyleQuery& q) {
   // every row ranked (the scan is exact either way), to fill k from that condition's speakers.
   const std::size_t ranked = q.condition.empty() ? q.k + (exclude_vector >= 0 ? 1 : 0) : rows.rows();
   for (const auto& hit : cosine_top_k(rows.unit_rows(), rows.rows(), rows.cols(), v, ranked)) {
+    if (r.matches.size() == q.k) break;
     const std::int64_t id = rows.vector_id(hit.row);
-    if (id == exclude_vector || r.matches.size() == q.k) continue;
+    if (id == exclude_vector) continue;
     const auto full = bank.vector(id);
     if (!full) continue;  // removed since the scan (a writer at work)
     if (!q.condition.empty() && condition[full->speaker] != q.condition) continue;
