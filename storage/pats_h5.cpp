@@ -2,6 +2,8 @@
 
 #include <H5Cpp.h>
 
+#include <charconv>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -214,20 +216,60 @@ Array2D<T> read_2d(const H5::H5File& file, const std::string& path, const std::s
   return out;
 }
 
-std::vector<std::int64_t> read_1d_int(const H5::H5File& file, const std::string& path, const std::string& key,
-                                      const FileImage& image = {}) {
-  H5::DataSet ds = file.openDataSet(key);
+// The checks every 1-D integer key gets: numeric, one dimension (PATS stores some as (T, 1) in
+// places, so a trailing unit dimension is accepted), a size the file can hold.
+std::vector<hsize_t> checked_1d_dims(const H5::DataSet& ds, const std::string& path, const std::string& key,
+                                     const FileImage& image) {
   require_numeric(path, key, ds);
   const auto dims = dims_of(ds);
-  // PATS stores some 1-D keys as (T, 1) in places: accept a trailing unit dimension.
   if (dims.size() != 1 && !(dims.size() == 2 && dims[1] == 1))
     throw InputError(path, key + " has shape " + shape_text(dims) + ", expected a 1-D array");
   require_shape_fits(ds, dims, path, key, image);
-  std::vector<std::int64_t> out(dims[0]);
+  return dims;
+}
+
+// A 1-D integer key stored as floating point (h5py writes a float array as it is). HDF5 would
+// convert it to integers without a word: a fraction cut off, NaN, infinities and values beyond
+// int64's range turned into 0 or its bounds. So it is read as double, and each value must be a
+// whole number that int64 holds; the problem names how many are not and the first.
+std::vector<std::int64_t> whole_numbers_of(const H5::DataSet& ds, std::size_t count, const std::string& path,
+                                           const std::string& key) {
+  std::vector<double> stored(count);
+  ds.read(stored.data(), H5::PredType::NATIVE_DOUBLE);
+  std::vector<std::int64_t> out(count);
+  std::size_t bad = 0, first = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    const double v = stored[i];
+    // -2^63 is int64's lowest; 2^63, the first double above its largest, is out.
+    if (std::isfinite(v) && v == std::trunc(v) && v >= -0x1p63 && v < 0x1p63) out[i] = static_cast<std::int64_t>(v);
+    else if (bad++ == 0) first = i;
+  }
+  if (bad == 0) return out;
+  char value[32];
+  const auto end = std::to_chars(value, value + sizeof value, stored[first]).ptr;
+  throw InputError(path, key + " is stored as floating point and has " +
+                             (bad == 1 ? std::string("1 value that is not a whole number")
+                                       : std::to_string(bad) + " values that are not whole numbers") +
+                             " within int64's range (first at row " + std::to_string(first) + ": " +
+                             std::string(value, end) + "); an integer key holds whole numbers only");
+}
+
+// The values of a 1-D integer key (its dims from checked_1d_dims): integers straight from the
+// image where the layout allows, else through HDF5; floating point through whole_numbers_of.
+std::vector<std::int64_t> read_1d_values(const H5::DataSet& ds, std::size_t count, const std::string& path,
+                                         const std::string& key, const FileImage& image) {
+  if (ds.getTypeClass() == H5T_FLOAT) return whole_numbers_of(ds, count, path, key);
+  std::vector<std::int64_t> out(count);
   if (!out.empty() &&
       !copy_from_image(ds, H5::PredType::NATIVE_INT64, image, out.data(), out.size() * sizeof(std::int64_t)))
     ds.read(out.data(), H5::PredType::NATIVE_INT64);
   return out;
+}
+
+std::vector<std::int64_t> read_1d_int(const H5::H5File& file, const std::string& path, const std::string& key,
+                                      const FileImage& image = {}) {
+  H5::DataSet ds = file.openDataSet(key);
+  return read_1d_values(ds, checked_1d_dims(ds, path, key, image)[0], path, key, image);
 }
 
 // Root attributes as text: strings as they are, scalar integers and floats (what h5py writes for
@@ -514,15 +556,12 @@ PatsDatasetFacts probe_2d(const H5::H5File& file, const std::string& path, const
   return facts;
 }
 
-// A 1-D integer key: the checks of read_1d_int; its bytes need only lie inside the image.
+// A 1-D integer key: the checks and the whole-number rule of read_1d_int. Integers need no look at
+// their values, only their bytes inside the image; anything else is read.
 PatsDatasetFacts probe_1d_int(const H5::H5File& file, const std::string& path, const std::string& key,
                               const FileImage& image) {
   H5::DataSet ds = file.openDataSet(key);
-  require_numeric(path, key, ds);
-  const auto dims = dims_of(ds);
-  if (dims.size() != 1 && !(dims.size() == 2 && dims[1] == 1))
-    throw InputError(path, key + " has shape " + shape_text(dims) + ", expected a 1-D array");
-  require_shape_fits(ds, dims, path, key, image);
+  const auto dims = checked_1d_dims(ds, path, key, image);
   PatsDatasetFacts facts;
   facts.dims.assign(dims.begin(), dims.end());
   const std::size_t count = dims[0];
@@ -531,8 +570,7 @@ PatsDatasetFacts probe_1d_int(const H5::H5File& file, const std::string& path, c
     facts.in_place = true;
     return facts;
   }
-  std::vector<std::int64_t> values(count);
-  ds.read(values.data(), H5::PredType::NATIVE_INT64);
+  read_1d_values(ds, count, path, key, image);
   return facts;
 }
 

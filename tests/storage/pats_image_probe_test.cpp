@@ -202,6 +202,68 @@ TEST(PatsImageProbe, AKeyOfTheWrongRankIsUnreadableWithReadPatsIntervalsMessage)
   }
 }
 
+// Replaces the 1-D `key` by a float64 dataset holding `values` (what h5py writes for a float array).
+void rewrite_as_doubles(const std::string& path, const std::string& key, const std::vector<double>& values) {
+  H5::H5File file(path, H5F_ACC_RDWR);
+  ASSERT_GE(H5Ldelete(file.getId(), key.c_str(), H5P_DEFAULT), 0);
+  const hsize_t dims[1] = {values.size()};
+  file.createDataSet(key, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(1, dims))
+      .write(values.data(), H5::PredType::NATIVE_DOUBLE);
+}
+
+// HDF5 converts a float to int64 without a word: a fraction cut off, NaN, infinities and values
+// beyond int64 turned into 0 or its bounds. Both read paths refuse such a key instead, and read
+// whole numbers stored as floating point exactly.
+TEST(PatsImageProbe, AnIntegerKeyStoredAsFloatsMustHoldWholeNumbersInt64Holds) {
+  testing::TempDir dir;
+  const auto path = (dir / "float_tokens.h5").string();
+  const auto iv = testing::make_pats_interval(100, 10);
+  write_pats_interval(path, iv);
+  ASSERT_TRUE(iv.text_tokens && iv.silence);
+  std::vector<double> silence(iv.silence->begin(), iv.silence->end());
+  silence[0] = -0x1p63;  // int64's lowest, a whole number it holds
+  rewrite_as_doubles(path, pats_key::kSilence, silence);
+
+  const auto expected_tokens = [&](double bad_at_3, double bad_at_5) {
+    std::vector<double> tokens(iv.text_tokens->begin(), iv.text_tokens->end());
+    tokens[3] = bad_at_3;
+    tokens[5] = bad_at_5;
+    rewrite_as_doubles(path, pats_key::kTextTokens, tokens);
+    const auto facts = probe(path);
+    EXPECT_EQ(facts.datasets.count(pats_key::kTextTokens), 0u);
+    EXPECT_EQ(facts.datasets.count(pats_key::kSilence), 1u);
+    EXPECT_FALSE(facts.datasets.at(pats_key::kSilence).in_place);
+    EXPECT_EQ(read_pats_interval(path, {pats_key::kSilence}).silence->front(), std::numeric_limits<std::int64_t>::min());
+    std::string full_read;
+    try {
+      read_pats_interval(path);
+      ADD_FAILURE() << "read_pats_interval read text/tokens with " << bad_at_3 << " and " << bad_at_5;
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.path(), path);
+      full_read = e.problem();
+    }
+    EXPECT_EQ(facts.unreadable.size(), 1u);
+    for (const auto& [key, problem] : facts.unreadable) {
+      EXPECT_EQ(key, pats_key::kTextTokens);
+      EXPECT_EQ(problem, full_read);
+    }
+    return full_read;
+  };
+  EXPECT_EQ(expected_tokens(std::numeric_limits<double>::quiet_NaN(), 2.5),
+            "text/tokens is stored as floating point and has 2 values that are not whole numbers within int64's "
+            "range (first at row 3: nan); an integer key holds whole numbers only");
+  const std::string beyond = expected_tokens(7, 0x1p63);
+  EXPECT_NE(beyond.find("has 1 value that is not a whole number within int64's range (first at row 5: 9223372036854775808)"),
+            std::string::npos)
+      << beyond;
+  EXPECT_NE(expected_tokens(-std::numeric_limits<double>::infinity(), 1e39).find("2 values", 0), std::string::npos);
+
+  // The same keys holding whole numbers read back exactly.
+  rewrite_as_doubles(path, pats_key::kTextTokens, std::vector<double>(iv.text_tokens->begin(), iv.text_tokens->end()));
+  EXPECT_TRUE(probe(path).unreadable.empty());
+  EXPECT_EQ(*read_pats_interval(path).text_tokens, *iv.text_tokens);
+}
+
 // Found by fuzz/pats_image_fuzz.cpp: a damaged dataspace header claimed rows far beyond the file's
 // size, and the probe (then the reader) allocated all of it before HDF5 failed to read it
 // (libFuzzer: out-of-memory, malloc(3489662592)). A dataset never written is the same case made on
