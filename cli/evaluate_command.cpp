@@ -327,7 +327,8 @@ void add_evaluate_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--bank", args->bank, "Style bank of --model (`zsm-pipeline style build`)")->required();
   cmd->add_option("--model", args->model, "Checkpoint written by `zsm-pipeline train`")->required();
   cmd->add_option("--pairs", args->pairs,
-                  "CSV of pairs: source_interval,target_speaker[,condition] (the synthetic corpus' manifests/eval_pairs.csv)")
+                  "CSV of pairs: source_interval,target_speaker[,condition], with a header naming them or without (the synthetic "
+                  "corpus' manifests/eval_pairs.csv reads as it is)")
       ->required();
   cmd->add_option("--out", args->out, "Folder for report.json, report.md and the charts")->required();
   cmd->add_option("--baselines", args->baselines,

@@ -158,7 +158,8 @@ void add_study_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--bank", args->bank, "Style bank of the target speakers (`style build` with the same --model)");
   cmd->add_option("--model", args->model, "Checkpoint written by `zsm-pipeline train`");
   cmd->add_option("--pairs", args->pairs,
-                  "CSV: source (or source_interval), target_speaker (or style), optionally reference and condition; a corpus' "
+                  "CSV: a header naming source (or source_interval), target_speaker (or style), optionally reference and "
+                  "condition; or no header and rows source_interval,target_speaker[,condition]; a corpus' "
                   "manifests/eval_pairs.csv reads as is");
   cmd->add_option("--out", args->out, "Kit folder: kit/ (index.html, videos/) for participants, key.csv and poses/ for you");
   cmd->add_option("--seed", args->seed, "Seed of the A/B sides, the order and the attention checks")->capture_default_str();

@@ -245,7 +245,7 @@ void add_synthesize_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--db", args->db, "Catalog written by `zsm-pipeline ingest` (where the source interval is found)")->required();
   cmd->add_option("--model", args->model, "Checkpoint written by `zsm-pipeline train`")->required();
   cmd->add_option("--source", args->source, "Interval id of the source (its speech and text are gestured)");
-  cmd->add_option("--pairs", args->pairs, "CSV of pairs: source,style[,style_scale] (header line); --out is then a folder");
+  cmd->add_option("--pairs", args->pairs, "CSV of pairs: a header naming source,style[,style_scale] (or evaluate's column names), or no header and rows source_interval,target_speaker[,condition]; --out is then a folder");
   cmd->add_option("--style", args->style, "Style spec: SPEAKER, #VECTOR_ID or A*0.7+B*0.3 (weights normalised to sum 1)");
   cmd->add_option("--bank", args->bank, "Style bank written by `zsm-pipeline style build` with the same --model");
   cmd->add_option("--style-from", args->style_from,

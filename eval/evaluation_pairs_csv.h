@@ -1,13 +1,12 @@
 #pragma once
-// PAIRS.csv: the (source interval, target speaker[, condition]) pairs to evaluate, one a row.
-// With a header row, columns are found by name (source_interval or source, target_speaker or
-// target or style, optional condition: storage/pair_columns.h; other columns such as
-// source_speaker or file are ignored), so the synthetic corpus' counterfactuals.csv and
-// eval_pairs.csv, and a study's pairs, read as they are. Without one (the first row names none of
-// those columns) the columns are source_interval,target_speaker[,condition].
-// Blank lines and lines starting with '#' are skipped. A style_scale column (synthesize --pairs')
-// must hold 1 or nothing: a counterfactual is the target's own style. Source ids written as floats
-// by pandas ("102000.0") read as the whole numbers they are (storage/pair_columns.h).
+// PAIRS.csv: the (source interval, target speaker[, condition]) pairs to evaluate, one a row, read
+// as every pairs file is (storage/pairs_csv.h): with a header row, columns are found by name
+// (source_interval or source, target_speaker or target or style, optional condition; other columns
+// such as source_speaker or file are ignored), so the synthetic corpus' counterfactuals.csv and
+// eval_pairs.csv, and a study's pairs, read as they are; without one, the columns are
+// source_interval,target_speaker[,condition]. A style_scale column (synthesize --pairs') must hold
+// 1 or nothing: a counterfactual is the target's own style. Source ids written as floats by pandas
+// ("102000.0") read as the whole numbers they are (storage/pair_columns.h).
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -30,8 +29,8 @@ struct EvaluationPairsCsv {
   std::vector<std::string> bad_rows;
 };
 
-// Throws InputError when the file cannot be read, is empty, or its header lacks a required
-// column. Bad rows (too few fields, an empty id, an unknown condition, a pair repeated) do not
+// Throws InputError as read_pairs_csv does (no readable row, a header without a source or a target
+// column). Bad rows (too few fields, an empty id, an unknown condition, a pair repeated) do not
 // stop the reading: each is listed in bad_rows and left out.
 EvaluationPairsCsv read_evaluation_pairs_csv(const std::string& path);
 

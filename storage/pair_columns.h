@@ -1,8 +1,8 @@
 #pragma once
 // The names a pairs file's header may give its columns, shared by evaluate's PAIRS.csv
 // (eval/evaluation_pairs_csv.h), a study's --pairs (study/study_pairs.h) and synthesize --pairs
-// (storage/synthesis_pairs_csv.h), so that a file with a header written for one command reads in the
-// others. A header that gives one column two of its names is refused (repeated_pair_column): which
+// (storage/synthesis_pairs_csv.h), all read by storage/pairs_csv.h, so that a file with a header
+// written for one command reads in the others. A header that gives one column two of its names is refused (repeated_pair_column): which
 // one a command meant is not for the reader to guess.
 #include <array>
 #include <span>

@@ -83,31 +83,16 @@ TEST(EvaluationPairsCsv, HeaderlessRowsAndBadRowsAreListedNotFatal) {
   EXPECT_NE(csv.bad_rows[2].find("repeats"), std::string::npos);
 }
 
-void expect_input_error(const std::string& path, const std::string& message) {
-  try {
-    read_evaluation_pairs_csv(path);
-    ADD_FAILURE() << "no error for " << path;
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
-  }
-}
-
-TEST(EvaluationPairsCsv, MissingFileOrColumnIsAnInputError) {
+// The file-level refusals are read_pairs_csv's (tests/storage/pairs_csv_test.cpp); a row too
+// short for its columns is evaluate's own.
+TEST(EvaluationPairsCsv, AFileWithoutAUsableHeaderIsAnInputErrorAndAShortRowABadRow) {
   testing::TempDir dir("zsm_pairs_csv");
   EXPECT_THROW(read_evaluation_pairs_csv((dir.path() / "none.csv").string()), InputError);
   EXPECT_THROW(read_evaluation_pairs_csv(write(dir, "source_interval,speaker\n1,a\n")), InputError);
-  // One column under two of its names: which one was meant is not guessed.
-  expect_input_error(write(dir, "source_interval,style,target_speaker\n1,a,b\n"),
-                     "line 1: the header names the target speaker twice (style and target_speaker); keep one");
-  // A header that names the target but not the source is a header, not the first pair.
-  expect_input_error(write(dir, "interval,target_speaker\n1,a\n"),
-                     "line 1: the header (interval,target_speaker) has no source_interval (or source) column");
-  EXPECT_THROW(read_evaluation_pairs_csv(write(dir, "")), InputError);
-  expect_input_error(write(dir, "source_interval,target_speaker\n"), "has a header and no pair");
-  // A TSV, or a European spreadsheet's ';', is said as such, not read as one-field pairs.
-  expect_input_error(write(dir, "source_interval\ttarget_speaker\n1\ta\n"),
-                     "line 1 is one field; its fields are separated by tabs: a pairs file separates them with commas");
-  expect_input_error(write(dir, "1;a\n"), "line 1 is one field; its fields are separated by semicolons");
+  const auto csv = read_evaluation_pairs_csv(write(dir, "source_speaker,target_speaker,source_interval\n1,a,42\nb,c\n"));
+  ASSERT_EQ(csv.rows.size(), 1u);
+  ASSERT_EQ(csv.bad_rows.size(), 1u);
+  EXPECT_NE(csv.bad_rows[0].find(":3: has 2 field(s), needs at least 3"), std::string::npos) << csv.bad_rows[0];
 }
 
 }  // namespace

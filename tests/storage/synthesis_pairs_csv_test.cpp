@@ -1,5 +1,5 @@
 // synthesize's pairs file (storage/synthesis_pairs_csv.h): its own columns and evaluate's, in any
-// case, values trimmed, bad rows listed, files without a usable header or row refused.
+// case, or evaluate's headerless layout; values trimmed, bad rows listed.
 #include "storage/synthesis_pairs_csv.h"
 
 #include <gtest/gtest.h>
@@ -47,15 +47,24 @@ TEST(SynthesisPairsCsv, BadRowsAreListedAndBadFilesRefused) {
   ASSERT_EQ(problems.size(), 2u);
   EXPECT_NE(problems[0].find("line 2: needs a source and a style"), std::string::npos) << problems[0];
   EXPECT_NE(problems[1].find("line 3: style_scale \"nan\" is not a finite number"), std::string::npos) << problems[1];
-  for (const char* text : {"42,ann\n", "source,style\n", "source,style,target_speaker\n42,a,b\n"}) {
-    EXPECT_THROW(read_synthesis_pairs_csv(write(dir, text), 1.0, problems), InputError) << text;
-  }
-  try {
-    read_synthesis_pairs_csv(write(dir, "source\tstyle\n42\tann\n"), 1.0, problems);
-    ADD_FAILURE() << "a TSV was read";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("separated by tabs"), std::string::npos) << e.what();
-  }
+  EXPECT_THROW(read_synthesis_pairs_csv(write(dir, "source,style\n"), 1.0, problems), InputError);  // read_pairs_csv's
+}
+
+// A headerless file is evaluate's layout, source_interval,target_speaker[,condition]: the condition
+// is no style scale, and a fourth field has no column.
+TEST(SynthesisPairsCsv, AHeaderlessFileReadsAsEvaluatesPairs) {
+  testing::TempDir dir;
+  std::vector<std::string> problems;
+  const auto rows = read_synthesis_pairs_csv(write(dir, "# evaluate's pairs\n42,ann\n43.0,bob,unseen\n44,cy,seen,2\n"), 1.5, problems);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].line, 2u);
+  EXPECT_EQ(rows[0].source, "42");
+  EXPECT_EQ(rows[0].style, "ann");
+  EXPECT_EQ(rows[1].source, "43");
+  EXPECT_EQ(rows[1].style, "bob");
+  EXPECT_DOUBLE_EQ(rows[1].scale, 1.5);
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].find("line 4: has 4 fields; without a header row"), std::string::npos) << problems[0];
 }
 
 }  // namespace

@@ -64,10 +64,25 @@ TEST(StudyPairs, ReadsEvalPairsAndOwnColumnsAndReportsBadRows) {
 
   const std::string bad = (dir / "bad.csv").string();
   std::ofstream(bad) << "source,speaker\n1,a\n";
-  EXPECT_THROW(read_study_pairs(bad, problems), InputError);
-  std::ofstream(bad) << "source,target\n";
-  EXPECT_THROW(read_study_pairs(bad, problems), InputError);
-  EXPECT_THROW(read_study_pairs((dir / "none.csv").string(), problems), InputError);
+  EXPECT_THROW(read_study_pairs(bad, problems), InputError);  // read_pairs_csv's refusal
+}
+
+// evaluate's headerless pairs: source_interval,target_speaker[,condition], no Reference column.
+TEST(StudyPairs, AHeaderlessFileReadsAsEvaluatesPairs) {
+  testing::TempDir dir("zsm_study_pairs");
+  const std::string path = (dir / "pairs.csv").string();
+  std::ofstream(path) << "42,seth,Unseen\n43,seth\n44,seth,seen,77\n";
+  std::vector<std::string> problems;
+  const auto rows = read_study_pairs(path, problems);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].line, 1u);
+  EXPECT_EQ(rows[0].source_id, "42");
+  EXPECT_EQ(rows[0].target_speaker, "seth");
+  EXPECT_EQ(rows[0].condition, "unseen");
+  EXPECT_EQ(rows[0].reference_id, "");
+  EXPECT_EQ(rows[1].condition, "");
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].find("line 3: has 4 fields; without a header row"), std::string::npos) << problems[0];
 }
 
 // A synthesize pairs file written by pandas: float ids read as whole numbers; a scaled style is not

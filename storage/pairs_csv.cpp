@@ -1,0 +1,79 @@
+#include "storage/pairs_csv.h"
+
+#include <fstream>
+#include <span>
+#include <string_view>
+
+#include "core/error.h"
+#include "core/text_case.h"
+#include "storage/csv_record_reader.h"
+#include "storage/intervals_csv.h"
+#include "storage/pair_columns.h"
+
+namespace zsm {
+namespace {
+
+constexpr const char* kLayout = "a header naming the source_interval and target_speaker columns, or rows "
+                                "source_interval,target_speaker[,condition]";
+
+bool names_a_pair_column(const std::vector<std::string>& fields) {
+  for (const std::span<const std::string_view> names :
+       {std::span<const std::string_view>(kPairSourceColumns), std::span<const std::string_view>(kPairTargetColumns),
+        std::span<const std::string_view>(kPairReferenceColumns), std::span<const std::string_view>(kPairConditionColumns),
+        std::span<const std::string_view>(kPairScaleColumns)})
+    if (find_pair_column(fields, names) >= 0) return true;
+  return false;
+}
+
+}  // namespace
+
+std::string PairsCsv::layout_problem(const CsvRecord& record) const {
+  if (has_header || record.fields.size() <= 3) return "";
+  return "has " + std::to_string(record.fields.size()) +
+         " fields; without a header row a pairs file has source_interval,target_speaker[,condition] (add a header row to carry "
+         "other columns)";
+}
+
+PairsCsv read_pairs_csv(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, std::string("cannot read the pairs file (expected ") + kLayout + ")");
+  PairsCsv out;
+  CsvRecordReader records(in);
+  std::string line;
+  bool first = true;
+  while (records.next(line)) {
+    const std::string trimmed = trim_whitespace(line);
+    if (trimmed.empty() || trimmed[0] == '#') continue;
+    CsvRecord record{records.line(), split_csv_line(line)};
+    for (auto& f : record.fields) f = trim_whitespace(f);
+    const std::string where = "line " + std::to_string(record.line);
+    if (first) {
+      first = false;
+      if (const std::string hint = separator_hint(record.fields); !hint.empty()) throw InputError(path, where + " is one field" + hint);
+      // A first row that names a column is the header (a row of ids would have to call an interval
+      // "source" or a speaker "target_speaker").
+      if (names_a_pair_column(record.fields)) {
+        out.has_header = true;
+        if (const std::string repeated = repeated_pair_column(record.fields); !repeated.empty())
+          throw InputError(path, where + ": " + repeated);
+        out.source = find_pair_column(record.fields, kPairSourceColumns);
+        out.target = find_pair_column(record.fields, kPairTargetColumns);
+        out.reference = find_pair_column(record.fields, kPairReferenceColumns);
+        out.condition = find_pair_column(record.fields, kPairConditionColumns);
+        out.scale = find_pair_column(record.fields, kPairScaleColumns);
+        if (out.source < 0 || out.target < 0)
+          throw InputError(path, where + ": the header (" + trimmed + ") has no " +
+                                     (out.source < 0 ? "source_interval (or source)" : "target_speaker (or target, style)") +
+                                     " column; name the columns source_interval,target_speaker[,condition], or leave the header out");
+        continue;
+      }
+    }
+    out.records.push_back(std::move(record));
+  }
+  if (first) throw InputError(path, std::string("the pairs file is empty (expected ") + kLayout + ")");
+  if (out.has_header && out.records.empty())
+    throw InputError(path, "has a header and no pair (add rows with a source_interval and a target_speaker)");
+  return out;
+}
+
+}  // namespace zsm

@@ -1,0 +1,34 @@
+#pragma once
+// A pairs file as a table, read the same way by evaluate's PAIRS.csv (eval/evaluation_pairs_csv.h),
+// a study's --pairs (study/study_pairs.h) and synthesize --pairs (storage/synthesis_pairs_csv.h), so
+// that a file one of them reads, the others read too. Blank lines and lines starting with '#' are
+// skipped. A first row that names one of the pair columns (storage/pair_columns.h: source_interval,
+// target_speaker, reference_interval, condition, style_scale, or their other names) is the header,
+// and the columns are found by name. Without one, the columns are
+// source_interval,target_speaker[,condition] (the layout evaluate has always read); a row with more
+// fields then needs a header to say what they are.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "storage/header_csv.h"
+
+namespace zsm {
+
+struct PairsCsv {
+  bool has_header = false;
+  // Column indexes; -1 when the file has no such column.
+  int source = 0, target = 1, reference = -1, condition = 2, scale = -1;
+  std::vector<CsvRecord> records;  // the rows after any header, fields trimmed, in file order
+
+  // Why `record` is no pair whatever the command: a row of more than three fields without a
+  // header, whose columns nothing names. Empty when there is no such problem.
+  std::string layout_problem(const CsvRecord& record) const;
+};
+
+// Throws InputError naming the file when it cannot be read, holds no row, is one field split by
+// tabs or semicolons, or has a header that names a column twice, lacks a source or a target
+// column, or is followed by no row.
+PairsCsv read_pairs_csv(const std::string& path);
+
+}  // namespace zsm

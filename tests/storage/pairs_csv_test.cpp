@@ -1,0 +1,94 @@
+// The pairs file as a table (storage/pairs_csv.h), which evaluate, study and synthesize all read it
+// with: a header found by any of the pair columns' names, or none and evaluate's layout; comments
+// and blank lines skipped; files without a readable row or a usable header refused with the line.
+#include "storage/pairs_csv.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "core/error.h"
+#include "tests/support/temp_dir.h"
+
+namespace zsm {
+namespace {
+
+std::string write(const testing::TempDir& dir, const std::string& text) {
+  const auto p = (dir / "pairs.csv").string();
+  std::ofstream(p) << text;
+  return p;
+}
+
+std::string refusal(const std::string& path) {
+  try {
+    read_pairs_csv(path);
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), path);
+    return e.problem();
+  }
+  ADD_FAILURE() << "read " << path;
+  return "";
+}
+
+TEST(PairsCsv, AHeaderNamingAnyPairColumnIsFoundByNameInAnyCase) {
+  testing::TempDir dir;
+  for (const char* header : {"reference,style,source", "Reference,Style,SOURCE"}) {
+    const auto t = read_pairs_csv(write(dir, std::string(header) + "\n 77 , seth , 42 \n"));
+    EXPECT_TRUE(t.has_header);
+    EXPECT_EQ(t.source, 2);
+    EXPECT_EQ(t.target, 1);
+    EXPECT_EQ(t.reference, 0);
+    EXPECT_EQ(t.condition, -1);
+    EXPECT_EQ(t.scale, -1);
+    ASSERT_EQ(t.records.size(), 1u);
+    EXPECT_EQ(t.records[0].line, 2u);
+    EXPECT_EQ(t.records[0].fields, (std::vector<std::string>{"77", "seth", "42"}));  // trimmed
+    EXPECT_EQ(t.layout_problem(t.records[0]), "");
+  }
+  const auto scaled = read_pairs_csv(write(dir, ",source,style,style_scale,condition,file\n0,42,ann,2,seen,a.h5\n"));
+  EXPECT_EQ(scaled.scale, 3);
+  EXPECT_EQ(scaled.condition, 4);
+  EXPECT_EQ(scaled.layout_problem(scaled.records[0]), "");  // a header says what six fields are
+}
+
+TEST(PairsCsv, WithoutAHeaderTheColumnsAreSourceTargetCondition) {
+  testing::TempDir dir;
+  const auto t = read_pairs_csv(write(dir, "# made by hand\n\n42,ann\n43,bob,unseen\n44,cy,seen,extra\n"));
+  EXPECT_FALSE(t.has_header);
+  EXPECT_EQ(t.source, 0);
+  EXPECT_EQ(t.target, 1);
+  EXPECT_EQ(t.condition, 2);
+  EXPECT_EQ(t.reference, -1);
+  EXPECT_EQ(t.scale, -1);
+  ASSERT_EQ(t.records.size(), 3u);
+  EXPECT_EQ(t.records[0].line, 3u);
+  EXPECT_EQ(t.layout_problem(t.records[1]), "");
+  EXPECT_EQ(t.layout_problem(t.records[2]),
+            "has 4 fields; without a header row a pairs file has source_interval,target_speaker[,condition] (add a header row to "
+            "carry other columns)");
+}
+
+TEST(PairsCsv, FilesWithoutARowOrAUsableHeaderAreRefusedWithTheLine) {
+  testing::TempDir dir;
+  EXPECT_NE(refusal((dir / "none.csv").string()).find("cannot read the pairs file"), std::string::npos);
+  EXPECT_NE(refusal(write(dir, "")).find("the pairs file is empty"), std::string::npos);
+  EXPECT_NE(refusal(write(dir, "# only a comment\n\n")).find("the pairs file is empty"), std::string::npos);
+  EXPECT_EQ(refusal(write(dir, "source_interval,target_speaker\n")),
+            "has a header and no pair (add rows with a source_interval and a target_speaker)");
+  // One column under two of its names: which one was meant is not guessed.
+  EXPECT_EQ(refusal(write(dir, "source_interval,style,target_speaker\n1,a,b\n")),
+            "line 1: the header names the target speaker twice (style and target_speaker); keep one");
+  // A header that names the target but not the source is a header, not the first pair.
+  EXPECT_EQ(refusal(write(dir, "interval,target_speaker\n1,a\n")),
+            "line 1: the header (interval,target_speaker) has no source_interval (or source) column; name the columns "
+            "source_interval,target_speaker[,condition], or leave the header out");
+  EXPECT_NE(refusal(write(dir, "# pairs\nsource,speaker\n1,a\n")).find("line 2: the header (source,speaker) has no target_speaker (or target, style) column"),
+            std::string::npos);
+  // A TSV, or a European spreadsheet's ';', is said as such, not read as one-field pairs.
+  EXPECT_EQ(refusal(write(dir, "source_interval\ttarget_speaker\n1\ta\n")),
+            "line 1 is one field; its fields are separated by tabs: a pairs file separates them with commas");
+  EXPECT_NE(refusal(write(dir, "1;a\n")).find("line 1 is one field; its fields are separated by semicolons"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace zsm
