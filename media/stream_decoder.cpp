@@ -254,6 +254,30 @@ double nominal_frame_rate(const AVStream* s) {
   return 0.0;
 }
 
+std::optional<std::pair<double, double>> StreamDecoder::declared_span() const {
+  if (format_->duration_estimation_method != AVFMT_DURATION_FROM_STREAM) return std::nullopt;  // not estimated
+  if (stream_->duration != AV_NOPTS_VALUE && stream_->duration > 0) {
+    const double tb = av_q2d(stream_->time_base);
+    const std::int64_t start = stream_->start_time == AV_NOPTS_VALUE ? 0 : stream_->start_time;
+    return std::pair{static_cast<double>(start) * tb, static_cast<double>(start + stream_->duration) * tb};
+  }
+  if (format_->nb_streams == 1 && format_->duration != AV_NOPTS_VALUE && format_->duration > 0) {
+    // Containers such as Matroska state only the whole file's length; with one stream that is
+    // this stream's (with several, another stream may legitimately run longer).
+    const double start = format_->start_time == AV_NOPTS_VALUE ? 0.0 : static_cast<double>(format_->start_time) / AV_TIME_BASE;
+    return std::pair{start, start + static_cast<double>(format_->duration) / AV_TIME_BASE};
+  }
+  return std::nullopt;
+}
+
+std::optional<double> StreamDecoder::declared_end_seconds() const {
+  const auto declared = declared_span();
+  if (!declared) return std::nullopt;
+  double end = declared->second;
+  if (format_->start_time != AV_NOPTS_VALUE) end -= static_cast<double>(format_->start_time) / AV_TIME_BASE;
+  return end;
+}
+
 void StreamDecoder::check_complete() const {
   // The demuxer reached the end of the file. When the header states the stream's length exactly
   // (not estimated from the bit rate) and the packets stop well short of it, or the last read was
@@ -262,23 +286,11 @@ void StreamDecoder::check_complete() const {
   // WAV to a pipe with sizes of 0xFFFFFFFF, and its last block is whatever is left.
   const bool short_end_only = corrupt_packets_ == 1 && last_packet_corrupt_ && is_wav_of_unstated_length(path_);
   if (corrupt_packets_ > 0 && !short_end_only) throw InputError(path_, "is truncated or damaged (the data ends inside a packet)");
-  if (format_->duration_estimation_method != AVFMT_DURATION_FROM_STREAM) return;
   if (last_packet_end_ == AV_NOPTS_VALUE) return;
+  const auto declared = declared_span();
+  if (!declared) return;
+  const auto [declared_start, declared_end] = *declared;
   const double tb = av_q2d(stream_->time_base);
-  double declared_start = 0;
-  double declared_end = 0;
-  if (stream_->duration != AV_NOPTS_VALUE && stream_->duration > 0) {
-    const std::int64_t start = stream_->start_time == AV_NOPTS_VALUE ? 0 : stream_->start_time;
-    declared_start = static_cast<double>(start) * tb;
-    declared_end = static_cast<double>(start + stream_->duration) * tb;
-  } else if (format_->nb_streams == 1 && format_->duration != AV_NOPTS_VALUE && format_->duration > 0) {
-    // Containers such as Matroska state only the whole file's length; with one stream that is
-    // this stream's (with several, another stream may legitimately run longer).
-    declared_start = format_->start_time == AV_NOPTS_VALUE ? 0.0 : static_cast<double>(format_->start_time) / AV_TIME_BASE;
-    declared_end = declared_start + static_cast<double>(format_->duration) / AV_TIME_BASE;
-  } else {
-    return;
-  }
   const double got_end = static_cast<double>(last_packet_end_) * tb;
   const double tolerance = std::max(0.5, 0.02 * (declared_end - declared_start));
   if (got_end + tolerance < declared_end) {

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "media/frame_orientation.h"
 #include "media/libav_raii.h"
@@ -61,6 +62,10 @@ class StreamDecoder {
   double frame_seconds(const AVFrame* frame) const;
   // The stream's start time in seconds, relative to the container's start (0 when unknown).
   double start_seconds() const;
+  // Where the header says the stream ends (its start plus its duration; with one stream, the
+  // container's length), in seconds relative to the container's start as frame_seconds counts;
+  // nullopt when the header does not say or the length is an estimate (from the bit rate).
+  std::optional<double> declared_end_seconds() const;
   // Count of packets the demuxer read for this stream that the decoder rejected.
   int damaged_packets() const { return damaged_packets_; }
   // The watched stream's packets read so far (all of them once next() has returned false).
@@ -72,6 +77,8 @@ class StreamDecoder {
  private:
   bool read_and_send();  // false when there is nothing more to send
   void check_complete() const;  // at the demuxer's end: throws when the file was cut off
+  // (start, end) of the stream as its header states them, in seconds of the stream's own clock.
+  std::optional<std::pair<double, double>> declared_span() const;
   void note_watched(const AVPacket& packet);
 
   std::string path_;

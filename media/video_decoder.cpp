@@ -146,6 +146,8 @@ double VideoDecoder::duration_seconds() const {
   return media::stream_duration_seconds(impl_->decoder.format(), impl_->decoder.stream());
 }
 
+std::optional<double> VideoDecoder::declared_end_seconds() const { return impl_->decoder.declared_end_seconds(); }
+
 VideoColourTags VideoDecoder::colour_tags() const {
   const AVCodecParameters* p = impl_->decoder.stream()->codecpar;
   return {static_cast<int>(p->color_space), static_cast<int>(p->color_primaries), static_cast<int>(p->color_trc)};

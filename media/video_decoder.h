@@ -56,6 +56,9 @@ class VideoDecoder {
   int width() const;
   int height() const;
   double duration_seconds() const;  // stream duration, else container duration; 0 if unknown
+  // Where the header says the video stream ends, on the clock of VideoFrame::pts_seconds: the end
+  // of its last frame, which the packets do not give (media::StreamDecoder::declared_end_seconds).
+  std::optional<double> declared_end_seconds() const;
   // The rotation the file's display matrix asks players for, counterclockwise in whole degrees in
   // [0, 360) as ffprobe prints it (media::display_rotation_degrees); phones store portrait video
   // this way. Frames are given as stored, unturned: orientation() says how to turn them

@@ -95,10 +95,15 @@ std::optional<RenderFrame> RenderFrameSource::next() {
     std::optional<RenderFrame> out = std::move(pending_);
     pending_.reset();
     if (!(out->duration > 0)) {
-      // The video's last frame: one nominal frame (as the source's muxer gave it), else as long as
-      // the frame before it.
+      // The video's last frame (its packet gives no duration): until the stream's stated end when
+      // that comes after it, else as long as the frame before it (a variable-rate video's nominal
+      // rate is often its fastest, not its last), else one nominal frame.
+      const std::optional<double> end = decoder_ ? decoder_->declared_end_seconds() : std::nullopt;
       const double fps = nominal_fps();
-      out->duration = fps > 0 ? 1.0 / fps : (last_duration_ > 0 ? last_duration_ : 1.0 / 30);
+      out->duration = end && *end > out->source_pts + 1e-6 ? *end - out->source_pts
+                      : last_duration_ > 0                 ? last_duration_
+                      : fps > 0                            ? 1.0 / fps
+                                                           : 1.0 / 30;
     }
     return out;
   }

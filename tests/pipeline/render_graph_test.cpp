@@ -49,8 +49,9 @@ void write_cfr_video(const std::string& path, int w, int h, int fps, int frames,
   writer.finish();
 }
 
-// The frames of a variable-frame-rate video: durations cycle 1/30, 1/20, 1/60 s.
-std::vector<double> write_vfr_video(const std::string& path, int w, int h, double seconds) {
+// The frames of a variable-frame-rate video: durations cycle 1/30, 1/20, 1/60 s. Its last frame
+// lasts until `end`.
+std::vector<double> write_vfr_video(const std::string& path, int w, int h, double seconds, double* end = nullptr) {
   Mp4Settings s;
   s.width = w;
   s.height = h;
@@ -67,6 +68,7 @@ std::vector<double> write_vfr_video(const std::string& path, int w, int h, doubl
     t += durations[i % 3];
   }
   writer.finish();
+  if (end) *end = t;
   return times;
 }
 
@@ -359,19 +361,55 @@ TEST(RenderGraph, PosesOutsideTheVideosPictureAreNoted) {
   EXPECT_FALSE(has_note(inside, "lie outside")) << ::testing::PrintToString(inside.notes);
 }
 
+// Every frame keeps its time, and the last one its own duration (to the stream's stated end: 1/60 s
+// where the nominal rate says 1/30 and the frame before lasted 1/20).
 TEST(RenderGraph, VariableFrameRateSourceKeepsEveryFrameAtItsOwnTime) {
   TempDir tmp;
   const std::string video = (tmp / "vfr.mp4").string();
-  const std::vector<double> src = write_vfr_video(video, 320, 240, 1.0);
-  const std::string pose = write_arm_pose(tmp / "pose.h5", 15);
+  double end = 0;
+  const std::vector<double> src = write_vfr_video(video, 320, 240, 1.0, &end);
+  ASSERT_NEAR(end - src.back(), 1.0 / 60, 1e-9);
+  const std::string pose = write_arm_pose(tmp / "pose.h5", 16);
   const std::string out = (tmp / "out.mp4").string();
   const RenderReport r = run_render(options(pose, video, out));
   const std::vector<double> times = video_frame_times(out);
   ASSERT_EQ(times.size(), src.size());
   for (std::size_t i = 0; i < times.size(); ++i) EXPECT_NEAR(times[i], src[i], 1e-3) << i;
+  EXPECT_NEAR(r.video_seconds, end, 1e-3);
   const Decoded d = decode_output(out);
   ASSERT_FALSE(d.bgr.empty());
   EXPECT_TRUE(magenta(d.bgr.back().at<cv::Vec3b>(80, 140)));
+}
+
+// The ffmpeg CLI's variable-rate mp4 (30 fps for 1 s, then 10 fps, and a longer tone) gives its
+// frames no durations, a nominal rate of 30 and a video track that its edit list ends before the
+// last frame: the last frame lasts as long as the one before it, 0.1 s, not 1/30, and the source's
+// audio is kept to its end.
+TEST(RenderGraph, AVariableRateVideosLastFrameWithoutADurationLastsAsLongAsTheOneBefore) {
+  TempDir tmp;
+  const std::string video = (tmp / "vfr.mp4").string();
+  std::string log;
+  if (testing::run_command("ffmpeg -version", &log, true) != 0) GTEST_SKIP() << "ffmpeg CLI not installed";
+  ASSERT_EQ(testing::run_command("ffmpeg -hide_banner -loglevel error -y -f lavfi -i testsrc=d=1:s=160x120:r=30 -f lavfi -i "
+                                 "testsrc=d=1:s=160x120:r=10 -f lavfi -i sine=f=440:d=3 -filter_complex '[0][1]concat=n=2:v=1[v]' "
+                                 "-map '[v]' -map 2 -fps_mode vfr -c:v libx264 -pix_fmt yuv420p -c:a aac '" + video + "'",
+                                 &log, true),
+            0)
+      << log;
+  const std::vector<double> src = video_frame_times(video);
+  ASSERT_GE(src.size(), 30u);
+  ASSERT_NEAR(src.back() - src[src.size() - 2], 0.1, 1e-3);
+  const std::optional<double> stated_end = VideoDecoder(video).declared_end_seconds();
+  ASSERT_TRUE(stated_end.has_value());
+  ASSERT_LT(*stated_end, src.back());
+  const std::string pose = write_arm_pose(tmp / "pose.h5", 45);  // 3 s: the video ends first
+  const std::string out = (tmp / "out.mp4").string();
+  const RenderReport r = run_render(options(pose, video, out));
+  ASSERT_EQ(video_frame_times(out).size(), src.size());
+  EXPECT_NEAR(r.video_seconds, src.back() + 0.1, 1e-3);
+  const Decoded d = decode_output(out);
+  ASSERT_TRUE(d.has_audio);
+  EXPECT_NEAR(d.audio_seconds, src.back() + 0.1, 0.03);  // to an AAC frame (21 ms)
 }
 
 TEST(RenderGraph, CanvasSideBySideGivesOnePanelPerTrackAndAnAudioFileOnThePosesClock) {
