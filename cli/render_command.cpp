@@ -4,7 +4,6 @@
 // browser-playable H.264 + AAC mp4 (pipeline/render_graph.h).
 #include <CLI/CLI.hpp>
 
-#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -14,10 +13,10 @@
 
 #include "cli/commands.h"
 #include "cli/count_validators.h"
+#include "cli/file_name_validators.h"
 #include "core/error.h"
 #include "core/json_text.h"
 #include "core/log.h"
-#include "core/text_case.h"
 #include "pipeline/render_graph.h"
 
 namespace zsm::cli {
@@ -121,13 +120,7 @@ void add_render_command(CLI::App& app, int& exit_status) {
       ->needs(video);
   cmd->add_option("-o,--out", o.out, "Output .mp4 (written to OUT.tmp, renamed when complete)")
       ->required()
-      ->check(CLI::Validator(
-          [](const std::string& out) {
-            // The file is MP4 whatever its name: an .avi or .webm name would tell players the wrong format.
-            const std::string ext = to_lower_ascii(std::filesystem::path(out).extension().string());
-            return ext == ".mp4" || ext == ".m4v" || ext == ".mov" ? std::string() : "render writes MP4 (H.264 + AAC): name it .mp4";
-          },
-          "", ""));
+      ->check(extension_in({".mp4", ".m4v", ".mov"}, "render writes MP4 (H.264 + AAC): name it .mp4"));
   cmd->add_option("--crf", o.crf, "x264 constant rate factor (lower = better)")->check(CLI::Range(0, 51))->capture_default_str();
   cmd->add_option("--preset", o.preset, "x264 preset")
       ->check(CLI::IsMember({"ultrafast", "superfast", "veryfast", "faster", "fast", "medium", "slow", "slower"}))

@@ -7,18 +7,17 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
-#include <filesystem>
 #include <iostream>
 #include <memory>
 
 #include "cli/commands.h"
 #include "cli/count_validators.h"
+#include "cli/file_name_validators.h"
 #include "cli/shard_option.h"
 #include "core/error.h"
 #include "core/json_text.h"
 #include "core/log.h"
 #include "core/output_over_input.h"
-#include "core/text_case.h"
 #include "media/npy.h"
 #include "model/checkpoint_info.h"
 #include "model/trainer.h"
@@ -441,12 +440,7 @@ void add_style_command(CLI::App& app, int& exit_status) {
     add_bank_options(cmd, a->bank);
     cmd->add_option("--out", a->out, "PNG file to write, e.g. map.png")
         ->required()
-        ->check(CLI::Validator(
-            [](const std::string& out) {
-              return to_lower_ascii(std::filesystem::path(out).extension().string()) == ".png" ? std::string()
-                                                                                              : "the map is a PNG: name it .png";
-            },
-            "", ""));
+        ->check(extension_in({".png"}, "the map is a PNG: name it .png"));
     cmd->add_option("--width", a->width, "Image width in pixels (600 or more: the legend and labels need it)")->capture_default_str()->check(CLI::Range(600, 8000));
     cmd->add_option("--height", a->height, "Image height in pixels (450 or more)")->capture_default_str()->check(CLI::Range(450, 8000));
     cmd->callback([a, &exit_status] { run_map(*a, exit_status); });
