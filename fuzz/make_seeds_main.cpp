@@ -1,7 +1,8 @@
 // Writes seed inputs for the fuzz targets with the project's own writers: an intervals CSV, a
 // word-timings CSV, .npy files, a checkpoint (with metadata that parses) and PATS interval HDF5
-// files (every key, as write_pats_interval writes them; and one chunked and compressed, as h5py
-// writes with compression, so that the probe's HDF5 read path is seeded too).
+// files (every key, as write_pats_interval writes them; one chunked and compressed, as h5py writes
+// with compression, so that the probe's HDF5 read path is seeded too; one with float tokens), and
+// pairs files as the three commands take them.
 // Usage: zsm_fuzz_make_seeds OUT_DIR (makes OUT_DIR/<target>/...).
 #include <H5Cpp.h>
 
@@ -73,6 +74,16 @@ void write_chunked_pats(const fs::path& p) {
       .write(tokens, H5::PredType::NATIVE_INT32);
 }
 
+// text/tokens as float64 (as h5py writes a float array), with a fraction in it: the probe's
+// whole-number path.
+void write_float_tokens_pats(const fs::path& p) {
+  H5::H5File file(p.string(), H5F_ACC_TRUNC);
+  H5::Group text = file.createGroup("text");
+  const hsize_t n[1] = {3};
+  const double tokens[3] = {101, 7592.5, 102};
+  file.createDataSet("text/tokens", H5::PredType::NATIVE_DOUBLE, H5::DataSpace(1, n)).write(tokens, H5::PredType::NATIVE_DOUBLE);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -81,7 +92,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const fs::path out = argv[1];
-  for (const char* d : {"intervals_csv", "word_timings_csv", "npy", "checkpoint", "pats_image"})
+  for (const char* d : {"intervals_csv", "pairs_csv", "word_timings_csv", "npy", "checkpoint", "pats_image"})
     fs::create_directories(out / d);
 
   std::vector<zsm::IntervalRow> rows(2);
@@ -93,6 +104,14 @@ int main(int argc, char** argv) {
              ",dataset,delta_time,end_time,interval_id,speaker,start_time,video_fn,video_link\n"
              "0,train,0 days 00:00:07.750000,0 days 00:00:20.250000,iv-1,oliver,0 days 00:00:12.500000,x.mp4,\n"
              "1,test,7.5,1:02:03.5,iv-2,bee,61.25,y.mp4,https://x\n");
+
+  // The three commands' pairs files: a corpus' eval_pairs.csv, synthesize's, a study's, headerless.
+  write_file(out / "pairs_csv" / "eval_pairs.csv",
+             "source_interval,source_speaker,target_speaker,condition,file\n"
+             "102003,syn_nimble,syn_ivory,seen,counterfactuals/102003__syn_ivory.h5\n");
+  write_file(out / "pairs_csv" / "synthesize.csv", ",Source,STYLE,style_scale\n0,42.0,ann*0.5+bob*0.5,1.5\n1,43,#7,\n");
+  write_file(out / "pairs_csv" / "study.csv", "reference,style,source\r\n77,seth,42\r\n\"7\n8\",x,9\r\n");
+  write_file(out / "pairs_csv" / "headerless.csv", "# by hand\n\n42,ann\n43,bob,unseen\n44,cy,seen,extra\n");
 
   write_file(out / "word_timings_csv" / "words.csv", "word,start,end\nhello,0.10,0.42\nworld,0.50,0.93\n");
   write_file(out / "word_timings_csv" / "reordered.csv", "end,confidence,word,start\r\n1.5,0.9,\"a, b\",1.0\r\n");
@@ -133,5 +152,6 @@ int main(int argc, char** argv) {
   pose_only.pose_normalize = zsm::Array2D<double>(0, zsm::kPatsPoseColumns);
   zsm::write_pats_interval((out / "pats_image" / "pose_only.h5").string(), pose_only);
   write_chunked_pats(out / "pats_image" / "chunked_deflate.h5");
+  write_float_tokens_pats(out / "pats_image" / "float_tokens.h5");
   return 0;
 }

@@ -17,7 +17,7 @@ shift || true
 BUILD_DIR=${ZSM_FUZZ_BUILD_DIR:-build-fuzz}
 JOBS=${ZSM_JOBS:-$(nproc)}
 FIXTURES=${ZSM_FIXTURES_DIR:-$ROOT/../shared/fixtures}
-ALL=(openpose_json word_timings_json word_timings_csv intervals_csv npy checkpoint pats_image)
+ALL=(openpose_json word_timings_json word_timings_csv intervals_csv pairs_csv npy checkpoint pats_image)
 TARGETS=("$@")
 [ ${#TARGETS[@]} -eq 0 ] && TARGETS=("${ALL[@]}")
 
