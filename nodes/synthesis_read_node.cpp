@@ -1,9 +1,13 @@
 #include "nodes/synthesis_read_node.h"
 
 #include <exception>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "core/error.h"
 #include "storage/pats_h5.h"
+#include "storage/pats_validation.h"
 
 namespace zsm {
 
@@ -11,7 +15,10 @@ SynthesisInput SynthesisReadNode::read_one(const SynthesisJob& job) const {
   SynthesisInput in;
   in.job = job;
   try {
-    in.source = read_pats_interval(job.source_path);
+    // A damaged key the model does not read is left out of the output, as ingest left it out.
+    std::vector<std::pair<std::string, std::string>> left_out;
+    in.source = read_pats_interval_leaving_out(job.source_path, pats_keys_the_model_ignores(), left_out);
+    for (const auto& [key, problem] : left_out) in.note += (in.note.empty() ? "" : "; ") + left_out_note(key, problem);
     if (!in.source.pose_data) throw InputError(job.source_path, "missing key pose/data (the output is placed in the source's pixel frame)");
     in.content = extract_interval_features(in.source, config_, job.source_path);
     in.content.interval_id = job.source_id;
@@ -20,7 +27,7 @@ SynthesisInput SynthesisReadNode::read_one(const SynthesisJob& job) const {
     const std::size_t frames = in.content.text.rows, pose_frames = in.source.frames();
     if (frames == 0) throw InputError(job.source_path, "text/bert has no rows: nothing to synthesize");
     if (frames < pose_frames)
-      in.note = "text/bert covers " + std::to_string(frames) + " of " + std::to_string(pose_frames) +
+      in.note += std::string(in.note.empty() ? "" : "; ") + "text/bert covers " + std::to_string(frames) + " of " + std::to_string(pose_frames) +
                 " pose frames: synthesized the first " + std::to_string(frames);
   } catch (const std::exception& e) {
     in.failed = SynthesisStage::kSource;

@@ -78,7 +78,8 @@ SpeakerFolderSegments read_pats_folder(const std::string& pats, const std::strin
     IntervalFeatures features;
     PatsValidation validation;
     try {
-      const PatsInterval interval = read_pats_interval(item.path);
+      std::vector<std::pair<std::string, std::string>> left_out;  // as ingest leaves them out
+      const PatsInterval interval = read_pats_interval_leaving_out(item.path, pats_keys_the_model_ignores(), left_out);
       validation = validate_pats_interval(interval, item.end_time - item.start_time);
       if (!validation.ok()) {
         out.problems.push_back(item.path + ": " + validation.reason());

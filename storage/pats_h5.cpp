@@ -357,35 +357,53 @@ PatsFileInfo probe_pats_file(const std::string& path) {
 
 namespace {
 
+// Reads the `keys` wanted (all when empty) into `out`. A present key that does not read throws,
+// unless `left_out` is given and the key is in `may_be_left_out`: it is then left empty and listed
+// as (key, problem).
+struct LeavingOut {
+  const std::set<std::string>* may_be_left_out = nullptr;
+  std::vector<std::pair<std::string, std::string>>* left_out = nullptr;
+};
+
+void read_one_key(const H5::H5File& file, const std::string& path, const std::string& key, const FileImage& image,
+                  PatsInterval& out) {
+  if (key == pats_key::kPoseData) out.pose_data = read_2d<double>(file, path, key, image);
+  else if (key == pats_key::kPoseNormalize) out.pose_normalize = read_2d<double>(file, path, key, image);
+  else if (key == pats_key::kPoseConfidence) out.pose_confidence = read_2d<double>(file, path, key, image);
+  else if (key == pats_key::kLogMel400) out.log_mel_400 = read_2d<float>(file, path, key, image);
+  else if (key == pats_key::kLogMel512) out.log_mel_512 = read_2d<float>(file, path, key, image);
+  else if (key == pats_key::kSilence) out.silence = read_1d_int(file, path, key, image);
+  else if (key == pats_key::kTextBert) out.text_bert = read_2d<float>(file, path, key, image);
+  else if (key == pats_key::kTextTokens) out.text_tokens = read_1d_int(file, path, key, image);
+  else if (key == pats_key::kTextW2v) out.text_w2v = read_2d<double>(file, path, key, image);
+}
+
 PatsInterval read_open_interval(const H5::H5File& file, const std::string& path, const std::set<std::string>& keys,
-                                std::vector<std::string>* missing, const FileImage& image = {}) {
+                                std::vector<std::string>* missing, const FileImage& image = {}, const LeavingOut& leaving = {}) {
   PatsInterval out;
-  const auto wanted = [&](const char* key) { return keys.empty() || keys.count(key) != 0; };
-  std::string current;
-  try {
-    for (const auto& key : all_keys()) {
-      if (!wanted(key.c_str())) continue;
-      current = key;
+  const auto wanted = [&](const std::string& key) { return keys.empty() || keys.count(key) != 0; };
+  for (const auto& key : all_keys()) {
+    if (!wanted(key)) continue;
+    std::string problem;
+    try {
       if (!link_exists(file, key)) {
         if (missing) missing->push_back(key);
         continue;
       }
-      if (key == pats_key::kPoseData) out.pose_data = read_2d<double>(file, path, key, image);
-      else if (key == pats_key::kPoseNormalize) out.pose_normalize = read_2d<double>(file, path, key, image);
-      else if (key == pats_key::kPoseConfidence) out.pose_confidence = read_2d<double>(file, path, key, image);
-      else if (key == pats_key::kLogMel400) out.log_mel_400 = read_2d<float>(file, path, key, image);
-      else if (key == pats_key::kLogMel512) out.log_mel_512 = read_2d<float>(file, path, key, image);
-      else if (key == pats_key::kSilence) out.silence = read_1d_int(file, path, key, image);
-      else if (key == pats_key::kTextBert) out.text_bert = read_2d<float>(file, path, key, image);
-      else if (key == pats_key::kTextTokens) out.text_tokens = read_1d_int(file, path, key, image);
-      else if (key == pats_key::kTextW2v) out.text_w2v = read_2d<double>(file, path, key, image);
+      read_one_key(file, path, key, image, out);
+      continue;
+    } catch (const H5::Exception& e) {
+      problem = unreadable_key_problem(file, key, e);
+    } catch (const InputError& e) {
+      problem = e.problem();
     }
-    current = "root attributes";
+    if (!leaving.left_out || !leaving.may_be_left_out->count(key)) throw InputError(path, problem);
+    leaving.left_out->emplace_back(key, problem);
+  }
+  try {
     read_attributes(file, out.attributes);
   } catch (const H5::Exception& e) {
-    if (current == "root attributes")
-      throw InputError(path, "cannot read root attributes (" + e.getDetailMsg() + "); the file may be truncated");
-    throw InputError(path, unreadable_key_problem(file, current, e));
+    throw InputError(path, "cannot read root attributes (" + e.getDetailMsg() + "); the file may be truncated");
   }
   return out;
 }
@@ -419,6 +437,15 @@ PatsInterval read_pats_interval(const std::string& path, const std::set<std::str
   std::error_code ec;
   const std::uintmax_t file_size = std::filesystem::file_size(path, ec);
   return read_open_interval(file, path, keys, missing, {nullptr, ec ? 0 : static_cast<std::size_t>(file_size)});
+}
+
+PatsInterval read_pats_interval_leaving_out(const std::string& path, const std::set<std::string>& may_be_left_out,
+                                            std::vector<std::pair<std::string, std::string>>& left_out) {
+  H5::H5File file = open_for_reading(path);
+  std::error_code ec;
+  const std::uintmax_t file_size = std::filesystem::file_size(path, ec);
+  return read_open_interval(file, path, {}, nullptr, {nullptr, ec ? 0 : static_cast<std::size_t>(file_size)},
+                            {&may_be_left_out, &left_out});
 }
 
 namespace {

@@ -28,7 +28,14 @@ PatsFileInfo probe_pats_file(const std::string& path);
 PatsInterval read_pats_interval(const std::string& path, const std::set<std::string>& keys = {},
                                 std::vector<std::string>* missing = nullptr);
 
-// The same, from the bytes of a whole file already in memory (HDF5's core driver with a file image):
+// Every key of the file, as ingest catalogs it: a key of `may_be_left_out` that is present but does
+// not read (wrong rank or type, damaged, an integer key holding fractions) is left empty and listed
+// in `left_out` as (key, problem), the problem read_pats_interval would have thrown; any other key
+// that does not read is an InputError, as there.
+PatsInterval read_pats_interval_leaving_out(const std::string& path, const std::set<std::string>& may_be_left_out,
+                                            std::vector<std::pair<std::string, std::string>>& left_out);
+
+// The same as read_pats_interval, from the bytes of a whole file already in memory (HDF5's core driver with a file image):
 // reading and hashing the bytes can then run in parallel outside HDF5's global lock. `path` names
 // the file in messages. HDF5 reads the buffer in place (no copy); it must stay valid during the call.
 PatsInterval read_pats_interval_image(const std::string& path, const void* data, std::size_t size,

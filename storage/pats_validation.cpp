@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 #include <sstream>
+#include <string_view>
 #include <type_traits>
 
 #include "storage/catalog.h"
@@ -144,7 +145,7 @@ PatsValidation validate_pats_facts(const PatsImageFacts& facts, std::optional<do
         v.problems.push_back(missing_key_text(facts, rule.key));
         required_present = false;
       } else if (const auto problem = unreadable_problem(facts, rule.key)) {
-        unreadable_notes.push_back(std::string(rule.key) + " unreadable, left out: " + *problem);
+        unreadable_notes.push_back(left_out_note(rule.key, *problem));
       } else {
         v.notes.push_back(missing_key_text(facts, rule.key));
       }
@@ -248,5 +249,14 @@ PatsValidation validate_pats_facts(const PatsImageFacts& facts, std::optional<do
   v.notes.insert(v.notes.end(), unreadable_notes.begin(), unreadable_notes.end());
   return v;
 }
+
+std::set<std::string> pats_keys_the_model_ignores() {
+  std::set<std::string> keys;
+  for (const auto& rule : kPatsKeyRules)
+    if (!rule.required && std::string_view(rule.key) != pats_key::kTextBert) keys.insert(rule.key);
+  return keys;
+}
+
+std::string left_out_note(const std::string& key, const std::string& problem) { return key + " unreadable, left out: " + problem; }
 
 }  // namespace zsm

@@ -22,6 +22,7 @@
 // lie inside it.
 #include <cstddef>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -88,6 +89,15 @@ PatsValidation validate_pats_interval(const PatsInterval& interval, std::optiona
 // check facts.unreadable first), an optional one as the note "KEY unreadable, left out: PROBLEM",
 // after the other notes.
 PatsValidation validate_pats_facts(const PatsImageFacts& facts, std::optional<double> csv_seconds = std::nullopt);
+
+// The optional keys but text/bert: the keys the model never reads (it reads pose/normalize,
+// audio/log_mel_400 and text/bert; synthesis places its output with pose/data). A reader of the
+// model's inputs leaves these out when they do not read (read_pats_interval_leaving_out), as ingest
+// catalogs the interval without them.
+std::set<std::string> pats_keys_the_model_ignores();
+
+// "KEY unreadable, left out: PROBLEM": how ingest and the model's readers say they left a key out.
+std::string left_out_note(const std::string& key, const std::string& problem);
 
 // Number of NaN or infinite values in data[0, count); `first` gets the index of the first one.
 std::size_t count_non_finite(const float* data, std::size_t count, std::size_t* first = nullptr);

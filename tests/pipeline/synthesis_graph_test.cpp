@@ -1,6 +1,7 @@
 // The synthesis graph (pipeline/synthesis_graph.h) and its nodes on a small PATS corpus with an
 // untrained model of PATS input sizes: many pairs in one graph give the files one pair at a time
 // gives; bad pairs are recorded and the rest go on; the file's keys and attributes.
+#include <H5Cpp.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -188,6 +189,40 @@ TEST_F(SynthesisGraph, TextShorterThanPoseSynthesizesTheFramesTextCoversAndSaysS
   const auto out = read_pats_interval(j.out_path);
   EXPECT_EQ(out.pose_normalize->rows, 120u);
   EXPECT_NE(out.attributes.at("note").find("120 of 150"), std::string::npos);
+}
+
+// A key the model does not read that ingest left out (text/w2v of the wrong rank) is left out of
+// the output too, and said; a damaged text/bert, which it reads, fails the pair with its problem.
+TEST_F(SynthesisGraph, ADamagedKeyTheModelDoesNotReadIsLeftOutAndSaid) {
+  const ZsmstmRunner runner(model_);
+  SynthesisGraphOptions options;
+  options.progress = false;
+  const auto damaged = [&](const char* key, const std::string& name) {
+    PatsInterval iv = read_pats_interval(paths_[1]);
+    if (std::string(key) == pats_key::kTextW2v) iv.text_w2v.reset();
+    else iv.text_bert.reset();
+    const std::string path = (*dir_ / name).string();
+    write_pats_interval(path, iv);
+    H5::H5File file(path, H5F_ACC_RDWR);
+    const hsize_t dims[1] = {150};
+    const std::vector<double> values(150, 0.5);
+    file.createDataSet(key, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(1, dims)).write(values.data(), H5::PredType::NATIVE_DOUBLE);
+    return path;
+  };
+  auto j = job(0, 0, "calm", "out/w2v_left_out.h5");
+  j.source_path = damaged(pats_key::kTextW2v, "w2v_1d.h5");
+  auto bad_bert = job(1, 0, "calm", "out/bert_1d.h5");
+  bad_bert.source_path = damaged(pats_key::kTextBert, "bert_1d.h5");
+  const auto report = run_synthesis_graph(runner, {j, bad_bert}, styles_for(runner), options);
+  ASSERT_EQ(report.ok, 1u);
+  EXPECT_EQ(report.outcomes[0].note, "text/w2v unreadable, left out: text/w2v has shape (150,), expected 2 dimensions");
+  const auto out = read_pats_interval(j.out_path);
+  EXPECT_FALSE(out.text_w2v.has_value());
+  EXPECT_TRUE(out.text_tokens.has_value());
+  EXPECT_EQ(out.attributes.at("note"), report.outcomes[0].note);
+  EXPECT_NE(report.outcomes[1].reason.find("text/bert has shape (150,), expected 2 dimensions"), std::string::npos)
+      << report.outcomes[1].reason;
+  EXPECT_FALSE(fs::exists(bad_bert.out_path));
 }
 
 }  // namespace

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "core/error.h"
@@ -247,6 +249,14 @@ TEST(PatsImageProbe, AnIntegerKeyStoredAsFloatsMustHoldWholeNumbersInt64Holds) {
       EXPECT_EQ(key, pats_key::kTextTokens);
       EXPECT_EQ(problem, full_read);
     }
+    // Left out where the reader may leave it out, with the same problem; the rest read.
+    std::vector<std::pair<std::string, std::string>> left_out;
+    const auto rest = read_pats_interval_leaving_out(path, {pats_key::kTextTokens}, left_out);
+    EXPECT_EQ(left_out, (std::vector<std::pair<std::string, std::string>>{{pats_key::kTextTokens, full_read}}));
+    EXPECT_FALSE(rest.text_tokens.has_value());
+    EXPECT_TRUE(rest.silence.has_value() && rest.pose_data.has_value());
+    left_out.clear();
+    EXPECT_THROW(read_pats_interval_leaving_out(path, {pats_key::kTextW2v}, left_out), InputError);
     return full_read;
   };
   EXPECT_EQ(expected_tokens(std::numeric_limits<double>::quiet_NaN(), 2.5),
