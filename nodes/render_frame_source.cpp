@@ -1,5 +1,6 @@
 #include "nodes/render_frame_source.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/error.h"
@@ -68,7 +69,7 @@ std::optional<RenderFrame> RenderFrameSource::next() {
   while (!done_) {
     RenderFrame f;
     if (!decode(f)) {
-      done_ = true;
+      done_ = video_ended_ = true;
       break;
     }
     if (pending_) {  // the pending frame lasts until this one
@@ -95,15 +96,16 @@ std::optional<RenderFrame> RenderFrameSource::next() {
     std::optional<RenderFrame> out = std::move(pending_);
     pending_.reset();
     if (!(out->duration > 0)) {
-      // The video's last frame (its packet gives no duration): until the stream's stated end when
-      // that comes after it, else as long as the frame before it (a variable-rate video's nominal
-      // rate is often its fastest, not its last), else one nominal frame.
-      const std::optional<double> end = decoder_ ? decoder_->declared_end_seconds() : std::nullopt;
+      // The last frame (its packet gives no duration, or the next frame had the same time): as long
+      // as the frame before it (a variable-rate video's nominal rate is often its fastest, not its
+      // last), else one nominal frame; the video's own last frame until the stream's stated end
+      // when that comes after it, for at most 4 such frames (a file may lack a stated tail of up to
+      // 0.5 s before check_complete calls it truncated: the frame is not frozen over all of it).
       const double fps = nominal_fps();
-      out->duration = end && *end > out->source_pts + 1e-6 ? *end - out->source_pts
-                      : last_duration_ > 0                 ? last_duration_
-                      : fps > 0                            ? 1.0 / fps
-                                                           : 1.0 / 30;
+      const double usual = last_duration_ > 0 ? last_duration_ : (fps > 0 ? 1.0 / fps : 1.0 / 30);
+      const std::optional<double> end = video_ended_ && decoder_ ? decoder_->declared_end_seconds() : std::nullopt;
+      const double to_end = end ? *end - out->source_pts : 0.0;
+      out->duration = to_end > 1e-6 ? std::min(to_end, 4 * usual) : usual;
     }
     return out;
   }

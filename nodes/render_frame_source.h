@@ -64,6 +64,7 @@ class RenderFrameSource {
   double first_rendered_pose_time_ = 0;
   bool have_first_rendered_ = false;
   double last_duration_ = 0;
+  bool video_ended_ = false;  // the decoder gave its last frame (not stopped at the poses' end)
   std::size_t next_index_ = 0;
 };
 

@@ -1,8 +1,8 @@
 #pragma once
 // A CSV file with a header line, read whole (storage/csv_record_reader.h: byte-order mark, CRLF and
 // quoted line breaks handled): the header's names, trimmed, and every non-empty record after it
-// (fields split with split_csv_line), each with its line number for messages. What the pairs
-// files, the manifests and the study key are read with.
+// (fields split with split_csv_line), each with its line number for messages. What the manifests
+// and the study key are read with (pairs files: storage/pairs_csv.h).
 #include <cstddef>
 #include <initializer_list>
 #include <optional>

@@ -1,10 +1,12 @@
 #include "storage/pairs_csv.h"
 
+#include <cctype>
 #include <fstream>
 #include <span>
 #include <string_view>
 
 #include "core/error.h"
+#include "core/log.h"
 #include "core/text_case.h"
 #include "storage/csv_record_reader.h"
 #include "storage/intervals_csv.h"
@@ -15,6 +17,12 @@ namespace {
 
 constexpr const char* kLayout = "a header naming the source_interval and target_speaker columns, or rows "
                                 "source_interval,target_speaker[,condition]";
+
+// A line starting with '#' is a comment, but "#42" (a '#' and a digit) is a bank vector, a style
+// synthesize takes, in a file whose first column is the style.
+bool is_comment(const std::string& trimmed) {
+  return trimmed[0] == '#' && !(trimmed.size() > 1 && std::isdigit(static_cast<unsigned char>(trimmed[1])));
+}
 
 bool names_a_pair_column(const std::vector<std::string>& fields) {
   for (const std::span<const std::string_view> names :
@@ -43,7 +51,7 @@ PairsCsv read_pairs_csv(const std::string& path) {
   bool first = true;
   while (records.next(line)) {
     const std::string trimmed = trim_whitespace(line);
-    if (trimmed.empty() || trimmed[0] == '#') continue;
+    if (trimmed.empty() || is_comment(trimmed)) continue;
     CsvRecord record{records.line(), split_csv_line(line)};
     for (auto& f : record.fields) f = trim_whitespace(f);
     const std::string where = "line " + std::to_string(record.line);
@@ -68,6 +76,10 @@ PairsCsv read_pairs_csv(const std::string& path) {
         continue;
       }
     }
+    if (!out.has_header && out.records.empty())
+      // Said, since a header the reader does not know (src,speaker) reads as the first pair.
+      log_info(path + ": line " + std::to_string(record.line) + " names none of the pair columns (source_interval, " +
+               "target_speaker, ...): read as a file without a header, whose rows are source_interval,target_speaker[,condition]");
     out.records.push_back(std::move(record));
   }
   if (first) throw InputError(path, std::string("the pairs file is empty (expected ") + kLayout + ")");

@@ -254,11 +254,36 @@ std::vector<std::int64_t> whole_numbers_of(const H5::DataSet& ds, std::size_t co
                              std::string(value, end) + "); an integer key holds whole numbers only");
 }
 
+bool is_unsigned_64(const H5::DataSet& ds) {
+  return ds.getTypeClass() == H5T_INTEGER && ds.getIntType().getSign() == H5T_SGN_NONE &&
+         ds.getIntType().getSize() >= sizeof(std::uint64_t);
+}
+
+// A 1-D integer key stored as unsigned 64-bit: HDF5 would clamp values above int64's largest to it
+// without a word, so they are refused as whole_numbers_of refuses what int64 cannot hold.
+std::vector<std::int64_t> int64_values_of_uint64(const H5::DataSet& ds, std::size_t count, const std::string& path,
+                                                 const std::string& key) {
+  std::vector<std::uint64_t> stored(count);
+  ds.read(stored.data(), H5::PredType::NATIVE_UINT64);
+  std::vector<std::int64_t> out(count);
+  std::size_t bad = 0, first = 0;
+  for (std::size_t i = 0; i < count; ++i) {
+    if (stored[i] <= static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())) out[i] = static_cast<std::int64_t>(stored[i]);
+    else if (bad++ == 0) first = i;
+  }
+  if (bad == 0) return out;
+  throw InputError(path, key + " is stored as unsigned 64-bit integers and has " +
+                             (bad == 1 ? std::string("1 value") : std::to_string(bad) + " values") +
+                             " beyond int64's range (first at row " + std::to_string(first) + ": " +
+                             std::to_string(stored[first]) + ")");
+}
+
 // The values of a 1-D integer key (its dims from checked_1d_dims): integers straight from the
 // image where the layout allows, else through HDF5; floating point through whole_numbers_of.
 std::vector<std::int64_t> read_1d_values(const H5::DataSet& ds, std::size_t count, const std::string& path,
                                          const std::string& key, const FileImage& image) {
   if (ds.getTypeClass() == H5T_FLOAT) return whole_numbers_of(ds, count, path, key);
+  if (is_unsigned_64(ds)) return int64_values_of_uint64(ds, count, path, key);
   std::vector<std::int64_t> out(count);
   if (!out.empty() &&
       !copy_from_image(ds, H5::PredType::NATIVE_INT64, image, out.data(), out.size() * sizeof(std::int64_t)))
@@ -357,12 +382,10 @@ PatsFileInfo probe_pats_file(const std::string& path) {
 
 namespace {
 
-// Reads the `keys` wanted (all when empty) into `out`. A present key that does not read throws,
-// unless `left_out` is given and the key is in `may_be_left_out`: it is then left empty and listed
-// as (key, problem).
+// The keys a reader may leave out when they do not read, and where it lists them as (key, problem).
 struct LeavingOut {
-  const std::set<std::string>* may_be_left_out = nullptr;
-  std::vector<std::pair<std::string, std::string>>* left_out = nullptr;
+  const std::set<std::string>& may_be_left_out;
+  std::vector<std::pair<std::string, std::string>>& left_out;
 };
 
 void read_one_key(const H5::H5File& file, const std::string& path, const std::string& key, const FileImage& image,
@@ -378,8 +401,11 @@ void read_one_key(const H5::H5File& file, const std::string& path, const std::st
   else if (key == pats_key::kTextW2v) out.text_w2v = read_2d<double>(file, path, key, image);
 }
 
+// Reads the `keys` wanted (all when empty). A present key that does not read throws, unless
+// `leaving` lets it be left out: it is then left empty and listed with its problem.
 PatsInterval read_open_interval(const H5::H5File& file, const std::string& path, const std::set<std::string>& keys,
-                                std::vector<std::string>* missing, const FileImage& image = {}, const LeavingOut& leaving = {}) {
+                                std::vector<std::string>* missing, const FileImage& image = {},
+                                const LeavingOut* leaving = nullptr) {
   PatsInterval out;
   const auto wanted = [&](const std::string& key) { return keys.empty() || keys.count(key) != 0; };
   for (const auto& key : all_keys()) {
@@ -397,8 +423,8 @@ PatsInterval read_open_interval(const H5::H5File& file, const std::string& path,
     } catch (const InputError& e) {
       problem = e.problem();
     }
-    if (!leaving.left_out || !leaving.may_be_left_out->count(key)) throw InputError(path, problem);
-    leaving.left_out->emplace_back(key, problem);
+    if (!leaving || !leaving->may_be_left_out.count(key)) throw InputError(path, problem);
+    leaving->left_out.emplace_back(key, problem);
   }
   try {
     read_attributes(file, out.attributes);
@@ -431,21 +457,29 @@ herr_t udata_not_owned(void*) { return 0; }
 
 }  // namespace
 
+namespace {
+
+// A file read through HDF5 from its path: no bytes in memory, only its size (0: unknown) to check
+// shapes against.
+FileImage size_only(const std::string& path) {
+  std::error_code ec;
+  const std::uintmax_t file_size = std::filesystem::file_size(path, ec);
+  return {nullptr, ec ? 0 : static_cast<std::size_t>(file_size)};
+}
+
+}  // namespace
+
 PatsInterval read_pats_interval(const std::string& path, const std::set<std::string>& keys,
                                 std::vector<std::string>* missing) {
   H5::H5File file = open_for_reading(path);
-  std::error_code ec;
-  const std::uintmax_t file_size = std::filesystem::file_size(path, ec);
-  return read_open_interval(file, path, keys, missing, {nullptr, ec ? 0 : static_cast<std::size_t>(file_size)});
+  return read_open_interval(file, path, keys, missing, size_only(path));
 }
 
 PatsInterval read_pats_interval_leaving_out(const std::string& path, const std::set<std::string>& may_be_left_out,
                                             std::vector<std::pair<std::string, std::string>>& left_out) {
   H5::H5File file = open_for_reading(path);
-  std::error_code ec;
-  const std::uintmax_t file_size = std::filesystem::file_size(path, ec);
-  return read_open_interval(file, path, {}, nullptr, {nullptr, ec ? 0 : static_cast<std::size_t>(file_size)},
-                            {&may_be_left_out, &left_out});
+  const LeavingOut leaving{may_be_left_out, left_out};
+  return read_open_interval(file, path, {}, nullptr, size_only(path), &leaving);
 }
 
 namespace {
@@ -583,8 +617,8 @@ PatsDatasetFacts probe_2d(const H5::H5File& file, const std::string& path, const
   return facts;
 }
 
-// A 1-D integer key: the checks and the whole-number rule of read_1d_int. Integers need no look at
-// their values, only their bytes inside the image; anything else is read.
+// A 1-D integer key: the checks and the rules of read_1d_int. Integers that int64 holds whatever
+// their values need no look at them, only their bytes inside the image; anything else is read.
 PatsDatasetFacts probe_1d_int(const H5::H5File& file, const std::string& path, const std::string& key,
                               const FileImage& image) {
   H5::DataSet ds = file.openDataSet(key);
@@ -593,7 +627,7 @@ PatsDatasetFacts probe_1d_int(const H5::H5File& file, const std::string& path, c
   facts.dims.assign(dims.begin(), dims.end());
   const std::size_t count = dims[0];
   if (count == 0) return facts;
-  if (stored_as(ds) == StoredAs::kInteger && bytes_in_image(ds, count * stored_type_size(ds), image)) {
+  if (stored_as(ds) == StoredAs::kInteger && !is_unsigned_64(ds) && bytes_in_image(ds, count * stored_type_size(ds), image)) {
     facts.in_place = true;
     return facts;
   }

@@ -26,6 +26,16 @@ std::vector<SynthesisPairRow> read_synthesis_pairs_csv(const std::string& path, 
       problems.push_back(where + "needs a source and a style");
       continue;
     }
+    if (!table.has_header) {
+      // evaluate's layout: a third field is a condition, which synthesize has no use for; a number
+      // there was most likely meant as a style scale, which needs its column named.
+      const std::string c = to_lower_ascii(rec.field(table.condition));
+      if (!c.empty() && c != "seen" && c != "unseen") {
+        problems.push_back(where + "the third field \"" + rec.field(table.condition) + "\" of a file without a header is a " +
+                           "condition (seen or unseen); to give a style scale, add the header source,style,style_scale");
+        continue;
+      }
+    }
     if (const std::string s = rec.field(table.scale); !s.empty()) {
       const auto scale = parse_finite_double(s);
       if (!scale) {

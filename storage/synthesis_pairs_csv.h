@@ -19,8 +19,9 @@ struct SynthesisPairRow {
   double scale = 1.0;
 };
 
-// Rows without a source or a style, or with a style_scale that is no finite number, go to
-// `problems` ("<path>: line N: ...") and are left out. Throws InputError as read_pairs_csv does.
+// Rows without a source or a style, with a style_scale that is no finite number, or (without a
+// header) with more than three fields or a third that is no condition, go to `problems`
+// ("<path>: line N: ...") and are left out. Throws InputError as read_pairs_csv does.
 std::vector<SynthesisPairRow> read_synthesis_pairs_csv(const std::string& path, double default_scale, std::vector<std::string>& problems);
 
 }  // namespace zsm

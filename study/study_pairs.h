@@ -18,7 +18,8 @@ struct StudyPairRow {
 
 // A style_scale column (synthesize --pairs') must hold 1 or nothing: the Reference shows the
 // target's own style. Interval ids written as floats by pandas ("102000.0") read as whole numbers.
-// Rows that lack a source or a target, a scale other than 1, and repeats of a (source, target) pair, go to `problems`
+// Rows that lack a source or a target, a scale other than 1, more than three fields without a
+// header, and repeats of a (source, target) pair, go to `problems`
 // ("<file>: line N: ..."). Throws InputError as read_pairs_csv does.
 std::vector<StudyPairRow> read_study_pairs(const std::string& path, std::vector<std::string>& problems);
 

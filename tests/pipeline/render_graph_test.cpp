@@ -381,6 +381,27 @@ TEST(RenderGraph, VariableFrameRateSourceKeepsEveryFrameAtItsOwnTime) {
   EXPECT_TRUE(magenta(d.bgr.back().at<cv::Vec3b>(80, 140)));
 }
 
+// A stated end far after the last frame (0.4 s at 30 fps: a tail short enough not to call the file
+// truncated) holds the last frame for 4 frames, not to that end.
+TEST(RenderGraph, ALastFrameIsHeldToTheStatedEndForAtMostFourFrames) {
+  TempDir tmp;
+  const std::string video = (tmp / "long_last.mp4").string();
+  {
+    Mp4Settings s;
+    s.width = 160;
+    s.height = 120;
+    s.fps = 30;
+    s.time_base = 90000;
+    Mp4Writer writer(video, s);
+    const Yuv420Image grey = make_yuv420_image(160, 120, kGrey);
+    for (int i = 0; i < 10; ++i) writer.add_frame(grey, i / 30.0, i < 9 ? 1.0 / 30 : 0.4);
+    writer.finish();
+  }
+  ASSERT_NEAR(VideoDecoder(video).declared_end_seconds().value_or(0), 9 / 30.0 + 0.4, 1e-3);
+  const RenderReport r = run_render(options(write_arm_pose(tmp / "pose.h5", 15), video, (tmp / "out.mp4").string()));
+  EXPECT_NEAR(r.video_seconds, 13 / 30.0, 1e-3);
+}
+
 // The ffmpeg CLI's variable-rate mp4 (30 fps for 1 s, then 10 fps, and a longer tone) gives its
 // frames no durations, a nominal rate of 30 and a video track that its edit list ends before the
 // last frame: the last frame lasts as long as the one before it, 0.1 s, not 1/30, and the source's

@@ -214,8 +214,8 @@ void rewrite_as_doubles(const std::string& path, const std::string& key, const s
 }
 
 // HDF5 converts a float to int64 without a word: a fraction cut off, NaN, infinities and values
-// beyond int64 turned into 0 or its bounds. Both read paths refuse such a key instead, and read
-// whole numbers stored as floating point exactly.
+// beyond int64 turned into 0 or its bounds; it clamps unsigned 64-bit values above int64's largest.
+// Both read paths refuse such a key instead, and read whole numbers stored as floating point exactly.
 TEST(PatsImageProbe, AnIntegerKeyStoredAsFloatsMustHoldWholeNumbersInt64Holds) {
   testing::TempDir dir;
   const auto path = (dir / "float_tokens.h5").string();
@@ -267,6 +267,23 @@ TEST(PatsImageProbe, AnIntegerKeyStoredAsFloatsMustHoldWholeNumbersInt64Holds) {
             std::string::npos)
       << beyond;
   EXPECT_NE(expected_tokens(-std::numeric_limits<double>::infinity(), 1e39).find("2 values", 0), std::string::npos);
+
+  // Unsigned 64-bit integers above int64's largest, which HDF5 would clamp to it.
+  {
+    H5::H5File file(path, H5F_ACC_RDWR);
+    ASSERT_GE(H5Ldelete(file.getId(), pats_key::kTextTokens, H5P_DEFAULT), 0);
+    std::vector<std::uint64_t> tokens(iv.text_tokens->begin(), iv.text_tokens->end());
+    tokens[4] = std::uint64_t{1} << 63;
+    const hsize_t dims[1] = {tokens.size()};
+    file.createDataSet(pats_key::kTextTokens, H5::PredType::NATIVE_UINT64, H5::DataSpace(1, dims))
+        .write(tokens.data(), H5::PredType::NATIVE_UINT64);
+  }
+  const auto unsigned_facts = probe(path);
+  ASSERT_EQ(unsigned_facts.unreadable.size(), 1u);
+  EXPECT_EQ(unsigned_facts.unreadable[0].second,
+            "text/tokens is stored as unsigned 64-bit integers and has 1 value beyond int64's range (first at row 4: "
+            "9223372036854775808)");
+  EXPECT_THROW(read_pats_interval(path), InputError);
 
   // The same keys holding whole numbers read back exactly.
   rewrite_as_doubles(path, pats_key::kTextTokens, std::vector<double>(iv.text_tokens->begin(), iv.text_tokens->end()));

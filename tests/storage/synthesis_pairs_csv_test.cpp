@@ -55,7 +55,8 @@ TEST(SynthesisPairsCsv, BadRowsAreListedAndBadFilesRefused) {
 TEST(SynthesisPairsCsv, AHeaderlessFileReadsAsEvaluatesPairs) {
   testing::TempDir dir;
   std::vector<std::string> problems;
-  const auto rows = read_synthesis_pairs_csv(write(dir, "# evaluate's pairs\n42,ann\n43.0,bob,unseen\n44,cy,seen,2\n"), 1.5, problems);
+  const auto rows = read_synthesis_pairs_csv(write(dir, "# evaluate's pairs\n42,ann\n43.0,bob,unseen\n44,cy,seen,2\n45,dee,0.5\n"), 1.5,
+                                             problems);
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(rows[0].line, 2u);
   EXPECT_EQ(rows[0].source, "42");
@@ -63,8 +64,24 @@ TEST(SynthesisPairsCsv, AHeaderlessFileReadsAsEvaluatesPairs) {
   EXPECT_EQ(rows[1].source, "43");
   EXPECT_EQ(rows[1].style, "bob");
   EXPECT_DOUBLE_EQ(rows[1].scale, 1.5);
-  ASSERT_EQ(problems.size(), 1u);
+  ASSERT_EQ(problems.size(), 2u);
   EXPECT_NE(problems[0].find("line 4: has 4 fields; without a header row"), std::string::npos) << problems[0];
+  // A number where evaluate's layout has the condition was meant as a scale: said, not ignored.
+  EXPECT_NE(problems[1].find("line 5: the third field \"0.5\" of a file without a header is a condition (seen or unseen); to give "
+                             "a style scale, add the header source,style,style_scale"),
+            std::string::npos)
+      << problems[1];
+}
+
+// A bank vector (#42) as the first field is a style, not a comment.
+TEST(SynthesisPairsCsv, ABankVectorStyleInTheFirstColumnIsNoComment) {
+  testing::TempDir dir;
+  std::vector<std::string> problems;
+  const auto rows = read_synthesis_pairs_csv(write(dir, "style,source\n# a comment\n#7,42\nann,43\n"), 1.0, problems);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].style, "#7");
+  EXPECT_EQ(rows[0].line, 3u);
+  EXPECT_TRUE(problems.empty());
 }
 
 }  // namespace
