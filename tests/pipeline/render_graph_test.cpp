@@ -49,9 +49,10 @@ void write_cfr_video(const std::string& path, int w, int h, int fps, int frames,
   writer.finish();
 }
 
-// The frames of a variable-frame-rate video: durations cycle 1/30, 1/20, 1/60 s. Its last frame
-// lasts until `end`.
-std::vector<double> write_vfr_video(const std::string& path, int w, int h, double seconds, double* end = nullptr) {
+// A grey video whose frames last `durations` (seconds, in turn) one after the other; the frames'
+// times, and in `end` when the last one ends.
+std::vector<double> write_timed_video(const std::string& path, int w, int h, const std::vector<double>& durations,
+                                      double* end = nullptr) {
   Mp4Settings s;
   s.width = w;
   s.height = h;
@@ -59,17 +60,24 @@ std::vector<double> write_vfr_video(const std::string& path, int w, int h, doubl
   s.time_base = 90000;
   Mp4Writer writer(path, s);
   const Yuv420Image grey = make_yuv420_image(w, h, kGrey);
-  const double durations[3] = {1.0 / 30, 1.0 / 20, 1.0 / 60};
   std::vector<double> times;
   double t = 0;
-  for (int i = 0; t < seconds; ++i) {
+  for (const double d : durations) {
     times.push_back(t);
-    writer.add_frame(grey, t, durations[i % 3]);
-    t += durations[i % 3];
+    writer.add_frame(grey, t, d);
+    t += d;
   }
   writer.finish();
   if (end) *end = t;
   return times;
+}
+
+// The frames of a variable-frame-rate video: durations cycle 1/30, 1/20, 1/60 s.
+std::vector<double> write_vfr_video(const std::string& path, int w, int h, double seconds, double* end = nullptr) {
+  const double cycle[3] = {1.0 / 30, 1.0 / 20, 1.0 / 60};
+  std::vector<double> durations;
+  for (double t = 0; t < seconds; t += durations.back()) durations.push_back(cycle[durations.size() % 3]);
+  return write_timed_video(path, w, h, durations, end);
 }
 
 // `frames` pose frames (15 fps): the neck at (100, 80), the right shoulder 80 px right of it, the
@@ -386,17 +394,9 @@ TEST(RenderGraph, VariableFrameRateSourceKeepsEveryFrameAtItsOwnTime) {
 TEST(RenderGraph, ALastFrameIsHeldToTheStatedEndForAtMostFourFrames) {
   TempDir tmp;
   const std::string video = (tmp / "long_last.mp4").string();
-  {
-    Mp4Settings s;
-    s.width = 160;
-    s.height = 120;
-    s.fps = 30;
-    s.time_base = 90000;
-    Mp4Writer writer(video, s);
-    const Yuv420Image grey = make_yuv420_image(160, 120, kGrey);
-    for (int i = 0; i < 10; ++i) writer.add_frame(grey, i / 30.0, i < 9 ? 1.0 / 30 : 0.4);
-    writer.finish();
-  }
+  std::vector<double> durations(9, 1.0 / 30);
+  durations.push_back(0.4);
+  write_timed_video(video, 160, 120, durations);
   ASSERT_NEAR(VideoDecoder(video).declared_end_seconds().value_or(0), 9 / 30.0 + 0.4, 1e-3);
   const RenderReport r = run_render(options(write_arm_pose(tmp / "pose.h5", 15), video, (tmp / "out.mp4").string()));
   EXPECT_NEAR(r.video_seconds, 13 / 30.0, 1e-3);
