@@ -2,11 +2,11 @@
 // key, the paper's six questions and scale, and the training picture.
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <limits>
 #include <map>
-#include <regex>
 #include <string>
 #include <vector>
 
@@ -21,7 +21,12 @@ namespace {
 
 StudyDesign small_design() {
   std::vector<StudyPair> pairs;
-  for (int i = 0; i < 5; ++i) pairs.push_back({"s" + std::to_string(i), "a", "b</script>", "r" + std::to_string(i), "seen"});
+  for (int i = 0; i < 5; ++i) {
+    std::string source = "s", reference = "r";  // appended, not prefixed: GCC 12 warns (-Wrestrict) on "s" + to_string(i) here
+    source += std::to_string(i);
+    reference += std::to_string(i);
+    pairs.push_back({source, "a", "b</script>", reference, "seen"});
+  }
   return design_study(pairs, 2, 3);
 }
 
@@ -69,10 +74,17 @@ TEST(StudyPage, StimuliScriptHoldsTheSessionsAndQuestionsButNotTheKey) {
   EXPECT_EQ(js.find("model"), std::string::npos);
   EXPECT_EQ(js.find("source_interval"), std::string::npos);
   EXPECT_EQ(js.find("\"s0\""), std::string::npos);
-  // A session array per session, in order.
-  const std::regex session_open("\\[\\s*\\{\\s*\"a\"");
-  const auto n = std::distance(std::sregex_iterator(js.begin(), js.end(), session_open), std::sregex_iterator());
-  EXPECT_EQ(static_cast<std::size_t>(n), d.sessions);
+  // A session array per session, in order: '[', '{' and the key "a", spaces allowed between.
+  const auto after_spaces = [&](std::size_t i) {
+    while (i < js.size() && std::isspace(static_cast<unsigned char>(js[i]))) ++i;
+    return i;
+  };
+  std::size_t n = 0;
+  for (std::size_t i = js.find('['); i != std::string::npos; i = js.find('[', i + 1)) {
+    const std::size_t brace = after_spaces(i + 1);
+    if (brace < js.size() && js[brace] == '{' && js.compare(after_spaces(brace + 1), 3, "\"a\"") == 0) ++n;
+  }
+  EXPECT_EQ(n, d.sessions);
   EXPECT_EQ(js.find("</"), std::string::npos);  // "</svg>" escaped: no string closes a script element
 }
 
