@@ -146,11 +146,21 @@ RenderReport run_render(const RenderOptions& o) {
                            ": its frames are turned so, as players show them, before the poses are drawn (pose coordinates are read on "
                            "the shown picture, " + std::to_string(drawn.width) + "x" + std::to_string(drawn.height) +
                            "), and the output is upright with nothing to apply");
-  // An odd size loses the stored last column or row; turned, that edge may show first, and then the
-  // shown picture is 1 px off the pose coordinates.
+  // An odd size loses the stored last column or row; turned, that edge may show first: the shown
+  // picture then starts one column (x) or row (y) into the picture the poses were found on, and
+  // the poses move with it.
   const cv::Size stored = source_body.source_size();
-  const bool odd_edge_shows_first = orientation && ((stored.width % 2 != 0 && (orientation->transpose ? orientation->flip_y : orientation->flip_x)) ||
-                                                    (stored.height % 2 != 0 && (orientation->transpose ? orientation->flip_x : orientation->flip_y)));
+  cv::Point2d cropped_first{0, 0};
+  if (orientation) {
+    const bool width_edge_first = stored.width % 2 != 0 && (orientation->transpose ? orientation->flip_y : orientation->flip_x);
+    const bool height_edge_first = stored.height % 2 != 0 && (orientation->transpose ? orientation->flip_x : orientation->flip_y);
+    if (width_edge_first) (orientation->transpose ? cropped_first.y : cropped_first.x) = 1;  // stored columns show as rows when transposed
+    if (height_edge_first) (orientation->transpose ? cropped_first.x : cropped_first.y) = 1;
+  }
+  const bool odd_edge_shows_first = cropped_first.x != 0 || cropped_first.y != 0;
+  const bool both = cropped_first.x != 0 && cropped_first.y != 0;
+  const std::string shown_edge = both ? "row and column" : cropped_first.y != 0 ? "row" : "column";
+  const std::string shift = both ? "up and left" : cropped_first.y != 0 ? "up" : "left";
   if (const cv::Size in = stored; in.width % 2 != 0 || in.height % 2 != 0)
     report.notes.push_back(o.video + " is " + std::to_string(in.width) + "x" + std::to_string(in.height) +
                            (orientation && !orientation->identity() ? " as stored" : "") +
@@ -159,9 +169,9 @@ RenderReport run_render(const RenderOptions& o) {
                             : in.width % 2 != 0                     ? "column is"
                                                                     : "row is") +
                            " cropped (output " + std::to_string(drawn.width) + "x" + std::to_string(drawn.height) + ")" +
-                           (odd_edge_shows_first ? "; turned or mirrored, that stored edge is the shown picture's first row or column, so the "
-                                                   "picture is 1 px off the pose coordinates"
-                                                 : ""));
+                           (odd_edge_shows_first ? "; turned or mirrored, that stored edge is the shown picture's first " + shown_edge +
+                                                       ", so the poses are drawn 1 px " + shift + " to stay on the picture they were found on"
+                                                 : std::string()));
 
   OverlayPlanOptions po;
   po.layout = o.layout;
@@ -169,7 +179,8 @@ RenderReport run_render(const RenderOptions& o) {
   po.fit = o.video.empty() ? o.canvas_fit : PoseFit::kIdentity;
   po.fingers = o.fingers;
   po.blind = o.blind;
-  const OverlayPlan plan = make_overlay_plan(tracks, po);
+  OverlayPlan plan = make_overlay_plan(tracks, po);
+  for (auto& t : plan.tracks) t.style.offset -= cropped_first;
   if (plan.box_outliers > 0)
     report.notes.push_back(std::to_string(plan.box_outliers) + " joint position" + (plan.box_outliers == 1 ? " lies" : "s lie") +
                            " more than three figure sizes from the rest (no pose: a wild value in the file): left out of the canvas fit, drawn "

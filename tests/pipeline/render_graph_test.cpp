@@ -311,9 +311,9 @@ TEST(RenderGraph, AVideoThatAsksToBeRotatedIsDrawnAsPlayersShowIt) {
   }
 }
 
-// An odd width turned: counterclockwise, the cropped stored last column is the shown first row (1 px
-// off, said); clockwise it is the shown last row (nothing off, nothing said). A 45-degree matrix
-// is no quarter turn: drawn as stored, said.
+// An odd width turned: counterclockwise, the cropped stored last column is the shown first row (the
+// poses drawn 1 px up, said); clockwise it is the shown last row (nothing moved, nothing said). A
+// 45-degree matrix is no quarter turn: drawn as stored, said.
 TEST(RenderGraph, AnOddSizedTurnedVideoSaysWhenThePictureIsOffAndOtherAnglesAreDrawnAsStored) {
   TempDir tmp;
   std::string log;
@@ -340,7 +340,8 @@ TEST(RenderGraph, AnOddSizedTurnedVideoSaysWhenThePictureIsOffAndOtherAnglesAreD
     if (probed.find_first_of("0123456789") == std::string::npos) GTEST_SKIP() << "this ffmpeg CLI writes no display matrix for a rotate tag";
     reports[rotate] = run_render(options(pose, video, (tmp / ("out" + std::to_string(rotate) + ".mp4")).string()));
   }
-  const std::string off = "turned or mirrored, that stored edge is the shown picture's first row or column, so the picture is 1 px off";
+  const std::string off = "turned or mirrored, that stored edge is the shown picture's first row, so the poses are drawn 1 px up to "
+                          "stay on the picture they were found on";
   EXPECT_TRUE(has_note(reports[90], "odd90.mov is 161x120 as stored: H.264 in yuv420p needs an even size, so its last column is cropped (output "
                                     "120x160); " + off))
       << ::testing::PrintToString(reports[90].notes);
@@ -351,6 +352,49 @@ TEST(RenderGraph, AnOddSizedTurnedVideoSaysWhenThePictureIsOffAndOtherAnglesAreD
       << ::testing::PrintToString(reports[45].notes);
   EXPECT_EQ(reports[45].width, 160);
   EXPECT_EQ(reports[45].height, 120);
+}
+
+// The same grey picture, 161 and 160 px wide as stored, turned counterclockwise: the odd one's shown
+// first row is cropped, so its arm is drawn one row higher than the even one's.
+TEST(RenderGraph, AnOddSizedTurnedVideosPosesMoveWithItsCroppedFirstRow) {
+  TempDir tmp;
+  std::string log;
+  if (testing::run_command("ffmpeg -version", &log, true) != 0) GTEST_SKIP() << "ffmpeg CLI not installed";
+  const std::string pose = write_arm_pose(tmp / "pose.h5", 15);  // a horizontal arm at y = 80 from x = 100
+  std::map<int, double> arm_row;
+  for (const int width : {161, 160}) {
+    const std::string plain = (tmp / ("grey" + std::to_string(width) + ".mov")).string(), video = plain + ".turned.mov";
+    ASSERT_EQ(testing::run_command("ffmpeg -hide_banner -loglevel error -y -f lavfi -i 'color=c=gray:d=1:s=" + std::to_string(width) +
+                                       "x120:r=15,format=rgb24' -c:v ffv1 -pix_fmt yuv420p '" + plain +
+                                       "' && ffmpeg -hide_banner -loglevel error -y -i '" + plain + "' -c copy -metadata:s:v:0 rotate=90 '" +
+                                       video + "'",
+                                   &log, true),
+              0)
+        << log;
+    ASSERT_EQ(VideoDecoder(video).width(), width);  // (lavfi's color in yuv420p would round 161 to 160)
+    RenderOptions o = options(pose, video, (tmp / ("out" + std::to_string(width) + ".mp4")).string());
+    o.crf = 0;
+    const RenderReport r = run_render(o);
+    ASSERT_EQ(r.height, 160);
+    // Where the arm lies: the mean row of the picture's departure from the grey around it, in luma
+    // (full resolution; the 4:2:0 chroma smears a 1 px move over its 2 x 2 blocks).
+    const cv::Mat near_arm = decode_output(o.out).bgr.at(0)(cv::Rect(100, 60, 18, 40));
+    const auto luma = [&](int y, int x) {
+      const cv::Vec3b& px = near_arm.at<cv::Vec3b>(y, x);
+      return 0.114 * px[0] + 0.587 * px[1] + 0.299 * px[2];
+    };
+    double weight = 0, row = 0;
+    for (int y = 0; y < near_arm.rows; ++y)
+      for (int x = 0; x < near_arm.cols; ++x) {
+        const double w = std::abs(luma(y, x) - luma(0, 0));
+        weight += w;
+        row += w * (60 + y);
+      }
+    ASSERT_GT(weight, 0);
+    arm_row[width] = row / weight;
+  }
+  EXPECT_NEAR(arm_row[160], 80.5, 0.5);
+  EXPECT_NEAR(arm_row[160] - arm_row[161], 1.0, 0.25) << "rows " << arm_row[160] << " and " << arm_row[161];
 }
 
 // Pose pixels are the video's pixels: a pose that mostly misses the picture (found on a picture of
