@@ -129,17 +129,20 @@ IntervalsCsv read_intervals_csv(const std::string& path) {
       out.bad_rows.push_back(where + "empty interval_id or speaker");
       continue;
     }
+    const auto refuse = [&](const std::string& problem) {
+      out.bad_rows.push_back(where + problem);
+      out.refused_rows.push_back(row);
+    };
     if (!is_utf8(row.interval_id) || !is_utf8(row.speaker)) {  // names go into checkpoints, banks and JSON
-      out.bad_rows.push_back(where + "interval_id or speaker is not UTF-8 text (save the CSV as UTF-8)");
+      refuse("interval_id or speaker is not UTF-8 text (save the CSV as UTF-8)");
       continue;
     }
     if (row.split != "train" && row.split != "dev" && row.split != "test") {
-      out.bad_rows.push_back(where + "dataset '" + get(f, "dataset") + "' is not train, dev or test");
+      refuse("dataset '" + get(f, "dataset") + "' is not train, dev or test");
       continue;
     }
     if (!start || !end) {
-      out.bad_rows.push_back(where + "start_time or end_time is not a time ('" + get(f, "start_time") + "', '" +
-                             get(f, "end_time") + "')");
+      refuse("start_time or end_time is not a time ('" + get(f, "start_time") + "', '" + get(f, "end_time") + "')");
       continue;
     }
     row.start_time = *start;

@@ -25,6 +25,9 @@ struct IntervalsCsv {
   std::vector<IntervalRow> rows;
   // Rows that could not be parsed: "<file>:<line>: <problem>".
   std::vector<std::string> bad_rows;
+  // Of those, the ones whose interval_id and speaker did read (a bad dataset or time, a name that
+  // is not UTF-8): what they name, so that their file is not also called a file without a row.
+  std::vector<IntervalRow> refused_rows;
 };
 
 // Throws InputError when the file is missing or lacks a required column.

@@ -66,8 +66,18 @@ PatsCorpusListing list_pats_corpus(const std::string& root_text) {
                                                          "; fix the row (PATS columns, times like '0 days 00:01:23.456000')"});
   };
 
+  // A file whose row was refused is accounted for by that row's failure, not also a file without one.
+  const auto refused_rows_use_their_files = [&](const IntervalsCsv& csv) {
+    for (const auto& row : csv.refused_rows)
+      if (files.count({row.speaker, row.interval_id})) used_files.insert({row.speaker, row.interval_id});
+  };
+  // Speaker folders holding a file of each id, for a row whose speaker has none.
+  std::multimap<std::string, std::string> speakers_of_id;
+  for (const auto& [key, path] : files) speakers_of_id.emplace(key.second, key.first);
+
   const IntervalsCsv main_csv = read_intervals_csv(csv_path.string());
   bad_rows(main_csv, csv_path);
+  refused_rows_use_their_files(main_csv);
   std::set<std::pair<std::string, std::string>> main_keys;
   for (const auto& row : main_csv.rows) {
     const auto key = std::make_pair(row.speaker, row.interval_id);
@@ -87,9 +97,16 @@ PatsCorpusListing list_pats_corpus(const std::string& root_text) {
     auto file = files.find(key);
     if (file == files.end()) {
       const auto expected = (root / "processed" / row.speaker / (row.interval_id + ".h5")).string();
+      std::string elsewhere;  // the id's files under other speakers' folders
+      for (auto [it, end] = speakers_of_id.equal_range(row.interval_id); it != end; ++it) {
+        elsewhere += (elsewhere.empty() ? "" : ", ") + ("processed/" + it->second + "/" + row.interval_id + ".h5");
+        used_files.insert({it->second, row.interval_id});
+      }
       out.failures.push_back({row.interval_id, row.speaker, expected,
-                              "the CSV row (line " + std::to_string(row.line) +
-                                  ") has no file; restore the file, or list the id in missing_intervals.h5"});
+                              "the CSV row (line " + std::to_string(row.line) + ") has no file" +
+                                  (elsewhere.empty() ? "; restore the file, or list the id in missing_intervals.h5"
+                                                     : " under speaker " + row.speaker + ", but " + elsewhere +
+                                                           " exists: move the file, or fix the row's speaker")});
       continue;
     }
     used_files.insert(key);
@@ -101,6 +118,7 @@ PatsCorpusListing list_pats_corpus(const std::string& root_text) {
     try {
       const IntervalsCsv transforms = read_intervals_csv(transforms_path.string());
       bad_rows(transforms, transforms_path);
+      refused_rows_use_their_files(transforms);
       for (const auto& row : transforms.rows) {
         const auto key = std::make_pair(row.speaker, row.interval_id);
         if (main_keys.count(key) || used_files.count(key)) continue;

@@ -4,6 +4,8 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <string>
 #include <map>
 
 #include "core/error.h"
@@ -72,6 +74,30 @@ TEST(PatsCorpusListing, BadCsvRowsAndDuplicatesAreFailures) {
   EXPECT_EQ(l.items.size(), 1u);
   EXPECT_TRUE(has_failure(l, "1", "listed twice"));
   EXPECT_TRUE(has_failure(l, "", "line 4: start_time or end_time is not a time"));
+}
+
+// A refused row (a misspelt dataset) is the file's one failure: its file is not also one without a
+// row. A row under the wrong speaker names where the file is, once.
+TEST(PatsCorpusListing, AFileWhoseRowIsRefusedOrMisplacedIsReportedOnce) {
+  testing::TempDir dir;
+  testing::write_pats_corpus(dir.str(), {{"1", "seth", "train", 80}, {"2", "seth", "train", 80}, {"3", "seth", "dev", 80}});
+  std::ifstream in(dir / "cmu_intervals_df.csv");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  in.close();
+  text.replace(text.find(",train\n"), 7, ",trian\n");  // row of interval 1
+  const std::size_t row3 = text.find("\n3,seth,");
+  ASSERT_NE(row3, std::string::npos);
+  text.replace(row3, 8, "\n3,oliver,");
+  std::ofstream(dir / "cmu_intervals_df.csv") << text;
+
+  const auto l = list_pats_corpus(dir.str());
+  ASSERT_EQ(l.items.size(), 1u);
+  EXPECT_EQ(l.items[0].interval_id, "2");
+  ASSERT_EQ(l.failures.size(), 2u) << l.failures[0].reason;
+  EXPECT_TRUE(has_failure(l, "", "dataset 'trian' is not train, dev or test"));
+  EXPECT_TRUE(has_failure(l, "3", "the CSV row (line 4) has no file under speaker oliver, but processed/seth/3.h5 exists: move the file, "
+                                  "or fix the row's speaker"))
+      << l.failures[1].reason;
 }
 
 TEST(PatsCorpusListing, FolderWithoutCsvIsNotPats) {
