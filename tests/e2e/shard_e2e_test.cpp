@@ -60,6 +60,12 @@ TEST(ShardE2E, IngestShardsAndCatalogMergeGiveTheCatalogOfOneIngest) {
   refused(ingest + "--db " + db("x.db") + " --shard 1/0", 2, "N must be at least 1");
   refused(ingest + "--db " + db("x.db") + " --shard half", 2, "expected I/N");
   refused(ingest + "--db " + db("x.db") + " --shard slurm", 2, "SLURM_ARRAY_TASK_ID and SLURM_ARRAY_TASK_COUNT are not both set");
+  // Found while parsing, as other usage errors are: --json says so on stdout.
+  out.clear();
+  EXPECT_EQ(run_command(ingest + "--db " + db("x.db") + " --shard 3/2 --json", &out), 2);
+  const auto failure = nlohmann::json::parse(out);
+  EXPECT_EQ(failure["ok"], false);
+  EXPECT_EQ(failure["error"], "--shard: \"3/2\": shard I must be below N (shards are numbered 0..1)");
   refused(binary_path() + " catalog merge --out " + db("m2.db") + " " + db("s0.db") + " " + db("s0.db"), 1,
           (dir / "s0.db").string() + ": is shard 0/2, which");
   refused(binary_path() + " catalog merge --out " + db("m2.db") + " " + db("s1.db"), 1, "shard(s) 0 of that ingest");
