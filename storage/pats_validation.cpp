@@ -108,6 +108,28 @@ std::optional<std::string> unreadable_problem(const PatsImageFacts& facts, const
   return std::nullopt;
 }
 
+// What makes a key's values unusable: NaN or infinite values, doubles beyond float32's range (the
+// 1-D keys are integers, whose reading already refused what int64 cannot hold).
+std::vector<std::string> value_problems(const std::string& key, const PatsDatasetFacts& f) {
+  std::vector<std::string> out;
+  const std::uint64_t cols = f.dims.size() > 1 && f.dims[1] > 0 ? f.dims[1] : 1;
+  if (f.dims.size() < 2) return out;
+  if (f.non_finite > 0) {
+    std::ostringstream s;
+    s << key << " has " << f.non_finite << " NaN or infinite value" << (f.non_finite == 1 ? "" : "s") << " (first at row "
+      << f.first_non_finite / cols << ", column " << f.first_non_finite % cols << ")";
+    out.push_back(s.str());
+  }
+  if (f.beyond_float32 > 0) {
+    std::ostringstream s;
+    s << key << " has " << f.beyond_float32 << " value" << (f.beyond_float32 == 1 ? "" : "s")
+      << " beyond float32's range, |v| > 3.4028235e38 (first at row " << f.first_beyond_float32 / cols << ", column "
+      << f.first_beyond_float32 % cols << "), which float32 cannot hold";
+    out.push_back(s.str());
+  }
+  return out;
+}
+
 // "missing key K", with why when the file says (the raw ingest writes "<key>:absent" and the video
 // it came from).
 std::string missing_key_text(const PatsImageFacts& facts, const std::string& key) {
@@ -121,7 +143,19 @@ std::string missing_key_text(const PatsImageFacts& facts, const std::string& key
 
 }  // namespace
 
-PatsValidation validate_pats_facts(const PatsImageFacts& facts, std::optional<double> csv_seconds) {
+PatsValidation validate_pats_facts(const PatsImageFacts& given, std::optional<double> csv_seconds) {
+  // A key the model never reads whose values it could not use (NaN, beyond float32) is left out, as
+  // one that does not read: the interval is still good for everything the model does.
+  PatsImageFacts facts = given;
+  for (const auto& key : pats_keys_the_model_ignores()) {
+    const auto it = facts.datasets.find(key);
+    if (it == facts.datasets.end()) continue;
+    std::string problem;
+    for (const auto& p : value_problems(key, it->second)) problem += (problem.empty() ? "" : "; ") + p;
+    if (problem.empty()) continue;
+    facts.unreadable.emplace_back(key, problem);
+    facts.datasets.erase(it);
+  }
   PatsValidation v;
   const auto present = [&](const char* key) { return facts.datasets.count(key) != 0; };
   const auto pose = facts.datasets.find(pats_key::kPoseData);
@@ -221,24 +255,9 @@ PatsValidation validate_pats_facts(const PatsImageFacts& facts, std::optional<do
                          seconds_text(pose_seconds) + " (" + std::to_string(v.frames) + " frames at 15/s)");
 
   for (const auto& rule : kPatsKeyRules) {
-    if (rule.columns == 0) continue;  // the 1-D keys are integers
     const auto it = facts.datasets.find(rule.key);
     if (it == facts.datasets.end()) continue;
-    const auto& f = it->second;
-    const std::uint64_t cols = f.dims.size() > 1 && f.dims[1] > 0 ? f.dims[1] : 1;
-    if (f.non_finite > 0) {
-      std::ostringstream s;
-      s << rule.key << " has " << f.non_finite << " NaN or infinite value" << (f.non_finite == 1 ? "" : "s")
-        << " (first at row " << f.first_non_finite / cols << ", column " << f.first_non_finite % cols << ")";
-      v.problems.push_back(s.str());
-    }
-    if (f.beyond_float32 > 0) {
-      std::ostringstream s;
-      s << rule.key << " has " << f.beyond_float32 << " value" << (f.beyond_float32 == 1 ? "" : "s")
-        << " beyond float32's range, |v| > 3.4028235e38 (first at row " << f.first_beyond_float32 / cols << ", column "
-        << f.first_beyond_float32 % cols << "), which float32 cannot hold";
-      v.problems.push_back(s.str());
-    }
+    for (auto& problem : value_problems(rule.key, it->second)) v.problems.push_back(std::move(problem));
   }
 
   v.has_pose = present(pats_key::kPoseData) && present(pats_key::kPoseNormalize);

@@ -77,6 +77,26 @@ TEST(PatsValidation, NonFiniteValuesFailWithTheirPlace) {
   EXPECT_TRUE(mentions(v, "audio/log_mel_400 has 1 NaN")) << v.reason();
 }
 
+// In a key the model never reads, values it could not use leave that key out, with the reason;
+// in text/bert, which it reads, they fail the interval as in the required keys.
+TEST(PatsValidation, NonFiniteValuesInAKeyTheModelIgnoresLeaveTheKeyOut) {
+  auto iv = make_pats_interval(100, 4);
+  iv.log_mel_512->at(2, 7) = std::numeric_limits<float>::quiet_NaN();
+  iv.pose_confidence->at(4, 0) = 1e39;
+  const auto v = validate_pats_interval(iv);
+  EXPECT_TRUE(v.ok()) << v.reason();
+  EXPECT_FALSE(v.has_log_mel_512);
+  EXPECT_TRUE(v.has_bert && v.has_pose && v.has_log_mel_400);
+  EXPECT_TRUE(notes_mention(v, "audio/log_mel_512 unreadable, left out: audio/log_mel_512 has 1 NaN or infinite value (first at row 2, "
+                               "column 7)"))
+      << joined(v.notes);
+  EXPECT_TRUE(notes_mention(v, "pose/confidence unreadable, left out: pose/confidence has 1 value beyond float32's range"))
+      << joined(v.notes);
+  EXPECT_EQ(v.covered_frames, validate_pats_interval(make_pats_interval(100, 4)).covered_frames);
+  iv.text_bert->at(1, 1) = std::numeric_limits<float>::infinity();
+  EXPECT_TRUE(mentions(validate_pats_interval(iv), "text/bert has 1 NaN or infinite value (first at row 1, column 1)"));
+}
+
 // The real PATS interval a PATS user inspected with h5py: the text keys are longer than the pose.
 // PATS' own loader trains on it (windows where every modality it reads covers them), so do we.
 TEST(PatsValidation, TextOfAnotherLengthIsANoteAndBoundsTheTextSegments) {
