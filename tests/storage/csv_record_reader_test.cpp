@@ -25,6 +25,26 @@ TEST(CsvRecordReader, DropsTheByteOrderMarkAndCarriageReturns) {
   EXPECT_EQ(r[1], (std::pair<std::size_t, std::string>{2, "a.mp4,test"}));
 }
 
+// UTF-16 with a byte-order mark, both byte orders (Python's "a,b".encode('utf-16') is little-endian):
+// the UTF-8 text it stands for, a letter outside the BMP (a surrogate pair) included.
+TEST(CsvRecordReader, Utf16WithAByteOrderMarkReadsAsUtf8) {
+  const std::string utf8 = "speaker,id\r\nJos\xC3\xA9 \xF0\x9F\x98\x80,42\r\n";  // José and U+1F600
+  const std::u16string units = u"speaker,id\r\nJos\u00e9 \U0001F600,42\r\n";
+  for (const bool little : {true, false}) {
+    std::string bytes = little ? "\xFF\xFE" : "\xFE\xFF";
+    for (const char16_t u : units) {
+      const char lo = static_cast<char>(u & 0xFF), hi = static_cast<char>(u >> 8);
+      bytes += little ? std::string{lo, hi} : std::string{hi, lo};
+    }
+    const auto r = records_of(bytes);
+    ASSERT_EQ(r.size(), 2u) << little;
+    EXPECT_EQ(r[0].second, "speaker,id");
+    EXPECT_EQ(r[1].second + "\r\n", utf8.substr(utf8.find("Jos")));
+  }
+  // An unpaired surrogate and a last odd byte are replacement characters, not dropped text.
+  EXPECT_EQ(records_of(std::string("\xFF\xFE" "a\0\x00\xD8" "b\0" "c", 9)).at(0).second, "a\xEF\xBF\xBD" "b\xEF\xBF\xBD");
+}
+
 TEST(CsvRecordReader, AQuotedLineBreakStaysInItsField) {
   const auto r = records_of("id,note,split\n1,\"two\r\nlines, and \"\"quotes\"\"\",train\n2,plain,dev\n\n3,x,test");
   ASSERT_EQ(r.size(), 5u);
