@@ -69,6 +69,21 @@ RenderReport run_render(const RenderOptions& o) {
     tracks.push_back(load_pose_track(o.poses[i], i < o.labels.size() ? o.labels[i] : ""));
     pose_end = std::max(pose_end, tracks.back().seconds());
   }
+  for (const auto& t : tracks) {
+    // Frames with nothing to draw: every joint the track would draw is missing (not finite).
+    const std::vector<int> joints = track_joints(t, o.fingers);
+    std::size_t empty = 0;
+    for (std::size_t f = 0; f < t.frames(); ++f)
+      empty += std::none_of(joints.begin(), joints.end(), [&](int j) {
+        return std::isfinite(t.absolute.at(f, pats_x_column(j))) && std::isfinite(t.absolute.at(f, pats_y_column(j)));
+      });
+    if (empty == t.frames())
+      report.notes.push_back(t.path + " has no joint position in any of its " + std::to_string(t.frames()) + " frames (" + t.pose_key +
+                             " is NaN, infinite or all at the neck): nothing is drawn for it");
+    else if (empty > 0)
+      report.notes.push_back(t.path + ": " + std::to_string(empty) + " of its " + std::to_string(t.frames()) + " frames have no joint " +
+                             "position (" + t.pose_key + " is NaN, infinite or all at the neck there): nothing is drawn for it in those");
+  }
   for (const auto& t : tracks)
     if (t.seconds() < pose_end - 1e-9)
       report.notes.push_back("track " + t.label + " (" + t.path + ") ends at " + seconds_text(t.seconds()) +

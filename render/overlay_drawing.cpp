@@ -77,7 +77,7 @@ void draw_overlay(Yuv420Image& frame, const OverlayPlan& plan, const std::vector
       drawn.push_back(d);
     }
     if (!drawn.empty() && x1 >= x0) {
-      const double lim = 1e6;
+      const double lim = kNoPicturePixels;
       const cv::Rect box(static_cast<int>(std::floor(std::max(x0, -lim))) - reach,
                          static_cast<int>(std::floor(std::max(y0, -lim))) - reach,
                          static_cast<int>(std::ceil(std::min(x1, lim) - std::max(x0, -lim))) + 2 * reach + 1,

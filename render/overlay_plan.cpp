@@ -63,6 +63,10 @@ void fit_box(const std::vector<const PoseTrack*>& tracks, const std::vector<std:
       for (int j : joints[k]) {
         const double x = a.at(t, pats_x_column(j)), y = a.at(t, pats_y_column(j));
         if (!std::isfinite(x) || !std::isfinite(y)) continue;
+        if (std::abs(x) > kNoPicturePixels || std::abs(y) > kNoPicturePixels) {  // would be the figure's size in every frame
+          ++outliers;
+          continue;
+        }
         points.emplace_back(x, y), xs.push_back(x), ys.push_back(y);
         fx0 = std::min(fx0, x), fx1 = std::max(fx1, x), fy0 = std::min(fy0, y), fy1 = std::max(fy1, y);
       }

@@ -68,7 +68,8 @@ std::vector<int> track_joints(const PoseTrack& track, bool fingers);
 // figure sizes from its track's median position (in x or in y; the size is the median frame's span,
 // or the central 80 % of the positions when that is larger) is no pose and is left out of the box,
 // so that one wild value (a 1e5 in a file) does not shrink the figure to a dot, while a gesture,
-// which reaches about one size out, stays in; `left_out` gets their count.
+// which reaches about one size out, stays in; so is a position beyond kNoPicturePixels, which in
+// every frame would be the span itself. `left_out` gets their count.
 void fit_box(const std::vector<const PoseTrack*>& tracks, const std::vector<std::vector<int>>& joints,
              const cv::Rect& target, double& scale, cv::Point2d& offset, std::size_t* left_out = nullptr);
 

@@ -41,7 +41,7 @@ void draw_pats_skeleton(cv::Mat& image, const std::array<double, kPatsSkeletonJo
       continue;
     }
     const double px = x[j] * style.scale + style.offset.x, py = y[j] * style.scale + style.offset.y;
-    if (std::abs(px) > 1e6 || std::abs(py) > 1e6) {
+    if (std::abs(px) > kNoPicturePixels || std::abs(py) > kNoPicturePixels) {
       on[j] = false;
       continue;
     }

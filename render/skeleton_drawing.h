@@ -12,6 +12,10 @@
 
 namespace zsm {
 
+// A pose coordinate beyond this many pixels is on no picture (a wild value in a file): it is not
+// drawn, and the canvas fit leaves it out.
+inline constexpr double kNoPicturePixels = 1e6;
+
 struct SkeletonDrawStyle {
   // Colour (BGR) of the bone from each joint's parent to the joint, and of the joint's dot.
   std::array<cv::Scalar, kPatsSkeletonJoints> bone_colour = default_bone_colours();

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 
 #include "core/error.h"
@@ -475,6 +476,26 @@ TEST(RenderGraph, AVariableRateVideosLastFrameWithoutADurationLastsAsLongAsTheOn
   const Decoded d = decode_output(out);
   ASSERT_TRUE(d.has_audio);
   EXPECT_NEAR(d.audio_seconds, src.back() + 0.1, 0.03);  // to an AAC frame (21 ms)
+}
+
+// Frames with nothing to draw (NaN in the file) are said: all of them, or how many.
+TEST(RenderGraph, FramesWithoutAJointPositionAreNoted) {
+  TempDir tmp;
+  const std::string some = write_arm_pose(tmp / "some.h5", 15), none = (tmp / "none.h5").string();
+  PatsInterval iv = read_pats_interval(some);
+  for (std::size_t t = 0; t < 4; ++t) iv.pose_data->at(t, pats_x_column(0)) = std::numeric_limits<double>::quiet_NaN();  // the neck
+  write_pats_interval(some, iv);
+  for (auto& v : iv.pose_data->values) v = std::numeric_limits<double>::quiet_NaN();
+  write_pats_interval(none, iv);
+  RenderOptions o = options(some, "", (tmp / "out.mp4").string());
+  o.poses.push_back(none);
+  o.canvas = {320, 240};
+  const RenderReport r = run_render(o);
+  EXPECT_TRUE(has_note(r, some + ": 4 of its 15 frames have no joint position (pose/data is NaN, infinite or all at the neck there)"))
+      << ::testing::PrintToString(r.notes);
+  EXPECT_TRUE(has_note(r, none + " has no joint position in any of its 15 frames (pose/data is NaN, infinite or all at the neck): nothing "
+                              "is drawn for it"))
+      << ::testing::PrintToString(r.notes);
 }
 
 TEST(RenderGraph, CanvasSideBySideGivesOnePanelPerTrackAndAnAudioFileOnThePosesClock) {

@@ -146,6 +146,26 @@ TEST(OverlayPlan, CanvasBoxFitLeavesFarOutValuesOut) {
   EXPECT_NEAR(100 * s.scale + s.offset.y, 480 / 20, 1e-9);
 }
 
+// A joint at 1e30 in every frame is in every frame's span, so no median keeps it out: beyond any
+// picture's size it is no pose, and the arm still fills the canvas.
+TEST(OverlayPlan, CanvasBoxFitLeavesAJointAtAWildValueInEveryFrameOut) {
+  PoseTrack track = arm_track(100, 100, "a");
+  Array2D<double> frames(40, kPatsPoseColumns, kNaN);
+  for (std::size_t t = 0; t < frames.rows; ++t) {
+    for (std::size_t c = 0; c < frames.cols; ++c) frames.at(t, c) = track.absolute.at(0, c) + 0.5 * static_cast<double>(t);
+    frames.at(t, pats_x_column(pats_joint::kRElbow)) = 1e30;
+  }
+  track.absolute = frames;
+  OverlayPlanOptions po;
+  po.panel = {640, 480};
+  po.fit = PoseFit::kBox;
+  const OverlayPlan plan = make_overlay_plan({track}, po);
+  EXPECT_EQ(plan.box_outliers, 40u);
+  const SkeletonDrawStyle& s = plan.tracks[0].style;
+  EXPECT_GT(19.5 * s.scale, 0.05 * 480);  // the shoulder's drift is visible, not squashed to a line
+  EXPECT_GT(100 * s.scale + s.offset.y, 0.0);
+}
+
 // With the fingers drawn most points are hands: a calm speaker's head and shoulders, far from the
 // hands, are still in the box (the fences are each joint's own).
 TEST(OverlayPlan, CanvasBoxFitKeepsTheHeadWhenMostPointsAreFingers) {
