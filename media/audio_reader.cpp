@@ -49,6 +49,7 @@ struct AudioReader::Impl {
   int target_rate = 0;
   int out_rate = 0;
   double start = 0;
+  double input_seconds = 0;  // decoded (and filled) since `start`
   bool have_start = false;
   bool decoder_done = false;
   bool flushed = false;
@@ -94,6 +95,18 @@ struct AudioReader::Impl {
     return got;
   }
 
+  // Silence for the time between the samples so far and a frame that starts later: the packets a
+  // damaged stretch lost (StreamDecoder skips them), so that what follows keeps its time. Jitter
+  // under half a frame (or 20 ms) is none; a jump over 10 s is a timestamp reset, not a gap.
+  void fill_gap_before(double frame_start, int frame_samples, std::vector<float>& out) {
+    const double gap = frame_start - (start + input_seconds);
+    const double tolerance = std::max(0.02, 0.5 * frame_samples / in_rate);
+    if (!(gap > tolerance) || gap > 10.0) return;
+    const auto silent = static_cast<std::size_t>(std::lround(gap * out_rate));
+    out.insert(out.end(), silent, 0.0f);
+    input_seconds += gap;
+  }
+
   // Decodes one frame with samples and converts it into `out`; false at the decoder's end.
   bool decode_one(std::vector<float>& out) {
     AVCodecContext* codec = decoder.codec();
@@ -126,12 +139,15 @@ struct AudioReader::Impl {
         }
       }
       av_channel_layout_uninit(&frame_layout);
+      const double t = decoder.frame_seconds(frame.get());
       if (!have_start) {
-        const double t = decoder.frame_seconds(frame.get());
         start = std::isnan(t) ? 0.0 : t;
         have_start = true;
+      } else if (!std::isnan(t)) {
+        fill_gap_before(t, frame->nb_samples, out);
       }
       convert(const_cast<const uint8_t**>(frame->extended_data), frame->nb_samples, out);
+      input_seconds += static_cast<double>(frame->nb_samples) / in_rate;
       return true;
     }
     return false;

@@ -147,13 +147,10 @@ bool StreamDecoder::read_and_send() {
     }
     const int sent = avcodec_send_packet(codec_.get(), packet_.get());
     av_packet_unref(packet_.get());
-    if (sent == AVERROR_INVALIDDATA) {  // one bad packet: skip it, as the ffmpeg CLI does
-      if (++damaged_packets_ > kMaxDamagedPackets)
-        throw InputError(path_, "is damaged (more than " + std::to_string(kMaxDamagedPackets) + " undecodable packets)");
+    if (sent < 0 && sent != AVERROR(EAGAIN)) {
+      skip_damaged(sent);
       continue;
     }
-    if (sent < 0 && sent != AVERROR(EAGAIN))
-      throw InputError(path_, "cannot be decoded (" + av_error_text(sent) + ")");
     return true;
   }
 }
@@ -317,9 +314,19 @@ bool StreamDecoder::next(AVFrame* frame) {
       }
       continue;
     }
-    if (ret == AVERROR_INVALIDDATA && ++damaged_packets_ <= kMaxDamagedPackets) continue;  // skip, as ffmpeg does
-    throw InputError(path_, "is truncated or damaged (" + av_error_text(ret) + ")");
+    skip_damaged(ret);
   }
+}
+
+void StreamDecoder::skip_damaged(int error) {
+  // Out of memory is this machine's problem, not the file's.
+  if (error == AVERROR(ENOMEM)) throw InputError(path_, "cannot be decoded: out of memory");
+  // A packet the decoder refuses is skipped, as the ffmpeg CLI skips it, whatever the decoder's word
+  // for it (mostly INVALIDDATA; the AAC decoder says EPERM or "patches welcome" for damaged data).
+  if (++damaged_packets_ <= kMaxDamagedPackets) return;
+  const char* kind = av_get_media_type_string(stream_->codecpar->codec_type);
+  throw InputError(path_, "is damaged: more than " + std::to_string(kMaxDamagedPackets) + " packets of its " + (kind ? kind : "media") +
+                              " stream do not decode (the last: " + av_error_text(error) + "); re-fetch or re-encode it");
 }
 
 double StreamDecoder::frame_seconds(const AVFrame* frame) const {

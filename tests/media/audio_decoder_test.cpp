@@ -11,6 +11,9 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "core/error.h"
 #include "tests/support/temp_dir.h"
@@ -141,6 +144,64 @@ TEST(AudioDecoder, TruncatedFilesAreReported) {
     std::ofstream(dir / "cut.wav", std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size() * 2 / 5));
   }
   expect_input_error((dir / "cut.wav").string(), "truncated or damaged");
+}
+
+// Damaged AAC packets (the first 8 bytes of four in a row zeroed, in an mp4 from the ffmpeg CLI):
+// the AAC decoder refuses some with EPERM rather than INVALIDDATA. They are skipped, as the ffmpeg
+// CLI skips them, their time is filled with silence, and the rest of the audio keeps its time.
+TEST(AudioDecoder, DamagedPacketsAreSkippedWhateverTheDecodersWordForThem) {
+  testing::TempDir dir("zsm_media");
+  std::string log;
+  if (testing::run_command("ffmpeg -version", &log, true) != 0) GTEST_SKIP() << "ffmpeg CLI not installed";
+  const std::string path = (dir / "av.mp4").string();
+  ASSERT_EQ(testing::run_command("ffmpeg -hide_banner -loglevel error -y -f lavfi -i sine=f=440:d=2 -c:a aac '" + path + "'", &log, true), 0)
+      << log;
+  const DecodedAudio intact = decode_audio(path);
+  const double intact_end = intact.start_seconds + intact.duration_seconds();
+  std::string packets;  // "pos,size" of each AAC packet
+  ASSERT_EQ(testing::run_command("ffprobe -v error -select_streams a -show_entries packet=pos,size -of csv=p=0 '" + path + "'", &packets), 0);
+  std::vector<char> bytes = read_bytes(path);
+  std::istringstream rows(packets);
+  std::string row;
+  for (int i = 0; std::getline(rows, row); ++i) {
+    if (i < 40 || i >= 44) continue;
+    const std::size_t comma = row.find(',');
+    const std::size_t pos = std::stoul(row.substr(0, comma)), size = std::stoul(row.substr(comma + 1));
+    ASSERT_LE(pos + size, bytes.size());
+    std::fill(bytes.begin() + static_cast<std::ptrdiff_t>(pos), bytes.begin() + static_cast<std::ptrdiff_t>(pos + std::min<std::size_t>(size, 8)),
+              '\0');
+  }
+  std::ofstream(path, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  // The lost stretch is silence, so what follows keeps its time: the audio ends where it did.
+  const DecodedAudio damaged = decode_audio(path);
+  EXPECT_NEAR(damaged.start_seconds + damaged.duration_seconds(), intact_end, 0.5 * 1024 / 44100.0);
+  EXPECT_GT(damaged.duration_seconds(), intact.duration_seconds() - 2 * 1024 / 44100.0);
+}
+
+// A stream whose timestamps jump (the ffmpeg CLI moving the second second 0.5 s later, in FLAC in
+// Matroska, which keeps each block's time): the jump is silence, so the speech after it stays at its
+// time against the video. (The ffmpeg CLI's own decode to WAV drops the gap: 2.0 s.)
+TEST(AudioDecoder, ATimestampGapIsSilenceSoWhatFollowsKeepsItsTime) {
+  testing::TempDir dir("zsm_media");
+  std::string log;
+  if (testing::run_command("ffmpeg -version", &log, true) != 0) GTEST_SKIP() << "ffmpeg CLI not installed";
+  const std::string path = (dir / "gap.mkv").string();
+  ASSERT_EQ(testing::run_command("ffmpeg -hide_banner -loglevel error -y -f lavfi -i sine=f=440:d=2 -af "
+                                 "\"asetpts='if(gte(T,1),PTS+0.5/TB,PTS)'\" -c:a flac '" + path + "'",
+                                 &log, true),
+            0)
+      << log;
+  const DecodedAudio a = decode_audio(path);
+  ASSERT_EQ(a.sample_rate, 44100);
+  EXPECT_NEAR(a.start_seconds + a.duration_seconds(), 2.5, 0.01);
+  const auto at = [&](double t) { return a.samples.at(static_cast<std::size_t>((t - a.start_seconds) * a.sample_rate)); };
+  double gap = 0, after = 0;
+  for (int i = 0; i < 441; ++i) {
+    gap = std::max(gap, static_cast<double>(std::abs(at(1.2 + i / 44100.0))));
+    after = std::max(after, static_cast<double>(std::abs(at(1.8 + i / 44100.0))));
+  }
+  EXPECT_EQ(gap, 0.0);
+  EXPECT_GT(after, 0.05);
 }
 
 // ffmpeg (and sox) writing a WAV to a pipe cannot go back to fill in its sizes: RIFF and data say
