@@ -221,6 +221,7 @@ int run_synthesize(const SynthesizeArgs& a) {
     j["checkpoint"] = info.content_hash;
     j["windowing"] = synthesis_windowing_text(runner);
     j["problems"] = problems;
+    j["failed"] = report.failed + problems.size();  // bad rows fail too, as the log line counts them
     j["ok"] = report.failed == 0 && problems.empty();  // the exit status' full success
     std::cout << json_text(j) << "\n";
   } else {

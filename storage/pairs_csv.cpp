@@ -1,6 +1,7 @@
 #include "storage/pairs_csv.h"
 
 #include <cctype>
+#include <filesystem>
 #include <fstream>
 #include <span>
 #include <string_view>
@@ -43,6 +44,8 @@ std::string PairsCsv::layout_problem(const CsvRecord& record) const {
 }
 
 PairsCsv read_pairs_csv(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "is a folder: give the pairs file (a CSV)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, std::string("cannot read the pairs file (expected ") + kLayout + ")");
   PairsCsv out;

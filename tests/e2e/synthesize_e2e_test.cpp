@@ -169,7 +169,8 @@ TEST_F(SynthesizeE2e, PairsWriteOneFilePerPairAndABadPairIsRecordedWhileTheRestG
   std::ofstream(pairs) << "source,style,style_scale\n"
                        << source_ << "," << unseen_[0] << ",1\n"
                        << source_ << "," << seen_[1] << "*0.5+" << unseen_[0] << "*0.5,1.5\n"
-                       << "no_such_interval," << seen_[1] << ",1\n";
+                       << "no_such_interval," << seen_[1] << ",1\n"
+                       << source_ << ",,1\n";  // no style: a bad row, counted with the failed pairs
   const fs::path outdir = dir() / "pairs_out";
   std::string out;
   EXPECT_EQ(run_command(binary_path() + " " + synth("--pairs " + pairs.string() + " --bank " + bank() + " --out " + outdir.string() + " --json"),
@@ -179,7 +180,8 @@ TEST_F(SynthesizeE2e, PairsWriteOneFilePerPairAndABadPairIsRecordedWhileTheRestG
   const auto j = nlohmann::json::parse(out);
   EXPECT_EQ(j["ok"], false);  // a boolean, as in every command's --json
   EXPECT_EQ(j["written"], 2);
-  EXPECT_EQ(j["failed"], 1);
+  EXPECT_EQ(j["failed"], 2);
+  EXPECT_EQ(j["problems"].size(), 1u);
   std::size_t files = 0;
   for (const auto& e : fs::directory_iterator(outdir)) files += e.path().extension() == ".h5";
   EXPECT_EQ(files, 2u);

@@ -71,6 +71,7 @@ TEST(PairsCsv, WithoutAHeaderTheColumnsAreSourceTargetCondition) {
 TEST(PairsCsv, FilesWithoutARowOrAUsableHeaderAreRefusedWithTheLine) {
   testing::TempDir dir;
   EXPECT_NE(refusal((dir / "none.csv").string()).find("cannot read the pairs file"), std::string::npos);
+  EXPECT_EQ(refusal(dir.str()), "is a folder: give the pairs file (a CSV)");
   EXPECT_NE(refusal(write(dir, "")).find("the pairs file is empty"), std::string::npos);
   EXPECT_NE(refusal(write(dir, "# only a comment\n\n")).find("the pairs file is empty"), std::string::npos);
   EXPECT_EQ(refusal(write(dir, "source_interval,target_speaker\n")),
