@@ -51,6 +51,7 @@ struct AudioReader::Impl {
   double start = 0;
   double input_seconds = 0;  // decoded (and filled) since `start`
   bool have_start = false;
+  bool timed_start = false;  // the first frame had a timestamp: later ones can be checked against it
   bool decoder_done = false;
   bool flushed = false;
   std::vector<uint8_t*> planes;
@@ -95,16 +96,18 @@ struct AudioReader::Impl {
     return got;
   }
 
-  // Silence for the time between the samples so far and a frame that starts later: the packets a
-  // damaged stretch lost (StreamDecoder skips them), so that what follows keeps its time. Jitter
-  // under half a frame (or 20 ms) is none; a jump over 10 s is a timestamp reset, not a gap.
-  void fill_gap_before(double frame_start, int frame_samples, std::vector<float>& out) {
+  // Silence for the time between the samples so far and a frame that starts later (a dropout in a
+  // recording, packets a damaged stretch lost), so that what follows keeps its time. Timestamp
+  // jitter is none: only a gap of more than 1.5 frames and 0.1 s counts (less moves the speech by
+  // under 1.5 pose frames); a jump over 10 s is a timestamp reset, not a gap. The silence goes in
+  // at the input rate, so the resampler keeps the samples in order.
+  void fill_gap_before(double frame_start, int frame_samples) {
     const double gap = frame_start - (start + input_seconds);
-    const double tolerance = std::max(0.02, 0.5 * frame_samples / in_rate);
+    const double tolerance = std::max(0.1, 1.5 * frame_samples / in_rate);
     if (!(gap > tolerance) || gap > 10.0) return;
-    const auto silent = static_cast<std::size_t>(std::lround(gap * out_rate));
-    out.insert(out.end(), silent, 0.0f);
-    input_seconds += gap;
+    const int silent = static_cast<int>(std::lround(gap * in_rate));
+    if (swr_inject_silence(swr.get(), silent) < 0) return;
+    input_seconds += static_cast<double>(silent) / in_rate;  // it comes out with the next samples converted
   }
 
   // Decodes one frame with samples and converts it into `out`; false at the decoder's end.
@@ -142,9 +145,10 @@ struct AudioReader::Impl {
       const double t = decoder.frame_seconds(frame.get());
       if (!have_start) {
         start = std::isnan(t) ? 0.0 : t;
+        timed_start = !std::isnan(t);
         have_start = true;
-      } else if (!std::isnan(t)) {
-        fill_gap_before(t, frame->nb_samples, out);
+      } else if (timed_start && !std::isnan(t)) {
+        fill_gap_before(t, frame->nb_samples);
       }
       convert(const_cast<const uint8_t**>(frame->extended_data), frame->nb_samples, out);
       input_seconds += static_cast<double>(frame->nb_samples) / in_rate;

@@ -1,5 +1,7 @@
 #include "media/stream_decoder.h"
 
+#include <new>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -130,6 +132,11 @@ bool StreamDecoder::read_and_send() {
       if (ret != AVERROR_EOF)  // a read error before the end of the data: the file ends early
         throw InputError(path_, "is truncated or damaged (" + av_error_text(ret) + ")");
       check_complete();
+      // Said once, at the end: what was skipped is missing from what the caller got (audio fills
+      // its time with silence).
+      if (damaged_packets_ > 0)
+        log_warn(path_ + ": " + std::to_string(damaged_packets_) + " packet" + (damaged_packets_ == 1 ? "" : "s") + " of its " +
+                 stream_kind() + " stream did not decode and " + (damaged_packets_ == 1 ? "was" : "were") + " skipped");
       avcodec_send_packet(codec_.get(), nullptr);  // enter draining mode
       input_done_ = true;
       return true;
@@ -320,13 +327,18 @@ bool StreamDecoder::next(AVFrame* frame) {
 
 void StreamDecoder::skip_damaged(int error) {
   // Out of memory is this machine's problem, not the file's.
-  if (error == AVERROR(ENOMEM)) throw InputError(path_, "cannot be decoded: out of memory");
+  if (error == AVERROR(ENOMEM)) throw std::bad_alloc();
   // A packet the decoder refuses is skipped, as the ffmpeg CLI skips it, whatever the decoder's word
   // for it (mostly INVALIDDATA; the AAC decoder says EPERM or "patches welcome" for damaged data).
   if (++damaged_packets_ <= kMaxDamagedPackets) return;
+  throw InputError(path_, "has more than " + std::to_string(kMaxDamagedPackets) + " packets in its " + stream_kind() +
+                              " stream that do not decode (the last: " + av_error_text(error) +
+                              "): it is damaged, or uses what this FFmpeg cannot decode; re-fetch or re-encode it");
+}
+
+std::string StreamDecoder::stream_kind() const {
   const char* kind = av_get_media_type_string(stream_->codecpar->codec_type);
-  throw InputError(path_, "is damaged: more than " + std::to_string(kMaxDamagedPackets) + " packets of its " + (kind ? kind : "media") +
-                              " stream do not decode (the last: " + av_error_text(error) + "); re-fetch or re-encode it");
+  return kind ? kind : "media";
 }
 
 double StreamDecoder::frame_seconds(const AVFrame* frame) const {

@@ -78,6 +78,7 @@ class StreamDecoder {
   bool read_and_send();  // false when there is nothing more to send
   void check_complete() const;  // at the demuxer's end: throws when the file was cut off
   void skip_damaged(int error);  // a decode error: counted and skipped, or thrown past the limit
+  std::string stream_kind() const;  // "audio", "video", ... for messages
   // (start, end) of the stream as its header states them, in seconds of the stream's own clock.
   std::optional<std::pair<double, double>> declared_span() const;
   void note_watched(const AVPacket& packet);

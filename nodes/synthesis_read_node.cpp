@@ -18,6 +18,7 @@ SynthesisInput SynthesisReadNode::read_one(const SynthesisJob& job) const {
     // A damaged key the model does not read is left out of the output, as ingest left it out.
     std::vector<std::pair<std::string, std::string>> left_out;
     in.source = read_pats_interval_leaving_out(job.source_path, pats_keys_the_model_ignores(), left_out);
+    for (auto& unusable : leave_out_unusable_keys(in.source)) left_out.push_back(std::move(unusable));
     for (const auto& [key, problem] : left_out) in.note += (in.note.empty() ? "" : "; ") + left_out_note(key, problem);
     if (!in.source.pose_data) throw InputError(job.source_path, "missing key pose/data (the output is placed in the source's pixel frame)");
     in.content = extract_interval_features(in.source, config_, job.source_path);

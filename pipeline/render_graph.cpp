@@ -198,8 +198,8 @@ RenderReport run_render(const RenderOptions& o) {
   for (auto& t : plan.tracks) t.style.offset -= cropped_first;
   if (plan.box_outliers > 0)
     report.notes.push_back(std::to_string(plan.box_outliers) + " joint position" + (plan.box_outliers == 1 ? " lies" : "s lie") +
-                           " more than three figure sizes from the rest (no pose: a wild value in the file): left out of the canvas fit, drawn "
-                           "off the panel");
+                           " more than three figure sizes from the rest, or beyond 1e6 px (no pose: a wild value in the file): left out "
+                           "of the canvas fit, drawn off the panel (beyond 1e6 px, not drawn)");
   // Pose pixels are the video's pixels: poses found on a picture of another size miss the figure.
   // Counted on the head and shoulders, which a talking-head picture holds (hands and elbows may
   // leave it in a close-up).

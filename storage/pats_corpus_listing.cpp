@@ -75,6 +75,10 @@ PatsCorpusListing list_pats_corpus(const std::string& root_text) {
   std::multimap<std::string, std::string> speakers_of_id;
   for (const auto& [key, path] : files) speakers_of_id.emplace(key.second, key.first);
 
+  // Files a row under another speaker points to: explained by that row's failure, unless a row of
+  // the transforms CSV uses them (checked after it).
+  std::set<std::pair<std::string, std::string>> named_elsewhere;
+
   const IntervalsCsv main_csv = read_intervals_csv(csv_path.string());
   bad_rows(main_csv, csv_path);
   refused_rows_use_their_files(main_csv);
@@ -100,7 +104,7 @@ PatsCorpusListing list_pats_corpus(const std::string& root_text) {
       std::string elsewhere;  // the id's files under other speakers' folders
       for (auto [it, end] = speakers_of_id.equal_range(row.interval_id); it != end; ++it) {
         elsewhere += (elsewhere.empty() ? "" : ", ") + ("processed/" + it->second + "/" + row.interval_id + ".h5");
-        used_files.insert({it->second, row.interval_id});
+        named_elsewhere.insert({it->second, row.interval_id});
       }
       out.failures.push_back({row.interval_id, row.speaker, expected,
                               "the CSV row (line " + std::to_string(row.line) + ") has no file" +
@@ -146,6 +150,7 @@ PatsCorpusListing list_pats_corpus(const std::string& root_text) {
     }
   }
 
+  used_files.insert(named_elsewhere.begin(), named_elsewhere.end());
   for (const auto& [key, path] : files) {
     if (used_files.count(key)) continue;
     if (missing.count(key.second)) {

@@ -276,6 +276,26 @@ std::set<std::string> pats_keys_the_model_ignores() {
   return keys;
 }
 
+std::vector<std::pair<std::string, std::string>> leave_out_unusable_keys(PatsInterval& iv) {
+  std::vector<std::pair<std::string, std::string>> left_out;
+  const auto check = [&](auto& field, const char* key) {
+    if (!field) return;
+    PatsImageFacts facts;
+    add_facts(facts, field, key);
+    std::string problem;
+    for (const auto& p : value_problems(key, facts.datasets.at(key))) problem += (problem.empty() ? "" : "; ") + p;
+    if (problem.empty()) return;
+    left_out.emplace_back(key, problem);
+    field.reset();
+  };
+  // The floating-point keys of pats_keys_the_model_ignores(); silence and tokens are integers, whose
+  // reading already refuses what they cannot hold.
+  check(iv.pose_confidence, pats_key::kPoseConfidence);
+  check(iv.log_mel_512, pats_key::kLogMel512);
+  check(iv.text_w2v, pats_key::kTextW2v);
+  return left_out;
+}
+
 std::string left_out_note(const std::string& key, const std::string& problem) { return key + " unreadable, left out: " + problem; }
 
 }  // namespace zsm

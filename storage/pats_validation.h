@@ -24,6 +24,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "storage/pats_h5.h"
@@ -95,6 +96,11 @@ PatsValidation validate_pats_facts(const PatsImageFacts& facts, std::optional<do
 // model's inputs leaves these out when they do not read (read_pats_interval_leaving_out), as ingest
 // catalogs the interval without them.
 std::set<std::string> pats_keys_the_model_ignores();
+
+// Resets each key of pats_keys_the_model_ignores() whose values the model could not use (NaN,
+// infinite, beyond float32: what validate_pats_facts leaves out) and returns (key, problem) for
+// each: a reader that copies the keys on (synthesize) leaves out what ingest left out.
+std::vector<std::pair<std::string, std::string>> leave_out_unusable_keys(PatsInterval& interval);
 
 // "KEY unreadable, left out: PROBLEM": how ingest and the model's readers say they left a key out.
 std::string left_out_note(const std::string& key, const std::string& problem);

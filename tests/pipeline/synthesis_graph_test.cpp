@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <map>
 
 #include "core/error.h"
@@ -211,13 +212,27 @@ TEST_F(SynthesisGraph, ADamagedKeyTheModelDoesNotReadIsLeftOutAndSaid) {
   };
   auto j = job(0, 0, "calm", "out/w2v_left_out.h5");
   j.source_path = damaged(pats_key::kTextW2v, "w2v_1d.h5");
+  {  // and a NaN in its log_mel_512, which ingest leaves out too
+    PatsInterval iv = read_pats_interval(j.source_path, {pats_key::kPoseData, pats_key::kPoseNormalize, pats_key::kLogMel400,
+                                                         pats_key::kLogMel512, pats_key::kTextBert, pats_key::kTextTokens,
+                                                         pats_key::kSilence, pats_key::kPoseConfidence});
+    iv.log_mel_512->at(3, 2) = std::numeric_limits<float>::quiet_NaN();
+    H5::H5File file(j.source_path, H5F_ACC_RDWR);
+    ASSERT_GE(H5Ldelete(file.getId(), pats_key::kLogMel512, H5P_DEFAULT), 0);
+    const hsize_t dims[2] = {iv.log_mel_512->rows, iv.log_mel_512->cols};
+    file.createDataSet(pats_key::kLogMel512, H5::PredType::NATIVE_FLOAT, H5::DataSpace(2, dims))
+        .write(iv.log_mel_512->values.data(), H5::PredType::NATIVE_FLOAT);
+  }
   auto bad_bert = job(1, 0, "calm", "out/bert_1d.h5");
   bad_bert.source_path = damaged(pats_key::kTextBert, "bert_1d.h5");
   const auto report = run_synthesis_graph(runner, {j, bad_bert}, styles_for(runner), options);
   ASSERT_EQ(report.ok, 1u);
-  EXPECT_EQ(report.outcomes[0].note, "text/w2v unreadable, left out: text/w2v has shape (150,), expected 2 dimensions");
+  EXPECT_EQ(report.outcomes[0].note,
+            "text/w2v unreadable, left out: text/w2v has shape (150,), expected 2 dimensions; audio/log_mel_512 unreadable, left out: "
+            "audio/log_mel_512 has 1 NaN or infinite value (first at row 3, column 2)");
   const auto out = read_pats_interval(j.out_path);
   EXPECT_FALSE(out.text_w2v.has_value());
+  EXPECT_FALSE(out.log_mel_512.has_value());
   EXPECT_TRUE(out.text_tokens.has_value());
   EXPECT_EQ(out.attributes.at("note"), report.outcomes[0].note);
   EXPECT_NE(report.outcomes[1].reason.find("text/bert has shape (150,), expected 2 dimensions"), std::string::npos)

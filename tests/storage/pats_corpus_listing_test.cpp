@@ -93,7 +93,7 @@ TEST(PatsCorpusListing, AFileWhoseRowIsRefusedOrMisplacedIsReportedOnce) {
   const auto l = list_pats_corpus(dir.str());
   ASSERT_EQ(l.items.size(), 1u);
   EXPECT_EQ(l.items[0].interval_id, "2");
-  ASSERT_EQ(l.failures.size(), 2u) << l.failures[0].reason;
+  ASSERT_EQ(l.failures.size(), 2u) << (l.failures.empty() ? std::string() : l.failures[0].reason);
   EXPECT_TRUE(has_failure(l, "", "dataset 'trian' is not train, dev or test"));
   EXPECT_TRUE(has_failure(l, "3", "the CSV row (line 4) has no file under speaker oliver, but processed/seth/3.h5 exists: move the file, "
                                   "or fix the row's speaker"))
