@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include <opencv2/imgproc.hpp>
@@ -127,18 +128,24 @@ TEST(OverlayPlan, CanvasBoxFitMapsTheJointsBoundingBoxInsideTheCanvasKeepingTheA
   EXPECT_NEAR((right - left) / (bottom - top), 0.8, 1e-9);
 }
 
-// One wild value (1e5 where the arm is) must not shrink the figure to a dot: it is left out of the fit.
-TEST(OverlayPlan, CanvasBoxFitLeavesFarOutValuesOut) {
+// arm_track(100, 100) over 40 frames, drifting by half a pixel a frame, fitted into a 640x480 canvas
+// after `wild` changes some of its values.
+OverlayPlan drifting_arm_plan(const std::function<void(Array2D<double>&)>& wild) {
   PoseTrack track = arm_track(100, 100, "a");
   Array2D<double> frames(40, kPatsPoseColumns, kNaN);
-  for (std::size_t t = 0; t < frames.rows; ++t)  // the arm drifts by half a pixel a frame
+  for (std::size_t t = 0; t < frames.rows; ++t)
     for (std::size_t c = 0; c < frames.cols; ++c) frames.at(t, c) = track.absolute.at(0, c) + 0.5 * static_cast<double>(t);
-  frames.at(17, pats_x_column(pats_joint::kRElbow)) = 1e5;
+  wild(frames);
   track.absolute = frames;
   OverlayPlanOptions po;
   po.panel = {640, 480};
   po.fit = PoseFit::kBox;
-  const OverlayPlan plan = make_overlay_plan({track}, po);
+  return make_overlay_plan({track}, po);
+}
+
+// One wild value (1e5 where the arm is) must not shrink the figure to a dot: it is left out of the fit.
+TEST(OverlayPlan, CanvasBoxFitLeavesFarOutValuesOut) {
+  const OverlayPlan plan = drifting_arm_plan([](Array2D<double>& frames) { frames.at(17, pats_x_column(pats_joint::kRElbow)) = 1e5; });
   EXPECT_EQ(plan.box_outliers, 1u);
   const SkeletonDrawStyle& s = plan.tracks[0].style;
   // The box is the arm's (x 100..199.5, y 100..219.5): its height fills the canvas less the margins.
@@ -149,17 +156,9 @@ TEST(OverlayPlan, CanvasBoxFitLeavesFarOutValuesOut) {
 // A joint at 1e30 in every frame is in every frame's span, so no median keeps it out: beyond any
 // picture's size it is no pose, and the arm still fills the canvas.
 TEST(OverlayPlan, CanvasBoxFitLeavesAJointAtAWildValueInEveryFrameOut) {
-  PoseTrack track = arm_track(100, 100, "a");
-  Array2D<double> frames(40, kPatsPoseColumns, kNaN);
-  for (std::size_t t = 0; t < frames.rows; ++t) {
-    for (std::size_t c = 0; c < frames.cols; ++c) frames.at(t, c) = track.absolute.at(0, c) + 0.5 * static_cast<double>(t);
-    frames.at(t, pats_x_column(pats_joint::kRElbow)) = 1e30;
-  }
-  track.absolute = frames;
-  OverlayPlanOptions po;
-  po.panel = {640, 480};
-  po.fit = PoseFit::kBox;
-  const OverlayPlan plan = make_overlay_plan({track}, po);
+  const OverlayPlan plan = drifting_arm_plan([](Array2D<double>& frames) {
+    for (std::size_t t = 0; t < frames.rows; ++t) frames.at(t, pats_x_column(pats_joint::kRElbow)) = 1e30;
+  });
   EXPECT_EQ(plan.box_outliers, 40u);
   const SkeletonDrawStyle& s = plan.tracks[0].style;
   EXPECT_GT(19.5 * s.scale, 0.05 * 480);  // the shoulder's drift is visible, not squashed to a line
