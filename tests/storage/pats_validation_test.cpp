@@ -198,10 +198,15 @@ TEST(PatsValidation, CsvDurationMustAgree) {
 }
 
 TEST(PatsValidation, EmptyAndShortIntervalsFail) {
-  PatsInterval empty;
-  empty.pose_data = Array2D<double>(0, kPatsPoseColumns);
-  empty.pose_normalize = Array2D<double>(0, kPatsPoseColumns);
-  empty.log_mel_400 = Array2D<float>(0, kLogMel400Bins);
+  // The required keys there with no rows. (Emptied in place: GCC 12 with the sanitizers misreads
+  // engaging an empty optional here, -Wmaybe-uninitialized inside std::vector.)
+  PatsInterval empty = make_pats_interval(64, 10);
+  for (auto* a : {&*empty.pose_data, &*empty.pose_normalize}) {
+    a->rows = 0;
+    a->values.clear();
+  }
+  empty.log_mel_400->rows = 0;
+  empty.log_mel_400->values.clear();
   EXPECT_TRUE(mentions(validate_pats_interval(empty), "empty interval"));
   const auto v = validate_pats_interval(make_pats_interval(40, 10));
   EXPECT_FALSE(v.ok());
