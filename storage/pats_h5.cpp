@@ -59,6 +59,14 @@ std::string unreadable_key_problem(const H5::H5File& file, const std::string& ke
   H5L_info_t link{};
   if (H5Lget_info(file.getId(), key.c_str(), &link, H5P_DEFAULT) >= 0 && link.type == H5L_TYPE_EXTERNAL)
     return key + " is an external link to another file, which is not followed here: store the data in this file";
+  if (link.type == H5L_TYPE_SOFT && link.u.val_size > 0 && link.u.val_size < 4096) {
+    std::string target(link.u.val_size, '\0');
+    if (H5Lget_val(file.getId(), key.c_str(), target.data(), target.size(), H5P_DEFAULT) >= 0) {
+      target.resize(std::strlen(target.c_str()));
+      if (H5Oexists_by_name(file.getId(), key.c_str(), H5P_DEFAULT) <= 0)
+        return key + " is a soft link to " + target + ", which is not in the file: store the data at " + key;
+    }
+  }
   const hid_t object = H5Oopen(file.getId(), key.c_str(), H5P_DEFAULT);
   if (object < 0) return generic;
   const H5I_type_t type = H5Iget_type(object);

@@ -1,5 +1,7 @@
 #include "storage/sqlite_db.h"
 
+#include <filesystem>
+
 #include <sqlite3.h>
 
 #include "core/error.h"
@@ -26,6 +28,10 @@ std::string file_uri(const std::string& path, const std::string& query) {
 }  // namespace
 
 SqliteDb::SqliteDb(const std::string& path, Mode mode) : path_(path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))  // SQLite would say only "unable to open database file"
+    throw InputError(path, "is a folder, not an SQLite database: give a file name in it (e.g. " +
+                               (std::filesystem::path(path) / "catalog.db").string() + ")");
   sqlite3* raw = nullptr;
   const int flags = mode == Mode::kReadOnly ? SQLITE_OPEN_READONLY
                                             : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);

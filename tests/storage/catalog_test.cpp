@@ -140,6 +140,12 @@ TEST(Catalog, ReadOnlyOpenRejectsMissingAndForeignFiles) {
   EXPECT_THROW(Catalog::open_read_only(other), InputError);
   EXPECT_THROW(Catalog::open(other), InputError);
   EXPECT_THROW(Catalog::open((dir / "no_such_folder" / "c.db").string()), InputError);
+  try {  // a folder given for the file: said so, not SQLite's "unable to open database file"
+    Catalog::open(dir.str());
+    ADD_FAILURE() << "a folder opened as a catalog";
+  } catch (const InputError& e) {
+    EXPECT_NE(e.problem().find("is a folder, not an SQLite database: give a file name in it"), std::string::npos) << e.problem();
+  }
   // A style bank given as the catalog: said so (it was taken for an old catalog to migrate, and the
   // advice was to ingest into the bank), and the bank is left as it was.
   const auto bank_path = (dir / "bank.db").string();

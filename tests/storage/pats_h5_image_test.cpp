@@ -140,6 +140,9 @@ TEST(PatsH5Image, AKeyThatDoesNotReadSaysWhatItIs) {
   const auto external = variant("external", [](H5::H5File& f) {
     ASSERT_GE(H5Lcreate_external("other.h5", "/pose/data", f.getId(), "pose/data", H5P_DEFAULT, H5P_DEFAULT), 0);
   });
+  const auto dangling = variant("dangling", [](H5::H5File& f) {
+    ASSERT_GE(H5Lcreate_soft("/pose/old_data", f.getId(), "pose/data", H5P_DEFAULT, H5P_DEFAULT), 0);
+  });
   // A filter this process knows while writing and no longer knows while reading, as LZF is to a
   // library built without it.
   const H5Z_filter_t kFilter = 305;
@@ -158,6 +161,7 @@ TEST(PatsH5Image, AKeyThatDoesNotReadSaysWhatItIs) {
   const std::vector<std::pair<std::string, std::string>> cases = {
       {group, "pose/data is a group, not a dataset"},
       {external, "pose/data is an external link to another file, which is not followed here: store the data in this file"},
+      {dangling, "pose/data is a soft link to /pose/old_data, which is not in the file: store the data at pose/data"},
       {filtered, "pose/data is compressed with HDF5 filter 305 (zsm-test-identity), which this HDF5 library does not have: "
                  "rewrite it with gzip (h5py: compression=\"gzip\")"}};
   for (const auto& [path, problem] : cases) {
