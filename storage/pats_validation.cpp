@@ -130,6 +130,13 @@ std::vector<std::string> value_problems(const std::string& key, const PatsDatase
   return out;
 }
 
+// value_problems "; "-joined: the one reason a key the model ignores is left out; empty when none.
+std::string left_out_reason(const std::string& key, const PatsDatasetFacts& f) {
+  std::string reason;
+  for (const auto& p : value_problems(key, f)) reason += (reason.empty() ? "" : "; ") + p;
+  return reason;
+}
+
 // "missing key K", with why when the file says (the raw ingest writes "<key>:absent" and the video
 // it came from).
 std::string missing_key_text(const PatsImageFacts& facts, const std::string& key) {
@@ -150,10 +157,9 @@ PatsValidation validate_pats_facts(const PatsImageFacts& given, std::optional<do
   for (const auto& key : pats_keys_the_model_ignores()) {
     const auto it = facts.datasets.find(key);
     if (it == facts.datasets.end()) continue;
-    std::string problem;
-    for (const auto& p : value_problems(key, it->second)) problem += (problem.empty() ? "" : "; ") + p;
+    std::string problem = left_out_reason(key, it->second);
     if (problem.empty()) continue;
-    facts.unreadable.emplace_back(key, problem);
+    facts.unreadable.emplace_back(key, std::move(problem));
     facts.datasets.erase(it);
   }
   PatsValidation v;
@@ -269,10 +275,13 @@ PatsValidation validate_pats_facts(const PatsImageFacts& given, std::optional<do
   return v;
 }
 
-std::set<std::string> pats_keys_the_model_ignores() {
-  std::set<std::string> keys;
-  for (const auto& rule : kPatsKeyRules)
-    if (!rule.required && std::string_view(rule.key) != pats_key::kTextBert) keys.insert(rule.key);
+const std::set<std::string>& pats_keys_the_model_ignores() {
+  static const std::set<std::string> keys = [] {  // once, not for every interval validated
+    std::set<std::string> out;
+    for (const auto& rule : kPatsKeyRules)
+      if (!rule.required && std::string_view(rule.key) != pats_key::kTextBert) out.insert(rule.key);
+    return out;
+  }();
   return keys;
 }
 
@@ -282,10 +291,9 @@ std::vector<std::pair<std::string, std::string>> leave_out_unusable_keys(PatsInt
     if (!field) return;
     PatsImageFacts facts;
     add_facts(facts, field, key);
-    std::string problem;
-    for (const auto& p : value_problems(key, facts.datasets.at(key))) problem += (problem.empty() ? "" : "; ") + p;
+    std::string problem = left_out_reason(key, facts.datasets.at(key));
     if (problem.empty()) return;
-    left_out.emplace_back(key, problem);
+    left_out.emplace_back(key, std::move(problem));
     field.reset();
   };
   // The floating-point keys of pats_keys_the_model_ignores(); silence and tokens are integers, whose

@@ -95,7 +95,7 @@ PatsValidation validate_pats_facts(const PatsImageFacts& facts, std::optional<do
 // audio/log_mel_400 and text/bert; synthesis places its output with pose/data). A reader of the
 // model's inputs leaves these out when they do not read (read_pats_interval_leaving_out), as ingest
 // catalogs the interval without them.
-std::set<std::string> pats_keys_the_model_ignores();
+const std::set<std::string>& pats_keys_the_model_ignores();
 
 // Resets each key of pats_keys_the_model_ignores() whose values the model could not use (NaN,
 // infinite, beyond float32: what validate_pats_facts leaves out) and returns (key, problem) for
