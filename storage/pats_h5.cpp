@@ -209,6 +209,17 @@ bool copy_from_image(const H5::DataSet& ds, const H5::PredType& mem_type, const 
   return true;
 }
 
+std::size_t beyond_float32_bits(const unsigned char* bytes, std::size_t count, std::uint64_t& first);
+
+// Whether `ds` stores floating-point values wider than float32 (double, long double, any byte order).
+bool stores_wider_than_float(const H5::DataSet& ds) {
+  const hid_t type = H5Dget_type(ds.getId());
+  if (type < 0) return false;
+  const bool wider = H5Tget_class(type) == H5T_FLOAT && H5Tget_size(type) > sizeof(float);
+  H5Tclose(type);
+  return wider;
+}
+
 template <typename T>
 Array2D<T> read_2d(const H5::H5File& file, const std::string& path, const std::string& key,
                    const FileImage& image = {}) {
@@ -218,8 +229,21 @@ Array2D<T> read_2d(const H5::H5File& file, const std::string& path, const std::s
   if (dims.size() != 2) throw InputError(path, key + " has shape " + shape_text(dims) + ", expected 2 dimensions");
   require_shape_fits(ds, dims, path, key, image);
   Array2D<T> out(dims[0], dims[1]);
-  if (!out.values.empty() &&
-      !copy_from_image(ds, native_type<T>(), image, out.values.data(), out.values.size() * sizeof(T)))
+  if (out.values.empty()) return out;
+  if constexpr (std::is_same_v<T, float>) {
+    // HDF5 turns a double beyond float32's range into infinity without a word: read the doubles and
+    // refuse those, as the probe does, so the message says what the file holds.
+    if (stores_wider_than_float(ds)) {
+      std::vector<double> wide(out.values.size());
+      ds.read(wide.data(), H5::PredType::NATIVE_DOUBLE);
+      std::uint64_t first = 0;
+      const std::size_t beyond = beyond_float32_bits(reinterpret_cast<const unsigned char*>(wide.data()), wide.size(), first);
+      if (beyond > 0) throw InputError(path, beyond_float32_problem(key, beyond, first, dims[1]));
+      for (std::size_t i = 0; i < wide.size(); ++i) out.values[i] = static_cast<float>(wide[i]);
+      return out;
+    }
+  }
+  if (!copy_from_image(ds, native_type<T>(), image, out.values.data(), out.values.size() * sizeof(T)))
     ds.read(out.values.data(), native_type<T>());
   return out;
 }
@@ -371,6 +395,13 @@ void write_1d(H5::H5File& file, const std::string& key, const std::vector<std::i
 }
 
 }  // namespace
+
+std::string beyond_float32_problem(const std::string& key, std::size_t count, std::uint64_t first, std::uint64_t columns) {
+  const std::uint64_t cols = columns > 0 ? columns : 1;
+  return key + " has " + std::to_string(count) + " value" + (count == 1 ? "" : "s") +
+         " beyond float32's range, |v| > 3.4028235e38 (first at row " + std::to_string(first / cols) + ", column " +
+         std::to_string(first % cols) + "), which float32 cannot hold";
+}
 
 PatsFileInfo probe_pats_file(const std::string& path) {
   H5::H5File file = open_for_reading(path);
@@ -587,10 +618,11 @@ std::size_t stored_type_size(const H5::DataSet& ds) {
   return size;
 }
 
-// A 2-D key read as T (double for pose and w2v, float for the spectrograms and BERT): the checks of
-// read_2d, then finiteness in place where the layout allows (a float stored where double is read
-// converts exactly; integers are always finite), else through HDF5 into a scratch buffer.
-template <typename T>
+// A 2-D key: the checks of read_2d, then finiteness, and doubles beyond float32's range whichever
+// type the key is read as (a spectrogram stored as double with 1e39 in it is told apart from one
+// holding infinity). In place where the layout allows
+// (integers are always finite), else through HDF5 as double into a scratch buffer: every stored
+// type converts to double without overflow, so what HDF5 reports is what the file holds.
 PatsDatasetFacts probe_2d(const H5::H5File& file, const std::string& path, const std::string& key,
                           const FileImage& image) {
   H5::DataSet ds = file.openDataSet(key);
@@ -602,10 +634,7 @@ PatsDatasetFacts probe_2d(const H5::H5File& file, const std::string& path, const
   facts.dims.assign(dims.begin(), dims.end());
   const std::size_t count = dims[0] * dims[1];
   if (count == 0) return facts;
-  const StoredAs as = stored_as(ds);
-  const bool exact = as == StoredAs::kInteger || as == StoredAs::kFloat ||
-                     (as == StoredAs::kDouble && std::is_same_v<T, double>);
-  if (exact) {
+  if (const StoredAs as = stored_as(ds); as != StoredAs::kOther) {
     if (const unsigned char* bytes = bytes_in_image(ds, count * stored_type_size(ds), image)) {
       facts.in_place = true;
       if (as == StoredAs::kDouble) {
@@ -617,11 +646,11 @@ PatsDatasetFacts probe_2d(const H5::H5File& file, const std::string& path, const
       return facts;
     }
   }
-  std::vector<T> values(count);
-  ds.read(values.data(), native_type<T>());
+  std::vector<double> values(count);
+  ds.read(values.data(), H5::PredType::NATIVE_DOUBLE);
   const auto* bytes = reinterpret_cast<const unsigned char*>(values.data());
-  facts.non_finite = non_finite_bits<T, std::conditional_t<sizeof(T) == 8, std::uint64_t, std::uint32_t>>(bytes, count, facts.first_non_finite);
-  if constexpr (std::is_same_v<T, double>) facts.beyond_float32 = beyond_float32_bits(bytes, count, facts.first_beyond_float32);
+  facts.non_finite = non_finite_bits<double, std::uint64_t>(bytes, count, facts.first_non_finite);
+  facts.beyond_float32 = beyond_float32_bits(bytes, count, facts.first_beyond_float32);
   return facts;
 }
 
@@ -659,11 +688,7 @@ PatsImageFacts probe_pats_image(const std::string& path, const void* data, std::
     try {
       if (!link_exists(file, key)) continue;
       const bool one_d = key == pats_key::kSilence || key == pats_key::kTextTokens;
-      const bool as_double = key == pats_key::kPoseData || key == pats_key::kPoseNormalize ||
-                             key == pats_key::kPoseConfidence || key == pats_key::kTextW2v;
-      out.datasets[key] = one_d       ? probe_1d_int(file, path, key, image)
-                          : as_double ? probe_2d<double>(file, path, key, image)
-                                      : probe_2d<float>(file, path, key, image);
+      out.datasets[key] = one_d ? probe_1d_int(file, path, key, image) : probe_2d(file, path, key, image);
     } catch (const InputError& e) {
       out.unreadable.emplace_back(key, e.problem());
     } catch (const H5::Exception& e) {

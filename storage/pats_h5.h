@@ -54,6 +54,11 @@ struct PatsDatasetFacts {
   bool in_place = false;               // checked on the image's bytes, HDF5 read no data
 };
 
+// "KEY has N value(s) beyond float32's range, |v| > 3.4028235e38 (first at row R, column C), which
+// float32 cannot hold": one wording for the probe's facts and for a read of a float key stored as
+// double. `first` is the flat index, `columns` the key's width.
+std::string beyond_float32_problem(const std::string& key, std::size_t count, std::uint64_t first, std::uint64_t columns);
+
 // The known keys of one file image: shapes, finiteness, and the keys that do not read.
 struct PatsImageFacts {
   std::map<std::string, PatsDatasetFacts> datasets;              // present keys that read

@@ -120,13 +120,7 @@ std::vector<std::string> value_problems(const std::string& key, const PatsDatase
       << f.first_non_finite / cols << ", column " << f.first_non_finite % cols << ")";
     out.push_back(s.str());
   }
-  if (f.beyond_float32 > 0) {
-    std::ostringstream s;
-    s << key << " has " << f.beyond_float32 << " value" << (f.beyond_float32 == 1 ? "" : "s")
-      << " beyond float32's range, |v| > 3.4028235e38 (first at row " << f.first_beyond_float32 / cols << ", column "
-      << f.first_beyond_float32 % cols << "), which float32 cannot hold";
-    out.push_back(s.str());
-  }
+  if (f.beyond_float32 > 0) out.push_back(beyond_float32_problem(key, f.beyond_float32, f.first_beyond_float32, cols));
   return out;
 }
 

@@ -157,6 +157,58 @@ TEST(PatsImageProbe, AChunkedCompressedDatasetGoesThroughHdf5AndIsValidatedTheSa
   EXPECT_TRUE(validate_pats_facts(clean).ok()) << validate_pats_facts(clean).reason();
 }
 
+// Replaces `key` by a float64 dataset holding `values` (as h5py writes numpy's default dtype),
+// contiguous or chunked and compressed.
+void rewrite_as_double(const std::string& path, const std::string& key, const std::vector<double>& values,
+                       hsize_t rows, hsize_t cols, bool chunked) {
+  H5::H5File file(path, H5F_ACC_RDWR);
+  ASSERT_GE(H5Ldelete(file.getId(), key.c_str(), H5P_DEFAULT), 0);
+  const hsize_t dims[2] = {rows, cols};
+  const hsize_t chunk[2] = {16, cols};
+  H5::DSetCreatPropList props;
+  if (chunked) {
+    props.setChunk(2, chunk);
+    props.setDeflate(6);
+  }
+  file.createDataSet(key, H5::PredType::NATIVE_DOUBLE, H5::DataSpace(2, dims), props)
+      .write(values.data(), H5::PredType::NATIVE_DOUBLE);
+}
+
+TEST(PatsImageProbe, ASpectrogramStoredAsDoubleBeyondFloat32IsNamedSoNotCalledInfinite) {
+  for (const bool chunked : {false, true}) {
+    testing::TempDir dir;
+    const auto path = (dir / "double_mel.h5").string();
+    const auto iv = testing::make_pats_interval(100, 8);
+    write_pats_interval(path, iv);
+    const Array2D<float>& mel = *iv.log_mel_400;
+    std::vector<double> wide(mel.values.begin(), mel.values.end());
+    wide[5 * mel.cols + 1] = 1e39;
+    wide[7 * mel.cols] = -1e300;
+    rewrite_as_double(path, pats_key::kLogMel400, wide, mel.rows, mel.cols, chunked);
+
+    const auto facts = probe(path);
+    const auto& f = facts.datasets.at(pats_key::kLogMel400);
+    EXPECT_EQ(f.in_place, !chunked);
+    EXPECT_EQ(f.non_finite, 0u);
+    EXPECT_EQ(f.beyond_float32, 2u);
+    const std::string expected = "audio/log_mel_400 has 2 values beyond float32's range, |v| > 3.4028235e38 (first at "
+                                 "row 5, column 1), which float32 cannot hold";
+    EXPECT_NE(validate_pats_facts(facts).reason().find(expected), std::string::npos) << validate_pats_facts(facts).reason();
+    try {
+      (void)read_pats_interval(path);
+      ADD_FAILURE() << "read_pats_interval read a float key beyond float32's range";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+
+    // Within float32's range, a float key stored as double reads back the floats it holds.
+    std::vector<double> clean(mel.values.begin(), mel.values.end());
+    rewrite_as_double(path, pats_key::kLogMel400, clean, mel.rows, mel.cols, chunked);
+    EXPECT_TRUE(validate_pats_facts(probe(path)).ok());
+    EXPECT_EQ(read_pats_interval(path).log_mel_400->values, mel.values);
+  }
+}
+
 TEST(PatsImageProbe, BadImagesFailAsReadPatsIntervalImageDoes) {
   testing::TempDir dir;
   const auto path = (dir / "1.h5").string();
