@@ -97,6 +97,8 @@ RawVideoListing list_raw_videos(const std::string& root) {
   std::vector<fs::path> speakers;
   for (const auto& e : fs::directory_iterator(root, ec))
     if (e.is_directory()) speakers.push_back(e.path());
+  if (ec) throw InputError(root, "cannot be listed: " + ec.message());
+  std::error_code probe;  // for is_directory of paths that need not exist (it sets ENOENT then)
   std::sort(speakers.begin(), speakers.end());
   for (const auto& dir : speakers) {
     const std::string speaker = dir.filename().string();
@@ -105,11 +107,17 @@ RawVideoListing list_raw_videos(const std::string& root) {
       continue;
     }
     std::vector<fs::path> videos, not_videos;
-    for (const auto& e : fs::directory_iterator(dir, ec)) {
+    fs::directory_iterator entries(dir, ec);
+    if (ec) {
+      listing.problems.push_back(dir.string() + ": cannot be listed: " + ec.message() + "; its videos are not ingested");
+      ec.clear();
+      continue;
+    }
+    for (const auto& e : entries) {
       if (!e.is_regular_file()) continue;
       if (is_raw_video_file(e.path().filename().string()))
         videos.push_back(e.path());
-      else if (fs::is_directory(dir / (e.path().stem().string() + "_openpose"), ec))
+      else if (fs::is_directory(dir / (e.path().stem().string() + "_openpose"), probe))
         not_videos.push_back(e.path());  // keypoints beside it: meant as a video
     }
     std::sort(videos.begin(), videos.end());
@@ -132,7 +140,7 @@ RawVideoListing list_raw_videos(const std::string& root) {
       const std::string stem = v.stem().string();
       const fs::path base = dir / stem;
       job.openpose_dir = (base.string() + "_openpose");
-      if (!fs::is_directory(job.openpose_dir, ec) && fs::is_directory(base, ec)) job.openpose_dir = base.string();
+      if (!fs::is_directory(job.openpose_dir, probe) && fs::is_directory(base, probe)) job.openpose_dir = base.string();
       job.word_timings_path = existing_file(base.string() + ".words.json");
       if (job.word_timings_path.empty()) job.word_timings_path = existing_file(base.string() + ".words.csv");
       job.bert_path = existing_file(base.string() + ".bert.npy");
@@ -141,7 +149,6 @@ RawVideoListing list_raw_videos(const std::string& root) {
       listing.jobs.push_back(std::move(job));
     }
   }
-  if (ec) throw InputError(root, "cannot be listed: " + ec.message());
   if (listing.jobs.empty())
     throw InputError(root, "holds no video in a speaker folder (expected <root>/<speaker>/<video>.mp4 with the "
                            "OpenPose JSON folder <video>_openpose/ beside it)" +

@@ -60,6 +60,23 @@ TEST(RawVideoSource, ListsVideosPerSpeakerWithTheFilesBesideThem) {
   EXPECT_FALSE(source.next().has_value());
 }
 
+// Looking for an OpenPose folder that is not there is no listing error: the video is listed, and its
+// job says what is missing (the listing once failed whole, "cannot be listed: No such file or
+// directory", when the last video looked at had none).
+TEST(RawVideoSource, AVideoWithoutKeypointsLastInTheFolderIsListedAndTheRestWithIt) {
+  TempDir tmp;
+  const fs::path root = tmp / "raw";
+  add_signer_video(root, "signer", "clip");
+  fs::create_directories(root / "zoe");
+  write_text_file(root / "zoe" / "talk.mp4", "x");  // the last video looked at: no OpenPose folder
+  write_text_file(root / "zoe" / "zz_notes.txt", "no keypoints beside it either");
+  const RawVideoListing listing = list_raw_videos(root.string());
+  ASSERT_EQ(listing.jobs.size(), 2u);
+  EXPECT_EQ(listing.jobs[1].video_fn, "zoe/talk.mp4");
+  EXPECT_EQ(listing.jobs[1].openpose_dir, (root / "zoe" / "talk_openpose").string());
+  EXPECT_TRUE(listing.problems.empty()) << listing.problems.front();
+}
+
 TEST(RawVideoSource, ASplitsFileWithoutItsColumnsIsRefusedNotIgnored) {
   TempDir tmp;
   const fs::path root = tmp / "raw";
