@@ -10,6 +10,7 @@
 
 #include "core/content_hash.h"
 #include "core/error.h"
+#include "core/text_case.h"
 #include "storage/intervals_csv.h"
 #include "storage/missing_intervals.h"
 
@@ -18,20 +19,34 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// processed/<speaker>/<id>.h5 -> (speaker, id) for every interval file on disk.
-std::map<std::pair<std::string, std::string>, std::string> files_on_disk(const fs::path& root) {
-  std::map<std::pair<std::string, std::string>, std::string> out;
+struct FilesOnDisk {
+  std::map<std::pair<std::string, std::string>, std::string> files;  // (speaker, id) -> path
+  std::vector<std::pair<std::string, std::string>> shadowed;          // (path not read, path read)
+};
+
+// processed/<speaker>/<id>.h5 -> (speaker, id) for every interval file on disk. The extension in
+// any case (.H5 from a copy off a case-insensitive disk); where <id>.h5 and <id>.H5 both exist,
+// <id>.h5 is read and the other is reported.
+FilesOnDisk files_on_disk(const fs::path& root) {
+  FilesOnDisk out;
   const fs::path processed = root / "processed";
   std::error_code ec;
   if (!fs::is_directory(processed, ec)) return out;
   for (const auto& speaker_dir : fs::directory_iterator(processed, ec)) {
     if (!speaker_dir.is_directory(ec)) continue;
     const std::string speaker = speaker_dir.path().filename().string();
+    std::vector<fs::path> other_case;
     for (const auto& entry : fs::directory_iterator(speaker_dir.path(), ec)) {
       // *.h5.tmp: a writer's unfinished file. Anything else named *.h5 (even a folder) is an
       // interval file; reading it says what is wrong with it.
-      if (entry.path().extension() != ".h5") continue;
-      out[{speaker, entry.path().stem().string()}] = entry.path().string();
+      const std::string ext = entry.path().extension().string();
+      if (ext == ".h5") out.files[{speaker, entry.path().stem().string()}] = entry.path().string();
+      else if (to_lower_ascii(ext) == ".h5") other_case.push_back(entry.path());
+    }
+    std::sort(other_case.begin(), other_case.end());
+    for (const auto& p : other_case) {
+      const auto [it, inserted] = out.files.try_emplace({speaker, p.stem().string()}, p.string());
+      if (!inserted) out.shadowed.emplace_back(p.string(), it->second);
     }
   }
   return out;
@@ -55,7 +70,13 @@ PatsCorpusListing list_pats_corpus(const std::string& root_text) {
     }
   }
 
-  auto files = files_on_disk(root);
+  FilesOnDisk on_disk = files_on_disk(root);
+  auto& files = on_disk.files;
+  for (const auto& [ignored, read] : on_disk.shadowed)
+    out.failures.push_back({"", "", ignored,
+                            "not read: " + fs::path(read).filename().string() +
+                                " is the same interval's file under the same name but for the case of its extension; "
+                                "remove one"});
   std::set<std::pair<std::string, std::string>> used_files;
   std::unordered_map<std::string, std::size_t> line_of_id;  // id -> CSV line (main CSV)
   std::set<std::string> skipped;

@@ -47,6 +47,24 @@ TEST(PatsCorpusListing, JoinsRowsWithFilesAndRecordsBothKindsOfOrphans) {
   EXPECT_TRUE(has_failure(l, "orphan", "has no row in cmu_intervals_df.csv"));
 }
 
+TEST(PatsCorpusListing, AnExtensionInCapitalsIsAnIntervalFileAndTheLowerCaseTwinWins) {
+  testing::TempDir dir;
+  testing::write_pats_corpus(dir.str(), {{"10", "oliver", "train", 80}, {"11", "oliver", "dev", 80}});
+  const fs::path ten = testing::pats_interval_path(dir.str(), "oliver", "10");
+  const fs::path eleven = testing::pats_interval_path(dir.str(), "oliver", "11");
+  fs::rename(ten, fs::path(ten).replace_extension(".H5"));  // only 10.H5: read
+  fs::copy_file(eleven, fs::path(eleven).replace_extension(".H5"));  // 11.h5 and 11.H5: 11.h5 read
+
+  const auto l = list_pats_corpus(dir.str());
+  ASSERT_EQ(l.items.size(), 2u);
+  EXPECT_EQ(l.items[0].path, fs::path(ten).replace_extension(".H5").string());
+  EXPECT_EQ(l.items[1].path, eleven.string());
+  ASSERT_EQ(l.failures.size(), 1u);
+  EXPECT_EQ(l.failures[0].path, fs::path(eleven).replace_extension(".H5").string());
+  EXPECT_EQ(l.failures[0].reason,
+            "not read: 11.h5 is the same interval's file under the same name but for the case of its extension; remove one");
+}
+
 TEST(PatsCorpusListing, TransformRowsWithoutFilesAreCountedNotFailed) {
   testing::TempDir dir;
   testing::write_pats_corpus(dir.str(), {{"1", "lec_cosmic", "train", 80}});
