@@ -1,6 +1,6 @@
 #include "nodes/synthesized_interval.h"
 
-#include <sstream>
+#include <charconv>
 
 #include "core/error.h"
 #include "pose/generated_pose_completion.h"
@@ -9,9 +9,12 @@
 namespace zsm {
 
 std::string format_style_scale(double scale) {
-  std::ostringstream s;
-  s << scale;
-  return s.str();
+  // The shortest text that reads back as exactly `scale` (2.0000001 stays itself: printing with
+  // six digits made it "2", the file name and the provenance of scale 2).
+  char text[64];
+  const auto [end, ec] = std::to_chars(text, text + sizeof text, scale);
+  if (ec != std::errc()) throw Error("cannot format the style scale");
+  return std::string(text, end);
 }
 
 PatsInterval make_synthesized_interval(const PatsInterval& source, const Array2D<float>& generated, const std::vector<int>& joints,

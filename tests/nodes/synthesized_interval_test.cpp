@@ -1,0 +1,30 @@
+#include "nodes/synthesized_interval.h"
+
+#include <gtest/gtest.h>
+
+#include <charconv>
+#include <cmath>
+#include <string>
+
+namespace zsm {
+namespace {
+
+double read_back(const std::string& text) {
+  double v = std::nan("");
+  std::from_chars(text.data(), text.data() + text.size(), v);
+  return v;
+}
+
+TEST(FormatStyleScale, IsTheShortestTextThatReadsBackExactly) {
+  EXPECT_EQ(format_style_scale(1.0), "1");
+  EXPECT_EQ(format_style_scale(0.7), "0.7");
+  EXPECT_EQ(format_style_scale(-1.5), "-1.5");
+  // Six significant digits would print both as "2": one file name, one provenance for two scales.
+  EXPECT_EQ(format_style_scale(2.0000001), "2.0000001");
+  EXPECT_NE(format_style_scale(2.0000001), format_style_scale(2.0));
+  for (const double v : {0.1, 1.0 / 3.0, 2.0000001, 1e30, 1e-7, 123456789.125})
+    EXPECT_EQ(read_back(format_style_scale(v)), v) << format_style_scale(v);
+}
+
+}  // namespace
+}  // namespace zsm
