@@ -1,6 +1,5 @@
 #include "eval/evaluation_pairs_csv.h"
 
-#include <algorithm>
 #include <map>
 #include <utility>
 
@@ -18,30 +17,20 @@ EvaluationPairsCsv read_evaluation_pairs_csv(const std::string& path) {
   std::map<std::pair<std::string, std::string>, std::size_t> seen_pairs;
   for (const auto& record : table.records) {
     const auto bad = [&](const std::string& problem) {
-      out.bad_rows.push_back(path + ":" + std::to_string(record.line) + ": " + problem);
+      out.bad_rows.push_back(path + ": line " + std::to_string(record.line) + ": " + problem);
     };
     if (const std::string layout = table.layout_problem(record); !layout.empty()) {
       bad(layout);
       continue;
     }
-    const std::size_t needed = static_cast<std::size_t>(std::max(table.source, table.target)) + 1;
-    if (record.fields.size() < needed) {
-      bad("has " + std::to_string(record.fields.size()) + " field(s), needs at least " + std::to_string(needed) +
-          " (source_interval,target_speaker[,condition])");
+    if (const std::string missing = table.missing_pair_problem(record, "target speaker"); !missing.empty()) {
+      bad(missing);
       continue;
     }
     EvaluationPairRow row;
     row.line = record.line;
     row.source_interval = pair_interval_id(record.field(table.source));
     row.target_speaker = record.field(table.target);
-    if (row.source_interval.empty()) {
-      bad("the source_interval is empty; give the interval id of the source");
-      continue;
-    }
-    if (row.target_speaker.empty()) {
-      bad("the target_speaker is empty; give the name of the target speaker");
-      continue;
-    }
     if (holds_style_spec_operator(row.target_speaker)) {
       bad("the target \"" + row.target_speaker + "\" is a style mix or a vector, not one speaker; evaluate measures transfer to a " +
           "speaker against that speaker's counterfactual");

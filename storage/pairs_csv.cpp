@@ -43,6 +43,24 @@ std::string PairsCsv::layout_problem(const CsvRecord& record) const {
          "other columns)";
 }
 
+std::string PairsCsv::missing_pair_problem(const CsvRecord& record, const std::string& target_name) const {
+  // "missing" past the row's last field, "empty" for a field that is there.
+  const auto state = [&](int col, bool empty) -> std::string {
+    if (!empty) return "";
+    return col >= 0 && static_cast<std::size_t>(col) < record.fields.size() ? "empty" : "missing";
+  };
+  const std::string s = state(source, pair_interval_id(record.field(source)).empty());
+  const std::string t = state(target, record.field(target).empty());
+  if (s.empty() && t.empty()) return "";
+  std::string what = !s.empty() && s == t  ? "both are " + s
+                     : !s.empty() && !t.empty() ? "the source interval is " + s + " and the " + target_name + " " + t
+                     : !s.empty()               ? "the source interval is " + s
+                                                : "the " + target_name + " is " + t;
+  if (s == "missing" || t == "missing")
+    what += " (the row has " + std::to_string(record.fields.size()) + " field" + (record.fields.size() == 1 ? "" : "s") + ")";
+  return "needs a source interval and a " + target_name + ": " + what;
+}
+
 PairsCsv read_pairs_csv(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec)) throw InputError(path, "is a folder: give the pairs file (a CSV)");

@@ -25,6 +25,12 @@ struct PairsCsv {
   // Why `record` is no pair whatever the command: a row of more than three fields without a
   // header, whose columns nothing names. Empty when there is no such problem.
   std::string layout_problem(const CsvRecord& record) const;
+
+  // Why `record` names no pair: its source interval or its target missing or empty, in one wording
+  // for every command ("needs a source interval and a target speaker: the target speaker is
+  // empty"). `target_name` is what the command calls the target: "target speaker", "style".
+  // Empty when both are there.
+  std::string missing_pair_problem(const CsvRecord& record, const std::string& target_name) const;
 };
 
 // Throws InputError naming the file when it cannot be read, holds no row, is one field split by

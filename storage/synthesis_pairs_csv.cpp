@@ -22,8 +22,8 @@ std::vector<SynthesisPairRow> read_synthesis_pairs_csv(const std::string& path, 
       problems.push_back(where + layout);
       continue;
     }
-    if (r.source.empty() || r.style.empty()) {
-      problems.push_back(where + "needs a source and a style");
+    if (const std::string missing = table.missing_pair_problem(rec, "style"); !missing.empty()) {
+      problems.push_back(where + missing);
       continue;
     }
     if (!table.has_header) {

@@ -23,8 +23,8 @@ std::vector<StudyPairRow> read_study_pairs(const std::string& path, std::vector<
       problems.push_back(where + layout);
       continue;
     }
-    if (r.source_id.empty() || r.target_speaker.empty()) {
-      problems.push_back(where + "needs a source interval and a target speaker");
+    if (const std::string missing = table.missing_pair_problem(rec, "target speaker"); !missing.empty()) {
+      problems.push_back(where + missing);
       continue;
     }
     if (holds_style_spec_operator(r.target_speaker)) {

@@ -42,7 +42,7 @@ TEST(EvaluationPairsCsv, AStudysColumnNamesReadAsTheHeader) {
     EXPECT_EQ(csv.rows[0].target_speaker, "spk1");
     EXPECT_EQ(csv.rows[0].line, 2u);
     ASSERT_EQ(csv.bad_rows.size(), 1u);
-    EXPECT_NE(csv.bad_rows[0].find(":3: the target \"spk1*0.5+spk2*0.5\" is a style mix or a vector, not one speaker"), std::string::npos)
+    EXPECT_NE(csv.bad_rows[0].find(": line 3: the target \"spk1*0.5+spk2*0.5\" is a style mix or a vector, not one speaker"), std::string::npos)
         << csv.bad_rows[0];
   }
 }
@@ -57,10 +57,10 @@ TEST(EvaluationPairsCsv, PandasFloatIdsReadAndScaledStylesAreBadRows) {
   EXPECT_EQ(csv.rows[0].source_interval, "100001");
   EXPECT_EQ(csv.rows[1].source_interval, "100002");
   ASSERT_EQ(csv.bad_rows.size(), 2u);
-  EXPECT_NE(csv.bad_rows[0].find(":4: style_scale \"1.5\" is not 1: evaluate measures transfer to the target speaker's own style"),
+  EXPECT_NE(csv.bad_rows[0].find(": line 4: style_scale \"1.5\" is not 1: evaluate measures transfer to the target speaker's own style"),
             std::string::npos)
       << csv.bad_rows[0];
-  EXPECT_NE(csv.bad_rows[1].find(":5: style_scale \"x\" is not 1"), std::string::npos) << csv.bad_rows[1];
+  EXPECT_NE(csv.bad_rows[1].find(": line 5: style_scale \"x\" is not 1"), std::string::npos) << csv.bad_rows[1];
 }
 
 TEST(EvaluationPairsCsv, HeaderlessRowsAndBadRowsAreListedNotFatal) {
@@ -78,13 +78,13 @@ TEST(EvaluationPairsCsv, HeaderlessRowsAndBadRowsAreListedNotFatal) {
   EXPECT_FALSE(csv.rows[0].condition.has_value());
   EXPECT_EQ(csv.rows[1].condition, TargetCondition::unseen);
   ASSERT_EQ(csv.bad_rows.size(), 3u);
-  EXPECT_NE(csv.bad_rows[0].find(":5:"), std::string::npos) << csv.bad_rows[0];
+  EXPECT_NE(csv.bad_rows[0].find(": line 5:"), std::string::npos) << csv.bad_rows[0];
   EXPECT_NE(csv.bad_rows[1].find("maybe"), std::string::npos);
   EXPECT_NE(csv.bad_rows[2].find("repeats"), std::string::npos);
 }
 
-// The file-level refusals are read_pairs_csv's (tests/storage/pairs_csv_test.cpp); a row too
-// short for its columns is evaluate's own.
+// The file-level refusals and the wording of a row without its pair are read_pairs_csv's
+// (tests/storage/pairs_csv_test.cpp).
 TEST(EvaluationPairsCsv, AFileWithoutAUsableHeaderIsAnInputErrorAndAShortRowABadRow) {
   testing::TempDir dir("zsm_pairs_csv");
   EXPECT_THROW(read_evaluation_pairs_csv((dir.path() / "none.csv").string()), InputError);
@@ -92,7 +92,7 @@ TEST(EvaluationPairsCsv, AFileWithoutAUsableHeaderIsAnInputErrorAndAShortRowABad
   const auto csv = read_evaluation_pairs_csv(write(dir, "source_speaker,target_speaker,source_interval\n1,a,42\nb,c\n"));
   ASSERT_EQ(csv.rows.size(), 1u);
   ASSERT_EQ(csv.bad_rows.size(), 1u);
-  EXPECT_NE(csv.bad_rows[0].find(":3: has 2 field(s), needs at least 3"), std::string::npos) << csv.bad_rows[0];
+  EXPECT_NE(csv.bad_rows[0].find(": line 3: needs a source interval and a target speaker: the source interval is missing"), std::string::npos) << csv.bad_rows[0];
 }
 
 }  // namespace

@@ -68,6 +68,26 @@ TEST(PairsCsv, WithoutAHeaderTheColumnsAreSourceTargetCondition) {
             "carry other columns)");
 }
 
+// One wording for a row without its pair, whichever command reads it ("target speaker" for evaluate
+// and study, "style" for synthesize): a field past the row's end is missing, one that is there empty.
+TEST(PairsCsv, ARowWithoutItsSourceOrTargetSaysWhichAndWhetherMissingOrEmpty) {
+  testing::TempDir dir;
+  const auto t = read_pairs_csv(write(dir, "42\n42,\n,ann\n , \n42,ann\n"));
+  ASSERT_EQ(t.records.size(), 5u);
+  const std::string needs = "needs a source interval and a target speaker: ";
+  EXPECT_EQ(t.missing_pair_problem(t.records[0], "target speaker"), needs + "the target speaker is missing (the row has 1 field)");
+  EXPECT_EQ(t.missing_pair_problem(t.records[1], "target speaker"), needs + "the target speaker is empty");
+  EXPECT_EQ(t.missing_pair_problem(t.records[2], "style"), "needs a source interval and a style: the source interval is empty");
+  EXPECT_EQ(t.missing_pair_problem(t.records[3], "target speaker"), needs + "both are empty");
+  EXPECT_EQ(t.missing_pair_problem(t.records[4], "target speaker"), "");
+
+  // With a header, the columns it names: here the source is the third field.
+  const auto h = read_pairs_csv(write(dir, "speaker,target,source\nann,bob\n,bob,\n"));
+  ASSERT_EQ(h.records.size(), 2u);
+  EXPECT_EQ(h.missing_pair_problem(h.records[0], "target speaker"), needs + "the source interval is missing (the row has 2 fields)");
+  EXPECT_EQ(h.missing_pair_problem(h.records[1], "target speaker"), needs + "the source interval is empty");
+}
+
 TEST(PairsCsv, FilesWithoutARowOrAUsableHeaderAreRefusedWithTheLine) {
   testing::TempDir dir;
   EXPECT_NE(refusal((dir / "none.csv").string()).find("cannot read the pairs file"), std::string::npos);

@@ -45,7 +45,7 @@ TEST(SynthesisPairsCsv, BadRowsAreListedAndBadFilesRefused) {
   ASSERT_EQ(rows.size(), 1u);
   EXPECT_EQ(rows[0].line, 4u);
   ASSERT_EQ(problems.size(), 2u);
-  EXPECT_NE(problems[0].find("line 2: needs a source and a style"), std::string::npos) << problems[0];
+  EXPECT_NE(problems[0].find("line 2: needs a source interval and a style: the style is empty"), std::string::npos) << problems[0];
   EXPECT_NE(problems[1].find("line 3: style_scale \"nan\" is not a finite number"), std::string::npos) << problems[1];
   EXPECT_THROW(read_synthesis_pairs_csv(write(dir, "source,style\n"), 1.0, problems), InputError);  // read_pairs_csv's
 }
