@@ -93,7 +93,8 @@ RenderReport run_render(const RenderOptions& o) {
   // say what of the poses and the video overlaps.
   std::size_t expected_frames = 0;
   if (!o.video.empty()) {
-    const std::vector<double> times = video_frame_times(o.video);
+    const VideoClock video_clock = read_video_clock(o.video);
+    const std::vector<double>& times = video_clock.frame_times;
     if (times.empty()) throw InputError(o.video, "has no video frame");
     double first_in = -1;
     for (double t : times) {
@@ -111,7 +112,10 @@ RenderReport run_render(const RenderOptions& o) {
     report.source_start = first_in + o.pose_start;
     if (o.pose_start > 1e-9)
       report.notes.push_back("the video's first " + seconds_text(o.pose_start) + " (before pose time 0) are not rendered");
-    const double frame_seconds = times.size() > 1 ? video_span / static_cast<double>(times.size() - 1) : 0.0;
+    // A frame's span: the mean spacing, or for a one-frame video its nominal rate's.
+    const double frame_seconds = times.size() > 1          ? video_span / static_cast<double>(times.size() - 1)
+                                 : video_clock.nominal_fps > 0 ? 1.0 / video_clock.nominal_fps
+                                                               : 0.0;
     const double video_end = video_span + frame_seconds - o.pose_start;  // on the poses' clock
     if (video_span - o.pose_start > pose_end + 1e-6)
       report.notes.push_back("the video (" + seconds_text(video_span + frame_seconds) + ") runs past the poses' end (" +
@@ -119,7 +123,7 @@ RenderReport run_render(const RenderOptions& o) {
     if (video_end < pose_end - 1.0 / kPatsFps)
       report.notes.push_back("the poses (" + seconds_text(pose_end) + ") run past the video's end (" +
                              seconds_text(video_end) + " of pose time): rendered the overlap only, " +
-                             std::to_string(expected_frames) + " frames");
+                             std::to_string(expected_frames) + (expected_frames == 1 ? " frame" : " frames"));
   } else {
     expected_frames = static_cast<std::size_t>(std::ceil(pose_end * o.canvas_fps - 1e-9));
   }
@@ -300,7 +304,7 @@ RenderReport run_render(const RenderOptions& o) {
     log_warn("render: " + report.notes.back());  // the notes before encoding were logged there
   }
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  log_info("render: wrote " + o.out + ": " + std::to_string(report.frames) + " frames, " +
+  log_info("render: wrote " + o.out + ": " + std::to_string(report.frames) + (report.frames == 1 ? " frame, " : " frames, ") +
            seconds_text(report.video_seconds) + (report.audio_source.empty() ? ", silent" : ", with audio") + ", in " +
            seconds_text(report.seconds));
   return report;

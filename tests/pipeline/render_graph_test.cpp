@@ -189,6 +189,18 @@ TEST(RenderGraph, PosesLongerThanTheVideoRenderEveryVideoFrameAndSaySo) {
   EXPECT_NEAR(d.audio_seconds, 0.5, 1.0 / 30);
 }
 
+TEST(RenderGraph, AOneFrameVideoLastsOneFrameOfItsRateInTheNote) {
+  TempDir tmp;
+  const std::string video = (tmp / "one.mp4").string();
+  write_cfr_video(video, 320, 240, 15, 1, 0.0);
+  const std::string pose = write_arm_pose(tmp / "pose.h5", 30);  // 2 s
+  const RenderReport r = run_render(options(pose, video, (tmp / "out.mp4").string()));
+  EXPECT_EQ(r.frames, 1u);
+  // Its span is one frame at its 15 fps, not 0 s.
+  EXPECT_TRUE(has_note(r, "the poses (2.00 s) run past the video's end (0.07 s of pose time): rendered the overlap only, 1 frame"))
+      << ::testing::PrintToString(r.notes);
+}
+
 TEST(RenderGraph, VideoWithoutAudioGivesASilentVideoAndSaysSo) {
   TempDir tmp;
   const std::string video = (tmp / "src.mp4").string();
