@@ -2,6 +2,8 @@
 
 #include <limits>
 
+#include "model/lstm_last_hidden.h"
+
 namespace zsm {
 
 namespace {
@@ -27,15 +29,32 @@ SpeechEncoderImpl::SpeechEncoderImpl(const ModelConfig& c)
   encoder = register_module("encoder", torch::nn::TransformerEncoder(torch::nn::TransformerEncoderOptions(layer, c.speech_layers)));
 }
 
-std::pair<torch::Tensor, torch::Tensor> SpeechEncoderImpl::forward(const torch::Tensor& mel) {
+torch::Tensor SpeechEncoderImpl::tokens(const torch::Tensor& mel) {
   const auto b = mel.size(0), s = mel.size(1);
   // (B, S, W*bins) -> (B, S, W, P, fp) -> (B, S, P, W*fp): one patch per (frame, frequency band).
   auto x = mel.reshape({b, s, window, patches, freq_patch}).permute({0, 1, 3, 2, 4}).reshape({b, s * patches, window * freq_patch});
   x = patch_embed->forward(x) + position.slice(1, 1, 1 + s * patches);
-  x = torch::cat({(cls + position.slice(1, 0, 1)).expand({b, 1, cls.size(2)}), x}, 1);
-  auto y = encoder->forward(x.transpose(0, 1)).transpose(0, 1);  // (B, 1 + S*P, D)
+  return torch::cat({(cls + position.slice(1, 0, 1)).expand({b, 1, cls.size(2)}), x}, 1).transpose(0, 1);
+}
+
+std::pair<torch::Tensor, torch::Tensor> SpeechEncoderImpl::forward(const torch::Tensor& mel) {
+  const auto b = mel.size(0), s = mel.size(1);
+  auto y = encoder->forward(tokens(mel)).transpose(0, 1);  // (B, 1 + S*P, D)
   auto per_frame = y.slice(1, 1).reshape({b, s, patches, y.size(2)}).mean(2);
   return {per_frame, y.select(1, 0)};
+}
+
+torch::Tensor SpeechEncoderImpl::cls_vector(const torch::Tensor& mel) {
+  auto x = tokens(mel);  // (1 + S*P, B, D)
+  const auto& layers = *encoder->layers;
+  for (std::size_t l = 0; l + 1 < layers.size(); ++l) x = layers[l]->as<torch::nn::TransformerEncoderLayer>()->forward(x);
+  // The last layer as torch::nn::TransformerEncoderLayerImpl::forward computes it (post-norm,
+  // ReLU, the shipped configs' choice and TransformerEncoderLayerOptions' default), for row 0.
+  auto& last = *layers[layers.size() - 1]->as<torch::nn::TransformerEncoderLayer>();
+  const auto query = x.slice(0, 0, 1);
+  auto y = last.norm1(query + last.dropout1(std::get<0>(last.self_attn->forward(query, x, x, {}, /*need_weights=*/false))));
+  y = last.norm2(y + last.dropout2(last.linear2(last.dropout(torch::relu(last.linear1(y))))));
+  return y.select(0, 0);
 }
 
 ContentEncoderImpl::ContentEncoderImpl(const ModelConfig& c) {
@@ -69,8 +88,7 @@ torch::Tensor StyleEncoderImpl::forward(const torch::Tensor& pose, const torch::
   std::vector<torch::Tensor> tokens;
   torch::Tensor pose_vector;
   if (modalities.pose) {
-    auto state = std::get<1>(lstm->forward(pose));
-    pose_vector = std::get<0>(state).select(0, -1);  // last layer's last hidden state (B, H)
+    pose_vector = lstm_last_hidden(pose, lstm->all_weights());  // last layer's last hidden state (B, H)
     tokens.push_back(pose_token->forward(pose_vector));
   } else {
     pose_vector = torch::zeros({b, hidden}, pose.options());
@@ -188,7 +206,7 @@ torch::Tensor ZsmstmImpl::content(const torch::Tensor& text, const torch::Tensor
 
 torch::Tensor ZsmstmImpl::style(const torch::Tensor& text, const torch::Tensor& mel, const torch::Tensor& pose) {
   torch::Tensor cls;
-  if (style_encoder->modalities.speech) cls = speech->forward(mel).second;
+  if (style_encoder->modalities.speech) cls = speech->cls_vector(mel);
   return style_encoder->forward(pose, cls, text);
 }
 

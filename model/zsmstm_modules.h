@@ -18,6 +18,14 @@ struct SpeechEncoderImpl : torch::nn::Module {
   explicit SpeechEncoderImpl(const ModelConfig& config);
   // mel (B, S, window * bins) -> {(B, S, speech_dim), (B, speech_dim)}
   std::pair<torch::Tensor, torch::Tensor> forward(const torch::Tensor& mel);
+  // forward(mel).second, the [CLS] vector alone, as the style path reads it: the last layer runs
+  // for the [CLS] query only (its keys and values are still every token), which leaves out that
+  // layer's feed-forward and output projection for the other tokens: a third of the call's time
+  // with the `cpu` config's two layers (forward and backward 30 ms against 46). The same function
+  // (tested against forward).
+  torch::Tensor cls_vector(const torch::Tensor& mel);
+  // The encoder's input: [CLS] then the patch tokens, each + its position, sequence-first.
+  torch::Tensor tokens(const torch::Tensor& mel);
 
   int frames, window, bins, freq_patch, patches;
   torch::nn::Linear patch_embed{nullptr};
