@@ -5,6 +5,7 @@
 //   model_bench [--quick] [--configs cpu,paper,toy-like-file.json]
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -44,6 +45,12 @@ int main(int argc, char** argv) {
       }
     }
   }
+  // `zsm-pipeline train` runs libtorch with OMP_WAIT_POLICY=PASSIVE (cli/omp_wait_policy.h): libgomp
+  // reads it when it loads, before main, so the bench cannot set it for itself.
+  if (std::getenv("OMP_WAIT_POLICY") == nullptr)
+    std::printf("note: OMP_WAIT_POLICY is unset: libgomp's spinning threads fight OpenBLAS's for the cores; run with "
+                "OMP_WAIT_POLICY=PASSIVE for train's figures (on 2026-12-24's 2-core machine, 2 threads: 47 samples/s "
+                "unset, against about 170 PASSIVE)\n");
   const auto dir = std::filesystem::temp_directory_path() / "zsm_model_bench";
   std::filesystem::create_directories(dir);
   std::printf("%-8s %7s %6s %10s %14s %16s\n", "config", "threads", "batch", "steps", "train samp/s", "infer ms/segment");

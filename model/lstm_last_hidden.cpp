@@ -15,9 +15,11 @@ float* at(const torch::Tensor& sequence, int64_t t) { return sequence.select(0, 
 class LstmLastHidden : public torch::autograd::Function<LstmLastHidden> {
  public:
   static torch::Tensor forward(AutogradContext* ctx, const torch::Tensor& input, torch::TensorList weights) {
-    TORCH_CHECK(input.dim() == 3 && input.size(1) > 0 && input.scalar_type() == torch::kFloat,
-                "lstm_last_hidden: input must be (B, T >= 1, I) float32");
+    TORCH_CHECK(input.dim() == 3 && input.size(1) > 0 && input.scalar_type() == torch::kFloat && input.is_cpu(),
+                "lstm_last_hidden: input must be (B, T >= 1, I) float32 on the CPU");
     TORCH_CHECK(!weights.empty() && weights.size() % 4 == 0, "lstm_last_hidden: 4 weights per layer");
+    for (const auto& w : weights)
+      TORCH_CHECK(w.is_cpu() && w.scalar_type() == torch::kFloat, "lstm_last_hidden: weights must be float32 on the CPU");
     auto x = input.transpose(0, 1).contiguous();  // time-major: each step's rows are contiguous
     const int64_t steps = x.size(0), batch = x.size(1);
     variable_list saved;
@@ -51,6 +53,8 @@ class LstmLastHidden : public torch::autograd::Function<LstmLastHidden> {
   }
 
   static variable_list backward(AutogradContext* ctx, variable_list grad_outputs) {
+    // The products below write into buffers, which records no graph: no second derivative.
+    TORCH_CHECK(!torch::GradMode::is_enabled(), "lstm_last_hidden: no double backward (create_graph)");
     const variable_list saved = ctx->get_saved_variables();
     const std::size_t layers = saved.size() / (kSavedPerLayer + 4);
     const auto weight = [&](std::size_t l, std::size_t k) { return saved[layers * kSavedPerLayer + 4 * l + k]; };
@@ -93,6 +97,15 @@ class LstmLastHidden : public torch::autograd::Function<LstmLastHidden> {
 
 torch::Tensor lstm_last_hidden(const torch::Tensor& input, const std::vector<torch::Tensor>& weights) {
   return LstmLastHidden::apply(input, torch::TensorList(weights));
+}
+
+bool lstm_last_hidden_fits(const torch::nn::LSTM& lstm, const torch::Tensor& input) {
+  const auto& o = lstm->options;
+  if (!o.batch_first() || o.bidirectional() || !o.bias() || o.proj_size() != 0 || (o.dropout() > 0 && lstm->is_training())) return false;
+  if (!input.is_cpu() || input.scalar_type() != torch::kFloat) return false;
+  for (const auto& w : lstm->all_weights())
+    if (!w.is_cpu() || w.scalar_type() != torch::kFloat) return false;
+  return true;
 }
 
 }  // namespace zsm

@@ -14,9 +14,14 @@
 
 namespace zsm {
 
-// `input` (B, T, I) float32, T >= 1; `weights` as torch::nn::LSTM::all_weights() gives them: per
-// layer w_ih (4H, I_l), w_hh (4H, H), b_ih (4H), b_hh (4H). Returns (B, H). Differentiable in the
-// input and every weight.
+// `input` (B, T, I) float32 on the CPU, T >= 1; `weights` as torch::nn::LSTM::all_weights() gives
+// them for a unidirectional LSTM with biases: per layer w_ih (4H, I_l), w_hh (4H, H), b_ih (4H),
+// b_hh (4H). Returns (B, H). Differentiable (first order) in the input and every weight.
 torch::Tensor lstm_last_hidden(const torch::Tensor& input, const std::vector<torch::Tensor>& weights);
+
+// Whether lstm_last_hidden computes what `lstm` does for `input`: CPU float32, batch first,
+// unidirectional, with biases, no projection, no dropout between layers while training. Otherwise
+// the caller runs `lstm`.
+bool lstm_last_hidden_fits(const torch::nn::LSTM& lstm, const torch::Tensor& input);
 
 }  // namespace zsm

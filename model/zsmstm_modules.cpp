@@ -45,8 +45,11 @@ std::pair<torch::Tensor, torch::Tensor> SpeechEncoderImpl::forward(const torch::
 }
 
 torch::Tensor SpeechEncoderImpl::cls_vector(const torch::Tensor& mel) {
-  auto x = tokens(mel);  // (1 + S*P, B, D)
   const auto& layers = *encoder->layers;
+  const auto& last_options = layers[layers.size() - 1]->as<torch::nn::TransformerEncoderLayer>()->options;
+  if (!c10::get_if<torch::enumtype::kReLU>(&last_options.activation()) || !encoder->norm.is_empty())
+    return forward(mel).second;  // a layout the [CLS]-only layer below does not replicate
+  auto x = tokens(mel);  // (1 + S*P, B, D)
   for (std::size_t l = 0; l + 1 < layers.size(); ++l) x = layers[l]->as<torch::nn::TransformerEncoderLayer>()->forward(x);
   // The last layer as torch::nn::TransformerEncoderLayerImpl::forward computes it (post-norm,
   // ReLU, the shipped configs' choice and TransformerEncoderLayerOptions' default), for row 0.
@@ -88,7 +91,10 @@ torch::Tensor StyleEncoderImpl::forward(const torch::Tensor& pose, const torch::
   std::vector<torch::Tensor> tokens;
   torch::Tensor pose_vector;
   if (modalities.pose) {
-    pose_vector = lstm_last_hidden(pose, lstm->all_weights());  // last layer's last hidden state (B, H)
+    // The last layer's last hidden state (B, H); libtorch's own LSTM where the fast one does not fit
+    // (a GPU, another LSTM layout).
+    pose_vector = lstm_last_hidden_fits(lstm, pose) ? lstm_last_hidden(pose, lstm->all_weights())
+                                                    : std::get<0>(std::get<1>(lstm->forward(pose))).select(0, -1);
     tokens.push_back(pose_token->forward(pose_vector));
   } else {
     pose_vector = torch::zeros({b, hidden}, pose.options());

@@ -1,6 +1,7 @@
 #include "nodes/synthesized_interval.h"
 
 #include <charconv>
+#include <cmath>
 
 #include "core/error.h"
 #include "pose/generated_pose_completion.h"
@@ -11,8 +12,11 @@ namespace zsm {
 std::string format_style_scale(double scale) {
   // The shortest text that reads back as exactly `scale` (2.0000001 stays itself: printing with
   // six digits made it "2", the file name and the provenance of scale 2).
+  // Fixed notation where it reads as a number (100000, 0.0001), else the shortest of either.
+  const double m = std::abs(scale);
+  const auto format = m == 0 || (m >= 1e-4 && m < 1e15) ? std::chars_format::fixed : std::chars_format::general;
   char text[64];
-  const auto [end, ec] = std::to_chars(text, text + sizeof text, scale);
+  const auto [end, ec] = std::to_chars(text, text + sizeof text, scale, format);
   if (ec != std::errc()) throw Error("cannot format the style scale");
   return std::string(text, end);
 }

@@ -124,7 +124,8 @@ PatsCorpusListing list_pats_corpus(const std::string& root_text) {
       const auto expected = (root / "processed" / row.speaker / (row.interval_id + ".h5")).string();
       std::string elsewhere;  // the id's files under other speakers' folders
       for (auto [it, end] = speakers_of_id.equal_range(row.interval_id); it != end; ++it) {
-        elsewhere += (elsewhere.empty() ? "" : ", ") + ("processed/" + it->second + "/" + row.interval_id + ".h5");
+        const std::string& there = files.at({it->second, row.interval_id});  // .h5 or .H5, as on disk
+        elsewhere += (elsewhere.empty() ? "" : ", ") + ("processed/" + it->second + "/" + fs::path(there).filename().string());
         named_elsewhere.insert({it->second, row.interval_id});
       }
       out.failures.push_back({row.interval_id, row.speaker, expected,

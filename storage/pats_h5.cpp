@@ -621,8 +621,9 @@ std::size_t stored_type_size(const H5::DataSet& ds) {
 // A 2-D key: the checks of read_2d, then finiteness, and doubles beyond float32's range whichever
 // type the key is read as (a spectrogram stored as double with 1e39 in it is told apart from one
 // holding infinity). In place where the layout allows
-// (integers are always finite), else through HDF5 as double into a scratch buffer: every stored
-// type converts to double without overflow, so what HDF5 reports is what the file holds.
+// (integers are always finite), else through HDF5 as double into a scratch buffer: every type
+// PATS files use (float, double, integers) converts to double without overflow, so what HDF5
+// reports is what the file holds (a long double beyond double's range reads as infinity).
 PatsDatasetFacts probe_2d(const H5::H5File& file, const std::string& path, const std::string& key,
                           const FileImage& image) {
   H5::DataSet ds = file.openDataSet(key);

@@ -69,5 +69,21 @@ TEST(LstmLastHidden, AnInputWithoutGradientGetsNoneAndTheWeightsStillDo) {
   }
 }
 
+// The layouts it does not compute are told apart, so that the style encoder runs libtorch's LSTM
+// for them.
+TEST(LstmLastHidden, FitsOnlyTheLayoutItComputes) {
+  const auto x = torch::randn({2, 5, 4});
+  EXPECT_TRUE(lstm_last_hidden_fits(torch::nn::LSTM(torch::nn::LSTMOptions(4, 3).num_layers(2).batch_first(true)), x));
+  EXPECT_FALSE(lstm_last_hidden_fits(torch::nn::LSTM(torch::nn::LSTMOptions(4, 3).bidirectional(true).batch_first(true)), x));
+  EXPECT_FALSE(lstm_last_hidden_fits(torch::nn::LSTM(torch::nn::LSTMOptions(4, 3)), x));  // time first
+  EXPECT_FALSE(lstm_last_hidden_fits(torch::nn::LSTM(torch::nn::LSTMOptions(4, 3).bias(false).batch_first(true)), x));
+  EXPECT_FALSE(lstm_last_hidden_fits(torch::nn::LSTM(torch::nn::LSTMOptions(4, 3).proj_size(2).batch_first(true)), x));
+  torch::nn::LSTM dropping(torch::nn::LSTMOptions(4, 3).num_layers(2).dropout(0.5).batch_first(true));
+  EXPECT_FALSE(lstm_last_hidden_fits(dropping, x));  // training: dropout between the layers
+  dropping->eval();
+  EXPECT_TRUE(lstm_last_hidden_fits(dropping, x));
+  EXPECT_FALSE(lstm_last_hidden_fits(torch::nn::LSTM(torch::nn::LSTMOptions(4, 3).batch_first(true)), x.to(torch::kDouble)));
+}
+
 }  // namespace
 }  // namespace zsm

@@ -5,8 +5,8 @@
 // them; with the motion loss the model moves more, closer to the data's, at a small cost in L1.
 // (Seen 2026-12-21: 0.22x the data's motion without, 0.41x with. 2026-12-24, with the hand-written
 // pose LSTM and the [CLS]-only last speech layer, which round differently: 0.36x and 0.48x at
-// seed 3, and with seeds 1, 2, 4, 5 and 6 ratios of 1.36-1.58x between the two, so the test asks for
-// 1.25x, below that spread. This toy's jerk is no guide to the real corpus', so it is printed,
+// seed 3, the test's, a ratio of 1.35x, the lowest of seeds 1-6 (the others 1.36-1.58x), so the
+// test asks for 1.25x, below that spread. This toy's jerk is no guide to the real corpus', so it is printed,
 // not checked.)
 #include <gtest/gtest.h>
 

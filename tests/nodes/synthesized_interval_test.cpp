@@ -22,7 +22,10 @@ TEST(FormatStyleScale, IsTheShortestTextThatReadsBackExactly) {
   // Six significant digits would print both as "2": one file name, one provenance for two scales.
   EXPECT_EQ(format_style_scale(2.0000001), "2.0000001");
   EXPECT_NE(format_style_scale(2.0000001), format_style_scale(2.0));
-  for (const double v : {0.1, 1.0 / 3.0, 2.0000001, 1e30, 1e-7, 123456789.125})
+  EXPECT_EQ(format_style_scale(100000.0), "100000");
+  EXPECT_EQ(format_style_scale(0.0001), "0.0001");
+  EXPECT_EQ(format_style_scale(1e30), "1e+30");
+  for (const double v : {0.1, 1.0 / 3.0, 2.0000001, 1e30, 1e-7, 123456789.125, 100000.0, 0.0001, -3e-5})
     EXPECT_EQ(read_back(format_style_scale(v)), v) << format_style_scale(v);
 }
 
