@@ -85,6 +85,11 @@ void run(const IngestArgs& args, int& exit_status) {
     try {
       raw = run_raw_ingest(raw_options);
     } catch (const InputError& e) {
+      if (!args.pats_out.empty() && e.path() == args.pats_out) {  // --pats-out names a folder raw ingest may not write
+        log_error("ingest: --pats-out " + std::string(e.what()));
+        exit_status = kExitUsage;
+        return;
+      }
       if (e.path() != root) {  // a raw folder whose manifest (splits.csv) or output is at fault
         log_error("ingest: " + std::string(e.what()));
         exit_status = kExitFailures;
@@ -113,9 +118,8 @@ void run(const IngestArgs& args, int& exit_status) {
                " notes (optional keys absent, or lengths that differ from the pose: catalogued, segments cut where the "
                "modalities cover them; --json lists them)";
   log_info(summary);
-  // -q: only errors on stderr; the failures are in --json and in `catalog stats`.
-  const std::size_t shown =
-      log_level() == LogLevel::kQuiet ? 0 : std::min(args.show_failures, report.failures.size());
+  // Warnings, so -q shows them too: an exit status of 1 always comes with its reasons.
+  const std::size_t shown = std::min(args.show_failures, report.failures.size());
   for (std::size_t i = 0; i < shown; ++i) {
     const auto& f = report.failures[i];
     log_warn("failed: " + (f.stage.empty() ? "" : f.stage + ": ") + f.path +

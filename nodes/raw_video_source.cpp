@@ -26,9 +26,15 @@ std::string existing_file(const fs::path& p) {
   return fs::is_regular_file(p, ec) ? p.string() : std::string();
 }
 
-// <root>/splits.csv: video -> split.
-std::map<std::string, std::string> read_splits(const fs::path& path, std::vector<std::string>& problems) {
-  std::map<std::string, std::string> splits;
+struct SplitRow {
+  std::string split;
+  std::size_t line = 0;
+};
+
+// <root>/splits.csv: video -> split (and the line that gave it). A video listed twice with two
+// splits is a problem (the later row is used).
+std::map<std::string, SplitRow> read_splits(const fs::path& path, std::vector<std::string>& problems) {
+  std::map<std::string, SplitRow> splits;
   std::ifstream in(path);
   if (!in) return splits;
   CsvRecordReader records(in);
@@ -60,9 +66,32 @@ std::map<std::string, std::string> read_splits(const fs::path& path, std::vector
                          "' is not train, dev or test; " + video + " stays train");
       continue;
     }
-    splits[video] = split;
+    if (const auto it = splits.find(video); it != splits.end() && it->second.split != split)
+      problems.push_back(path.string() + ":" + std::to_string(n) + ": " + video + " is listed again, as " + split + " (line " +
+                         std::to_string(it->second.line) + " says " + it->second.split + "): this later row is used");
+    splits[video] = {split, n};
   }
   return splits;
+}
+
+// The rows of splits.csv that name no listed video: said, since the video they meant would
+// otherwise train unseen (a typo, a video renamed, a name in another case).
+void note_unmatched_splits(const fs::path& path, const std::map<std::string, SplitRow>& splits,
+                           const std::vector<RawVideoJob>& jobs, std::vector<std::string>& problems) {
+  std::set<std::string> listed;
+  std::map<std::string, std::string> by_lower_case;
+  for (const auto& j : jobs) {
+    listed.insert(j.video_fn);
+    by_lower_case.emplace(to_lower_ascii(j.video_fn), j.video_fn);
+  }
+  for (const auto& [video, row] : splits) {
+    if (listed.count(video)) continue;
+    const auto near = by_lower_case.find(to_lower_ascii(video));
+    problems.push_back(path.string() + ":" + std::to_string(row.line) + ": " + video + " is no video of the folder" +
+                       (near != by_lower_case.end() ? " (names are matched with their case: did you mean " + near->second + "?)"
+                                                    : " (rows name videos as <speaker>/<file>)") +
+                       "; the row is not used");
+  }
 }
 
 constexpr const char* kVideoExtensions[] = {".mp4", ".mkv", ".mov", ".avi", ".webm", ".mpg", ".mpeg", ".m4v", ".flv", ".ts"};
@@ -114,6 +143,11 @@ RawVideoListing list_raw_videos(const std::string& root) {
       continue;
     }
     for (const auto& e : entries) {
+      if (e.is_symlink(probe) && !fs::exists(e.path(), probe) && is_raw_video_file(e.path().filename().string())) {
+        listing.problems.push_back(e.path().string() + ": is a soft link to " + fs::read_symlink(e.path(), probe).string() +
+                                   ", which does not exist: not ingested");
+        continue;
+      }
       if (!e.is_regular_file()) continue;
       if (is_raw_video_file(e.path().filename().string()))
         videos.push_back(e.path());
@@ -136,7 +170,7 @@ RawVideoListing list_raw_videos(const std::string& root) {
       const std::string name = v.filename().string();
       job.video_fn = speaker + "/" + name;
       job.interval_id = raw_interval_id(speaker, name);
-      if (auto it = splits.find(job.video_fn); it != splits.end()) job.split = it->second;
+      if (auto it = splits.find(job.video_fn); it != splits.end()) job.split = it->second.split;
       const std::string stem = v.stem().string();
       const fs::path base = dir / stem;
       job.openpose_dir = (base.string() + "_openpose");
@@ -149,6 +183,7 @@ RawVideoListing list_raw_videos(const std::string& root) {
       listing.jobs.push_back(std::move(job));
     }
   }
+  note_unmatched_splits(fs::path(root) / "splits.csv", splits, listing.jobs, listing.problems);
   if (listing.jobs.empty())
     throw InputError(root, "holds no video in a speaker folder (expected <root>/<speaker>/<video>.mp4 with the "
                            "OpenPose JSON folder <video>_openpose/ beside it)" +

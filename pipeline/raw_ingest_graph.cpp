@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <set>
 
@@ -23,6 +24,7 @@
 #include "nodes/raw_text_node.h"
 #include "nodes/raw_video_source.h"
 #include "storage/intervals_csv.h"
+#include "storage/pats_corpus_listing.h"
 #include "core/pats_interval.h"
 
 namespace zsm {
@@ -60,6 +62,51 @@ std::size_t remove_stale_raw_intervals(const std::string& pats_out, const std::s
   return removed;
 }
 
+constexpr const char* kRawSourceMarker = ".zsm-raw-ingest-source";  // the raw folder the PATS folder is written from
+
+std::string absolute_text(const std::string& p) {
+  std::error_code ec;
+  fs::path a = fs::weakly_canonical(fs::absolute(p), ec);
+  if (ec) a = fs::absolute(p).lexically_normal();
+  std::string t = a.string();
+  while (t.size() > 1 && t.back() == '/') t.pop_back();
+  return t;
+}
+
+// Makes `pats_out` the PATS folder of `raw_root`, or refuses: a run prunes the interval files of
+// videos it no longer finds, so a folder shared by two raw folders, or a corpus of its own, would
+// lose files. The folder keeps the raw folder's absolute path in kRawSourceMarker; a folder
+// without it is taken only when it is new or holds nothing but raw-ingest rows (written before
+// the marker existed).
+void claim_pats_out(const std::string& raw_root, const std::string& pats_out) {
+  const std::string root = absolute_text(raw_root), out = absolute_text(pats_out);
+  if (root == out)
+    throw InputError(pats_out, "is the raw folder itself: give --pats-out another folder (the default is " +
+                                   default_raw_pats_out(raw_root) + ")");
+  const fs::path marker = fs::path(pats_out) / kRawSourceMarker;
+  std::error_code ec;
+  if (fs::exists(marker, ec)) {
+    std::ifstream in(marker);
+    std::string source;
+    std::getline(in, source);
+    if (source == root) return;
+    throw InputError(pats_out, "holds the PATS folder of the raw folder " + source + ", not of " + root +
+                                   ": give each raw folder its own --pats-out (a run removes the files of videos it does not find)");
+  }
+  const fs::path csv = fs::path(pats_out) / kIntervalsCsvName;
+  if (fs::exists(csv, ec)) {
+    for (const auto& row : read_intervals_csv(csv.string()).rows)
+      if (!is_raw_interval_file(row.interval_id + ".h5"))
+        throw InputError(pats_out, "holds a PATS corpus the raw ingest did not write (" + std::string(kIntervalsCsvName) + " lists " +
+                                       row.interval_id + "): give --pats-out a folder of its own, which the raw ingest then writes");
+  }
+  fs::create_directories(pats_out, ec);
+  if (ec) throw InputError(pats_out, "cannot be created: " + ec.message());
+  std::ofstream m(marker, std::ios::trunc);
+  m << root << "\n";
+  if (!m) throw InputError(pats_out, "cannot be written (" + marker.string() + ")");
+}
+
 }  // namespace
 
 std::string default_raw_pats_out(const std::string& raw_root) {
@@ -75,6 +122,7 @@ RawIngestReport run_raw_ingest(const RawIngestOptions& options) {
       options.jobs ? options.jobs : static_cast<std::size_t>(std::max(1, tbb::info::default_concurrency()));
   RawVideoListing listing = list_raw_videos(options.raw_root);
   const std::string pats_out = options.pats_out.empty() ? default_raw_pats_out(options.raw_root) : options.pats_out;
+  claim_pats_out(options.raw_root, pats_out);  // before anything is written there
   std::error_code ec;
   fs::create_directories(fs::path(pats_out) / "processed", ec);
   if (ec) throw InputError(pats_out, "cannot be created: " + ec.message());

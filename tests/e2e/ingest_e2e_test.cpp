@@ -91,6 +91,8 @@ void write_bad_corpus(const std::string& root) {
   testing::write_missing_intervals(root, {"listed_missing"});
 }
 
+std::string path_of_nocsv(const std::string& root) { return testing::pats_interval_path(root, "seth", "nocsv"); }
+
 TEST(IngestE2E, BadInputNeverStopsTheBatchAndEachFailureSaysWhy) {
   testing::TempDir dir;
   const auto root = (dir / "pats").string();
@@ -146,6 +148,12 @@ TEST(IngestE2E, BadInputNeverStopsTheBatchAndEachFailureSaysWhy) {
       EXPECT_NEAR(g["seconds"].get<double>(), 6.0, 1e-9);
     }
   EXPECT_TRUE(oliver_dev);
+
+  // -q leaves out the info lines, not the failures: an exit status of 1 comes with its reasons.
+  std::string quiet;
+  EXPECT_EQ(run_command(binary_path() + " -q ingest " + quote(root) + " --db " + quote(db), &quiet, true), 1);
+  EXPECT_EQ(quiet.find("intervals ok"), std::string::npos) << quiet;
+  EXPECT_NE(quiet.find("warning: failed: corpus_listing: " + path_of_nocsv(root)), std::string::npos) << quiet;
 }
 
 TEST(IngestE2E, ExitStatusesAndHumanOutput) {

@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <string>
+#include <vector>
 
 #include "core/error.h"
 #include "tests/support/raw_speaker_folder.h"
@@ -75,6 +78,35 @@ TEST(RawVideoSource, AVideoWithoutKeypointsLastInTheFolderIsListedAndTheRestWith
   EXPECT_EQ(listing.jobs[1].video_fn, "zoe/talk.mp4");
   EXPECT_EQ(listing.jobs[1].openpose_dir, (root / "zoe" / "talk_openpose").string());
   EXPECT_TRUE(listing.problems.empty()) << listing.problems.front();
+}
+
+// A splits.csv row the listing does not use is said: the video it meant would otherwise train.
+TEST(RawVideoSource, SplitRowsThatNameNoVideoOrContradictEachOtherAndDanglingLinksAreSaid) {
+  TempDir tmp;
+  const fs::path root = tmp / "raw";
+  add_signer_video(root, "signer", "clip");
+  fs::create_directories(root / "b");
+  write_text_file(root / "b" / "TALK.MP4", "x");
+  fs::create_symlink(tmp / "nowhere.mp4", root / "b" / "gone.mp4");
+  write_text_file(root / "splits.csv", "video,dataset\nb/talk.mp4,dev\nb/missing.mp4,test\nsigner/clip.mp4,dev\nsigner/clip.mp4,test\n");
+  const RawVideoListing listing = list_raw_videos(root.string());
+  ASSERT_EQ(listing.jobs.size(), 2u);  // the dangling link is no job
+  EXPECT_EQ(listing.jobs[0].video_fn, "b/TALK.MP4");
+  EXPECT_EQ(listing.jobs[0].split, "train");
+  EXPECT_EQ(listing.jobs[1].split, "test");  // the later row
+  const std::string splits = (root / "splits.csv").string();
+  const std::vector<std::string> expected = {
+      (root / "b" / "gone.mp4").string() + ": is a soft link to " + (tmp / "nowhere.mp4").string() +
+          ", which does not exist: not ingested",
+      splits + ":5: signer/clip.mp4 is listed again, as test (line 4 says dev): this later row is used",
+      splits + ":3: b/missing.mp4 is no video of the folder (rows name videos as <speaker>/<file>); the row is not used",
+      splits + ":2: b/talk.mp4 is no video of the folder (names are matched with their case: did you mean b/TALK.MP4?); the row "
+               "is not used"};
+  std::vector<std::string> got = listing.problems;
+  std::sort(got.begin(), got.end());
+  std::vector<std::string> want = expected;
+  std::sort(want.begin(), want.end());
+  EXPECT_EQ(got, want);
 }
 
 TEST(RawVideoSource, ASplitsFileWithoutItsColumnsIsRefusedNotIgnored) {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include <nlohmann/json.hpp>
 
@@ -178,6 +179,66 @@ TEST(RawIngestGraph, ARerunRemovesTheFilesOfVideosThatAreGoneButNoOtherFile) {
   EXPECT_FALSE(fs::exists(clip_h5));
   EXPECT_TRUE(fs::exists(foreign));
   EXPECT_TRUE(fs::exists(find(second, "grid/bbaf2n.mpg").h5_path));
+}
+
+std::set<std::string> files_under(const fs::path& dir) {
+  std::set<std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) out.insert(e.path().string());
+  return out;
+}
+
+std::string refusal(const RawIngestOptions& o) {
+  try {
+    run_raw_ingest(o);
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), o.pats_out);
+    return e.problem();
+  }
+  ADD_FAILURE() << "wrote " << o.pats_out;
+  return "";
+}
+
+// A run prunes the files of videos it does not find, so it writes only a PATS folder of its own:
+// not one another raw folder's run wrote, not a corpus of its own, not the raw folder itself.
+TEST(RawIngestGraph, APatsFolderOfAnotherRawFolderOrACorpusOfItsOwnIsRefusedUntouched) {
+  TempDir tmp;
+  const fs::path a = tmp / "a", b = tmp / "b", shared = tmp / "shared";
+  add_signer_video(a, "signer", "clip");
+  add_signer_video(b, "other", "clip");
+  RawIngestOptions o;
+  o.raw_root = a.string();
+  o.pats_out = shared.string();
+  o.progress = false;
+  ASSERT_EQ(run_raw_ingest(o).videos_ok, 1u);
+  const auto a_files = files_under(shared / "processed");
+  ASSERT_EQ(a_files.size(), 1u);
+
+  o.raw_root = b.string();
+  EXPECT_NE(refusal(o).find("holds the PATS folder of the raw folder " + fs::weakly_canonical(a).string() + ", not of "),
+            std::string::npos);
+  EXPECT_EQ(files_under(shared / "processed"), a_files);  // a's file is still there
+  o.raw_root = a.string();
+  EXPECT_EQ(run_raw_ingest(o).videos_ok, 1u);  // its own raw folder again: fine
+
+  const fs::path corpus = tmp / "corpus";
+  std::vector<IntervalRow> rows(1);
+  rows[0] = {"120145", "bee", 0, 5, "", "", "train", 0};
+  fs::create_directories(corpus);
+  write_intervals_csv((corpus / "cmu_intervals_df.csv").string(), rows);
+  o.pats_out = corpus.string();
+  EXPECT_NE(refusal(o).find("holds a PATS corpus the raw ingest did not write (cmu_intervals_df.csv lists 120145)"),
+            std::string::npos);
+  EXPECT_FALSE(fs::exists(corpus / "processed"));  // nothing written there
+
+  o.pats_out = a.string();
+  EXPECT_NE(refusal(o).find("is the raw folder itself"), std::string::npos);
+
+  // A folder an earlier version wrote (raw rows only, no record of its raw folder) is taken.
+  fs::remove(shared / ".zsm-raw-ingest-source");
+  o.pats_out = shared.string();
+  EXPECT_EQ(run_raw_ingest(o).videos_ok, 1u);
+  EXPECT_TRUE(fs::exists(shared / ".zsm-raw-ingest-source"));
 }
 
 TEST(RawIngestGraph, DefaultOutputSitsBesideTheRoot) {
