@@ -6,6 +6,7 @@
 #include "core/error.h"
 #include "pose/pats_skeleton.h"
 #include "storage/pats_h5.h"
+#include "storage/pats_validation.h"
 
 namespace zsm {
 
@@ -83,6 +84,17 @@ IntervalFeatures extract_interval_features(const PatsInterval& interval, const M
     throw InputError(path, "audio/log_mel_400 has " + std::to_string(mel.cols) + " bins, the config expects " +
                                std::to_string(config.mel_bins));
   if (mel.rows == 0) throw InputError(path, "audio/log_mel_400 is empty");
+  // Ingest refused NaN and infinities in these keys, but a file can change after ingest (or a
+  // --corpus-root can point at other copies): checked again, so a damaged value fails the interval
+  // here, named, instead of turning styles, banks and poses into NaN.
+  const auto require_finite = [&](const auto& a, const char* key) {
+    std::size_t first = 0;
+    if (const std::size_t n = count_non_finite(a.values.data(), a.values.size(), &first); n > 0)
+      throw InputError(path, non_finite_problem(key, n, first, a.cols));
+  };
+  require_finite(pose, "pose/normalize");
+  require_finite(mel, "audio/log_mel_400");
+  require_finite(bert, "text/bert");
 
   IntervalFeatures out;
   out.path = path;

@@ -71,6 +71,12 @@ void add_facts(PatsImageFacts& facts, const std::optional<std::vector<std::int64
 
 }  // namespace
 
+std::string non_finite_problem(const std::string& key, std::size_t count, std::uint64_t first, std::uint64_t columns) {
+  const std::uint64_t cols = columns > 0 ? columns : 1;
+  return key + " has " + std::to_string(count) + " NaN or infinite value" + (count == 1 ? "" : "s") + " (first at row " +
+         std::to_string(first / cols) + ", column " + std::to_string(first % cols) + ")";
+}
+
 std::size_t count_non_finite(const float* data, std::size_t count, std::size_t* first) {
   return non_finite(data, count, first);
 }
@@ -114,12 +120,7 @@ std::vector<std::string> value_problems(const std::string& key, const PatsDatase
   std::vector<std::string> out;
   const std::uint64_t cols = f.dims.size() > 1 && f.dims[1] > 0 ? f.dims[1] : 1;
   if (f.dims.size() < 2) return out;
-  if (f.non_finite > 0) {
-    std::ostringstream s;
-    s << key << " has " << f.non_finite << " NaN or infinite value" << (f.non_finite == 1 ? "" : "s") << " (first at row "
-      << f.first_non_finite / cols << ", column " << f.first_non_finite % cols << ")";
-    out.push_back(s.str());
-  }
+  if (f.non_finite > 0) out.push_back(non_finite_problem(key, f.non_finite, f.first_non_finite, cols));
   if (f.beyond_float32 > 0) out.push_back(beyond_float32_problem(key, f.beyond_float32, f.first_beyond_float32, cols));
   return out;
 }

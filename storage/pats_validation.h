@@ -105,6 +105,11 @@ std::vector<std::pair<std::string, std::string>> leave_out_unusable_keys(PatsInt
 // "KEY unreadable, left out: PROBLEM": how ingest and the model's readers say they left a key out.
 std::string left_out_note(const std::string& key, const std::string& problem);
 
+// "KEY has N NaN or infinite value(s) (first at row R, column C)": one wording for ingest's
+// validation and for the model's readers, which check again what they read (a file can change
+// after ingest). `first` is the flat index, `columns` the key's width.
+std::string non_finite_problem(const std::string& key, std::size_t count, std::uint64_t first, std::uint64_t columns);
+
 // Number of NaN or infinite values in data[0, count); `first` gets the index of the first one.
 std::size_t count_non_finite(const float* data, std::size_t count, std::size_t* first = nullptr);
 std::size_t count_non_finite(const double* data, std::size_t count, std::size_t* first = nullptr);

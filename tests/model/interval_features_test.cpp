@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <string>
 
 #include "core/error.h"
 #include "model/segment_dataset.h"
@@ -59,6 +61,31 @@ TEST(IntervalFeatures, MissingKeyNamesFileAndKey) {
     EXPECT_EQ(e.path(), "speaker/42.h5");
     EXPECT_NE(std::string(e.what()).find("text/bert"), std::string::npos);
   }
+}
+
+// A file can change after ingest: a NaN or infinity in a key the model reads fails the interval,
+// named, instead of reaching a style, a bank or a pose.
+TEST(IntervalFeatures, ANonFiniteValueInAKeyTheModelReadsNamesFileKeyAndPlace) {
+  const auto problem = [](PatsInterval in) {
+    try {
+      extract_interval_features(in, ModelConfig::cpu(), "speaker/42.h5");
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.path(), "speaker/42.h5");
+      return e.problem();
+    }
+    return std::string("read");
+  };
+  PatsInterval pose = interval_with_indices(5, 40);
+  pose.pose_normalize->at(3, 7) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(problem(pose), "pose/normalize has 1 NaN or infinite value (first at row 3, column 7)");
+  PatsInterval mel = interval_with_indices(5, 40);
+  mel.log_mel_400->at(2, 1) = -std::numeric_limits<float>::infinity();
+  EXPECT_EQ(problem(mel), "audio/log_mel_400 has 1 NaN or infinite value (first at row 2, column 1)");
+  PatsInterval bert = interval_with_indices(5, 40);
+  bert.text_bert->at(4, 0) = std::numeric_limits<float>::quiet_NaN();
+  bert.text_bert->at(4, 1) = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_EQ(problem(bert), "text/bert has 2 NaN or infinite values (first at row 4, column 0)");
+  EXPECT_EQ(problem(interval_with_indices(5, 40)), "read");
 }
 
 TEST(IntervalFeatures, NormalisationGivesMeanZeroStdHalfOnTraining) {
