@@ -57,6 +57,9 @@ fs::path transfer_path(const fs::path& out, const std::string& source_id, const 
   return out / "poses" / (slug(source_id) + "__" + slug(target_speaker) + ".h5");
 }
 
+// Where a run's transfers wait until its design is checked against an earlier key.
+fs::path pending_transfers(const fs::path& out) { return out / "poses" / ".pending"; }
+
 // The files a kit in `out` may have written: those its key.csv names, and those kit-files.txt
 // lists (written before a run synthesises and renders, removed when it is done: a killed run leaves
 // it, with what it may have written). Only videos in kit/videos/ and transfers in poses/ count,
@@ -221,7 +224,8 @@ StudyKitReport build_study_kit(const ZsmstmRunner& runner, const Catalog& catalo
     job.source_speaker = src->second->speaker;
     job.source_path = catalog.resolve_path(src->second->path);
     job.style_spec = row.target_speaker;
-    job.out_path = transfer_path(out, row.source_id, row.target_speaker).string();
+    // Written aside first (see below), into poses/ once the design is known to be this folder's.
+    job.out_path = (pending_transfers(out) / transfer_path(out, row.source_id, row.target_speaker).filename()).string();
     jobs.push_back(job);
     wanted.push_back({row.source_id, src->second->speaker, row.target_speaker, reference, row.condition});
   }
@@ -242,9 +246,18 @@ StudyKitReport build_study_kit(const ZsmstmRunner& runner, const Catalog& catalo
     if (part.empty() || !same_key(earlier_key, design_study(part, o.per_session, o.seed)))
       refuse_another_design(out, earlier_key, design_study(wanted, o.per_session, o.seed), false, "other pairs, seed or sessions");
   }
-  for (const auto& j : jobs) add_kit_file(tracked, out, j.out_path);
-  fs::create_directories(out / "poses");
-  write_tracked_files(out, tracked);
+  // The transfers go to poses/.pending/ first: a run refused after the synthesis (its design is not
+  // the earlier key's) leaves the earlier kit's transfers as they were.
+  std::error_code pending_ec;
+  fs::remove_all(pending_transfers(out), pending_ec);  // a killed run's
+  fs::create_directories(pending_transfers(out));
+  struct PendingCleanup {
+    fs::path dir;
+    ~PendingCleanup() {
+      std::error_code ec;
+      fs::remove_all(dir, ec);
+    }
+  } pending_cleanup{pending_transfers(out)};
   fs::create_directories(out / "kit" / "videos");
   SynthesisGraphOptions so;
   so.progress = o.progress;
@@ -259,7 +272,7 @@ StudyKitReport build_study_kit(const ZsmstmRunner& runner, const Catalog& catalo
     }
     if (!outcome.note.empty()) report.notes.push_back(outcome.job.source_id + ": " + outcome.note);
     kept.push_back(wanted[outcome.job.index]);
-    transfer_paths.push_back(outcome.job.out_path);
+    transfer_paths.push_back(outcome.job.out_path);  // in poses/.pending/ until the design is checked
   }
   if (kept.empty()) throw InputError(o.out, "no pair of the study could be made" + (report.problems.empty() ? std::string() : ": " + report.problems.front()));
 
@@ -269,6 +282,16 @@ StudyKitReport build_study_kit(const ZsmstmRunner& runner, const Catalog& catalo
   refuse_another_design(out, earlier_key, report.design, o.replace_key,
                         "other pairs than this run made, another seed or other sessions" +
                             (report.problems.empty() ? std::string() : "; this run: " + report.problems.back()));
+  // This folder's design: the transfers move into poses/, tracked before they do.
+  for (auto& t : transfer_paths) t = (out / "poses" / fs::path(t).filename()).string();
+  for (const auto& t : transfer_paths) add_kit_file(tracked, out, t);
+  write_tracked_files(out, tracked);
+  for (const auto& outcome : synthesized.outcomes)
+    if (outcome.ok) {
+      std::error_code ec;
+      fs::rename(outcome.job.out_path, out / "poses" / fs::path(outcome.job.out_path).filename(), ec);
+      if (ec) throw Error("cannot move " + outcome.job.out_path + " into " + (out / "poses").string() + ": " + ec.message());
+    }
 
   KitFiles kept_files;  // this kit's: its pairs' transfers and its videos
   for (const auto& t : transfer_paths) add_kit_file(kept_files, out, t);

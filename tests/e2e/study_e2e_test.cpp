@@ -578,6 +578,29 @@ TEST_F(StudyE2e, BadPairsAreReportedAndNoPairAtAllIsAFailure) {
   EXPECT_EQ(slurp(foreign / "key.csv"), "my,notes\n1,2\n");
   EXPECT_FALSE(fs::exists(foreign / "kit"));
 
+  // A run of the kit's two pairs and one more looks like a rerun of that kit until its synthesis
+  // is done, then is refused as another design: the kit's transfers are as they were, no new one
+  // is in poses/, and nothing is left aside.
+  const fs::path grown_kit = dir() / "grown_kit";
+  fs::copy(kit(), grown_kit, fs::copy_options::recursive);
+  const fs::path grown_pairs = dir() / "grown_pairs.csv";
+  // A third pair: another interval of the seen pair's source speaker in its target's style.
+  std::ofstream(grown_pairs) << slurp(pairs()) << train_source << "," << seen[1] << "," << seen[2] << ",seen,\n";
+  const auto files_of = [](const fs::path& d) {  // every file under d with a hash of its bytes
+    std::map<std::string, std::size_t> files;
+    for (const auto& e : fs::recursive_directory_iterator(d))
+      if (e.is_regular_file()) files[e.path().string()] = std::hash<std::string>{}(slurp(e.path()));
+    return files;
+  };
+  const auto grown_before = files_of(grown_kit);
+  EXPECT_EQ(zsm("-q study --db " + db() + " --bank " + bank() + " --model " + model() + " --pairs " + grown_pairs.string() + " --out " +
+                    grown_kit.string() + " --threads 1 --canvas 320x240 --seed 4 --per-session 2",
+                &out),
+            1)
+      << out;
+  EXPECT_NE(out.find("holds a study of another design (other pairs than this run made"), std::string::npos) << out;
+  EXPECT_EQ(files_of(grown_kit), grown_before);
+
   // Written over the two-pair kit as a run killed while rendering its own design could leave it
   // (kit-files.txt lists a video of that run, its page is gone): what the earlier key and the list
   // name and this one-pair kit does not use goes; files neither names stay, and so do files out
