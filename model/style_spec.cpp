@@ -61,7 +61,7 @@ StyleSpec parse_style_spec(const std::string& text) {
       const auto [ptr, ec] = std::from_chars(w.data(), w.data() + w.size(), weight);
       if (w.empty() || ec != std::errc() || ptr != w.data() + w.size())
         bad_spec(text, where + " (\"" + part + "\"): weight \"" + w + "\" is not a number");
-      if (!(weight > 0) || !std::isfinite(weight)) bad_spec(text, where + " (\"" + part + "\"): weight must be positive");
+      if (!(weight > 0) || !std::isfinite(weight)) bad_spec(text, where + " (\"" + part + "\"): weight must be a positive finite number");
       term.weight = weight;
     }
     if (name.empty()) bad_spec(text, where + " (\"" + part + "\") names no speaker or vector");

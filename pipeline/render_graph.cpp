@@ -57,6 +57,8 @@ RenderReport run_render(const RenderOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   if (o.poses.empty()) throw Error("render: no pose file given");
   if (o.out.empty()) throw Error("render: no output file given");
+  if (std::error_code ec; std::filesystem::is_directory(o.out, ec))  // said before the frames are drawn, not after
+    throw InputError(o.out, "is a folder: give the output .mp4 file's name");
   for (const auto& poses : o.poses) refuse_output_over_inputs(o.out, {{"pose file", poses}});
   refuse_output_over_inputs(o.out, {{"video", o.video}, {"audio", o.audio}});
   const std::size_t jobs = o.jobs ? o.jobs : static_cast<std::size_t>(std::max(1, tbb::info::default_concurrency()));

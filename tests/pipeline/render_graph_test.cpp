@@ -577,6 +577,17 @@ TEST(RenderGraph, UnreadableInputsNameTheFileAndLeaveNoOutput) {
   RenderOptions late = options(pose, video, out);
   late.pose_start = 10;
   fails_naming(late, video);
+  // A folder where the output file should be: said before anything is drawn, and left as it is.
+  const fs::path folder = tmp / "folder.mp4";
+  fs::create_directories(folder);
+  try {
+    run_render(options(pose, video, folder.string()));
+    ADD_FAILURE() << "rendered into a folder";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), folder.string());
+    EXPECT_EQ(e.problem(), "is a folder: give the output .mp4 file's name");
+  }
+  EXPECT_TRUE(fs::is_empty(folder));
 }
 
 }  // namespace
