@@ -165,6 +165,30 @@ TEST(RawIngestE2E, JsonReportAndBadVideosAreRecordedAndTheBatchGoesOn) {
   EXPECT_TRUE(names_short(catalogued["failures"])) << stats;
 }
 
+// Frames in a detection gap longer than --max-gap are written unfilled (confidence 0), and the
+// model's segments read them as poses: the run says so, with -q too.
+TEST(RawIngestE2E, AnUnfilledDetectionGapIsAWarning) {
+  TempDir tmp;
+  const fs::path root = tmp / "raw";
+  add_signer_video(root, "signer", "clip");  // 9 frames at 24 fps
+  for (const char* frame : {"clip_000000000003_keypoints.json", "clip_000000000004_keypoints.json", "clip_000000000005_keypoints.json"})
+    write_text_file(root / "signer" / "clip_openpose" / frame, "{\"version\":1.3,\"people\":[]}");
+  std::string out;
+  run_command(binary_path() + " -q ingest " + root.string() + " --db " + (tmp / "c.db").string() + " --pats-out " +
+                  (tmp / "pats").string() + " --max-gap 0.05",
+              &out, true);
+  EXPECT_NE(out.find("warning: signer/clip.mp4: 3 of 9 frames have no detected speaker, in gaps longer than --max-gap (0.05 s): "
+                     "written unfilled with confidence 0"),
+            std::string::npos)
+      << out;
+  // Within --max-gap they are filled, and nothing is said.
+  out.clear();
+  run_command(binary_path() + " -q ingest " + root.string() + " --db " + (tmp / "c2.db").string() + " --pats-out " +
+                  (tmp / "pats2").string() + " --max-gap 0.5",
+              &out, true);
+  EXPECT_EQ(out.find("no detected speaker"), std::string::npos) << out;
+}
+
 TEST(RawIngestE2E, FolderWithNeitherCsvNorVideosIsAUsageError) {
   TempDir tmp;
   fs::create_directories(tmp / "empty" / "speaker");
