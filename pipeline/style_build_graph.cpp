@@ -166,9 +166,14 @@ StyleBuildReport run_style_build(const StyleBuildOptions& options) {
           report.problems.push_back(why);
         it = plan.erase(it);
       } else {
+        if (have)  // from the catalog, of another selection (another --split, a grown catalog): rebuilt, and said
+          report.replaced.push_back(it->first + ": in the bank from " + std::to_string(bank->source_segments(it->first)) +
+                                    " catalog segments, rebuilt from this selection's " +
+                                    std::to_string(it->second.source_segments));
         ++it;
       }
     }
+    for (const auto& r : report.replaced) log_warn("style build: " + r);
     for (const auto& id : order) {
       auto& iv = by_interval[id];
       if (plan.count(iv.speaker)) work.push_back(std::move(iv));
@@ -274,6 +279,7 @@ nlohmann::json style_build_report_json(const StyleBuildReport& r) {
           {"intervals_without_text", r.intervals_without_text},
           {"segments_without_text", r.segments_without_text},
           {"skipped", r.skipped},
+          {"replaced", r.replaced},
           {"problems", r.problems},
           {"seconds", r.seconds},
           {"ok", r.ok()},

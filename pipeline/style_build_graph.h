@@ -55,6 +55,7 @@ struct StyleBuildReport {
   std::size_t style_dim = 0;
   std::vector<StyleSpeakerResult> speakers;  // built this run, by name
   std::vector<std::string> skipped;          // already in the bank with this model
+  std::vector<std::string> replaced;         // "speaker: in the bank from N catalog segments, rebuilt from ... M"
   std::vector<std::string> problems;         // about the selection (unknown speakers, ...)
   std::size_t vectors_written = 0, segments_failed = 0, transactions = 0;
   std::size_t intervals_without_text = 0;    // catalog intervals left out: no text/bert (or no pose, mel)

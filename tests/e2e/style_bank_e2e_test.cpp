@@ -191,6 +191,12 @@ TEST_F(StyleBankE2e, BuildIsRerunnableAndCompletesAPartialBank) {
   const json train_only = zsm_json(build_args(path("train_only.db")) + " --split train");
   EXPECT_LT(train_only["vectors_written"].get<std::size_t>(), fiery + rest);
   EXPECT_GT(train_only["vectors_written"].get<std::size_t>(), 0u);
+  // Over a bank of every split, another selection rebuilds its speakers, and says so.
+  r = zsm_json(build_args(bank) + " --split train");
+  ASSERT_EQ(r["replaced"].size(), 3u) << r.dump();
+  EXPECT_NE(r["replaced"][0].get<std::string>().find(" catalog segments, rebuilt from this selection's "), std::string::npos)
+      << r.dump();
+  EXPECT_EQ(r["vectors_written"], train_only["vectors_written"]);
 }
 
 TEST_F(StyleBankE2e, ListShowQueryExportMapRemove) {
