@@ -289,6 +289,7 @@ int run_evaluate(const EvaluateArgs& a) {
   }
   report["failures"] = failures;
 
+  if (cases.empty()) remove_distance_charts(a.out);  // no chart of this report: none of an earlier one either
   const ChartOutcome charts = cases.empty() ? ChartOutcome{} : draw_distance_charts(report, a.out, a.gnuplot);
   report["charts"] = {{"files", charts.files}};
   if (!charts.problem.empty()) {

@@ -95,17 +95,24 @@ std::string distance_chart_script(const json& report, const std::string& conditi
   return s.str();
 }
 
-ChartOutcome draw_distance_charts(const json& report, const std::string& dir, const std::string& gnuplot,
-                                  const std::string& model) {
-  ChartOutcome out;
-  constexpr std::pair<const char*, const char*> kCharts[] = {{"seen", "figure5_seen"}, {"unseen", "figure6_unseen"}};
-  // An earlier run's charts in a reused folder would pass for this report's (a condition it lacks,
-  // or no gnuplot now): gone before anything is drawn.
+namespace {
+constexpr std::pair<const char*, const char*> kCharts[] = {{"seen", "figure5_seen"}, {"unseen", "figure6_unseen"}};
+}  // namespace
+
+void remove_distance_charts(const std::string& dir) {
   for (const auto& [cond, file] : kCharts)
     for (const char* ext : {".png", ".gp", ".gnuplot.log"}) {
       std::error_code ec;
       fs::remove(fs::path(dir) / (std::string(file) + ext), ec);
     }
+}
+
+ChartOutcome draw_distance_charts(const json& report, const std::string& dir, const std::string& gnuplot,
+                                  const std::string& model) {
+  ChartOutcome out;
+  // An earlier run's charts in a reused folder would pass for this report's (a condition it lacks,
+  // or no gnuplot now): gone before anything is drawn.
+  remove_distance_charts(dir);
   const std::string program = find_program(gnuplot);
   if (program.empty()) {
     out.problem = "gnuplot (" + gnuplot + ") was not found: no charts drawn (install it: scripts/setup.sh, Debian package gnuplot-nox)";

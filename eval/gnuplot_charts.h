@@ -21,6 +21,10 @@ struct ChartOutcome {
   std::string problem;             // empty when every chart was drawn; else what went wrong
 };
 
+// Removes the charts an earlier run left in `dir` (figure5_seen, figure6_unseen: .png, .gp,
+// .gnuplot.log), which would pass for a new report's; draw_distance_charts starts with it.
+void remove_distance_charts(const std::string& dir);
+
 // Writes figure5_seen.png / figure6_unseen.png and their .gp scripts into `dir`. `gnuplot`: a
 // program name looked up in PATH, or a path. Never throws for a missing or failing gnuplot: says
 // so in `problem` (the caller reports it and carries on).

@@ -254,6 +254,14 @@ TEST_F(EvaluateE2e, BadPairsAreReportedOneByOneAndTheRestEvaluated) {
   EXPECT_NE(all.find("nobody"), std::string::npos) << all;
   EXPECT_NE(all.find("never training material"), std::string::npos) << all;
   EXPECT_NE(out.find("999999"), std::string::npos) << out;  // said on stderr too
+  // Rerun into that folder with no pair left to evaluate: the earlier run's chart goes with its report.
+  ASSERT_TRUE(fs::exists(out_dir / "figure5_seen.png"));
+  const fs::path all_bad = dir_->path() / "all_bad_pairs.csv";
+  std::ofstream(all_bad) << "source_interval,target_speaker,condition\n999999," << f[2] << ",seen\n";
+  EXPECT_EQ(evaluate("--bank " + bank() + " --pairs " + all_bad.string() + " --out " + out_dir.string() + " --baselines none", &out), 1)
+      << out;
+  EXPECT_FALSE(fs::exists(out_dir / "figure5_seen.png"));
+  EXPECT_FALSE(fs::exists(out_dir / "figure5_seen.gp"));
 
   // A bank of another model: one message per pair, the baselines still measured, exit 1.
   const std::string other = other_bank();
