@@ -84,12 +84,11 @@ void run(const IngestArgs& args, int& exit_status) {
     raw_options.progress = options.progress;
     try {
       raw = run_raw_ingest(raw_options);
+    } catch (const PatsOutRefused& e) {  // a folder raw ingest may not write: the flag's fault when given
+      log_error("ingest: " + std::string(args.pats_out.empty() ? "" : "--pats-out ") + e.what());
+      exit_status = args.pats_out.empty() ? kExitFailures : kExitUsage;
+      return;
     } catch (const InputError& e) {
-      if (!args.pats_out.empty() && e.path() == args.pats_out) {  // --pats-out names a folder raw ingest may not write
-        log_error("ingest: --pats-out " + std::string(e.what()));
-        exit_status = kExitUsage;
-        return;
-      }
       if (e.path() != root) {  // a raw folder whose manifest (splits.csv) or output is at fault
         log_error("ingest: " + std::string(e.what()));
         exit_status = kExitFailures;

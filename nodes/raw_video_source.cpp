@@ -88,8 +88,9 @@ void note_unmatched_splits(const fs::path& path, const std::map<std::string, Spl
     if (listed.count(video)) continue;
     const auto near = by_lower_case.find(to_lower_ascii(video));
     problems.push_back(path.string() + ":" + std::to_string(row.line) + ": " + video + " is no video of the folder" +
-                       (near != by_lower_case.end() ? " (names are matched with their case: did you mean " + near->second + "?)"
-                                                    : " (rows name videos as <speaker>/<file>)") +
+                       (near != by_lower_case.end()                ? " (names are matched with their case: did you mean " + near->second + "?)"
+                        : video.find('/') == std::string::npos ? " (rows name videos as <speaker>/<file>)"
+                                                               : std::string()) +
                        "; the row is not used");
   }
 }
@@ -183,11 +184,11 @@ RawVideoListing list_raw_videos(const std::string& root) {
       listing.jobs.push_back(std::move(job));
     }
   }
-  note_unmatched_splits(fs::path(root) / "splits.csv", splits, listing.jobs, listing.problems);
   if (listing.jobs.empty())
     throw InputError(root, "holds no video in a speaker folder (expected <root>/<speaker>/<video>.mp4 with the "
                            "OpenPose JSON folder <video>_openpose/ beside it)" +
                                (listing.problems.empty() ? std::string() : "; " + listing.problems.back()));
+  note_unmatched_splits(fs::path(root) / "splits.csv", splits, listing.jobs, listing.problems);
   return listing;
 }
 

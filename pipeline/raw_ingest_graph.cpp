@@ -17,6 +17,7 @@
 
 #include "core/error.h"
 #include "core/log.h"
+#include "core/text_case.h"
 #include "nodes/raw_audio_node.h"
 #include "nodes/raw_interval_assembly_node.h"
 #include "nodes/raw_interval_writer_node.h"
@@ -73,38 +74,61 @@ std::string absolute_text(const std::string& p) {
   return t;
 }
 
-// Makes `pats_out` the PATS folder of `raw_root`, or refuses: a run prunes the interval files of
-// videos it no longer finds, so a folder shared by two raw folders, or a corpus of its own, would
-// lose files. The folder keeps the raw folder's absolute path in kRawSourceMarker; a folder
-// without it is taken only when it is new or holds nothing but raw-ingest rows (written before
-// the marker existed).
+// Makes `pats_out` the PATS folder of `raw_root`, or refuses (PatsOutRefused): a run prunes the
+// interval files of videos it no longer finds, so a folder shared by two raw folders, or a corpus
+// of its own, would lose files. The folder keeps the raw folder's absolute path in
+// kRawSourceMarker. A folder whose recorded raw folder is gone (moved with it, remounted) is taken
+// over; one without a record only when it is new or holds nothing but raw-ingest rows (written
+// before the marker existed).
 void claim_pats_out(const std::string& raw_root, const std::string& pats_out) {
   const std::string root = absolute_text(raw_root), out = absolute_text(pats_out);
-  if (root == out)
-    throw InputError(pats_out, "is the raw folder itself: give --pats-out another folder (the default is " +
-                                   default_raw_pats_out(raw_root) + ")");
-  const fs::path marker = fs::path(pats_out) / kRawSourceMarker;
   std::error_code ec;
-  if (fs::exists(marker, ec)) {
-    std::ifstream in(marker);
-    std::string source;
+  if (root == out || fs::equivalent(raw_root, pats_out, ec))
+    throw PatsOutRefused(pats_out, "is the raw folder itself: give --pats-out another folder (the default is " +
+                                       default_raw_pats_out(raw_root) + ")");
+  const fs::path marker = fs::path(pats_out) / kRawSourceMarker;
+  std::string source;
+  if (std::ifstream in(marker); in) {
     std::getline(in, source);
-    if (source == root) return;
-    throw InputError(pats_out, "holds the PATS folder of the raw folder " + source + ", not of " + root +
-                                   ": give each raw folder its own --pats-out (a run removes the files of videos it does not find)");
+    source = trim_whitespace(source);
   }
-  const fs::path csv = fs::path(pats_out) / kIntervalsCsvName;
-  if (fs::exists(csv, ec)) {
-    for (const auto& row : read_intervals_csv(csv.string()).rows)
-      if (!is_raw_interval_file(row.interval_id + ".h5"))
-        throw InputError(pats_out, "holds a PATS corpus the raw ingest did not write (" + std::string(kIntervalsCsvName) + " lists " +
-                                       row.interval_id + "): give --pats-out a folder of its own, which the raw ingest then writes");
+  if (!source.empty() && source != root) {
+    std::error_code same;
+    if (fs::exists(source, ec) && !fs::equivalent(source, raw_root, same))
+      throw PatsOutRefused(pats_out, "holds the PATS folder of the raw folder " + source + ", not of " + root +
+                                         ": give each raw folder its own --pats-out (a run removes the files of videos it "
+                                         "does not find; to hand the folder over, remove its " +
+                                         std::string(kRawSourceMarker) + ")");
+    log_info("raw ingest: " + out + " was written from " + source + ", which is gone (moved?): taken over for " + root);
   }
+  if (source.empty()) {
+    const fs::path csv = fs::path(pats_out) / kIntervalsCsvName;
+    if (fs::exists(csv, ec)) {
+      IntervalsCsv rows;
+      try {
+        rows = read_intervals_csv(csv.string());
+      } catch (const InputError& e) {
+        throw PatsOutRefused(pats_out, "holds a " + std::string(kIntervalsCsvName) + " the raw ingest cannot read (" + e.problem() +
+                                           "): give --pats-out a folder of its own, which the raw ingest then writes");
+      }
+      for (const auto& row : rows.rows)
+        if (!is_raw_interval_file(row.interval_id + ".h5"))
+          throw PatsOutRefused(pats_out, "holds a PATS corpus the raw ingest did not write (" + std::string(kIntervalsCsvName) +
+                                             " lists " + row.interval_id +
+                                             "): give --pats-out a folder of its own, which the raw ingest then writes");
+    }
+  }
+  if (source == root) return;
   fs::create_directories(pats_out, ec);
   if (ec) throw InputError(pats_out, "cannot be created: " + ec.message());
-  std::ofstream m(marker, std::ios::trunc);
-  m << root << "\n";
-  if (!m) throw InputError(pats_out, "cannot be written (" + marker.string() + ")");
+  const fs::path tmp = marker.string() + ".tmp";  // written whole, then renamed: a kill leaves no empty record
+  {
+    std::ofstream m(tmp, std::ios::trunc);
+    m << root << "\n";
+    if (!m) throw InputError(pats_out, "cannot be written (" + tmp.string() + ")");
+  }
+  fs::rename(tmp, marker, ec);
+  if (ec) throw InputError(pats_out, "cannot be written (" + marker.string() + ": " + ec.message() + ")");
 }
 
 }  // namespace
@@ -228,9 +252,9 @@ RawIngestReport run_raw_ingest(const RawIngestOptions& options) {
       char gap[32];
       std::snprintf(gap, sizeof gap, "%.2f s", options.max_gap_seconds);
       log_warn(o.video_fn + ": " + std::to_string(o.frames_without_speaker - o.frames_filled) + " of " +
-               std::to_string(o.source_frames) + " frames have no detected speaker, in gaps longer than --max-gap (" + gap +
-               "): written unfilled with confidence 0, which the model's segments read as poses; a larger --max-gap fills "
-               "them, or trim the video");
+               std::to_string(o.source_frames) + " frames have no detected speaker, in gaps --max-gap does not fill (longer than " +
+               gap + ", or at the video's start or end): written unfilled with confidence 0, which the model's segments read "
+               "as poses; a larger --max-gap fills the inner ones, or trim the video");
     }
   }
   report.pats_out = pats_out;

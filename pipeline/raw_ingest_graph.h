@@ -22,9 +22,17 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include "core/error.h"
 #include "nodes/raw_video_outcome.h"
 
 namespace zsm {
+
+// A --pats-out (or default PATS folder) the raw ingest may not write: another raw folder's, a
+// corpus of its own, the raw folder itself. Nothing was written there.
+class PatsOutRefused : public InputError {
+ public:
+  using InputError::InputError;
+};
 
 struct RawIngestOptions {
   std::string raw_root;  // <root>/<speaker>/<video> + OpenPose folders (nodes/raw_video_job.h)

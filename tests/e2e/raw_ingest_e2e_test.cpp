@@ -177,8 +177,8 @@ TEST(RawIngestE2E, AnUnfilledDetectionGapIsAWarning) {
   run_command(binary_path() + " -q ingest " + root.string() + " --db " + (tmp / "c.db").string() + " --pats-out " +
                   (tmp / "pats").string() + " --max-gap 0.05",
               &out, true);
-  EXPECT_NE(out.find("warning: signer/clip.mp4: 3 of 9 frames have no detected speaker, in gaps longer than --max-gap (0.05 s): "
-                     "written unfilled with confidence 0"),
+  EXPECT_NE(out.find("warning: signer/clip.mp4: 3 of 9 frames have no detected speaker, in gaps --max-gap does not fill "
+                     "(longer than 0.05 s, or at the video's start or end): written unfilled with confidence 0"),
             std::string::npos)
       << out;
   // Within --max-gap they are filled, and nothing is said.

@@ -88,7 +88,7 @@ TEST(RawVideoSource, SplitRowsThatNameNoVideoOrContradictEachOtherAndDanglingLin
   fs::create_directories(root / "b");
   write_text_file(root / "b" / "TALK.MP4", "x");
   fs::create_symlink(tmp / "nowhere.mp4", root / "b" / "gone.mp4");
-  write_text_file(root / "splits.csv", "video,dataset\nb/talk.mp4,dev\nb/missing.mp4,test\nsigner/clip.mp4,dev\nsigner/clip.mp4,test\n");
+  write_text_file(root / "splits.csv", "video,dataset\nb/talk.mp4,dev\nb/missing.mp4,test\nsigner/clip.mp4,dev\nsigner/clip.mp4,test\nclip.mp4,dev\n");
   const RawVideoListing listing = list_raw_videos(root.string());
   ASSERT_EQ(listing.jobs.size(), 2u);  // the dangling link is no job
   EXPECT_EQ(listing.jobs[0].video_fn, "b/TALK.MP4");
@@ -99,7 +99,8 @@ TEST(RawVideoSource, SplitRowsThatNameNoVideoOrContradictEachOtherAndDanglingLin
       (root / "b" / "gone.mp4").string() + ": is a soft link to " + (tmp / "nowhere.mp4").string() +
           ", which does not exist: not ingested",
       splits + ":5: signer/clip.mp4 is listed again, as test (line 4 says dev): this later row is used",
-      splits + ":3: b/missing.mp4 is no video of the folder (rows name videos as <speaker>/<file>); the row is not used",
+      splits + ":3: b/missing.mp4 is no video of the folder; the row is not used",
+      splits + ":6: clip.mp4 is no video of the folder (rows name videos as <speaker>/<file>); the row is not used",
       splits + ":2: b/talk.mp4 is no video of the folder (names are matched with their case: did you mean b/TALK.MP4?); the row "
                "is not used"};
   std::vector<std::string> got = listing.problems;

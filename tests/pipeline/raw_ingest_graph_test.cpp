@@ -191,7 +191,7 @@ std::set<std::string> files_under(const fs::path& dir) {
 std::string refusal(const RawIngestOptions& o) {
   try {
     run_raw_ingest(o);
-  } catch (const InputError& e) {
+  } catch (const PatsOutRefused& e) {
     EXPECT_EQ(e.path(), o.pats_out);
     return e.problem();
   }
@@ -239,6 +239,27 @@ TEST(RawIngestGraph, APatsFolderOfAnotherRawFolderOrACorpusOfItsOwnIsRefusedUnto
   o.pats_out = shared.string();
   EXPECT_EQ(run_raw_ingest(o).videos_ok, 1u);
   EXPECT_TRUE(fs::exists(shared / ".zsm-raw-ingest-source"));
+
+  // Moved together with its PATS folder: the recorded raw folder is gone, and the folder is taken
+  // over for the raw folder's new place.
+  const fs::path moved = tmp / "moved";
+  fs::create_directories(moved);
+  fs::rename(a, moved / "a");
+  fs::rename(shared, moved / "shared");
+  o.raw_root = (moved / "a").string();
+  o.pats_out = (moved / "shared").string();
+  EXPECT_EQ(run_raw_ingest(o).videos_ok, 1u);
+  std::ifstream marker(moved / "shared" / ".zsm-raw-ingest-source");
+  std::string recorded;
+  std::getline(marker, recorded);
+  EXPECT_EQ(recorded, fs::weakly_canonical(moved / "a").string());
+
+  // A CSV the raw ingest cannot read is a refusal of the folder too, not a failure of the CSV.
+  const fs::path odd = tmp / "odd";
+  fs::create_directories(odd);
+  write_text_file(odd / "cmu_intervals_df.csv", "not,a,pats,csv\n");
+  o.pats_out = odd.string();
+  EXPECT_NE(refusal(o).find("holds a cmu_intervals_df.csv the raw ingest cannot read"), std::string::npos);
 }
 
 TEST(RawIngestGraph, DefaultOutputSitsBesideTheRoot) {
