@@ -46,14 +46,13 @@ std::pair<torch::Tensor, torch::Tensor> SpeechEncoderImpl::forward(const torch::
 
 torch::Tensor SpeechEncoderImpl::cls_vector(const torch::Tensor& mel) {
   const auto& layers = *encoder->layers;
-  const auto& last_options = layers[layers.size() - 1]->as<torch::nn::TransformerEncoderLayer>()->options;
-  if (!c10::get_if<torch::enumtype::kReLU>(&last_options.activation()) || !encoder->norm.is_empty())
+  auto& last = *layers[layers.size() - 1]->as<torch::nn::TransformerEncoderLayer>();
+  if (!c10::get_if<torch::enumtype::kReLU>(&last.options.activation()) || !encoder->norm.is_empty())
     return forward(mel).second;  // a layout the [CLS]-only layer below does not replicate
   auto x = tokens(mel);  // (1 + S*P, B, D)
   for (std::size_t l = 0; l + 1 < layers.size(); ++l) x = layers[l]->as<torch::nn::TransformerEncoderLayer>()->forward(x);
   // The last layer as torch::nn::TransformerEncoderLayerImpl::forward computes it (post-norm,
   // ReLU, the shipped configs' choice and TransformerEncoderLayerOptions' default), for row 0.
-  auto& last = *layers[layers.size() - 1]->as<torch::nn::TransformerEncoderLayer>();
   const auto query = x.slice(0, 0, 1);
   auto y = last.norm1(query + last.dropout1(std::get<0>(last.self_attn->forward(query, x, x, {}, /*need_weights=*/false))));
   y = last.norm2(y + last.dropout2(last.linear2(last.dropout(torch::relu(last.linear1(y))))));

@@ -283,15 +283,17 @@ StudyKitReport build_study_kit(const ZsmstmRunner& runner, const Catalog& catalo
                         "other pairs than this run made, another seed or other sessions" +
                             (report.problems.empty() ? std::string() : "; this run: " + report.problems.back()));
   // This folder's design: the transfers move into poses/, tracked before they do.
-  for (auto& t : transfer_paths) t = (out / "poses" / fs::path(t).filename()).string();
-  for (const auto& t : transfer_paths) add_kit_file(tracked, out, t);
+  const std::vector<std::string> pending_paths = transfer_paths;
+  for (auto& t : transfer_paths) {
+    t = (out / "poses" / fs::path(t).filename()).string();
+    add_kit_file(tracked, out, t);
+  }
   write_tracked_files(out, tracked);
-  for (const auto& outcome : synthesized.outcomes)
-    if (outcome.ok) {
-      std::error_code ec;
-      fs::rename(outcome.job.out_path, out / "poses" / fs::path(outcome.job.out_path).filename(), ec);
-      if (ec) throw Error("cannot move " + outcome.job.out_path + " into " + (out / "poses").string() + ": " + ec.message());
-    }
+  for (std::size_t i = 0; i < pending_paths.size(); ++i) {
+    std::error_code ec;
+    fs::rename(pending_paths[i], transfer_paths[i], ec);
+    if (ec) throw Error("cannot move " + pending_paths[i] + " to " + transfer_paths[i] + ": " + ec.message());
+  }
 
   KitFiles kept_files;  // this kit's: its pairs' transfers and its videos
   for (const auto& t : transfer_paths) add_kit_file(kept_files, out, t);
