@@ -75,10 +75,11 @@ std::map<std::string, SplitRow> read_splits(const fs::path& path, std::vector<st
 }
 
 // The rows of splits.csv that name no listed video: said, since the video they meant would
-// otherwise train unseen (a typo, a video renamed, a name in another case).
-void note_unmatched_splits(const fs::path& path, const std::map<std::string, SplitRow>& splits,
-                           const std::vector<RawVideoJob>& jobs, std::vector<std::string>& problems) {
-  std::set<std::string> listed;
+// otherwise train unseen (a typo, a video renamed, a name in another case). `refused`: videos the
+// listing found but does not ingest, whose own problem is said already.
+void note_unmatched_splits(const fs::path& path, const std::map<std::string, SplitRow>& splits, const std::vector<RawVideoJob>& jobs,
+                           const std::set<std::string>& refused, std::vector<std::string>& problems) {
+  std::set<std::string> listed = refused;
   std::map<std::string, std::string> by_lower_case;
   for (const auto& j : jobs) {
     listed.insert(j.video_fn);
@@ -123,6 +124,20 @@ RawVideoListing list_raw_videos(const std::string& root) {
   std::error_code ec;
   if (!fs::is_directory(root, ec)) throw InputError(root, "is not a folder");
   RawVideoListing listing;
+  std::set<std::string> refused_videos;  // <speaker>/<file> of videos found but not ingested
+  // A video (or a speaker folder) found but not ingested: a failure of the batch, with why.
+  const auto refuse = [&](const std::string& speaker, const fs::path& path, const std::string& message) {
+    RawVideoOutcome o;
+    o.speaker = speaker;
+    o.video_path = path.string();
+    if (std::error_code dir; !speaker.empty() && !fs::is_directory(path, dir)) {
+      o.video_fn = speaker + "/" + path.filename().string();
+      o.interval_id = raw_interval_id(speaker, path.filename().string());
+      refused_videos.insert(o.video_fn);
+    }
+    o.failures.push_back(OutcomeStatus::failure(OutcomeStatus::Kind::kInvalid, RawVideoSource::kName, path.string() + ": " + message));
+    listing.refused.push_back(std::move(o));
+  };
   const auto splits = read_splits(fs::path(root) / "splits.csv", listing.problems);
   std::vector<fs::path> speakers;
   for (const auto& e : fs::directory_iterator(root, ec))
@@ -133,20 +148,19 @@ RawVideoListing list_raw_videos(const std::string& root) {
   for (const auto& dir : speakers) {
     const std::string speaker = dir.filename().string();
     if (!is_utf8(speaker)) {  // the speaker's name goes into checkpoints, banks and JSON
-      listing.problems.push_back(dir.string() + ": the folder's name is not UTF-8 text: rename it; its videos are not ingested");
+      refuse("", dir, "the folder's name is not UTF-8 text: rename it; its videos are not ingested");
       continue;
     }
     std::vector<fs::path> videos, not_videos;
     fs::directory_iterator entries(dir, ec);
     if (ec) {
-      listing.problems.push_back(dir.string() + ": cannot be listed: " + ec.message() + "; its videos are not ingested");
+      refuse(speaker, dir, "cannot be listed: " + ec.message() + "; its videos are not ingested");
       ec.clear();
       continue;
     }
     for (const auto& e : entries) {
       if (e.is_symlink(probe) && !fs::exists(e.path(), probe) && is_raw_video_file(e.path().filename().string())) {
-        listing.problems.push_back(e.path().string() + ": is a soft link to " + fs::read_symlink(e.path(), probe).string() +
-                                   ", which does not exist: not ingested");
+        refuse(speaker, e.path(), "is a soft link to " + fs::read_symlink(e.path(), probe).string() + ", which does not exist: not ingested");
         continue;
       }
       if (!e.is_regular_file()) continue;
@@ -157,12 +171,24 @@ RawVideoListing list_raw_videos(const std::string& root) {
     }
     std::sort(videos.begin(), videos.end());
     std::sort(not_videos.begin(), not_videos.end());
-    std::set<std::string> video_stems;
-    for (const auto& v : videos) video_stems.insert(v.stem().string());
+    std::map<std::string, std::vector<fs::path>> videos_by_stem;
+    for (const auto& v : videos) videos_by_stem[v.stem().string()].push_back(v);
     for (const auto& f : not_videos)
-      if (!video_stems.count(f.stem().string()))  // talk.wav beside talk.mp4 is not the video
-        listing.problems.push_back(f.string() + ": has OpenPose keypoints beside it but is no video file (" + f.extension().string() +
-                                   "): not ingested; the raw ingest reads " + video_extensions_text());
+      if (!videos_by_stem.count(f.stem().string()))  // talk.wav beside talk.mp4 is not the video
+        refuse(speaker, f, "has OpenPose keypoints beside it but is no video file (" + f.extension().string() +
+                               "): not ingested; the raw ingest reads " + video_extensions_text());
+    for (const auto& [stem, same] : videos_by_stem) {
+      if (same.size() < 2) continue;
+      // talk.mp4 and talk.mkv would both read talk_openpose/ and talk.words.json: one recording
+      // twice (a copy in another container) or two recordings with one set of keypoints.
+      std::string names;
+      for (const auto& v : same) names += (names.empty() ? "" : ", ") + v.filename().string();
+      for (const auto& v : same)
+        refuse(speaker, v, "shares its name with another video in " + dir.string() + " (" + names + "), so they would read the same " +
+                               stem + "_openpose/ keypoints and " + stem +
+                               ".words.* timings: none of them is ingested; keep one, or rename the others with their own keypoints");
+    }
+    std::erase_if(videos, [&](const fs::path& v) { return videos_by_stem[v.stem().string()].size() > 1; });
     for (const auto& v : videos) {
       RawVideoJob job;
       job.index = listing.jobs.size();
@@ -184,11 +210,11 @@ RawVideoListing list_raw_videos(const std::string& root) {
       listing.jobs.push_back(std::move(job));
     }
   }
-  if (listing.jobs.empty())
+  if (listing.jobs.empty() && listing.refused.empty())
     throw InputError(root, "holds no video in a speaker folder (expected <root>/<speaker>/<video>.mp4 with the "
                            "OpenPose JSON folder <video>_openpose/ beside it)" +
                                (listing.problems.empty() ? std::string() : "; " + listing.problems.back()));
-  note_unmatched_splits(fs::path(root) / "splits.csv", splits, listing.jobs, listing.problems);
+  note_unmatched_splits(fs::path(root) / "splits.csv", splits, listing.jobs, refused_videos, listing.problems);
   return listing;
 }
 

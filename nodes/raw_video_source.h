@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "nodes/raw_video_job.h"
+#include "nodes/raw_video_outcome.h"
 
 namespace zsm {
 
@@ -24,7 +25,11 @@ std::string raw_interval_id(const std::string& speaker, const std::string& filen
 
 struct RawVideoListing {
   std::vector<RawVideoJob> jobs;
-  std::vector<std::string> problems;  // "<root>/splits.csv:3: unknown split 'val'" etc.
+  // Videos (or speaker folders) found but not ingested, each failed by this node with why: a soft
+  // link to nothing, a file with keypoints beside it that is no video, two videos with one stem, a
+  // folder that cannot be listed or whose name is not UTF-8.
+  std::vector<RawVideoOutcome> refused;
+  std::vector<std::string> problems;  // warnings, the videos are ingested: "<root>/splits.csv:3: unknown split 'val'" etc.
 };
 
 // Throws InputError when `root` is not a folder or holds no video in any speaker folder, or when its

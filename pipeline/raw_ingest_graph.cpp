@@ -155,6 +155,12 @@ RawIngestReport run_raw_ingest(const RawIngestOptions& options) {
   report.jobs = jobs;
   report.problems = listing.problems;
   for (const auto& p : listing.problems) log_warn(p);
+  std::vector<RawVideoOutcome> outcomes;
+  for (auto& o : listing.refused) {  // found, not ingested: failures, after the listed videos
+    o.index = listing.jobs.size() + outcomes.size();
+    log_warn("not ingested: " + o.reason());
+    outcomes.push_back(std::move(o));
+  }
   log_info("raw ingest: " + std::to_string(listing.jobs.size()) + " videos in " + options.raw_root + " -> " +
            pats_out + " (" + std::to_string(jobs) + " jobs)");
 
@@ -169,7 +175,6 @@ RawIngestReport run_raw_ingest(const RawIngestOptions& options) {
   const RawTextNode text_body;
   const RawIntervalAssemblyNode assembly_body;
   const RawIntervalWriterNode writer_body(pats_out);
-  std::vector<RawVideoOutcome> outcomes;
 
   {
     tbb::global_control threads(tbb::global_control::max_allowed_parallelism, jobs);

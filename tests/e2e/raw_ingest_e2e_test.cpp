@@ -127,6 +127,7 @@ TEST(RawIngestE2E, JsonReportAndBadVideosAreRecordedAndTheBatchGoesOn) {
   add_signer_video(root, "signer", "clip");
   add_signer_video(root, "signer", "short");
   fs::remove(root / "signer" / "short_openpose" / "short_000000000008_keypoints.json");
+  fs::create_symlink(tmp / "unmounted" / "talk.mp4", root / "signer" / "talk.mp4");  // found, not ingested: failed too
   const fs::path pats = tmp / "elsewhere";
   std::string out;
   const int status = run_command(binary_path() + " -q ingest " + root.string() + " --db " +
@@ -137,9 +138,12 @@ TEST(RawIngestE2E, JsonReportAndBadVideosAreRecordedAndTheBatchGoesOn) {
   ASSERT_TRUE(report.contains("raw_ingest")) << out;
   const json& raw = report["raw_ingest"];
   EXPECT_EQ(raw["videos_ok"], 1);
-  EXPECT_EQ(raw["videos_failed"], 1);
+  EXPECT_EQ(raw["videos_failed"], 2);
   EXPECT_EQ(raw["pats_out"], pats.string());
-  ASSERT_EQ(raw["videos"].size(), 2u);
+  ASSERT_EQ(raw["videos"].size(), 3u);
+  EXPECT_EQ(raw["videos"][2]["video"], "signer/talk.mp4");
+  EXPECT_NE(raw["videos"][2]["reason"].get<std::string>().find("which does not exist: not ingested"), std::string::npos)
+      << raw["videos"][2];
   const json& bad = raw["videos"][1];
   EXPECT_EQ(bad["video"], "signer/short.mp4");
   EXPECT_FALSE(bad["ok"].get<bool>());
@@ -148,7 +152,7 @@ TEST(RawIngestE2E, JsonReportAndBadVideosAreRecordedAndTheBatchGoesOn) {
   EXPECT_TRUE(fs::exists(pats / "cmu_intervals_df.csv"));
 
   // The video that became no PATS file is a failure of the ingest like any other: in its failures
-  // (beside clip, which has no audio) and in the catalog's.
+  // (beside clip, which has no audio, and the link to nothing) and in the catalog's.
   const auto names_short = [](const json& failures) {
     for (const auto& f : failures)
       if (f["path"].get<std::string>().find("short.mp4") != std::string::npos &&
@@ -156,12 +160,12 @@ TEST(RawIngestE2E, JsonReportAndBadVideosAreRecordedAndTheBatchGoesOn) {
         return true;
     return false;
   };
-  EXPECT_EQ(report["intervals_failed"], 2) << report["failures"];
+  EXPECT_EQ(report["intervals_failed"], 3) << report["failures"];
   EXPECT_TRUE(names_short(report["failures"])) << report["failures"];
   std::string stats;
   ASSERT_EQ(run_command(binary_path() + " -q catalog stats --db " + (tmp / "c.db").string() + " --json", &stats), 0) << stats;
   const json catalogued = json::parse(stats);
-  EXPECT_EQ(catalogued["failures"].size(), 2u) << stats;
+  EXPECT_EQ(catalogued["failures"].size(), 3u) << stats;
   EXPECT_TRUE(names_short(catalogued["failures"])) << stats;
 }
 

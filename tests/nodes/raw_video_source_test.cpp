@@ -42,11 +42,17 @@ TEST(RawVideoSource, ListsVideosPerSpeakerWithTheFilesBesideThem) {
   EXPECT_EQ(listing.jobs[0].split, "train");
   EXPECT_EQ(listing.jobs[1].split, "test");
   EXPECT_EQ(listing.jobs[2].split, "train");  // "valid" is refused, with a problem recorded
-  ASSERT_EQ(listing.problems.size(), 2u);
+  ASSERT_EQ(listing.problems.size(), 1u);
   EXPECT_NE(listing.problems[0].find("splits.csv:3"), std::string::npos) << listing.problems[0];
-  EXPECT_EQ(listing.problems[1].find((root / "bob" / "voice.m4a").string() + ": has OpenPose keypoints beside it but is no video file (.m4a)"),
+  ASSERT_EQ(listing.refused.size(), 1u);  // a failure of the batch, not a warning
+  const RawVideoOutcome& voice = listing.refused[0];
+  EXPECT_FALSE(voice.ok());
+  EXPECT_EQ(voice.video_fn, "bob/voice.m4a");
+  EXPECT_EQ(voice.interval_id, raw_interval_id("bob", "voice.m4a"));
+  EXPECT_EQ(voice.reason().find("raw_video_source: " + (root / "bob" / "voice.m4a").string() +
+                                ": has OpenPose keypoints beside it but is no video file (.m4a)"),
             0u)
-      << listing.problems[1];
+      << voice.reason();
 
   EXPECT_EQ(listing.jobs[0].word_timings_path, (root / "bob" / "talk1.words.csv").string());
   EXPECT_EQ(listing.jobs[0].bert_path, (root / "bob" / "talk1.bert.npy").string());
@@ -94,10 +100,12 @@ TEST(RawVideoSource, SplitRowsThatNameNoVideoOrContradictEachOtherAndDanglingLin
   EXPECT_EQ(listing.jobs[0].video_fn, "b/TALK.MP4");
   EXPECT_EQ(listing.jobs[0].split, "train");
   EXPECT_EQ(listing.jobs[1].split, "test");  // the later row
+  ASSERT_EQ(listing.refused.size(), 1u);
+  EXPECT_EQ(listing.refused[0].video_fn, "b/gone.mp4");
+  EXPECT_EQ(listing.refused[0].reason(), "raw_video_source: " + (root / "b" / "gone.mp4").string() + ": is a soft link to " +
+                                             (tmp / "nowhere.mp4").string() + ", which does not exist: not ingested");
   const std::string splits = (root / "splits.csv").string();
   const std::vector<std::string> expected = {
-      (root / "b" / "gone.mp4").string() + ": is a soft link to " + (tmp / "nowhere.mp4").string() +
-          ", which does not exist: not ingested",
       splits + ":5: signer/clip.mp4 is listed again, as test (line 4 says dev): this later row is used",
       splits + ":3: b/missing.mp4 is no video of the folder; the row is not used",
       splits + ":6: clip.mp4 is no video of the folder (rows name videos as <speaker>/<file>); the row is not used",
@@ -108,6 +116,27 @@ TEST(RawVideoSource, SplitRowsThatNameNoVideoOrContradictEachOtherAndDanglingLin
   std::vector<std::string> want = expected;
   std::sort(want.begin(), want.end());
   EXPECT_EQ(got, want);
+}
+
+// talk.mp4 and talk.mkv would read the same talk_openpose/ and talk.words.json: one recording
+// twice, or two with one set of keypoints. Neither is ingested, and both are named.
+TEST(RawVideoSource, VideosThatShareANameInOneFolderAreSaidAndNoneIsIngested) {
+  TempDir tmp;
+  const fs::path root = tmp / "raw";
+  add_signer_video(root, "signer", "clip");
+  write_text_file(root / "signer" / "clip.mkv", "a copy in another container");
+  add_signer_video(root, "zoe", "talk");
+  write_text_file(root / "splits.csv", "video,dataset\nsigner/clip.mkv,test\n");
+  const RawVideoListing listing = list_raw_videos(root.string());
+  ASSERT_EQ(listing.jobs.size(), 1u);
+  EXPECT_EQ(listing.jobs[0].video_fn, "zoe/talk.mp4");
+  EXPECT_TRUE(listing.problems.empty()) << listing.problems.front();  // no "is no video of the folder" for the splits row
+  ASSERT_EQ(listing.refused.size(), 2u);
+  for (const char* name : {"clip.mkv", "clip.mp4"})
+    EXPECT_EQ(listing.refused[name == std::string("clip.mkv") ? 0 : 1].reason(),
+              "raw_video_source: " + (root / "signer" / name).string() + ": shares its name with another video in " + (root / "signer").string() +
+                  " (clip.mkv, clip.mp4), so they would read the same clip_openpose/ keypoints and clip.words.* timings: none of "
+                  "them is ingested; keep one, or rename the others with their own keypoints");
 }
 
 TEST(RawVideoSource, ASplitsFileWithoutItsColumnsIsRefusedNotIgnored) {
