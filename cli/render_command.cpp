@@ -4,6 +4,7 @@
 // browser-playable H.264 + AAC mp4 (pipeline/render_graph.h).
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -54,6 +55,12 @@ void run(RenderArgs& args, int& exit_status) {
     if (o.labels.size() > o.poses.size())
       throw std::invalid_argument("more --label (" + std::to_string(o.labels.size()) + ") than --poses (" +
                                   std::to_string(o.poses.size()) + ")");
+    for (const auto& p : o.poses) {
+      std::error_code ec;
+      if (std::filesystem::is_directory(p, ec))
+        throw std::invalid_argument("--poses " + p + " is a folder: give one .h5 file per track, --poses repeated (render draws "
+                                    "one video; `zsm-pipeline study` renders the stimuli of many pairs)");
+    }
     o.layout = args.layout_text == "side-by-side" ? RenderLayout::kSideBySide : RenderLayout::kOverlay;
     o.canvas_fit = args.fit_text == "identity" ? PoseFit::kIdentity : PoseFit::kBox;
     o.progress = stderr_is_terminal();  // a bar on a terminal only, never in logs

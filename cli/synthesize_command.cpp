@@ -97,6 +97,13 @@ int run_synthesize(const SynthesizeArgs& a) {
   }
 
   refuse_output_over_inputs(a.out, {{"catalog", a.db}, {"style bank", a.bank}, {"checkpoint", a.model}, {"pairs file", a.pairs}});
+  {  // before the model is loaded and anything is computed
+    std::error_code ec;
+    if (pairs_mode && fs::exists(a.out, ec) && !fs::is_directory(a.out, ec))
+      throw CLI::ValidationError("--out", a.out + " is a file: with --pairs, --out is a folder (one .h5 per pair)");
+    if (!pairs_mode && fs::is_directory(a.out, ec))
+      throw CLI::ValidationError("--out", a.out + " is a folder: with --source, --out is the .h5 file to write");
+  }
 
   const int threads = a.threads > 0 ? a.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   set_torch_threads(threads);

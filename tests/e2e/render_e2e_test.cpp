@@ -166,6 +166,12 @@ TEST(RenderE2E, UnreadableFilesExitOneNamingTheFileAndLeaveNoMp4) {
   EXPECT_NE(text.find((tmp / "nope.mp4").string()), std::string::npos) << text;
   EXPECT_FALSE(fs::exists(out));
 
+  // A folder of synthesized files is no track: a usage error that says what --poses takes.
+  status = run_command(binary_path() + " render --poses " + tmp.str() + " --out " + out.string() + " 2>&1", &text);
+  EXPECT_EQ(status, 2) << text;
+  EXPECT_NE(text.find("--poses " + tmp.str() + " is a folder: give one .h5 file per track"), std::string::npos) << text;
+  EXPECT_FALSE(fs::exists(out));
+
   status = run_command(binary_path() + " render --poses " + h5.string() + " --layout diagonal --out " + out.string() +
                            " 2>&1",
                        &text);

@@ -251,6 +251,18 @@ TEST_F(SynthesizeE2e, BadInputsSayWhatAndWriteNothing) {
   // An unknown speaker.
   EXPECT_EQ(zsm(synth("--source " + source_ + " --style nobody --bank " + bank() + " --out " + out_h5), &out), 1) << out;
   EXPECT_NE(out.find("nobody"), std::string::npos) << out;
+  // --out of the other mode: a folder for one pair, a file for --pairs. Usage errors, before inference.
+  out.clear();
+  EXPECT_EQ(zsm(synth("--source " + source_ + " --style " + unseen_[0] + " --bank " + bank() + " --out " + dir().string()), &out), 2) << out;
+  EXPECT_NE(out.find(dir().string() + " is a folder: with --source, --out is the .h5 file to write"), std::string::npos) << out;
+  const fs::path pairs = dir() / "bad-out-pairs.csv";
+  std::ofstream(pairs) << "source,style\n" << source_ << "," << unseen_[0] << "\n";
+  const std::string a_file = (dir() / "a-file.txt").string();
+  std::ofstream(a_file) << "a file";
+  out.clear();
+  EXPECT_EQ(zsm(synth("--pairs " + pairs.string() + " --bank " + bank() + " --out " + a_file), &out), 2) << out;
+  EXPECT_NE(out.find(a_file + " is a file: with --pairs, --out is a folder"), std::string::npos) << out;
+  EXPECT_EQ(out.find("synthesize: model"), std::string::npos) << out;  // refused before the model is loaded
   // A source not in the catalog.
   out.clear();
   EXPECT_EQ(zsm(synth("--source 999999999 --style " + unseen_[0] + " --bank " + bank() + " --out " + out_h5), &out), 1) << out;
