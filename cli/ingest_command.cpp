@@ -114,8 +114,8 @@ void run(const IngestArgs& args, int& exit_status) {
                         std::to_string(report.speakers) + " speakers in " + args.options.db_path + " (" + timing + ")";
   if (!report.notes.empty())
     summary += "; " + std::to_string(report.notes.size()) +
-               " notes (optional keys absent, or lengths that differ from the pose: catalogued, segments cut where the "
-               "modalities cover them; --json lists them)";
+               " notes (optional keys absent, lengths that differ from the pose, frames without a pose: catalogued, "
+               "segments cut where the modalities and a pose cover them; --json lists them)";
   log_info(summary);
   // Warnings, so -q shows them too: an exit status of 1 always comes with its reasons.
   const std::size_t shown = std::min(args.show_failures, report.failures.size());

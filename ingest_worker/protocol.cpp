@@ -10,7 +10,7 @@ namespace zsm {
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(PatsWorkItem, interval_id, speaker, split, path, start_time, end_time)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(CatalogFileStamp, speaker, split, path, start_time, end_time, size_bytes, mtime_ns,
                                    content_hash, hop, notes)
-NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(CatalogInterval, interval_id, speaker, split, path, frames, covered_frames, text_frames,
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(CatalogInterval, interval_id, speaker, split, path, frames, covered_frames, frames_without_pose, text_frames,
                                    start_time, end_time,
                                    has_pose, has_log_mel_400, has_log_mel_512, has_bert, has_tokens, content_hash,
                                    size_bytes, mtime_ns, notes)

@@ -17,8 +17,9 @@
 namespace zsm {
 
 // The first frame a worker sends: a worker of another protocol version is refused at start.
-// 2: failures carry the step that failed (CatalogFailure::stage).
-inline constexpr const char* kIntervalReadHello = "zsm-ingest-worker protocol 2";
+// 2: failures carry the step that failed (CatalogFailure::stage). 3: intervals carry their frames
+// without a pose (CatalogInterval::frames_without_pose).
+inline constexpr const char* kIntervalReadHello = "zsm-ingest-worker protocol 3";
 
 struct IntervalReadRequest {
   PatsWorkItem item;

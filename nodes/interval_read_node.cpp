@@ -44,6 +44,7 @@ IntervalOutcome IntervalReadNode::operator()(const PatsWorkItem& item) const {
     out.notes = v.notes;
     out.interval.frames = v.frames;
     out.interval.covered_frames = v.covered_frames;
+    out.interval.frames_without_pose = v.frames_without_pose;
     out.interval.text_frames = v.text_frames;
     out.interval.has_pose = v.has_pose;
     out.interval.has_log_mel_400 = v.has_log_mel_400;

@@ -251,15 +251,15 @@ RawIngestReport run_raw_ingest(const RawIngestOptions& options) {
     if (o.frames_filled > 0)
       log_info(o.video_fn + ": filled " + std::to_string(o.frames_filled) + " of " + std::to_string(o.source_frames) +
                " frames where the speaker was not detected");
-    // Frames in gaps longer than --max-gap: written with confidence 0, and read as poses by the
-    // model's segments, so said where a user looks.
+    // Frames in gaps longer than --max-gap: written without a pose (all zeros, confidence 0), which
+    // no segment covers (the PATS ingest cuts around them): said where a user looks, as data lost.
     if (o.frames_without_speaker > o.frames_filled) {
       char gap[32];
       std::snprintf(gap, sizeof gap, "%.2f s", options.max_gap_seconds);
       log_warn(o.video_fn + ": " + std::to_string(o.frames_without_speaker - o.frames_filled) + " of " +
                std::to_string(o.source_frames) + " frames have no detected speaker, in gaps --max-gap does not fill (longer than " +
-               gap + ", or at the video's start or end): written unfilled with confidence 0, which the model's segments read "
-               "as poses; a larger --max-gap fills the inner ones, or trim the video");
+               gap + ", or at the video's start or end): written without a pose (all zeros, confidence 0), which no segment "
+               "covers; a larger --max-gap fills the inner ones");
     }
   }
   report.pats_out = pats_out;

@@ -93,7 +93,7 @@ SpeakerFolderSegments read_pats_folder(const std::string& pats, const std::strin
     features.interval_id = item.interval_id;
     features.speaker = item.speaker;
     features.split = item.split;
-    for (const std::size_t first : segment_starts(validation.covered_frames, hop)) {
+    for (const std::size_t first : segment_starts(validation.covered_frames, hop, validation.frames_without_pose)) {
       if (first + frames > validation.text_frames || first + frames > features.frames()) continue;
       out.segments.push_back(slice_frames(features, first, frames));
       out.first_frames.push_back(first);

@@ -274,6 +274,23 @@ std::vector<std::size_t> segment_starts(std::size_t frames, std::size_t hop) {
   return starts;
 }
 
+std::vector<std::size_t> segment_starts(std::size_t frames, std::size_t hop, const std::vector<std::size_t>& frames_without_pose) {
+  if (frames_without_pose.empty()) return segment_starts(frames, hop);
+  if (hop == 0) throw Error("segment hop must be at least 1 frame");
+  std::vector<std::size_t> starts;
+  std::size_t begin = 0;  // of the stretch with poses
+  const auto cut = [&](std::size_t end) {
+    for (std::size_t first = begin; first + kSegmentFrames <= end; first += hop) starts.push_back(first);
+  };
+  for (const std::size_t f : frames_without_pose) {
+    if (f >= frames) break;
+    if (f >= begin) cut(f);
+    begin = std::max(begin, f + 1);
+  }
+  cut(frames);
+  return starts;
+}
+
 Catalog::Catalog(std::string path, std::unique_ptr<Handle> handle)
     : path_(std::move(path)), handle_(std::move(handle)) {}
 Catalog::Catalog(Catalog&&) noexcept = default;
@@ -546,7 +563,7 @@ void Catalog::write_batch(const CatalogBatch& batch, std::size_t hop) {
         .bind(18, static_cast<std::int64_t>(iv.covered_frames))
         .bind(19, static_cast<std::int64_t>(iv.text_frames))
         .run();
-    for (const auto first : segment_starts(iv.covered_frames, hop)) add_segment.insert(iv.interval_id, first, kSegmentFrames);
+    for (const auto first : segment_starts(iv.covered_frames, hop, iv.frames_without_pose)) add_segment.insert(iv.interval_id, first, kSegmentFrames);
   }
   for (const auto& id : batch.clear_failures_of_ids) clear_failures.bind(1, id).run();
   for (const auto& f : batch.failures) {

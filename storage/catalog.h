@@ -44,6 +44,9 @@ struct CatalogInterval {
   std::string path;  // as given when written; relative to the corpus root when read back
   std::size_t frames = 0;          // pose frames T
   std::size_t covered_frames = 0;  // frames the required keys all cover (segments are cut there)
+  // Frames there without a pose (PatsValidation::frames_without_pose), which no segment covers.
+  // Not stored: written into the segments, and said in the interval's notes.
+  std::vector<std::size_t> frames_without_pose;
   std::size_t text_frames = 0;     // frames text/bert covers (0 without it)
   double start_time = 0, end_time = 0;
   bool has_pose = false, has_log_mel_400 = false, has_log_mel_512 = false, has_bert = false,
@@ -130,6 +133,10 @@ std::int64_t segment_row_id(const std::string& interval_id, std::size_t first_fr
 // First frames of the segments of an interval of `frames` frames: 0, hop, 2 hop, ... while a full
 // kSegmentFrames window fits. Empty when frames < kSegmentFrames. hop must be > 0.
 std::vector<std::size_t> segment_starts(std::size_t frames, std::size_t hop);
+
+// The same, avoiding `frames_without_pose` (ascending, no pose there: all-zero pose/data rows):
+// each stretch between them is cut as a whole interval of its own from its first frame.
+std::vector<std::size_t> segment_starts(std::size_t frames, std::size_t hop, const std::vector<std::size_t>& frames_without_pose);
 
 class Catalog {
  public:

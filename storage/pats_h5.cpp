@@ -2,6 +2,8 @@
 
 #include <H5Cpp.h>
 
+#include <algorithm>
+#include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -618,6 +620,24 @@ std::size_t stored_type_size(const H5::DataSet& ds) {
   return size;
 }
 
+// The rows of a rows x cols array of native `value_size`-byte values at `bytes` (unaligned) that
+// are all 0: all their bytes 0, but for the sign bit of floating-point values (-0.0 == 0), the top
+// bit of a value's last byte on this little-endian machine.
+std::vector<std::uint64_t> zero_rows_of(const unsigned char* bytes, std::size_t rows, std::size_t cols, std::size_t value_size,
+                                        bool floating_point) {
+  static_assert(std::endian::native == std::endian::little);
+  std::vector<std::uint64_t> out;
+  const std::size_t row_bytes = cols * value_size;
+  const unsigned char top_mask = floating_point ? 0x7f : 0xff;
+  for (std::size_t r = 0; r < rows; ++r) {
+    const unsigned char* row = bytes + r * row_bytes;
+    unsigned char any = 0;
+    for (std::size_t i = 0; i < row_bytes; ++i) any |= (i % value_size == value_size - 1) ? (row[i] & top_mask) : row[i];
+    if (any == 0) out.push_back(r);
+  }
+  return out;
+}
+
 // A 2-D key: the checks of read_2d, then finiteness, and doubles beyond float32's range whichever
 // type the key is read as (a spectrogram stored as double with 1e39 in it is told apart from one
 // holding infinity). In place where the layout allows
@@ -635,9 +655,11 @@ PatsDatasetFacts probe_2d(const H5::H5File& file, const std::string& path, const
   facts.dims.assign(dims.begin(), dims.end());
   const std::size_t count = dims[0] * dims[1];
   if (count == 0) return facts;
+  const bool is_pose = key == pats_key::kPoseData;
   if (const StoredAs as = stored_as(ds); as != StoredAs::kOther) {
     if (const unsigned char* bytes = bytes_in_image(ds, count * stored_type_size(ds), image)) {
       facts.in_place = true;
+      if (is_pose) facts.zero_rows = zero_rows_of(bytes, dims[0], dims[1], stored_type_size(ds), as != StoredAs::kInteger);
       if (as == StoredAs::kDouble) {
         facts.non_finite = non_finite_bits<double, std::uint64_t>(bytes, count, facts.first_non_finite);
         facts.beyond_float32 = beyond_float32_bits(bytes, count, facts.first_beyond_float32);
@@ -649,6 +671,10 @@ PatsDatasetFacts probe_2d(const H5::H5File& file, const std::string& path, const
   }
   std::vector<double> values(count);
   ds.read(values.data(), H5::PredType::NATIVE_DOUBLE);
+  if (is_pose)
+    for (std::size_t r = 0; r < dims[0]; ++r)
+      if (std::all_of(values.begin() + r * dims[1], values.begin() + (r + 1) * dims[1], [](double v) { return v == 0.0; }))
+        facts.zero_rows.push_back(r);
   const auto* bytes = reinterpret_cast<const unsigned char*>(values.data());
   facts.non_finite = non_finite_bits<double, std::uint64_t>(bytes, count, facts.first_non_finite);
   facts.beyond_float32 = beyond_float32_bits(bytes, count, facts.first_beyond_float32);

@@ -52,6 +52,9 @@ struct PatsDatasetFacts {
   std::size_t beyond_float32 = 0;
   std::uint64_t first_beyond_float32 = 0;
   bool in_place = false;               // checked on the image's bytes, HDF5 read no data
+  // pose/data only: the rows whose values are all 0, frames without a pose (the raw ingest writes
+  // a frame whose speaker was not found, in a gap it does not fill, so).
+  std::vector<std::uint64_t> zero_rows;
 };
 
 // "KEY has N value(s) beyond float32's range, |v| > 3.4028235e38 (first at row R, column C), which

@@ -55,6 +55,9 @@ void add_facts(PatsImageFacts& facts, const std::optional<Array2D<T>>& a, const 
   PatsDatasetFacts& f = facts.datasets[key];
   f.dims = {a->rows, a->cols};
   if (a->values.empty()) return;
+  if (std::string_view(key) == pats_key::kPoseData)
+    for (std::size_t r = 0; r < a->rows; ++r)
+      if (std::all_of(a->row(r), a->row(r) + a->cols, [](T v) { return v == T{0}; })) f.zero_rows.push_back(r);
   f.non_finite = count_non_finite(a->values.data(), a->values.size(), &f.first_non_finite);
   if constexpr (std::is_same_v<T, double>) {
     constexpr double kFloatMax = std::numeric_limits<float>::max();
@@ -251,6 +254,20 @@ PatsValidation validate_pats_facts(const PatsImageFacts& given, std::optional<do
                          "-frame segment");
   }
   if (!required_present || !lengths_checkable) v.covered_frames = 0;
+  // Frames without a pose (all-zero pose/data rows: a person not detected, in a gap the raw ingest
+  // does not fill): no segment covers them, and some window of a segment's length must be free of them.
+  if (pose != facts.datasets.end() && v.covered_frames >= kSegmentFrames && v.problems.empty()) {
+    for (const auto r : pose->second.zero_rows)
+      if (r < v.covered_frames) v.frames_without_pose.push_back(static_cast<std::size_t>(r));
+    if (!v.frames_without_pose.empty()) {
+      const std::string count = std::to_string(v.frames_without_pose.size()) + " of " + std::to_string(v.frames) + " frames";
+      if (segment_starts(v.covered_frames, 1, v.frames_without_pose).empty())
+        v.problems.push_back("pose/data has no pose (all zeros) in " + count + ", and no " + std::to_string(kSegmentFrames) +
+                             "-frame stretch without such a frame: no segment to cut");
+      else
+        v.notes.push_back("pose/data has no pose (all zeros) in " + count + " (a person not detected): no segment covers them");
+    }
+  }
   if (csv_seconds && lengths_checkable && v.frames > 0 && std::abs(*csv_seconds - pose_seconds) > kCsvToleranceSeconds)
     v.problems.push_back("the CSV row lasts " + seconds_text(*csv_seconds) + " but pose/data covers " +
                          seconds_text(pose_seconds) + " (" + std::to_string(v.frames) + " frames at 15/s)");

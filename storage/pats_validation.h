@@ -71,6 +71,9 @@ struct PatsValidation {
   std::size_t frames = 0;          // T: pose/data rows
   std::size_t covered_frames = 0;  // frames every required key covers (segments are cut here)
   std::size_t text_frames = 0;     // frames text/bert covers, at most T (0 without text/bert)
+  // Frames below covered_frames whose pose/data row is all zeros (no pose: a person not detected),
+  // ascending: no segment covers them (segment_starts), said in a note.
+  std::vector<std::size_t> frames_without_pose;
   std::size_t length_notes = 0;    // notes about a length that disagrees with the pose
   bool has_pose = false, has_log_mel_400 = false, has_log_mel_512 = false, has_bert = false,
        has_tokens = false;

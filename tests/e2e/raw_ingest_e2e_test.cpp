@@ -169,8 +169,8 @@ TEST(RawIngestE2E, JsonReportAndBadVideosAreRecordedAndTheBatchGoesOn) {
   EXPECT_TRUE(names_short(catalogued["failures"])) << stats;
 }
 
-// Frames in a detection gap longer than --max-gap are written unfilled (confidence 0), and the
-// model's segments read them as poses: the run says so, with -q too.
+// Frames in a detection gap longer than --max-gap are written without a pose (all zeros,
+// confidence 0), which no segment covers: data lost, so the run says so, with -q too.
 TEST(RawIngestE2E, AnUnfilledDetectionGapIsAWarning) {
   TempDir tmp;
   const fs::path root = tmp / "raw";
@@ -182,7 +182,7 @@ TEST(RawIngestE2E, AnUnfilledDetectionGapIsAWarning) {
                   (tmp / "pats").string() + " --max-gap 0.05",
               &out, true);
   EXPECT_NE(out.find("warning: signer/clip.mp4: 3 of 9 frames have no detected speaker, in gaps --max-gap does not fill "
-                     "(longer than 0.05 s, or at the video's start or end): written unfilled with confidence 0"),
+                     "(longer than 0.05 s, or at the video's start or end): written without a pose (all zeros, confidence 0), which no segment covers"),
             std::string::npos)
       << out;
   // Within --max-gap they are filled, and nothing is said.

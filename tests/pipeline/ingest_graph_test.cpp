@@ -71,6 +71,31 @@ TEST(IngestGraph, CataloguesGoodIntervalsAndRecordsEveryBadOne) {
   EXPECT_TRUE(bee[1].has_bert);
 }
 
+// Frames without a pose (all-zero pose/data rows, a person not detected) are in no segment, the
+// same read in worker processes as in threads.
+TEST(IngestGraph, SegmentsAreCutAroundFramesWithoutAPose) {
+  for (const auto read_in : {IngestOptions::ReadIn::kWorkerProcesses, IngestOptions::ReadIn::kThreads}) {
+    testing::TempDir dir;
+    const auto root = (dir / "pats").string();
+    const auto paths = testing::write_pats_corpus(root, {{"gap", "ann", "train", 200}});
+    auto iv = read_pats_interval(paths[0]);
+    for (std::size_t c = 0; c < kPatsPoseColumns; ++c) iv.pose_data->at(70, c) = 0.0;
+    write_pats_interval(paths[0], iv);
+    auto options = options_for(dir, 2);
+    options.read_in = read_in;
+    const auto r = run_pats_ingest(options);
+    ASSERT_EQ(r.intervals_ok, 1u);
+    std::vector<std::size_t> firsts;
+    for (const auto& g : Catalog::open_read_only(options.db_path).segments()) firsts.push_back(g.first_frame);
+    std::sort(firsts.begin(), firsts.end());
+    EXPECT_EQ(firsts, segment_starts(200, options.hop, {70})) << "in threads: " << (read_in == IngestOptions::ReadIn::kThreads);
+    EXPECT_EQ(firsts.front(), 0u);
+    for (const auto f : firsts) EXPECT_TRUE(f + kSegmentFrames <= 70 || f > 70) << f;
+    ASSERT_EQ(r.notes.size(), 2u);  // and "missing key text/w2v"
+    EXPECT_EQ(r.notes[1].note, "pose/data has no pose (all zeros) in 1 of 200 frames (a person not detected): no segment covers them");
+  }
+}
+
 TEST(IngestGraph, RerunSkipsUnchangedFilesAndRereadsChangedOnes) {
   testing::TempDir dir;
   testing::write_mixed_pats_corpus((dir / "pats").string());

@@ -41,6 +41,17 @@ TEST(SegmentStarts, CutsFullWindowsOnly) {
   EXPECT_THROW(segment_starts(100, 0), Error);
 }
 
+// Frames without a pose split the interval: each stretch between them is cut from its own first frame.
+TEST(SegmentStarts, AvoidFramesWithoutAPose) {
+  EXPECT_EQ(segment_starts(100, 10, {}), segment_starts(100, 10));
+  // [0, 70) holds 0; [71, 200) holds 71 .. 131.
+  EXPECT_EQ(segment_starts(200, 10, {70}), (std::vector<std::size_t>{0, 71, 81, 91, 101, 111, 121, 131}));
+  // A run of them, one at the start, one at the last frame, one past the end.
+  EXPECT_EQ(segment_starts(200, 32, {0, 100, 101, 102, 199, 250}), (std::vector<std::size_t>{1, 33, 103, 135}));
+  EXPECT_TRUE(segment_starts(127, 1, {63}).empty());  // 63 + 63 frames: no full window either side
+  EXPECT_THROW(segment_starts(100, 0, {5}), Error);
+}
+
 TEST(Catalog, CreatesSchemaAndKeepsMeta) {
   testing::TempDir dir;
   const auto db = (dir / "c.db").string();

@@ -3,6 +3,7 @@
 #include <H5Cpp.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <iterator>
@@ -155,6 +156,46 @@ TEST(PatsImageProbe, AChunkedCompressedDatasetGoesThroughHdf5AndIsValidatedTheSa
   const auto clean = probe(path);
   EXPECT_FALSE(clean.datasets.at(pats_key::kTextBert).in_place);
   EXPECT_TRUE(validate_pats_facts(clean).ok()) << validate_pats_facts(clean).reason();
+}
+
+// All-zero pose/data rows are frames without a pose (the raw ingest's undetected speaker): found
+// in place and through HDF5 alike (-0.0 is 0), noted, and left out of the segments.
+TEST(PatsImageProbe, AllZeroPoseRowsAreFramesWithoutAPoseInPlaceAndThroughHdf5) {
+  testing::TempDir dir;
+  const auto path = (dir / "gap.h5").string();
+  auto iv = testing::make_pats_interval(200, 8);
+  for (std::size_t t : {70u, 71u, 72u, 199u})
+    for (std::size_t c = 0; c < kPatsPoseColumns; ++c) iv.pose_data->at(t, c) = (t == 71 && c % 2) ? -0.0 : 0.0;
+  iv.pose_data->at(150, 0) = 0.0;  // one zero value is a pose
+  write_pats_interval(path, iv);
+  const std::vector<std::uint64_t> zero_rows = {70, 71, 72, 199};
+  const auto facts = probe(path);
+  ASSERT_TRUE(facts.datasets.at(pats_key::kPoseData).in_place);
+  EXPECT_EQ(facts.datasets.at(pats_key::kPoseData).zero_rows, zero_rows);
+  EXPECT_TRUE(facts.datasets.at(pats_key::kPoseNormalize).zero_rows.empty());  // pose/data's only
+  const auto v = validate_pats_facts(facts, 200 / 15.0);
+  ASSERT_TRUE(v.ok()) << v.reason();
+  EXPECT_EQ(v.frames_without_pose, (std::vector<std::size_t>{70, 71, 72, 199}));
+  EXPECT_NE(std::find(v.notes.begin(), v.notes.end(),
+                      "pose/data has no pose (all zeros) in 4 of 200 frames (a person not detected): no segment covers them"),
+            v.notes.end());
+  const auto in_memory = validate_pats_interval(read_pats_interval(path), 200 / 15.0);
+  EXPECT_EQ(in_memory.frames_without_pose, v.frames_without_pose);
+  EXPECT_EQ(in_memory.notes, v.notes);
+
+  Array2D<float> as_float(iv.pose_data->rows, iv.pose_data->cols);
+  for (std::size_t i = 0; i < as_float.values.size(); ++i) as_float.values[i] = static_cast<float>(iv.pose_data->values[i]);
+  rewrite_compressed(path, pats_key::kPoseData, as_float);
+  const auto chunked = probe(path);
+  EXPECT_FALSE(chunked.datasets.at(pats_key::kPoseData).in_place);
+  EXPECT_EQ(chunked.datasets.at(pats_key::kPoseData).zero_rows, zero_rows);
+
+  // No 64-frame stretch without such a frame: nothing to cut, a failure that says why.
+  auto holes = testing::make_pats_interval(100, 9);
+  for (std::size_t c = 0; c < kPatsPoseColumns; ++c) holes.pose_data->at(50, c) = 0.0;
+  const auto none = validate_pats_interval(holes);
+  EXPECT_EQ(none.reason(), "pose/data has no pose (all zeros) in 1 of 100 frames, and no 64-frame stretch without such a frame: "
+                           "no segment to cut");
 }
 
 // Replaces `key` by a float64 dataset holding `values` (as h5py writes numpy's default dtype),
