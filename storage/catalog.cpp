@@ -177,6 +177,50 @@ void migrate_to_version_3(SqliteDb& db) {
   for (const auto& r : rows) inserter.insert(r.interval_id, r.first_frame, r.length);
 }
 
+// Version 3 -> 4: each interval's frames without a pose (segments are cut around them), so a merge
+// or a re-cut with another hop cuts as ingest did. Intervals of before read as having none, as
+// they were cut.
+constexpr const char* kSchemaV4Columns = R"sql(
+ALTER TABLE intervals ADD COLUMN frames_without_pose TEXT NOT NULL DEFAULT '';
+)sql";
+
+// Ascending frames as runs, "70-72,199": a long gap is a few characters.
+std::string frame_runs_text(const std::vector<std::size_t>& frames) {
+  std::string out;
+  for (std::size_t i = 0; i < frames.size();) {
+    std::size_t j = i;
+    while (j + 1 < frames.size() && frames[j + 1] == frames[j] + 1) ++j;
+    if (!out.empty()) out += ',';
+    out += std::to_string(frames[i]);
+    if (j > i) {
+      out += '-';
+      out += std::to_string(frames[j]);
+    }
+    i = j + 1;
+  }
+  return out;
+}
+
+std::vector<std::size_t> frame_runs(const std::string& text, const std::string& db_path, const std::string& interval_id) {
+  std::vector<std::size_t> out;
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    std::size_t end = text.find(',', pos);
+    if (end == std::string::npos) end = text.size();
+    const std::string run = text.substr(pos, end - pos);
+    const auto dash = run.find('-');
+    try {
+      const std::size_t a = std::stoul(run.substr(0, dash)), b = dash == std::string::npos ? a : std::stoul(run.substr(dash + 1));
+      if (b < a || b - a > (std::size_t{1} << 32)) throw std::out_of_range(run);
+      for (std::size_t f = a; f <= b; ++f) out.push_back(f);
+    } catch (const std::exception&) {
+      throw InputError(db_path, "interval " + interval_id + ": frames_without_pose \"" + text + "\" does not read; re-run ingest");
+    }
+    pos = end + 1;
+  }
+  return out;
+}
+
 void configure(SqliteDb& db, bool writable) {
   db.exec("PRAGMA foreign_keys = ON");
   if (writable) {
@@ -318,6 +362,7 @@ Catalog Catalog::open(const std::string& db_path) {
     if (version < 1) db.exec(kSchemaV1);
     if (version < 2) migrate_to_version_2(db, db_path);
     if (version < 3) migrate_to_version_3(db);
+    if (version < 4) db.exec(kSchemaV4Columns);
     db.exec("PRAGMA user_version = " + std::to_string(kCatalogSchemaVersion));
     db.prepare("INSERT OR REPLACE INTO meta(key, value) VALUES ('schema_version', ?)")
         .bind(1, std::to_string(kCatalogSchemaVersion))
@@ -418,7 +463,7 @@ std::vector<CatalogInterval> Catalog::intervals(const CatalogFilter& filter) con
   auto s = handle_->db.prepare(
       "SELECT i.interval_id, i.speaker, i.split, i.path, i.frames, i.start_time, i.end_time, i.has_pose, "
       "i.has_log_mel_400, i.has_log_mel_512, i.has_bert, i.has_tokens, i.content_hash, i.size_bytes, "
-      "i.mtime_ns, i.notes, i.covered_frames, i.text_frames FROM intervals i" +
+      "i.mtime_ns, i.notes, i.covered_frames, i.text_frames, i.frames_without_pose FROM intervals i" +
       f.where + " ORDER BY i.speaker, i.interval_id");
   bind_all(s, f);
   std::vector<CatalogInterval> out;
@@ -442,6 +487,7 @@ std::vector<CatalogInterval> Catalog::intervals(const CatalogFilter& filter) con
     iv.notes = s.column_text(15);
     iv.covered_frames = static_cast<std::size_t>(s.column_int(16));
     iv.text_frames = static_cast<std::size_t>(s.column_int(17));
+    iv.frames_without_pose = frame_runs(s.column_text(18), path_, iv.interval_id);
     out.push_back(std::move(iv));
   }
   return out;
@@ -530,7 +576,7 @@ void Catalog::write_batch(const CatalogBatch& batch, std::size_t hop) {
   auto add_interval = db.prepare(
       "INSERT INTO intervals(interval_id, speaker, split, start_time, end_time, frames, has_pose, "
       "has_log_mel_400, has_log_mel_512, has_bert, has_tokens, path, size_bytes, mtime_ns, content_hash, hop, "
-      "notes, covered_frames, text_frames) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+      "notes, covered_frames, text_frames, frames_without_pose) VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
   const std::string root = meta("corpus_root").value_or("");
   const auto stored = [&](const std::string& path) { return root.empty() || path.empty() ? path : path_in_corpus(root, path); };
   SegmentInserter add_segment(db);
@@ -562,6 +608,7 @@ void Catalog::write_batch(const CatalogBatch& batch, std::size_t hop) {
         .bind(17, iv.notes)
         .bind(18, static_cast<std::int64_t>(iv.covered_frames))
         .bind(19, static_cast<std::int64_t>(iv.text_frames))
+        .bind(20, frame_runs_text(iv.frames_without_pose))
         .run();
     for (const auto first : segment_starts(iv.covered_frames, hop, iv.frames_without_pose)) add_segment.insert(iv.interval_id, first, kSegmentFrames);
   }

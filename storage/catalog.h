@@ -36,16 +36,16 @@ namespace zsm {
 inline constexpr std::size_t kSegmentFrames = 64;  // 4.3 s at 15 fps, the model's window
 inline constexpr std::size_t kDefaultSegmentHop = 10;
 // 2: paths relative to the corpus root, frame coverage; 3: segment ids from the segment's name, the
-// ingest record (shard, corpus listing, settings, state)
-inline constexpr int kCatalogSchemaVersion = 3;
+// ingest record (shard, corpus listing, settings, state); 4: frames without a pose
+inline constexpr int kCatalogSchemaVersion = 4;
 
 struct CatalogInterval {
   std::string interval_id, speaker, split;
   std::string path;  // as given when written; relative to the corpus root when read back
   std::size_t frames = 0;          // pose frames T
   std::size_t covered_frames = 0;  // frames the required keys all cover (segments are cut there)
-  // Frames there without a pose (PatsValidation::frames_without_pose), which no segment covers.
-  // Not stored: written into the segments, and said in the interval's notes.
+  // Frames there without a pose (PatsValidation::frames_without_pose), which no segment covers;
+  // said in the interval's notes too.
   std::vector<std::size_t> frames_without_pose;
   std::size_t text_frames = 0;     // frames text/bert covers (0 without it)
   double start_time = 0, end_time = 0;

@@ -9,6 +9,7 @@
 #include "core/output_over_input.h"
 #include "core/work_shard.h"
 #include "storage/catalog.h"
+#include "storage/sqlite_db.h"
 
 namespace zsm {
 namespace {
@@ -74,11 +75,43 @@ void check_shards_belong_together(const std::vector<Shard>& shards) {
 
 }  // namespace
 
+namespace {
+
+// The merge replaces `out_path` whole: refused unless it is new or a catalog (of any schema
+// version: an earlier merge), so a style bank or any other file given by mistake is kept.
+void refuse_out_that_is_no_catalog(const std::string& out_path) {
+  std::error_code ec;
+  if (fs::is_directory(out_path, ec)) throw InputError(out_path, "is a folder: --out is the merged catalog's file");
+  const fs::path parent = fs::absolute(out_path).parent_path();
+  if (!fs::is_directory(parent, ec)) throw InputError(out_path, "cannot be written: its folder " + parent.string() + " does not exist");
+  if (!fs::exists(out_path, ec)) return;
+  const auto refuse = [&](const std::string& what) {
+    throw InputError(out_path, "exists and is " + what + ", which the merge would replace: choose another --out, or remove the file");
+  };
+  bool intervals = false, segments = false, vectors = false;
+  try {
+    const SqliteDb db(out_path, SqliteDb::Mode::kReadOnly);
+    const auto has = [&](const char* table) {
+      return db.query_int(std::string("SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = '") + table + "'") == 1;
+    };
+    intervals = has("intervals");
+    segments = has("segments");
+    vectors = has("vectors");
+  } catch (const Error&) {
+    refuse("no SQLite database");
+  }
+  if (vectors && !intervals) refuse("a style bank");
+  if (!intervals || !segments) refuse("an SQLite database but no catalog");
+}
+
+}  // namespace
+
 CatalogMergeReport merge_catalog_shards(const std::vector<std::string>& shard_paths, const std::string& out_path) {
   if (shard_paths.empty()) throw Error("catalog merge: no shard catalogs given");
   std::error_code ec;
   for (const auto& p : shard_paths)
     if (same_file(p, out_path)) throw InputError(out_path, "is one of the shards given (" + p + "); choose another --out");
+  refuse_out_that_is_no_catalog(out_path);
   std::vector<Shard> shards;
   for (const auto& p : shard_paths) shards.push_back(open_shard(p));
   check_shards_belong_together(shards);

@@ -5,11 +5,14 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
 #include "core/error.h"
 #include "pipeline/ingest_graph.h"
+#include "storage/pats_h5.h"
+#include "storage/sqlite_db.h"
 #include "tests/support/catalog_content.h"
 #include "tests/support/pats_corpus_writer.h"
 #include "tests/support/temp_dir.h"
@@ -141,6 +144,54 @@ TEST_F(CatalogMerge, RefusesAShardTwiceAMissingShardAndShardsOfAnotherIngest) {
   // The output among the inputs.
   const auto message = refusal([&] { merge_catalog_shards(shards, shards[0]); });
   EXPECT_NE(message.find("is one of the shards given"), std::string::npos) << message;
+}
+
+// The merge replaces --out whole: only a catalog (an earlier merge) may be replaced, so a style
+// bank, or any other file given by mistake, is kept as it was.
+TEST_F(CatalogMerge, RefusesAnOutThatIsNoCatalogAndLeavesItAsItWas) {
+  const auto shards = ingest_shards(dir_, root_, 2);
+  const auto bank = (dir_ / "bank.db").string();
+  {
+    SqliteDb db(bank, SqliteDb::Mode::kReadWriteCreate);
+    db.exec("CREATE TABLE vectors (speaker TEXT); INSERT INTO vectors VALUES ('ann')");
+  }
+  const auto text = (dir_ / "notes.db").string();
+  std::ofstream(text) << "my notes";
+  const auto size = fs::file_size(bank);
+  EXPECT_NE(refusal([&] { merge_catalog_shards(shards, bank); })
+                .find(bank + ": exists and is a style bank, which the merge would replace: choose another --out"),
+            std::string::npos);
+  EXPECT_EQ(fs::file_size(bank), size);
+  EXPECT_EQ(SqliteDb(bank, SqliteDb::Mode::kReadOnly).query_text("SELECT speaker FROM vectors"), "ann");
+  EXPECT_NE(refusal([&] { merge_catalog_shards(shards, text); }).find(text + ": exists and is no SQLite database"), std::string::npos);
+  EXPECT_NE(refusal([&] { merge_catalog_shards(shards, dir_.str()); }).find(dir_.str() + ": is a folder"), std::string::npos);
+  const auto nowhere = (dir_ / "no" / "such" / "merged.db").string();
+  EXPECT_NE(refusal([&] { merge_catalog_shards(shards, nowhere); }).find(nowhere + ": cannot be written: its folder"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir_ / "no"));
+}
+
+// Frames without a pose are recorded with the interval, so the merge cuts around them as ingest does.
+TEST(CatalogMergeOfFramesWithoutAPose, CutsAsASingleIngestDoes) {
+  testing::TempDir dir;
+  const auto root = (dir / "pats").string();
+  const auto paths = testing::write_pats_corpus(root, {{"a", "ann"}, {"b", "bob"}, {"c", "cy"}});
+  auto iv = read_pats_interval(paths[1]);
+  const std::vector<std::size_t> without = {89, 90, 91, 150};  // stored as runs, "89-91,150"
+  for (const auto t : without)
+    for (std::size_t c = 0; c < kPatsPoseColumns; ++c) iv.pose_data->at(t, c) = 0.0;
+  write_pats_interval(paths[1], iv);
+  const auto single = (dir / "single.db").string();
+  run_pats_ingest(options(root, single));
+  EXPECT_EQ(Catalog::open_read_only(single).intervals({{}, {"bob"}}).at(0).frames_without_pose, without);
+  const auto out = (dir / "merged.db").string();
+  merge_catalog_shards(ingest_shards(dir, root, 2), out);
+  EXPECT_EQ(testing::catalog_content(out), testing::catalog_content(single));
+  std::size_t bob_segments = 0;
+  for (const auto& g : Catalog::open_read_only(out).segments({{}, {"bob"}})) {
+    for (const auto t : without) EXPECT_TRUE(g.first_frame + kSegmentFrames <= t || g.first_frame > t) << g.first_frame;
+    ++bob_segments;
+  }
+  EXPECT_EQ(bob_segments, segment_starts(200, kDefaultSegmentHop, without).size());
 }
 
 TEST_F(CatalogMerge, ReplacesAnEarlierMergedCatalog) {
