@@ -1,7 +1,9 @@
 #include "pipeline/evaluation_loader.h"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <limits>
 
 #include "core/error.h"
 #include "eval/content_features.h"
@@ -12,6 +14,7 @@
 #include "storage/header_csv.h"
 #include "storage/pair_columns.h"
 #include "storage/pats_h5.h"
+#include "storage/pats_validation.h"
 
 namespace zsm {
 namespace {
@@ -36,6 +39,16 @@ Array2D<double> read_ground_truth(const std::string& path, const std::vector<int
   if (p.cols != static_cast<std::size_t>(kPatsPoseColumns))
     throw InputError(path, "the ground truth's pose/normalize has " + std::to_string(p.cols) + " columns, expected " +
                                std::to_string(kPatsPoseColumns));
+  // Its values, as ingest checks the corpus' own (a NaN would drop the pair from the means unsaid;
+  // 1e300 would be its L1): over the frames compared.
+  const std::size_t count = frames * p.cols;
+  std::size_t first = 0;
+  if (const std::size_t n = count_non_finite(p.values.data(), count, &first))
+    throw InputError(path, non_finite_problem("pose/normalize", n, first, p.cols));
+  std::size_t beyond = 0, first_beyond = 0;
+  for (std::size_t i = 0; i < count; ++i)
+    if (std::abs(p.values[i]) > std::numeric_limits<float>::max() && beyond++ == 0) first_beyond = i;
+  if (beyond) throw InputError(path, beyond_float32_problem("pose/normalize", beyond, first_beyond, p.cols));
   return subset_from_pats_pose(p, joints, frames);
 }
 

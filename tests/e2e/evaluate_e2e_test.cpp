@@ -285,6 +285,32 @@ TEST_F(EvaluateE2e, BadPairsAreReportedOneByOneAndTheRestEvaluated) {
   EXPECT_TRUE(fs::exists(out3 / "report.md"));
   EXPECT_FALSE(fs::exists(out3 / "figure5_seen.png"));
 
+  // A ground truth holding NaN or a value beyond float32 fails its pair, naming the file and the
+  // place: the NaN pair would otherwise drop out of the means unsaid, the other be its L1.
+  {
+    const fs::path bad_truths = dir_->path() / "bad_truths";
+    fs::create_directories(bad_truths);
+    const fs::path nan_h5 = bad_truths / "nan.h5", huge_h5 = bad_truths / "huge.h5";
+    auto truth = read_pats_interval((corpus() / ("counterfactuals/" + f[0] + "__" + f[2] + ".h5")).string());
+    truth.pose_normalize->at(2, 5) = std::nan("");
+    write_pats_interval(nan_h5.string(), truth);
+    truth.pose_normalize->at(2, 5) = 1e300;
+    write_pats_interval(huge_h5.string(), truth);
+    const fs::path index = bad_truths / "counterfactuals.csv", two = bad_truths / "pairs.csv";
+    std::ofstream(index) << "source_interval,target_speaker,file\n" << f[0] << "," << f[2] << "," << nan_h5.string() << "\n"
+                         << g[0] << "," << g[2] << "," << huge_h5.string() << "\n";
+    std::ofstream(two) << "source_interval,target_speaker,condition\n" << f[0] << "," << f[2] << "," << f[3] << "\n"
+                       << g[0] << "," << g[2] << "," << g[3] << "\n";
+    EXPECT_EQ(evaluate("--bank " + bank() + " --pairs " + two.string() + " --out " + (bad_truths / "report").string() +
+                           " --baselines none --counterfactuals " + index.string(),
+                       &out),
+              1)
+        << out;
+    EXPECT_NE(out.find(nan_h5.string() + ": pose/normalize has 1 NaN or infinite value (first at row 2, column 5)"), std::string::npos)
+        << out;
+    EXPECT_NE(out.find(huge_h5.string() + ": pose/normalize has 1 value beyond float32's range"), std::string::npos) << out;
+  }
+
   // A --counterfactuals file that is not there is an error, not an evaluation without L1 and PCK;
   // an --out that is a file is said as the user's problem, not an internal error.
   const fs::path out5 = dir_->path() / "no_counterfactuals";
