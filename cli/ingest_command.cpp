@@ -57,6 +57,13 @@ nlohmann::json report_json(const IngestReport& r) {
 
 void run(const IngestArgs& args, int& exit_status) {
   const auto& root = args.options.root;
+  // A run refused before it ingests anything: said on stderr, and with --json as the one JSON
+  // object stdout gets, as every other failure of the CLI is.
+  const auto refuse = [&](const std::string& message, int status) {
+    log_error(message);
+    if (args.json) std::cout << json_text(nlohmann::json{{"ok", false}, {"error", message}}) << std::endl;
+    exit_status = status;
+  };
   IngestOptions options = args.options;
   if (args.in_process) options.read_in = IngestOptions::ReadIn::kThreads;
   const bool pats_folder = std::filesystem::exists(std::filesystem::path(root) / kIntervalsCsvName);
@@ -66,11 +73,16 @@ void run(const IngestArgs& args, int& exit_status) {
     return;
   }
   options.shard = *shard;
-  if (!shard->whole() && !pats_folder) {
-    log_error("ingest: --shard needs a PATS folder (" + root + " has no " + kIntervalsCsvName +
-              "); a raw speaker folder is converted whole: run ingest once without --shard");
-    exit_status = kExitUsage;
-    return;
+  if (!shard->whole() && !pats_folder)
+    return refuse("ingest: --shard needs a PATS folder (" + root + " has no " + kIntervalsCsvName +
+                      "); a raw speaker folder is converted whole: run ingest once without --shard",
+                  kExitUsage);
+  if (pats_folder) {
+    try {  // before anything is written
+      check_catalog_for_ingest(options.db_path, root);
+    } catch (const InputError& e) {
+      return refuse("ingest: --db " + std::string(e.what()), kExitUsage);
+    }
   }
   std::optional<RawIngestReport> raw;
   if (!pats_folder) {
@@ -82,22 +94,19 @@ void run(const IngestArgs& args, int& exit_status) {
     raw_options.max_gap_seconds = args.max_gap_seconds;
     raw_options.max_unreadable_share = args.max_unreadable_share;
     raw_options.progress = options.progress;
+    // Once ROOT is known to be a raw folder, before anything is converted.
+    raw_options.before_writing = [&](const std::string& pats_out) { check_catalog_for_ingest(options.db_path, pats_out); };
     try {
       raw = run_raw_ingest(raw_options);
     } catch (const PatsOutRefused& e) {  // a folder raw ingest may not write: the flag's fault when given
-      log_error("ingest: " + std::string(args.pats_out.empty() ? "" : "--pats-out ") + e.what());
-      exit_status = args.pats_out.empty() ? kExitFailures : kExitUsage;
-      return;
+      return refuse("ingest: " + std::string(args.pats_out.empty() ? "" : "--pats-out ") + e.what(),
+                    args.pats_out.empty() ? kExitFailures : kExitUsage);
     } catch (const InputError& e) {
-      if (e.path() != root) {  // a raw folder whose manifest (splits.csv) or output is at fault
-        log_error("ingest: " + std::string(e.what()));
-        exit_status = kExitFailures;
-        return;
-      }
-      log_error("ingest: ROOT has no " + std::string(kIntervalsCsvName) +
-                ": not a PATS folder, nor a raw speaker folder: " + e.what());
-      exit_status = kExitUsage;
-      return;
+      if (e.path() == options.db_path) return refuse("ingest: --db " + std::string(e.what()), kExitUsage);
+      if (e.path() != root)  // a raw folder whose manifest (splits.csv) or output is at fault
+        return refuse("ingest: " + std::string(e.what()), kExitFailures);
+      return refuse("ingest: ROOT has no " + std::string(kIntervalsCsvName) + ": not a PATS folder, nor a raw speaker folder: " + e.what(),
+                    kExitUsage);
     }
     options.root = raw->pats_out;
     for (const auto& v : raw->videos)

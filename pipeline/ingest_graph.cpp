@@ -70,6 +70,26 @@ using Outcomes = IntervalWorkerReadNode::Outcomes;
 
 }  // namespace
 
+void check_catalog_for_ingest(const std::string& db_path, const std::string& corpus_root) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::is_directory(db_path, ec))
+    throw InputError(db_path, "is a folder: --db is the catalog's file (e.g. " + (fs::path(db_path) / "catalog.db").string() + ")");
+  const fs::path parent = fs::absolute(db_path).parent_path();
+  if (!fs::is_directory(parent, ec)) throw InputError(db_path, "cannot be created: its folder " + parent.string() + " does not exist");
+  if (!fs::exists(db_path, ec)) return;
+  const Catalog catalog = Catalog::open_read_only(db_path);  // refuses a style bank, any other file
+  const auto recorded = catalog.meta("corpus_root");
+  const std::string root = fs::absolute(corpus_root).lexically_normal().string();
+  if (!recorded || recorded->empty() || *recorded == root) return;
+  if (!fs::exists(fs::path(*recorded) / kIntervalsCsvName, ec) || fs::equivalent(*recorded, root, ec)) return;  // moved, or the same
+  const std::size_t intervals = catalog.intervals().size();
+  if (intervals == 0) return;
+  throw InputError(db_path, "is the catalog of the corpus " + *recorded + " (" + std::to_string(intervals) +
+                                " intervals), which is still there: an ingest of " + root +
+                                " would replace its intervals; give this corpus its own --db (or remove the catalog to rebuild it)");
+}
+
 IngestReport run_pats_ingest(const IngestOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   if (options.hop == 0) throw Error("--hop must be at least 1 frame");
@@ -85,6 +105,7 @@ IngestReport run_pats_ingest(const IngestOptions& options) {
   const CatalogIngestRecord record{options.shard.label(), corpus_listing_hash(listing, root_abs),
                                    "hop=" + std::to_string(options.hop)};
   listing = listing_shard(listing, options.shard, root_abs);
+  check_catalog_for_ingest(options.db_path, root_abs);
   Catalog catalog = Catalog::open(options.db_path);
   catalog.begin_ingest(root_abs, record);
   const auto catalogued = catalog.file_stamps();

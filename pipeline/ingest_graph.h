@@ -72,8 +72,16 @@ struct IngestReport {
   std::vector<IngestNote> notes;        // absent optional keys, per interval read this run; by path
 };
 
+// Throws InputError unless `db_path` can take an ingest of the corpus at `corpus_root`: a folder, a
+// file in a folder that does not exist, a file that is no catalog (a style bank), or the catalog of
+// another corpus that is still there (ingest would replace its intervals: ids that pairs files and
+// banks use would name other recordings) are refused. A catalog whose corpus is gone (moved) is
+// taken over. Reads only; the raw ingest calls it before it converts anything.
+void check_catalog_for_ingest(const std::string& db_path, const std::string& corpus_root);
+
 // Throws InputError when `root` is not a PATS folder (no cmu_intervals_df.csv) or the catalog
-// cannot be opened; every problem with an interval is recorded in the report instead.
+// cannot be opened or is refused (check_catalog_for_ingest); every problem with an interval is
+// recorded in the report instead.
 IngestReport run_pats_ingest(const IngestOptions& options);
 
 }  // namespace zsm

@@ -146,6 +146,7 @@ RawIngestReport run_raw_ingest(const RawIngestOptions& options) {
       options.jobs ? options.jobs : static_cast<std::size_t>(std::max(1, tbb::info::default_concurrency()));
   RawVideoListing listing = list_raw_videos(options.raw_root);
   const std::string pats_out = options.pats_out.empty() ? default_raw_pats_out(options.raw_root) : options.pats_out;
+  if (options.before_writing) options.before_writing(pats_out);
   claim_pats_out(options.raw_root, pats_out);  // before anything is written there
   std::error_code ec;
   fs::create_directories(fs::path(pats_out) / "processed", ec);

@@ -17,6 +17,7 @@
 // "<speaker>/<file>", dataset from <root>/splits.csv, default train). Every problem with a video is
 // recorded in the report with its file and reason, and the batch goes on.
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,9 @@ struct RawIngestOptions {
   double max_gap_seconds = 0.5;  // detection gaps up to this long are filled by interpolation
   double max_unreadable_share = 0.1;  // unreadable OpenPose JSON frames (read as gaps) tolerated per video
   bool progress = true;          // progress bar (tty) or log lines on stderr
+  // Called with the PATS folder once the raw folder is listed, before anything is written: a
+  // caller's check that throws stops the run there (ingest checks its catalog).
+  std::function<void(const std::string& pats_out)> before_writing;
 };
 
 inline constexpr std::size_t kRawInFlightPerJob = 2;

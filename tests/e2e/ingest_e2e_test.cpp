@@ -21,6 +21,7 @@
 #include "storage/pats_h5.h"
 #include "tests/support/pats_corpus_writer.h"
 #include "tests/support/spawn_process.h"
+#include "tests/support/raw_speaker_folder.h"
 #include "tests/support/temp_dir.h"
 
 extern char** environ;
@@ -230,6 +231,47 @@ void write_kill_corpus(const std::string& root, int n) {
     iv.pose_confidence.reset();
     write_pats_interval(testing::pats_interval_path(root, rows[i].speaker, rows[i].interval_id), iv);
   }
+}
+
+// A catalog holds one corpus: ingesting another one into it, while the first is still there, would
+// replace its intervals under the same ids. Refused (exit 2), with --json too, the catalog as it was;
+// a corpus that moved is taken over. A --db that cannot be a catalog is refused before a raw folder
+// is converted.
+TEST(IngestE2E, ACatalogOfAnotherCorpusIsRefusedAndAMovedCorpusTakenOver) {
+  testing::TempDir dir;
+  const auto first = (dir / "first").string(), second = (dir / "second").string();
+  testing::write_pats_corpus(first, {{"1", "oliver", "train", 70}, {"2", "jon", "dev", 70}});
+  testing::write_pats_corpus(second, {{"1", "ann", "train", 80}});
+  const auto db = (dir / "c.db").string();
+  std::string out;
+  ASSERT_EQ(run_command(binary_path() + " -q ingest " + quote(first) + " --db " + quote(db), &out, true), 0) << out;
+  const std::string before = canonical_dump(db);
+  out.clear();
+  EXPECT_EQ(run_command(binary_path() + " ingest " + quote(second) + " --db " + quote(db) + " --json", &out), 2) << out;
+  const auto j = nlohmann::json::parse(out);
+  EXPECT_EQ(j["ok"], false);
+  EXPECT_NE(j["error"].get<std::string>().find("--db " + db + ": is the catalog of the corpus " + first + " (2 intervals), which is still there"),
+            std::string::npos)
+      << out;
+  EXPECT_EQ(canonical_dump(db), before);
+  // Moved: the recorded corpus is gone, so the catalog follows it.
+  fs::rename(first, dir / "moved");
+  out.clear();
+  EXPECT_EQ(run_command(binary_path() + " -q ingest " + quote((dir / "moved").string()) + " --db " + quote(db), &out, true), 0) << out;
+  EXPECT_EQ(Catalog::open_read_only(db).intervals().size(), 2u);
+
+  // A raw folder with a --db that is a folder: refused before its PATS folder is written.
+  const fs::path raw = dir / "raw";
+  testing::add_signer_video(raw, "signer", "clip");
+  out.clear();
+  EXPECT_EQ(run_command(binary_path() + " ingest " + quote(raw.string()) + " --db " + quote(dir.str()) + " --json", &out), 2) << out;
+  EXPECT_NE(nlohmann::json::parse(out)["error"].get<std::string>().find("--db " + dir.str() + ": is a folder"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(dir / "raw_pats"));
+  // So is one that is a catalog of another corpus (the moved one is still there).
+  out.clear();
+  EXPECT_EQ(run_command(binary_path() + " ingest " + quote(raw.string()) + " --db " + quote(db), &out, true), 2) << out;
+  EXPECT_NE(out.find("is the catalog of the corpus"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(dir / "raw_pats"));
 }
 
 TEST(IngestE2E, WorkerProcessesReadByDefaultInProcessOnRequestOrWithoutAWorkerProgram) {
