@@ -1,7 +1,9 @@
 #include "nodes/raw_interval_assembly_node.h"
 
+#include <cstdio>
 #include <exception>
 
+#include "core/error.h"
 #include "text/word_piece_alignment.h"
 
 namespace zsm {
@@ -54,6 +56,19 @@ RawAssembledInterval RawIntervalAssemblyNode::operator()(const RawVideoParts& pa
       absent(pats_key::kTextBert, text.status.message);
       absent(pats_key::kTextTokens, text.status.message);
     } else {
+      // Timings of another recording, or in milliseconds: words after the video's end get no frame.
+      const double seconds = static_cast<double>(o.frames) / kPatsFps;
+      std::size_t past = 0, first_past = 0;
+      for (std::size_t w = 0; w < text.words.size(); ++w)
+        if (text.words[w].start > seconds + kWordsPastEndToleranceSeconds && past++ == 0) first_past = w;
+      if (past > 0) {
+        char times[160];
+        std::snprintf(times, sizeof times, "%zu of the %zu words start after the video's end (%.2f s; the first, word %zu, at %.3f s)", past,
+                      text.words.size(), seconds, first_past, text.words[first_past].start);
+        if (2 * past > text.words.size())
+          throw InputError(job.word_timings_path, std::string(times) + ": the timings do not fit the video (times in seconds? of this video?)");
+        o.notes.push_back(job.word_timings_path + ": " + times + ": those words have no frame, no text");
+      }
       AlignedText a = align_word_pieces(text.words, text.pieces.value(), o.frames, kPatsFps);
       iv.text_bert = std::move(a.bert);
       iv.text_tokens = std::move(a.tokens);

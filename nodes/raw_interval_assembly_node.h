@@ -25,6 +25,11 @@ struct RawAssembledInterval {
   std::optional<PatsInterval> interval;  // set when outcome.ok
 };
 
+// A word may start this long after the video's last pose frame (an aligner's rounding). Words later
+// get no frame: said in a note, and when they are most of the words the video fails, naming the
+// word timings (another recording's, or in milliseconds).
+inline constexpr double kWordsPastEndToleranceSeconds = 0.5;
+
 class RawIntervalAssemblyNode {
  public:
   static constexpr const char* kName = "raw_interval_assembly";

@@ -30,6 +30,11 @@ RawText RawTextNode::operator()(const RawVideoJob& job) const {
       return r;
     }
     r.words = read_word_timings(job.word_timings_path);
+    if (r.words.empty()) {
+      if (any_piece_file) throw InputError(job.word_timings_path, "holds no word (only silences and fillers, or nothing) for the word pieces");
+      r.status = OutcomeStatus::absent_because(kName, "no word in " + job.word_timings_path);
+      return r;
+    }
     if (!all_piece_files) {
       r.status = OutcomeStatus::absent_because(kName, "no word pieces (" + stem + ".bert.npy, .tokens.npy, .word_pieces.csv)");
       return r;
@@ -41,7 +46,8 @@ RawText RawTextNode::operator()(const RawVideoJob& job) const {
                                           std::to_string(kBertDim) + " (bert-base vectors, one row per word piece)");
     p.token_ids = read_npy_int64(job.tokens_path);
     p.word_index = read_word_piece_word_index_csv(job.word_pieces_path);
-    const std::string problem = check_word_pieces(p, r.words.size());
+    std::string problem = check_word_pieces(p, r.words.size());
+    if (problem.empty()) problem = words_without_pieces_problem(p, r.words.size());
     if (!problem.empty())
       throw InputError(job.word_pieces_path, "does not fit " + job.bert_path + ", " + job.tokens_path + " and " +
                                                  job.word_timings_path + ": " + problem);

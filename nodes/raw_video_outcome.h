@@ -17,6 +17,7 @@ struct RawVideoOutcome {
   bool ok() const { return failures.empty(); }
   std::string reason() const { return failure_reason(failures); }  // for people: "raw_pose: <dir>: ..."
   std::vector<std::string> absent;  // "audio/log_mel_400: the video has no audio stream", ...
+  std::vector<std::string> notes;   // said as warnings; the video is ingested ("words after the video's end")
   std::size_t frames = 0;           // T, pose frames at 15 fps
   std::size_t source_frames = 0;    // video frames (= OpenPose JSON files)
   std::size_t frames_without_speaker = 0;

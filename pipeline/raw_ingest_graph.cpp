@@ -237,6 +237,7 @@ RawIngestReport run_raw_ingest(const RawIngestOptions& options) {
     }
     report.unreadable_frames += o.unreadable_frames.size();
     for (const auto& u : o.unreadable_frames) log_warn(o.video_fn + ": unreadable OpenPose frame, read as no detection: " + u);
+    for (const auto& n : o.notes) log_warn(o.video_fn + ": " + n);
     if (o.undecodable_frames)
       log_warn(o.video_fn + ": " + std::to_string(o.undecodable_frames) + " damaged video packet(s) decode to no frame: the " +
                std::to_string(o.source_frames) + " OpenPose frames are matched to the frames that decode");
@@ -293,7 +294,8 @@ nlohmann::json raw_ingest_report_json(const RawIngestReport& r) {
                       {"frames_filled", v.frames_filled},
                       {"unreadable_frames", v.unreadable_frames},
                       {"undecodable_frames", v.undecodable_frames},
-                      {"absent", v.absent}});
+                      {"absent", v.absent},
+                      {"notes", v.notes}});
   return {{"pats_out", r.pats_out},         {"videos_ok", r.videos_ok}, {"videos_failed", r.videos_failed},
           {"frames_filled", r.frames_filled}, {"unreadable_frames", r.unreadable_frames}, {"problems", r.problems}, {"jobs", r.jobs},
           {"seconds", r.seconds},            {"videos", videos}};

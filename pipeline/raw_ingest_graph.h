@@ -70,7 +70,7 @@ RawIngestReport run_raw_ingest(const RawIngestOptions& options);
 
 // The report as JSON: {pats_out, videos_ok, videos_failed, frames_filled, problems, seconds,
 // videos: [{video, interval_id, split, ok, reason, h5, frames, source_frames, frames_without_speaker,
-// frames_filled, unreadable_frames: [...], undecodable_frames, absent: [...]}]}.
+// frames_filled, unreadable_frames: [...], undecodable_frames, absent: [...], notes: [...]}]}.
 nlohmann::json raw_ingest_report_json(const RawIngestReport& report);
 
 }  // namespace zsm

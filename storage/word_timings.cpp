@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -57,9 +58,16 @@ void append_utterance(const json& utt, const std::string& path, std::vector<Word
   }
 }
 
-void sort_by_start(std::vector<WordTiming>& words) {
-  std::stable_sort(words.begin(), words.end(),
-                   [](const WordTiming& a, const WordTiming& b) { return a.start < b.start; });
+// The words in the file's order must be in time order: word pieces' word_index counts them in that
+// order, so sorting them would give a word another word's pieces.
+void require_time_order(const std::vector<WordTiming>& words, const std::string& path) {
+  for (std::size_t i = 1; i < words.size(); ++i)
+    if (words[i].start < words[i - 1].start) {
+      char times[96];
+      std::snprintf(times, sizeof times, "%.3f s, before word %zu's %.3f s", words[i].start, i - 1, words[i - 1].start);
+      throw InputError(path, "word " + std::to_string(i) + " (\"" + words[i].word + "\") starts at " + times + " (\"" +
+                                 words[i - 1].word + "\"): list the words in time order (word pieces' word_index counts them so)");
+    }
 }
 
 }  // namespace
@@ -107,7 +115,7 @@ std::vector<WordTiming> read_pocketsphinx_alignment(const std::string& path) {
       append_utterance(utt, path, words);
     }
   }
-  sort_by_start(words);
+  require_time_order(words, path);
   return words;
 }
 
@@ -148,7 +156,7 @@ std::vector<WordTiming> read_word_timings_csv(const std::string& path) {
     words.push_back(std::move(w));
   }
   if (c_word < 0) throw InputError(path, "is empty: expected a header word,start,end and one row per word");
-  sort_by_start(words);
+  require_time_order(words, path);
   return words;
 }
 

@@ -14,7 +14,8 @@
 
 namespace zsm {
 
-// Both throw InputError naming the file and, for CSV, the line. The result is sorted by start time.
+// Both throw InputError naming the file and, for CSV, the line; also when the words are not in time
+// order (word pieces count them in the file's order, so they are not sorted).
 std::vector<WordTiming> read_pocketsphinx_alignment(const std::string& path);
 std::vector<WordTiming> read_word_timings_csv(const std::string& path);
 

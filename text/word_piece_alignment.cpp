@@ -54,6 +54,22 @@ std::string check_word_pieces(const WordPieces& p, std::size_t word_count) {
   return "";
 }
 
+std::string words_without_pieces_problem(const WordPieces& p, std::size_t word_count) {
+  const std::size_t P = p.word_index.size();
+  if (P == 0 && word_count > 0) return "it lists no word piece for the " + std::to_string(word_count) + " timed words";
+  // In order and in range (check_word_pieces): a jump past a word leaves that word without a piece.
+  for (std::size_t k = 0; k < P; ++k) {
+    const std::int64_t expected = k == 0 ? 0 : p.word_index[k - 1] + 1;
+    if (p.word_index[k] > expected)
+      return "word " + std::to_string(expected) + " has no word piece (word piece " + std::to_string(k) + " belongs to word " +
+             std::to_string(p.word_index[k]) + "): every timed word has at least one";
+  }
+  if (P > 0 && static_cast<std::size_t>(p.word_index.back()) + 1 < word_count)
+    return "the word pieces end at word " + std::to_string(p.word_index.back()) + " but the word timings have " +
+           std::to_string(word_count) + " words: every timed word has at least one piece";
+  return "";
+}
+
 AlignedText align_word_pieces(const std::vector<WordTiming>& words, const WordPieces& p, std::size_t frames,
                               double fps) {
   const std::string problem = check_word_pieces(p, words.size());

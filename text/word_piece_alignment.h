@@ -38,6 +38,12 @@ struct AlignedText {
 // 13 rows". Empty string when consistent.
 std::string check_word_pieces(const WordPieces& pieces, std::size_t word_count);
 
+// For pieces check_word_pieces accepts: the first timed word without a piece (its frames would
+// have no text while the interval counts as having text), or no piece at all. A tokenizer gives
+// every word at least one, so a gap means the pieces and the timings do not belong together.
+// Empty when every word has one.
+std::string words_without_pieces_problem(const WordPieces& pieces, std::size_t word_count);
+
 // Throws std::invalid_argument when check_word_pieces fails (callers check first and report).
 AlignedText align_word_pieces(const std::vector<WordTiming>& words, const WordPieces& pieces, std::size_t frames,
                               double fps);

@@ -59,6 +59,41 @@ TEST(RawIntervalAssemblyNode, AlignsTextToThePoseFrames) {
   EXPECT_EQ(a.interval->text_bert->rows, 10u);
 }
 
+// Word timings past the video's end belong to another recording, or are in milliseconds: their
+// words would get no frame, silently. The video fails, naming the timings file.
+TEST(RawIntervalAssemblyNode, WordsAfterTheVideosEndFailTheVideoNamingTheTimings) {
+  auto parts = parts_with_pose(15);  // 1 s
+  std::get<0>(parts).word_timings_path = "/data/signer/clip.words.csv";
+  RawText& text = std::get<3>(parts);
+  WordPieces p;
+  p.vectors = Array2D<float>(2, 768, 0.25f);
+  p.token_ids = {11, 12};
+  p.word_index = {0, 1};
+  text.pieces = p;
+  text.status = {};
+  text.words = {{"hi", 0.0, 0.2}, {"there", 1.4, 1.6}};  // within the 0.5 s of tolerance
+  EXPECT_TRUE(RawIntervalAssemblyNode{}(parts).outcome.ok());
+  EXPECT_TRUE(RawIntervalAssemblyNode{}(parts).outcome.notes.empty());
+  // One of three words later: noted, the video ingested.
+  text.words = {{"hi", 0.0, 0.2}, {"there", 0.3, 0.6}, {"again", 2.0, 2.2}};
+  p.word_index = {0, 1, 2};
+  p.vectors = Array2D<float>(3, 768, 0.25f);
+  p.token_ids = {11, 12, 13};
+  text.pieces = p;
+  const auto noted = RawIntervalAssemblyNode{}(parts);
+  ASSERT_TRUE(noted.outcome.ok()) << noted.outcome.reason();
+  EXPECT_EQ(noted.outcome.notes, std::vector<std::string>{"/data/signer/clip.words.csv: 1 of the 3 words start after the video's end "
+                                                          "(1.00 s; the first, word 2, at 2.000 s): those words have no frame, no text"});
+  // Most of them (times in milliseconds): the video fails.
+  text.words = {{"hi", 0.0, 0.2}, {"there", 400.0, 750.0}, {"again", 900.0, 950.0}};
+  const auto a = RawIntervalAssemblyNode{}(parts);
+  ASSERT_FALSE(a.outcome.ok());
+  EXPECT_FALSE(a.interval.has_value());
+  EXPECT_EQ(a.outcome.reason(), "raw_interval_assembly: /data/signer/clip.words.csv: 2 of the 3 words start after the video's end "
+                                "(1.00 s; the first, word 1, at 400.000 s): the timings do not fit the video (times in seconds? of this "
+                                "video?)");
+}
+
 TEST(RawIntervalAssemblyNode, AnyStageErrorFailsTheVideoWithAllReasons) {
   auto parts = parts_with_pose(6);
   using Kind = OutcomeStatus::Kind;

@@ -98,6 +98,25 @@ TEST(RawTextNode, PiecesThatDoNotFitOrAreIncompleteAreErrors) {
   j = librivox_job(tmp, 0);
   write_text_file(j.word_timings_path, "{\"w\": [");
   EXPECT_NE(RawTextNode{}(j).status.reason().find(j.word_timings_path), std::string::npos);
+
+  // Files that fit in shape but give text to few or no frames: no pieces at all, pieces of the
+  // first word only, words without a word (only silence).
+  j = librivox_job(tmp, 44);
+  write_npy_f32(j.bert_path, 0, 768, {});
+  write_npy_int64(j.tokens_path, {});
+  write_text_file(j.word_pieces_path, "piece,word_index\n");
+  EXPECT_NE(RawTextNode{}(j).status.reason().find("it lists no word piece for the 22 timed words"), std::string::npos)
+      << RawTextNode{}(j).status.reason();
+  j = librivox_job(tmp, 44);
+  std::string first_word = "piece,word_index\n";
+  for (int p = 0; p < 44; ++p) first_word += "p,0\n";
+  write_text_file(j.word_pieces_path, first_word);
+  EXPECT_NE(RawTextNode{}(j).status.reason().find("the word pieces end at word 0 but the word timings have 22 words"), std::string::npos)
+      << RawTextNode{}(j).status.reason();
+  j = librivox_job(tmp, 44);
+  write_text_file(j.word_timings_path, "{\"w\": [{\"t\": \"<sil>\", \"b\": 0, \"d\": 1}]}");
+  EXPECT_NE(RawTextNode{}(j).status.reason().find(j.word_timings_path + ": holds no word"), std::string::npos)
+      << RawTextNode{}(j).status.reason();
 }
 
 }  // namespace

@@ -22,15 +22,31 @@ namespace {
 namespace fs = std::filesystem;
 using namespace zsm::testing;
 
+// The first 20 words of the librivox-0870 word timings (with the silences among them): 10 of them
+// start after grid/bbaf2n.mpg's 3 s, which the raw ingest notes (and would refuse for most).
+constexpr std::size_t kGridWords = 20;
+nlohmann::json grid_word_timings() {
+  std::ifstream in(fixtures_dir() + "/audio/librivox-0870.json");
+  nlohmann::json doc = nlohmann::json::parse(in), kept = nlohmann::json::array();
+  std::size_t words = 0;
+  for (const auto& w : doc["w"]) {
+    if (words == kGridWords) break;
+    kept.push_back(w);
+    if (w["t"].get<std::string>() != "<sil>") ++words;
+  }
+  doc["w"] = kept;
+  return doc;
+}
+
 // grid/bbaf2n.mpg (75 frames at 25 fps, 2.95 s of 44.1 kHz audio) with a synthetic OpenPose folder,
-// the librivox-0870 word timings, and two word pieces per word made up here.
+// grid_word_timings(), and two word pieces per word made up here.
 void add_grid_video_with_text(const fs::path& root) {
   const fs::path dir = root / "grid";
   fs::create_directories(dir);
   fs::copy_file(fixtures_dir() + "/video/grid-bbaf2n.mpg", dir / "bbaf2n.mpg");
   write_synthetic_openpose(dir / "bbaf2n_openpose", "bbaf2n", 75, /*bystander=*/true);
-  fs::copy_file(fixtures_dir() + "/audio/librivox-0870.json", dir / "bbaf2n.words.json");
-  const std::size_t pieces = 44;
+  std::ofstream(dir / "bbaf2n.words.json") << grid_word_timings().dump();
+  const std::size_t pieces = 2 * kGridWords;
   std::vector<float> v(pieces * 768);
   for (std::size_t p = 0; p < pieces; ++p)
     for (std::size_t d = 0; d < 768; ++d) v[p * 768 + d] = static_cast<float>(p) + static_cast<float>(d) / 1000.0f;
@@ -131,8 +147,10 @@ TEST(RawIngestGraph, AudioAndTextPathOnTheGridVideo) {
   // (remainder to the second), read here from the alignment JSON itself.
   ASSERT_EQ(g.text_tokens->size(), 45u);
   ASSERT_EQ(g.text_bert->rows, 45u);
-  std::ifstream in(fixtures_dir() + "/audio/librivox-0870.json");
-  const auto doc = nlohmann::json::parse(in);
+  const auto doc = grid_word_timings();
+  EXPECT_EQ(grid.notes, std::vector<std::string>{(b.root / "grid" / "bbaf2n.words.json").string() +
+                                                 ": 10 of the 20 words start after the video's end (3.00 s; the first, word 10, at "
+                                                 "4.000 s): those words have no frame, no text"});
   std::vector<double> starts;
   for (const auto& w : doc["w"])
     if (w["t"].get<std::string>() != "<sil>") starts.push_back(w["b"].get<double>());

@@ -68,12 +68,31 @@ TEST(WordTimings, JsonLinesUtterancesAreConcatenated) {
 TEST(WordTimings, CsvByHeaderNames) {
   TempDir dir;
   const std::string p = (dir / "w.csv").string();
-  write_file(p, "start,end,word,score\r\n0.5,0.9,world,1\r\n0.1,0.4,hello,1\r\n1.0,1.2,<sil>,1\r\n");
+  write_file(p, "start,end,word,score\r\n0.1,0.4,hello,1\r\n0.45,0.5,<sil>,1\r\n0.5,0.9,world,1\r\n");
   const auto words = read_word_timings(p);
   ASSERT_EQ(words.size(), 2u);
-  EXPECT_EQ(words[0].word, "hello");  // sorted by start
+  EXPECT_EQ(words[0].word, "hello");
   EXPECT_DOUBLE_EQ(words[0].start, 0.1);
   EXPECT_DOUBLE_EQ(words[1].end, 0.9);
+}
+
+// Word pieces count the words in the file's order: words out of time order are refused, not
+// sorted (which would give a word another's pieces), in both formats.
+TEST(WordTimings, WordsOutOfTimeOrderAreRefused) {
+  TempDir dir;
+  const std::string csv = (dir / "w.csv").string(), json = (dir / "w.json").string();
+  write_file(csv, "word,start,end\nworld,0.5,0.9\n<sil>,0.9,1.0\nhello,0.1,0.4\n");
+  write_file(json, "{\"w\":[{\"t\":\"world\",\"b\":0.5,\"d\":0.4},{\"t\":\"hello\",\"b\":0.1,\"d\":0.3}]}");
+  for (const auto& path : {csv, json}) {
+    try {
+      read_word_timings(path);
+      ADD_FAILURE() << path << ": words out of order accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.path(), path);
+      EXPECT_EQ(e.problem(), "word 1 (\"hello\") starts at 0.100 s, before word 0's 0.500 s (\"world\"): list the words in time "
+                             "order (word pieces' word_index counts them so)");
+    }
+  }
 }
 
 TEST(WordTimings, BadFilesNameFileAndLine) {

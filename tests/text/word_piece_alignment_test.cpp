@@ -102,6 +102,14 @@ TEST(WordPieceAlignment, InconsistentPiecesAreExplained) {
   EXPECT_NE(check_word_pieces(pieces_with({0, 2}, 3), 2).find("the word timings have 2 words"), std::string::npos);
   EXPECT_NE(check_word_pieces(pieces_with({1, 0}, 3), 2).find("transcript order"), std::string::npos);
   EXPECT_EQ(check_word_pieces(pieces_with({0, 0, 1}, 3), 2), "");
+  // A timed word without a piece would be a stretch of frames without text, catalogued as text.
+  EXPECT_EQ(check_word_pieces(pieces_with({0, 0, 2}, 3), 3), "");  // aligned, word 1 without text
+  EXPECT_EQ(words_without_pieces_problem(pieces_with({0, 0, 2}, 3), 3),
+            "word 1 has no word piece (word piece 2 belongs to word 2): every timed word has at least one");
+  EXPECT_EQ(words_without_pieces_problem(pieces_with({0, 0, 0}, 3), 3),
+            "the word pieces end at word 0 but the word timings have 3 words: every timed word has at least one piece");
+  EXPECT_EQ(words_without_pieces_problem(pieces_with({}, 3), 3), "it lists no word piece for the 3 timed words");
+  EXPECT_EQ(words_without_pieces_problem(pieces_with({0, 1, 1, 2}, 3), 3), "");
 }
 
 TEST(WordPieceAlignment, WordPiecesCsv) {
