@@ -4,6 +4,7 @@
 
 #include "core/error.h"
 #include "media/npy.h"
+#include "storage/pats_validation.h"
 #include "core/pats_interval.h"
 
 namespace zsm {
@@ -41,6 +42,9 @@ RawText RawTextNode::operator()(const RawVideoJob& job) const {
     }
     WordPieces p;
     p.vectors = read_npy_float32(job.bert_path);
+    std::size_t first = 0;
+    if (const std::size_t bad = count_non_finite(p.vectors.values.data(), p.vectors.values.size(), &first))
+      throw InputError(job.bert_path, non_finite_problem("the array", bad, first, p.vectors.cols));
     if (p.vectors.cols != static_cast<std::size_t>(kBertDim))
       throw InputError(job.bert_path, "has " + std::to_string(p.vectors.cols) + " columns, expected " +
                                           std::to_string(kBertDim) + " (bert-base vectors, one row per word piece)");

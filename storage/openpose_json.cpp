@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -15,6 +16,10 @@ namespace zsm {
 namespace {
 
 using nlohmann::json;
+
+// The largest keypoint value read: pixels of any video (OpenPose's other --keypoint_scale
+// settings are smaller), far below float's range.
+constexpr double kMaxKeypointValue = 1e7;
 
 // Reads a flat keypoint array of `count` (x, y, c) triples. Absent or empty -> zeros.
 std::vector<float> read_keypoints(const json& person, const char* key, int count, const std::string& path,
@@ -39,7 +44,12 @@ std::vector<float> read_keypoints(const json& person, const char* key, int count
     if (!v.is_number())
       throw InputError(path, std::string("people[") + std::to_string(person_index) + "]." + key + "[" +
                                  std::to_string(i) + "] is not a number");
-    out[i] = v.get<float>();
+    const double d = v.get<double>();
+    // A pixel coordinate or a confidence: 1e200 would become infinity in float, and poison the pose.
+    if (!(std::abs(d) <= kMaxKeypointValue))
+      throw InputError(path, std::string("people[") + std::to_string(person_index) + "]." + key + "[" + std::to_string(i) + "] is " +
+                                 v.dump() + ", not a pixel coordinate or confidence (|v| <= 1e7)");
+    out[i] = static_cast<float>(d);
   }
   return out;
 }

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 
 #include "tests/support/raw_speaker_folder.h"
@@ -82,6 +83,15 @@ TEST(RawTextNode, PiecesThatDoNotFitOrAreIncompleteAreErrors) {
   write_npy_int64(j.tokens_path, {1, 2, 3});
   t = RawTextNode{}(j);
   EXPECT_NE(t.status.reason().find("token ids have 3 entries but the vectors have 44 rows"), std::string::npos) << t.status.reason();
+
+  j = librivox_job(tmp, 44);
+  {
+    std::vector<float> v(44 * 768, 0.5f);
+    v[3 * 768 + 7] = std::nanf("");
+    write_npy_f32(j.bert_path, 44, 768, v);
+  }
+  EXPECT_EQ(RawTextNode{}(j).status.reason(),
+            "raw_text: " + j.bert_path + ": the array has 1 NaN or infinite value (first at row 3, column 7)");
 
   j = librivox_job(tmp, 44);
   write_npy_f32(j.bert_path, 2, 3, {1, 2, 3, 4, 5, 6});

@@ -117,5 +117,27 @@ TEST(OpenPoseJson, ANumberPastDoublesRangeIsAnUnreadableFrameNamingTheFile) {
   EXPECT_THROW(parse_openpose_frame(R"({"people":[],"version":-1e999})", "v.json"), InputError);
 }
 
+// A keypoint of 1e200 parses as a double but becomes infinity as a float, which would reach the
+// PATS file (and fail it there, naming the intermediate file): the frame is unreadable here.
+TEST(OpenPoseJson, AKeypointNoPictureHasIsAnUnreadableFrame) {
+  for (const char* huge : {"1e200", "-3e38", "12000000.5"}) {
+    std::string body = "[";
+    for (int i = 0; i < kBody25Keypoints * 3; ++i) body += i == 0 ? "633.313" : i == 4 ? std::string(",") + huge : ",0.5";
+    body += "]";
+    try {
+      parse_openpose_frame(R"({"people":[{"pose_keypoints_2d":)" + body + "}]}", "big.json");
+      ADD_FAILURE() << huge << " accepted";
+    } catch (const InputError& e) {
+      EXPECT_EQ(e.path(), "big.json");
+      EXPECT_NE(e.problem().find("people[0].pose_keypoints_2d[4] is "), std::string::npos) << e.what();
+      EXPECT_NE(e.problem().find("not a pixel coordinate or confidence"), std::string::npos) << e.what();
+    }
+  }
+  std::string body = "[";
+  for (int i = 0; i < kBody25Keypoints * 3; ++i) body += i == 0 ? "7679.5" : ",-0.25";  // 8K pixels, normalised coordinates
+  body += "]";
+  EXPECT_EQ(parse_openpose_frame(R"({"people":[{"pose_keypoints_2d":)" + body + "}]}", "ok.json").people.size(), 1u);
+}
+
 }  // namespace
 }  // namespace zsm
