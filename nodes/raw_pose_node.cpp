@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 
 #include "core/error.h"
 #include "media/video_frame_times.h"
@@ -27,7 +28,7 @@ RawPose RawPoseNode::operator()(const RawVideoJob& job) const {
     if (times.empty()) throw InputError(job.video_path, "has no decodable video frame");
     // Pose time 0 is the first packet's time, to which the audio and the words are aligned too.
     const double t0 = times.front();
-    const auto files = list_openpose_frames(job.openpose_dir);
+    const auto files = list_openpose_frames_by_number(job.openpose_dir);  // "" where the numbering skips a frame
     const auto count_mismatch = [&](const std::string& decoding) {
       return InputError(job.openpose_dir, "has " + std::to_string(files.size()) + " *_keypoints.json files but " + job.video_path + " has " +
                                               std::to_string(times.size()) + " frames" + decoding + ": rerun OpenPose on this video");
@@ -53,7 +54,15 @@ RawPose RawPoseNode::operator()(const RawVideoJob& job) const {
     for (double& t : times) t -= t0;
     std::vector<OpenPoseFrame> frames;
     frames.reserve(files.size());
+    std::string last_file;
     for (const auto& f : files) {
+      if (f.empty()) {  // its file is missing: the frame has no detection, and the next file stays in its place
+        frames.emplace_back();
+        r.unreadable_frames.push_back(job.openpose_dir + ": the *_keypoints.json numbering skips a frame after " +
+                                      std::filesystem::path(last_file).filename().string() + ": read as no detection");
+        continue;
+      }
+      last_file = f;
       try {
         frames.push_back(read_openpose_frame(f));
       } catch (const InputError& e) {

@@ -98,7 +98,10 @@ OpenPoseFrame read_openpose_frame(const std::string& path) {
   return parse_openpose_frame(text.str(), path);
 }
 
-std::vector<std::string> list_openpose_frames(const std::string& folder) {
+namespace {
+
+// The *_keypoints.json files of `folder` with their frame numbers (-1 without one), in order.
+std::vector<std::pair<long long, std::string>> numbered_openpose_frames(const std::string& folder) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::is_directory(folder, ec))
@@ -115,9 +118,35 @@ std::vector<std::string> list_openpose_frames(const std::string& folder) {
   if (ec) throw InputError(folder, "cannot be listed: " + ec.message());
   if (found.empty()) throw InputError(folder, "holds no *_keypoints.json file");
   std::sort(found.begin(), found.end());
+  return found;
+}
+
+}  // namespace
+
+std::vector<std::string> list_openpose_frames(const std::string& folder) {
   std::vector<std::string> paths;
-  paths.reserve(found.size());
-  for (auto& [n, p] : found) paths.push_back(std::move(p));
+  for (auto& [n, p] : numbered_openpose_frames(folder)) paths.push_back(std::move(p));
+  return paths;
+}
+
+std::vector<std::string> list_openpose_frames_by_number(const std::string& folder) {
+  const auto found = numbered_openpose_frames(folder);
+  if (found.front().first < 0) return list_openpose_frames(folder);  // names without numbers: in name order
+  const long long span = found.back().first - found.front().first + 1;
+  if (span > 2 * static_cast<long long>(found.size()) + 100)
+    throw InputError(folder, "numbers its " + std::to_string(found.size()) + " *_keypoints.json files from " +
+                                 std::to_string(found.front().first) + " to " + std::to_string(found.back().first) +
+                                 ": most frames have no file; rerun OpenPose with --write_json on the video");
+  std::vector<std::string> paths;
+  paths.reserve(static_cast<std::size_t>(span));
+  for (std::size_t i = 0; i < found.size(); ++i) {
+    if (i > 0 && found[i].first == found[i - 1].first)
+      throw InputError(found[i].second, "has the frame number of " + found[i - 1].second + " (" + std::to_string(found[i].first) +
+                                            "): one file per frame");
+    if (i > 0)
+      for (long long n = found[i - 1].first + 1; n < found[i].first; ++n) paths.emplace_back();
+    paths.push_back(found[i].second);
+  }
   return paths;
 }
 

@@ -23,4 +23,10 @@ OpenPoseFrame read_openpose_frame(const std::string& path);
 // not exist or holds no such file.
 std::vector<std::string> list_openpose_frames(const std::string& folder);
 
+// The same, one entry per frame number from the first file's to the last's: "" where the numbering
+// skips a frame (OpenPose writes one file per decoded frame, so a missing number is a lost file,
+// and the files after it belong one frame later). Files without a frame number: as
+// list_openpose_frames. Throws InputError when most numbers have no file or two files share one.
+std::vector<std::string> list_openpose_frames_by_number(const std::string& folder);
+
 }  // namespace zsm

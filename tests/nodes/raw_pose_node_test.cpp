@@ -211,5 +211,40 @@ TEST(RawPoseNode, UnreadableJsonFramesAreGapsUpToAShare) {
   EXPECT_FALSE(p.pose.has_value());
 }
 
+// OpenPose writes one file per decoded frame: a number missing from the sequence is a lost file.
+// The frame is a gap, and the files after it keep their frames (matched by position, they would
+// each take the next frame's time, and the count would not match the video's).
+TEST(RawPoseNode, AFrameNumberWithoutAFileIsAGapAndTheLaterFramesKeepTheirTimes) {
+  TempDir tmp;
+  const fs::path dir = tmp / "spk";
+  fs::create_directories(dir);
+  fs::copy_file(fixtures_dir() + "/video/signer-720p-9f.mp4", dir / "v.mp4");
+  write_synthetic_openpose(dir / "v_openpose", "v", 9, /*bystander=*/false);
+  fs::remove(dir / "v_openpose" / "v_000000000004_keypoints.json");
+  RawVideoJob j;
+  j.video_path = (dir / "v.mp4").string();
+  j.openpose_dir = (dir / "v_openpose").string();
+  RawPoseOptions o;
+  o.max_unreadable_share = 0.25;
+  const RawPose p = RawPoseNode{o}(j);
+  ASSERT_TRUE(p.status.ok()) << p.status.reason();
+  EXPECT_EQ(p.source_frames, 9u);
+  ASSERT_EQ(p.unreadable_frames.size(), 1u);
+  EXPECT_EQ(p.unreadable_frames[0], j.openpose_dir + ": the *_keypoints.json numbering skips a frame after "
+                                                     "v_000000000003_keypoints.json: read as no detection");
+  EXPECT_EQ(p.frames_filled, 1u);
+  // The neck is at x = 180 + 0.5 i in source frame i, at 24 fps: frames after the lost one too.
+  for (std::size_t t = 0; t < p.pose->data.rows; ++t)
+    EXPECT_NEAR(p.pose->data.at(t, pats_x_column(0)), 180.0 + 0.5 * 24.0 * static_cast<double>(t) / 15.0, 1e-6) << t;
+
+  // Numbers far apart (most frames without a file), or two files of one number: refused.
+  fs::rename(dir / "v_openpose" / "v_000000000008_keypoints.json", dir / "v_openpose" / "v_000000009999_keypoints.json");
+  EXPECT_NE(RawPoseNode{o}(j).status.reason().find("numbers its 8 *_keypoints.json files from 0 to 9999"), std::string::npos)
+      << RawPoseNode{o}(j).status.reason();
+  fs::rename(dir / "v_openpose" / "v_000000009999_keypoints.json", dir / "v_openpose" / "v_8_keypoints.json");
+  fs::copy_file(dir / "v_openpose" / "v_8_keypoints.json", dir / "v_openpose" / "v_00008_keypoints.json");
+  EXPECT_NE(RawPoseNode{o}(j).status.reason().find("has the frame number of"), std::string::npos) << RawPoseNode{o}(j).status.reason();
+}
+
 }  // namespace
 }  // namespace zsm
