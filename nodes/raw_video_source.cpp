@@ -131,18 +131,24 @@ RawVideoListing list_raw_videos(const std::string& root) {
     o.speaker = speaker;
     o.video_path = path.string();
     if (std::error_code dir; !speaker.empty() && !fs::is_directory(path, dir)) {
-      o.video_fn = speaker + "/" + path.filename().string();
-      o.interval_id = raw_interval_id(speaker, path.filename().string());
+      o.video_fn = path.lexically_relative(root).string();  // <speaker>/<file>, or deeper
+      if (o.video_fn == speaker + "/" + path.filename().string()) o.interval_id = raw_interval_id(speaker, path.filename().string());
       refused_videos.insert(o.video_fn);
     }
     o.failures.push_back(OutcomeStatus::failure(OutcomeStatus::Kind::kInvalid, RawVideoSource::kName, path.string() + ": " + message));
     listing.refused.push_back(std::move(o));
   };
   const auto splits = read_splits(fs::path(root) / "splits.csv", listing.problems);
-  std::vector<fs::path> speakers;
-  for (const auto& e : fs::directory_iterator(root, ec))
+  std::vector<fs::path> speakers, loose;
+  for (const auto& e : fs::directory_iterator(root, ec)) {
     if (e.is_directory()) speakers.push_back(e.path());
+    else if (e.is_regular_file() && is_raw_video_file(e.path().filename().string())) loose.push_back(e.path());
+  }
   if (ec) throw InputError(root, "cannot be listed: " + ec.message());
+  std::sort(loose.begin(), loose.end());
+  for (const auto& v : loose)
+    refuse("", v, "is in the raw folder itself, not in a speaker folder: not ingested; move it (and its keypoints) into " +
+                      (fs::path(root) / "<speaker>").string() + "/");
   std::error_code probe;  // for is_directory of paths that need not exist (it sets ENOENT then)
   std::sort(speakers.begin(), speakers.end());
   for (const auto& dir : speakers) {
@@ -151,7 +157,7 @@ RawVideoListing list_raw_videos(const std::string& root) {
       refuse("", dir, "the folder's name is not UTF-8 text: rename it; its videos are not ingested");
       continue;
     }
-    std::vector<fs::path> videos, not_videos;
+    std::vector<fs::path> videos, not_videos, too_deep;
     fs::directory_iterator entries(dir, ec);
     if (ec) {
       refuse(speaker, dir, "cannot be listed: " + ec.message() + "; its videos are not ingested");
@@ -163,7 +169,17 @@ RawVideoListing list_raw_videos(const std::string& root) {
         refuse(speaker, e.path(), "is a soft link to " + fs::read_symlink(e.path(), probe).string() + ", which does not exist: not ingested");
         continue;
       }
+      if (e.is_directory(probe)) {  // OpenPose folders hold JSON; a video here is a level too deep
+        std::error_code sub_ec;
+        for (const auto& inner : fs::directory_iterator(e.path(), sub_ec))
+          if (inner.is_regular_file(probe) && is_raw_video_file(inner.path().filename().string())) too_deep.push_back(inner.path());
+        continue;
+      }
       if (!e.is_regular_file()) continue;
+      if (is_raw_video_file(e.path().filename().string()) && !is_utf8(e.path().filename().string())) {
+        refuse(speaker, e.path(), "the file's name is not UTF-8 text: rename it; not ingested");
+        continue;
+      }
       if (is_raw_video_file(e.path().filename().string()))
         videos.push_back(e.path());
       else if (fs::is_directory(dir / (e.path().stem().string() + "_openpose"), probe))
@@ -171,6 +187,10 @@ RawVideoListing list_raw_videos(const std::string& root) {
     }
     std::sort(videos.begin(), videos.end());
     std::sort(not_videos.begin(), not_videos.end());
+    std::sort(too_deep.begin(), too_deep.end());
+    for (const auto& v : too_deep)
+      refuse(speaker, v, "is in a folder inside the speaker folder " + dir.string() + ": not ingested; videos go directly in " +
+                             (fs::path(root) / "<speaker>").string() + "/");
     std::map<std::string, std::vector<fs::path>> videos_by_stem;
     for (const auto& v : videos) videos_by_stem[v.stem().string()].push_back(v);
     for (const auto& f : not_videos)

@@ -139,6 +139,31 @@ TEST(RawVideoSource, VideosThatShareANameInOneFolderAreSaidAndNoneIsIngested) {
                   "them is ingested; keep one, or rename the others with their own keypoints");
 }
 
+// Videos where the layout does not look: in the raw folder itself, a folder too deep, or with a
+// name that is not UTF-8 text. Each is a failure that says where videos go.
+TEST(RawVideoSource, VideosOutsideTheSpeakerFoldersOrWithANameThatIsNotTextAreSaid) {
+  TempDir tmp;
+  const fs::path root = tmp / "raw";
+  add_signer_video(root, "signer", "clip");
+  write_text_file(root / "top.mp4", "x");
+  fs::create_directories(root / "signer" / "session2");
+  write_text_file(root / "signer" / "session2" / "deep.mp4", "x");
+  write_text_file(root / "signer" / "cl\xe9.mp4", "x");  // Latin-1
+  const RawVideoListing listing = list_raw_videos(root.string());
+  ASSERT_EQ(listing.jobs.size(), 1u);
+  ASSERT_EQ(listing.refused.size(), 3u);
+  EXPECT_EQ(listing.refused[0].reason(), "raw_video_source: " + (root / "top.mp4").string() +
+                                             ": is in the raw folder itself, not in a speaker folder: not ingested; move it (and its "
+                                             "keypoints) into " + (root / "<speaker>").string() + "/");
+  EXPECT_TRUE(listing.refused[0].video_fn.empty());
+  EXPECT_EQ(listing.refused[1].video_fn, "signer/cl\xe9.mp4");
+  EXPECT_NE(listing.refused[1].reason().find("the file's name is not UTF-8 text: rename it"), std::string::npos);
+  EXPECT_EQ(listing.refused[2].video_fn, "signer/session2/deep.mp4");
+  EXPECT_TRUE(listing.refused[2].interval_id.empty());
+  EXPECT_NE(listing.refused[2].reason().find("is in a folder inside the speaker folder " + (root / "signer").string()),
+            std::string::npos);
+}
+
 TEST(RawVideoSource, ASplitsFileWithoutItsColumnsIsRefusedNotIgnored) {
   TempDir tmp;
   const fs::path root = tmp / "raw";
