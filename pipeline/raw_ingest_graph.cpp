@@ -140,6 +140,14 @@ std::string default_raw_pats_out(const std::string& raw_root) {
 }
 
 RawIngestReport run_raw_ingest(const RawIngestOptions& options) {
+  // Log lines with the caller's names for its folders (RawIngestOptions::shown_as).
+  const auto shown = [&](std::string text) {
+    for (const auto& [from, to] : options.shown_as)
+      for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) text.replace(at, from.size(), to);
+    return text;
+  };
+  const auto warn = [&](const std::string& text) { log_warn(shown(text)); };
+  const auto info = [&](const std::string& text) { log_info(shown(text)); };
   namespace flow = tbb::flow;
   const auto start = std::chrono::steady_clock::now();
   const std::size_t jobs =
@@ -155,14 +163,14 @@ RawIngestReport run_raw_ingest(const RawIngestOptions& options) {
   RawIngestReport report;
   report.jobs = jobs;
   report.problems = listing.problems;
-  for (const auto& p : listing.problems) log_warn(p);
+  for (const auto& p : listing.problems) warn(p);
   std::vector<RawVideoOutcome> outcomes;
   for (auto& o : listing.refused) {  // found, not ingested: failures, after the listed videos
     o.index = listing.jobs.size() + outcomes.size();
-    log_warn("not ingested: " + o.reason());
+    warn("not ingested: " + o.reason());
     outcomes.push_back(std::move(o));
   }
-  log_info("raw ingest: " + std::to_string(listing.jobs.size()) + " videos in " + options.raw_root + " -> " +
+  info("raw ingest: " + std::to_string(listing.jobs.size()) + " videos in " + options.raw_root + " -> " +
            pats_out + " (" + std::to_string(jobs) + " jobs)");
 
   std::unique_ptr<ProgressBar> progress;
@@ -200,7 +208,7 @@ RawIngestReport run_raw_ingest(const RawIngestOptions& options) {
     flow::function_node<RawAssembledInterval, flow::continue_msg> writer(
         g, flow::serial, [&](RawAssembledInterval a) {
           RawVideoOutcome o = writer_body(std::move(a));
-          if (!o.ok()) log_warn(o.video_path + ": not ingested: " + o.reason());
+          if (!o.ok()) warn(o.video_path + ": not ingested: " + o.reason());
           if (progress) progress->advance(1, o.ok() ? "" : "failed: " + o.video_fn);
           outcomes.push_back(std::move(o));
           return flow::continue_msg{};
@@ -236,10 +244,10 @@ RawIngestReport run_raw_ingest(const RawIngestOptions& options) {
       continue;
     }
     report.unreadable_frames += o.unreadable_frames.size();
-    for (const auto& u : o.unreadable_frames) log_warn(o.video_fn + ": unreadable OpenPose frame, read as no detection: " + u);
-    for (const auto& n : o.notes) log_warn(o.video_fn + ": " + n);
+    for (const auto& u : o.unreadable_frames) warn(o.video_fn + ": unreadable OpenPose frame, read as no detection: " + u);
+    for (const auto& n : o.notes) warn(o.video_fn + ": " + n);
     if (o.undecodable_frames)
-      log_warn(o.video_fn + ": " + std::to_string(o.undecodable_frames) + " damaged video packet(s) decode to no frame: the " +
+      warn(o.video_fn + ": " + std::to_string(o.undecodable_frames) + " damaged video packet(s) decode to no frame: the " +
                std::to_string(o.source_frames) + " OpenPose frames are matched to the frames that decode");
     ++report.videos_ok;
     IntervalRow row;
@@ -251,14 +259,14 @@ RawIngestReport run_raw_ingest(const RawIngestOptions& options) {
     row.split = o.split;
     rows.push_back(std::move(row));
     if (o.frames_filled > 0)
-      log_info(o.video_fn + ": filled " + std::to_string(o.frames_filled) + " of " + std::to_string(o.source_frames) +
+      info(o.video_fn + ": filled " + std::to_string(o.frames_filled) + " of " + std::to_string(o.source_frames) +
                " frames where the speaker was not detected");
     // Frames in gaps longer than --max-gap: written without a pose (all zeros, confidence 0), which
     // no segment covers (the PATS ingest cuts around them): said where a user looks, as data lost.
     if (o.frames_without_speaker > o.frames_filled) {
       char gap[32];
       std::snprintf(gap, sizeof gap, "%.2f s", options.max_gap_seconds);
-      log_warn(o.video_fn + ": " + std::to_string(o.frames_without_speaker - o.frames_filled) + " of " +
+      warn(o.video_fn + ": " + std::to_string(o.frames_without_speaker - o.frames_filled) + " of " +
                std::to_string(o.source_frames) + " frames have no detected speaker, in gaps --max-gap does not fill (longer than " +
                gap + ", or at the video's start or end): written without a pose (all zeros, confidence 0), which no segment "
                "covers; a larger --max-gap fills the inner ones");
@@ -271,7 +279,7 @@ RawIngestReport run_raw_ingest(const RawIngestOptions& options) {
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   char timing[32];
   std::snprintf(timing, sizeof timing, "%.1f s", report.seconds);
-  log_info("raw ingest: " + std::to_string(report.videos_ok) + " videos written, " +
+  info("raw ingest: " + std::to_string(report.videos_ok) + " videos written, " +
            std::to_string(report.videos_failed) + " failed, " + std::to_string(report.frames_filled) +
            " frames filled by interpolation" +
            (report.unreadable_frames ? " (" + std::to_string(report.unreadable_frames) + " unreadable OpenPose frames among them)" : std::string()) +

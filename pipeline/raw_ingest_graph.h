@@ -19,6 +19,7 @@
 #include <cstddef>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json_fwd.hpp>
@@ -45,6 +46,9 @@ struct RawIngestOptions {
   // Called with the PATS folder once the raw folder is listed, before anything is written: a
   // caller's check that throws stops the run there (ingest checks its catalog).
   std::function<void(const std::string& pats_out)> before_writing;
+  // (from, to): log lines say `to` where a path holds `from`, for a caller that reads the user's
+  // folder through a temporary root (pipeline/speaker_folder). The report keeps the real paths.
+  std::vector<std::pair<std::string, std::string>> shown_as;
 };
 
 inline constexpr std::size_t kRawInFlightPerJob = 2;

@@ -105,6 +105,11 @@ SpeakerFolderSegments read_pats_folder(const std::string& pats, const std::strin
   return out;
 }
 
+// A name of one folder: not empty, no separator, not . or ..
+bool is_single_path_component(const std::string& name) {
+  return !name.empty() && name.find('/') == std::string::npos && name != "." && name != "..";
+}
+
 bool holds_videos(const fs::path& dir) {
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir, ec))
@@ -120,30 +125,70 @@ SpeakerFolderSegments read_speaker_folder_segments(const std::string& dir, const
   if (!fs::is_directory(dir)) throw InputError(dir, "is not a folder (expected a PATS folder or a raw speaker folder)");
   if (fs::exists(fs::path(dir) / kIntervalsCsvName)) return read_pats_folder(dir, dir, speaker, config, hop);
 
-  // A raw speaker folder: raw ingest into a temporary PATS folder first.
+  // A raw speaker folder: raw ingest into a temporary PATS folder first. The raw ingest reads a
+  // root of speaker folders: the scratch root links the one speaker folder read (dir itself when
+  // it holds the videos, else dir/<speaker> when a speaker is named), so only its videos are read.
   ScratchFolder scratch;
-  fs::path raw_root = dir;
-  if (holds_videos(dir)) {
-    // <dir> itself holds the videos: it is the speaker folder; give it a root above it.
+  fs::path raw_root = dir, linked;  // linked: the user's folder behind scratch/raw/<name>
+  std::string name;
+  const bool self_holds_videos = holds_videos(dir);
+  if (self_holds_videos || !speaker.empty()) {
     fs::path self = fs::absolute(dir).lexically_normal();
     if (self.filename().empty()) self = self.parent_path();
-    const std::string name = speaker.empty() ? self.filename().string() : speaker;
+    if (self_holds_videos) {
+      linked = self;
+      name = speaker.empty() ? self.filename().string() : speaker;
+    } else {
+      if (!is_single_path_component(speaker))
+        throw InputError(dir, "--speaker \"" + speaker + "\" is not a speaker folder's name (a name, no / or ..)");
+      linked = self / speaker;
+      name = speaker;
+      std::error_code ec;
+      if (!fs::is_directory(linked, ec)) {
+        std::set<std::string> names;
+        for (const auto& e : fs::directory_iterator(self, ec))
+          if (e.is_directory()) names.insert(e.path().filename().string());
+        throw InputError(dir, "has no speaker folder " + speaker +
+                                  (names.empty() ? std::string() : " (it holds " + joined(names) + ")"));
+      }
+    }
+    if (!is_single_path_component(name))
+      throw InputError(dir, "--speaker \"" + name + "\" is not a speaker folder's name (a name, no / or ..)");
     raw_root = scratch.path() / "raw";
     fs::create_directories(raw_root);
-    fs::create_directory_symlink(self, raw_root / name);
+    fs::create_directory_symlink(linked, raw_root / name);
   }
   RawIngestOptions options;
   options.raw_root = raw_root.string();
   options.pats_out = (scratch.path() / "pats").string();
   options.progress = false;
+  if (!linked.empty()) options.shown_as.emplace_back((raw_root / name).string(), linked.string());
   log_info("reading the raw speaker folder " + dir + " (raw ingest into a temporary PATS folder)");
   const RawIngestReport report = run_raw_ingest(options);
+  // Messages name the user's files: the linked folder for scratch/raw/<name>, a video for the
+  // temporary PATS file made from it.
+  std::vector<std::pair<std::string, std::string>> renames;
+  for (const auto& v : report.videos)
+    if (!v.h5_path.empty()) renames.emplace_back(v.h5_path, v.video_path + " (its converted interval)");
+  if (!linked.empty()) renames.emplace_back((raw_root / name).string(), linked.string());
+  const auto shown = [&](std::string text) {
+    for (const auto& [from, to] : renames)
+      for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) text.replace(at, from.size(), to);
+    return text;
+  };
   std::vector<std::string> problems = report.problems;
   for (const auto& v : report.videos)
-    if (!v.ok() && (speaker.empty() || v.speaker == speaker || holds_videos(dir))) problems.push_back(v.video_path + ": " + v.reason());
+    if (!v.ok()) problems.push_back(v.video_path + ": " + v.reason());
+  for (auto& p : problems) p = shown(p);
   if (report.videos_ok == 0)
     throw InputError(dir, "no video could be read" + (problems.empty() ? std::string() : ": " + problems.front()));
-  SpeakerFolderSegments out = read_pats_folder(options.pats_out, dir, holds_videos(dir) ? std::string() : speaker, config, hop);
+  SpeakerFolderSegments out;
+  try {
+    out = read_pats_folder(options.pats_out, dir, linked.empty() ? speaker : std::string(), config, hop);
+  } catch (const InputError& e) {
+    throw InputError(e.path(), shown(e.problem()));
+  }
+  for (auto& p : out.problems) p = shown(p);
   out.problems.insert(out.problems.begin(), problems.begin(), problems.end());
   return out;
 }
