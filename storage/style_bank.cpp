@@ -15,6 +15,7 @@
 #include "core/log.h"
 #include "core/style_spec_operators.h"
 #include "core/text_case.h"
+#include "storage/pats_validation.h"
 #include "storage/sqlite_db.h"
 
 namespace zsm {
@@ -96,36 +97,48 @@ void check_bank(const SqliteDb& db, const std::string& path, bool creating) {
                                                                   : ": rebuild it with `zsm-pipeline style build` into a new --bank file"));
 }
 
-std::vector<float> blob_floats(const SqliteStatement& s, int column) {
+// What a damaged stored vector says (a bank edited with sqlite3, a disk error): it names the bank
+// and the row, and how to mend it.
+constexpr const char* kMendBank = ": the bank is damaged (enrol the speaker again: `zsm-pipeline style add --replace`, or `style build`)";
+
+// The `dim` floats of a blob; InputError naming `what` when the blob holds another number of them
+// or a NaN or infinity (dim 0: a bank without vectors yet, any length).
+std::vector<float> blob_floats(const SqliteStatement& s, int column, std::size_t dim, const std::string& path, const std::string& what) {
   const std::size_t bytes = s.column_bytes(column);
+  if (dim != 0 && bytes != dim * sizeof(float))
+    throw InputError(path, what + " has " + std::to_string(bytes) + " bytes, expected " + std::to_string(dim * sizeof(float)) + kMendBank);
   std::vector<float> out(bytes / sizeof(float));
   if (!out.empty()) std::memcpy(out.data(), s.column_blob(column), out.size() * sizeof(float));
+  std::size_t first = 0;
+  if (const std::size_t n = count_non_finite(out.data(), out.size(), &first))
+    throw InputError(path, what + " holds " + std::to_string(n) + " NaN or infinite value" + (n == 1 ? "" : "s") + " (the first at " +
+                               std::to_string(first) + ")" + kMendBank);
   return out;
 }
 
 constexpr const char* kSpeakerColumns = "speaker, condition, origin, segments, mean, spread FROM speakers";
 
-StyleBankSpeaker speaker_row(const SqliteStatement& s) {
+StyleBankSpeaker speaker_row(const SqliteStatement& s, std::size_t dim, const std::string& path) {
   StyleBankSpeaker out;
   out.speaker = s.column_text(0);
   out.condition = s.column_text(1);
   out.origin = s.column_text(2);
   out.segments = static_cast<std::size_t>(s.column_int(3));
-  out.mean = blob_floats(s, 4);
+  out.mean = blob_floats(s, 4, dim, path, "the mean style of speaker " + out.speaker);
   out.spread = s.column_double(5);
   return out;
 }
 
 constexpr const char* kVectorColumns = "vector_id, speaker, interval_id, split, first_frame, vector FROM vectors";
 
-StyleBankVector vector_row(const SqliteStatement& s) {
+StyleBankVector vector_row(const SqliteStatement& s, std::size_t dim, const std::string& path) {
   StyleBankVector out;
   out.vector_id = s.column_int(0);
   out.speaker = s.column_text(1);
   out.interval_id = s.column_text(2);
   out.split = s.column_text(3);
   out.first_frame = static_cast<std::size_t>(s.column_int(4));
-  out.values = blob_floats(s, 5);
+  out.values = blob_floats(s, 5, dim, path, "vector " + std::to_string(out.vector_id) + " (speaker " + out.speaker + ")");
   return out;
 }
 
@@ -251,7 +264,8 @@ void StyleBank::require_model(const std::string& hash, const std::string& modali
 std::vector<StyleBankSpeaker> StyleBank::speakers() const {
   auto s = impl_->db.prepare(std::string("SELECT ") + kSpeakerColumns + " ORDER BY speaker");
   std::vector<StyleBankSpeaker> out;
-  while (s.step()) out.push_back(speaker_row(s));
+  const std::size_t dim = style_dim();
+  while (s.step()) out.push_back(speaker_row(s, dim, impl_->path));
   return out;
 }
 
@@ -259,14 +273,14 @@ std::optional<StyleBankSpeaker> StyleBank::speaker(const std::string& name) cons
   auto s = impl_->db.prepare(std::string("SELECT ") + kSpeakerColumns + " WHERE speaker = ?");
   s.bind(1, name);
   if (!s.step()) return std::nullopt;
-  return speaker_row(s);
+  return speaker_row(s, style_dim(), impl_->path);
 }
 
 std::optional<StyleBankVector> StyleBank::vector(std::int64_t vector_id) const {
   auto s = impl_->db.prepare(std::string("SELECT ") + kVectorColumns + " WHERE vector_id = ?");
   s.bind(1, vector_id);
   if (!s.step()) return std::nullopt;
-  return vector_row(s);
+  return vector_row(s, style_dim(), impl_->path);
 }
 
 std::vector<StyleBankVector> StyleBank::vectors(const std::string& speaker) const {
@@ -274,7 +288,8 @@ std::vector<StyleBankVector> StyleBank::vectors(const std::string& speaker) cons
                              (speaker.empty() ? std::string() : std::string(" WHERE speaker = ?")) + " ORDER BY vector_id");
   if (!speaker.empty()) s.bind(1, speaker);
   std::vector<StyleBankVector> out;
-  while (s.step()) out.push_back(vector_row(s));
+  const std::size_t dim = style_dim();
+  while (s.step()) out.push_back(vector_row(s, dim, impl_->path));
   return out;
 }
 
@@ -299,7 +314,7 @@ std::optional<StyleBankVector> StyleBank::segment_vector(const std::string& inte
   s.bind(1, interval_id).bind(2, static_cast<std::int64_t>(first_frame));
   if (!speaker.empty()) s.bind(3, speaker);
   if (!s.step()) return std::nullopt;
-  StyleBankVector out = vector_row(s);
+  StyleBankVector out = vector_row(s, style_dim(), impl_->path);
   if (s.step())
     throw InputError(impl_->path, "segment " + interval_id + ":" + std::to_string(first_frame) + " is held by speakers " +
                                       out.speaker + " and " + s.column_text(1) + "; pick one with --of " + out.speaker +
@@ -343,6 +358,11 @@ StyleBankMatrix StyleBank::matrix() const {
                                           " bytes, expected " + std::to_string(dim * sizeof(float)) + ": the bank is damaged");
       const auto* blob = static_cast<const float*>(s.column_blob(2));
       out.values.values.insert(out.values.values.end(), blob, blob + dim);
+      std::size_t first = 0;
+      if (const std::size_t bad = count_non_finite(out.values.values.data() + out.values.values.size() - dim, dim, &first))
+        throw InputError(impl_->path, "vector " + std::to_string(s.column_int(0)) + " (speaker " + last + ") holds " + std::to_string(bad) +
+                                          " NaN or infinite value" + (bad == 1 ? "" : "s") + " (the first at " + std::to_string(first) + ")" +
+                                          kMendBank);
       out.vector_ids.push_back(s.column_int(0));
       out.speaker_of_row.push_back(last_index);
     }

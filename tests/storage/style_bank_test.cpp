@@ -273,6 +273,52 @@ TEST(StyleBank, ContentStampChangesWithEveryWriteByAnyProgram) {
   EXPECT_FALSE(bank.content_stamp().empty());
 }
 
+// A bank edited with sqlite3 (or damaged on disk): a vector of another length, or holding NaN or
+// infinity, is refused where it is read, naming the bank and the row, never used as a style.
+TEST(StyleBank, DamagedVectorsAndMeansAreRefusedNamingTheRow) {
+  testing::TempDir dir;
+  const auto path = (dir / "bank.db").string();
+  StyleBank::open(path).put_speakers(kModel, {record("a", {{1, 0, 0}, {3, 0, 0}}), record("b", {{0, 4, 0}})});
+  std::int64_t first = 0;
+  {
+    const StyleBank bank = StyleBank::open_read_only(path);
+    first = bank.vectors("a").at(0).vector_id;
+  }
+  sql(path, "UPDATE vectors SET vector = zeroblob(10) WHERE vector_id = " + std::to_string(first));
+  {
+    const StyleBank bank = StyleBank::open_read_only(path);
+    const std::string short_one = "vector " + std::to_string(first) + " (speaker a) has 10 bytes, expected 12: the bank is damaged";
+    EXPECT_NE(error_of([&] { bank.vectors("a"); }).find(short_one), std::string::npos) << error_of([&] { bank.vectors("a"); });
+    EXPECT_NE(error_of([&] { bank.vector(first); }).find(short_one), std::string::npos);
+    EXPECT_NE(error_of([&] { bank.matrix(); }).find("has 10 bytes, expected 12: the bank is damaged"), std::string::npos);
+    EXPECT_EQ(bank.vectors("b").size(), 1u);  // the others read
+  }
+  const float nan_vector[3] = {1, std::nanf(""), 0};
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(path.c_str(), &db), SQLITE_OK);
+  sqlite3_stmt* st = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2(db, "UPDATE vectors SET vector = ? WHERE vector_id = ?", -1, &st, nullptr), SQLITE_OK);
+  sqlite3_bind_blob(st, 1, nan_vector, sizeof nan_vector, SQLITE_STATIC);
+  sqlite3_bind_int64(st, 2, first);
+  ASSERT_EQ(sqlite3_step(st), SQLITE_DONE);
+  sqlite3_finalize(st);
+  ASSERT_EQ(sqlite3_prepare_v2(db, "UPDATE speakers SET mean = ? WHERE speaker = 'b'", -1, &st, nullptr), SQLITE_OK);
+  const float inf_mean[3] = {0, 4, INFINITY};
+  sqlite3_bind_blob(st, 1, inf_mean, sizeof inf_mean, SQLITE_STATIC);
+  ASSERT_EQ(sqlite3_step(st), SQLITE_DONE);
+  sqlite3_finalize(st);
+  sqlite3_close(db);
+  const StyleBank bank = StyleBank::open_read_only(path);
+  EXPECT_NE(error_of([&] { bank.vectors("a"); }).find("vector " + std::to_string(first) + " (speaker a) holds 1 NaN or infinite value (the first at 1)"),
+            std::string::npos)
+      << error_of([&] { bank.vectors("a"); });
+  EXPECT_NE(error_of([&] { bank.matrix(); }).find("(speaker a) holds 1 NaN or infinite value"), std::string::npos);
+  EXPECT_NE(error_of([&] { bank.speaker("b"); }).find("the mean style of speaker b holds 1 NaN or infinite value (the first at 2)"),
+            std::string::npos)
+      << error_of([&] { bank.speaker("b"); });
+  EXPECT_NE(error_of([&] { bank.speakers(); }).find(path + ": the mean style of speaker b"), std::string::npos);
+}
+
 // A speaker's rows and mean do not depend on the order its vectors were given in (a build with
 // several jobs, the shards of a merge): they are stored in (interval, first frame) order.
 TEST(StyleBank, StoresASpeakersVectorsInSegmentOrderWhateverTheOrderGiven) {
