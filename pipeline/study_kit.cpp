@@ -28,6 +28,17 @@
 namespace zsm {
 namespace {
 
+// ": <first>; <second>; ..." of every problem (at most 20, then how many more): why no pair could be made.
+std::string all_problems_text(const std::vector<std::string>& problems) {
+  if (problems.empty()) return "";
+  std::string out = ": ";
+  const std::size_t shown = std::min<std::size_t>(problems.size(), 20);
+  for (std::size_t i = 0; i < shown; ++i) out += (i ? "; " : "") + problems[i];
+  if (shown < problems.size()) out += "; and " + std::to_string(problems.size() - shown) + " more";
+  return out;
+}
+
+
 namespace fs = std::filesystem;
 
 std::string slug(const std::string& s) {
@@ -229,7 +240,7 @@ StudyKitReport build_study_kit(const ZsmstmRunner& runner, const Catalog& catalo
     jobs.push_back(job);
     wanted.push_back({row.source_id, src->second->speaker, row.target_speaker, reference, row.condition});
   }
-  if (jobs.empty()) throw InputError(o.out, "no pair of the study could be made" + (report.problems.empty() ? std::string() : ": " + report.problems.front()));
+  if (jobs.empty()) throw InputError(o.out, "no pair of the study could be made" + all_problems_text(report.problems));
   // What an earlier kit here wrote (refusing a key.csv that is not a study's before anything is
   // written), and what this run may write, tracked before it writes.
   std::vector<StudyStimulus> earlier_key;
@@ -274,7 +285,7 @@ StudyKitReport build_study_kit(const ZsmstmRunner& runner, const Catalog& catalo
     kept.push_back(wanted[outcome.job.index]);
     transfer_paths.push_back(outcome.job.out_path);  // in poses/.pending/ until the design is checked
   }
-  if (kept.empty()) throw InputError(o.out, "no pair of the study could be made" + (report.problems.empty() ? std::string() : ": " + report.problems.front()));
+  if (kept.empty()) throw InputError(o.out, "no pair of the study could be made" + all_problems_text(report.problems));
 
   // 2. The design and the key.
   const std::size_t n = kept.size();

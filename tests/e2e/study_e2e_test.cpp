@@ -525,14 +525,17 @@ TEST_F(StudyE2e, ScreenshotCheckFailsOnUnpaintedVideosAndUndrawnQuestions) {
 
 TEST_F(StudyE2e, BadPairsAreReportedAndNoPairAtAllIsAFailure) {
   const fs::path bad = dir() / "bad_pairs.csv";
-  std::ofstream(bad) << "source,target_speaker\n999999,nobody\n";
+  std::ofstream(bad) << "source,target_speaker\n999999,nobody\n888888,nobody\n";
   std::string out;
   EXPECT_EQ(zsm("study --db " + db() + " --bank " + bank() + " --model " + model() + " --pairs " + bad.string() + " --out " +
-                    (dir() / "bad_kit").string() + " --threads 1",
+                    (dir() / "bad_kit").string() + " --threads 1 --json",
                 &out),
             1)
       << out;
-  EXPECT_NE(out.find("999999"), std::string::npos) << out;
+  // Every reason, not only the first: in the error line itself.
+  const auto error_line = out.substr(out.find("no pair of the study could be made"));
+  EXPECT_NE(error_line.find("999999"), std::string::npos) << out;
+  EXPECT_NE(error_line.find("888888"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(dir() / "bad_kit"));  // nothing written
   EXPECT_EQ(zsm("study --db " + db() + " --out x", &out), 2) << out;  // usage: --bank, --model, --pairs missing
   EXPECT_NE(out.find("--bank is required"), std::string::npos) << out;
