@@ -128,8 +128,12 @@ std::vector<std::string> value_problems(const std::string& key, const PatsDatase
   return out;
 }
 
-// value_problems "; "-joined: the one reason a key the model ignores is left out; empty when none.
+// The one reason a key the model ignores is left out: columns other than its rule's, or
+// value_problems "; "-joined; empty when none.
 std::string left_out_reason(const std::string& key, const PatsDatasetFacts& f) {
+  for (const auto& rule : kPatsKeyRules)
+    if (key == rule.key && rule.columns != 0 && f.dims.size() == 2 && f.dims[1] != rule.columns)
+      return key + " has " + std::to_string(f.dims[1]) + " columns, expected " + std::to_string(rule.columns);
   std::string reason;
   for (const auto& p : value_problems(key, f)) reason += (reason.empty() ? "" : "; ") + p;
   return reason;

@@ -153,6 +153,26 @@ TEST(PatsValidation, WrongColumnsFail) {
   EXPECT_TRUE(mentions(v, "pose/data has 3 columns, expected 104")) << v.reason();
 }
 
+// A key the model never reads, of another width (a 64-bin log_mel_512, pose/confidence with one
+// column per joint): left out with a note, as one whose values it could not use, so a good
+// interval is not lost over it; readers that copy the keys on leave it out the same way.
+TEST(PatsValidation, WrongColumnsInAKeyTheModelIgnoresLeaveTheKeyOut) {
+  auto iv = make_pats_interval(100, 6);
+  iv.log_mel_512 = Array2D<float>(iv.log_mel_512->rows, 64, 0.5f);
+  iv.pose_confidence = Array2D<double>(100, 52, 0.9);
+  const auto v = validate_pats_interval(iv);
+  EXPECT_TRUE(v.ok()) << v.reason();
+  EXPECT_FALSE(v.has_log_mel_512);
+  EXPECT_TRUE(notes_mention(v, "audio/log_mel_512 unreadable, left out: audio/log_mel_512 has 64 columns, expected 128")) << joined(v.notes);
+  EXPECT_TRUE(notes_mention(v, "pose/confidence unreadable, left out: pose/confidence has 52 columns, expected 104")) << joined(v.notes);
+  const auto left_out = leave_out_unusable_keys(iv);
+  EXPECT_EQ(left_out.size(), 2u);
+  EXPECT_FALSE(iv.log_mel_512.has_value());
+  EXPECT_FALSE(iv.pose_confidence.has_value());
+  iv.text_bert = Array2D<float>(100, 1024, 0.1f);  // another BERT: the model's own input, refused
+  EXPECT_TRUE(mentions(validate_pats_interval(iv), "text/bert has 1024 columns, expected 768"));
+}
+
 TEST(PatsValidation, LogMel400LengthIsCheckedByTime) {
   auto iv = make_pats_interval(150, 7);  // 10 s: 1000 mel frames
   iv.log_mel_400 = Array2D<float>(995, kLogMel400Bins);  // 0.05 s short: within tolerance
