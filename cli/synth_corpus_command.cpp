@@ -49,7 +49,15 @@ void add_synth_corpus_command(CLI::App& app, int& exit_status) {
     synth::SynthCorpusOptions o = *opts;
     o.audio_files = !*no_audio;
     o.progress = log_level() != LogLevel::kQuiet;
+    try {  // counts and lengths that do not fit together: the flags' fault (exit 2)
+      synth::validate_synth_corpus_options(o);
+    } catch (const Error& e) {
+      throw CLI::ValidationError(e.what());
+    }
     const synth::SynthCorpusReport r = synth::generate_synthetic_corpus(o);
+    if (r.stale_files_removed)
+      log_info("synth-corpus: removed " + std::to_string(r.stale_files_removed) + " files of the earlier corpus in " + o.out_dir +
+               " that this one does not have");
     std::ostringstream msg;
     msg.setf(std::ios::fixed);
     msg.precision(1);
@@ -70,6 +78,7 @@ void add_synth_corpus_command(CLI::App& app, int& exit_status) {
                           {"audio_files", r.audio_files},
                           {"videos", r.videos},
                           {"wall_seconds", r.wall_seconds},
+                          {"stale_files_removed", r.stale_files_removed},
                           {"manifests", r.manifests}};
       std::cout << json_text(j, 2) << '\n';
     }

@@ -12,6 +12,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -110,6 +111,37 @@ void write_interval(const SynthCorpusOptions& o, const SpeakerStyle& style, cons
   if (o.audio_files) write_audio_file((raw / (job.id + ".mp3")).string(), sp.audio, sp.sample_rate);
 }
 
+// The files an earlier synthetic corpus in `root` left that this one did not write: interval files,
+// counterfactuals and audio/video of other ids or speakers (an earlier, larger corpus), which the
+// PATS ingest would fail as files without a row. Only synth-corpus' own folders are looked in.
+std::size_t remove_stale_corpus_files(const fs::path& root, const std::vector<IntervalRecord>& records,
+                                      const std::vector<SpeakerStyle>& styles, const std::vector<EvaluationPair>& pairs) {
+  std::set<fs::path> written;
+  for (const auto& r : records) {
+    const std::string& speaker = styles[static_cast<std::size_t>(r.speaker)].name;
+    written.insert(root / "processed" / speaker / (r.id + ".h5"));
+    written.insert(root / "raw" / (speaker + "_cropped") / (r.id + ".mp4"));
+    written.insert(root / "raw" / (speaker + "_cropped") / (r.id + ".mp3"));
+  }
+  for (const auto& p : pairs)
+    written.insert(root / counterfactual_file(records[p.source].id, styles[static_cast<std::size_t>(p.target_speaker)].name));
+  std::size_t removed = 0;
+  const auto sweep = [&](const fs::path& folder, const std::set<std::string>& extensions) {
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(folder, ec)) {
+      if (!e.is_regular_file() || !extensions.count(e.path().extension().string()) || written.count(e.path())) continue;
+      if (fs::remove(e.path(), ec)) ++removed;
+    }
+    if (fs::is_empty(folder, ec) && !ec) fs::remove(folder, ec);
+  };
+  std::error_code ec;
+  for (const char* parent : {"processed", "raw"})
+    for (const auto& e : fs::directory_iterator(root / parent, ec))
+      if (e.is_directory()) sweep(e.path(), {".h5", ".mp4", ".mp3"});
+  sweep(root / "counterfactuals", {".h5"});
+  return removed;
+}
+
 void validate(const SynthCorpusOptions& o) {
   if (o.out_dir.empty()) throw Error("synth-corpus: --out is required");
   if (o.speakers < 2 || o.speakers > kMaxSpeakers)
@@ -134,11 +166,19 @@ double interval_target_seconds(const SynthCorpusOptions& o, std::uint64_t conten
   return ContentRandom(content_seed, "length").uniform(o.min_interval_seconds, o.max_interval_seconds);
 }
 
+void validate_synth_corpus_options(const SynthCorpusOptions& o) { validate(o); }
+
 SynthCorpusReport generate_synthetic_corpus(const SynthCorpusOptions& o) {
   validate(o);
   const auto started = std::chrono::steady_clock::now();
   const fs::path root(o.out_dir);
   std::error_code ec;
+  // Another corpus in --out would be mixed with this one (its files without rows, or rows of both):
+  // a PATS corpus synth-corpus did not write is refused; an earlier synthetic corpus is replaced,
+  // its files this run does not write removed once the manifests are written.
+  if (fs::exists(root / "cmu_intervals_df.csv", ec) && !fs::exists(root / kStyleParamsFile, ec))
+    throw InputError(o.out_dir, "holds a PATS corpus synth-corpus did not write (cmu_intervals_df.csv without " +
+                                    std::string(kStyleParamsFile) + "): give --out a folder of its own");
   fs::create_directories(root, ec);
   if (ec || !fs::is_directory(root))
     throw InputError(o.out_dir, "cannot create the output folder" + (ec ? ": " + ec.message() : std::string()));
@@ -287,6 +327,8 @@ SynthCorpusReport generate_synthetic_corpus(const SynthCorpusOptions& o) {
   write_text_file(root / kCounterfactualsFile, pairs_csv.str());
   write_text_file(root / kEvalPairsManifest, pairs_csv.str());
   write_text_file(root / kTranscriptsManifest, transcripts_csv.str());
+
+  if (!o.manifests_only) report.stale_files_removed = remove_stale_corpus_files(root, records, styles, pairs);
 
   report.speakers = styles.size();
   report.unseen_speakers = static_cast<std::size_t>(std::count_if(styles.begin(), styles.end(), [](const SpeakerStyle& s) { return s.unseen; }));

@@ -53,10 +53,16 @@ struct SynthCorpusReport {
   std::size_t videos = 0;
   std::size_t audio_files = 0;
   double wall_seconds = 0;
+  std::size_t stale_files_removed = 0;  // an earlier synthetic corpus' files in out_dir this one did not write
   std::vector<std::string> manifests;  // paths written, relative to out_dir
 };
 
-// Throws zsm::Error on bad options or when the output folder cannot be written.
+// Throws zsm::Error naming what is wrong with the options (counts, lengths): the CLI's usage errors.
+void validate_synth_corpus_options(const SynthCorpusOptions& options);
+
+// Throws zsm::Error on bad options (validate_synth_corpus_options) or when the output folder cannot
+// be written, and InputError when it holds a PATS corpus synth-corpus did not write. An earlier
+// synthetic corpus there is replaced: its files this one does not write are removed.
 SynthCorpusReport generate_synthetic_corpus(const SynthCorpusOptions& options);
 
 // Paths inside a synthetic corpus, relative to its root.

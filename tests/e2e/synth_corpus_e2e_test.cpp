@@ -44,6 +44,26 @@ TEST(SynthCorpusE2e, IngestCataloguesTheCorpusWithNoFailure) {
   EXPECT_EQ(report.at("intervals_failed").get<int>(), 0);
   EXPECT_EQ(report.at("speakers").get<int>(), 3);
   EXPECT_TRUE(report.at("notes").empty()) << report.at("notes").dump();  // every PATS key is there
+
+  // A smaller corpus over it replaces it: the earlier one's files it does not have are removed, so
+  // it ingests with no file without its row.
+  text.clear();
+  ASSERT_EQ(run_command(binary_path() + " -q synth-corpus --out " + out + " --speakers 2 --unseen 0 --minutes-per-speaker 0.1 --seed 4 --json",
+                        &text),
+            0)
+      << text;
+  const auto smaller = nlohmann::json::parse(text);
+  EXPECT_GT(smaller.at("stale_files_removed").get<std::size_t>(), 0u);
+  ingest.clear();
+  ASSERT_EQ(run_command(binary_path() + " -q ingest " + out + " --db " + (dir / "catalog2.db").string() + " --json", &ingest), 0) << ingest;
+  EXPECT_EQ(nlohmann::json::parse(ingest).at("intervals_ok").get<std::size_t>(), smaller.at("intervals").get<std::size_t>());
+  // A PATS corpus it did not write is refused, and kept as it was.
+  fs::remove(fs::path(out) / "style_params.csv");
+  const auto csv_size = fs::file_size(fs::path(out) / "cmu_intervals_df.csv");
+  EXPECT_EQ(run_command(binary_path() + " -q synth-corpus --out " + out + " --speakers 2 --unseen 0 --minutes-per-speaker 0.1", &text, true), 1)
+      << text;
+  EXPECT_NE(text.find("holds a PATS corpus synth-corpus did not write"), std::string::npos) << text;
+  EXPECT_EQ(fs::file_size(fs::path(out) / "cmu_intervals_df.csv"), csv_size);
 }
 
 // corpus-floor on the corpus synth-corpus wrote: every counterfactual pair measured, exit 0, the
@@ -176,6 +196,9 @@ TEST(SynthCorpusE2e, HelpListsTheFlagsAndBadFlagsAreUsageErrors) {
   std::string err;
   EXPECT_EQ(run_command(binary_path() + " synth-corpus --out /tmp/x --speakers 1", &err, true), 2) << err;
   EXPECT_EQ(run_command(binary_path() + " synth-corpus", &err, true), 2) << err;
+  err.clear();
+  EXPECT_EQ(run_command(binary_path() + " synth-corpus --out /tmp/x --speakers 2 --unseen 3", &err, true), 2) << err;  // counts that do not fit
+  EXPECT_NE(err.find("--unseen must be at least 0 and leave at least 2 seen speakers"), std::string::npos) << err;
 }
 
 }  // namespace
