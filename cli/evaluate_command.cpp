@@ -37,7 +37,7 @@
 #include "pipeline/evaluation_loader.h"
 #include "pipeline/model_pose_systems.h"
 #include "storage/catalog.h"
-#include "storage/header_csv.h"
+#include "storage/speakers_manifest.h"
 #include "storage/style_bank.h"
 
 namespace zsm::cli {
@@ -58,18 +58,6 @@ struct EvaluateArgs {
 };
 
 // speaker -> condition from a speakers.csv (speaker,condition); empty when the file is missing.
-std::map<std::string, std::string> read_conditions(const std::string& path) {
-  std::map<std::string, std::string> out;
-  std::error_code ec;
-  if (!fs::exists(path, ec)) return out;
-  const HeaderCsv csv = read_header_csv(path, "cannot be read", "is empty: expected the header speaker,condition");
-  const int s = csv.column({"speaker"}), c = csv.column({"condition"});
-  if (s < 0 || c < 0) return out;
-  for (const auto& r : csv.records)
-    if (r.fields.size() > static_cast<std::size_t>(std::max(s, c))) out[r.field(s)] = r.field(c);
-  return out;
-}
-
 std::string fmt(const json& v, const char* format = "%.4g") {
   if (!v.is_number()) return "-";
   char b[48];
@@ -153,9 +141,13 @@ int run_evaluate(const EvaluateArgs& a) {
   lo.config = info.config;
   lo.max_target_segments = a.max_target_segments;
   lo.training_speakers = training_speakers(info);
+  // The corpus' own manifest is looked for (a real corpus may have none: the bank's conditions then);
+  // one named on the line must be there and read, or a typo would file pairs under the bank's.
   const std::string manifest =
       !a.speakers_manifest.empty() ? a.speakers_manifest : (fs::path(root) / "manifests" / "speakers.csv").string();
-  lo.conditions = read_conditions(manifest);
+  if (!a.speakers_manifest.empty() && !fs::exists(a.speakers_manifest))
+    throw InputError(a.speakers_manifest, "--speakers-manifest: no such file");
+  if (fs::exists(manifest)) lo.conditions = read_speakers_manifest(manifest);
   for (const auto& s : bank.speakers())
     if (!lo.conditions.count(s.speaker)) lo.conditions[s.speaker] = s.condition;
   const std::string cf = !a.counterfactuals.empty() ? a.counterfactuals : (fs::path(root) / "counterfactuals.csv").string();

@@ -35,6 +35,7 @@ struct SplitRow {
 // splits is a problem (the later row is used).
 std::map<std::string, SplitRow> read_splits(const fs::path& path, std::vector<std::string>& problems) {
   std::map<std::string, SplitRow> splits;
+  refuse_folder_as_csv(path.string());
   std::ifstream in(path);
   if (!in) return splits;
   CsvRecordReader records(in);

@@ -11,6 +11,7 @@
 #include "eval/target_condition.h"
 #include "pose/pats_skeleton.h"
 #include "storage/catalog.h"
+#include "core/text_case.h"
 #include "storage/header_csv.h"
 #include "storage/pair_columns.h"
 #include "storage/pats_h5.h"
@@ -65,8 +66,11 @@ std::map<std::pair<std::string, std::string>, std::string> read_ground_truth_ind
     throw InputError(csv_path, "the counterfactuals file needs the columns source_interval, target_speaker and file");
   const auto need = static_cast<std::size_t>(std::max({s, t, f}));
   for (const auto& r : csv.records) {
-    if (r.fields.size() <= need) continue;
-    fs::path file = r.field(f);
+    // A row that names no file would leave its pair without ground truth, unsaid.
+    if (r.fields.size() <= need || trim_whitespace(r.field(f)).empty() || trim_whitespace(r.field(s)).empty() ||
+        trim_whitespace(r.field(t)).empty())
+      throw InputError(csv_path, "line " + std::to_string(r.line) + ": needs a source_interval, a target_speaker and a file");
+    fs::path file = trim_whitespace(r.field(f));
     if (file.is_relative()) file = fs::path(root) / file;
     // Read as the pairs are (storage/pair_columns.h): a pandas-written 100001.0 is interval 100001.
     out[{pair_interval_id(r.field(s)), trim_whitespace(r.field(t))}] = file.string();

@@ -1,10 +1,19 @@
 #include "storage/csv_record_reader.h"
 
 #include <cstdint>
+#include <filesystem>
 #include <iterator>
 #include <sstream>
 
+#include "core/error.h"
+
 namespace zsm {
+
+void refuse_folder_as_csv(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path, "is a folder, not a CSV file");
+}
+
 
 namespace {
 

@@ -13,6 +13,10 @@
 
 namespace zsm {
 
+// Throws InputError(path, "is a folder, not a CSV file") for a folder, which an ifstream opens
+// and then fails to read with an exception that names no file.
+void refuse_folder_as_csv(const std::string& path);
+
 class CsvRecordReader {
  public:
   explicit CsvRecordReader(std::istream& in);  // reads the whole stream

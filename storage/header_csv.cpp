@@ -23,6 +23,7 @@ int HeaderCsv::column(std::initializer_list<const char*> names) const {
 }
 
 HeaderCsv read_header_csv(const std::string& path, const std::string& unreadable, const std::string& empty) {
+  refuse_folder_as_csv(path);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, unreadable);
   CsvRecordReader records(in);

@@ -91,6 +91,7 @@ std::string format_timedelta(double seconds) {
 }
 
 IntervalsCsv read_intervals_csv(const std::string& path) {
+  refuse_folder_as_csv(path);
   std::ifstream in(path);
   if (!in) throw InputError(path, "cannot be opened (is this a PATS data folder?)");
   CsvRecordReader records(in);

@@ -120,6 +120,7 @@ std::vector<WordTiming> read_pocketsphinx_alignment(const std::string& path) {
 }
 
 std::vector<WordTiming> read_word_timings_csv(const std::string& path) {
+  refuse_folder_as_csv(path);
   std::ifstream in(path);
   if (!in) throw InputError(path, "cannot be read");
   CsvRecordReader records(in);

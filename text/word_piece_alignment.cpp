@@ -103,6 +103,7 @@ AlignedText align_word_pieces(const std::vector<WordTiming>& words, const WordPi
 }
 
 std::vector<std::int64_t> read_word_piece_word_index_csv(const std::string& path) {
+  refuse_folder_as_csv(path);
   std::ifstream in(path);
   if (!in) throw InputError(path, "cannot be read");
   CsvRecordReader records(in);

@@ -321,6 +321,22 @@ TEST_F(EvaluateE2e, BadPairsAreReportedOneByOneAndTheRestEvaluated) {
       << out;
   EXPECT_NE(out.find("typo.csv: --counterfactuals: no such file"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(out5 / "report.json"));
+  // So is a --speakers-manifest that is not there, or that says neither seen nor unseen.
+  EXPECT_EQ(evaluate("--bank " + bank() + " --pairs " + pairs.string() + " --out " + out5.string() + " --baselines none --speakers-manifest " +
+                         (dir_->path() / "typo_speakers.csv").string(),
+                     &out),
+            1)
+      << out;
+  EXPECT_NE(out.find("typo_speakers.csv: --speakers-manifest: no such file"), std::string::npos) << out;
+  const fs::path bogus = dir_->path() / "bogus_speakers.csv";
+  std::ofstream(bogus) << "speaker,condition\n" << f[2] << ",bogus\n";
+  EXPECT_EQ(evaluate("--bank " + bank() + " --pairs " + pairs.string() + " --out " + out5.string() + " --baselines none --speakers-manifest " +
+                         bogus.string(),
+                     &out),
+            1)
+      << out;
+  EXPECT_NE(out.find(bogus.string() + ": line 2: condition \"bogus\" is not seen or unseen"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(out5 / "report.json"));
   EXPECT_EQ(evaluate("--bank " + bank() + " --pairs " + pairs.string() + " --out " + pairs.string() + " --baselines none", &out), 1) << out;
   EXPECT_NE(out.find("--out: is a file; give a folder for the report"), std::string::npos) << out;
 

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
 
 #include "core/error.h"
@@ -25,6 +26,16 @@ TEST(GroundTruthIndex, ReadsPandasExportsAsThePairsAreRead) {
   EXPECT_TRUE(read_ground_truth_index((dir / "none.csv").string(), "/corpus").empty());  // a real corpus has none
   std::ofstream(csv) << "source_interval,target_speaker\n1,a\n";
   EXPECT_THROW(read_ground_truth_index(csv, "/corpus"), InputError);
+  // A row without its file would leave its pair without ground truth, unsaid: refused with its line.
+  std::ofstream(csv) << "source_interval,target_speaker,file\n1,a,x.h5\n2,b,\n";
+  try {
+    read_ground_truth_index(csv, "/corpus");
+    ADD_FAILURE() << "a row without a file accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.what(), csv + ": line 3: needs a source_interval, a target_speaker and a file");
+  }
+  std::filesystem::create_directories(dir / "a_folder.csv");
+  EXPECT_THROW(read_ground_truth_index((dir / "a_folder.csv").string(), "/corpus"), InputError);
 }
 
 }  // namespace
