@@ -125,7 +125,8 @@ int run_synthesize(const SynthesizeArgs& a) {
     resolver = std::make_unique<BankStyleResolver>(*bank);  // InputError when empty
     bank->require_model(info.content_hash, style_modalities_to_string(info.style_modalities));
   }
-  std::vector<std::string> problems;  // rows of --pairs, files of --style-from that could not be used
+  std::vector<std::string> problems;        // rows of --pairs that could not be used: failed pairs
+  std::vector<std::string> style_problems;  // files of --style-from that could not be used: not outputs, still not a full success
   std::vector<float> folder_style;
   std::string folder_spec;
   if (!a.style_from.empty()) {
@@ -135,7 +136,7 @@ int run_synthesize(const SynthesizeArgs& a) {
     const auto& seg = styles.folder;
     for (const auto& p : seg.problems) {  // the style is the rest's mean, as `style add` enrols it; not a full success
       log_warn("synthesize: --style-from: " + p);
-      problems.push_back("--style-from: " + p);
+      style_problems.push_back("--style-from: " + p);
     }
     std::vector<const std::vector<float>*> vectors;
     for (const auto& v : styles.vectors) vectors.push_back(&v);
@@ -194,6 +195,7 @@ int run_synthesize(const SynthesizeArgs& a) {
     }
     job.source_speaker = it->second.speaker;
     job.source_path = catalog.resolve_path(it->second.path);
+    job.source_frames = it->second.frames;
     if (same_file(job.out_path, job.source_path)) {
       SynthesisOutcome o;
       o.job = job;
@@ -219,7 +221,10 @@ int run_synthesize(const SynthesizeArgs& a) {
   }
   std::sort(report.outcomes.begin(), report.outcomes.end(),
             [](const SynthesisOutcome& x, const SynthesisOutcome& y) { return x.job.index < y.job.index; });
-  log_info("synthesize: " + std::to_string(report.ok) + " written, " + std::to_string(report.failed + problems.size()) + " failed");
+  log_info("synthesize: " + std::to_string(report.ok) + " written, " + std::to_string(report.failed + problems.size()) + " failed" +
+           (style_problems.empty() ? std::string()
+                                   : "; the style is the mean of the rest of --style-from, " + std::to_string(style_problems.size()) +
+                                         " of its files could not be used"));
   if (!pairs_mode && report.failed > 0) log_error("synthesize: " + report.outcomes.front().reason);
 
   if (a.json) {
@@ -227,15 +232,17 @@ int run_synthesize(const SynthesizeArgs& a) {
     j["model"] = a.model;
     j["checkpoint"] = info.content_hash;
     j["windowing"] = synthesis_windowing_text(runner);
-    j["problems"] = problems;
+    std::vector<std::string> all = problems;
+    all.insert(all.end(), style_problems.begin(), style_problems.end());
+    j["problems"] = all;
     j["failed"] = report.failed + problems.size();  // bad rows fail too, as the log line counts them
-    j["ok"] = report.failed == 0 && problems.empty();  // the exit status' full success
+    j["ok"] = report.failed == 0 && all.empty();  // the exit status' full success
     std::cout << json_text(j) << "\n";
   } else {
     for (const auto& o : report.outcomes)
       if (o.ok) std::cout << o.job.out_path << "\n";
   }
-  return report.failed == 0 && problems.empty() ? kExitOk : kExitFailures;
+  return report.failed == 0 && problems.empty() && style_problems.empty() ? kExitOk : kExitFailures;
 }
 
 }  // namespace

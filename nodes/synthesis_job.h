@@ -17,6 +17,7 @@ struct SynthesisJob {
   std::string source_id;       // catalog interval id
   std::string source_speaker;
   std::string source_path;     // the interval's file (catalog.resolve_path)
+  std::size_t source_frames = 0;  // its pose frames as catalogued (0: not checked): another file there now is refused
   std::string style_spec;      // as given ("oliver*0.7+seth*0.3", "#42", "folder DIR")
   double style_scale = 1.0;
   std::string out_path;        // the file to write

@@ -21,6 +21,10 @@ SynthesisInput SynthesisReadNode::read_one(const SynthesisJob& job) const {
     for (auto& unusable : leave_out_unusable_keys(in.source)) left_out.push_back(std::move(unusable));
     for (const auto& [key, problem] : left_out) in.note += (in.note.empty() ? "" : "; ") + left_out_note(key, problem);
     if (!in.source.pose_data) throw InputError(job.source_path, "missing key pose/data (the output is placed in the source's pixel frame)");
+    if (job.source_frames != 0 && in.source.frames() != job.source_frames)
+      throw InputError(job.source_path, "has " + std::to_string(in.source.frames()) + " pose frames, the catalog " +
+                                            std::to_string(job.source_frames) + " for interval " + job.source_id +
+                                            ": the file changed since it was catalogued; re-run `zsm-pipeline ingest`");
     in.content = extract_interval_features(in.source, config_, job.source_path);
     in.content.interval_id = job.source_id;
     in.content.speaker = job.source_speaker;

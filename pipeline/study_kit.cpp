@@ -234,6 +234,7 @@ StudyKitReport build_study_kit(const ZsmstmRunner& runner, const Catalog& catalo
     job.source_id = row.source_id;
     job.source_speaker = src->second->speaker;
     job.source_path = catalog.resolve_path(src->second->path);
+    job.source_frames = src->second->frames;
     job.style_spec = row.target_speaker;
     // Written aside first (see below), into poses/ once the design is known to be this folder's.
     job.out_path = (pending_transfers(out) / transfer_path(out, row.source_id, row.target_speaker).filename()).string();

@@ -15,6 +15,7 @@
 
 #include "storage/intervals_csv.h"
 #include "storage/pats_h5.h"
+#include "storage/catalog.h"
 #include "tests/support/small_model_config.h"
 #include "tests/support/temp_dir.h"
 
@@ -162,6 +163,11 @@ TEST_F(SynthesizeE2e, StyleFromAFolderWithABadFileSaysSoAndExitsOne) {
   EXPECT_TRUE(fs::exists(out_h5));
   EXPECT_NE(out.find(broken_id + ".h5"), std::string::npos) << out;
   EXPECT_NE(out.find("\"problems\":[\"--style-from: "), std::string::npos) << out;
+  // The one output was written: the folder's bad file is no failed output.
+  EXPECT_NE(out.find("synthesize: 1 written, 0 failed; the style is the mean of the rest of --style-from, 1 of its files could not be used"),
+            std::string::npos)
+      << out;
+  EXPECT_NE(out.find("\"failed\":0"), std::string::npos) << out;
 }
 
 TEST_F(SynthesizeE2e, PairsWriteOneFilePerPairAndABadPairIsRecordedWhileTheRestGoOn) {
@@ -263,6 +269,35 @@ TEST_F(SynthesizeE2e, BadInputsSayWhatAndWriteNothing) {
   EXPECT_EQ(zsm(synth("--pairs " + pairs.string() + " --bank " + bank() + " --out " + a_file), &out), 2) << out;
   EXPECT_NE(out.find(a_file + " is a file: with --pairs, --out is a folder"), std::string::npos) << out;
   EXPECT_EQ(out.find("synthesize: model"), std::string::npos) << out;  // refused before the model is loaded
+  // Another file where the catalogued source was (copied over it since the ingest): refused, not
+  // synthesized and labelled as the catalogued interval. A copy of the corpus, by --corpus-root.
+  {
+    const fs::path copy = dir() / "swapped_corpus";
+    fs::copy(corpus(), copy, fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+    const Catalog catalog = Catalog::open_read_only(db());
+    std::string source_file, other_file;
+    std::size_t source_frames = 0;
+    for (const auto& iv : catalog.intervals())
+      if (iv.interval_id == source_) {
+        source_file = iv.path;
+        source_frames = iv.frames;
+      }
+    for (const auto& iv : catalog.intervals())
+      if (iv.frames != source_frames && other_file.empty()) other_file = iv.path;
+    ASSERT_FALSE(other_file.empty());
+    fs::copy_file(copy / other_file, copy / source_file, fs::copy_options::overwrite_existing);
+    out.clear();
+    EXPECT_EQ(zsm(synth("--source " + source_ + " --style " + unseen_[0] + " --bank " + bank() + " --out " + out_h5 + " --corpus-root " +
+                        copy.string()),
+                  &out),
+              1)
+        << out;
+    EXPECT_NE(out.find("pose frames, the catalog " + std::to_string(source_frames) + " for interval " + source_ +
+                       ": the file changed since it was catalogued"),
+              std::string::npos)
+        << out;
+    EXPECT_FALSE(fs::exists(out_h5));
+  }
   // A source not in the catalog.
   out.clear();
   EXPECT_EQ(zsm(synth("--source 999999999 --style " + unseen_[0] + " --bank " + bank() + " --out " + out_h5), &out), 1) << out;
