@@ -117,12 +117,16 @@ void run_intervals(const IntervalsArgs& args, int& exit_status) {
   const auto intervals = catalog.intervals(filter);
   // A filter that matches nothing is a failure: a misspelt speaker is not an empty corpus.
   const bool nothing_matched = intervals.empty() && (!args.speakers.empty() || !args.splits.empty());
+  const std::string nothing_text =
+      "catalog intervals: no interval of the speakers and splits given in " + args.db_path + " (see `zsm-pipeline catalog stats`)";
   if (args.json) {
     nlohmann::json rows = nlohmann::json::array();
     for (const auto& iv : intervals)
       rows.push_back({{"interval_id", iv.interval_id}, {"speaker", iv.speaker}, {"split", iv.split}, {"frames", iv.frames},
                       {"seconds", static_cast<double>(iv.frames) / kPatsFps}, {"text", iv.has_bert}, {"path", iv.path}});
-    std::cout << json_text(nlohmann::json{{"ok", !nothing_matched}, {"db", args.db_path}, {"intervals", rows}}) << std::endl;
+    nlohmann::json j{{"ok", !nothing_matched}, {"db", args.db_path}, {"intervals", rows}};
+    if (nothing_matched) j["error"] = nothing_text;
+    std::cout << json_text(j) << std::endl;
   } else {
     std::printf("%-16s %-24s %-6s %8s %5s  %s\n", "interval", "speaker", "split", "seconds", "text", "file (in the corpus)");
     for (const auto& iv : intervals)
@@ -130,7 +134,7 @@ void run_intervals(const IntervalsArgs& args, int& exit_status) {
                   static_cast<double>(iv.frames) / kPatsFps, iv.has_bert ? "yes" : "no", iv.path.c_str());
   }
   if (nothing_matched) {
-    log_error("catalog intervals: no interval of the speakers and splits given in " + args.db_path + " (see `zsm-pipeline catalog stats`)");
+    log_error(nothing_text);
     exit_status = kExitFailures;
     return;
   }

@@ -190,7 +190,7 @@ void add_ingest_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--max-gap", args->max_gap_seconds,
                   "Raw speaker folder: fill detection gaps up to this many seconds by interpolation (confidence 0)")
       ->default_val(0.5)
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0.0, 3600.0).description("seconds, 0 to 3600"));
   cmd->add_option("--max-unreadable-frames", args->max_unreadable_share,
                   "Raw speaker folder: share of a video's *_keypoints.json files that may be unreadable (truncated, "
                   "garbage, wrong keypoint lists); each is read as a frame with no detection, filled like a gap, and "

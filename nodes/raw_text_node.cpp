@@ -46,8 +46,9 @@ RawText RawTextNode::operator()(const RawVideoJob& job) const {
     if (const std::size_t bad = count_non_finite(p.vectors.values.data(), p.vectors.values.size(), &first))
       throw InputError(job.bert_path, non_finite_problem("the array", bad, first, p.vectors.cols));
     if (p.vectors.cols != static_cast<std::size_t>(kBertDim))
-      throw InputError(job.bert_path, "has " + std::to_string(p.vectors.cols) + " columns, expected " +
-                                          std::to_string(kBertDim) + " (bert-base vectors, one row per word piece)");
+      throw InputError(job.bert_path, "holds " + std::to_string(p.vectors.rows) + " x " + std::to_string(p.vectors.cols) +
+                                          " values, expected P x " + std::to_string(kBertDim) +
+                                          " (bert-base vectors, one row per word piece; a 1-D array is one column)");
     p.token_ids = read_npy_int64(job.tokens_path);
     p.word_index = read_word_piece_word_index_csv(job.word_pieces_path);
     std::string problem = check_word_pieces(p, r.words.size());

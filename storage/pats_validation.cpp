@@ -222,6 +222,11 @@ PatsValidation validate_pats_facts(const PatsImageFacts& given, std::optional<do
         break;
       }
       case PatsRows::kMel400Rate: {
+        if (shape->rows == 0) {  // not "covers only 1 frame" (the tolerance's)
+          v.problems.push_back(std::string(rule.key) + " has no rows (no audio)");
+          required_present = false;
+          break;
+        }
         const double seconds = rows / kMel400FramesPerSecond;
         // Frames whose start lies within the mel (by time, within the tolerance).
         cover(static_cast<std::size_t>(std::max(0.0, std::floor((seconds + kAudioToleranceSeconds) * kPatsFps))));

@@ -187,6 +187,9 @@ TEST(IngestE2E, ExitStatusesAndHumanOutput) {
   EXPECT_NE(out.find("oliver"), std::string::npos) << out;
   EXPECT_EQ(run_command(binary_path() + " catalog intervals --db " + quote(db) + " --speaker olivr", &out, true), 1) << out;
   EXPECT_NE(out.find("no interval of the speakers and splits given"), std::string::npos) << out;
+  out.clear();
+  EXPECT_EQ(run_command(binary_path() + " catalog intervals --db " + quote(db) + " --speaker olivr --json", &out), 1) << out;
+  EXPECT_NE(nlohmann::json::parse(out).value("error", "").find("no interval of the speakers and splits given"), std::string::npos) << out;
 
   out.clear();
   EXPECT_EQ(run_command(binary_path() + " ingest " + quote(dir.str()) + " --db " + quote(db), &out, true), 2);

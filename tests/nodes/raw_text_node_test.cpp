@@ -95,7 +95,7 @@ TEST(RawTextNode, PiecesThatDoNotFitOrAreIncompleteAreErrors) {
 
   j = librivox_job(tmp, 44);
   write_npy_f32(j.bert_path, 2, 3, {1, 2, 3, 4, 5, 6});
-  EXPECT_NE(RawTextNode{}(j).status.reason().find("expected 768"), std::string::npos);
+  EXPECT_NE(RawTextNode{}(j).status.reason().find("expected P x 768"), std::string::npos);
 
   j = librivox_job(tmp, 44);
   j.tokens_path.clear();

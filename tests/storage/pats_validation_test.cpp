@@ -209,6 +209,14 @@ TEST(PatsValidation, LogMel512AcceptsAnyPlausibleNativeRate) {
   }
 }
 
+TEST(PatsValidation, AnEmptySpectrogramSaysSo) {
+  auto iv = make_pats_interval(150, 9);
+  iv.log_mel_400 = Array2D<float>(0, kLogMel400Bins);
+  const auto v = validate_pats_interval(iv);
+  EXPECT_EQ(v.reason(), "audio/log_mel_400 has no rows (no audio)");
+  EXPECT_EQ(v.covered_frames, 0u);
+}
+
 TEST(PatsValidation, CsvDurationMustAgree) {
   const auto iv = make_pats_interval(150, 9);
   EXPECT_TRUE(validate_pats_interval(iv, 10.1).ok());
