@@ -1,9 +1,11 @@
 #include "eval/gnuplot_charts.h"
 
 #include <fcntl.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -19,10 +21,16 @@ using json = nlohmann::ordered_json;
 double value_or_nan(const json& v) { return v.is_number() ? v.get<double>() : std::nan(""); }
 
 // Runs `program script` with stdout and stderr into `log`; what went wrong, or empty.
-std::string run_gnuplot(const std::string& program, const std::string& script, const std::string& log) {
+std::string run_gnuplot(const std::string& program, const std::string& script, const std::string& log, const std::string& cwd) {
+  const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) return "cannot start " + program + " (fork failed)";
   if (pid == 0) {
+    // Ends with evaluate (a killed run left gnuplot running); in the script's folder, whose
+    // relative output name it writes.
+    prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (getppid() != parent) _exit(127);
+    if (chdir(cwd.c_str()) != 0) _exit(126);
     const int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd >= 0) {
       dup2(fd, 1);
@@ -110,34 +118,45 @@ void remove_distance_charts(const std::string& dir) {
 ChartOutcome draw_distance_charts(const json& report, const std::string& dir, const std::string& gnuplot,
                                   const std::string& model) {
   ChartOutcome out;
-  // An earlier run's charts in a reused folder would pass for this report's (a condition it lacks,
-  // or no gnuplot now): gone before anything is drawn.
-  remove_distance_charts(dir);
+  // Drawn aside, in a staging folder, then put in place: an earlier run's charts in a reused folder
+  // would pass for this report's (a condition it lacks, or no gnuplot now), so they go, but only
+  // once the new ones are drawn (a run killed while drawing leaves the earlier report whole).
+  const fs::path staging = fs::path(dir) / ".charts.pending";
+  std::error_code ec;
+  fs::remove_all(staging, ec);
   const std::string program = find_program(gnuplot);
   if (program.empty()) {
+    remove_distance_charts(dir);
     out.problem = "gnuplot (" + gnuplot + ") was not found: no charts drawn (install it: scripts/setup.sh, Debian package gnuplot-nox)";
     return out;
   }
+  fs::create_directories(staging);
   for (const auto& [cond, name] : kCharts) {
     const std::string file = name;
-    const std::string png = (fs::path(dir) / (file + ".png")).string();
-    const std::string script = distance_chart_script(report, cond, png, model);
+    // The script names its output relative to its own folder: it draws wherever the folder is moved.
+    const std::string script = distance_chart_script(report, cond, file + ".png", model);
     if (script.empty()) continue;
-    const std::string gp = (fs::path(dir) / (file + ".gp")).string();
+    const std::string gp = (staging / (file + ".gp")).string();
     std::ofstream(gp) << script;
-    const std::string problem = run_gnuplot(program, gp, (fs::path(dir) / (file + ".gnuplot.log")).string());
+    std::string problem = run_gnuplot(program, gp, (staging / (file + ".gnuplot.log")).string(), staging.string());
+    for (std::size_t at = problem.find(staging.string()); at != std::string::npos; at = problem.find(staging.string(), at + dir.size()))
+      problem.replace(at, staging.string().size(), dir);  // where the files will be
+    const fs::path png = staging / (file + ".png");
     if (!problem.empty()) {
       if (!out.problem.empty()) out.problem += "; ";
       out.problem += problem;
       continue;
     }
     if (!fs::exists(png) || fs::file_size(png) == 0) {
-      out.problem += (out.problem.empty() ? "" : "; ") + program + " wrote no " + png;
+      out.problem += (out.problem.empty() ? "" : "; ") + program + " wrote no " + (fs::path(dir) / (file + ".png")).string();
       continue;
     }
-    fs::remove(fs::path(dir) / (file + ".gnuplot.log"));
+    fs::remove(staging / (file + ".gnuplot.log"));
     out.files.push_back(file + ".png");
   }
+  remove_distance_charts(dir);
+  for (const auto& e : fs::directory_iterator(staging, ec)) fs::rename(e.path(), fs::path(dir) / e.path().filename(), ec);
+  fs::remove_all(staging, ec);
   return out;
 }
 

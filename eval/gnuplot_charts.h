@@ -25,7 +25,9 @@ struct ChartOutcome {
 // .gnuplot.log), which would pass for a new report's; draw_distance_charts starts with it.
 void remove_distance_charts(const std::string& dir);
 
-// Writes figure5_seen.png / figure6_unseen.png and their .gp scripts into `dir`. `gnuplot`: a
+// Writes figure5_seen.png / figure6_unseen.png and their .gp scripts (output named relative to the
+// script's folder) into `dir`: drawn in <dir>/.charts.pending, then put in place of the earlier
+// run's, so a run killed while drawing leaves them. `gnuplot`: a
 // program name looked up in PATH, or a path. Never throws for a missing or failing gnuplot: says
 // so in `problem` (the caller reports it and carries on).
 ChartOutcome draw_distance_charts(const nlohmann::ordered_json& report, const std::string& dir,

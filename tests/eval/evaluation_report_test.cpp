@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 
@@ -12,6 +13,8 @@
 
 namespace zsm {
 namespace {
+
+namespace fs = std::filesystem;
 
 // Joints {3, 6}: joint 3 moves `speed` px per frame along x from (0, 0); joint 6 rests at (10, 20).
 Array2D<double> moving(std::size_t T, double speed) {
@@ -129,6 +132,14 @@ TEST(EvaluationReport, ChartScriptHasOneBarPairPerMetricAndGnuplotDrawsIt) {
   EXPECT_EQ(draw_distance_charts(r, dir.path().string()).files, std::vector<std::string>{"figure5_seen.png"});
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "figure6_unseen.png"));
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "figure6_unseen.gp"));
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / ".charts.pending"));  // drawn aside, then put in place
+  // The script draws where it lies: its output is named relative to its folder.
+  const fs::path moved = dir.path() / "moved";
+  fs::create_directories(moved);
+  fs::rename(dir.path() / "figure5_seen.gp", moved / "figure5_seen.gp");
+  ASSERT_EQ(std::system(("cd " + moved.string() + " && " + find_program("gnuplot") + " figure5_seen.gp").c_str()), 0);
+  EXPECT_TRUE(fs::exists(moved / "figure5_seen.png"));
+  // Without gnuplot the earlier charts go too: a report without charts, never with an earlier one's.
   draw_distance_charts(r, dir.path().string(), "/nonexistent/gnuplot");
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "figure5_seen.png"));
 }
