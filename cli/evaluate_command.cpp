@@ -167,8 +167,7 @@ int run_evaluate(const EvaluateArgs& a) {
       try {
         resolver->resolve(p.target_speaker, 1.0);
       } catch (const Error& e) {
-        failures.push_back("pair (" + p.source_interval + ", " + p.target_speaker + "): " + e.what() +
-                           " (add the speaker with `zsm-pipeline style add` or `style build`)");
+        failures.push_back("pair (" + p.source_interval + ", " + p.target_speaker + "): " + e.what());
         continue;
       }
     } else {
@@ -243,6 +242,7 @@ int run_evaluate(const EvaluateArgs& a) {
     report["targets"] = json::object();
     report["options"] = {{"bootstrap_resamples", a.resamples}, {"seed", a.seed}, {"level", 0.95}};
     failures.push_back("no pair could be evaluated");
+    log_error("evaluate: no pair could be evaluated (the reasons above; report.json lists them)");
   }
   json run;
   run["model"] = a.model;
@@ -288,8 +288,17 @@ int run_evaluate(const EvaluateArgs& a) {
     report["charts"]["note"] = "Charts not drawn: " + charts.problem;
     log_error("evaluate: charts not drawn: " + charts.problem);
   }
-  std::ofstream(fs::path(a.out) / "report.json") << json_text(report, 2) << "\n";
-  std::ofstream(fs::path(a.out) / "report.md") << report_markdown(report);
+  // Whole or not at all: a run killed here leaves the earlier report, not half of this one.
+  for (const auto& [name, text] : {std::pair{std::string("report.json"), json_text(report, 2) + "\n"},
+                                   std::pair{std::string("report.md"), report_markdown(report)}}) {
+    const fs::path final_path = fs::path(a.out) / name, tmp = final_path.string() + ".tmp";
+    {
+      std::ofstream f(tmp, std::ios::trunc);
+      f << text;
+      if (!f) throw InputError(tmp, "cannot be written");
+    }
+    fs::rename(tmp, final_path);
+  }
 
   const bool ok = failures.empty() && charts.problem.empty();
   log_info("evaluate: " + std::to_string(cases.size()) + " pairs evaluated, " + std::to_string(failures.size()) + " problems");
