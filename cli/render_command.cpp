@@ -66,6 +66,7 @@ void run(RenderArgs& args, int& exit_status) {
     o.progress = stderr_is_terminal();  // a bar on a terminal only, never in logs
     const RenderReport report = run_render(o);
     if (args.json) std::cout << json_text(render_report_json(report)) << std::endl;
+    else std::cout << report.out << std::endl;  // the path written
     exit_status = kExitOk;
   } catch (const std::invalid_argument& e) {
     log_error("render: " + std::string(e.what()));

@@ -91,6 +91,7 @@ void run_build(const BuildArgs& a, int& exit_status) {
   for (const auto& s : r.speakers)
     for (const auto& p : s.problems) log_warn("style build: " + s.speaker + ": " + p);
   if (a.json) print(style_build_report_json(r));
+  else std::cout << o.bank_path << std::endl;  // the path written, as every command gives it
   exit_status = r.ok() ? kExitOk : kExitFailures;
 }
 
@@ -107,6 +108,7 @@ void run_merge(const MergeArgs& a, int& exit_status) {
            std::to_string(r.vectors) + " vectors" +
            (r.segments_failed ? ", " + std::to_string(r.segments_failed) + " segments failed in the shards' builds" : std::string()));
   if (a.json) print(style_bank_merge_json(r));
+  else std::cout << r.out << std::endl;
   exit_status = kExitOk;
 }
 
@@ -123,6 +125,7 @@ void run_add(const AddArgs& a, int& exit_status) {
   log_info("style add: " + r.speaker + " (" + r.condition + ", " + std::to_string(r.segments) + " segments) " +
            (r.replaced ? "replaced in " : "written to ") + r.bank);
   if (a.json) print(style_add_report_json(r));
+  else std::cout << r.bank << std::endl;
   exit_status = r.problems.empty() ? kExitOk : kExitFailures;
 }
 
@@ -270,6 +273,8 @@ void run_remove(const RemoveArgs& a, int& exit_status) {
   log_info("style remove: " + a.speaker + " (" + std::to_string(s->segments) + " vectors) removed from " + a.bank.bank);
   if (a.bank.json)
     print({{"bank", a.bank.bank}, {"removed", a.speaker}, {"vectors", s->segments}, {"speakers_left", bank.speakers().size()}});
+  else
+    std::cout << a.bank.bank << std::endl;
   exit_status = kExitOk;
 }
 
@@ -285,6 +290,7 @@ void run_export(const ExportArgs& a, int& exit_status) {
   log_info("style export: " + std::to_string(r.vectors) + " vectors of " + std::to_string(r.speakers) + " speakers -> " +
            r.npy_path + ", " + r.csv_path);
   if (a.bank.json) print(style_export_json(r));
+  else std::cout << r.npy_path << "\n" << r.csv_path << "\n" << r.json_path << std::endl;
   exit_status = kExitOk;
 }
 
@@ -303,6 +309,7 @@ void run_map(const MapArgs& a, int& exit_status) {
            std::to_string(r.unseen_speakers) + " unseen) -> " + r.png + " (PC1+PC2: " +
            fixed(100 * (r.variance_explained[0] + r.variance_explained[1]), 0) + "% of the variance)");
   if (a.bank.json) print(style_map_json(r));
+  else std::cout << r.png << std::endl;
   exit_status = kExitOk;
 }
 

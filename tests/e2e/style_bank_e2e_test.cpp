@@ -451,7 +451,7 @@ TEST_F(StyleBankE2e, QueriesKeepWorkingWhileAnotherProcessAddsSpeakers) {
   const std::string bin = binary_path();
   const fs::path done = dir_->path() / "writer_done";
   const std::string writer = "( for s in syn_fiery syn_ivory; do " + bin + " -q style add --bank " + bank + " --model " + model() +
-                             " --speaker $s --from " + corpus() + " --threads 1 || echo WRITER_FAILED; done; touch " +
+                             " --speaker $s --from " + corpus() + " --threads 1 >/dev/null || echo WRITER_FAILED; done; touch " +
                              done.string() + " ) &";
   const std::string reader = "n=0; while [ ! -f " + done.string() + " ] || [ $n -eq 0 ]; do " + bin + " -q style query --bank " + bank +
                              " --speaker syn_upbeat --json || echo READER_FAILED; n=$((n+1)); done; wait";
