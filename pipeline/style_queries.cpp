@@ -26,15 +26,17 @@ bool all_digits(const std::string& s) {
 }
 
 StyleBankVector find_segment(const StyleBank& bank, const StyleQuery& q) {
-  if (all_digits(q.segment)) {
-    if (q.segment.size() > 18) throw InputError(bank.path(), "has no vector id " + q.segment + " (see `style export` for the ids)");
-    auto v = bank.vector(std::stoll(q.segment));
-    if (!v) throw InputError(bank.path(), "has no vector id " + q.segment + " (see `style export` for the ids)");
+  // A vector id, bare or as a style spec names it (#42, what synthesize --style takes).
+  const std::string id = q.segment.size() > 1 && q.segment[0] == '#' ? q.segment.substr(1) : q.segment;
+  if (all_digits(id)) {
+    if (id.size() > 18) throw InputError(bank.path(), "has no vector id " + id + " (see `style export` for the ids)");
+    auto v = bank.vector(std::stoll(id));
+    if (!v) throw InputError(bank.path(), "has no vector id " + id + " (see `style export` for the ids)");
     return *v;
   }
   const auto colon = q.segment.rfind(':');
   if (colon == std::string::npos || colon == 0 || !all_digits(q.segment.substr(colon + 1)))
-    throw InputError(bank.path(), "--segment " + q.segment + ": expected INTERVAL_ID:FIRST_FRAME or a vector id");
+    throw InputError(bank.path(), "--segment " + q.segment + : expected INTERVAL_ID:FIRST_FRAME or a vector id (42 or #42)");
   const std::string interval = q.segment.substr(0, colon);
   if (q.segment.size() - colon - 1 > 18) throw InputError(bank.path(), "--segment " + q.segment + ": the first frame is too large for any interval");
   const auto first = static_cast<std::size_t>(std::stoull(q.segment.substr(colon + 1)));
