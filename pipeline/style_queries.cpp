@@ -36,7 +36,7 @@ StyleBankVector find_segment(const StyleBank& bank, const StyleQuery& q) {
   }
   const auto colon = q.segment.rfind(':');
   if (colon == std::string::npos || colon == 0 || !all_digits(q.segment.substr(colon + 1)))
-    throw InputError(bank.path(), "--segment " + q.segment + : expected INTERVAL_ID:FIRST_FRAME or a vector id (42 or #42)");
+    throw InputError(bank.path(), "--segment " + q.segment + ": expected INTERVAL_ID:FIRST_FRAME or a vector id (42 or #42)");
   const std::string interval = q.segment.substr(0, colon);
   if (q.segment.size() - colon - 1 > 18) throw InputError(bank.path(), "--segment " + q.segment + ": the first frame is too large for any interval");
   const auto first = static_cast<std::size_t>(std::stoull(q.segment.substr(colon + 1)));
