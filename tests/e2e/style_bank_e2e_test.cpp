@@ -251,7 +251,7 @@ TEST_F(StyleBankE2e, ListShowQueryExportMapRemove) {
   for (const auto& m : byseg["matches"]) EXPECT_NE(m["vector_id"].get<std::int64_t>(), std::stoll(e.rows[pick][0]));
   EXPECT_EQ(byseg["matches"][0]["vector_id"], byvec["matches"][1]["vector_id"]);
   // By vector id, bare or as styles name it (#42): the same query.
-  for (const std::string& id : {e.rows[pick][0], "#" + e.rows[pick][0]})
+  for (const std::string& id : {e.rows[pick][0], "'#" + e.rows[pick][0] + "'"})  // quoted: # starts a shell comment
     EXPECT_EQ(zsm_json("style query --bank " + bank + " --segment " + id + " --segments --k 3")["matches"], byseg["matches"]) << id;
 
   // The map: a PNG with the PCA of every vector.
