@@ -121,7 +121,7 @@ ChartOutcome draw_distance_charts(const json& report, const std::string& dir, co
   // Drawn aside, in a staging folder, then put in place: an earlier run's charts in a reused folder
   // would pass for this report's (a condition it lacks, or no gnuplot now), so they go, but only
   // once the new ones are drawn (a run killed while drawing leaves the earlier report whole).
-  const fs::path staging = fs::path(dir) / ".charts.pending";
+  const fs::path staging = fs::absolute(dir) / ".charts.pending";  // absolute: gnuplot runs in it
   std::error_code ec;
   fs::remove_all(staging, ec);
   const std::string program = find_program(gnuplot);

@@ -139,6 +139,15 @@ TEST(EvaluationReport, ChartScriptHasOneBarPairPerMetricAndGnuplotDrawsIt) {
   fs::rename(dir.path() / "figure5_seen.gp", moved / "figure5_seen.gp");
   ASSERT_EQ(std::system(("cd " + moved.string() + " && " + find_program("gnuplot") + " figure5_seen.gp").c_str()), 0);
   EXPECT_TRUE(fs::exists(moved / "figure5_seen.png"));
+  // A folder given relative to the working directory (as the main job gives out/evaluation).
+  {
+    const fs::path cwd = fs::current_path();
+    fs::current_path(dir.path());
+    const auto relative = draw_distance_charts(r, "relative/out");
+    fs::current_path(cwd);
+    EXPECT_EQ(relative.problem, "");
+    EXPECT_TRUE(fs::exists(dir.path() / "relative" / "out" / "figure5_seen.png"));
+  }
   // Without gnuplot the earlier charts go too: a report without charts, never with an earlier one's.
   draw_distance_charts(r, dir.path().string(), "/nonexistent/gnuplot");
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "figure5_seen.png"));
