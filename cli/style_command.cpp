@@ -266,7 +266,7 @@ struct RemoveArgs {
 void run_remove(const RemoveArgs& a, int& exit_status) {
   open_bank(a.bank, "style remove").require_not_shard("style remove");  // refused before writing
   StyleBank bank = StyleBank::open(a.bank.bank);
-  const auto s = bank.speaker(a.speaker);
+  const auto s = bank.speaker_entry(a.speaker);  // a damaged one can be removed
   if (!s) throw InputError(a.bank.bank, "has no speaker " + a.speaker + " (`style list` shows those it holds)");
   bank.remove_speaker(a.speaker);
   StyleBankRows::refresh(bank);

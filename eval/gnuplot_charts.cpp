@@ -124,7 +124,8 @@ ChartOutcome draw_distance_charts(const json& report, const std::string& dir, co
   const fs::path staging = fs::absolute(dir) / ".charts.pending";  // absolute: gnuplot runs in it
   std::error_code ec;
   fs::remove_all(staging, ec);
-  const std::string program = find_program(gnuplot);
+  std::string program = find_program(gnuplot);
+  if (!program.empty()) program = fs::absolute(program).string();  // the child runs in the staging folder
   if (program.empty()) {
     remove_distance_charts(dir);
     out.problem = "gnuplot (" + gnuplot + ") was not found: no charts drawn (install it: scripts/setup.sh, Debian package gnuplot-nox)";

@@ -1,5 +1,6 @@
 #include "nodes/raw_pose_node.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -30,8 +31,11 @@ RawPose RawPoseNode::operator()(const RawVideoJob& job) const {
     const double t0 = times.front();
     const auto files = list_openpose_frames_by_number(job.openpose_dir);  // "" where the numbering skips a frame
     const auto count_mismatch = [&](const std::string& decoding) {
-      return InputError(job.openpose_dir, "has " + std::to_string(files.size()) + " *_keypoints.json files but " + job.video_path + " has " +
-                                              std::to_string(times.size()) + " frames" + decoding + ": rerun OpenPose on this video");
+      const auto skipped = static_cast<std::size_t>(std::count(files.begin(), files.end(), std::string()));
+      return InputError(job.openpose_dir, "has " + std::to_string(files.size() - skipped) + " *_keypoints.json files" +
+                                              (skipped ? " (and " + std::to_string(skipped) + " frame numbers without one)" : std::string()) +
+                                              " but " + job.video_path + " has " + std::to_string(times.size()) + " frames" + decoding +
+                                              ": rerun OpenPose on this video");
     };
     // Damaged packets keep their timestamps but decode to no frame, and OpenPose numbers the
     // frames it decodes: when the JSON are fewer, the decoded frames' times may be the ones to match.

@@ -170,7 +170,9 @@ RawVideoListing list_raw_videos(const std::string& root) {
         refuse(speaker, e.path(), "is a soft link to " + fs::read_symlink(e.path(), probe).string() + ", which does not exist: not ingested");
         continue;
       }
-      if (e.is_directory(probe)) {  // OpenPose folders hold JSON; a video here is a level too deep
+      if (e.is_directory(probe)) {  // a video in a folder here is a level too deep, but for OpenPose's own folders
+        const std::string folder = e.path().filename().string();
+        if (folder.size() > 9 && folder.compare(folder.size() - 9, 9, "_openpose") == 0) continue;  // --write_video result.avi
         std::error_code sub_ec;
         for (const auto& inner : fs::directory_iterator(e.path(), sub_ec))
           if (inner.is_regular_file(probe) && is_raw_video_file(inner.path().filename().string())) too_deep.push_back(inner.path());
@@ -188,12 +190,14 @@ RawVideoListing list_raw_videos(const std::string& root) {
     }
     std::sort(videos.begin(), videos.end());
     std::sort(not_videos.begin(), not_videos.end());
+    std::map<std::string, std::vector<fs::path>> videos_by_stem;
+    for (const auto& v : videos) videos_by_stem[v.stem().string()].push_back(v);
     std::sort(too_deep.begin(), too_deep.end());
+    // <stem>/ is the OpenPose folder of <stem>.mp4 when that video is here: its rendering is no video to ingest.
+    std::erase_if(too_deep, [&](const fs::path& v) { return videos_by_stem.count(v.parent_path().filename().string()) != 0; });
     for (const auto& v : too_deep)
       refuse(speaker, v, "is in a folder inside the speaker folder " + dir.string() + ": not ingested; videos go directly in " +
                              (fs::path(root) / "<speaker>").string() + "/");
-    std::map<std::string, std::vector<fs::path>> videos_by_stem;
-    for (const auto& v : videos) videos_by_stem[v.stem().string()].push_back(v);
     for (const auto& f : not_videos)
       if (!videos_by_stem.count(f.stem().string()))  // talk.wav beside talk.mp4 is not the video
         refuse(speaker, f, "has OpenPose keypoints beside it but is no video file (" + f.extension().string() +

@@ -22,6 +22,7 @@
 #include "nodes/interval_read_node.h"
 #include "ingest_worker/interval_worker_read_node.h"
 #include "storage/pats_corpus_listing.h"
+#include "storage/sqlite_db.h"
 
 namespace zsm {
 namespace {
@@ -77,7 +78,12 @@ void check_catalog_for_ingest(const std::string& db_path, const std::string& cor
     throw InputError(db_path, "is a folder: --db is the catalog's file (e.g. " + (fs::path(db_path) / "catalog.db").string() + ")");
   const fs::path parent = fs::absolute(db_path).parent_path();
   if (!fs::is_directory(parent, ec)) throw InputError(db_path, "cannot be created: its folder " + parent.string() + " does not exist");
-  if (!fs::exists(db_path, ec)) return;
+  if (!fs::exists(db_path, ec) || fs::file_size(db_path, ec) == 0) return;  // new, or made empty (mktemp): ingest creates it
+  try {  // an SQLite file with no table yet (a first ingest killed while it made the schema): ingest creates it
+    const SqliteDb db(db_path, SqliteDb::Mode::kReadOnly);
+    if (db.query_int("SELECT count(*) FROM sqlite_master") == 0) return;
+  } catch (const Error&) {
+  }
   const Catalog catalog = Catalog::open_read_only(db_path);  // refuses a style bank, any other file
   const auto recorded = catalog.meta("corpus_root");
   const std::string root = fs::absolute(corpus_root).lexically_normal().string();

@@ -25,7 +25,7 @@ void check_bank_before_work(const StyleAddOptions& o, const StyleBankModel& mode
   const StyleBank bank = StyleBank::open_read_only(o.bank_path);
   bank.require_model(model.checkpoint_hash, model.style_modalities);
   bank.require_not_shard("style add");
-  const auto have = bank.speaker(speaker);
+  const auto have = bank.speaker_entry(speaker);  // a damaged one is replaced, not refused
   if (!have) return;
   if (!o.replace)
     throw InputError(o.bank_path, "already holds a speaker " + speaker + " (" + have->condition + ", from " + have->origin +

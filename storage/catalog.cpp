@@ -179,9 +179,11 @@ void migrate_to_version_3(SqliteDb& db) {
 
 // Version 3 -> 4: each interval's frames without a pose (segments are cut around them), so a merge
 // or a re-cut with another hop cuts as ingest did. Intervals of before read as having none, as
-// they were cut.
+// they were cut, and their recorded hop is cleared, so the next ingest reads each file again and
+// cuts it around them.
 constexpr const char* kSchemaV4Columns = R"sql(
 ALTER TABLE intervals ADD COLUMN frames_without_pose TEXT NOT NULL DEFAULT '';
+UPDATE intervals SET hop = 0;
 )sql";
 
 // Ascending frames as runs, "70-72,199": a long gap is a few characters.

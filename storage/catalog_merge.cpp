@@ -84,7 +84,7 @@ void refuse_out_that_is_no_catalog(const std::string& out_path) {
   if (fs::is_directory(out_path, ec)) throw InputError(out_path, "is a folder: --out is the merged catalog's file");
   const fs::path parent = fs::absolute(out_path).parent_path();
   if (!fs::is_directory(parent, ec)) throw InputError(out_path, "cannot be written: its folder " + parent.string() + " does not exist");
-  if (!fs::exists(out_path, ec)) return;
+  if (!fs::exists(out_path, ec) || fs::file_size(out_path, ec) == 0) return;  // new, or made empty (mktemp)
   const auto refuse = [&](const std::string& what) {
     throw InputError(out_path, "exists and is " + what + ", which the merge would replace: choose another --out, or remove the file");
   };
@@ -97,6 +97,7 @@ void refuse_out_that_is_no_catalog(const std::string& out_path) {
     intervals = has("intervals");
     segments = has("segments");
     vectors = has("vectors");
+    if (db.query_int("SELECT count(*) FROM sqlite_master") == 0) return;  // an empty database
   } catch (const Error&) {
     refuse("no SQLite database");
   }

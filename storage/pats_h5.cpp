@@ -632,7 +632,8 @@ std::vector<std::uint64_t> zero_rows_of(const unsigned char* bytes, std::size_t 
   for (std::size_t r = 0; r < rows; ++r) {
     const unsigned char* row = bytes + r * row_bytes;
     unsigned char any = 0;
-    for (std::size_t i = 0; i < row_bytes; ++i) any |= (i % value_size == value_size - 1) ? (row[i] & top_mask) : row[i];
+    for (std::size_t i = 0; i < row_bytes; ++i)
+      any = static_cast<unsigned char>(any | ((i % value_size == value_size - 1) ? (row[i] & top_mask) : row[i]));
     if (any == 0) out.push_back(r);
   }
   return out;

@@ -103,14 +103,16 @@ constexpr const char* kMendBank = ": the bank is damaged (enrol the speaker agai
 
 // The `dim` floats of a blob; InputError naming `what` when the blob holds another number of them
 // or a NaN or infinity (dim 0: a bank without vectors yet, any length).
-std::vector<float> blob_floats(const SqliteStatement& s, int column, std::size_t dim, const std::string& path, const std::string& what) {
+std::vector<float> blob_floats(const SqliteStatement& s, int column, std::size_t dim, const std::string& path, const std::string& what,
+                               bool checked = true) {
   const std::size_t bytes = s.column_bytes(column);
+  if (!checked) dim = 0;
   if (dim != 0 && bytes != dim * sizeof(float))
     throw InputError(path, what + " has " + std::to_string(bytes) + " bytes, expected " + std::to_string(dim * sizeof(float)) + kMendBank);
   std::vector<float> out(bytes / sizeof(float));
   if (!out.empty()) std::memcpy(out.data(), s.column_blob(column), out.size() * sizeof(float));
   std::size_t first = 0;
-  if (const std::size_t n = count_non_finite(out.data(), out.size(), &first))
+  if (const std::size_t n = checked ? count_non_finite(out.data(), out.size(), &first) : 0)
     throw InputError(path, what + " holds " + std::to_string(n) + " NaN or infinite value" + (n == 1 ? "" : "s") + " (the first at " +
                                std::to_string(first) + ")" + kMendBank);
   return out;
@@ -118,13 +120,13 @@ std::vector<float> blob_floats(const SqliteStatement& s, int column, std::size_t
 
 constexpr const char* kSpeakerColumns = "speaker, condition, origin, segments, mean, spread FROM speakers";
 
-StyleBankSpeaker speaker_row(const SqliteStatement& s, std::size_t dim, const std::string& path) {
+StyleBankSpeaker speaker_row(const SqliteStatement& s, std::size_t dim, const std::string& path, bool checked = true) {
   StyleBankSpeaker out;
   out.speaker = s.column_text(0);
   out.condition = s.column_text(1);
   out.origin = s.column_text(2);
   out.segments = static_cast<std::size_t>(s.column_int(3));
-  out.mean = blob_floats(s, 4, dim, path, "the mean style of speaker " + out.speaker);
+  out.mean = blob_floats(s, 4, dim, path, "the mean style of speaker " + out.speaker, checked);
   out.spread = s.column_double(5);
   return out;
 }
@@ -274,6 +276,13 @@ std::optional<StyleBankSpeaker> StyleBank::speaker(const std::string& name) cons
   s.bind(1, name);
   if (!s.step()) return std::nullopt;
   return speaker_row(s, style_dim(), impl_->path);
+}
+
+std::optional<StyleBankSpeaker> StyleBank::speaker_entry(const std::string& name) const {
+  auto s = impl_->db.prepare(std::string("SELECT ") + kSpeakerColumns + " WHERE speaker = ?");
+  s.bind(1, name);
+  if (!s.step()) return std::nullopt;
+  return speaker_row(s, style_dim(), impl_->path, /*checked=*/false);
 }
 
 std::optional<StyleBankVector> StyleBank::vector(std::int64_t vector_id) const {
@@ -465,7 +474,7 @@ void StyleBank::put_speakers(const StyleBankModel& model, const std::vector<Styl
 bool StyleBank::remove_speaker(const std::string& name) {
   SqliteDb& db = impl_->db;
   SqliteTransaction tx(db);
-  const bool removed = speaker(name).has_value();
+  const bool removed = speaker_entry(name).has_value();
   count_write(db);
   db.prepare("DELETE FROM speakers WHERE speaker = ?").bind(1, name).run();
   if (db.query_int("SELECT count(*) FROM speakers") == 0)

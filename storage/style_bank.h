@@ -113,7 +113,11 @@ class StyleBank {
   void require_model(const std::string& checkpoint_hash, const std::string& style_modalities) const;
 
   std::vector<StyleBankSpeaker> speakers() const;  // ordered by name
+  // The speaker's row; InputError when its stored mean is damaged (another length, NaN or infinity).
   std::optional<StyleBankSpeaker> speaker(const std::string& name) const;
+  // The same without checking the mean (which may be empty or damaged): whether the speaker is
+  // there, for what replaces or removes it, so a damaged speaker can be mended.
+  std::optional<StyleBankSpeaker> speaker_entry(const std::string& name) const;
   std::optional<StyleBankVector> vector(std::int64_t vector_id) const;
   std::vector<StyleBankVector> vectors(const std::string& speaker = {}) const;  // all when empty
   // Mean of the speakers' mean vectors (the bank's "average style"; the origin of --style-scale).

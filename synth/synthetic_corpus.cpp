@@ -187,6 +187,13 @@ SynthCorpusReport generate_synthetic_corpus(const SynthCorpusOptions& o) {
   if (o.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(o.threads));
 
   const std::vector<SpeakerStyle> styles = sample_speaker_styles(o.speakers, o.unseen, o.seed);
+  {  // First: it marks the folder as a synthetic corpus (the guard above), so a run killed before
+     // its manifests is rerun, not refused.
+    std::ostringstream style_csv;
+    style_csv << style_params_csv_header() << '\n';
+    for (const SpeakerStyle& s : styles) style_csv << style_params_csv_row(s) << '\n';
+    write_text_file(root / kStyleParamsFile, style_csv.str());
+  }
   const double target_seconds = o.minutes_per_speaker * 60.0;
   const auto expected = static_cast<std::size_t>(
       o.speakers * std::max<double>(kMinIntervalsPerSpeaker,
@@ -295,13 +302,9 @@ SynthCorpusReport generate_synthetic_corpus(const SynthCorpusOptions& o) {
   }
   write_intervals_csv((root / "cmu_intervals_df.csv").string(), rows);
 
-  std::ostringstream speakers_csv, style_csv, pairs_csv, transcripts_csv;
+  std::ostringstream speakers_csv, pairs_csv, transcripts_csv;
   speakers_csv << "speaker,condition\n";
-  style_csv << style_params_csv_header() << '\n';
-  for (const SpeakerStyle& s : styles) {
-    speakers_csv << s.name << ',' << (s.unseen ? "unseen" : "seen") << '\n';
-    style_csv << style_params_csv_row(s) << '\n';
-  }
+  for (const SpeakerStyle& s : styles) speakers_csv << s.name << ',' << (s.unseen ? "unseen" : "seen") << '\n';
   pairs_csv << "source_interval,source_speaker,target_speaker,condition,file\n";
   for (const EvaluationPair& p : pairs) {
     const IntervalRecord& src = records[p.source];
@@ -323,7 +326,6 @@ SynthCorpusReport generate_synthetic_corpus(const SynthCorpusOptions& o) {
   for (const IntervalRecord& r : records)
     transcripts_csv << r.id << ',' << styles[static_cast<std::size_t>(r.speaker)].name << ',' << csv_quote(r.transcript) << '\n';
   write_text_file(root / kSpeakersManifest, speakers_csv.str());
-  write_text_file(root / kStyleParamsFile, style_csv.str());
   write_text_file(root / kCounterfactualsFile, pairs_csv.str());
   write_text_file(root / kEvalPairsManifest, pairs_csv.str());
   write_text_file(root / kTranscriptsManifest, transcripts_csv.str());

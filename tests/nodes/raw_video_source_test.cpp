@@ -149,6 +149,10 @@ TEST(RawVideoSource, VideosOutsideTheSpeakerFoldersOrWithANameThatIsNotTextAreSa
   fs::create_directories(root / "signer" / "session2");
   write_text_file(root / "signer" / "session2" / "deep.mp4", "x");
   write_text_file(root / "signer" / "cl\xe9.mp4", "x");  // Latin-1
+  // OpenPose's own renderings (--write_video) in a keypoints folder are no videos to ingest.
+  write_text_file(root / "signer" / "clip_openpose" / "result.avi", "x");
+  fs::create_directories(root / "signer" / "clip");
+  write_text_file(root / "signer" / "clip" / "rendered.mp4", "x");
   const RawVideoListing listing = list_raw_videos(root.string());
   ASSERT_EQ(listing.jobs.size(), 1u);
   ASSERT_EQ(listing.refused.size(), 3u);

@@ -168,6 +168,9 @@ TEST_F(CatalogMerge, RefusesAnOutThatIsNoCatalogAndLeavesItAsItWas) {
   const auto nowhere = (dir_ / "no" / "such" / "merged.db").string();
   EXPECT_NE(refusal([&] { merge_catalog_shards(shards, nowhere); }).find(nowhere + ": cannot be written: its folder"), std::string::npos);
   EXPECT_FALSE(fs::exists(dir_ / "no"));
+  const auto empty = (dir_ / "empty.db").string();  // made by mktemp: a new file to write
+  std::ofstream(empty).close();
+  EXPECT_EQ(merge_catalog_shards(shards, empty).intervals, 8u);
 }
 
 // Frames without a pose are recorded with the interval, so the merge cuts around them as ingest does.

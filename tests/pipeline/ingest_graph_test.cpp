@@ -12,6 +12,7 @@
 
 #include "core/error.h"
 #include "storage/pats_h5.h"
+#include "storage/sqlite_db.h"
 #include "tests/support/catalog_content.h"
 #include "tests/support/pats_corpus_writer.h"
 #include "tests/support/temp_dir.h"
@@ -94,6 +95,19 @@ TEST(IngestGraph, SegmentsAreCutAroundFramesWithoutAPose) {
     ASSERT_EQ(r.notes.size(), 2u);  // and "missing key text/w2v"
     EXPECT_EQ(r.notes[1].note, "pose/data has no pose (all zeros) in 1 of 200 frames (a person not detected): no segment covers them");
   }
+}
+
+// A --db made empty beforehand (mktemp), or an SQLite file a first ingest was killed in before it
+// made its tables, is a new catalog, not "no catalog": refusing it would block every rerun.
+TEST(IngestGraph, AnEmptyCatalogFileIsANewCatalog) {
+  testing::TempDir dir;
+  testing::write_pats_corpus((dir / "pats").string(), {{"a", "ann", "train", 100}});
+  auto options = options_for(dir, 1);
+  std::ofstream(options.db_path).close();
+  EXPECT_EQ(run_pats_ingest(options).intervals_ok, 1u);
+  options.db_path = (dir / "no_tables.db").string();
+  SqliteDb(options.db_path, SqliteDb::Mode::kReadWriteCreate).exec("PRAGMA user_version = 0");
+  EXPECT_EQ(run_pats_ingest(options).intervals_ok, 1u);
 }
 
 TEST(IngestGraph, RerunSkipsUnchangedFilesAndRereadsChangedOnes) {

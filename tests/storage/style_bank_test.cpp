@@ -317,6 +317,13 @@ TEST(StyleBank, DamagedVectorsAndMeansAreRefusedNamingTheRow) {
             std::string::npos)
       << error_of([&] { bank.speaker("b"); });
   EXPECT_NE(error_of([&] { bank.speakers(); }).find(path + ": the mean style of speaker b"), std::string::npos);
+  // What the message says to do works: the damaged speaker is found to replace or remove.
+  EXPECT_TRUE(bank.speaker_entry("b").has_value());
+  StyleBank writable = StyleBank::open(path);
+  EXPECT_TRUE(writable.remove_speaker("b"));
+  writable.put_speakers(kModel, {record("a", {{1, 0, 0}, {3, 0, 0}})});  // replaced whole
+  EXPECT_EQ(writable.vectors("a").size(), 2u);
+  EXPECT_EQ(writable.speakers().size(), 1u);
 }
 
 // A speaker's rows and mean do not depend on the order its vectors were given in (a build with
