@@ -15,6 +15,7 @@
 #include "storage/sqlite_db.h"
 #include "tests/support/catalog_content.h"
 #include "tests/support/pats_corpus_writer.h"
+#include "tests/support/input_error_message.h"
 #include "tests/support/temp_dir.h"
 
 namespace zsm {
@@ -47,17 +48,7 @@ std::vector<std::string> ingest_shards(const testing::TempDir& dir, const std::s
   return dbs;
 }
 
-// The message of the InputError `f` throws (empty, and a test failure, when it throws none).
-template <typename F>
-std::string refusal(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "not refused";
-  return {};
-}
+using testing::input_error_message;
 
 class CatalogMerge : public ::testing::Test {
  protected:
@@ -99,7 +90,7 @@ TEST_F(CatalogMerge, AShardKilledAndRerunCompletesAndOnlyThenMerges) {
   // What a kill leaves: the run began (ingest_state running) and did not finish.
   Catalog::open(shards[1]).begin_ingest(root_, {"1/2", "x", "hop=10"});
   const auto out = (dir_ / "merged.db").string();
-  const auto message = refusal([&] { merge_catalog_shards(shards, out); });
+  const auto message = input_error_message([&] { merge_catalog_shards(shards, out); });
   EXPECT_NE(message.find(shards[1] + ": is an incomplete shard"), std::string::npos) << message;
   EXPECT_NE(message.find("--shard 1/2"), std::string::npos) << message;
   EXPECT_FALSE(fs::exists(out));
@@ -112,7 +103,7 @@ TEST_F(CatalogMerge, RefusesAShardTwiceAMissingShardAndShardsOfAnotherIngest) {
   const auto shards = ingest_shards(dir_, root_, 3);
   const auto out = (dir_ / "merged.db").string();
   const auto refused = [&](const std::vector<std::string>& inputs, const std::string& file, const std::string& text) {
-    const auto message = refusal([&] { merge_catalog_shards(inputs, out); });
+    const auto message = input_error_message([&] { merge_catalog_shards(inputs, out); });
     EXPECT_NE(message.find(file + ": "), std::string::npos) << message;
     EXPECT_NE(message.find(text), std::string::npos) << message;
     EXPECT_FALSE(fs::exists(out)) << message;
@@ -142,7 +133,7 @@ TEST_F(CatalogMerge, RefusesAShardTwiceAMissingShardAndShardsOfAnotherIngest) {
   run_pats_ingest(options(root_ + "_kept", (dir_ / "moved.db").string(), WorkShard{1, 3}));
   refused({shards[0], (dir_ / "moved.db").string(), shards[2]}, (dir_ / "moved.db").string(), "corpus root is");
   // The output among the inputs.
-  const auto message = refusal([&] { merge_catalog_shards(shards, shards[0]); });
+  const auto message = input_error_message([&] { merge_catalog_shards(shards, shards[0]); });
   EXPECT_NE(message.find("is one of the shards given"), std::string::npos) << message;
 }
 
@@ -158,15 +149,15 @@ TEST_F(CatalogMerge, RefusesAnOutThatIsNoCatalogAndLeavesItAsItWas) {
   const auto text = (dir_ / "notes.db").string();
   std::ofstream(text) << "my notes";
   const auto size = fs::file_size(bank);
-  EXPECT_NE(refusal([&] { merge_catalog_shards(shards, bank); })
+  EXPECT_NE(input_error_message([&] { merge_catalog_shards(shards, bank); })
                 .find(bank + ": exists and is a style bank, which the merge would replace: choose another --out"),
             std::string::npos);
   EXPECT_EQ(fs::file_size(bank), size);
   EXPECT_EQ(SqliteDb(bank, SqliteDb::Mode::kReadOnly).query_text("SELECT speaker FROM vectors"), "ann");
-  EXPECT_NE(refusal([&] { merge_catalog_shards(shards, text); }).find(text + ": exists and is no SQLite database"), std::string::npos);
-  EXPECT_NE(refusal([&] { merge_catalog_shards(shards, dir_.str()); }).find(dir_.str() + ": is a folder"), std::string::npos);
+  EXPECT_NE(input_error_message([&] { merge_catalog_shards(shards, text); }).find(text + ": exists and is no SQLite database"), std::string::npos);
+  EXPECT_NE(input_error_message([&] { merge_catalog_shards(shards, dir_.str()); }).find(dir_.str() + ": is a folder"), std::string::npos);
   const auto nowhere = (dir_ / "no" / "such" / "merged.db").string();
-  EXPECT_NE(refusal([&] { merge_catalog_shards(shards, nowhere); }).find(nowhere + ": cannot be written: its folder"), std::string::npos);
+  EXPECT_NE(input_error_message([&] { merge_catalog_shards(shards, nowhere); }).find(nowhere + ": cannot be written: its folder"), std::string::npos);
   EXPECT_FALSE(fs::exists(dir_ / "no"));
   const auto empty = (dir_ / "empty.db").string();  // made by mktemp: a new file to write
   std::ofstream(empty).close();

@@ -14,6 +14,7 @@
 #include "storage/pats_h5.h"
 #include "tests/support/raw_speaker_folder.h"
 #include "tests/support/pats_corpus_writer.h"
+#include "tests/support/input_error_message.h"
 #include "tests/support/temp_dir.h"
 
 namespace zsm {
@@ -42,17 +43,7 @@ TEST(SpeakerFolder, ADamagedKeyTheModelDoesNotReadLeavesTheIntervalsSegmentsIn) 
   EXPECT_EQ(damaged.first_frames, clean.first_frames);
 }
 
-// The message of the InputError `f` throws (empty, and a test failure, when it throws none).
-template <typename F>
-std::string refusal(F&& f) {
-  try {
-    f();
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "not refused";
-  return {};
-}
+using testing::input_error_message;
 
 // A raw folder is read through a temporary root: only the speaker named is read, and messages
 // name the user's files, never the temporary ones.
@@ -63,23 +54,23 @@ TEST(SpeakerFolder, ARawFolderReadsOnlyTheSpeakerNamedAndItsMessagesNameTheUsers
   fs::create_directories(root / "zoe");
   fs::copy_file(testing::fixtures_dir() + "/video/signer-720p-9f.mp4", root / "zoe" / "talk.mp4");  // no keypoints
   const ModelConfig config = ModelConfig::cpu();
-  const std::string named = refusal([&] { read_speaker_folder_segments(root.string(), "zoe", config, 10); });
+  const std::string named = input_error_message([&] { read_speaker_folder_segments(root.string(), "zoe", config, 10); });
   EXPECT_NE(named.find((root / "zoe" / "talk.mp4").string()), std::string::npos) << named;
   EXPECT_NE(named.find("OpenPose JSON folder does not exist"), std::string::npos) << named;
   EXPECT_EQ(named.find("zsm_speaker_folder"), std::string::npos) << named;
   EXPECT_EQ(named.find("signer"), std::string::npos) << named;  // the other speaker is not read
-  const std::string itself = refusal([&] { read_speaker_folder_segments((root / "zoe").string(), "", config, 10); });
+  const std::string itself = input_error_message([&] { read_speaker_folder_segments((root / "zoe").string(), "", config, 10); });
   EXPECT_NE(itself.find((root / "zoe" / "talk.mp4").string()), std::string::npos) << itself;
   EXPECT_EQ(itself.find("zsm_speaker_folder"), std::string::npos) << itself;
   // The signer's interval is converted but too short for a segment: said of the video, not the temporary file.
-  const std::string short_one = refusal([&] { read_speaker_folder_segments(root.string(), "signer", config, 10); });
+  const std::string short_one = input_error_message([&] { read_speaker_folder_segments(root.string(), "signer", config, 10); });
   EXPECT_EQ(short_one.find("zsm_speaker_folder"), std::string::npos) << short_one;
   EXPECT_NE(short_one.find((root / "signer" / "clip.mp4").string()), std::string::npos) << short_one;
 
-  EXPECT_EQ(refusal([&] { read_speaker_folder_segments(root.string(), "nobody", config, 10); }),
+  EXPECT_EQ(input_error_message([&] { read_speaker_folder_segments(root.string(), "nobody", config, 10); }),
             root.string() + ": has no speaker folder nobody (it holds signer, zoe)");
   for (const char* bad : {"a/b", "..", "."})
-    EXPECT_NE(refusal([&] { read_speaker_folder_segments(root.string(), bad, config, 10); }).find("is not a speaker folder's name"),
+    EXPECT_NE(input_error_message([&] { read_speaker_folder_segments(root.string(), bad, config, 10); }).find("is not a speaker folder's name"),
               std::string::npos)
         << bad;
 }
