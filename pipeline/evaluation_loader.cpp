@@ -124,9 +124,12 @@ EvaluationLoad load_evaluation(const Catalog& catalog, const std::vector<Evaluat
         picked = std::move(even);
       }
       std::map<std::string, IntervalFeatures> files;
+      std::set<std::string> unreadable;  // files read once, that did not read
+      std::string first_unreadable;      // why, for the message when no segment reads
       std::vector<SpeakerSegment> segments;
       std::vector<IntervalFeatures> features;
       for (const auto& seg : picked) {
+        if (unreadable.count(seg.path)) continue;
         try {
           auto it = files.find(seg.path);
           if (it == files.end()) it = files.emplace(seg.path, load_interval_features(catalog.resolve_path(seg.path), o.config)).first;
@@ -138,12 +141,17 @@ EvaluationLoad load_evaluation(const Catalog& catalog, const std::vector<Evaluat
           segments.push_back({seg.interval_id + "@" + std::to_string(seg.first_frame), to_double(f.pose),
                               content_features(f.text, f.mel, mel_bins(o.config), 0, S)});
           features.push_back(std::move(f));
-        } catch (const InputError&) {
-          continue;  // an unreadable file: the speaker's other segments serve
+        } catch (const InputError& e) {
+          unreadable.insert(seg.path);  // an unreadable file: the speaker's other segments serve
+          if (first_unreadable.empty()) first_unreadable = e.what();
+          continue;
         }
       }
       if (segments.empty())
-        problem = "target speaker \"" + speaker + "\" has no readable segment with text in the catalog";
+        problem = "target speaker \"" + speaker + "\" has no readable segment with text in the catalog" +
+                  (first_unreadable.empty() ? std::string()
+                                            : " (" + std::to_string(unreadable.size()) + " of its files did not read; the first: " +
+                                                  first_unreadable + ")");
       else {
         load.inputs.speaker_segments[speaker] = std::move(segments);
         load.target_features[speaker] = std::move(features);

@@ -311,6 +311,19 @@ TEST_F(EvaluateE2e, BadPairsAreReportedOneByOneAndTheRestEvaluated) {
     EXPECT_NE(out.find(huge_h5.string() + ": pose/normalize has 1 value beyond float32's range"), std::string::npos) << out;
   }
 
+  // A target whose files do not read (here a --corpus-root where the corpus is not): the message
+  // names the first file and why, not only "no readable segment".
+  {
+    const fs::path empty_root = dir_->path() / "empty_root";
+    fs::create_directories(empty_root);
+    EXPECT_EQ(evaluate("--bank " + bank() + " --pairs " + pairs.string() + " --out " + (dir_->path() / "empty_root_report").string() +
+                           " --baselines none --corpus-root " + empty_root.string(),
+                       &out),
+              1)
+        << out;
+    EXPECT_NE(out.find("of its files did not read; the first: " + empty_root.string()), std::string::npos) << out;
+  }
+
   // A --counterfactuals file that is not there is an error, not an evaluation without L1 and PCK;
   // an --out that is a file is said as the user's problem, not an internal error.
   const fs::path out5 = dir_->path() / "no_counterfactuals";
