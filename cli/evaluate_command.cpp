@@ -156,6 +156,10 @@ int run_evaluate(const EvaluateArgs& a) {
   if (!a.counterfactuals.empty() && !fs::exists(a.counterfactuals))
     throw InputError(a.counterfactuals, "--counterfactuals: no such file");
   lo.ground_truth_files = read_ground_truth_index(cf, a.counterfactuals.empty() ? root : fs::path(cf).parent_path().string());
+  if (!a.counterfactuals.empty() && lo.ground_truth_files.empty()) {  // asked for L1 and PCK, given none
+    failures.push_back(a.counterfactuals + ": --counterfactuals lists no counterfactual: no L1 or PCK");
+    log_warn("evaluate: " + failures.back());
+  }
   log_info("evaluate: " + std::to_string(pairs.rows.size()) + " pairs, " + std::to_string(lo.ground_truth_files.size()) +
            " counterfactuals (" + cf + ")");
 

@@ -334,6 +334,15 @@ TEST_F(EvaluateE2e, BadPairsAreReportedOneByOneAndTheRestEvaluated) {
       << out;
   EXPECT_NE(out.find("typo.csv: --counterfactuals: no such file"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(out5 / "report.json"));
+  // One that lists nothing: the evaluation runs without L1 and PCK, and says so (exit 1).
+  const fs::path header_only = dir_->path() / "header_only.csv";
+  std::ofstream(header_only) << "source_interval,target_speaker,file\n";
+  EXPECT_EQ(evaluate("--bank " + bank() + " --pairs " + pairs.string() + " --out " + (dir_->path() / "no_truths").string() +
+                         " --baselines none --counterfactuals " + header_only.string(),
+                     &out),
+            1)
+      << out;
+  EXPECT_NE(out.find(header_only.string() + ": --counterfactuals lists no counterfactual: no L1 or PCK"), std::string::npos) << out;
   // So is a --speakers-manifest that is not there, or that says neither seen nor unseen.
   EXPECT_EQ(evaluate("--bank " + bank() + " --pairs " + pairs.string() + " --out " + out5.string() + " --baselines none --speakers-manifest " +
                          (dir_->path() / "typo_speakers.csv").string(),
