@@ -55,4 +55,10 @@ bool is_utf8(const std::string& s) {
   return true;
 }
 
+std::string replace_all(std::string text, const std::string& from, const std::string& to) {
+  if (from.empty()) return text;
+  for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) text.replace(at, from.size(), to);
+  return text;
+}
+
 }  // namespace zsm

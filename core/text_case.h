@@ -15,5 +15,8 @@ bool is_utf8(const std::string& s);
 // column that has a missing value) as the whole number ("102000"); any other text as it is. PATS
 // interval ids are whole numbers or cmu...-style names, never decimals.
 std::string whole_number_id(const std::string& s);
+// `text` with every occurrence of `from` (not empty) replaced by `to`, left to right, never
+// within a replacement.
+std::string replace_all(std::string text, const std::string& from, const std::string& to);
 
 }  // namespace zsm

@@ -12,6 +12,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/text_case.h"
+
 namespace zsm {
 namespace {
 
@@ -139,9 +141,9 @@ ChartOutcome draw_distance_charts(const json& report, const std::string& dir, co
     if (script.empty()) continue;
     const std::string gp = (staging / (file + ".gp")).string();
     std::ofstream(gp) << script;
-    std::string problem = run_gnuplot(program, gp, (staging / (file + ".gnuplot.log")).string(), staging.string());
-    for (std::size_t at = problem.find(staging.string()); at != std::string::npos; at = problem.find(staging.string(), at + dir.size()))
-      problem.replace(at, staging.string().size(), dir);  // where the files will be
+    // Named where the files will be.
+    const std::string problem =
+        replace_all(run_gnuplot(program, gp, (staging / (file + ".gnuplot.log")).string(), staging.string()), staging.string(), dir);
     const fs::path png = staging / (file + ".png");
     if (!problem.empty()) {
       if (!out.problem.empty()) out.problem += "; ";

@@ -142,8 +142,7 @@ std::string default_raw_pats_out(const std::string& raw_root) {
 RawIngestReport run_raw_ingest(const RawIngestOptions& options) {
   // Log lines with the caller's names for its folders (RawIngestOptions::shown_as).
   const auto shown = [&](std::string text) {
-    for (const auto& [from, to] : options.shown_as)
-      for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) text.replace(at, from.size(), to);
+    for (const auto& [from, to] : options.shown_as) text = replace_all(std::move(text), from, to);
     return text;
   };
   const auto warn = [&](const std::string& text) { log_warn(shown(text)); };

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "core/error.h"
+#include "core/text_case.h"
 #include "core/log.h"
 #include "nodes/raw_video_source.h"
 #include "pipeline/raw_ingest_graph.h"
@@ -172,8 +173,7 @@ SpeakerFolderSegments read_speaker_folder_segments(const std::string& dir, const
     if (!v.h5_path.empty()) renames.emplace_back(v.h5_path, v.video_path + " (its converted interval)");
   if (!linked.empty()) renames.emplace_back((raw_root / name).string(), linked.string());
   const auto shown = [&](std::string text) {
-    for (const auto& [from, to] : renames)
-      for (std::size_t at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) text.replace(at, from.size(), to);
+    for (const auto& [from, to] : renames) text = replace_all(std::move(text), from, to);
     return text;
   };
   std::vector<std::string> problems = report.problems;

@@ -101,20 +101,28 @@ void check_bank(const SqliteDb& db, const std::string& path, bool creating) {
 // and the row, and how to mend it.
 constexpr const char* kMendBank = ": the bank is damaged (enrol the speaker again: `zsm-pipeline style add --replace`, or `style build`)";
 
-// The `dim` floats of a blob; InputError naming `what` when the blob holds another number of them
-// or a NaN or infinity (dim 0: a bank without vectors yet, any length).
-std::vector<float> blob_floats(const SqliteStatement& s, int column, std::size_t dim, const std::string& path, const std::string& what,
+// Throws InputError(path, "WHAT holds N NaN or infinite values ...: the bank is damaged ...") when
+// values[0, count) hold any.
+void refuse_non_finite(const float* values, std::size_t count, const std::string& path, const std::string& what) {
+  std::size_t first = 0;
+  if (const std::size_t n = count_non_finite(values, count, &first))
+    throw InputError(path, what + " holds " + std::to_string(n) + " NaN or infinite value" + (n == 1 ? "" : "s") + " (the first at " +
+                               std::to_string(first) + ")" + kMendBank);
+}
+
+// The `dim` floats of a blob; InputError naming what `describe()` says when the blob holds another
+// number of them or a NaN or infinity (dim 0: a bank without vectors yet, any length). The
+// description is made only for a damaged blob: every vector of a bank is read through here.
+template <typename Describe>
+std::vector<float> blob_floats(const SqliteStatement& s, int column, std::size_t dim, const std::string& path, Describe describe,
                                bool checked = true) {
   const std::size_t bytes = s.column_bytes(column);
   if (!checked) dim = 0;
   if (dim != 0 && bytes != dim * sizeof(float))
-    throw InputError(path, what + " has " + std::to_string(bytes) + " bytes, expected " + std::to_string(dim * sizeof(float)) + kMendBank);
+    throw InputError(path, describe() + " has " + std::to_string(bytes) + " bytes, expected " + std::to_string(dim * sizeof(float)) + kMendBank);
   std::vector<float> out(bytes / sizeof(float));
   if (!out.empty()) std::memcpy(out.data(), s.column_blob(column), out.size() * sizeof(float));
-  std::size_t first = 0;
-  if (const std::size_t n = checked ? count_non_finite(out.data(), out.size(), &first) : 0)
-    throw InputError(path, what + " holds " + std::to_string(n) + " NaN or infinite value" + (n == 1 ? "" : "s") + " (the first at " +
-                               std::to_string(first) + ")" + kMendBank);
+  if (checked && count_non_finite(out.data(), out.size()) != 0) refuse_non_finite(out.data(), out.size(), path, describe());
   return out;
 }
 
@@ -126,7 +134,7 @@ StyleBankSpeaker speaker_row(const SqliteStatement& s, std::size_t dim, const st
   out.condition = s.column_text(1);
   out.origin = s.column_text(2);
   out.segments = static_cast<std::size_t>(s.column_int(3));
-  out.mean = blob_floats(s, 4, dim, path, "the mean style of speaker " + out.speaker, checked);
+  out.mean = blob_floats(s, 4, dim, path, [&] { return "the mean style of speaker " + out.speaker; }, checked);
   out.spread = s.column_double(5);
   return out;
 }
@@ -140,7 +148,7 @@ StyleBankVector vector_row(const SqliteStatement& s, std::size_t dim, const std:
   out.interval_id = s.column_text(2);
   out.split = s.column_text(3);
   out.first_frame = static_cast<std::size_t>(s.column_int(4));
-  out.values = blob_floats(s, 5, dim, path, "vector " + std::to_string(out.vector_id) + " (speaker " + out.speaker + ")");
+  out.values = blob_floats(s, 5, dim, path, [&] { return "vector " + std::to_string(out.vector_id) + " (speaker " + out.speaker + ")"; });
   return out;
 }
 
@@ -367,11 +375,9 @@ StyleBankMatrix StyleBank::matrix() const {
                                           " bytes, expected " + std::to_string(dim * sizeof(float)) + ": the bank is damaged");
       const auto* blob = static_cast<const float*>(s.column_blob(2));
       out.values.values.insert(out.values.values.end(), blob, blob + dim);
-      std::size_t first = 0;
-      if (const std::size_t bad = count_non_finite(out.values.values.data() + out.values.values.size() - dim, dim, &first))
-        throw InputError(impl_->path, "vector " + std::to_string(s.column_int(0)) + " (speaker " + last + ") holds " + std::to_string(bad) +
-                                          " NaN or infinite value" + (bad == 1 ? "" : "s") + " (the first at " + std::to_string(first) + ")" +
-                                          kMendBank);
+      const float* row = out.values.values.data() + out.values.values.size() - dim;
+      if (count_non_finite(row, dim) != 0)  // the message is made only for a damaged row
+        refuse_non_finite(row, dim, impl_->path, "vector " + std::to_string(s.column_int(0)) + " (speaker " + last + ")");
       out.vector_ids.push_back(s.column_int(0));
       out.speaker_of_row.push_back(last_index);
     }
