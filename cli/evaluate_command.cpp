@@ -100,7 +100,7 @@ int run_evaluate(const EvaluateArgs& a) {
       throw CLI::ValidationError("--ablation", "\"" + spec + "\" is not NAME=MODEL (e.g. no_text=models/no_text.zsm)");
     const std::string name = spec.substr(0, eq);
     // The report keys every system by its name: a clash would put one system's results under another's.
-    static const std::set<std::string> kSystemNames = {"model", "model_no_transfer", "source", "target_mean_pose", "nearest_neighbour"};
+    static const std::set<std::string> kSystemNames = {"model", "model_no_transfer", "source", "target_mean_pose", "nearest_neighbour", "counterfactual"};
     if (kSystemNames.count(name) != 0)
       throw CLI::ValidationError("--ablation", "\"" + name + "\" is the name of one of evaluate's own systems; name the ablation otherwise (e.g. no_text)");
     for (const auto& [other, path] : ablations)
@@ -188,6 +188,12 @@ int run_evaluate(const EvaluateArgs& a) {
   if (a.baselines == "all") systems = default_baselines();
   else systems.push_back(source_gestures_baseline());
   const auto& cases = load.inputs.cases;
+  // The ground truth as a system of its own: its shares are what a model that reproduced it would
+  // score, the corpus' own bound on the paper's share claims. Only when every pair has it, since
+  // every system is measured on the same pairs.
+  if (a.baselines == "all" && !cases.empty() &&
+      std::all_of(cases.begin(), cases.end(), [](const EvaluationCase& c) { return c.ground_truth.has_value(); }))
+    systems.push_back(counterfactual_reference());
   if (model_runs) {
     systems.push_back(model_pose_system("model", SystemRole::model, runner, load.source_features,
                                         [&](std::size_t i) { return resolver->resolve(cases[i].target_speaker, 1.0); },
@@ -338,8 +344,8 @@ void add_evaluate_command(CLI::App& app, int& exit_status) {
       ->required();
   cmd->add_option("--out", args->out, "Folder for report.json, report.md and the charts")->required();
   cmd->add_option("--baselines", args->baselines,
-                  "all: the source's gestures, the target's mean pose, nearest-neighbour retrieval and the model without "
-                  "transfer; none: the source's gestures only")
+                  "all: the source's gestures, the target's mean pose, nearest-neighbour retrieval, the model without "
+                  "transfer and, when every pair has it, the counterfactual ground truth itself; none: the source's gestures only")
       ->capture_default_str();
   cmd->add_option("--ablation", args->ablations, "NAME=MODEL: a model trained with fewer --style-modalities (repeatable)");
   cmd->add_option("--counterfactuals", args->counterfactuals,

@@ -91,11 +91,22 @@ SystemPoses retrieved_poses(const EvaluationInputs& inputs) {
   return out;
 }
 
+SystemPoses counterfactual_poses(const EvaluationInputs& inputs) {
+  SystemPoses out;
+  for (const auto& c : inputs.cases) {
+    if (!c.ground_truth)
+      throw Error("pair (" + c.source_interval + ", " + c.target_speaker + ") has no counterfactual ground truth");
+    out.push_back(*c.ground_truth);
+  }
+  return out;
+}
+
 }  // namespace
 
 PoseSystem source_gestures_baseline() { return {"source", SystemRole::baseline, source_poses}; }
 PoseSystem target_mean_pose_baseline() { return {"target_mean_pose", SystemRole::baseline, mean_poses}; }
 PoseSystem nearest_neighbour_baseline() { return {"nearest_neighbour", SystemRole::baseline, retrieved_poses}; }
+PoseSystem counterfactual_reference() { return {"counterfactual", SystemRole::baseline, counterfactual_poses}; }
 std::vector<PoseSystem> default_baselines() {
   return {source_gestures_baseline(), target_mean_pose_baseline(), nearest_neighbour_baseline()};
 }

@@ -9,6 +9,11 @@
 //   (Euclidean, eval/content_features.h) gives its first frames (repeated from its start when it
 //   is shorter than the window); the windows are laid end to end.
 // Each throws Error when a case's target speaker has no segments.
+// - "counterfactual": the pair's counterfactual ground truth itself (synthetic corpora), the
+//   reference a perfect model would reproduce. Its L1 is 0 and its PCK 1 by construction; its
+//   shares say how close to the target speaker's average behaviour one interval truly performed
+//   in that style comes, which bounds what the shares can show on the corpus. Throws Error when a
+//   case has no ground truth.
 #include "eval/evaluation_inputs.h"
 
 namespace zsm {
@@ -16,6 +21,7 @@ namespace zsm {
 PoseSystem source_gestures_baseline();
 PoseSystem target_mean_pose_baseline();
 PoseSystem nearest_neighbour_baseline();
+PoseSystem counterfactual_reference();
 // The three, in that order.
 std::vector<PoseSystem> default_baselines();
 

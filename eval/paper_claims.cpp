@@ -43,7 +43,14 @@ void share_claim(const json& report, const std::string& model, const std::string
                  metric + " distance for " + cond + " targets is " + pct(c.value) + " (n = " + std::to_string(c.n) +
                  " pairs), the paper claims below " + pct(bound) + ".";
   } else {
-    c.sentence = "Not measured: no " + cond + " pairs with a " + metric + " share of " + model + ".";
+    c.sentence = "Not measured: no " + cond + " pairs with a share of the " + metric + " distance for " + model + ".";
+  }
+  const json* g = find(report, {"conditions", cond, "behaviour", "counterfactual", metric, "share"});
+  if (g && (*g)["value"].is_number()) {
+    c.ground_truth_value = (*g)["value"].get<double>();
+    c.ground_truth_holds = *c.ground_truth_value < bound;
+    c.sentence += " The counterfactual ground truth's own share is " + pct(*c.ground_truth_value) +
+                  (c.ground_truth_holds ? "." : ": it misses the claim too.");
   }
   out.push_back(c);
 }
@@ -102,6 +109,8 @@ json paper_claims_json(const std::vector<PaperClaim>& claims) {
                    {"value", c.measured ? json(c.value) : json(nullptr)},
                    {"holds", c.measured ? json(c.holds) : json(nullptr)},
                    {"n", c.n},
+                   {"ground_truth_value", c.ground_truth_value ? json(*c.ground_truth_value) : json(nullptr)},
+                   {"ground_truth_holds", c.ground_truth_value ? json(c.ground_truth_holds) : json(nullptr)},
                    {"sentence", c.sentence}});
   return out;
 }

@@ -8,7 +8,11 @@
 //   (Table 4), in each condition where there is ground truth.
 // A claim is judged on the point estimate; the interval is reported beside it. A claim whose
 // figure is missing (no pairs in that condition, no ground truth) is listed as not measured.
+// Where the report has the "counterfactual" system (the ground truth itself, eval/baseline_systems.h),
+// each share claim also gives its share: what a model that reproduced the ground truth exactly
+// would score, so a claim the ground truth itself misses is one the corpus cannot show.
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,6 +28,8 @@ struct PaperClaim {
   bool measured = false;
   bool holds = false;
   std::size_t n = 0;
+  std::optional<double> ground_truth_value;  // share claims: the counterfactual's own share
+  bool ground_truth_holds = false;           // ... and whether it meets the claim
   // One sentence in plain words: what was measured and whether it meets the paper's claim.
   std::string sentence;
 };

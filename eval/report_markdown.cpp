@@ -125,8 +125,20 @@ std::string report_markdown(const json& report, const std::string& model) {
        << ".\n";
   }
   md << "\n## The paper's claims, as measured here\n\n";
-  if (report.contains("claims"))
+  if (report.contains("claims")) {
+    int shares = 0, model_meets = 0, truth_meets = 0, truth_measured = 0;
+    for (const auto& c : report["claims"]) {
+      if (!c.contains("ground_truth_holds") || !c["ground_truth_holds"].is_boolean()) continue;
+      ++truth_measured;
+      truth_meets += c["ground_truth_holds"] == true;
+      if (c["measured"] == true) ++shares, model_meets += c["holds"] == true;
+    }
+    if (truth_measured > 0)
+      md << "Of the " << truth_measured << " share claims, the model meets " << model_meets << " (of " << shares
+         << " measured) and the counterfactual ground truth itself " << truth_meets
+         << ": a claim the ground truth misses cannot be shown on this corpus.\n\n";
     for (const auto& c : report["claims"]) md << "- " << c["sentence"].get<std::string>() << "\n";
+  }
   md << "\n";
   if (report.contains("failures") && !report["failures"].empty()) {
     md << "## Pairs not evaluated\n\n";

@@ -132,7 +132,8 @@ TEST_F(EvaluateE2e, EvaluatesTheCorpusPairsAndMatchesHandComputation) {
   EXPECT_TRUE(r["failures"].empty()) << r["failures"].dump();
   std::set<std::string> names;
   for (const auto& s : r["systems"]) names.insert(s["name"]);
-  EXPECT_EQ(names, (std::set<std::string>{"source", "target_mean_pose", "nearest_neighbour", "model", "model_no_transfer", "no_text"}));
+  EXPECT_EQ(names, (std::set<std::string>{"source", "target_mean_pose", "nearest_neighbour", "counterfactual", "model",
+                                          "model_no_transfer", "no_text"}));
   EXPECT_EQ(r["systems"].back()["role"], "ablation");
   EXPECT_EQ(r["run"]["ablations"]["no_text"], no_text_model());
   std::size_t ablation_claims = 0;
@@ -163,7 +164,20 @@ TEST_F(EvaluateE2e, EvaluatesTheCorpusPairsAndMatchesHandComputation) {
     }
     EXPECT_TRUE(g["accuracy"]["model"]["pck"]["value"].is_number());
     EXPECT_EQ(g["accuracy"]["model"]["l1"]["n"], g["n"]);
+    // The ground truth as a system: L1 0, PCK 1, and its shares beside each share claim.
+    EXPECT_EQ(g["accuracy"]["counterfactual"]["l1"]["value"].get<double>(), 0.0);
+    EXPECT_EQ(g["accuracy"]["counterfactual"]["pck"]["value"].get<double>(), 1.0);
   }
+  std::size_t share_claims = 0;
+  for (const auto& c : r["claims"]) {
+    const std::string fig = c["figure"];
+    if (fig.size() < 6 || fig.substr(fig.size() - 6) != " share") continue;
+    ++share_claims;
+    const auto& e = r["conditions"][c["condition"].get<std::string>()]["behaviour"]["counterfactual"][fig.substr(0, fig.size() - 6)];
+    EXPECT_EQ(c["ground_truth_value"].get<double>(), e["share"]["value"].get<double>()) << c.dump();
+  }
+  EXPECT_EQ(share_claims, 14u);
+  EXPECT_NE(slurp(out_dir / "report.md").find("the counterfactual ground truth itself"), std::string::npos);
 
   // One pair by hand: the source's velocity, and its L1 to the counterfactual, from the files.
   const auto& pair = r["pairs"][0];
@@ -309,6 +323,27 @@ TEST_F(EvaluateE2e, BadPairsAreReportedOneByOneAndTheRestEvaluated) {
     EXPECT_NE(out.find(nan_h5.string() + ": pose/normalize has 1 NaN or infinite value (first at row 2, column 5)"), std::string::npos)
         << out;
     EXPECT_NE(out.find(huge_h5.string() + ": pose/normalize has 1 value beyond float32's range"), std::string::npos) << out;
+  }
+
+  // A pair without ground truth: every system is measured on the same pairs, so the counterfactual
+  // is left out rather than measured on some of them.
+  {
+    const fs::path partial = dir_->path() / "partial_truths";
+    fs::create_directories(partial);
+    const fs::path index = partial / "counterfactuals.csv", two = partial / "pairs.csv";
+    std::ofstream(index) << "source_interval,target_speaker,file\n" << f[0] << "," << f[2] << ","
+                         << (corpus() / ("counterfactuals/" + f[0] + "__" + f[2] + ".h5")).string() << "\n";
+    std::ofstream(two) << "source_interval,target_speaker,condition\n" << f[0] << "," << f[2] << "," << f[3] << "\n"
+                       << g[0] << "," << g[2] << "," << g[3] << "\n";
+    EXPECT_EQ(evaluate("--bank " + bank() + " --pairs " + two.string() + " --out " + (partial / "report").string() +
+                           " --baselines all --counterfactuals " + index.string(),
+                       &out),
+              0)
+        << out;
+    const json rp = json::parse(slurp(partial / "report" / "report.json"));
+    ASSERT_EQ(rp["pairs"].size(), 2u);
+    for (const auto& s : rp["systems"]) EXPECT_NE(s["name"], "counterfactual");
+    for (const auto& c : rp["claims"]) EXPECT_TRUE(c["ground_truth_value"].is_null()) << c.dump();
   }
 
   // A target whose files do not read (here a --corpus-root where the corpus is not): the message

@@ -59,6 +59,20 @@ TEST(BaselineSystems, NearestNeighbourTakesTheClosestSegmentPerWindow) {
   for (std::size_t t = 4; t < 6; ++t) EXPECT_EQ(out[0].at(t, 0), 20.0);  // window 1 ~ b2
 }
 
+TEST(BaselineSystems, CounterfactualGivesTheGroundTruthAndNeedsIt) {
+  auto in = two_speaker_inputs();
+  try {
+    counterfactual_reference().generate(in);
+    FAIL() << "no error for a pair without ground truth";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("(s1, b) has no counterfactual"), std::string::npos) << e.what();
+  }
+  in.cases[0].ground_truth = constant_pose(6, 7.0);
+  const auto out = counterfactual_reference().generate(in);
+  ASSERT_EQ(out.size(), 1u);
+  EXPECT_EQ(out[0].values, in.cases[0].ground_truth->values);
+}
+
 TEST(BaselineSystems, ATargetWithoutSegmentsIsAnError) {
   auto in = two_speaker_inputs();
   in.speaker_segments.clear();

@@ -107,6 +107,40 @@ TEST(EvaluationReport, ClaimsSayWhereTheModelFallsShort) {
   EXPECT_NE(md.find("No unseen pairs"), std::string::npos);
 }
 
+TEST(EvaluationReport, ShareClaimsGiveTheGroundTruthsOwnShare) {
+  const auto in = inputs(true);
+  EvaluationOptions o;
+  o.resamples = 50;
+  // The truth moves at the target's speed (share 0); a "truth" at the source's speed scores 50 %.
+  for (const double truth_speed : {1.0, 2.0}) {
+    auto poses = poses_of(in, 1.5);
+    for (auto& p : poses) p["counterfactual"] = moving(20, truth_speed);
+    auto r = evaluation_report(in, poses, {kSystems[0], kSystems[1], {"counterfactual", SystemRole::baseline}}, o);
+    const auto claims = paper_claims(r);
+    const auto& v = claims.front();  // seen velocity share
+    ASSERT_EQ(v.figure, "velocity share");
+    ASSERT_TRUE(v.ground_truth_value.has_value()) << v.sentence;
+    EXPECT_NEAR(*v.ground_truth_value, truth_speed == 1.0 ? 0.0 : 0.5, 1e-9);
+    EXPECT_EQ(v.ground_truth_holds, truth_speed == 1.0);
+    EXPECT_NE(v.sentence.find(truth_speed == 1.0 ? "ground truth's own share is 0.0 %." : "50.0 %: it misses the claim too"),
+              std::string::npos)
+        << v.sentence;
+    r["claims"] = paper_claims_json(claims);
+    EXPECT_EQ(r["claims"][0]["ground_truth_holds"], truth_speed == 1.0);
+    const std::string md = report_markdown(r);
+    // Measured: the seen velocity, wrist velocity (twice) and box shares (no acceleration: all
+    // rest at constant speed; no unseen pairs). The model meets the box's (29.8 %); the truth all or none.
+    EXPECT_NE(md.find("Of the 4 share claims, the model meets 1 (of 4 measured) and the counterfactual ground truth itself " +
+                      std::string(truth_speed == 1.0 ? "4" : "0")),
+              std::string::npos)
+        << md;
+  }
+  // Without the counterfactual system the claims say nothing of it.
+  const auto plain = paper_claims(evaluation_report(in, poses_of(in, 1.5), kSystems, o));
+  EXPECT_FALSE(plain.front().ground_truth_value.has_value());
+  EXPECT_EQ(plain.front().sentence.find("ground truth"), std::string::npos);
+}
+
 TEST(EvaluationReport, ChartScriptHasOneBarPairPerMetricAndGnuplotDrawsIt) {
   const auto in = inputs(false);
   EvaluationOptions o;
