@@ -40,7 +40,9 @@ bool parse_seconds(const std::string& text, double& out) {
   return used == t.size() && std::isfinite(out);
 }
 
-void append_utterance(const json& utt, const std::string& path, std::vector<WordTiming>& words) {
+// `where[i]`: where words[i] is in the file ("line 7", "utterance 2's w[3]"), for messages.
+void append_utterance(const json& utt, std::size_t utterance, const std::string& path, std::vector<WordTiming>& words,
+                      std::vector<std::string>& where) {
   if (!utt.is_object() || !utt.contains("w") || !utt["w"].is_array())
     throw InputError(path, "has no \"w\" word list: not a pocketsphinx alignment (expected {\"w\": [{\"t\", \"b\", \"d\"}]})");
   const json& w = utt["w"];
@@ -55,18 +57,21 @@ void append_utterance(const json& utt, const std::string& path, std::vector<Word
     if (!std::isfinite(b) || !std::isfinite(d) || b < 0 || d < 0)
       throw InputError(path, "w[" + std::to_string(i) + "] (\"" + token + "\") has a negative or invalid time");
     words.push_back({strip_pronunciation_variant(token), b, b + d});
+    where.push_back((utterance > 0 ? "utterance " + std::to_string(utterance + 1) + "'s " : std::string()) + "w[" +
+                    std::to_string(i) + "]");
   }
 }
 
 // The words in the file's order must be in time order: word pieces' word_index counts them in that
 // order, so sorting them would give a word another word's pieces.
-void require_time_order(const std::vector<WordTiming>& words, const std::string& path) {
+void require_time_order(const std::vector<WordTiming>& words, const std::vector<std::string>& where, const std::string& path) {
   for (std::size_t i = 1; i < words.size(); ++i)
     if (words[i].start < words[i - 1].start) {
-      char times[96];
-      std::snprintf(times, sizeof times, "%.3f s, before word %zu's %.3f s", words[i].start, i - 1, words[i - 1].start);
-      throw InputError(path, "word " + std::to_string(i) + " (\"" + words[i].word + "\") starts at " + times + " (\"" +
-                                 words[i - 1].word + "\"): list the words in time order (word pieces' word_index counts them so)");
+      char times[64];
+      std::snprintf(times, sizeof times, "%.3f s, before %.3f s", words[i].start, words[i - 1].start);
+      throw InputError(path, where[i] + " (\"" + words[i].word + "\") starts at " + times + " for the word before it, " + where[i - 1] +
+                                 " (\"" + words[i - 1].word +
+                                 "\"): list the words in time order (word pieces' word_index counts them in the file's order)");
     }
 }
 
@@ -95,27 +100,28 @@ bool is_silence_or_filler(const std::string& word) {
 std::vector<WordTiming> read_pocketsphinx_alignment(const std::string& path) {
   const std::string text = read_text(path);
   std::vector<WordTiming> words;
+  std::vector<std::string> where;
   json doc = json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (!doc.is_discarded()) {
     if (doc.is_array())
-      for (const auto& utt : doc) append_utterance(utt, path, words);
+      for (std::size_t u = 0; u < doc.size(); ++u) append_utterance(doc[u], u, path, words, where);
     else
-      append_utterance(doc, path, words);
+      append_utterance(doc, 0, path, words, where);
   } else {
     // JSON Lines: one utterance object per line (pocketsphinx 5's output for several utterances).
     std::istringstream lines(text);
     std::string line;
-    std::size_t n = 0;
+    std::size_t n = 0, utterances = 0;
     while (std::getline(lines, line)) {
       ++n;
       if (trim_whitespace(line).empty()) continue;
       json utt = json::parse(line, nullptr, false);
       if (utt.is_discarded())
         throw InputError(path, "line " + std::to_string(n) + " is not valid JSON (expected a pocketsphinx alignment)");
-      append_utterance(utt, path, words);
+      append_utterance(utt, utterances++, path, words, where);
     }
   }
-  require_time_order(words, path);
+  require_time_order(words, where, path);
   return words;
 }
 
@@ -127,6 +133,7 @@ std::vector<WordTiming> read_word_timings_csv(const std::string& path) {
   std::string line;
   int c_word = -1, c_start = -1, c_end = -1;
   std::vector<WordTiming> words;
+  std::vector<std::string> where;
   while (records.next(line)) {
     const std::size_t line_no = records.line();
     if (trim_whitespace(line).empty()) continue;
@@ -155,9 +162,10 @@ std::vector<WordTiming> read_word_timings_csv(const std::string& path) {
                                  ": start and end must be seconds with 0 <= start <= end");
     if (is_silence_or_filler(w.word)) continue;
     words.push_back(std::move(w));
+    where.push_back("line " + std::to_string(line_no));
   }
   if (c_word < 0) throw InputError(path, "is empty: expected a header word,start,end and one row per word");
-  require_time_order(words, path);
+  require_time_order(words, where, path);
   return words;
 }
 

@@ -4,6 +4,8 @@
 
 #include <fstream>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "core/error.h"
 #include "tests/support/temp_dir.h"
@@ -82,15 +84,21 @@ TEST(WordTimings, WordsOutOfTimeOrderAreRefused) {
   TempDir dir;
   const std::string csv = (dir / "w.csv").string(), json = (dir / "w.json").string();
   write_file(csv, "word,start,end\nworld,0.5,0.9\n<sil>,0.9,1.0\nhello,0.1,0.4\n");
-  write_file(json, "{\"w\":[{\"t\":\"world\",\"b\":0.5,\"d\":0.4},{\"t\":\"hello\",\"b\":0.1,\"d\":0.3}]}");
-  for (const auto& path : {csv, json}) {
+  // Two utterances, the second's first word early: named where it is in the file, silences counted.
+  write_file(json, "[{\"w\":[{\"t\":\"world\",\"b\":0.5,\"d\":0.4}]},{\"w\":[{\"t\":\"<sil>\",\"b\":0.9,\"d\":0.1},"
+                   "{\"t\":\"hello\",\"b\":0.1,\"d\":0.3}]}]");
+  // The CSV's line numbers, the silence's line counted: line 4, not the second word.
+  const std::vector<std::pair<std::string, std::string>> cases = {{csv, "line 4"}, {json, "utterance 2's w[1]"}};
+  const std::vector<std::string> before = {"line 2", "w[0]"};
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const auto& [path, where] = cases[k];
     try {
       read_word_timings(path);
       ADD_FAILURE() << path << ": words out of order accepted";
     } catch (const InputError& e) {
       EXPECT_EQ(e.path(), path);
-      EXPECT_EQ(e.problem(), "word 1 (\"hello\") starts at 0.100 s, before word 0's 0.500 s (\"world\"): list the words in time "
-                             "order (word pieces' word_index counts them so)");
+      EXPECT_EQ(e.problem(), where + " (\"hello\") starts at 0.100 s, before 0.500 s for the word before it, " + before[k] +
+                                 " (\"world\"): list the words in time order (word pieces' word_index counts them in the file's order)");
     }
   }
 }
