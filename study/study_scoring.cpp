@@ -27,6 +27,8 @@ std::vector<StudyResponse> read_study_responses(const std::string& path, std::ve
   std::array<int, kStudyFactors.size()> factor{};
   for (std::size_t f = 0; f < kStudyFactors.size(); ++f) factor[f] = column(kStudyFactors[f].key);
   std::vector<StudyResponse> rows;
+  // A page's export always holds the participant's rows: a header alone is a wrong or unsaved file.
+  if (csv.records.empty()) problems.push_back(path + ": no answers, only the header (is this the export of a finished session?)");
   for (const CsvRecord& record : csv.records) {
     auto get = [&](int c) { return record.field(c); };
     StudyResponse r;

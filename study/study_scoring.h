@@ -37,7 +37,8 @@ struct StudyResponse {
 };
 
 // The page's export: participant,session,stimulus,<the six factor keys> (header line, columns by
-// name). Rows with an answer outside 1..5 or no participant or stimulus go to `problems`. Throws
+// name). Rows with an answer outside 1..5 or no participant or stimulus go to `problems`, and so
+// does a file with no row at all. Throws
 // InputError naming the file when it cannot be read or lacks a column.
 std::vector<StudyResponse> read_study_responses(const std::string& path, std::vector<std::string>& problems);
 

@@ -65,6 +65,15 @@ TEST(StudyScoring, HandMadeAnswersGiveTheKnownFigures) {
   const auto responses = read_study_responses(path, problems);
   ASSERT_EQ(problems.size(), 1u);  // P6's 7
   EXPECT_NE(problems[0].find("line 15"), std::string::npos) << problems[0];
+  {
+    // A second file with the header alone: said, so that the scores are not taken as complete.
+    const std::string header_only = (dir / "unsaved.csv").string();
+    std::ofstream(header_only) << std::string(kResponses).substr(0, std::string(kResponses).find('\n') + 1);
+    std::vector<std::string> more;
+    EXPECT_TRUE(read_study_responses(header_only, more).empty());
+    ASSERT_EQ(more.size(), 1u);
+    EXPECT_EQ(more[0], header_only + ": no answers, only the header (is this the export of a finished session?)");
+  }
   const StudyScores s = score_study(key(), responses);
   EXPECT_EQ(s.participants, 6u);  // not P6: its one readable row names a stimulus not in the key
   EXPECT_EQ(s.included, 3u);
