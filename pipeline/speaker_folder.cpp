@@ -60,7 +60,7 @@ SpeakerFolderSegments read_pats_folder(const std::string& pats, const std::strin
   if (speaker.empty()) {
     if (names.size() != 1)
       throw InputError(shown, names.empty() ? std::string("holds no readable interval")
-                                            : "holds " + std::to_string(names.size()) + " speakers (" + joined(names) +
+                                            : "holds " + counted(names.size(), "speaker") + " (" + joined(names) +
                                                   "); name the one to use");
     out.speaker = *names.begin();
   } else {
@@ -94,11 +94,17 @@ SpeakerFolderSegments read_pats_folder(const std::string& pats, const std::strin
     features.interval_id = item.interval_id;
     features.speaker = item.speaker;
     features.split = item.split;
+    const std::size_t before = out.segments_without_text;
     for (const std::size_t first : segment_starts(validation.covered_frames, hop, validation.frames_without_pose)) {
-      if (first + frames > validation.text_frames || first + frames > features.frames()) continue;
+      if (first + frames > validation.text_frames) {
+        ++out.segments_without_text;
+        continue;
+      }
+      if (first + frames > features.frames()) continue;
       out.segments.push_back(slice_frames(features, first, frames));
       out.first_frames.push_back(first);
     }
+    if (out.segments_without_text > before) ++out.intervals_with_short_text;
   }
   if (out.segments.empty())
     throw InputError(shown, "no " + std::to_string(frames) + "-frame segment of speaker " + out.speaker + " could be read" +

@@ -19,6 +19,9 @@ struct SpeakerFolderSegments {
                                            // cut exactly as `ingest` + `style build` cut them
   std::vector<std::size_t> first_frames;   // of each segment in its interval (parallel to segments)
   std::vector<std::string> problems;       // files that could not be used, with their reasons
+  // Segments of usable intervals left out because text/bert ends before them (the style encoder
+  // reads text), and how many intervals lost some that way: as `style build` leaves them out.
+  std::size_t segments_without_text = 0, intervals_with_short_text = 0;
 };
 
 // `dir` is a PATS-layout folder (cmu_intervals_df.csv + processed/<speaker>/...: the speaker's

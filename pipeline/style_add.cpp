@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "core/log.h"
+#include "core/text_case.h"
 #include "model/zsmstm_runner.h"
 #include "pipeline/speaker_folder_styles.h"
 #include "pipeline/style_build_graph.h"
@@ -57,7 +58,11 @@ StyleAddReport run_style_add(const StyleAddOptions& o) {
   r.condition = seen.count(r.speaker) ? "seen" : "unseen";
   r.origin = fs::absolute(o.from_dir).lexically_normal().string();
   r.segments = folder.segments.size();
-  log_info("style add: " + std::to_string(r.segments) + " segments of " + r.speaker + " from " + o.from_dir + " (" + r.condition +
+  r.segments_without_text = folder.segments_without_text;
+  if (r.segments_without_text > 0)
+    log_info("style add: " + counted(r.segments_without_text, "segment") + " left out (text/bert ends before them in " +
+             counted(folder.intervals_with_short_text, "interval") + "): the style encoder reads text");
+  log_info("style add: " + counted(r.segments, "segment") + " of " + r.speaker + " from " + o.from_dir + " (" + r.condition +
            " by checkpoint " + model.checkpoint_hash + ")");
 
   StyleBankSpeakerRecord record;
@@ -86,6 +91,7 @@ nlohmann::json style_add_report_json(const StyleAddReport& r) {
           {"style_modalities", r.style_modalities},
           {"style_dim", r.style_dim},
           {"segments", r.segments},
+          {"segments_without_text", r.segments_without_text},
           {"replaced", r.replaced},
           {"problems", r.problems},
           {"seconds", r.seconds},

@@ -23,6 +23,7 @@ struct StyleAddOptions {
 struct StyleAddReport {
   std::string bank, speaker, condition, origin, checkpoint_hash, style_modalities;
   std::size_t segments = 0, style_dim = 0;
+  std::size_t segments_without_text = 0;  // left out: text/bert ends before them
   bool replaced = false;
   std::vector<std::string> problems;  // files of the folder that could not be used
   double seconds = 0;

@@ -6,6 +6,7 @@
 #include <H5Cpp.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -41,6 +42,30 @@ TEST(SpeakerFolder, ADamagedKeyTheModelDoesNotReadLeavesTheIntervalsSegmentsIn) 
   EXPECT_TRUE(damaged.problems.empty()) << damaged.problems.front();
   EXPECT_EQ(damaged.segments.size(), clean.segments.size());
   EXPECT_EQ(damaged.first_frames, clean.first_frames);
+}
+
+// text/bert shorter than the pose (PATS files may hold fewer text rows): the segments past the
+// text are left out, as `style build` leaves them out, and counted, not dropped unsaid.
+TEST(SpeakerFolder, SegmentsPastTheTextAreCountedAsLeftOut) {
+  testing::TempDir dir;
+  const auto root = (dir / "corpus").string();
+  const auto paths = testing::write_pats_corpus(root, {{"a1", "alice", "test", 100}, {"a2", "alice", "test", 100}});
+  const ModelConfig config = ModelConfig::cpu();
+  const SpeakerFolderSegments full = read_speaker_folder_segments(root, "alice", config, 10);
+  EXPECT_EQ(full.segments_without_text, 0u);
+  PatsInterval a2 = read_pats_interval(paths[1]);
+  Array2D<float> text(70, a2.text_bert->cols);
+  std::copy(a2.text_bert->values.begin(), a2.text_bert->values.begin() + static_cast<std::ptrdiff_t>(text.values.size()),
+            text.values.begin());
+  a2.text_bert = std::move(text);
+  a2.text_tokens->resize(70);
+  write_pats_interval(paths[1], a2);
+  const SpeakerFolderSegments cut = read_speaker_folder_segments(root, "alice", config, 10);
+  // 100 frames at hop 10: starts 0, 10, 20, 30; with 70 text rows only 0 keeps its 64 frames.
+  EXPECT_EQ(cut.segments_without_text, 3u);
+  EXPECT_EQ(cut.intervals_with_short_text, 1u);
+  EXPECT_EQ(cut.segments.size() + 3, full.segments.size());
+  EXPECT_TRUE(cut.problems.empty()) << cut.problems.front();
 }
 
 using testing::input_error_message;
