@@ -140,11 +140,27 @@ const char* type_class_name(H5T_class_t cls) {
   }
 }
 
+// h5py and NumPy write complex numbers as a compound of two members named r and i.
+bool is_complex_compound(const H5::DataSet& ds) {
+  const hid_t type = H5Dget_type(ds.getId());
+  if (type < 0) return false;
+  bool complex = H5Tget_class(type) == H5T_COMPOUND && H5Tget_nmembers(type) == 2;
+  for (unsigned m = 0; complex && m < 2; ++m) {
+    char* name = H5Tget_member_name(type, m);
+    complex = name != nullptr && std::string(name) == (m == 0 ? "r" : "i");
+    if (name != nullptr) H5free_memory(name);
+  }
+  H5Tclose(type);
+  return complex;
+}
+
 void require_numeric(const std::string& path, const std::string& key, const H5::DataSet& ds) {
   const H5T_class_t cls = ds.getTypeClass();
   if (cls != H5T_FLOAT && cls != H5T_INTEGER)
-    throw InputError(path, key + " is not numeric: it holds " + type_class_name(cls) + " (HDF5 type class " +
-                               std::to_string(static_cast<int>(cls)) + ")");
+    throw InputError(path, key + " is not numeric: it holds " +
+                               (is_complex_compound(ds) ? std::string("complex numbers (a compound of r and i, as h5py writes them)")
+                                                        : std::string(type_class_name(cls))) +
+                               " (HDF5 type class " + std::to_string(static_cast<int>(cls)) + ")");
 }
 
 // The bytes of the whole file when it is read from memory (read_pats_interval_image); data is null

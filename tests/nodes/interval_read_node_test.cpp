@@ -137,6 +137,28 @@ TEST(IntervalReadNode, AnUnreadableOptionalKeyIsLeftOutWithANote) {
   const auto bad = node(item_for(normalize, 100));
   ASSERT_EQ(bad.kind, IntervalOutcome::Kind::kFailed);
   EXPECT_NE(bad.failure.reason.find("pose/normalize is not numeric: it holds strings"), std::string::npos) << bad.failure.reason;
+
+  // A compound of r and i is how h5py writes complex64/128: said so, not "a record array".
+  for (const bool complex : {true, false}) {
+    const auto path = (dir / (complex ? "complex.h5" : "record.h5")).string();
+    auto iv = testing::make_pats_interval(100, 7);
+    iv.pose_normalize.reset();
+    write_pats_interval(path, iv);
+    H5::H5File file(path, H5F_ACC_RDWR);
+    H5::CompType type(2 * sizeof(float));
+    type.insertMember(complex ? "r" : "x", 0, H5::PredType::NATIVE_FLOAT);
+    type.insertMember(complex ? "i" : "y", sizeof(float), H5::PredType::NATIVE_FLOAT);
+    const hsize_t dims[2] = {100, 104};
+    const std::vector<float> values(2 * 100 * 104, 1.0f);
+    file.createDataSet(pats_key::kPoseNormalize, type, H5::DataSpace(2, dims)).write(values.data(), type);
+    file.close();
+    const auto out_c = node(item_for(path, 100));
+    ASSERT_EQ(out_c.kind, IntervalOutcome::Kind::kFailed);
+    EXPECT_NE(out_c.failure.reason.find(complex ? "pose/normalize is not numeric: it holds complex numbers (a compound of r and i"
+                                                : "pose/normalize is not numeric: it holds a compound type (a record array)"),
+              std::string::npos)
+        << out_c.failure.reason;
+  }
 }
 
 }  // namespace
