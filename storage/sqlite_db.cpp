@@ -27,11 +27,11 @@ std::string file_uri(const std::string& path, const std::string& query) {
 
 }  // namespace
 
-SqliteDb::SqliteDb(const std::string& path, Mode mode) : path_(path) {
+SqliteDb::SqliteDb(const std::string& path, Mode mode, const std::string& example_name) : path_(path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))  // SQLite would say only "unable to open database file"
     throw InputError(path, "is a folder, not an SQLite database: give a file name in it (e.g. " +
-                               (std::filesystem::path(path) / "catalog.db").string() + ")");
+                               (std::filesystem::path(path) / example_name).string() + ")");
   sqlite3* raw = nullptr;
   const int flags = mode == Mode::kReadOnly ? SQLITE_OPEN_READONLY
                                             : (SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);

@@ -18,8 +18,9 @@ class SqliteStatement;
 class SqliteDb {
  public:
   enum class Mode { kReadWriteCreate, kReadOnly };
-  // Opens (and for kReadWriteCreate creates) the database; sets a busy timeout.
-  SqliteDb(const std::string& path, Mode mode);
+  // Opens (and for kReadWriteCreate creates) the database; sets a busy timeout. `example_name`: the
+  // file name suggested when `path` is a folder ("catalog.db", "bank.db").
+  SqliteDb(const std::string& path, Mode mode, const std::string& example_name = "catalog.db");
   SqliteDb(SqliteDb&&) noexcept = default;
   SqliteDb& operator=(SqliteDb&&) noexcept = default;
 

@@ -209,7 +209,7 @@ StyleBank StyleBank::open(const std::string& path) {
   if (!parent.empty() && !std::filesystem::is_directory(parent))
     throw InputError(path, "the folder " + parent.string() + " does not exist; create it first");
   try {
-    auto impl = std::make_unique<Impl>(Impl{path, SqliteDb(path, SqliteDb::Mode::kReadWriteCreate)});
+    auto impl = std::make_unique<Impl>(Impl{path, SqliteDb(path, SqliteDb::Mode::kReadWriteCreate, "bank.db")});
     SqliteDb& db = impl->db;
     check_bank(db, path, true);
     configure(db, true);
@@ -239,7 +239,7 @@ StyleBank StyleBank::open_read_only(const std::string& path) {
     throw InputError(path, "style bank does not exist; build it with `zsm-pipeline style build --db CATALOG --model MODEL --bank " +
                                path + "` (or enrol a speaker with `style add`)");
   try {
-    auto impl = std::make_unique<Impl>(Impl{path, SqliteDb(path, SqliteDb::Mode::kReadOnly)});
+    auto impl = std::make_unique<Impl>(Impl{path, SqliteDb(path, SqliteDb::Mode::kReadOnly, "bank.db")});
     configure(impl->db, false);
     check_bank(impl->db, path, false);
     return StyleBank(std::move(impl));

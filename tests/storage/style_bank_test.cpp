@@ -181,6 +181,11 @@ TEST(StyleBank, RefusesMissingFilesOtherSchemasAndOtherDatabases) {
 
   EXPECT_NE(error_of([&] { StyleBank::open((dir / "no" / "such" / "bank.db").string()); }).find("does not exist"),
             std::string::npos);
+  // A folder for the bank: the suggested file is a bank's, not a catalog's.
+  const std::string folder_hint = "is a folder, not an SQLite database: give a file name in it (e.g. " + (dir / "bank.db").string() + ")";
+  EXPECT_NE(error_of([&] { StyleBank::open(dir.str()); }).find(folder_hint), std::string::npos);
+  EXPECT_NE(error_of([&] { StyleBank::open_read_only(dir.str()); }).find(folder_hint), std::string::npos)
+      << error_of([&] { StyleBank::open_read_only(dir.str()); });
 }
 
 TEST(StyleBank, AmbiguousSegmentNamesAskForTheSpeakerOrTheVectorId) {
