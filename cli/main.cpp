@@ -50,6 +50,19 @@ void print_json_failure(int argc, char** argv, const std::string& error) {
     }
 }
 
+// An option given an empty value (`--out ''`, an unset shell variable) names no file and no
+// setting: said as a usage error before any work, not as the filesystem's "Invalid argument []".
+void refuse_empty_values(const CLI::App& app) {
+  for (const CLI::Option* option : app.get_options()) {
+    if (option->count() == 0 || option->get_expected_min() == 0) continue;  // flags take no value
+    for (const std::string& value : option->results())
+      if (value.empty())
+        throw CLI::ValidationError(option->get_name(), "is given an empty value: give one, or leave the option out");
+  }
+  // Every subcommand and option group (groups are unnamed subcommands); those not used hold no values.
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) refuse_empty_values(*sub);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -66,6 +79,7 @@ int main(int argc, char** argv) {
   // -q and -v anywhere on the line (`zsm-pipeline synthesize ... -q`), not only before the command.
   app.fallthrough();
   app.parse_complete_callback([&] {
+    refuse_empty_values(app);
     zsm::set_log_level(quiet ? zsm::LogLevel::kQuiet : (verbose ? zsm::LogLevel::kDebug : zsm::LogLevel::kInfo));
     // libtorch runs on whatever libblas.so.3 resolves to: say so when it is the slow reference one.
     zsm::warn_if_reference_blas();

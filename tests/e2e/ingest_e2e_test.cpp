@@ -198,6 +198,14 @@ TEST(IngestE2E, ExitStatusesAndHumanOutput) {
   EXPECT_NE(out.find("--hop: needs a whole number of at least 1, got \"0\""), std::string::npos) << out;
   EXPECT_EQ(run_command(binary_path() + " ingest " + quote(root) + " --db x --jobs 100000", &out, true), 2);  // a typo, not 100000 workers
   EXPECT_NE(out.find("--jobs: needs 0 (all cores) or a count of 1 to 1024"), std::string::npos) << out;
+  // An empty value (an unset shell variable) is a usage error, in a command and in an option group,
+  // not the filesystem's "Invalid argument []" after work has started.
+  out.clear();
+  EXPECT_EQ(run_command(binary_path() + " ingest " + quote(root) + " --db ''", &out, true), 2);
+  EXPECT_NE(out.find("--db: is given an empty value: give one, or leave the option out"), std::string::npos) << out;
+  out.clear();
+  EXPECT_EQ(run_command(binary_path() + " style query --bank b.db --speaker ''", &out, true), 2);
+  EXPECT_NE(out.find("--speaker: is given an empty value"), std::string::npos) << out;
   // A mistyped command is named, with the commands there are.
   EXPECT_EQ(run_command(binary_path() + " ingst " + quote(root), &out, true), 2);
   EXPECT_NE(out.find("\"ingst\" is no command (the commands: ingest, catalog"), std::string::npos) << out;
