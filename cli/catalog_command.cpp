@@ -18,6 +18,7 @@
 #include "core/json_text.h"
 #include "core/log.h"
 #include "core/pats_interval.h"
+#include "core/text_case.h"
 #include "storage/catalog.h"
 #include "storage/catalog_merge.h"
 
@@ -149,9 +150,9 @@ struct MergeArgs {
 
 void run_merge(const MergeArgs& args, int& exit_status) {
   const CatalogMergeReport r = merge_catalog_shards(args.shards, args.out);
-  log_info("catalog merge: " + std::to_string(r.shards) + " shards -> " + args.out + ": " + std::to_string(r.intervals) +
-           " intervals, " + std::to_string(r.segments) + " segments, " + std::to_string(r.speakers) + " speakers, " +
-           std::to_string(r.failures) + " failures (corpus " + r.corpus_root + ")");
+  log_info("catalog merge: " + counted(r.shards, "shard") + " -> " + args.out + ": " + counted(r.intervals, "interval") + ", " +
+           counted(r.segments, "segment") + ", " + counted(r.speakers, "speaker") + ", " +
+           counted(r.failures, "failure") + " (corpus " + r.corpus_root + ")");
   if (args.json)
     std::cout << json_text(nlohmann::json{{"out", args.out},
                                           {"shards", r.shards},

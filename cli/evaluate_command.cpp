@@ -23,6 +23,7 @@
 #include "core/error.h"
 #include "core/json_text.h"
 #include "core/log.h"
+#include "core/text_case.h"
 #include "eval/baseline_systems.h"
 #include "eval/evaluation_pairs_csv.h"
 #include "eval/evaluation_report.h"
@@ -160,8 +161,7 @@ int run_evaluate(const EvaluateArgs& a) {
     failures.push_back(a.counterfactuals + ": --counterfactuals lists no counterfactual: no L1 or PCK");
     log_warn("evaluate: " + failures.back());
   }
-  log_info("evaluate: " + std::to_string(pairs.rows.size()) + " pairs, " + std::to_string(lo.ground_truth_files.size()) +
-           " counterfactuals (" + cf + ")");
+  log_info("evaluate: " + counted(pairs.rows.size(), "pair") + ", " + counted(lo.ground_truth_files.size(), "counterfactual") + " (" + cf + ")");
 
   // Pairs the model cannot transfer to (target not in the bank) are left out entirely, so every
   // system is measured on the same pairs.
@@ -311,7 +311,7 @@ int run_evaluate(const EvaluateArgs& a) {
   }
 
   const bool ok = failures.empty() && charts.problem.empty();
-  log_info("evaluate: " + std::to_string(cases.size()) + " pairs evaluated, " + std::to_string(failures.size()) + " problems");
+  log_info("evaluate: " + counted(cases.size(), "pair") + " evaluated, " + counted(failures.size(), "problem"));
   if (a.json_out) {
     std::cout << json_text(json{{"ok", ok},
                                 {"report", (fs::path(a.out) / "report.json").string()},

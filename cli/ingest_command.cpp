@@ -16,6 +16,7 @@
 #include "core/error.h"
 #include "core/json_text.h"
 #include "core/log.h"
+#include "core/text_case.h"
 #include "pipeline/ingest_graph.h"
 #include "pipeline/raw_ingest_graph.h"
 #include "storage/pats_corpus_listing.h"
@@ -116,11 +117,11 @@ void run(const IngestArgs& args, int& exit_status) {
   char timing[64];
   std::snprintf(timing, sizeof timing, "%.1f s", report.seconds);
   std::string summary = "ingest" + (options.shard.whole() ? std::string() : " of shard " + report.shard) + ": " +
-                        std::to_string(report.intervals_ok) + " intervals ok (" +
+                        counted(report.intervals_ok, "interval") + " ok (" +
                         std::to_string(report.intervals_unchanged) + " unchanged), " +
                         std::to_string(report.intervals_failed) + " failed, " + std::to_string(report.intervals_skipped) +
-                        " skipped; " + std::to_string(report.segments) + " segments, " +
-                        std::to_string(report.speakers) + " speakers in " + args.options.db_path + " (" + timing + ")";
+                        " skipped; " + counted(report.segments, "segment") + ", " +
+                        counted(report.speakers, "speaker") + " in " + args.options.db_path + " (" + timing + ")";
   if (!report.notes.empty())
     summary += "; " + std::to_string(report.notes.size()) +
                " notes (optional keys absent, lengths that differ from the pose, frames without a pose: catalogued, "

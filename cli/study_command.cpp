@@ -17,6 +17,7 @@
 #include "core/error.h"
 #include "core/json_text.h"
 #include "core/log.h"
+#include "core/text_case.h"
 #include "model/style_modalities.h"
 #include "model/trainer.h"
 #include "model/zsmstm_runner.h"
@@ -104,8 +105,8 @@ int run_study(const StudyArgs& a) {
   for (const auto& p : report.problems) log_warn("study: " + p);  // the pairs file's were logged as read
   report.problems.insert(report.problems.begin(), problems.begin(), problems.end());
   for (const auto& n : report.notes) log_warn("study: " + n);
-  log_info("study: " + std::to_string(report.design.pairs.size()) + " stimuli in " + std::to_string(report.design.sessions) +
-           " sessions, " + std::to_string(report.videos) + " videos; open " + report.page_path + " (give participants " + a.out +
+  log_info("study: " + counted(report.design.pairs.size(), "stimulus", "stimuli") + " in " + counted(report.design.sessions, "session") +
+           ", " + counted(report.videos, "video") + "; open " + report.page_path + " (give participants " + a.out +
            "/kit; keep " + report.key_path + ")");
   if (a.json) {
     std::cout << json_text(study_kit_report_json(report)) << std::endl;

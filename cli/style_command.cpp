@@ -18,6 +18,7 @@
 #include "core/json_text.h"
 #include "core/log.h"
 #include "core/output_over_input.h"
+#include "core/text_case.h"
 #include "media/npy.h"
 #include "model/checkpoint_info.h"
 #include "model/trainer.h"
@@ -104,9 +105,9 @@ struct MergeArgs {
 
 void run_merge(const MergeArgs& a, int& exit_status) {
   const StyleBankMergeReport r = merge_style_bank_shards(a.shards, a.out);
-  log_info("style merge: " + std::to_string(r.shards) + " shards -> " + r.out + ": " + std::to_string(r.speakers) + " speakers, " +
-           std::to_string(r.vectors) + " vectors" +
-           (r.segments_failed ? ", " + std::to_string(r.segments_failed) + " segments failed in the shards' builds" : std::string()));
+  log_info("style merge: " + counted(r.shards, "shard") + " -> " + r.out + ": " + counted(r.speakers, "speaker") + ", " +
+           counted(r.vectors, "vector") +
+           (r.segments_failed ? ", " + counted(r.segments_failed, "segment") + " failed in the shards' builds" : std::string()));
   if (a.json) print(style_bank_merge_json(r));
   else std::cout << r.out << std::endl;
   exit_status = kExitOk;
@@ -122,7 +123,7 @@ struct AddArgs {
 void run_add(const AddArgs& a, int& exit_status) {
   set_torch_threads(a.threads);
   const StyleAddReport r = run_style_add(a.options);
-  log_info("style add: " + r.speaker + " (" + r.condition + ", " + std::to_string(r.segments) + " segments) " +
+  log_info("style add: " + r.speaker + " (" + r.condition + ", " + counted(r.segments, "segment") + ") " +
            (r.replaced ? "replaced in " : "written to ") + r.bank);
   if (a.json) print(style_add_report_json(r));
   else std::cout << r.bank << std::endl;
@@ -270,7 +271,7 @@ void run_remove(const RemoveArgs& a, int& exit_status) {
   if (!s) throw InputError(a.bank.bank, "has no speaker " + a.speaker + " (`style list` shows those it holds)");
   bank.remove_speaker(a.speaker);
   StyleBankRows::refresh(bank);
-  log_info("style remove: " + a.speaker + " (" + std::to_string(s->segments) + " vectors) removed from " + a.bank.bank);
+  log_info("style remove: " + a.speaker + " (" + counted(s->segments, "vector") + ") removed from " + a.bank.bank);
   if (a.bank.json)
     print({{"bank", a.bank.bank}, {"removed", a.speaker}, {"vectors", s->segments}, {"speakers_left", bank.speakers().size()}});
   else
@@ -287,7 +288,7 @@ struct ExportArgs {
 void run_export(const ExportArgs& a, int& exit_status) {
   const StyleBank bank = open_bank(a.bank, "style export");
   const StyleExportReport r = export_style_bank(bank, a.out);
-  log_info("style export: " + std::to_string(r.vectors) + " vectors of " + std::to_string(r.speakers) + " speakers -> " +
+  log_info("style export: " + counted(r.vectors, "vector") + " of " + counted(r.speakers, "speaker") + " -> " +
            r.npy_path + ", " + r.csv_path);
   if (a.bank.json) print(style_export_json(r));
   else std::cout << r.npy_path << "\n" << r.csv_path << "\n" << r.json_path << std::endl;
@@ -305,7 +306,7 @@ void run_map(const MapArgs& a, int& exit_status) {
   refuse_output_over_inputs(a.out, {{"style bank", a.bank.bank}});
   const StyleBank bank = open_bank(a.bank, "style map");
   const StyleMapReport r = write_style_map(bank, a.out, a.width, a.height);
-  log_info("style map: " + std::to_string(r.points) + " segment vectors of " + std::to_string(r.speakers) + " speakers (" +
+  log_info("style map: " + std::to_string(r.points) + " segment vectors of " + counted(r.speakers, "speaker") + " (" +
            std::to_string(r.unseen_speakers) + " unseen) -> " + r.png + " (PC1+PC2: " +
            fixed(100 * (r.variance_explained[0] + r.variance_explained[1]), 0) + "% of the variance)");
   if (a.bank.json) print(style_map_json(r));

@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "core/json_text.h"
 #include "core/log.h"
+#include "core/text_case.h"
 #include "synth/synthetic_corpus.h"
 
 namespace zsm::cli {
@@ -56,7 +57,7 @@ void add_synth_corpus_command(CLI::App& app, int& exit_status) {
     }
     const synth::SynthCorpusReport r = synth::generate_synthetic_corpus(o);
     if (r.stale_files_removed)
-      log_info("synth-corpus: removed " + std::to_string(r.stale_files_removed) + " files of the earlier corpus in " + o.out_dir +
+      log_info("synth-corpus: removed " + counted(r.stale_files_removed, "file") + " of the earlier corpus in " + o.out_dir +
                " that this one does not have");
     std::ostringstream msg;
     msg.setf(std::ios::fixed);

@@ -26,6 +26,7 @@
 #include "core/json_text.h"
 #include "core/log.h"
 #include "core/output_over_input.h"
+#include "core/text_case.h"
 #include "model/style_modalities.h"
 #include "model/style_spec.h"
 #include "model/trainer.h"
@@ -144,8 +145,11 @@ int run_synthesize(const SynthesizeArgs& a) {
     mean_and_spread(vectors, runner.style_dim(), folder_style, spread);
     if (a.style_scale != 1.0) folder_style = scale_style(folder_style, bank->mean_style(), a.style_scale);
     folder_spec = "folder " + a.style_from + " speaker " + seg.speaker;
-    log_info("synthesize: style of " + seg.speaker + " from " + std::to_string(seg.segments.size()) + " segments of " + a.style_from +
-             " (zero-shot: nothing trained)");
+    log_info("synthesize: style of " + seg.speaker + " from " + counted(seg.segments.size(), "segment") + " of " + a.style_from +
+             " (zero-shot: nothing trained)" +
+             (seg.segments_without_text > 0
+                  ? "; " + counted(seg.segments_without_text, "segment") + " left out where text/bert ends before them"
+                  : std::string()));
   }
   const SynthesisStyleFn style_fn = [&](const SynthesisJob& job) -> std::vector<float> {
     if (!folder_style.empty()) return folder_style;
@@ -164,7 +168,7 @@ int run_synthesize(const SynthesizeArgs& a) {
       std::erase_if(rows, [&](const SynthesisPairRow& r) { return !shard->owns(pair_file_name(r.source, r.style, r.scale)); });
       if (shard->index != 0) problems.clear();
       log_info("synthesize: shard " + shard->label() + ": " + std::to_string(rows.size()) + " of the " +
-               std::to_string(listed) + " pairs of " + a.pairs);
+               counted(listed, "pair") + " of " + a.pairs);
     }
     for (const auto& p : problems) log_warn("synthesize: " + p);
   } else {

@@ -12,6 +12,7 @@
 #include "core/error.h"
 #include "core/fixed_decimals.h"
 #include "core/log.h"
+#include "core/text_case.h"
 #include "model/data_parallel_launch.h"
 #include "pipeline/training_job.h"
 
@@ -32,7 +33,7 @@ int run_train(TrainArgs& args) {
   log_info("train: done in " + fmt(r.seconds, 1) + " s; dev L1 " + fmt(r.dev_l1, 3) + " (pose/normalize px) vs mean-pose baseline " +
            fmt(r.mean_pose_dev_l1, 3) + ", motion " + fmt(r.dev_motion_ratio, 3) + "x the data's (acceleration " +
            fmt(r.dev_acceleration_ratio, 3) + "x, jerk " + fmt(r.dev_jerk_ratio, 3) + "x); fader probe R^2 of the speaker style from h_content " + fmt(r.fader_r2_content, 3) +
-           ", from h_style " + fmt(r.fader_r2_style, 3) + " (" + std::to_string(r.fader_probe_segments) + " segments)");
+           ", from h_style " + fmt(r.fader_r2_style, 3) + " (" + counted(r.fader_probe_segments, "segment") + ")");
   log_info("train: wrote " + r.model + " (content hash " + r.hash + ") and " + r.losses_csv);
   std::cout << "model " << r.model << "\nhash " << r.hash << "\ndev_l1 " << fmt(r.dev_l1, 4) << "\nmean_pose_dev_l1 "
             << fmt(r.mean_pose_dev_l1, 4) << "\ndev_motion_ratio " << fmt(r.dev_motion_ratio, 4) << "\ndev_acceleration_ratio "

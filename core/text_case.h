@@ -1,6 +1,7 @@
 #pragma once
 // Small text helpers shared by the readers (CSV fields, word timings, folder listings).
 #include <string>
+#include <string_view>
 
 namespace zsm {
 
@@ -18,5 +19,14 @@ std::string whole_number_id(const std::string& s);
 // `text` with every occurrence of `from` (not empty) replaced by `to`, left to right, never
 // within a replacement.
 std::string replace_all(std::string text, const std::string& from, const std::string& to);
+
+// "1 video", "3 videos", "0 videos": a count with its noun (`singular` + "s" unless n is 1), or
+// with `plural` when the noun is irregular ("1 stimulus", "2 stimuli").
+template <class Count>
+std::string counted(Count n, std::string_view singular, std::string_view plural = {}) {
+  std::string out = std::to_string(n) + " ";
+  if (n == 1) return out.append(singular);
+  return plural.empty() ? out.append(singular).append("s") : out.append(plural);
+}
 
 }  // namespace zsm

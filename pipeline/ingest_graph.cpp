@@ -17,6 +17,7 @@
 #include "core/error.h"
 #include "core/log.h"
 #include "core/process_pool.h"
+#include "core/text_case.h"
 #include "ingest_worker/program.h"
 #include "ingest_worker/protocol.h"
 #include "nodes/interval_read_node.h"
@@ -91,8 +92,8 @@ void check_catalog_for_ingest(const std::string& db_path, const std::string& cor
   if (!fs::exists(fs::path(*recorded) / kIntervalsCsvName, ec) || fs::equivalent(*recorded, root, ec)) return;  // moved, or the same
   const std::size_t intervals = catalog.intervals().size();
   if (intervals == 0) return;
-  throw InputError(db_path, "is the catalog of the corpus " + *recorded + " (" + std::to_string(intervals) +
-                                " intervals), which is still there: an ingest of " + root +
+  throw InputError(db_path, "is the catalog of the corpus " + *recorded + " (" + counted(intervals, "interval") +
+                                "), which is still there: an ingest of " + root +
                                 " would replace its intervals; give this corpus its own --db (or remove the catalog to rebuild it)");
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "core/error.h"
+#include "core/text_case.h"
 #include "model/interval_synthesis.h"
 #include "model/zsmstm_runner.h"
 
@@ -16,7 +17,7 @@ PoseSystem model_pose_system(const std::string& name, SystemRole role, const Zsm
   s.role = role;
   s.generate = [&runner, sources, style, max_batch_windows](const EvaluationInputs& inputs) {
     if (sources.size() != inputs.cases.size())
-      throw Error(std::to_string(sources.size()) + " source inputs for " + std::to_string(inputs.cases.size()) + " pairs");
+      throw Error(std::to_string(sources.size()) + " source inputs for " + counted(inputs.cases.size(), "pair"));
     std::vector<std::vector<float>> styles;
     styles.reserve(sources.size());
     for (std::size_t i = 0; i < sources.size(); ++i) styles.push_back(style(i));

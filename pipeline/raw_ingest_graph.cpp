@@ -169,7 +169,7 @@ RawIngestReport run_raw_ingest(const RawIngestOptions& options) {
     warn("not ingested: " + o.reason());
     outcomes.push_back(std::move(o));
   }
-  info("raw ingest: " + std::to_string(listing.jobs.size()) + " videos in " + options.raw_root + " -> " +
+  info("raw ingest: " + counted(listing.jobs.size(), "video") + " in " + options.raw_root + " -> " +
            pats_out + " (" + std::to_string(jobs) + " jobs)");
 
   std::unique_ptr<ProgressBar> progress;
@@ -278,7 +278,7 @@ RawIngestReport run_raw_ingest(const RawIngestOptions& options) {
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   char timing[32];
   std::snprintf(timing, sizeof timing, "%.1f s", report.seconds);
-  info("raw ingest: " + std::to_string(report.videos_ok) + " videos written, " +
+  info("raw ingest: " + counted(report.videos_ok, "video") + " written, " +
            std::to_string(report.videos_failed) + " failed, " + std::to_string(report.frames_filled) +
            " frames filled by interpolation" +
            (report.unreadable_frames ? " (" + std::to_string(report.unreadable_frames) + " unreadable OpenPose frames among them)" : std::string()) +

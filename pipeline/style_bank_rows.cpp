@@ -2,6 +2,7 @@
 
 #include "core/error.h"
 #include "core/log.h"
+#include "core/text_case.h"
 #include "eval/cosine_top_k.h"
 
 namespace zsm {
@@ -13,7 +14,7 @@ bool write_rows_file(const StyleBank& bank, const StyleBankMatrix& unit) {
   const std::string path = style_bank_rows_file_path(bank.path());
   try {
     write_style_bank_rows_file(path, unit.stamp, unit.values, unit.vector_ids);
-    log_debug("style bank: rows file " + path + " written (" + std::to_string(unit.values.rows) + " vectors)");
+    log_debug("style bank: rows file " + path + " written (" + counted(unit.values.rows, "vector") + ")");
     return true;
   } catch (const Error& e) {
     log_warn(std::string(e.what()) + " (queries over segments read the bank itself instead; slower on large banks)");

@@ -16,6 +16,7 @@
 #include "core/content_hash.h"
 #include "core/error.h"
 #include "core/log.h"
+#include "core/text_case.h"
 #include "model/zsmstm_runner.h"
 #include "nodes/segment_features_node.h"
 #include "nodes/segment_style_node.h"
@@ -182,9 +183,9 @@ StyleBuildReport run_style_build(const StyleBuildOptions& options) {
   report.segments_without_text = all_segments - report.segments_selected;
   if (report.intervals_without_text || report.segments_without_text)
     log_info("style build: " + std::to_string(report.segments_without_text) + " catalog segments left out (" +
-             std::to_string(report.intervals_without_text) + " intervals without text/bert): the style encoder reads text");
+             counted(report.intervals_without_text, "interval") + " without text/bert): the style encoder reads text");
   if (!report.skipped.empty())
-    log_info("style build: " + std::to_string(report.skipped.size()) + " speakers already in " + options.bank_path +
+    log_info("style build: " + counted(report.skipped.size(), "speaker") + " already in " + options.bank_path +
              " with this model: skipped");
   if (plan.empty() && report.skipped.empty() && report.problems.empty() && (options.shard.whole() || !any_selected))
     throw InputError(options.db_path, "has no segments with text for the chosen speakers and splits (run `zsm-pipeline ingest` first)");
@@ -199,7 +200,7 @@ StyleBuildReport run_style_build(const StyleBuildOptions& options) {
 
   std::size_t total = 0;
   for (const auto& [speaker, p] : plan) total += p.source_segments;
-  log_info("style build: " + std::to_string(total) + " segments of " + std::to_string(plan.size()) + " speakers -> " +
+  log_info("style build: " + counted(total, "segment") + " of " + counted(plan.size(), "speaker") + " -> " +
            options.bank_path + " (checkpoint " + model.checkpoint_hash + ", style from " + model.style_modalities + ")");
 
   std::unique_ptr<ProgressBar> progress;
@@ -252,9 +253,9 @@ StyleBuildReport run_style_build(const StyleBuildOptions& options) {
   for (const auto& p : report.problems) log_warn("style build: " + p);
   char timing[32];
   std::snprintf(timing, sizeof timing, "%.1f s", report.seconds);
-  log_info("style build: " + std::to_string(report.vectors_written) + " vectors of " + std::to_string(report.speakers.size()) +
-           " speakers written, " + std::to_string(report.skipped.size()) + " skipped, " +
-           std::to_string(report.segments_failed) + " segments failed, in " + timing);
+  log_info("style build: " + counted(report.vectors_written, "vector") + " of " + counted(report.speakers.size(), "speaker") +
+           " written, " + std::to_string(report.skipped.size()) + " skipped, " +
+           counted(report.segments_failed, "segment") + " failed, in " + timing);
   return report;
 }
 

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/text_case.h"
 #include "eval/pca.h"
 #include "pipeline/style_queries.h"
 #include "render/style_map_drawing.h"
@@ -47,8 +48,8 @@ StyleMapReport write_style_map(const StyleBank& bank, const std::string& png, in
   plot.x_label = label;
   std::snprintf(label, sizeof label, "PC2 (%.0f%%)", 100 * r.variance_explained[1]);
   plot.y_label = label;
-  plot.title = "style bank: " + std::to_string(r.points) + " segment vectors of " + std::to_string(r.speakers) +
-               " speakers, checkpoint " + bank.checkpoint_hash().substr(0, 12);
+  plot.title = "style bank: " + counted(r.points, "segment vector") + " of " + counted(r.speakers, "speaker") + ", checkpoint " +
+               bank.checkpoint_hash().substr(0, 12);
   plot.width = width;
   plot.height = height;
   write_png(png, draw_style_map(plot));

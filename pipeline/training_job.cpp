@@ -15,6 +15,7 @@
 #include "core/fixed_decimals.h"
 #include "core/json_text.h"
 #include "core/log.h"
+#include "core/text_case.h"
 #include "model/checkpoint_info.h"
 #include "model/interval_features.h"
 #include "model/model_config.h"
@@ -89,7 +90,7 @@ TrainingSpeakers choose_speakers(const Catalog& catalog, const std::string& corp
     chosen.speakers = catalog.speakers();
     log_warn("train: no speakers manifest (" +
              (corpus_root.empty() ? std::string("catalog has no corpus_root") : corpus_root + "/manifests/speakers.csv missing") +
-             "): training on all " + std::to_string(chosen.speakers.size()) + " speakers; pass --speakers-manifest to choose");
+             "): training on all " + counted(chosen.speakers.size(), "speaker") + "; pass --speakers-manifest to choose");
   }
   return chosen;
 }
