@@ -32,5 +32,13 @@ TEST(TextCase, WholeNumberIdsLoseAZeroFraction) {
     EXPECT_EQ(whole_number_id(kept), kept) << kept;
 }
 
+TEST(TextCase, CountedAgreesWithItsNoun) {
+  EXPECT_EQ(counted(1, "video"), "1 video");
+  EXPECT_EQ(counted(0, "video"), "0 videos");
+  EXPECT_EQ(counted(std::size_t{3}, "segment vector"), "3 segment vectors");
+  EXPECT_EQ(counted(1, "stimulus", "stimuli"), "1 stimulus");
+  EXPECT_EQ(counted(2u, "stimulus", "stimuli"), "2 stimuli");
+}
+
 }  // namespace
 }  // namespace zsm
