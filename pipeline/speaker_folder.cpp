@@ -169,7 +169,13 @@ SpeakerFolderSegments read_speaker_folder_segments(const std::string& dir, const
   options.raw_root = raw_root.string();
   options.pats_out = (scratch.path() / "pats").string();
   options.progress = false;
-  if (!linked.empty()) options.shown_as.emplace_back((raw_root / name).string(), linked.string());
+  if (!linked.empty()) {
+    // The speaker folder first (the longer path), then the scratch root of folders it sits in, and
+    // the temporary PATS folder: the raw ingest's own lines never name the scratch folder.
+    options.shown_as.emplace_back((raw_root / name).string(), linked.string());
+    options.shown_as.emplace_back(raw_root.string(), linked.parent_path().string());
+    options.shown_as.emplace_back(options.pats_out, "a temporary PATS folder");
+  }
   log_info("reading the raw speaker folder " + dir + " (raw ingest into a temporary PATS folder)");
   const RawIngestReport report = run_raw_ingest(options);
   // Messages name the user's files: the linked folder for scratch/raw/<name>, a video for the

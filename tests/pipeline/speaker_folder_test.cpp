@@ -79,7 +79,11 @@ TEST(SpeakerFolder, ARawFolderReadsOnlyTheSpeakerNamedAndItsMessagesNameTheUsers
   fs::create_directories(root / "zoe");
   fs::copy_file(testing::fixtures_dir() + "/video/signer-720p-9f.mp4", root / "zoe" / "talk.mp4");  // no keypoints
   const ModelConfig config = ModelConfig::cpu();
+  ::testing::internal::CaptureStderr();  // the raw ingest's log lines too
   const std::string named = input_error_message([&] { read_speaker_folder_segments(root.string(), "zoe", config, 10); });
+  const std::string logged = ::testing::internal::GetCapturedStderr();
+  EXPECT_NE(logged.find("raw ingest: 1 video in " + root.string() + " -> a temporary PATS folder"), std::string::npos) << logged;
+  EXPECT_EQ(logged.find("zsm_speaker_folder"), std::string::npos) << logged;
   EXPECT_NE(named.find((root / "zoe" / "talk.mp4").string()), std::string::npos) << named;
   EXPECT_NE(named.find("OpenPose JSON folder does not exist"), std::string::npos) << named;
   EXPECT_EQ(named.find("zsm_speaker_folder"), std::string::npos) << named;
