@@ -18,6 +18,7 @@
 #include "core/log.h"
 #include "core/output_over_input.h"
 #include "core/pats_interval.h"
+#include "core/text_case.h"
 #include "media/audio_reader.h"
 #include "media/frame_orientation.h"
 #include "media/video_frame_times.h"
@@ -85,6 +86,9 @@ RenderReport run_render(const RenderOptions& o) {
     else if (empty > 0)
       report.notes.push_back(t.path + ": " + std::to_string(empty) + " of its " + std::to_string(t.frames()) + " frames have no joint " +
                              "position (" + t.pose_key + " is NaN, infinite or all at the neck there): nothing is drawn for it in those");
+    if (empty < t.frames() && t.non_finite_positions > 0)
+      report.notes.push_back(t.path + ": " + counted(t.non_finite_positions, "joint position") + " of " + t.pose_key +
+                             " NaN or infinite: those joints are not drawn in their frames");
   }
   for (const auto& t : tracks)
     if (t.seconds() < pose_end - 1e-9)

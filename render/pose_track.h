@@ -19,6 +19,9 @@ struct PoseTrack {
   std::string pose_key;        // "pose/data" or "pose/normalize"
   Array2D<double> absolute;    // (T, 104) absolute pixels; NaN where the joint is missing
   std::array<bool, kPatsSkeletonJoints> present{};  // joint has a position in at least one frame
+  // Joint positions (x, y pairs) of the file's pose that are NaN or infinite, over all frames:
+  // drawn as missing, which PATS itself never means so (it stores a missing joint as (0, 0)).
+  std::size_t non_finite_positions = 0;
   // Root attributes (`synthesize`: source_speaker, style_spec, checkpoint, source_interval), empty
   // when the file does not have them. speaker falls back to the folder name when the file lies in
   // processed/<speaker>/.

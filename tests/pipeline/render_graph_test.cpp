@@ -496,6 +496,7 @@ TEST(RenderGraph, FramesWithoutAJointPositionAreNoted) {
   const std::string some = write_arm_pose(tmp / "some.h5", 15), none = (tmp / "none.h5").string();
   PatsInterval iv = read_pats_interval(some);
   for (std::size_t t = 0; t < 4; ++t) iv.pose_data->at(t, pats_x_column(0)) = std::numeric_limits<double>::quiet_NaN();  // the neck
+  iv.pose_data->at(8, pats_y_column(pats_joint::kRElbow)) = std::numeric_limits<double>::infinity();  // one joint of a drawn frame
   write_pats_interval(some, iv);
   for (auto& v : iv.pose_data->values) v = std::numeric_limits<double>::quiet_NaN();
   write_pats_interval(none, iv);
@@ -508,6 +509,12 @@ TEST(RenderGraph, FramesWithoutAJointPositionAreNoted) {
   EXPECT_TRUE(has_note(r, none + " has no joint position in any of its 15 frames (pose/data is NaN, infinite or all at the neck): nothing "
                               "is drawn for it"))
       << ::testing::PrintToString(r.notes);
+  // Single joints too: the 4 necks and the elbow; the file with nothing drawn gets its one note.
+  EXPECT_TRUE(has_note(r, some + ": 5 joint positions of pose/data NaN or infinite: those joints are not drawn in their frames"))
+      << ::testing::PrintToString(r.notes);
+  EXPECT_FALSE(std::any_of(r.notes.begin(), r.notes.end(), [&](const std::string& n) {
+    return n.find(none) != std::string::npos && n.find("joint positions of") != std::string::npos;
+  })) << ::testing::PrintToString(r.notes);
 }
 
 TEST(RenderGraph, CanvasSideBySideGivesOnePanelPerTrackAndAnAudioFileOnThePosesClock) {
