@@ -106,7 +106,7 @@ SystemPoses counterfactual_poses(const EvaluationInputs& inputs) {
 PoseSystem source_gestures_baseline() { return {"source", SystemRole::baseline, source_poses}; }
 PoseSystem target_mean_pose_baseline() { return {"target_mean_pose", SystemRole::baseline, mean_poses}; }
 PoseSystem nearest_neighbour_baseline() { return {"nearest_neighbour", SystemRole::baseline, retrieved_poses}; }
-PoseSystem counterfactual_reference() { return {"counterfactual", SystemRole::baseline, counterfactual_poses}; }
+PoseSystem counterfactual_reference() { return {"counterfactual", SystemRole::reference, counterfactual_poses}; }
 std::vector<PoseSystem> default_baselines() {
   return {source_gestures_baseline(), target_mean_pose_baseline(), nearest_neighbour_baseline()};
 }

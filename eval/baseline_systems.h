@@ -12,8 +12,9 @@
 // - "counterfactual": the pair's counterfactual ground truth itself (synthetic corpora), the
 //   reference a perfect model would reproduce. Its L1 is 0 and its PCK 1 by construction; its
 //   shares say how close to the target speaker's average behaviour one interval truly performed
-//   in that style comes, which bounds what the shares can show on the corpus. Throws Error when a
-//   case has no ground truth.
+//   in that style comes: a share claim the ground truth misses cannot be met by reproducing each
+//   interval's truth, only by departing from it (towards the target's average behaviour). Role
+//   `reference`. Throws Error when a case has no ground truth.
 #include "eval/evaluation_inputs.h"
 
 namespace zsm {

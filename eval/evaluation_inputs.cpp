@@ -11,6 +11,7 @@ const char* system_role_name(SystemRole role) {
     case SystemRole::model: return "model";
     case SystemRole::ablation: return "ablation";
     case SystemRole::baseline: return "baseline";
+    case SystemRole::reference: return "reference";
   }
   return "baseline";
 }

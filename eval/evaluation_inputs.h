@@ -49,7 +49,9 @@ struct EvaluationInputs {
   std::map<std::string, std::vector<SpeakerSegment>> speaker_segments;
 };
 
-enum class SystemRole { model, ablation, baseline };
+// reference: the ground truth itself (eval/baseline_systems.h counterfactual_reference), no system
+// to compare against but the bound on what the measures can show.
+enum class SystemRole { model, ablation, baseline, reference };
 const char* system_role_name(SystemRole role);
 
 // One (T_i, 2J) pose array per case, T_i = cases[i].source_pose.rows, in case order.

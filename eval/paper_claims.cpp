@@ -50,7 +50,7 @@ void share_claim(const json& report, const std::string& model, const std::string
     c.ground_truth_value = (*g)["value"].get<double>();
     c.ground_truth_holds = *c.ground_truth_value < bound;
     c.sentence += " The counterfactual ground truth's own share is " + pct(*c.ground_truth_value) +
-                  (c.ground_truth_holds ? "." : ": it misses the claim too.");
+                  (c.ground_truth_holds ? "." : c.measured && !c.holds ? ": it misses the claim too." : ", which misses the claim.");
   }
   out.push_back(c);
 }

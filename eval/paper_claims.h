@@ -10,7 +10,8 @@
 // figure is missing (no pairs in that condition, no ground truth) is listed as not measured.
 // Where the report has the "counterfactual" system (the ground truth itself, eval/baseline_systems.h),
 // each share claim also gives its share: what a model that reproduced the ground truth exactly
-// would score, so a claim the ground truth itself misses is one the corpus cannot show.
+// would score: a claim the ground truth itself misses cannot be met by reproducing each interval's
+// truth, only by departing from it.
 #include <cstddef>
 #include <optional>
 #include <string>

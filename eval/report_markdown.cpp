@@ -136,7 +136,7 @@ std::string report_markdown(const json& report, const std::string& model) {
     if (truth_measured > 0)
       md << "Of the " << truth_measured << " share claims, the model meets " << model_meets << " (of " << shares
          << " measured) and the counterfactual ground truth itself " << truth_meets
-         << ": a claim the ground truth misses cannot be shown on this corpus.\n\n";
+         << " (what a model that reproduced each pair's truth exactly would meet).\n\n";
     for (const auto& c : report["claims"]) md << "- " << c["sentence"].get<std::string>() << "\n";
   }
   md << "\n";

@@ -135,6 +135,10 @@ TEST_F(EvaluateE2e, EvaluatesTheCorpusPairsAndMatchesHandComputation) {
   EXPECT_EQ(names, (std::set<std::string>{"source", "target_mean_pose", "nearest_neighbour", "counterfactual", "model",
                                           "model_no_transfer", "no_text"}));
   EXPECT_EQ(r["systems"].back()["role"], "ablation");
+  for (const auto& s : r["systems"])
+    if (s["name"] == "counterfactual") {
+      EXPECT_EQ(s["role"], "reference");
+    }
   EXPECT_EQ(r["run"]["ablations"]["no_text"], no_text_model());
   std::size_t ablation_claims = 0;
   for (const auto& c : r["claims"]) {

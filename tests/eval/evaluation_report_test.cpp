@@ -125,6 +125,13 @@ TEST(EvaluationReport, ShareClaimsGiveTheGroundTruthsOwnShare) {
     EXPECT_NE(v.sentence.find(truth_speed == 1.0 ? "ground truth's own share is 0.0 %." : "50.0 %: it misses the claim too"),
               std::string::npos)
         << v.sentence;
+    for (const auto& c : claims) {  // the model meets the box's claim (29.8 %); at speed 2 the truth does not: no "too"
+      if (truth_speed != 2.0 || c.figure != "bbox_perimeter share" || c.condition != "seen") continue;
+      EXPECT_NE(c.sentence.find("Meets the paper's claim: the model's share of the bbox_perimeter distance for seen targets is 29.8 %"),
+                std::string::npos)
+          << c.sentence;
+      EXPECT_NE(c.sentence.find("own share is 50.0 %, which misses the claim."), std::string::npos) << c.sentence;
+    }
     r["claims"] = paper_claims_json(claims);
     EXPECT_EQ(r["claims"][0]["ground_truth_holds"], truth_speed == 1.0);
     const std::string md = report_markdown(r);
