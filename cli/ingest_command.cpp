@@ -123,8 +123,8 @@ void run(const IngestArgs& args, int& exit_status) {
                         " skipped; " + counted(report.segments, "segment") + ", " +
                         counted(report.speakers, "speaker") + " in " + args.options.db_path + " (" + timing + ")";
   if (!report.notes.empty())
-    summary += "; " + std::to_string(report.notes.size()) +
-               " notes (optional keys absent, lengths that differ from the pose, frames without a pose: catalogued, "
+    summary += "; " + counted(report.notes.size(), "note") +
+               " (optional keys absent, lengths that differ from the pose, frames without a pose: catalogued, "
                "segments cut where the modalities and a pose cover them; --json lists them)";
   log_info(summary);
   // Warnings, so -q shows them too: an exit status of 1 always comes with its reasons.

@@ -52,9 +52,11 @@ void print_json_failure(int argc, char** argv, const std::string& error) {
 
 // An option given an empty value (`--out ''`, an unset shell variable) names no file and no
 // setting: said as a usage error before any work, not as the filesystem's "Invalid argument []".
+// render's --label is the one exception: one per --poses, in order, and '' keeps a track's default.
 void refuse_empty_values(const CLI::App& app) {
   for (const CLI::Option* option : app.get_options()) {
     if (option->count() == 0 || option->get_expected_min() == 0) continue;  // flags take no value
+    if (option->get_name() == "--label") continue;
     for (const std::string& value : option->results())
       if (value.empty())
         throw CLI::ValidationError(option->get_name(), "is given an empty value: give one, or leave the option out");

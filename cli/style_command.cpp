@@ -306,7 +306,7 @@ void run_map(const MapArgs& a, int& exit_status) {
   refuse_output_over_inputs(a.out, {{"style bank", a.bank.bank}});
   const StyleBank bank = open_bank(a.bank, "style map");
   const StyleMapReport r = write_style_map(bank, a.out, a.width, a.height);
-  log_info("style map: " + std::to_string(r.points) + " segment vectors of " + counted(r.speakers, "speaker") + " (" +
+  log_info("style map: " + counted(r.points, "segment vector") + " of " + counted(r.speakers, "speaker") + " (" +
            std::to_string(r.unseen_speakers) + " unseen) -> " + r.png + " (PC1+PC2: " +
            fixed(100 * (r.variance_explained[0] + r.variance_explained[1]), 0) + "% of the variance)");
   if (a.bank.json) print(style_map_json(r));

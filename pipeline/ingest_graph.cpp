@@ -117,7 +117,7 @@ IngestReport run_pats_ingest(const IngestOptions& options) {
   catalog.begin_ingest(root_abs, record);
   const auto catalogued = catalog.file_stamps();
   log_debug("ingest: " + std::to_string(listing.items.size()) + " interval files to check in " + options.root +
-           " (" + std::to_string(catalogued.size()) + " already catalogued, " + std::to_string(jobs) + " jobs)");
+           " (" + std::to_string(catalogued.size()) + " already catalogued, " + counted(jobs, "job") + ")");
 
   std::unique_ptr<ProgressBar> progress;
   if (options.progress) progress = std::make_unique<ProgressBar>("ingest", listing.items.size());

@@ -170,7 +170,7 @@ RawIngestReport run_raw_ingest(const RawIngestOptions& options) {
     outcomes.push_back(std::move(o));
   }
   info("raw ingest: " + counted(listing.jobs.size(), "video") + " in " + options.raw_root + " -> " +
-           pats_out + " (" + std::to_string(jobs) + " jobs)");
+           pats_out + " (" + counted(jobs, "job") + ")");
 
   std::unique_ptr<ProgressBar> progress;
   if (options.progress) progress = std::make_unique<ProgressBar>("raw ingest", listing.jobs.size());

@@ -75,20 +75,23 @@ RenderReport run_render(const RenderOptions& o) {
   for (const auto& t : tracks) {
     // Frames with nothing to draw: every joint the track would draw is missing (not finite).
     const std::vector<int> joints = track_joints(t, o.fingers);
-    std::size_t empty = 0;
-    for (std::size_t f = 0; f < t.frames(); ++f)
-      empty += std::none_of(joints.begin(), joints.end(), [&](int j) {
+    std::size_t empty = 0, non_finite = 0;  // non_finite: NaN or infinite positions in frames that are drawn
+    for (std::size_t f = 0; f < t.frames(); ++f) {
+      const bool nothing = std::none_of(joints.begin(), joints.end(), [&](int j) {
         return std::isfinite(t.absolute.at(f, pats_x_column(j))) && std::isfinite(t.absolute.at(f, pats_y_column(j)));
       });
+      empty += nothing;
+      if (!nothing && f < t.non_finite_positions.size()) non_finite += t.non_finite_positions[f];
+    }
     if (empty == t.frames())
       report.notes.push_back(t.path + " has no joint position in any of its " + std::to_string(t.frames()) + " frames (" + t.pose_key +
                              " is NaN, infinite or all at the neck): nothing is drawn for it");
     else if (empty > 0)
       report.notes.push_back(t.path + ": " + std::to_string(empty) + " of its " + std::to_string(t.frames()) + " frames have no joint " +
                              "position (" + t.pose_key + " is NaN, infinite or all at the neck there): nothing is drawn for it in those");
-    if (empty < t.frames() && t.non_finite_positions > 0)
-      report.notes.push_back(t.path + ": " + counted(t.non_finite_positions, "joint position") + " of " + t.pose_key +
-                             " NaN or infinite: those joints are not drawn in their frames");
+    if (non_finite > 0)
+      report.notes.push_back(t.path + ": " + counted(non_finite, "joint position") + " of " + t.pose_key + (non_finite == 1 ? " is" : " are") +
+                             " NaN or infinite in frames that are drawn: those joints are left out there");
   }
   for (const auto& t : tracks)
     if (t.seconds() < pose_end - 1e-9)
@@ -262,7 +265,7 @@ RenderReport run_render(const RenderOptions& o) {
            (o.video.empty() ? "a " + std::to_string(so.canvas.width) + "x" + std::to_string(so.canvas.height) + " canvas"
                             : o.video) +
            " -> " + o.out + " (" + std::to_string(ms.width) + "x" + std::to_string(ms.height) + ", " +
-           std::to_string(jobs) + " jobs)");
+           counted(jobs, "job") + ")");
 
   const auto out_dir = std::filesystem::path(o.out).parent_path();
   std::error_code ec;

@@ -170,10 +170,12 @@ SpeakerFolderSegments read_speaker_folder_segments(const std::string& dir, const
   options.pats_out = (scratch.path() / "pats").string();
   options.progress = false;
   if (!linked.empty()) {
-    // The speaker folder first (the longer path), then the scratch root of folders it sits in, and
-    // the temporary PATS folder: the raw ingest's own lines never name the scratch folder.
+    // The speaker folder first (the longer path), then the scratch root, and the temporary PATS
+    // folder: the raw ingest's own lines never name the scratch folder.
     options.shown_as.emplace_back((raw_root / name).string(), linked.string());
-    options.shown_as.emplace_back(raw_root.string(), linked.parent_path().string());
+    // The scratch root stands for the folder given: the speaker folder itself when it holds the
+    // videos, else the root of speaker folders it was named in.
+    options.shown_as.emplace_back(raw_root.string(), self_holds_videos ? linked.string() : linked.parent_path().string());
     options.shown_as.emplace_back(options.pats_out, "a temporary PATS folder");
   }
   log_info("reading the raw speaker folder " + dir + " (raw ingest into a temporary PATS folder)");

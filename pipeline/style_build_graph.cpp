@@ -182,7 +182,7 @@ StyleBuildReport run_style_build(const StyleBuildOptions& options) {
   }
   report.segments_without_text = all_segments - report.segments_selected;
   if (report.intervals_without_text || report.segments_without_text)
-    log_info("style build: " + std::to_string(report.segments_without_text) + " catalog segments left out (" +
+    log_info("style build: " + counted(report.segments_without_text, "catalog segment") + " left out (" +
              counted(report.intervals_without_text, "interval") + " without text/bert): the style encoder reads text");
   if (!report.skipped.empty())
     log_info("style build: " + counted(report.skipped.size(), "speaker") + " already in " + options.bank_path +

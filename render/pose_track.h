@@ -7,6 +7,7 @@
 #include <array>
 #include <cstddef>
 #include <string>
+#include <vector>
 
 #include "pose/pats_skeleton.h"
 #include "core/array2d.h"
@@ -19,9 +20,9 @@ struct PoseTrack {
   std::string pose_key;        // "pose/data" or "pose/normalize"
   Array2D<double> absolute;    // (T, 104) absolute pixels; NaN where the joint is missing
   std::array<bool, kPatsSkeletonJoints> present{};  // joint has a position in at least one frame
-  // Joint positions (x, y pairs) of the file's pose that are NaN or infinite, over all frames:
-  // drawn as missing, which PATS itself never means so (it stores a missing joint as (0, 0)).
-  std::size_t non_finite_positions = 0;
+  // Per frame, how many joint positions (x, y pairs) of the file's pose are NaN or infinite: drawn
+  // as missing, which PATS itself never means so (it stores a missing joint as (0, 0)).
+  std::vector<std::size_t> non_finite_positions;
   // Root attributes (`synthesize`: source_speaker, style_spec, checkpoint, source_interval), empty
   // when the file does not have them. speaker falls back to the folder name when the file lies in
   // processed/<speaker>/.

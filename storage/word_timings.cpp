@@ -40,8 +40,9 @@ bool parse_seconds(const std::string& text, double& out) {
   return used == t.size() && std::isfinite(out);
 }
 
-// `where[i]`: where words[i] is in the file ("line 7", "utterance 2's w[3]"), for messages.
-void append_utterance(const json& utt, std::size_t utterance, const std::string& path, std::vector<WordTiming>& words,
+// `where[i]`: where words[i] is in the file ("line 7", "utterance 2's w[3]"), for messages;
+// `prefix` names the utterance ("" when the file holds one).
+void append_utterance(const json& utt, const std::string& prefix, const std::string& path, std::vector<WordTiming>& words,
                       std::vector<std::string>& where) {
   if (!utt.is_object() || !utt.contains("w") || !utt["w"].is_array())
     throw InputError(path, "has no \"w\" word list: not a pocketsphinx alignment (expected {\"w\": [{\"t\", \"b\", \"d\"}]})");
@@ -57,8 +58,7 @@ void append_utterance(const json& utt, std::size_t utterance, const std::string&
     if (!std::isfinite(b) || !std::isfinite(d) || b < 0 || d < 0)
       throw InputError(path, "w[" + std::to_string(i) + "] (\"" + token + "\") has a negative or invalid time");
     words.push_back({strip_pronunciation_variant(token), b, b + d});
-    where.push_back((utterance > 0 ? "utterance " + std::to_string(utterance + 1) + "'s " : std::string()) + "w[" +
-                    std::to_string(i) + "]");
+    where.push_back(prefix + "w[" + std::to_string(i) + "]");
   }
 }
 
@@ -104,21 +104,22 @@ std::vector<WordTiming> read_pocketsphinx_alignment(const std::string& path) {
   json doc = json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (!doc.is_discarded()) {
     if (doc.is_array())
-      for (std::size_t u = 0; u < doc.size(); ++u) append_utterance(doc[u], u, path, words, where);
+      for (std::size_t u = 0; u < doc.size(); ++u)
+        append_utterance(doc[u], doc.size() > 1 ? "utterance " + std::to_string(u + 1) + "'s " : std::string(), path, words, where);
     else
-      append_utterance(doc, 0, path, words, where);
+      append_utterance(doc, "", path, words, where);
   } else {
     // JSON Lines: one utterance object per line (pocketsphinx 5's output for several utterances).
     std::istringstream lines(text);
     std::string line;
-    std::size_t n = 0, utterances = 0;
+    std::size_t n = 0;
     while (std::getline(lines, line)) {
       ++n;
       if (trim_whitespace(line).empty()) continue;
       json utt = json::parse(line, nullptr, false);
       if (utt.is_discarded())
         throw InputError(path, "line " + std::to_string(n) + " is not valid JSON (expected a pocketsphinx alignment)");
-      append_utterance(utt, utterances++, path, words, where);
+      append_utterance(utt, "line " + std::to_string(n) + "'s ", path, words, where);
     }
   }
   require_time_order(words, where, path);

@@ -509,8 +509,9 @@ TEST(RenderGraph, FramesWithoutAJointPositionAreNoted) {
   EXPECT_TRUE(has_note(r, none + " has no joint position in any of its 15 frames (pose/data is NaN, infinite or all at the neck): nothing "
                               "is drawn for it"))
       << ::testing::PrintToString(r.notes);
-  // Single joints too: the 4 necks and the elbow; the file with nothing drawn gets its one note.
-  EXPECT_TRUE(has_note(r, some + ": 5 joint positions of pose/data NaN or infinite: those joints are not drawn in their frames"))
+  // Single joints too, in frames that are drawn: the elbow (the 4 necks' frames have their note);
+  // the file with nothing drawn gets its one note.
+  EXPECT_TRUE(has_note(r, some + ": 1 joint position of pose/data is NaN or infinite in frames that are drawn: those joints are left out there"))
       << ::testing::PrintToString(r.notes);
   EXPECT_FALSE(std::any_of(r.notes.begin(), r.notes.end(), [&](const std::string& n) {
     return n.find(none) != std::string::npos && n.find("joint positions of") != std::string::npos;

@@ -88,7 +88,12 @@ TEST(SpeakerFolder, ARawFolderReadsOnlyTheSpeakerNamedAndItsMessagesNameTheUsers
   EXPECT_NE(named.find("OpenPose JSON folder does not exist"), std::string::npos) << named;
   EXPECT_EQ(named.find("zsm_speaker_folder"), std::string::npos) << named;
   EXPECT_EQ(named.find("signer"), std::string::npos) << named;  // the other speaker is not read
+  ::testing::internal::CaptureStderr();
   const std::string itself = input_error_message([&] { read_speaker_folder_segments((root / "zoe").string(), "", config, 10); });
+  const std::string logged_itself = ::testing::internal::GetCapturedStderr();
+  // The folder given holds the videos: it is the one named, not its parent.
+  EXPECT_NE(logged_itself.find("raw ingest: 1 video in " + (root / "zoe").string() + " -> a temporary PATS folder"), std::string::npos)
+      << logged_itself;
   EXPECT_NE(itself.find((root / "zoe" / "talk.mp4").string()), std::string::npos) << itself;
   EXPECT_EQ(itself.find("zsm_speaker_folder"), std::string::npos) << itself;
   // The signer's interval is converted but too short for a segment: said of the video, not the temporary file.

@@ -89,7 +89,18 @@ TEST(WordTimings, WordsOutOfTimeOrderAreRefused) {
                    "{\"t\":\"hello\",\"b\":0.1,\"d\":0.3}]}]");
   // The CSV's line numbers, the silence's line counted: line 4, not the second word.
   const std::vector<std::pair<std::string, std::string>> cases = {{csv, "line 4"}, {json, "utterance 2's w[1]"}};
-  const std::vector<std::string> before = {"line 2", "w[0]"};
+  const std::vector<std::string> before = {"line 2", "utterance 1's w[0]"};
+  // JSON Lines (one utterance per line): the line of the file.
+  const std::string lines = (dir / "w_lines.json").string();
+  write_file(lines, "{\"w\":[{\"t\":\"world\",\"b\":0.5,\"d\":0.4}]}\n\n{\"w\":[{\"t\":\"hello\",\"b\":0.1,\"d\":0.3}]}\n");
+  try {
+    read_word_timings(lines);
+    ADD_FAILURE() << "JSON Lines out of order accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(e.problem().find("line 3's w[0] (\"hello\") starts at 0.100 s, before 0.500 s for the word before it, line 1's w[0]"),
+              std::string::npos)
+        << e.problem();
+  }
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const auto& [path, where] = cases[k];
     try {
