@@ -111,6 +111,7 @@ const std::vector<Field>& fields() {
       field("rec_loss", &ModelConfig::rec_loss),
       added_field("motion_loss", &ModelConfig::motion_loss, 0.0),
       added_field("motion_orders", &ModelConfig::motion_orders, 2),
+      added_field("motion_lags", &ModelConfig::motion_lags, 0),
       added_field("style_pose_statistics", &ModelConfig::style_pose_statistics, false),
       added_field("output_smoothing", &ModelConfig::output_smoothing, 0),
   };
@@ -162,6 +163,8 @@ void ModelConfig::validate(const std::string& origin) const {
   require(lambda_step >= 0 && lambda_max >= 0, "lambda_step and lambda_max must be >= 0");
   require(motion_loss >= 0, "motion_loss must be >= 0");
   require(motion_orders >= 1 && motion_orders <= 3, "motion_orders must be 1, 2 or 3");
+  require(motion_lags >= 0 && motion_lags < 31 && (1 << motion_lags) < segment_frames,
+          "motion_lags must be 0 or more, with 2^motion_lags below segment_frames");
   require(output_smoothing >= 0 && output_smoothing <= 8, "output_smoothing must be 0..8 passes");
   require(dropout >= 0 && dropout < 1, "dropout must be in [0, 1)");
 }
@@ -173,7 +176,12 @@ ModelConfig ModelConfig::cpu() {
   c.motion_loss = 1.0;  // our addition (model/README.md "Motion")
   c.lambda_max = 1.0;   // with the motion loss, 0.5 left the fader probe at 0.22 (model/README.md "Fader")
   c.style_pose_statistics = true;  // our addition (model/README.md "Style statistics")
-  // output_smoothing stays 0: opt-in, with fader_ridge 0.1 (model/README.md "Output smoothing")
+  // Chosen together on the validation corpus (model/README.md "Motion", "Output smoothing"): the
+  // motion loss's lag terms, one smoothing pass, and the ridge that keeps the fader's probe down
+  // with the smoothing at every seed tried.
+  c.motion_lags = 3;
+  c.output_smoothing = 1;
+  c.fader_ridge = 0.3;
   return c;
 }
 

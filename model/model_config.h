@@ -77,6 +77,12 @@ struct ModelConfig {
   // velocity, acceleration and jerk (since 2026-12-21); 2 (what configs and checkpoints without
   // the key mean) = velocity and acceleration.
   int motion_orders = 3;
+  // Our addition (model/README.md "Motion"): the motion loss also matches, per pose column, the
+  // mean |p[t + k] - p[t]| / k at lags k = 2, 4, ..., 2^motion_lags frames: how far a segment moves
+  // over a quarter or half second, which frame-to-frame jitter cannot fake (its displacement does
+  // not grow with the lag), unlike the magnitudes of the frame differences. 0 = none (what configs
+  // and checkpoints without the key mean).
+  int motion_lags = 0;
   // Our addition (model/README.md "Style statistics"): h_style also carries the style reference
   // poses' per-column mean, standard deviation and mean absolute frame difference (normalised
   // units) beside the LSTM's state, and the generator adds that mean pose to its output, so it

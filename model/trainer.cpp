@@ -21,6 +21,7 @@
 #include "model/checkpoint_info.h"
 #include "model/data_parallel_group.h"
 #include "model/heap_retention.h"
+#include "model/motion_statistics.h"
 #include "model/segment_dataset.h"
 #include "model/zsmstm_modules.h"
 
@@ -124,26 +125,6 @@ void set_torch_threads(int threads) {
   retain_freed_heap_memory();  // a training step's tensors are reused, not mapped anew (heap_retention.h)
   if (threads > 0) torch::set_num_threads(threads);
 }
-
-namespace {
-
-// Frame-to-frame differences along time: (B, T, C) -> (B, T - 1, C).
-torch::Tensor frame_differences(const torch::Tensor& x) { return x.narrow(1, 1, x.size(1) - 1) - x.narrow(1, 0, x.size(1) - 1); }
-
-// Per segment and pose column, the mean absolute first, second, ... frame differences up to
-// `orders` (velocity, acceleration, jerk): how much, how abruptly and how smoothly the segment
-// moves, whatever the phase of its motion. (B, T, C) -> (B, orders x C).
-torch::Tensor motion_per_segment(const torch::Tensor& poses, int orders) {
-  std::vector<torch::Tensor> magnitudes;
-  torch::Tensor d = poses;
-  for (int k = 0; k < orders; ++k) {
-    d = frame_differences(d);
-    magnitudes.push_back(d.abs().mean(1));
-  }
-  return torch::cat(magnitudes, 1);
-}
-
-}  // namespace
 
 struct Trainer::Impl {
   TrainerOptions options;
@@ -362,7 +343,8 @@ struct Trainer::Impl {
     auto total = l_rec + out.lambda * l_adv;
     torch::Tensor l_motion = torch::zeros({}, l_rec.options());
     if (config.motion_loss > 0) {  // how much each segment moves (model/README.md "Motion")
-      l_motion = torch::l1_loss(motion_per_segment(o.poses, config.motion_orders), motion_per_segment(b.pose, config.motion_orders));
+      l_motion = torch::l1_loss(motion_per_segment(o.poses, config.motion_orders, config.motion_lags),
+                                motion_per_segment(b.pose, config.motion_orders, config.motion_lags));
       if (group) l_motion = l_motion * (static_cast<double>(last - first) / static_cast<double>(global_rows));
       total = total + config.motion_loss * l_motion;
     }

@@ -56,6 +56,7 @@ TEST(ModelConfig, PaperFileHoldsThePapersNumbers) {
   EXPECT_DOUBLE_EQ(p.lambda_step, 0.01);   // lambda "linearly incremented by 0.01 after each training step"
   EXPECT_FALSE(p.style_pose_statistics);   // the paper's style encoder and generator, none of our additions
   EXPECT_EQ(p.output_smoothing, 0);
+  EXPECT_EQ(p.motion_lags, 0);
 }
 
 TEST(ModelConfig, JsonRoundTrip) {
@@ -123,12 +124,14 @@ TEST(ModelConfig, AKeysAddedLaterReadAsWhatOlderFilesMeant) {
   c.motion_orders = 1;
   c.style_pose_statistics = true;
   c.output_smoothing = 3;
+  c.motion_lags = 2;
   const auto j = model_config_to_json(c);
   const ModelConfig back = model_config_from_json(j, "new.json");
   EXPECT_EQ(back.motion_loss, 2.5);
   EXPECT_EQ(back.motion_orders, 1);
   EXPECT_TRUE(back.style_pose_statistics);
   EXPECT_EQ(back.output_smoothing, 3);
+  EXPECT_EQ(back.motion_lags, 2);
   // `j` without the line of `key` (and the comma that separated it from its neighbour).
   const auto without = [&j](const std::string& key) {
     std::string older = j;
@@ -144,11 +147,14 @@ TEST(ModelConfig, AKeysAddedLaterReadAsWhatOlderFilesMeant) {
   EXPECT_EQ(model_config_from_json(without("\"motion_orders\": 1"), "old.json").motion_orders, 2);  // velocity, acceleration
   EXPECT_FALSE(model_config_from_json(without("\"style_pose_statistics\": true"), "old.json").style_pose_statistics);
   EXPECT_EQ(model_config_from_json(without("\"output_smoothing\": 3"), "old.json").output_smoothing, 0);
+  EXPECT_EQ(model_config_from_json(without("\"motion_lags\": 2"), "old.json").motion_lags, 0);
   for (const auto& [bad, problem] : {std::pair{std::string("\"motion_loss\": -1"), "motion_loss must be >= 0"},
                                      {std::string("\"motion_orders\": 4"), "motion_orders must be 1, 2 or 3"},
                                      {std::string("\"style_pose_statistics\": 1"), "expected true or false"},
                                      {std::string("\"output_smoothing\": 9"), "output_smoothing must be 0..8 passes"},
-                                     {std::string("\"output_smoothing\": -1"), "output_smoothing must be 0..8 passes"}}) {
+                                     {std::string("\"output_smoothing\": -1"), "output_smoothing must be 0..8 passes"},
+                                     {std::string("\"motion_lags\": 6"), "motion_lags must be 0 or more, with 2^motion_lags below"},
+                                     {std::string("\"motion_lags\": -1"), "motion_lags must be 0 or more"}}) {
     std::string wrong = j;
     const std::string key = bad.substr(0, bad.find(':'));
     const auto at = wrong.find(key);
