@@ -26,10 +26,31 @@ fi
 "$BIN" catalog stats --db "$OUT/catalog.db"
 # A checkpoint of an earlier run is continued (--resume: nothing to do once its epochs are done),
 # so its style bank stays valid; a new checkpoint starts a new bank (vectors of two models never mix).
-RESUME=""
-if [ -f "$OUT/model.zsm" ]; then RESUME=--resume; else rm -f "$OUT/bank.db" "$OUT/bank.db-wal" "$OUT/bank.db-shm"; fi
-# shellcheck disable=SC2086
-"$BIN" train --db "$OUT/catalog.db" --out "$OUT/model.zsm" --threads "$THREADS" $RESUME ${ZSM_TRAIN_ARGS:---config cpu}
+# A checkpoint of another config (an earlier version's `cpu` recipe) is kept aside, not lost, and a
+# new one trained.
+train() {
+  # shellcheck disable=SC2086
+  "$BIN" train --db "$OUT/catalog.db" --out "$OUT/model.zsm" --threads "$THREADS" "$@" ${ZSM_TRAIN_ARGS:---config cpu}
+}
+new_bank() { rm -f "$OUT/bank.db" "$OUT/bank.db-wal" "$OUT/bank.db-shm"; }
+if [ -f "$OUT/model.zsm" ]; then
+  status=0
+  train --resume 2> >(tee "$OUT/.train-resume.log" >&2) || status=$?
+  wait $!  # the tee has written the whole log
+  if [ "$status" -ne 0 ]; then
+    grep -q "which differs from the requested config" "$OUT/.train-resume.log" || exit "$status"
+    ASIDE="$OUT/model.before-$(date +%Y%m%d-%H%M%S).zsm"
+    mv "$OUT/model.zsm" "$ASIDE"
+    [ -f "$OUT/model.losses.csv" ] && mv "$OUT/model.losses.csv" "${ASIDE%.zsm}.losses.csv"
+    echo "main job: $OUT/model.zsm was trained with another config (above); kept as $ASIDE, training a new model" >&2
+    new_bank
+    train
+  fi
+  rm -f "$OUT/.train-resume.log"
+else
+  new_bank
+  train
+fi
 
 # The style bank: the seen speakers from the catalog, then one unseen speaker zero-shot from the
 # corpus folder (nothing trained), as a user enrols a new speaker.

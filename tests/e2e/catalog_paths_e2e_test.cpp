@@ -117,6 +117,25 @@ TEST_F(CatalogPathsE2e, MainJobScriptWithItsDefaultRelativeOut) {
             0)
       << out;
   EXPECT_NE(out.find("the checkpoint already has"), std::string::npos) << out;
+  // A rerun with another config (an update of the `cpu` recipe): the old checkpoint is kept
+  // aside, not lost, and a new one trained; every later step runs on the new model.
+  const fs::path other = dir() / "tiny_other.json";
+  write_small_model_config(other.string(), 16, 32, 1);  // another train_hop: another config
+  out.clear();
+  const std::string other_env = "ZSM_BIN=" + binary_path() + " ZSM_THREADS=1 ZSM_SYNTH_ARGS='" + kSmallCorpus +
+                                "' ZSM_TRAIN_ARGS='--config " + other.string() + "'";
+  ASSERT_EQ(run_command("cd " + fresh.string() + " && " + other_env + " bash " + (fs::path(source_dir()) / "scripts" / "main-job.sh").string(),
+                        &out, true),
+            0)
+      << out;
+  EXPECT_NE(out.find("main job: out/model.zsm was trained with another config (above); kept as out/model.before-"), std::string::npos)
+      << out;
+  EXPECT_NE(out.find("main job done"), std::string::npos) << out;
+  std::size_t aside = 0;
+  for (const auto& e : fs::directory_iterator(fresh / "out"))
+    aside += e.path().filename().string().rfind("model.before-", 0) == 0 && e.path().extension() == ".zsm";
+  EXPECT_EQ(aside, 1u) << out;
+  EXPECT_FALSE(fs::exists(fresh / "out" / ".train-resume.log"));
 }
 
 }  // namespace
