@@ -18,6 +18,7 @@
 #include "core/error.h"
 #include "core/json_text.h"
 #include "core/log.h"
+#include "core/removal_on_interrupt.h"
 #include "pipeline/render_graph.h"
 
 namespace zsm::cli {
@@ -64,6 +65,8 @@ void run(RenderArgs& args, int& exit_status) {
     o.layout = args.layout_text == "side-by-side" ? RenderLayout::kSideBySide : RenderLayout::kOverlay;
     o.canvas_fit = args.fit_text == "identity" ? PoseFit::kIdentity : PoseFit::kBox;
     o.progress = stderr_is_terminal();  // a bar on a terminal only, never in logs
+    // A Ctrl-C or a kill mid-render leaves no OUT.tmp (the encoder's partial file) behind.
+    const RemovalOnInterrupt partial_output(o.out + ".tmp");
     const RenderReport report = run_render(o);
     if (args.json) std::cout << json_text(render_report_json(report)) << std::endl;
     else std::cout << report.out << std::endl;  // the path written

@@ -10,9 +10,18 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <signal.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <thread>
+
+#include "core/pats_interval.h"
 #include "media/video_decoder.h"
+#include "pose/pats_skeleton.h"
 #include "storage/pats_h5.h"
 #include "tests/support/raw_speaker_folder.h"
+#include "tests/support/spawn_process.h"
 #include "tests/support/temp_dir.h"
 
 namespace zsm {
@@ -141,6 +150,34 @@ TEST(RenderE2E, CanvasSideBySideWithLabels) {
   EXPECT_EQ(r["tracks"][1]["label"], "copy");
   EXPECT_GT(r["tracks"][0]["joints"].size(), 12u);  // fingers asked for and present in the keypoints
   EXPECT_EQ(decode_frames(out.string()).size(), 6u);
+}
+
+// Ctrl-C mid-render: the partial OUT.mp4.tmp goes with the process, which ends of the signal.
+TEST(RenderE2E, AnInterruptedRenderLeavesNoPartialFile) {
+  TempDir tmp;
+  // Ten minutes of poses (an arm swinging), far more than the render can finish before the signal.
+  PatsInterval iv;
+  iv.pose_data = Array2D<double>(9000, kPatsPoseColumns);
+  for (std::size_t t = 0; t < iv.pose_data->rows; ++t) {
+    iv.pose_data->at(t, pats_x_column(0)) = 320;
+    iv.pose_data->at(t, pats_y_column(0)) = 200;
+    iv.pose_data->at(t, pats_x_column(pats_joint::kRShoulder)) = -60;
+    iv.pose_data->at(t, pats_x_column(pats_joint::kRElbow)) = -70 + 30 * std::sin(0.3 * static_cast<double>(t));
+    iv.pose_data->at(t, pats_y_column(pats_joint::kRElbow)) = 80;
+  }
+  const fs::path poses = tmp / "long.h5", out = tmp / "long.mp4", partial = tmp / "long.mp4.tmp";
+  write_pats_interval(poses.string(), iv);
+  const pid_t pid = spawn_process({binary_path(), "-q", "render", "--poses", poses.string(), "--canvas", "320x240", "--out", out.string()});
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (!fs::exists(partial) && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_TRUE(fs::exists(partial)) << "the render never started writing";
+  ASSERT_EQ(::kill(pid, SIGINT), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "exit status " << (WIFEXITED(status) ? WEXITSTATUS(status) : -1) << " (finished first?)";
+  EXPECT_EQ(WTERMSIG(status), SIGINT);
+  EXPECT_FALSE(fs::exists(partial));
+  EXPECT_FALSE(fs::exists(out));
 }
 
 TEST(RenderE2E, UnreadableFilesExitOneNamingTheFileAndLeaveNoMp4) {
