@@ -19,6 +19,7 @@
 #include "core/json_text.h"
 #include "core/log.h"
 #include "core/removal_on_interrupt.h"
+#include "media/video_encoder.h"
 #include "pipeline/render_graph.h"
 
 namespace zsm::cli {
@@ -66,7 +67,7 @@ void run(RenderArgs& args, int& exit_status) {
     o.canvas_fit = args.fit_text == "identity" ? PoseFit::kIdentity : PoseFit::kBox;
     o.progress = stderr_is_terminal();  // a bar on a terminal only, never in logs
     // A Ctrl-C or a kill mid-render leaves no OUT.tmp (the encoder's partial file) behind.
-    const RemovalOnInterrupt partial_output(o.out + ".tmp");
+    const RemovalOnInterrupt partial_output(Mp4Writer::partial_path(o.out));
     const RenderReport report = run_render(o);
     if (args.json) std::cout << json_text(render_report_json(report)) << std::endl;
     else std::cout << report.out << std::endl;  // the path written

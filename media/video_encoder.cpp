@@ -68,12 +68,14 @@ struct Mp4Writer::Impl {
   }
 };
 
+std::string Mp4Writer::partial_path(const std::string& path) { return path + ".tmp"; }
+
 Mp4Writer::Mp4Writer(const std::string& path, const Mp4Settings& settings) : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
   // x264 and the AAC encoder report statistics at info level: keep stderr to warnings and errors.
   if (av_log_get_level() > AV_LOG_WARNING) av_log_set_level(AV_LOG_WARNING);
   m.path = path;
-  m.tmp = path + ".tmp";
+  m.tmp = partial_path(path);
   m.settings = settings;
   if (settings.width <= 0 || settings.height <= 0 || settings.width % 2 || settings.height % 2)
     throw Error(path + ": video size must be positive and even, got " + std::to_string(settings.width) + "x" +

@@ -31,8 +31,10 @@ struct Mp4Settings {
 
 class Mp4Writer {
  public:
-  // Writes to path + ".tmp", renamed to `path` by finish(). Throws zsm::Error naming the file.
+  // Writes to partial_path(path), renamed to `path` by finish(). Throws zsm::Error naming the file.
   Mp4Writer(const std::string& path, const Mp4Settings& settings);
+  // Where the mp4 for `path` is written until it is complete: path + ".tmp".
+  static std::string partial_path(const std::string& path);
   ~Mp4Writer();
   Mp4Writer(const Mp4Writer&) = delete;
   Mp4Writer& operator=(const Mp4Writer&) = delete;

@@ -7,8 +7,8 @@
 #include <unistd.h>
 
 #include "core/error.h"
-#include "core/text_case.h"
 #include "core/log.h"
+#include "core/text_case.h"
 #include "nodes/raw_video_source.h"
 #include "pipeline/raw_ingest_graph.h"
 #include "storage/catalog.h"

@@ -56,11 +56,10 @@ PoseTrack load_pose_track(const std::string& path, const std::string& label) {
   track.absolute = absolute_pats_pose(*pose);
   track.non_finite_positions.assign(pose->rows, 0);
   for (std::size_t t = 0; t < pose->rows; ++t)
-    for (int j = 0; j < kPatsSkeletonJoints; ++j)
+    for (int j = 0; j < kPatsSkeletonJoints; ++j) {
       track.non_finite_positions[t] += !std::isfinite(pose->at(t, pats_x_column(j))) || !std::isfinite(pose->at(t, pats_y_column(j)));
-  for (std::size_t t = 0; t < track.absolute.rows; ++t)
-    for (int j = 0; j < kPatsSkeletonJoints; ++j)
       if (std::isfinite(track.absolute.at(t, pats_x_column(j)))) track.present[static_cast<std::size_t>(j)] = true;
+    }
 
   auto attr = [&](const char* key) {
     const auto it = iv.attributes.find(key);
