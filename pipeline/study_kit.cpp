@@ -15,6 +15,8 @@
 
 #include "core/error.h"
 #include "core/log.h"
+#include "core/removal_on_interrupt.h"
+#include "media/video_encoder.h"
 #include "model/zsmstm_runner.h"
 #include "pipeline/render_graph.h"
 #include "pipeline/synthesis_graph.h"
@@ -333,6 +335,8 @@ StudyKitReport build_study_kit(const ZsmstmRunner& runner, const Catalog& catalo
     r.out = (out / "kit" / video).string();
     r.jobs = o.jobs;
     r.progress = o.progress;
+    // A Ctrl-C or a kill mid-render leaves no videos/X.mp4.tmp behind (as `render`'s own).
+    const RemovalOnInterrupt partial_video(Mp4Writer::partial_path(r.out));
     run_render(r);
     ++report.videos;
   };

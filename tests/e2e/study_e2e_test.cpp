@@ -15,6 +15,8 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <signal.h>
+#include <sys/wait.h>
 #include <sstream>
 #include <set>
 #include <string>
@@ -27,6 +29,7 @@
 #include "study/study_questions.h"
 #include "tests/support/headless_chromium.h"
 #include "tests/support/small_model_config.h"
+#include "tests/support/spawn_process.h"
 #include "tests/support/temp_dir.h"
 
 namespace zsm::testing {
@@ -363,6 +366,36 @@ TEST_F(StudyE2e, KitHoldsTheVideosTheKeyAndThePage) {
   EXPECT_NE(out.find("holds a study of another design (other pairs, seed or sessions)"), std::string::npos) << out;
   EXPECT_EQ(slurp(k / "key.csv"), slurp(dir() / "kit_again" / "key.csv"));
   EXPECT_FALSE(fs::exists(dir() / "kit_again" / "kit-files.txt"));
+}
+
+// Ctrl-C while the kit's videos are rendered: the video being written goes with the process (no
+// videos/X.mp4.tmp is left), which ends of the signal; a rerun then completes the kit.
+TEST_F(StudyE2e, AnInterruptedKitLeavesNoPartialVideoAndARerunCompletesIt) {
+  const fs::path k = dir() / "kit_interrupted", videos = k / "kit" / "videos";
+  auto partial_videos = [&] {
+    std::vector<std::string> found;
+    std::error_code ec;
+    for (fs::directory_iterator it(videos, ec), end; !ec && it != end; it.increment(ec))
+      if (it->path().extension() == ".tmp") found.push_back(it->path().filename().string());
+    return found;
+  };
+  const pid_t pid = spawn_process({binary_path(), "-q", "study", "--db", db(), "--bank", bank(), "--model", model(), "--pairs", pairs(),
+                                   "--threads", "1", "--canvas", "320x240", "--out", k.string(), "--seed", "4", "--per-session", "2"});
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (partial_videos().empty() && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  ASSERT_FALSE(partial_videos().empty()) << "the study never started writing a video";
+  ASSERT_EQ(::kill(pid, SIGINT), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "exit status " << (WIFEXITED(status) ? WEXITSTATUS(status) : -1) << " (finished first?)";
+  EXPECT_EQ(WTERMSIG(status), SIGINT);
+  EXPECT_TRUE(partial_videos().empty()) << partial_videos().front();
+  EXPECT_FALSE(fs::exists(k / "key.csv"));  // no key passes the partial kit off as finished
+  std::string out;
+  ASSERT_EQ(zsm(study("--out " + k.string() + " --seed 4 --per-session 2"), &out), 0) << out;
+  EXPECT_EQ(slurp(k / "key.csv"), slurp(fs::path(kit()) / "key.csv"));
+  EXPECT_FALSE(fs::exists(k / "kit-files.txt"));
+  EXPECT_FALSE(fs::exists(k / "poses" / ".pending"));
 }
 
 TEST_F(StudyE2e, ScoresHandMadeAnswersFromTheKitsKey) {
