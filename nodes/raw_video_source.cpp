@@ -13,6 +13,7 @@
 
 #include "core/content_hash.h"
 #include "core/error.h"
+#include "core/hidden_file.h"
 #include "storage/csv_record_reader.h"
 #include "storage/intervals_csv.h"
 
@@ -142,6 +143,7 @@ RawVideoListing list_raw_videos(const std::string& root) {
   const auto splits = read_splits(fs::path(root) / "splits.csv", listing.problems);
   std::vector<fs::path> speakers, loose;
   for (const auto& e : fs::directory_iterator(root, ec)) {
+    if (is_hidden_file_name(e.path().filename().string())) continue;  // .Trashes, ._talk.mp4 (core/hidden_file.h)
     if (e.is_directory()) speakers.push_back(e.path());
     else if (e.is_regular_file() && is_raw_video_file(e.path().filename().string())) loose.push_back(e.path());
   }
@@ -166,6 +168,7 @@ RawVideoListing list_raw_videos(const std::string& root) {
       continue;
     }
     for (const auto& e : entries) {
+      if (is_hidden_file_name(e.path().filename().string())) continue;  // macOS' ._talk.mp4 beside talk.mp4
       if (e.is_symlink(probe) && !fs::exists(e.path(), probe) && is_raw_video_file(e.path().filename().string())) {
         refuse(speaker, e.path(), "is a soft link to " + fs::read_symlink(e.path(), probe).string() + ", which does not exist: not ingested");
         continue;
@@ -175,7 +178,9 @@ RawVideoListing list_raw_videos(const std::string& root) {
         if (folder.size() > 9 && folder.compare(folder.size() - 9, 9, "_openpose") == 0) continue;  // --write_video result.avi
         std::error_code sub_ec;
         for (const auto& inner : fs::directory_iterator(e.path(), sub_ec))
-          if (inner.is_regular_file(probe) && is_raw_video_file(inner.path().filename().string())) too_deep.push_back(inner.path());
+          if (inner.is_regular_file(probe) && !is_hidden_file_name(inner.path().filename().string()) &&
+              is_raw_video_file(inner.path().filename().string()))
+            too_deep.push_back(inner.path());
         continue;
       }
       if (!e.is_regular_file()) continue;

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "core/error.h"
+#include "core/hidden_file.h"
 #include "core/log.h"
 #include "core/text_case.h"
 #include "nodes/raw_video_source.h"
@@ -120,7 +121,8 @@ bool is_single_path_component(const std::string& name) {
 bool holds_videos(const fs::path& dir) {
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir, ec))
-    if (e.is_regular_file() && is_raw_video_file(e.path().filename().string())) return true;
+    if (e.is_regular_file() && !is_hidden_file_name(e.path().filename().string()) && is_raw_video_file(e.path().filename().string()))
+      return true;
   return false;
 }
 
@@ -139,6 +141,15 @@ SpeakerFolderSegments read_speaker_folder_segments(const std::string& dir, const
   fs::path raw_root = dir, linked;  // linked: the user's folder behind scratch/raw/<name>
   std::string name;
   const bool self_holds_videos = holds_videos(dir);
+  if (!self_holds_videos && speaker.empty()) {
+    // A root of speaker folders, none named: refused before any video is converted when it holds several.
+    std::set<std::string> names;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir, ec))
+      if (e.is_directory() && !is_hidden_file_name(e.path().filename().string()) && holds_videos(e.path()))
+        names.insert(e.path().filename().string());
+    if (names.size() > 1) throw InputError(dir, "holds " + counted(names.size(), "speaker folder") + " (" + joined(names) + "); name the one to use");
+  }
   if (self_holds_videos || !speaker.empty()) {
     fs::path self = fs::absolute(dir).lexically_normal();
     if (self.filename().empty()) self = self.parent_path();
@@ -154,7 +165,7 @@ SpeakerFolderSegments read_speaker_folder_segments(const std::string& dir, const
       if (!fs::is_directory(linked, ec)) {
         std::set<std::string> names;
         for (const auto& e : fs::directory_iterator(self, ec))
-          if (e.is_directory()) names.insert(e.path().filename().string());
+          if (e.is_directory() && !is_hidden_file_name(e.path().filename().string())) names.insert(e.path().filename().string());
         throw InputError(dir, "has no speaker folder " + speaker +
                                   (names.empty() ? std::string() : " (it holds " + joined(names) + ")"));
       }

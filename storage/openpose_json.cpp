@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/hidden_file.h"
 
 namespace zsm {
 namespace {
@@ -111,6 +112,7 @@ std::vector<std::pair<long long, std::string>> numbered_openpose_frames(const st
   for (const auto& entry : fs::directory_iterator(folder, ec)) {
     if (!entry.is_regular_file()) continue;
     const std::string name = entry.path().filename().string();
+    if (is_hidden_file_name(name)) continue;  // macOS' ._X_keypoints.json beside each frame's file
     if (name.size() <= suffix.size() || name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0)
       continue;
     found.emplace_back(frame_number(name), entry.path().string());

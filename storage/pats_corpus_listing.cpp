@@ -10,6 +10,7 @@
 
 #include "core/content_hash.h"
 #include "core/error.h"
+#include "core/hidden_file.h"
 #include "core/text_case.h"
 #include "storage/intervals_csv.h"
 #include "storage/missing_intervals.h"
@@ -35,10 +36,12 @@ FilesOnDisk files_on_disk(const fs::path& root) {
   for (const auto& speaker_dir : fs::directory_iterator(processed, ec)) {
     if (!speaker_dir.is_directory(ec)) continue;
     const std::string speaker = speaker_dir.path().filename().string();
+    if (is_hidden_file_name(speaker)) continue;
     std::vector<fs::path> other_case;
     for (const auto& entry : fs::directory_iterator(speaker_dir.path(), ec)) {
       // *.h5.tmp: a writer's unfinished file. Anything else named *.h5 (even a folder) is an
       // interval file; reading it says what is wrong with it.
+      if (is_hidden_file_name(entry.path().filename().string())) continue;  // macOS' ._X.h5 (core/hidden_file.h)
       const std::string ext = entry.path().extension().string();
       if (ext == ".h5") out.files[{speaker, entry.path().stem().string()}] = entry.path().string();
       else if (to_lower_ascii(ext) == ".h5") other_case.push_back(entry.path());

@@ -30,6 +30,13 @@ TEST(RawVideoSource, ListsVideosPerSpeakerWithTheFilesBesideThem) {
   write_text_file(root / "bob" / "voice.m4a", "audio only");  // with keypoints beside it: said, not ingested
   fs::create_directories(root / "bob" / "voice_openpose");
   write_text_file(root / "signer" / "clip.wav", "the video's audio");  // beside its video and keypoints: nothing to say
+  // Dot-files are not the user's (core/hidden_file.h): macOS' AppleDouble twins, its volume folders.
+  write_text_file(root / "bob" / "._talk1.webm", "Mac OS X");
+  write_text_file(root / "._signer", "Mac OS X");
+  fs::create_directories(root / ".Trashes" / "501");
+  write_text_file(root / ".Trashes" / "501" / "old.mp4", "x");
+  fs::create_directories(root / "bob" / ".cache");
+  write_text_file(root / "bob" / ".cache" / "talk1.mp4", "x");  // no video a level too deep
   // As a spreadsheet saves it: byte-order mark, CRLF.
   write_text_file(root / "splits.csv", "\xEF\xBB\xBFvideo,dataset\r\nbob/talk2.mkv,test\r\nsigner/clip.mp4,valid\r\n");
 

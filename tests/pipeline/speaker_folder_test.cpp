@@ -101,8 +101,16 @@ TEST(SpeakerFolder, ARawFolderReadsOnlyTheSpeakerNamedAndItsMessagesNameTheUsers
   EXPECT_EQ(short_one.find("zsm_speaker_folder"), std::string::npos) << short_one;
   EXPECT_NE(short_one.find((root / "signer" / "clip.mp4").string()), std::string::npos) << short_one;
 
+  fs::create_directories(root / ".Trashes" / "501");  // a macOS volume's, no speaker folder
+  fs::copy_file(testing::fixtures_dir() + "/video/signer-720p-9f.mp4", root / ".Trashes" / "501" / "old.mp4");
   EXPECT_EQ(input_error_message([&] { read_speaker_folder_segments(root.string(), "nobody", config, 10); }),
             root.string() + ": has no speaker folder nobody (it holds signer, zoe)");
+  // No speaker named in a root of several: refused before any video is converted.
+  ::testing::internal::CaptureStderr();
+  EXPECT_EQ(input_error_message([&] { read_speaker_folder_segments(root.string(), "", config, 10); }),
+            root.string() + ": holds 2 speaker folders (signer, zoe); name the one to use");
+  const std::string unnamed_log = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(unnamed_log.find("raw ingest"), std::string::npos) << unnamed_log;
   for (const char* bad : {"a/b", "..", "."})
     EXPECT_NE(input_error_message([&] { read_speaker_folder_segments(root.string(), bad, config, 10); }).find("is not a speaker folder's name"),
               std::string::npos)

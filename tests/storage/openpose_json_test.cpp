@@ -48,6 +48,8 @@ TEST(OpenPoseJson, OrdersFramesByNumberNotByName) {
   for (int n : {10, 2, 1})
     write_file(dir / ("clip_" + std::to_string(n) + "_keypoints.json"), R"({"people": []})");
   write_file(dir / "notes.txt", "not a frame");
+  // macOS' AppleDouble twin of a frame (copied onto an exFAT or SMB drive): no frame, not read.
+  write_file(dir / "._clip_2_keypoints.json", std::string("\x00\x05\x16\x07\x00\x02\x00\x00Mac OS X", 16));
   const auto files = list_openpose_frames(dir.str());
   ASSERT_EQ(files.size(), 3u);
   EXPECT_EQ(fs::path(files[0]).filename(), "clip_1_keypoints.json");

@@ -34,6 +34,10 @@ TEST(PatsCorpusListing, JoinsRowsWithFilesAndRecordsBothKindsOfOrphans) {
   fs::remove(testing::pats_interval_path(dir.str(), "oliver", "11"));
   write_pats_interval(testing::pats_interval_path(dir.str(), "bee", "orphan"), testing::make_pats_interval(70, 1));
   testing::write_missing_intervals(dir.str(), {"10"});
+  // Dot-files are no intervals: macOS' AppleDouble twin of a file, a .Trashes folder.
+  std::ofstream(fs::path(testing::pats_interval_path(dir.str(), "bee", "cmu0000000001")).parent_path() / "._cmu0000000001.h5") << "Mac OS X";
+  fs::create_directories(dir / "processed" / ".Trashes");
+  std::ofstream(dir / "processed" / ".Trashes" / "12.h5") << "x";
 
   const auto l = list_pats_corpus(dir.str());
   ASSERT_EQ(l.items.size(), 1u);
