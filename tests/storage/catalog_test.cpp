@@ -4,6 +4,10 @@
 
 #include <filesystem>
 #include <fstream>
+#include <latch>
+#include <string>
+#include <thread>
+#include <vector>
 
 #include "core/error.h"
 #include "storage/sqlite_db.h"
@@ -65,6 +69,32 @@ TEST(Catalog, CreatesSchemaAndKeepsMeta) {
   EXPECT_EQ(again.meta("corpus_root"), "/data/pats");
   SqliteDb raw(db, SqliteDb::Mode::kReadOnly);
   EXPECT_EQ(raw.query_text("PRAGMA journal_mode"), "wal");
+}
+
+// Two ingests started at once on a new --db: every opener creates the schema or finds it made,
+// none fails (one once did, "duplicate column name: covered_frames", having read the version
+// before another opener's transaction committed). Connections from threads race as processes do.
+TEST(Catalog, OpenersOfOneNewCatalogAtOnceAllSucceed) {
+  testing::TempDir dir;
+  for (int round = 0; round < 5; ++round) {
+    const std::string db = (dir / "c").string() + std::to_string(round) + ".db";
+    constexpr int kOpeners = 6;
+    std::latch start(kOpeners);
+    std::vector<std::string> errors(kOpeners);
+    std::vector<std::thread> openers;
+    for (int i = 0; i < kOpeners; ++i)
+      openers.emplace_back([&, i] {
+        start.arrive_and_wait();
+        try {
+          Catalog::open(db);
+        } catch (const std::exception& e) {
+          errors[static_cast<std::size_t>(i)] = e.what();
+        }
+      });
+    for (auto& t : openers) t.join();
+    for (const auto& e : errors) EXPECT_EQ(e, "") << db;
+    EXPECT_EQ(Catalog::open_read_only(db).meta("schema_version"), std::to_string(kCatalogSchemaVersion));
+  }
 }
 
 TEST(Catalog, WritesIntervalsWithTheirSegmentsAndFilters) {
