@@ -40,6 +40,11 @@ RawAssembledInterval RawIntervalAssemblyNode::operator()(const RawVideoParts& pa
     iv.pose_data = p.data;
     iv.pose_normalize = p.normalize;
     iv.pose_confidence = p.confidence;
+    if (pose.hand_roots_from_wrists) {
+      o.notes.push_back(job.openpose_dir + ": no hand keypoints in any frame (OpenPose run without --hand?): the hand roots (PATS joints " +
+                        "10 and 31, which the model reads) are the body's wrists; the fingers are absent");
+      iv.attributes["pose:hand_roots"] = "the body's wrists (no hand keypoints)";
+    }
     auto absent = [&](const char* key, const std::string& why) {
       o.absent.push_back(std::string(key) + ": " + why);
       iv.attributes[std::string(key) + ":absent"] = why;

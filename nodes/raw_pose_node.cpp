@@ -102,6 +102,10 @@ RawPose RawPoseNode::operator()(const RawVideoJob& job) const {
                                              " frames");
 
     PoseSequence seq = map_openpose_track(frames, chosen, times);
+    if (!any_hand_keypoints(frames, chosen)) {
+      hand_roots_from_wrists(seq);
+      r.hand_roots_from_wrists = true;
+    }
     const GapFillReport filled = fill_pose_gaps(seq, GapFillOptions{options_.max_gap_seconds});
     r.frames_filled = filled.frames_filled;
     r.joints_filled = filled.joints_filled;

@@ -38,6 +38,7 @@ struct RawPose {
   std::size_t frames_filled = 0;       // of those, filled by interpolation (confidence 0)
   std::size_t joints_filled = 0;
   std::vector<std::string> unreadable_frames;  // "<file>: <problem>" for each JSON that could not be read
+  bool hand_roots_from_wrists = false;  // the JSON has no hand keypoints (OpenPose without --hand): pose/openpose_to_pats.h
   std::size_t undecodable_frames = 0;  // video packets that decode to no frame (damage): the JSON follow the decoded frames
   double source_fps = 0;               // the video's nominal rate
   int width = 0, height = 0;

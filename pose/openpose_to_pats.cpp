@@ -47,6 +47,31 @@ void map_openpose_person(const OpenPosePerson& person, PoseSequence& sequence, s
   }
 }
 
+bool any_hand_keypoints(const std::vector<OpenPoseFrame>& frames, const std::vector<int>& chosen) {
+  assert(frames.size() == chosen.size());
+  for (std::size_t i = 0; i < frames.size(); ++i) {
+    if (chosen[i] < 0) continue;
+    const OpenPosePerson& p = frames[i].people.at(static_cast<std::size_t>(chosen[i]));
+    for (const std::vector<float>* hand : {&p.hand_left, &p.hand_right})
+      for (std::size_t k = 2; k < hand->size(); k += 3)
+        if ((*hand)[k] > 0) return true;
+  }
+  return false;
+}
+
+void hand_roots_from_wrists(PoseSequence& sequence) {
+  for (std::size_t row = 0; row < sequence.xy.rows; ++row)
+    for (const auto& [root, wrist] : {std::pair{pats_joint::kLHandRoot, pats_joint::kLWrist}, std::pair{pats_joint::kRHandRoot, pats_joint::kRWrist}}) {
+      const auto r = static_cast<std::size_t>(root), w = static_cast<std::size_t>(wrist);
+      if (sequence.known.at(row, r) || !sequence.known.at(row, w)) continue;
+      for (const auto& [to, from] : {std::pair{pats_x_column(root), pats_x_column(wrist)}, std::pair{pats_y_column(root), pats_y_column(wrist)}}) {
+        sequence.xy.at(row, static_cast<std::size_t>(to)) = sequence.xy.at(row, static_cast<std::size_t>(from));
+        sequence.confidence.at(row, static_cast<std::size_t>(to)) = 0;
+      }
+      sequence.known.at(row, r) = 1;
+    }
+}
+
 PoseSequence map_openpose_track(const std::vector<OpenPoseFrame>& frames, const std::vector<int>& chosen,
                                 const std::vector<double>& times) {
   assert(frames.size() == chosen.size() && frames.size() == times.size());

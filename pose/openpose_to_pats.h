@@ -23,6 +23,15 @@ OpenPoseSource openpose_source_of_pats_joint(int pats_joint);
 // known with confidence 0, so that the frame keeps its neck-relative joints.
 void map_openpose_person(const OpenPosePerson& person, PoseSequence& sequence, std::size_t row);
 
+// Whether any chosen person of `frames` has a hand keypoint detected: false for OpenPose run
+// without --hand (its JSON gives empty hand lists or none).
+bool any_hand_keypoints(const std::vector<OpenPoseFrame>& frames, const std::vector<int>& chosen);
+
+// For a video with no hand keypoints at all: each hand root (PATS 10 and 31, the hand model's
+// wrist, which the model reads) is put at the body's wrist (PATS 6 and 3) where that is known,
+// known with confidence 0, like the neck above; the fingers stay unknown.
+void hand_roots_from_wrists(PoseSequence& sequence);
+
 // The chosen person of each frame (`chosen[i]` indexes frames[i].people, -1 = nobody) as a
 // sequence with the given timestamps. Frames with nobody are all unknown.
 PoseSequence map_openpose_track(const std::vector<OpenPoseFrame>& frames, const std::vector<int>& chosen,

@@ -43,6 +43,18 @@ TEST(RawIntervalAssemblyNode, PoseOnlyIntervalRecordsWhatIsAbsent) {
   EXPECT_EQ(a.outcome.absent.size(), 4u);  // log_mel_400, log_mel_512, text/bert, text/tokens
 }
 
+TEST(RawIntervalAssemblyNode, HandRootsFromTheWristsAreNotedAndRecorded) {
+  RawVideoParts parts = parts_with_pose(6);
+  EXPECT_TRUE(RawIntervalAssemblyNode{}(parts).outcome.notes.empty());
+  std::get<2>(parts).hand_roots_from_wrists = true;
+  std::get<0>(parts).openpose_dir = "/data/signer/clip_openpose";
+  const auto a = RawIntervalAssemblyNode{}(parts);
+  ASSERT_TRUE(a.outcome.ok()) << a.outcome.reason();
+  ASSERT_EQ(a.outcome.notes.size(), 1u);
+  EXPECT_EQ(a.outcome.notes[0].find("/data/signer/clip_openpose: no hand keypoints in any frame"), 0u) << a.outcome.notes[0];
+  EXPECT_EQ(a.interval->attributes.at("pose:hand_roots"), "the body's wrists (no hand keypoints)");
+}
+
 TEST(RawIntervalAssemblyNode, AlignsTextToThePoseFrames) {
   auto parts = parts_with_pose(10);
   RawText& text = std::get<3>(parts);

@@ -2,7 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <utility>
+
+#include <nlohmann/json.hpp>
 
 #include "media/video_frame_times.h"
 #include "pose/pats_skeleton.h"
@@ -75,6 +81,46 @@ TEST(RawPoseNode, BystanderIsIgnoredAndAMissingFrameIsFilled) {
   // Output frame 2 (2/15 s = source 3.2) lies between source frames 3 and 4 (filled): confidence 0.
   EXPECT_EQ(p.pose->confidence.at(2, pats_x_column(3)), 0.0);
   EXPECT_GT(p.pose->confidence.at(1, pats_x_column(3)), 0.0);
+}
+
+// OpenPose run without --hand writes empty hand lists (or none): the hand roots follow the
+// body's wrists (pose/openpose_to_pats.h), and the pose says so.
+TEST(RawPoseNode, KeypointsWithoutHandsPutTheHandRootsAtTheWrists) {
+  TempDir tmp;
+  const fs::path dir = tmp / "spk";
+  fs::create_directories(dir);
+  fs::copy_file(fixtures_dir() + "/video/signer-720p-9f.mp4", dir / "v.mp4");
+  write_synthetic_openpose(dir / "v_openpose", "v", 9, /*bystander=*/false);
+  RawVideoJob j;
+  j.video_path = (dir / "v.mp4").string();
+  j.openpose_dir = (dir / "v_openpose").string();
+  const RawPose with_hands = RawPoseNode{}(j);
+  ASSERT_TRUE(with_hands.status.ok()) << with_hands.status.reason();
+  EXPECT_FALSE(with_hands.hand_roots_from_wrists);
+  for (const auto& e : fs::directory_iterator(dir / "v_openpose")) {
+    const fs::path f = e.path();
+    std::string text;
+    {
+      std::ifstream in(f);
+      text.assign(std::istreambuf_iterator<char>(in), {});
+    }
+    auto doc = nlohmann::json::parse(text);
+    doc["people"][0]["hand_left_keypoints_2d"] = nlohmann::json::array();  // as OpenPose 1.7 without --hand
+    doc["people"][0].erase("hand_right_keypoints_2d");                     // as older versions
+    std::ofstream(f) << doc.dump();
+  }
+  const RawPose p = RawPoseNode{}(j);
+  ASSERT_TRUE(p.status.ok()) << p.status.reason();
+  EXPECT_TRUE(p.hand_roots_from_wrists);
+  ASSERT_TRUE(p.pose.has_value());
+  using namespace pats_joint;
+  for (std::size_t t = 0; t < p.pose->data.rows; ++t) {
+    for (const auto& [root, wrist] : {std::pair{kLHandRoot, kLWrist}, std::pair{kRHandRoot, kRWrist}}) {
+      EXPECT_DOUBLE_EQ(p.pose->data.at(t, pats_x_column(root)), p.pose->data.at(t, pats_x_column(wrist))) << t;
+      EXPECT_DOUBLE_EQ(p.pose->data.at(t, pats_y_column(root)), p.pose->data.at(t, pats_y_column(wrist))) << t;
+      EXPECT_GT(std::abs(p.pose->data.at(t, pats_x_column(root))) + std::abs(p.pose->data.at(t, pats_y_column(root))), 1.0) << t;  // not on the neck
+    }
+  }
 }
 
 TEST(RawPoseNode, BadInputBecomesAnErrorNamingTheFile) {

@@ -83,5 +83,40 @@ TEST(OpenPoseToPats, UndetectedNeckIsTheShouldersMidpointWithConfidenceZero) {
   EXPECT_EQ(seq.known.at(1, 0), 0);
 }
 
+// OpenPose run without --hand: no hand keypoints anywhere; the hand roots (which the model reads)
+// go to the body's wrists where those are seen, known with confidence 0; the fingers stay unknown.
+TEST(OpenPoseToPats, WithoutHandKeypointsTheHandRootsAreTheBodysWrists) {
+  OpenPosePerson p;
+  p.body.assign(75, 0);
+  p.body[4 * 3] = 120; p.body[4 * 3 + 1] = 330; p.body[4 * 3 + 2] = 0.7f;  // RWrist (BODY_25 4, PATS 3)
+  p.body[7 * 3] = 410; p.body[7 * 3 + 1] = 340; p.body[7 * 3 + 2] = 0.6f;  // LWrist (BODY_25 7, PATS 6)
+  p.hand_left.assign(63, 0);
+  p.hand_right.assign(63, 0);
+  std::vector<OpenPoseFrame> frames(3);
+  frames[0].people = {p};
+  frames[1].people = {p};
+  frames[1].people[0].body[7 * 3 + 2] = 0;  // the left wrist not seen in frame 1
+  const std::vector<int> chosen = {0, 0, -1};
+  EXPECT_FALSE(any_hand_keypoints(frames, chosen));
+  PoseSequence seq = map_openpose_track(frames, chosen, {0.0, 0.1, 0.2});
+  hand_roots_from_wrists(seq);
+  using namespace pats_joint;
+  EXPECT_EQ(seq.known.at(0, kRHandRoot), 1);
+  EXPECT_DOUBLE_EQ(seq.xy.at(0, pats_x_column(kRHandRoot)), 120);
+  EXPECT_DOUBLE_EQ(seq.xy.at(0, pats_y_column(kRHandRoot)), 330);
+  EXPECT_EQ(seq.confidence.at(0, pats_x_column(kRHandRoot)), 0.0);
+  EXPECT_EQ(seq.known.at(0, kLHandRoot), 1);
+  EXPECT_DOUBLE_EQ(seq.xy.at(0, pats_x_column(kLHandRoot)), 410);
+  EXPECT_DOUBLE_EQ(seq.xy.at(0, pats_y_column(kLHandRoot)), 340);
+  EXPECT_EQ(seq.known.at(1, kRHandRoot), 1);
+  EXPECT_EQ(seq.known.at(1, kLHandRoot), 0);  // its wrist unseen: a gap, filled as any
+  EXPECT_EQ(seq.known.at(2, kRHandRoot), 0);  // nobody in frame 2
+  EXPECT_EQ(seq.known.at(0, kLHandRoot + 1), 0);  // a finger
+  // One hand keypoint anywhere: the JSON has hands.
+  frames[1].people[0].hand_right[5 * 3 + 2] = 0.3f;
+  EXPECT_TRUE(any_hand_keypoints(frames, chosen));
+  EXPECT_FALSE(any_hand_keypoints(frames, {0, -1, -1}));  // but not in the chosen people's frames
+}
+
 }  // namespace
 }  // namespace zsm
