@@ -67,7 +67,8 @@ void run_stats(const StatsArgs& args, int& exit_status) {
     nlohmann::json f = nlohmann::json::array();
     for (const auto& x : failures)
       f.push_back({{"interval_id", x.interval_id}, {"speaker", x.speaker}, {"path", x.path}, {"reason", x.reason}});
-    nlohmann::json out = {{"db", args.db_path},
+    nlohmann::json out = {{"ok", true},
+                          {"db", args.db_path},
                           {"corpus_root", catalog.meta("corpus_root").value_or("")},
                           {"hop", catalog.meta("hop").value_or("")},
                           {"shard", catalog.meta("shard").value_or("")},
@@ -154,7 +155,8 @@ void run_merge(const MergeArgs& args, int& exit_status) {
            counted(r.segments, "segment") + ", " + counted(r.speakers, "speaker") + ", " +
            counted(r.failures, "failure") + " (corpus " + r.corpus_root + ")");
   if (args.json)
-    std::cout << json_text(nlohmann::json{{"out", args.out},
+    std::cout << json_text(nlohmann::json{{"ok", true},
+                                          {"out", args.out},
                                           {"shards", r.shards},
                                           {"intervals", r.intervals},
                                           {"segments", r.segments},

@@ -140,6 +140,7 @@ void run(const IngestArgs& args, int& exit_status) {
   if (args.json) {
     nlohmann::json j = report_json(report);
     if (raw) j["raw_ingest"] = raw_ingest_report_json(*raw);
+    j["ok"] = report.intervals_failed == 0;  // as the exit status
     std::cout << json_text(j) << std::endl;
   }
   exit_status = report.intervals_failed ? kExitFailures : kExitOk;

@@ -69,7 +69,11 @@ void run(RenderArgs& args, int& exit_status) {
     // A Ctrl-C or a kill mid-render leaves no OUT.tmp (the encoder's partial file) behind.
     const RemovalOnInterrupt partial_output(Mp4Writer::partial_path(o.out));
     const RenderReport report = run_render(o);
-    if (args.json) std::cout << json_text(render_report_json(report)) << std::endl;
+    if (args.json) {
+      nlohmann::json j = render_report_json(report);
+      j["ok"] = true;  // a failure throws: {"ok": false, "error": ...} below
+      std::cout << json_text(j) << std::endl;
+    }
     else std::cout << report.out << std::endl;  // the path written
     exit_status = kExitOk;
   } catch (const std::invalid_argument& e) {

@@ -60,7 +60,12 @@ StyleBank open_bank(const BankArgs& a, const std::string& reader) {
   return bank;
 }
 
-void print(const nlohmann::json& j) { std::cout << json_text(j) << std::endl; }
+// Every --json object says "ok", as the exit status: a report that carries its own keeps it
+// (build, add); the others are printed on success only (a failure throws before).
+void print(nlohmann::json j) {
+  if (!j.contains("ok")) j["ok"] = true;
+  std::cout << json_text(j) << std::endl;
+}
 
 std::string fixed(double x, int digits = 4) {
   char buf[64];

@@ -68,7 +68,8 @@ void add_synth_corpus_command(CLI::App& app, int& exit_status) {
         << r.wall_seconds << " s";
     log_info(msg.str());
     if (*json) {
-      nlohmann::json j = {{"out", o.out_dir},
+      nlohmann::json j = {{"ok", true},
+                          {"out", o.out_dir},
                           {"seed", o.seed},
                           {"speakers", r.speakers},
                           {"unseen_speakers", r.unseen_speakers},

@@ -103,6 +103,7 @@ TEST(IngestE2E, BadInputNeverStopsTheBatchAndEachFailureSaysWhy) {
   const int rc = run_command(binary_path() + " ingest " + quote(root) + " --db " + quote(db) + " --jobs 2 --json", &out);
   EXPECT_EQ(rc, 1);
   const auto j = nlohmann::json::parse(out);
+  EXPECT_EQ(j["ok"], false);  // as the exit status: failures
   EXPECT_EQ(j["intervals_ok"], 5);  // "mismatch" too: an optional key's length is a note (PATS' loader rule)
   EXPECT_EQ(j["intervals_skipped"], 1);
   EXPECT_EQ(j["speakers"], 3);  // seth: its only good interval is "mismatch"
@@ -136,6 +137,7 @@ TEST(IngestE2E, BadInputNeverStopsTheBatchAndEachFailureSaysWhy) {
   std::string stats;
   ASSERT_EQ(run_command(binary_path() + " catalog stats --db " + quote(db) + " --json", &stats), 0);
   const auto s = nlohmann::json::parse(stats);
+  EXPECT_EQ(s["ok"], true);
   EXPECT_EQ(s["intervals"], 5);
   EXPECT_EQ(s["segments"], 13);
   EXPECT_EQ(s["failures"].size(), expected.size());
@@ -169,6 +171,7 @@ TEST(IngestE2E, ExitStatusesAndHumanOutput) {
   // Unchanged on a rerun.
   EXPECT_EQ(run_command(binary_path() + " ingest " + quote(root) + " --db " + quote(db) + " --json", &out), 0);
   const auto j = nlohmann::json::parse(out);
+  EXPECT_EQ(j["ok"], true);
   EXPECT_EQ(j["intervals_unchanged"], 2);
   EXPECT_EQ(j["notes"].size(), 2u);  // text/w2v absent from both, reported again on a rerun
   EXPECT_EQ(j["intervals_ok"], 2);

@@ -144,6 +144,7 @@ TEST(RenderE2E, CanvasSideBySideWithLabels) {
                                  &text);
   ASSERT_EQ(status, 0) << text;
   const json r = json::parse(text);
+  EXPECT_EQ(r["ok"], true);
   EXPECT_EQ(r["width"], 1280);
   EXPECT_EQ(r["height"], 360);
   EXPECT_EQ(r["frames"], 6);  // 6 pose frames, canvas at 15 fps

@@ -48,6 +48,7 @@ TEST(ShardE2E, IngestShardsAndCatalogMergeGiveTheCatalogOfOneIngest) {
                         &out),
             0);
   EXPECT_EQ(nlohmann::json::parse(out)["intervals"], 8);
+  EXPECT_EQ(nlohmann::json::parse(out)["ok"], true);
   EXPECT_EQ(testing::catalog_content((dir / "merged.db").string()), testing::catalog_content((dir / "single.db").string()));
 
   // Usage errors: exit 2 and what is wrong.

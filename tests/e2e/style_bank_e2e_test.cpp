@@ -52,6 +52,8 @@ json zsm_json(const std::string& args, int expected_rc = 0) {
   EXPECT_EQ(rc, expected_rc) << args << "\n" << log;
   const auto j = json::parse(out, nullptr, false);
   EXPECT_FALSE(j.is_discarded()) << args << ": not JSON on stdout: " << out << "\n" << log;
+  // Every command's object says "ok", as its exit status.
+  EXPECT_EQ(j.value("ok", json()), json(rc == 0)) << args << ": " << out;
   return j;
 }
 

@@ -28,6 +28,7 @@ TEST(SynthCorpusE2e, IngestCataloguesTheCorpusWithNoFailure) {
             0)
       << text;
   const auto summary = nlohmann::json::parse(text);
+  EXPECT_EQ(summary.at("ok"), true);
   const auto intervals = summary.at("intervals").get<std::size_t>();
   EXPECT_GE(intervals, 9u);
   EXPECT_EQ(summary.at("speakers").get<int>(), 3);
