@@ -201,9 +201,11 @@ void StreamDecoder::note_watched(const AVPacket& packet) {
 
 namespace {
 
-// A RIFF/WAVE file whose RIFF and data chunk sizes are both 0xFFFFFFFF: "unknown", what ffmpeg
-// writes when its output cannot seek (a pipe). Its chunks before the data are looked for in the
-// first 64 KiB.
+// A RIFF/WAVE file that does not state its data's length: RIFF and data chunk sizes both
+// 0xFFFFFFFF ("unknown", what ffmpeg writes when its output cannot seek, a pipe), or a data size
+// of 0 with samples after it (a writer that never went back to fill it in: killed, or streaming,
+// as Python's wave module leaves its header until close). The demuxer reads such data to the end
+// of the file. Its chunks before the data are looked for in the first 64 KiB.
 bool is_wav_of_unstated_length(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::vector<unsigned char> h(64 * 1024);
@@ -212,11 +214,11 @@ bool is_wav_of_unstated_length(const std::string& path) {
   const auto le32 = [&](std::size_t at) {
     return h[at] | (h[at + 1] << 8) | (h[at + 2] << 16) | (static_cast<std::uint32_t>(h[at + 3]) << 24);
   };
-  if (n < 12 || std::memcmp(h.data(), "RIFF", 4) != 0 || std::memcmp(h.data() + 8, "WAVE", 4) != 0 || le32(4) != 0xFFFFFFFFu)
-    return false;
+  if (n < 12 || std::memcmp(h.data(), "RIFF", 4) != 0 || std::memcmp(h.data() + 8, "WAVE", 4) != 0) return false;
+  const bool riff_unknown = le32(4) == 0xFFFFFFFFu;
   for (std::size_t at = 12; at + 8 <= n;) {
     const std::uint32_t size = le32(at + 4);
-    if (std::memcmp(h.data() + at, "data", 4) == 0) return size == 0xFFFFFFFFu;
+    if (std::memcmp(h.data() + at, "data", 4) == 0) return (riff_unknown && size == 0xFFFFFFFFu) || size == 0;
     at += 8 + static_cast<std::size_t>(size) + (size & 1);
   }
   return false;

@@ -221,6 +221,11 @@ TEST(AudioDecoder, AWavOfUnstatedLengthIsReadToTheEndOfTheFile) {
   const DecodedAudio piped = decode_audio(path), original = decode_audio(fixture("audio/jfk.wav").string());
   ASSERT_EQ(piped.samples.size(), original.samples.size());
   EXPECT_EQ(piped.samples, original.samples);
+  // A data size of 0 (a writer that never filled it in; the RIFF size may be anything) reads the same.
+  bytes = read_bytes(fixture("audio/jfk.wav"));
+  std::memset(bytes.data() + pos + 4, 0, 4);
+  std::ofstream(path, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  EXPECT_EQ(decode_audio(path).samples, original.samples);
   // Only both sizes unknown say so: an exact data size cut short is still a truncation.
   bytes = read_bytes(fixture("audio/jfk.wav"));
   std::memcpy(bytes.data() + 4, unknown, 4);
