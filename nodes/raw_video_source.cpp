@@ -240,6 +240,10 @@ RawVideoListing list_raw_videos(const std::string& root) {
       listing.jobs.push_back(std::move(job));
     }
   }
+  if (listing.jobs.empty() && !loose.empty())  // refused before a PATS folder is made beside it
+    throw InputError(root, "holds its videos itself (" + loose.front().filename().string() + (loose.size() > 1 ? ", ..." : "") +
+                               "), not in speaker folders: it looks like one speaker's folder; give the folder above it, whose "
+                               "folders are the speakers (<root>/<speaker>/<video>.mp4)");
   if (listing.jobs.empty() && listing.refused.empty())
     throw InputError(root, "holds no video in a speaker folder (expected <root>/<speaker>/<video>.mp4 with the "
                            "OpenPose JSON folder <video>_openpose/ beside it)" +

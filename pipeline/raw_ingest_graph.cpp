@@ -86,6 +86,10 @@ void claim_pats_out(const std::string& raw_root, const std::string& pats_out) {
   if (root == out || fs::equivalent(raw_root, pats_out, ec))
     throw PatsOutRefused(pats_out, "is the raw folder itself: give --pats-out another folder (the default is " +
                                        default_raw_pats_out(raw_root) + ")");
+  if (out.size() > root.size() && out.compare(0, root.size(), root) == 0 && out[root.size()] == '/')
+    throw PatsOutRefused(pats_out, "is inside the raw folder " + root + ": a rerun would read it as a speaker folder there (or its files " +
+                                       "as a speaker's); give --pats-out a folder outside it (the default is " +
+                                       default_raw_pats_out(raw_root) + ")");
   const fs::path marker = fs::path(pats_out) / kRawSourceMarker;
   std::string source;
   if (std::ifstream in(marker); in) {

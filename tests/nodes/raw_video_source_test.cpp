@@ -206,6 +206,16 @@ TEST(RawVideoSource, AFolderWithoutVideosIsAnInputError) {
   write_text_file(tmp / "speaker" / "readme.txt", "x");
   EXPECT_THROW(list_raw_videos(tmp.str()), InputError);
   EXPECT_THROW(list_raw_videos((tmp / "absent").string()), InputError);
+  // One speaker's folder given as the root: said as such, before anything is made beside it.
+  add_signer_video(tmp / "raw", "signer", "clip");
+  try {
+    list_raw_videos((tmp / "raw" / "signer").string());
+    ADD_FAILURE() << "a speaker folder as the root was listed";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("holds its videos itself (clip.mp4), not in speaker folders: it looks like one speaker's folder"),
+              std::string::npos)
+        << e.what();
+  }
   EXPECT_TRUE(is_raw_video_file("A.MP4"));
   EXPECT_FALSE(is_raw_video_file("a.words.json"));
 }

@@ -251,6 +251,13 @@ TEST(RawIngestGraph, APatsFolderOfAnotherRawFolderOrACorpusOfItsOwnIsRefusedUnto
 
   o.pats_out = a.string();
   EXPECT_NE(refusal(o).find("is the raw folder itself"), std::string::npos);
+  // Inside it (a speaker folder of it, or a new folder there): a rerun would read it as a speaker's.
+  for (const fs::path& inside : {a / "signer", a / "pats"}) {
+    o.pats_out = inside.string();
+    EXPECT_NE(refusal(o).find("is inside the raw folder " + fs::weakly_canonical(a).string()), std::string::npos) << inside;
+  }
+  EXPECT_FALSE(fs::exists(a / "pats"));
+  EXPECT_FALSE(fs::exists(a / "signer" / "processed"));
 
   // A folder an earlier version wrote (raw rows only, no record of its raw folder) is taken.
   fs::remove(shared / ".zsm-raw-ingest-source");
