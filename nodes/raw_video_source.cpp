@@ -98,7 +98,8 @@ void note_unmatched_splits(const fs::path& path, const std::map<std::string, Spl
   }
 }
 
-constexpr const char* kVideoExtensions[] = {".mp4", ".mkv", ".mov", ".avi", ".webm", ".mpg", ".mpeg", ".m4v", ".flv", ".ts"};
+// .mts / .m2ts: AVCHD camcorders; .3gp: phones; .wmv: older Windows recordings. All demuxed by libavformat.
+constexpr const char* kVideoExtensions[] = {".mp4", ".mkv", ".mov", ".avi", ".webm", ".mpg", ".mpeg", ".m4v", ".flv", ".ts", ".mts", ".m2ts", ".3gp", ".wmv"};
 
 // ".mp4, .mkv, ... and .ts", for messages.
 std::string video_extensions_text() {

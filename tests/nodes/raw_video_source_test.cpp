@@ -217,6 +217,7 @@ TEST(RawVideoSource, AFolderWithoutVideosIsAnInputError) {
         << e.what();
   }
   EXPECT_TRUE(is_raw_video_file("A.MP4"));
+  for (const char* camera : {"00012.MTS", "00012.m2ts", "VID_0001.3gp", "talk.wmv"}) EXPECT_TRUE(is_raw_video_file(camera)) << camera;
   EXPECT_FALSE(is_raw_video_file("a.words.json"));
 }
 
