@@ -19,6 +19,7 @@
 #include "core/log.h"
 #include "core/pats_interval.h"
 #include "core/text_case.h"
+#include "core/text_columns.h"
 #include "storage/catalog.h"
 #include "storage/catalog_merge.h"
 
@@ -87,7 +88,7 @@ void run_stats(const StatsArgs& args, int& exit_status) {
     std::printf("%-24s %-6s %10s %10s %10s %10s %10s\n", "speaker", "split", "intervals", "segments", "with text", "notes",
                 "seconds");
     const auto row = [](const std::string& speaker, const std::string& split, const Counts& c) {
-      std::printf("%-24s %-6s %10zu %10zu %10zu %10zu %10.1f\n", speaker.c_str(), split.c_str(), c.intervals, c.segments,
+      std::printf("%s %-6s %10zu %10zu %10zu %10zu %10.1f\n", padded_column(speaker, 24).c_str(), split.c_str(), c.intervals, c.segments,
                   c.segments_with_text, c.intervals_with_notes, c.seconds);
     };
     for (const auto& [key, c] : by_group) row(key.first, key.second, c);
@@ -132,7 +133,7 @@ void run_intervals(const IntervalsArgs& args, int& exit_status) {
   } else {
     std::printf("%-16s %-24s %-6s %8s %5s  %s\n", "interval", "speaker", "split", "seconds", "text", "file (in the corpus)");
     for (const auto& iv : intervals)
-      std::printf("%-16s %-24s %-6s %8.1f %5s  %s\n", iv.interval_id.c_str(), iv.speaker.c_str(), iv.split.c_str(),
+      std::printf("%s %s %-6s %8.1f %5s  %s\n", padded_column(iv.interval_id, 16).c_str(), padded_column(iv.speaker, 24).c_str(), iv.split.c_str(),
                   static_cast<double>(iv.frames) / kPatsFps, iv.has_bert ? "yes" : "no", iv.path.c_str());
   }
   if (nothing_matched) {

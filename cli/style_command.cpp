@@ -19,6 +19,7 @@
 #include "core/log.h"
 #include "core/output_over_input.h"
 #include "core/text_case.h"
+#include "core/text_columns.h"
 #include "media/npy.h"
 #include "model/checkpoint_info.h"
 #include "model/trainer.h"
@@ -168,7 +169,7 @@ void run_list(const BankArgs& a, int& exit_status) {
                   record->shard.c_str(), record->complete ? "complete" : "incomplete: killed or still running");
     if (!speakers.empty()) std::printf("%-24s %-9s %9s %9s  %s\n", "speaker", "condition", "segments", "spread", "origin");
     for (const auto& s : speakers)
-      std::printf("%-24s %-9s %9zu %9.4f  %s\n", s.speaker.c_str(), s.condition.c_str(), s.segments, s.spread, s.origin.c_str());
+      std::printf("%s %-9s %9zu %9.4f  %s\n", padded_column(s.speaker, 24).c_str(), s.condition.c_str(), s.segments, s.spread, s.origin.c_str());
   }
   exit_status = kExitOk;
 }
