@@ -54,6 +54,12 @@ StyleAddReport run_style_add(const StyleAddOptions& o) {
   if (o.speaker.empty()) check_bank_before_work(o, model, r.speaker, r.replaced);
   r.problems = folder.problems;
   for (const auto& p : r.problems) log_warn("style add: " + p);
+  // --replace swaps the bank's speaker for this folder's: not for the part of it that could be
+  // read, which would lose the enrolment the bank has without a word beyond a warning.
+  if (r.replaced && !r.problems.empty())
+    throw InputError(o.from_dir, "has " + counted(r.problems.size(), "problem") + " (the first: " + r.problems.front() + "): the bank's " +
+                                     r.speaker + " is kept as it was; fix them and run again, or `style remove " + r.speaker +
+                                     "` first to enrol what can be read");
   const auto seen = training_speakers(info);
   r.condition = seen.count(r.speaker) ? "seen" : "unseen";
   r.origin = fs::absolute(o.from_dir).lexically_normal().string();

@@ -527,6 +527,21 @@ TEST_F(StyleBankE2e, UserErrorsSayWhatAndWhereAndWriteNothing) {
   EXPECT_EQ(zsm("style add --bank " + bank + " --model " + model() + " --speaker syn_ivory --from " + corpus(), &out, &log), 1);
   EXPECT_NE(log.find("--replace"), std::string::npos) << log;
   EXPECT_EQ(zsm_json("style list --bank " + bank), before);
+  // --replace from a folder where one of the speaker's intervals is damaged: refused, the bank's
+  // speaker kept whole (not swapped for the part that could be read).
+  const fs::path damaged = path("damaged_corpus");
+  fs::copy(corpus(), damaged, fs::copy_options::recursive);
+  fs::path victim;
+  for (const auto& e : fs::directory_iterator(damaged / "processed" / "syn_ivory"))
+    if (e.path().extension() == ".h5" && (victim.empty() || e.path() < victim)) victim = e.path();
+  ASSERT_FALSE(victim.empty());
+  std::ofstream(victim, std::ios::binary | std::ios::trunc) << "not HDF5";
+  EXPECT_EQ(zsm("style add --bank " + bank + " --model " + model() + " --speaker syn_ivory --from " + damaged.string() + " --replace", &out,
+                &log),
+            1);
+  EXPECT_NE(log.find("the bank's syn_ivory is kept as it was"), std::string::npos) << log;
+  EXPECT_NE(log.find(victim.filename().string()), std::string::npos) << log;
+  EXPECT_EQ(zsm_json("style list --bank " + bank), before);
 
   // A truncated and a foreign checkpoint: the message names the file, no bank file is created.
   const std::string bytes = read_text(model());
