@@ -6,6 +6,7 @@
 #include "media/audio_decoder.h"
 #include "media/audio_to_video_alignment.h"
 #include "media/pats_features.h"
+#include "media/resample.h"
 
 namespace zsm {
 
@@ -31,6 +32,7 @@ RawAudio RawAudioNode::operator()(const RawVideoJob& job) const {
     r.seconds = audio.sample_rate > 0 ? static_cast<double>(samples.size()) / audio.sample_rate : 0.0;
     r.log_mel_400 = compute_log_mel_400(samples, audio.sample_rate);
     r.log_mel_512 = compute_log_mel_512(samples, audio.sample_rate);
+    r.speech = audio.sample_rate == kRawSpeechRate ? samples : resample_audio(samples, audio.sample_rate, kRawSpeechRate);
     if (r.log_mel_400->rows == 0) {
       r.log_mel_400.reset();
       r.log_mel_512.reset();

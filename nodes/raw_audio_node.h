@@ -18,12 +18,17 @@
 
 namespace zsm {
 
+inline constexpr int kRawSpeechRate = 16000;  // of RawAudio::speech: PATS' audio rate, and an AAC one
+
 struct RawAudio {
   std::size_t index = 0;
   std::optional<Array2D<float>> log_mel_400;
   std::optional<Array2D<float>> log_mel_512;
   int native_sample_rate = 0;
   double seconds = 0;         // audio length after alignment and cutting
+  // The aligned speech at kRawSpeechRate (sample 0 = the first video frame), for the interval's
+  // audio file (nodes/raw_interval_writer_node.h); empty when the video has none.
+  std::vector<float> speech;
   OutcomeStatus status;       // kOk, kAbsent (no log-mels, and why), or a failure
 };
 

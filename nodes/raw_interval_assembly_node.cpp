@@ -55,6 +55,7 @@ RawAssembledInterval RawIntervalAssemblyNode::operator()(const RawVideoParts& pa
     } else {
       iv.log_mel_400 = audio.log_mel_400;
       iv.log_mel_512 = audio.log_mel_512;
+      out.speech = audio.speech;
     }
     iv.attributes[std::string(pats_key::kSilence) + ":absent"] = "not computed by the raw ingest";
     if (text.status.absent()) {

@@ -23,6 +23,7 @@ using RawVideoParts = std::tuple<RawVideoJob, RawAudio, RawPose, RawText>;
 struct RawAssembledInterval {
   RawVideoOutcome outcome;
   std::optional<PatsInterval> interval;  // set when outcome.ok
+  std::vector<float> speech;             // RawAudio::speech (kRawSpeechRate), when outcome.ok
 };
 
 // A word may start this long after the video's last pose frame (an aligner's rounding). Words later

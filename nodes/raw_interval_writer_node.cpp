@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iterator>
 
+#include "media/audio_encoder.h"
 #include "storage/pats_h5.h"
 
 namespace zsm {
@@ -46,23 +47,38 @@ std::string raw_interval_h5_path(const std::string& pats_out, const std::string&
   return (std::filesystem::path(pats_out) / "processed" / speaker / (interval_id + ".h5")).string();
 }
 
+std::string raw_interval_audio_path(const std::string& pats_out, const std::string& speaker,
+                                    const std::string& interval_id) {
+  return (std::filesystem::path(pats_out) / "raw" / (speaker + "_cropped") / (interval_id + ".m4a")).string();
+}
+
 RawVideoOutcome RawIntervalWriterNode::operator()(RawAssembledInterval assembled) const {
   RawVideoOutcome o = std::move(assembled.outcome);
   const std::string path = raw_interval_h5_path(pats_out_, o.speaker, o.interval_id);
+  const std::string audio = raw_interval_audio_path(pats_out_, o.speaker, o.interval_id);
   std::error_code ec;
   if (!o.ok() || !assembled.interval) {
     if (o.ok()) o.failures.push_back(OutcomeStatus::failure(OutcomeStatus::Kind::kInternal, kName, "nothing was assembled"));
     std::filesystem::remove(path, ec);
+    std::filesystem::remove(audio, ec);
     return o;
   }
   try {
     std::filesystem::create_directories(std::filesystem::path(path).parent_path());
     write_unless_identical(path, *assembled.interval);
     o.h5_path = path;
+    if (write_speech_ && !assembled.speech.empty()) {
+      std::filesystem::create_directories(std::filesystem::path(audio).parent_path());
+      write_audio_file(audio, assembled.speech, kRawSpeechRate);
+      o.audio_path = audio;
+    } else {
+      std::filesystem::remove(audio, ec);  // an earlier run's, of a video that has no audio now
+    }
   } catch (const std::exception& e) {
     o.failures.push_back(OutcomeStatus::failure(OutcomeStatus::Kind::kIo, kName, e.what()));
-    std::filesystem::remove(path, ec);
-    std::filesystem::remove(path + ".new", ec);
+    o.h5_path.clear();
+    o.audio_path.clear();
+    for (const std::string& p : {path, path + ".new", audio, audio + ".tmp"}) std::filesystem::remove(p, ec);
   }
   return o;
 }

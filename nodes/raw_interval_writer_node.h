@@ -1,7 +1,8 @@
 #pragma once
 // Flow-graph node "raw_interval_writer": RawAssembledInterval -> RawVideoOutcome. Writes
 // <pats_out>/processed/<speaker>/<interval_id>.h5 (storage/pats_h5: temporary file, then rename);
-// an existing file with the same bytes is kept as it is (mtime too), so a rerun finds it unchanged.
+// an existing file with the same bytes is kept as it is (mtime too), so a rerun finds it unchanged;
+// and the interval's speech as raw/<speaker>_cropped/<interval_id>.m4a (below).
 // A failed video leaves no file: a stale one from an earlier run is removed, so the PATS listing
 // never finds a file without a CSV row. Runs serially (HDF5). Never throws.
 #include <string>
@@ -14,15 +15,23 @@ namespace zsm {
 // <pats_out>/processed/<speaker>/<interval_id>.h5
 std::string raw_interval_h5_path(const std::string& pats_out, const std::string& speaker,
                                  const std::string& interval_id);
+// <pats_out>/raw/<speaker>_cropped/<interval_id>.m4a: the interval's speech, where PATS keeps its
+// intervals' audio (AAC at kRawSpeechRate, mono, sample 0 at pose frame 0), which `study` plays
+// and `render --audio` takes. Reproducible bytes, as the .h5.
+std::string raw_interval_audio_path(const std::string& pats_out, const std::string& speaker,
+                                    const std::string& interval_id);
 
 class RawIntervalWriterNode {
  public:
   static constexpr const char* kName = "raw_interval_writer";
-  explicit RawIntervalWriterNode(std::string pats_out) : pats_out_(std::move(pats_out)) {}
+  // write_speech: also the interval's audio file (when the video has audio; else a stale one goes).
+  explicit RawIntervalWriterNode(std::string pats_out, bool write_speech = true)
+      : pats_out_(std::move(pats_out)), write_speech_(write_speech) {}
   RawVideoOutcome operator()(RawAssembledInterval assembled) const;
 
  private:
   std::string pats_out_;
+  bool write_speech_ = true;
 };
 
 }  // namespace zsm

@@ -13,6 +13,7 @@ struct RawVideoOutcome {
   std::size_t index = 0;
   std::string speaker, video_fn, video_path, interval_id, split;
   std::string h5_path;  // set once written
+  std::string audio_path;  // the interval's speech (nodes/raw_interval_writer_node.h), once written; empty without audio
   std::vector<OutcomeStatus> failures;  // of the stages that failed it, each naming its node and file
   bool ok() const { return failures.empty(); }
   std::string reason() const { return failure_reason(failures); }  // for people: "raw_pose: <dir>: ..."

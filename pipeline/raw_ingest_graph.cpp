@@ -35,31 +35,35 @@ namespace fs = std::filesystem;
 namespace {
 
 // "raw" + 16 hex digits + ".h5": a file this ingest writes (nodes/raw_video_source raw_interval_id).
-bool is_raw_interval_file(const fs::path& p) {
+bool is_raw_interval_file(const fs::path& p, const std::string& ext = ".h5") {
   const std::string name = p.filename().string();
-  if (name.size() != 3 + 16 + 3 || name.rfind("raw", 0) != 0 || p.extension() != ".h5") return false;
+  if (name.size() != 3 + 16 + ext.size() || name.rfind("raw", 0) != 0 || p.extension() != ext) return false;
   for (std::size_t i = 3; i < 19; ++i)
     if (!std::isxdigit(static_cast<unsigned char>(name[i]))) return false;
   return true;
 }
 
-// Removes interval files an earlier run wrote for videos that are gone or failed now, so the PATS
-// listing does not find files without a CSV row. Only raw-ingest file names are touched.
+// Removes interval files (and their speech files) an earlier run wrote for videos that are gone or
+// failed now, so the PATS listing does not find files without a CSV row. Only raw-ingest file
+// names are touched.
 std::size_t remove_stale_raw_intervals(const std::string& pats_out, const std::set<std::string>& written) {
   std::size_t removed = 0;
-  std::error_code ec;
-  const fs::path processed = fs::path(pats_out) / "processed";
-  for (const auto& speaker : fs::directory_iterator(processed, ec)) {
-    if (!speaker.is_directory()) continue;
-    for (const auto& f : fs::directory_iterator(speaker.path(), ec)) {
-      if (!f.is_regular_file() || !is_raw_interval_file(f.path()) || written.count(f.path().string())) continue;
-      std::error_code rm;
-      if (fs::remove(f.path(), rm)) {
-        ++removed;
-        log_info("raw ingest: removed " + f.path().string() + " (its video is gone or failed in this run)");
+  const auto prune = [&](const fs::path& folder, const std::string& ext) {
+    std::error_code ec;
+    for (const auto& speaker : fs::directory_iterator(folder, ec)) {
+      if (!speaker.is_directory()) continue;
+      for (const auto& f : fs::directory_iterator(speaker.path(), ec)) {
+        if (!f.is_regular_file() || !is_raw_interval_file(f.path(), ext) || written.count(f.path().string())) continue;
+        std::error_code rm;
+        if (fs::remove(f.path(), rm)) {
+          ++removed;
+          log_info("raw ingest: removed " + f.path().string() + " (its video is gone or failed in this run)");
+        }
       }
     }
-  }
+  };
+  prune(fs::path(pats_out) / "processed", ".h5");
+  prune(fs::path(pats_out) / "raw", ".m4a");  // <speaker>_cropped/<id>.m4a
   return removed;
 }
 
@@ -186,7 +190,7 @@ RawIngestReport run_raw_ingest(const RawIngestOptions& options) {
   const RawPoseNode pose_body(pose_options);
   const RawTextNode text_body;
   const RawIntervalAssemblyNode assembly_body;
-  const RawIntervalWriterNode writer_body(pats_out);
+  const RawIntervalWriterNode writer_body(pats_out, options.write_speech);
 
   {
     tbb::global_control threads(tbb::global_control::max_allowed_parallelism, jobs);
@@ -238,7 +242,10 @@ RawIngestReport run_raw_ingest(const RawIngestOptions& options) {
   std::vector<IntervalRow> rows;
   std::set<std::string> written;
   for (const auto& o : outcomes)
-    if (o.ok()) written.insert(o.h5_path);
+    if (o.ok()) {
+      written.insert(o.h5_path);
+      if (!o.audio_path.empty()) written.insert(o.audio_path);
+    }
   remove_stale_raw_intervals(pats_out, written);
   for (const auto& o : outcomes) {
     report.frames_filled += o.frames_filled;
@@ -299,6 +306,7 @@ nlohmann::json raw_ingest_report_json(const RawIngestReport& r) {
                       {"ok", v.ok()},
                       {"reason", v.reason()},
                       {"h5", v.h5_path},
+                      {"audio", v.audio_path},
                       {"frames", v.frames},
                       {"source_frames", v.source_frames},
                       {"frames_without_speaker", v.frames_without_speaker},

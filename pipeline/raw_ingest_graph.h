@@ -43,6 +43,7 @@ struct RawIngestOptions {
   double max_gap_seconds = 0.5;  // detection gaps up to this long are filled by interpolation
   double max_unreadable_share = 0.1;  // unreadable OpenPose JSON frames (read as gaps) tolerated per video
   bool progress = true;          // progress bar (tty) or log lines on stderr
+  bool write_speech = true;      // each interval's speech as raw/<speaker>_cropped/<id>.m4a (for `study`)
   // Called with the PATS folder once the raw folder is listed, before anything is written: a
   // caller's check that throws stops the run there (ingest checks its catalog).
   std::function<void(const std::string& pats_out)> before_writing;

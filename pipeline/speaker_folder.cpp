@@ -180,6 +180,7 @@ SpeakerFolderSegments read_speaker_folder_segments(const std::string& dir, const
   options.raw_root = raw_root.string();
   options.pats_out = (scratch.path() / "pats").string();
   options.progress = false;
+  options.write_speech = false;  // the vectors need no audio file
   if (!linked.empty()) {
     // The speaker folder first (the longer path), then the scratch root, and the temporary PATS
     // folder: the raw ingest's own lines never name the scratch folder.

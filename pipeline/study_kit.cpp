@@ -346,8 +346,14 @@ StudyKitReport build_study_kit(const ZsmstmRunner& runner, const Catalog& catalo
     const std::string transfer = transfer_paths[s.pair], source = pose_path(p.source_id), reference = pose_path(p.reference_id);
     const std::string source_audio = interval_audio_path(root, p.source_speaker, p.source_id);
     const std::string reference_audio = interval_audio_path(root, p.target_speaker, p.reference_id);
-    if (source_audio.empty()) report.notes.push_back(s.id + ": no audio file of " + p.source_id + " under " + root + "/raw: A and B are silent");
-    if (reference_audio.empty()) report.notes.push_back(s.id + ": no audio file of " + p.reference_id + " under " + root + "/raw: the Reference is silent");
+    // A stimulus without its speech cannot be judged for speech-driven gesture: a problem (the
+    // videos are still made, silent), not a note.
+    const auto no_audio = [&](const std::string& speaker, const std::string& id, const std::string& what) {
+      report.problems.push_back(s.id + ": no audio file of " + id + " (" + root + "/raw/" + speaker + "_cropped/" + id +
+                                ".mp3, .wav, .m4a or .mp4; the raw ingest writes the .m4a): " + what + " silent");
+    };
+    if (source_audio.empty()) no_audio(p.source_speaker, p.source_id, "A and B are");
+    if (reference_audio.empty()) no_audio(p.target_speaker, p.reference_id, "the Reference is");
     const std::string a = s.model_side == 'A' ? transfer : source, b = s.model_side == 'A' ? source : transfer;
     render({a}, {"Animation A"}, source_audio, false, s.a_video);
     render({b}, {"Animation B"}, source_audio, false, s.b_video);

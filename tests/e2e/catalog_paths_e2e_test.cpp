@@ -17,7 +17,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const char* kSmallCorpus = "--speakers 3 --unseen 1 --minutes-per-speaker 0.3 --seed 5 --no-audio-files --threads 2";
+// With its audio files: the study kit of the main job plays them (a silent stimulus is a problem).
+const char* kSmallCorpus = "--speakers 3 --unseen 1 --minutes-per-speaker 0.3 --seed 5 --threads 2";
 
 class CatalogPathsE2e : public ::testing::Test {
  protected:

@@ -11,6 +11,7 @@
 
 #include "core/content_hash.h"
 #include "core/error.h"
+#include "media/audio_decoder.h"
 #include "storage/intervals_csv.h"
 #include "storage/pats_h5.h"
 #include "tests/support/raw_speaker_folder.h"
@@ -142,6 +143,25 @@ TEST(RawIngestGraph, AudioAndTextPathOnTheGridVideo) {
   EXPECT_NEAR(static_cast<double>(g.log_mel_400->rows) / 100.0, seconds, 0.1);
   EXPECT_NEAR(static_cast<double>(g.log_mel_512->rows) / (44100.0 / 512.0), seconds, 0.1);
   EXPECT_EQ(g.attributes.at("audio:native_sample_rate"), "44100");
+  // The interval's speech, where PATS keeps its audio (what `study` plays): 16 kHz, the aligned
+  // samples the log-mels were computed from; a video without audio has none.
+  EXPECT_EQ(grid.audio_path, (b.out / "raw" / "grid_cropped" / (grid.interval_id + ".m4a")).string());
+  const DecodedAudio speech = decode_audio(grid.audio_path);
+  EXPECT_EQ(speech.sample_rate, 16000);
+  EXPECT_NEAR(speech.start_seconds, 0.0, 0.001);  // sample 0 at pose frame 0
+  EXPECT_NEAR(speech.duration_seconds(), seconds, 0.07);  // the aligned audio, to an AAC frame (64 ms)
+  double energy = 0;
+  for (const float x : speech.samples) energy += static_cast<double>(x) * x;
+  EXPECT_GT(energy / static_cast<double>(speech.samples.size()), 1e-5);
+  const auto& clip = find(r, "signer/clip.mp4");
+  EXPECT_TRUE(clip.audio_path.empty());
+  EXPECT_FALSE(fs::exists(b.out / "raw" / "signer_cropped" / (clip.interval_id + ".m4a")));
+  // The video gone, a rerun removes its speech with its interval file.
+  fs::remove_all(b.root / "grid");
+  fs::remove(b.root / "splits.csv");
+  b.run();
+  EXPECT_FALSE(fs::exists(grid.audio_path));
+  EXPECT_FALSE(fs::exists(grid.h5_path));
 
   // Text: each word from floor(start * 15) to the next word's start frame, split over its two pieces
   // (remainder to the second), read here from the alignment JSON itself.
