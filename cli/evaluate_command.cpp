@@ -252,8 +252,13 @@ int run_evaluate(const EvaluateArgs& a) {
     report["targets"] = json::object();
     report["options"] = {{"bootstrap_resamples", a.resamples}, {"seed", a.seed}, {"level", 0.95}};
     failures.push_back("no pair could be evaluated");
-    log_error("evaluate: no pair could be evaluated (the reasons above; report.json lists them)");
   }
+  // Nothing evaluated: an earlier report in --out (and its charts) is kept as it was, not replaced
+  // by an empty one; a new folder gets the empty report, which lists the reasons.
+  const bool keep_earlier = cases.empty() && fs::exists(fs::path(a.out) / "report.json");
+  if (cases.empty())
+    log_error("evaluate: no pair could be evaluated (the reasons above; " +
+              (keep_earlier ? "the earlier report in " + a.out + " is left as it was)" : std::string("report.json lists them)")));
   json run;
   run["model"] = a.model;
   run["checkpoint"] = info.content_hash;
@@ -291,7 +296,7 @@ int run_evaluate(const EvaluateArgs& a) {
   }
   report["failures"] = failures;
 
-  if (cases.empty()) remove_distance_charts(a.out);  // no chart of this report: none of an earlier one either
+  if (cases.empty() && !keep_earlier) remove_distance_charts(a.out);  // no chart of this report: none of an earlier one either
   const ChartOutcome charts = cases.empty() ? ChartOutcome{} : draw_distance_charts(report, a.out, a.gnuplot);
   report["charts"] = {{"files", charts.files}};
   if (!charts.problem.empty()) {
@@ -301,6 +306,7 @@ int run_evaluate(const EvaluateArgs& a) {
   // Whole or not at all: a run killed here leaves the earlier report, not half of this one.
   for (const auto& [name, text] : {std::pair{std::string("report.json"), json_text(report, 2) + "\n"},
                                    std::pair{std::string("report.md"), report_markdown(report)}}) {
+    if (keep_earlier) break;
     const fs::path final_path = fs::path(a.out) / name, tmp = final_path.string() + ".tmp";
     {
       std::ofstream f(tmp, std::ios::trunc);
@@ -313,12 +319,13 @@ int run_evaluate(const EvaluateArgs& a) {
   const bool ok = failures.empty() && charts.problem.empty();
   log_info("evaluate: " + counted(cases.size(), "pair") + " evaluated, " + counted(failures.size(), "problem"));
   if (a.json_out) {
-    std::cout << json_text(json{{"ok", ok},
-                                {"report", (fs::path(a.out) / "report.json").string()},
-                                {"pairs_evaluated", cases.size()},
-                                {"failures", failures},
-                                {"charts", charts.files}})
-              << "\n";
+    json j{{"ok", ok},
+           {"report", keep_earlier ? "" : (fs::path(a.out) / "report.json").string()},
+           {"pairs_evaluated", cases.size()},
+           {"failures", failures},
+           {"charts", charts.files}};
+    if (!charts.problem.empty()) j["charts_problem"] = charts.problem;
+    std::cout << json_text(j) << "\n";
   } else {
     std::cout << headline(report, a.out);
   }

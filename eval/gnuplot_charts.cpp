@@ -128,12 +128,8 @@ ChartOutcome draw_distance_charts(const json& report, const std::string& dir, co
   fs::remove_all(staging, ec);
   std::string program = find_program(gnuplot);
   if (!program.empty()) program = fs::absolute(program).string();  // the child runs in the staging folder
-  if (program.empty()) {
-    remove_distance_charts(dir);
-    out.problem = "gnuplot (" + gnuplot + ") was not found: no charts drawn (install it: scripts/setup.sh, Debian package gnuplot-nox)";
-    return out;
-  }
   fs::create_directories(staging);
+  std::vector<std::string> scripts;
   for (const auto& [cond, name] : kCharts) {
     const std::string file = name;
     // The script names its output relative to its own folder: it draws wherever the folder is moved.
@@ -141,6 +137,8 @@ ChartOutcome draw_distance_charts(const json& report, const std::string& dir, co
     if (script.empty()) continue;
     const std::string gp = (staging / (file + ".gp")).string();
     std::ofstream(gp) << script;
+    scripts.push_back(file + ".gp");
+    if (program.empty()) continue;  // the scripts are still this report's: gnuplot can draw them later
     // Named where the files will be.
     const std::string problem =
         replace_all(run_gnuplot(program, gp, (staging / (file + ".gnuplot.log")).string(), staging.string()), staging.string(), dir);
@@ -156,6 +154,12 @@ ChartOutcome draw_distance_charts(const json& report, const std::string& dir, co
     }
     fs::remove(staging / (file + ".gnuplot.log"));
     out.files.push_back(file + ".png");
+  }
+  if (program.empty()) {
+    std::string listed;
+    for (const auto& s : scripts) listed += (listed.empty() ? "" : " ") + s;
+    out.problem = "gnuplot (" + gnuplot + ") was not found: no charts drawn (install it: scripts/setup.sh, Debian package gnuplot-nox; " +
+                  "then `cd " + dir + " && gnuplot " + listed + "` draws them)";
   }
   remove_distance_charts(dir);
   for (const auto& e : fs::directory_iterator(staging, ec)) fs::rename(e.path(), fs::path(dir) / e.path().filename(), ec);

@@ -272,14 +272,26 @@ TEST_F(EvaluateE2e, BadPairsAreReportedOneByOneAndTheRestEvaluated) {
   EXPECT_NE(all.find("nobody"), std::string::npos) << all;
   EXPECT_NE(all.find("never training material"), std::string::npos) << all;
   EXPECT_NE(out.find("999999"), std::string::npos) << out;  // said on stderr too
-  // Rerun into that folder with no pair left to evaluate: the earlier run's chart goes with its report.
+  // Rerun into that folder with no pair left to evaluate: nothing was evaluated, so the earlier
+  // report and its charts stay as they were (not replaced by an empty report).
   ASSERT_TRUE(fs::exists(out_dir / "figure5_seen.png"));
+  const std::string earlier_report = slurp(out_dir / "report.json"), earlier_md = slurp(out_dir / "report.md");
   const fs::path all_bad = dir_->path() / "all_bad_pairs.csv";
   std::ofstream(all_bad) << "source_interval,target_speaker,condition\n999999," << f[2] << ",seen\n";
   EXPECT_EQ(evaluate("--bank " + bank() + " --pairs " + all_bad.string() + " --out " + out_dir.string() + " --baselines none", &out), 1)
       << out;
-  EXPECT_FALSE(fs::exists(out_dir / "figure5_seen.png"));
-  EXPECT_FALSE(fs::exists(out_dir / "figure5_seen.gp"));
+  EXPECT_NE(out.find("the earlier report in " + out_dir.string() + " is left as it was"), std::string::npos) << out;
+  EXPECT_EQ(slurp(out_dir / "report.json"), earlier_report);
+  EXPECT_EQ(slurp(out_dir / "report.md"), earlier_md);
+  EXPECT_TRUE(fs::exists(out_dir / "figure5_seen.png"));
+  EXPECT_TRUE(fs::exists(out_dir / "figure5_seen.gp"));
+  // Into a new folder, the empty report is written: it lists why.
+  EXPECT_EQ(evaluate("--bank " + bank() + " --pairs " + all_bad.string() + " --out " + (dir_->path() / "nothing").string() +
+                         " --baselines none",
+                     &out),
+            1)
+      << out;
+  EXPECT_NE(slurp(dir_->path() / "nothing" / "report.json").find("999999"), std::string::npos);
 
   // A bank of another model: one message per pair, the baselines still measured, exit 1.
   const std::string other = other_bank();
@@ -300,8 +312,10 @@ TEST_F(EvaluateE2e, BadPairsAreReportedOneByOneAndTheRestEvaluated) {
             1)
       << out;
   EXPECT_NE(out.find("charts not drawn"), std::string::npos) << out;
+  EXPECT_NE(out.find("gnuplot figure5_seen.gp figure6_unseen.gp` draws them"), std::string::npos) << out;
   EXPECT_TRUE(fs::exists(out3 / "report.md"));
   EXPECT_FALSE(fs::exists(out3 / "figure5_seen.png"));
+  EXPECT_TRUE(fs::exists(out3 / "figure5_seen.gp"));  // this report's scripts, for gnuplot later
 
   // A ground truth holding NaN or a value beyond float32 fails its pair, naming the file and the
   // place: the NaN pair would otherwise drop out of the means unsaid, the other be its L1.

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 #include "eval/gnuplot_charts.h"
 #include "eval/paper_claims.h"
@@ -189,9 +190,13 @@ TEST(EvaluationReport, ChartScriptHasOneBarPairPerMetricAndGnuplotDrawsIt) {
     EXPECT_EQ(relative.problem, "");
     EXPECT_TRUE(fs::exists(dir.path() / "relative" / "out" / "figure5_seen.png"));
   }
-  // Without gnuplot the earlier charts go too: a report without charts, never with an earlier one's.
+  // Without gnuplot the earlier charts go too: a report without charts, never with an earlier one's;
+  // its own scripts are written, for gnuplot later.
   draw_distance_charts(r, dir.path().string(), "/nonexistent/gnuplot");
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "figure5_seen.png"));
+  std::ifstream gp_file(dir.path() / "figure5_seen.gp");
+  const std::string written((std::istreambuf_iterator<char>(gp_file)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(written, distance_chart_script(r, "seen", "figure5_seen.png"));
 }
 
 }  // namespace
