@@ -56,18 +56,6 @@ struct SynthesizeArgs {
   bool json = false;
 };
 
-// A file name for a pair in --out DIR: <source>__<style with every other character as _>[__x<scale>].h5
-std::string pair_file_name(const std::string& source, const std::string& style, double scale) {
-  auto slug = [](const std::string& s) {
-    std::string out;
-    for (char c : s) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '.' || c == '_') ? c : '_';
-    return out;
-  };
-  std::string name = slug(source) + "__" + slug(style);
-  if (scale != 1.0) name += "__x" + slug(format_style_scale(scale));
-  return name + ".h5";
-}
-
 void print_outcome(const SynthesisOutcome& o) {
   if (o.ok) {
     log_info("synthesize: wrote " + o.job.out_path + " (" + std::to_string(o.frames) + " frames, source " + o.job.source_id +
@@ -165,7 +153,7 @@ int run_synthesize(const SynthesizeArgs& a) {
     if (!shard->whole()) {
       // A pair belongs to the shard of its output file's name; the CSV's bad lines to shard 0.
       const std::size_t listed = rows.size();
-      std::erase_if(rows, [&](const SynthesisPairRow& r) { return !shard->owns(pair_file_name(r.source, r.style, r.scale)); });
+      std::erase_if(rows, [&](const SynthesisPairRow& r) { return !shard->owns(synthesis_pair_file_name(r.source, r.style, r.scale)); });
       if (shard->index != 0) problems.clear();
       log_info("synthesize: shard " + shard->label() + ": " + std::to_string(rows.size()) + " of the " +
                counted(listed, "pair") + " of " + a.pairs);
@@ -174,20 +162,26 @@ int run_synthesize(const SynthesizeArgs& a) {
   } else {
     rows.push_back({0, a.source, a.style_from.empty() ? a.style : folder_spec, a.style_scale});
   }
-  std::set<std::string> outputs;
+  std::map<std::string, std::size_t> outputs;  // output file -> the row that writes it
   for (std::size_t i = 0; i < rows.size(); ++i) {
     SynthesisJob job;
     job.index = i;
     job.source_id = rows[i].source;
     job.style_spec = rows[i].style;
     job.style_scale = rows[i].scale;
-    job.out_path = pairs_mode ? (fs::path(a.out) / pair_file_name(job.source_id, job.style_spec, job.style_scale)).string() : a.out;
+    job.out_path = pairs_mode ? (fs::path(a.out) / synthesis_pair_file_name(job.source_id, job.style_spec, job.style_scale)).string() : a.out;
     const auto it = intervals.find(job.source_id);
     std::string problem;
     if (it == intervals.end())
       problem = a.db + ": no interval \"" + job.source_id + "\" in the catalog (list them with `zsm-pipeline catalog intervals`)";
-    else if (!outputs.insert(job.out_path).second)
-      problem = a.pairs + ": line " + std::to_string(rows[i].line) + " repeats an earlier pair (same output " + job.out_path + ")";
+    else if (const auto [at, fresh] = outputs.emplace(job.out_path, i); !fresh) {
+      const SynthesisPairRow& earlier = rows[at->second];
+      problem = a.pairs + ": line " + std::to_string(rows[i].line) +
+                (earlier.source == rows[i].source && earlier.style == rows[i].style && earlier.scale == rows[i].scale
+                     ? " repeats an earlier pair (same output " + job.out_path + ")"
+                     : " (style " + rows[i].style + ") would write the file of line " + std::to_string(earlier.line) + " (style " +
+                           earlier.style + "): " + job.out_path + "; the two styles differ only in characters a file name cannot keep");
+    }
     if (!problem.empty()) {
       SynthesisOutcome o;
       o.job = job;

@@ -1,6 +1,7 @@
 #include "nodes/synthesized_interval.h"
 
 #include <charconv>
+#include <cctype>
 #include <cmath>
 
 #include "core/error.h"
@@ -19,6 +20,20 @@ std::string format_style_scale(double scale) {
   const auto [end, ec] = std::to_chars(text, text + sizeof text, scale, format);
   if (ec != std::errc()) throw Error("cannot format the style scale");
   return std::string(text, end);
+}
+
+std::string synthesis_pair_file_name(const std::string& source, const std::string& style, double scale) {
+  auto slug = [](const std::string& s) {
+    std::string out;
+    for (const char c : s) {
+      const auto u = static_cast<unsigned char>(c);
+      out += (u >= 0x80 || std::isalnum(u) || c == '-' || c == '.' || c == '_') ? c : '_';
+    }
+    return out;
+  };
+  std::string name = slug(source) + "__" + slug(style);
+  if (scale != 1.0) name += "__x" + slug(format_style_scale(scale == 0.0 ? 0.0 : scale));  // -0 as 0
+  return name + ".h5";
 }
 
 PatsInterval make_synthesized_interval(const PatsInterval& source, const Array2D<float>& generated, const std::vector<int>& joints,

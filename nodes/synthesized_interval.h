@@ -43,4 +43,9 @@ PatsInterval make_synthesized_interval(const PatsInterval& source, const Array2D
 // "0.7" style formatting of a scale for attributes and file names (shortest round-trip text).
 std::string format_style_scale(double scale);
 
+// The file `synthesize --pairs` writes a pair to in its --out folder: <source>__<style>[__x<scale>].h5,
+// where every ASCII character but letters, digits, - . and _ (a mix's * and +, a vector's #, a
+// path's /) is _. UTF-8 letters stay (王伟, Zoë), so names in other scripts stay apart.
+std::string synthesis_pair_file_name(const std::string& source, const std::string& style, double scale);
+
 }  // namespace zsm

@@ -176,7 +176,10 @@ TEST_F(SynthesizeE2e, PairsWriteOneFilePerPairAndABadPairIsRecordedWhileTheRestG
                        << source_ << "," << unseen_[0] << ",1\n"
                        << source_ << "," << seen_[1] << "*0.5+" << unseen_[0] << "*0.5,1.5\n"
                        << "no_such_interval," << seen_[1] << ",1\n"
-                       << source_ << ",,1\n";  // no style: a bad row, counted with the failed pairs
+                       << source_ << ",,1\n"  // no style: a bad row, counted with the failed pairs
+                       << source_ << "," << unseen_[0] << ",1\n"  // line 6: line 2 again
+                       // line 7: another style whose file name is the mix's of line 3
+                       << source_ << "," << seen_[1] << "_0.5_" << unseen_[0] << "_0.5,1.5\n";
   const fs::path outdir = dir() / "pairs_out";
   std::string out;
   EXPECT_EQ(run_command(binary_path() + " " + synth("--pairs " + pairs.string() + " --bank " + bank() + " --out " + outdir.string() + " --json"),
@@ -186,7 +189,9 @@ TEST_F(SynthesizeE2e, PairsWriteOneFilePerPairAndABadPairIsRecordedWhileTheRestG
   const auto j = nlohmann::json::parse(out);
   EXPECT_EQ(j["ok"], false);  // a boolean, as in every command's --json
   EXPECT_EQ(j["written"], 2);
-  EXPECT_EQ(j["failed"], 2);
+  EXPECT_EQ(j["failed"], 4);
+  EXPECT_NE(out.find("line 6 repeats an earlier pair"), std::string::npos) << out;
+  EXPECT_NE(out.find("would write the file of line 3 (style " + seen_[1] + "*0.5+" + unseen_[0] + "*0.5)"), std::string::npos) << out;
   EXPECT_EQ(j["problems"].size(), 1u);
   std::size_t files = 0;
   for (const auto& e : fs::directory_iterator(outdir)) files += e.path().extension() == ".h5";

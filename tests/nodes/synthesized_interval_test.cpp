@@ -15,6 +15,17 @@ double read_back(const std::string& text) {
   return v;
 }
 
+TEST(SynthesisPairFileName, KeepsLettersOfEveryScriptAndMarksTheScale) {
+  EXPECT_EQ(synthesis_pair_file_name("120145", "oliver", 1.0), "120145__oliver.h5");
+  EXPECT_EQ(synthesis_pair_file_name("120145", "oliver*0.7+seth*0.3", 1.0), "120145__oliver_0.7_seth_0.3.h5");
+  EXPECT_EQ(synthesis_pair_file_name("120145", "#42", 2.0), "120145___42__x2.h5");
+  EXPECT_EQ(synthesis_pair_file_name("120145", "../x", -0.0), "120145__.._x__x0.h5");
+  // Speakers in other scripts keep their names: they came out as the same run of _ before.
+  EXPECT_EQ(synthesis_pair_file_name("raw1", "\xe7\x8e\x8b\xe4\xbc\x9f", 1.0), "raw1__\xe7\x8e\x8b\xe4\xbc\x9f.h5");  // 王伟
+  EXPECT_NE(synthesis_pair_file_name("raw1", "\xe7\x8e\x8b\xe4\xbc\x9f", 1.0), synthesis_pair_file_name("raw1", "\xe6\x9d\x8e\xe5\xa8\x9c", 1.0));
+  EXPECT_EQ(synthesis_pair_file_name("raw1", "Zo\xc3\xab Smith", 1.0), "raw1__Zo\xc3\xab_Smith.h5");
+}
+
 TEST(FormatStyleScale, IsTheShortestTextThatReadsBackExactly) {
   EXPECT_EQ(format_style_scale(1.0), "1");
   EXPECT_EQ(format_style_scale(0.7), "0.7");
