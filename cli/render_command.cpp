@@ -64,7 +64,7 @@ void run(RenderArgs& args, int& exit_status) {
                                     "one video; `zsm-pipeline study` renders the stimuli of many pairs)");
     }
     o.layout = args.layout_text == "side-by-side" ? RenderLayout::kSideBySide : RenderLayout::kOverlay;
-    o.canvas_fit = args.fit_text == "identity" ? PoseFit::kIdentity : PoseFit::kBox;
+    o.canvas_fit = args.fit_text == "identity" ? PoseFit::kIdentity : args.fit_text == "panel" ? PoseFit::kBoxPerPanel : PoseFit::kBox;
     o.progress = stderr_is_terminal();  // a bar on a terminal only, never in logs
     // A Ctrl-C or a kill mid-render leaves no OUT.tmp (the encoder's partial file) behind.
     const RemovalOnInterrupt partial_output(Mp4Writer::partial_path(o.out));
@@ -119,9 +119,10 @@ void add_render_command(CLI::App& app, int& exit_status) {
   cmd->add_flag("--fingers", o.fingers, "Also draw the finger joints, where a track has them");
   // The canvas options mean nothing over a video, nor --pose-start without one: refused, not ignored.
   cmd->add_option("--fit", args->fit_text,
-                  "Canvas only: box fits the tracks' bounding box (all frames) into the canvas with a margin; identity "
-                  "draws pose pixels as canvas pixels (a canvas of the source video's size)")
-      ->check(CLI::IsMember({"box", "identity"}))
+                  "Canvas only: box fits the tracks' bounding box (all frames) into the canvas with a margin, one scale "
+                  "for every panel; panel fits each side-by-side panel to its own tracks (tracks of different recordings); "
+                  "identity draws pose pixels as canvas pixels (a canvas of the source video's size)")
+      ->check(CLI::IsMember({"box", "panel", "identity"}))
       ->capture_default_str()
       ->excludes(video);
   cmd->add_option("--fps", o.canvas_fps, "Canvas only: frame rate (15 = one frame per pose frame)")

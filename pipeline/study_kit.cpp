@@ -330,7 +330,8 @@ StudyKitReport build_study_kit(const ZsmstmRunner& runner, const Catalog& catalo
     r.canvas = o.canvas;
     r.audio = audio;
     r.layout = side_by_side ? RenderLayout::kSideBySide : RenderLayout::kOverlay;
-    r.canvas_fit = PoseFit::kBox;
+    // The triplet's panels are fitted each as its own video is: the Reference is another recording's.
+    r.canvas_fit = side_by_side ? PoseFit::kBoxPerPanel : PoseFit::kBox;
     r.blind = true;
     r.out = (out / "kit" / video).string();
     r.jobs = o.jobs;

@@ -168,17 +168,33 @@ OverlayPlan make_overlay_plan(const std::vector<PoseTrack>& tracks, const Overla
   }
 
   // Pose pixels -> panel pixels.
-  if (o.fit == PoseFit::kBox) {
-    std::vector<const PoseTrack*> all;
-    for (const auto& t : tracks) all.push_back(&t);
+  if (o.fit == PoseFit::kBox || o.fit == PoseFit::kBoxPerPanel) {
     const int mx = W / 20, my = H / 20;
     const cv::Rect target(mx, my, W - 2 * mx, H - 2 * my - plan.line_height - pad);
-    double scale = 1;
-    cv::Point2d offset;
-    fit_box(all, joints, target, scale, offset, &plan.box_outliers);  // one mapping for all panels: same scale to compare
-    for (auto& t : plan.tracks) {
-      t.style.scale = scale;
-      t.style.offset = offset;
+    // One mapping for all panels (same scale, to compare), or one per panel.
+    std::vector<std::vector<std::size_t>> groups;
+    if (o.fit == PoseFit::kBox) {
+      groups.emplace_back();
+      for (std::size_t i = 0; i < plan.tracks.size(); ++i) groups.back().push_back(i);
+    } else {
+      for (const auto& panel : plan.panels) groups.push_back(panel.tracks);
+    }
+    for (const auto& group : groups) {
+      std::vector<const PoseTrack*> fitted;
+      std::vector<std::vector<int>> fitted_joints;
+      for (const std::size_t i : group) {
+        fitted.push_back(plan.tracks[i].track);
+        fitted_joints.push_back(joints[i]);
+      }
+      double scale = 1;
+      cv::Point2d offset;
+      std::size_t outliers = 0;
+      fit_box(fitted, fitted_joints, target, scale, offset, &outliers);
+      plan.box_outliers += outliers;
+      for (const std::size_t i : group) {
+        plan.tracks[i].style.scale = scale;
+        plan.tracks[i].style.offset = offset;
+      }
     }
   }
   return plan;

@@ -18,7 +18,10 @@ enum class RenderLayout { kOverlay, kSideBySide };
 enum class PoseFit {
   kIdentity,  // image pixel = pose pixel (drawing over the source video, or a canvas of its size)
   kBox,       // the tracks' joint bounding box (all frames, all tracks) scaled uniformly to fill the
-              // panel less a margin (5 % of each side, the annotation strip kept clear), centred
+              // panel less a margin (5 % of each side, the annotation strip kept clear), centred;
+              // one mapping for every panel, so that side-by-side tracks compare in size
+  kBoxPerPanel,  // the same, each panel fitted to its own tracks: side-by-side tracks of different
+                 // recordings (a study's triplet, whose Reference is another video's, of another size)
 };
 
 struct OverlayPlanOptions {

@@ -128,6 +128,27 @@ TEST(OverlayPlan, CanvasBoxFitMapsTheJointsBoundingBoxInsideTheCanvasKeepingTheA
   EXPECT_NEAR((right - left) / (bottom - top), 0.8, 1e-9);
 }
 
+// Side by side: kBox maps every panel alike (sizes compare), kBoxPerPanel fits each panel to its
+// own track, as each would be alone (a small Reference of another video fills its panel too).
+TEST(OverlayPlan, SideBySideBoxFitIsSharedOrPerPanel) {
+  PoseTrack big = arm_track(100, 100, "big"), small = arm_track(10, 10, "small");
+  for (std::size_t c = 0; c < small.absolute.cols; ++c)  // a quarter of the size, joints at 10..30
+    if (!std::isnan(small.absolute.at(0, c))) small.absolute.at(0, c) = 10 + (small.absolute.at(0, c) - 10) / 4;
+  OverlayPlanOptions po;
+  po.panel = {640, 480};
+  po.layout = RenderLayout::kSideBySide;
+  po.fit = PoseFit::kBox;
+  const OverlayPlan shared = make_overlay_plan({big, small}, po);
+  EXPECT_EQ(shared.tracks[0].style.scale, shared.tracks[1].style.scale);
+  po.fit = PoseFit::kBoxPerPanel;
+  const OverlayPlan own = make_overlay_plan({big, small}, po);
+  const OverlayPlan alone = make_overlay_plan({small}, OverlayPlanOptions{RenderLayout::kOverlay, {640, 480}, PoseFit::kBox});
+  EXPECT_NEAR(own.tracks[1].style.scale, 4 * own.tracks[0].style.scale, 1e-9);
+  EXPECT_NEAR(own.tracks[1].style.scale, alone.tracks[0].style.scale, 1e-9);
+  EXPECT_NEAR(own.tracks[1].style.offset.x, alone.tracks[0].style.offset.x, 1e-9);
+  EXPECT_NEAR(own.tracks[1].style.offset.y, alone.tracks[0].style.offset.y, 1e-9);
+}
+
 // arm_track(100, 100) over 40 frames, drifting by half a pixel a frame, fitted into a 640x480 canvas
 // after `wild` changes some of its values.
 OverlayPlan drifting_arm_plan(const std::function<void(Array2D<double>&)>& wild) {
