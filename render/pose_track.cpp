@@ -76,7 +76,11 @@ PoseTrack load_pose_track(const std::string& path, const std::string& label) {
   const fs::path p(path);
   if (track.speaker.empty() && p.parent_path().parent_path().filename() == "processed")
     track.speaker = p.parent_path().filename().string();
-  track.label = !label.empty() ? label : (!track.speaker.empty() ? track.speaker : p.stem().string());
+  // A transfer is its source speaker's speech in another style: "oliver in seth", so that it and the
+  // source's own track (labelled "oliver") read apart in a legend.
+  std::string own = !track.speaker.empty() ? track.speaker : p.stem().string();
+  if (!track.style_spec.empty() && !track.speaker.empty()) own += " in " + track.style_spec;
+  track.label = !label.empty() ? label : own;
   return track;
 }
 

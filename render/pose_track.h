@@ -16,7 +16,7 @@ namespace zsm {
 
 struct PoseTrack {
   std::string path;
-  std::string label;           // legend text: --label, else the speaker, else the file name
+  std::string label;           // legend text: --label, else "<speaker> in <style>" (a transfer), the speaker, or the file name
   std::string pose_key;        // "pose/data" or "pose/normalize"
   Array2D<double> absolute;    // (T, 104) absolute pixels; NaN where the joint is missing
   std::array<bool, kPatsSkeletonJoints> present{};  // joint has a position in at least one frame

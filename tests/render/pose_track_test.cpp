@@ -67,7 +67,7 @@ TEST(PoseTrack, ReadsTheAttributesSynthesizeWrites) {
   EXPECT_EQ(t.style_spec, "seth");
   EXPECT_EQ(t.checkpoint_hash, "feedbeef");
   EXPECT_EQ(t.source_interval, "iv1");
-  EXPECT_EQ(t.label, "oliver");
+  EXPECT_EQ(t.label, "oliver in seth");  // told apart from oliver's own track
   EXPECT_TRUE(t.present[pats_joint::kRElbow]);
   EXPECT_FALSE(t.present[pats_joint::kLElbow]);
   EXPECT_EQ(load_pose_track(path, "mine").label, "mine");
