@@ -103,6 +103,7 @@ EvaluationLoad load_evaluation(const Catalog& catalog, const std::vector<Evaluat
       // Its train-split segments (any split when it has none), never a pair's source interval;
       // non-overlapping within an interval; evenly picked down to the cap.
       std::vector<CatalogSegment> picked;
+      std::set<std::string> left_as_sources;  // the speaker's intervals that are pairs' sources
       for (const std::vector<std::string>& splits : {std::vector<std::string>{"train"}, std::vector<std::string>{}}) {
         CatalogFilter filter;
         filter.speakers = {speaker};
@@ -110,7 +111,10 @@ EvaluationLoad load_evaluation(const Catalog& catalog, const std::vector<Evaluat
         filter.with_text = true;
         std::map<std::string, std::size_t> next_free;
         for (const auto& seg : catalog.segments(filter)) {
-          if (source_ids.count(seg.interval_id)) continue;
+          if (source_ids.count(seg.interval_id)) {
+            left_as_sources.insert(seg.interval_id);
+            continue;
+          }
           auto& free_from = next_free[seg.interval_id];
           if (seg.first_frame < free_from) continue;
           picked.push_back(seg);
@@ -147,7 +151,12 @@ EvaluationLoad load_evaluation(const Catalog& catalog, const std::vector<Evaluat
           continue;
         }
       }
-      if (segments.empty())
+      if (segments.empty() && picked.empty() && !left_as_sources.empty())
+        problem = "target speaker \"" + speaker + "\" has no segment with text to be its reference: its " +
+                  counted(left_as_sources.size(), "interval") + " with text " + (left_as_sources.size() == 1 ? "is" : "are") +
+                  " the source of a pair in the pairs file (a target's reference is never a source); give it other intervals, "
+                  "or leave those pairs to another run";
+      else if (segments.empty())
         problem = "target speaker \"" + speaker + "\" has no readable segment with text in the catalog" +
                   (first_unreadable.empty() ? std::string()
                                             : " (" + std::to_string(unreadable.size()) + " of its files did not read; the first: " +

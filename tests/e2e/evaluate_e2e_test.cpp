@@ -317,6 +317,28 @@ TEST_F(EvaluateE2e, BadPairsAreReportedOneByOneAndTheRestEvaluated) {
   EXPECT_FALSE(fs::exists(out3 / "figure5_seen.png"));
   EXPECT_TRUE(fs::exists(out3 / "figure5_seen.gp"));  // this report's scripts, for gnuplot later
 
+  // Every interval of an unseen target is a source of another pair: the target has no reference
+  // left, and the message says why (not "no readable segment").
+  {
+    std::string unseen_target;
+    std::ifstream in(corpus() / "manifests/eval_pairs.csv");
+    for (std::string line; std::getline(in, line);)
+      if (const auto row = split_csv_line(line); row.size() > 3 && row[3] == "unseen") unseen_target = row[2];
+    ASSERT_FALSE(unseen_target.empty());
+    const fs::path own = dir_->path() / "sources_are_the_target.csv";
+    std::ofstream rows(own);
+    rows << "source_interval,target_speaker,condition\n" << f[0] << "," << unseen_target << ",unseen\n";
+    for (const auto& iv : Catalog::open_read_only(db()).intervals())
+      if (iv.speaker == unseen_target) rows << iv.interval_id << "," << f[2] << "," << f[3] << "\n";
+    rows.close();
+    EXPECT_EQ(evaluate("--bank " + bank() + " --pairs " + own.string() + " --out " + (dir_->path() / "own").string() + " --baselines none",
+                       &out),
+              1)
+        << out;
+    EXPECT_NE(out.find("target speaker \"" + unseen_target + "\" has no segment with text to be its reference"), std::string::npos)
+        << out;
+  }
+
   // A ground truth holding NaN or a value beyond float32 fails its pair, naming the file and the
   // place: the NaN pair would otherwise drop out of the means unsaid, the other be its L1.
   {
