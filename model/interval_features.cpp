@@ -68,9 +68,18 @@ IntervalFeatures slice_frames(const IntervalFeatures& f, std::size_t first, std:
 
 IntervalFeatures extract_interval_features(const PatsInterval& interval, const ModelConfig& config,
                                            const std::string& path) {
-  if (!interval.pose_normalize) throw InputError(path, "missing key pose/normalize (needed for training)");
-  if (!interval.log_mel_400) throw InputError(path, "missing key audio/log_mel_400 (needed for training)");
-  if (!interval.text_bert) throw InputError(path, "missing key text/bert (needed for training)");
+  // Every use of the model reads all three (training, style vectors, synthesis). The raw ingest
+  // records why it wrote none ("<key>:absent"), which says what to give it.
+  const auto missing = [&](const char* key, const std::string& what) {
+    const auto why = interval.attributes.find(std::string(key) + ":absent");
+    return InputError(path, "missing key " + std::string(key) + (why == interval.attributes.end() ? "" : " (" + why->second + ")") +
+                                ", which the model reads: " + what);
+  };
+  if (!interval.pose_normalize) throw missing("pose/normalize", "the gestures (the OpenPose keypoints of a raw speaker folder)");
+  if (!interval.log_mel_400) throw missing("audio/log_mel_400", "the speech (the audio track of a raw speaker folder's video)");
+  if (!interval.text_bert)
+    throw missing("text/bert", "the words (in a raw speaker folder: <stem>.words.json or .words.csv, with <stem>.bert.npy, "
+                               ".tokens.npy and .word_pieces.csv beside each video)");
   const auto& pose = *interval.pose_normalize;
   const auto& mel = *interval.log_mel_400;
   const auto& bert = *interval.text_bert;

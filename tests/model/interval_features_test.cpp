@@ -60,6 +60,16 @@ TEST(IntervalFeatures, MissingKeyNamesFileAndKey) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.path(), "speaker/42.h5");
     EXPECT_NE(std::string(e.what()).find("text/bert"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("<stem>.bert.npy"), std::string::npos) << e.what();  // what to give it
+    EXPECT_EQ(std::string(e.what()).find("training"), std::string::npos) << e.what();  // also read by style add, synthesize
+  }
+  // The raw ingest's record of why it wrote none is said with it.
+  in.attributes["text/bert:absent"] = "no word timings";
+  try {
+    extract_interval_features(in, ModelConfig::cpu(), "speaker/42.h5");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.problem().find("missing key text/bert (no word timings), which the model reads: the words"), 0u) << e.what();
   }
 }
 
