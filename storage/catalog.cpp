@@ -227,7 +227,7 @@ void configure(SqliteDb& db, bool writable) {
   db.exec("PRAGMA foreign_keys = ON");
   if (writable) {
     // WAL + synchronous NORMAL: a killed process never leaves a half-applied transaction.
-    db.exec("PRAGMA journal_mode = WAL");
+    db.use_wal();
     db.exec("PRAGMA synchronous = NORMAL");
   }
 }

@@ -89,11 +89,19 @@ CsvRecordReader::CsvRecordReader(std::istream& in) {
   if (text.rfind("\xFF\xFE", 0) == 0) text = utf16_to_utf8(text, true);
   else if (text.rfind("\xFE\xFF", 0) == 0) text = utf16_to_utf8(text, false);
   else if (text.rfind("\xEF\xBB\xBF", 0) == 0) text.erase(0, 3);
-  std::istringstream lines(text);
-  for (std::string line; std::getline(lines, line);) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+  // Lines end in LF, CRLF, or a lone CR (classic Mac OS, Excel's "CSV (Macintosh)").
+  std::string line;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (c != '\n' && c != '\r') {
+      line += c;
+      continue;
+    }
+    if (c == '\r' && i + 1 < text.size() && text[i + 1] == '\n') ++i;
     lines_.push_back(std::move(line));
+    line.clear();
   }
+  if (!line.empty()) lines_.push_back(std::move(line));
 }
 
 bool CsvRecordReader::next(std::string& record) {

@@ -1,6 +1,8 @@
 #include "storage/sqlite_db.h"
 
+#include <chrono>
 #include <filesystem>
+#include <thread>
 
 #include <sqlite3.h>
 
@@ -12,6 +14,8 @@ void SqliteDb::Closer::operator()(sqlite3* db) const { sqlite3_close_v2(db); }
 void SqliteStatement::Finalizer::operator()(sqlite3_stmt* stmt) const { sqlite3_finalize(stmt); }
 
 namespace {
+
+constexpr int kBusyTimeoutMs = 10000;  // how long a statement waits for another connection's lock
 
 // `path` as an SQLite URI file name with `query` ("immutable=1"): '%', '?' and '#' escaped.
 std::string file_uri(const std::string& path, const std::string& query) {
@@ -54,8 +58,22 @@ SqliteDb::SqliteDb(const std::string& path, Mode mode, const std::string& exampl
     const std::string message = raw ? sqlite3_errmsg(raw) : sqlite3_errstr(rc);
     throw InputError(path, "cannot open the SQLite database (" + message + ")");
   }
-  sqlite3_busy_timeout(raw, 10000);
+  sqlite3_busy_timeout(raw, kBusyTimeoutMs);
   sqlite3_extended_result_codes(raw, 1);
+}
+
+void SqliteDb::use_wal() {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(kBusyTimeoutMs);
+  for (;;) {
+    char* message = nullptr;
+    const int rc = sqlite3_exec(db_.get(), "PRAGMA journal_mode = WAL", nullptr, nullptr, &message);
+    const std::string text = message ? message : "unknown error";
+    sqlite3_free(message);
+    if (rc == SQLITE_OK) return;
+    if (((rc & 0xff) != SQLITE_BUSY && (rc & 0xff) != SQLITE_LOCKED) || std::chrono::steady_clock::now() > deadline)
+      throw Error(path_ + ": SQLite error in 'PRAGMA journal_mode = WAL': " + text);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
 }
 
 void SqliteDb::fail(const std::string& what) const {

@@ -33,6 +33,10 @@ class SqliteDb {
   // The first column of the first row of `sql`, as text; empty when no row.
   std::string query_text(const std::string& sql) const;
   std::int64_t query_int(const std::string& sql) const;
+  // PRAGMA journal_mode = WAL. The switch takes an exclusive lock, and SQLite does not wait for it
+  // as it waits for others (no busy handler): two processes opening one new file at once made one
+  // fail with "database is locked". Retried here for up to the busy timeout.
+  void use_wal();
 
   [[noreturn]] void fail(const std::string& what) const;
 

@@ -62,7 +62,7 @@ void configure(SqliteDb& db, bool writable) {
   db.exec("PRAGMA foreign_keys = ON");
   if (writable) {
     // WAL: readers go on while a writer adds speakers; a killed writer leaves whole transactions.
-    db.exec("PRAGMA journal_mode = WAL");
+    db.use_wal();
     db.exec("PRAGMA synchronous = NORMAL");
   }
 }

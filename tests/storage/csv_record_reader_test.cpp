@@ -25,6 +25,18 @@ TEST(CsvRecordReader, DropsTheByteOrderMarkAndCarriageReturns) {
   EXPECT_EQ(r[1], (std::pair<std::size_t, std::string>{2, "a.mp4,test"}));
 }
 
+// Excel's "CSV (Macintosh)" and classic Mac OS end lines in a lone CR; mixed endings read too.
+TEST(CsvRecordReader, ALoneCarriageReturnEndsALine) {
+  const auto r = records_of("source,style\r120145,oliver\r120146,seth\r\n120147,amy\n\"a\rb\",x");
+  ASSERT_EQ(r.size(), 5u);
+  EXPECT_EQ(r[0], (std::pair<std::size_t, std::string>{1, "source,style"}));
+  EXPECT_EQ(r[1], (std::pair<std::size_t, std::string>{2, "120145,oliver"}));
+  EXPECT_EQ(r[2], (std::pair<std::size_t, std::string>{3, "120146,seth"}));
+  EXPECT_EQ(r[3], (std::pair<std::size_t, std::string>{4, "120147,amy"}));
+  EXPECT_EQ(r[4].first, 5u);  // a quoted field spanning the CR is one record
+  EXPECT_EQ(split_csv_line(r[4].second), (std::vector<std::string>{"a\nb", "x"}));
+}
+
 // UTF-16 with a byte-order mark, both byte orders (Python's "a,b".encode('utf-16') is little-endian):
 // the UTF-8 text it stands for, a letter outside the BMP (a surrogate pair) included.
 TEST(CsvRecordReader, Utf16WithAByteOrderMarkReadsAsUtf8) {
