@@ -121,8 +121,12 @@ int run_score(const ScoreArgs& a) {
   std::vector<StudyResponse> responses;
   std::vector<std::string> problems;
   for (const auto& path : a.responses) {
-    auto rows = read_study_responses(path, problems);
-    responses.insert(responses.end(), rows.begin(), rows.end());
+    try {  // a file that cannot be read, or lacks a column, is that file's problem: the others are scored
+      auto rows = read_study_responses(path, problems);
+      responses.insert(responses.end(), rows.begin(), rows.end());
+    } catch (const InputError& e) {
+      problems.push_back(e.what());
+    }
   }
   StudyScores scores = score_study(key, responses, a.level);
   scores.problems.insert(scores.problems.begin(), problems.begin(), problems.end());

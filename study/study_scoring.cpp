@@ -143,6 +143,11 @@ StudyScores score_study(const std::vector<StudyStimulus>& key, const std::vector
       s.problems.push_back(r.where + ": stimulus " + r.stimulus + " is not in the key (another study's answers?)");
       continue;
     }
+    if (!r.session.empty() && r.session != std::to_string(it->second->session)) {
+      s.problems.push_back(r.where + ": stimulus " + r.stimulus + " is in session " + std::to_string(it->second->session) +
+                           " of the key, not " + r.session + ": left out (another study's answers, or an edited file?)");
+      continue;
+    }
     Participant& p = people[r.participant];
     if (!p.answered.insert(r.stimulus).second) {
       s.problems.push_back(r.where + ": " + r.participant + " answered " + r.stimulus + " twice: the first answer kept");

@@ -449,6 +449,12 @@ TEST_F(StudyE2e, ScoresHandMadeAnswersFromTheKitsKey) {
   EXPECT_EQ(zsm("-q study score --key " + kit() + "/key.csv --responses " + with_bad.string(), &out), 1) << out;
   EXPECT_NE(out.find("overall_resemblance \"7\" is not an answer from 1 to 5"), std::string::npos) << out;
   EXPECT_NE(out.find("condition unseen: 1 stimulus, rated by 3"), std::string::npos) << out;
+  // A second file that lacks a column is that file's problem: the first is scored, exit 1.
+  const fs::path cut = dir() / "no_velocity.csv";
+  std::ofstream(cut) << "participant,session,stimulus,overall_resemblance\nP9,1," << key.front().id << ",3\n";
+  EXPECT_EQ(zsm("-q study score --key " + kit() + "/key.csv --responses " + responses.string() + " " + cut.string(), &out), 1) << out;
+  EXPECT_NE(out.find(cut.string() + ": no column arms_gesturing"), std::string::npos) << out;
+  EXPECT_NE(out.find("condition unseen: 1 stimulus, rated by 3"), std::string::npos) << out;
   const fs::path empty = dir() / "empty.csv";
   std::ofstream(empty) << "participant,session,stimulus,overall_resemblance,arms_gesturing,body_orientation,gesture_amplitude,gesture_frequency,gesture_velocity\n";
   EXPECT_EQ(zsm("-q study score --key " + kit() + "/key.csv --responses " + empty.string(), &out), 1) << out;

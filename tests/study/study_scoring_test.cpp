@@ -25,6 +25,7 @@ std::vector<StudyStimulus> key() {
   k[1].model_side = 'A';
   k[2].id = "p02";
   k[2].model_side = 'B';
+  for (auto& s : k) s.session = 1;
   return k;
 }
 
@@ -128,6 +129,7 @@ std::vector<StudyStimulus> conditions_key() {
     k[i + 1].model_side = i % 2 == 0 ? 'A' : 'B';
     k[i + 1].pair_info.condition = i < 2 ? "seen" : "unseen";
   }
+  for (auto& s : k) s.session = 1;
   return k;
 }
 
@@ -282,6 +284,25 @@ TEST(StudyScoring, OneParticipantGivesAMeanWithoutAnInterval) {
   EXPECT_EQ(none.find("factor"), std::string::npos) << none;
   EXPECT_NE(text.find("overall_resemblance - arms_gesturing      diff  1.000  t        -  df   -  p        -  Holm        -"), std::string::npos)
       << text;
+}
+
+// A row whose session is not its stimulus' session in the key (answers of another study, or an
+// edited file) is left out, said; a file without a column is a problem of that file, and the
+// other files are scored.
+TEST(StudyScoring, ARowOfAnotherSessionIsLeftOutSaid) {
+  testing::TempDir dir("zsm_study_scoring_session");
+  const std::string path = (dir / "responses.csv").string();
+  std::string text = kConditionResponses;
+  text += "P5,1,check1-1,3,3,3,3,3,3\nP5,2,p01,1,3,,,,\n";
+  std::ofstream(path) << text;
+  std::vector<std::string> problems;
+  const StudyScores s = score_study(conditions_key(), read_study_responses(path, problems));
+  ASSERT_TRUE(problems.empty());
+  ASSERT_EQ(s.problems.size(), 1u);
+  EXPECT_EQ(s.problems[0], path + ": line 21: stimulus p01 is in session 1 of the key, not 2: left out (another study's answers, or an "
+                                  "edited file?)");
+  EXPECT_EQ(s.included, 4u);  // P5 passed its check; its one rating is the row left out
+  EXPECT_NEAR(s.factors[0].mean.mean, 19.0 / 6, 1e-12);  // P1-P3's figures, as without the row (P5 adds none)
 }
 
 TEST(StudyScoring, StimuliWithoutAConditionAreGroupedLastOrNotAtAll) {
