@@ -51,6 +51,9 @@ class ScratchFolder {
   fs::path path_;
 };
 
+// How a caller names the speaker: said where a folder holds several.
+constexpr const char* kNameTheSpeaker = " (style add --speaker NAME; synthesize --style-speaker NAME)";
+
 // The intervals of `speaker` in a PATS folder, cut as ingest cuts them (segment_starts at `hop`).
 SpeakerFolderSegments read_pats_folder(const std::string& pats, const std::string& shown, const std::string& speaker,
                                        const ModelConfig& config, std::size_t hop) {
@@ -62,7 +65,7 @@ SpeakerFolderSegments read_pats_folder(const std::string& pats, const std::strin
     if (names.size() != 1)
       throw InputError(shown, names.empty() ? std::string("holds no readable interval")
                                             : "holds " + counted(names.size(), "speaker") + " (" + joined(names) +
-                                                  "); name the one to use");
+                                                  "); name the one to use" + kNameTheSpeaker);
     out.speaker = *names.begin();
   } else {
     if (!names.count(speaker))
@@ -148,7 +151,8 @@ SpeakerFolderSegments read_speaker_folder_segments(const std::string& dir, const
     for (const auto& e : fs::directory_iterator(dir, ec))
       if (e.is_directory() && !is_hidden_file_name(e.path().filename().string()) && holds_videos(e.path()))
         names.insert(e.path().filename().string());
-    if (names.size() > 1) throw InputError(dir, "holds " + counted(names.size(), "speaker folder") + " (" + joined(names) + "); name the one to use");
+    if (names.size() > 1)
+      throw InputError(dir, "holds " + counted(names.size(), "speaker folder") + " (" + joined(names) + "); name the one to use" + kNameTheSpeaker);
   }
   if (self_holds_videos || !speaker.empty()) {
     fs::path self = fs::absolute(dir).lexically_normal();

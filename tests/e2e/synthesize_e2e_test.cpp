@@ -266,6 +266,12 @@ TEST_F(SynthesizeE2e, BadInputsSayWhatAndWriteNothing) {
   out.clear();
   EXPECT_EQ(zsm(synth("--source " + source_ + " --style " + unseen_[0] + " --bank " + bank() + " --out " + dir().string()), &out), 2) << out;
   EXPECT_NE(out.find(dir().string() + " is a folder: with --source, --out is the .h5 file to write"), std::string::npos) << out;
+  // An mp4 name for the HDF5 it writes: a usage error (render makes the mp4), nothing written.
+  EXPECT_EQ(zsm(synth("--source " + source_ + " --style " + unseen_[0] + " --bank " + bank() + " --out " + (dir() / "x.mp4").string()), &out),
+            2)
+      << out;
+  EXPECT_NE(out.find("name it .h5"), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(dir() / "x.mp4"));
   const fs::path pairs = dir() / "bad-out-pairs.csv";
   std::ofstream(pairs) << "source,style\n" << source_ << "," << unseen_[0] << "\n";
   const std::string a_file = (dir() / "a-file.txt").string();

@@ -108,7 +108,8 @@ TEST(SpeakerFolder, ARawFolderReadsOnlyTheSpeakerNamedAndItsMessagesNameTheUsers
   // No speaker named in a root of several: refused before any video is converted.
   ::testing::internal::CaptureStderr();
   EXPECT_EQ(input_error_message([&] { read_speaker_folder_segments(root.string(), "", config, 10); }),
-            root.string() + ": holds 2 speaker folders (signer, zoe); name the one to use");
+            root.string() + ": holds 2 speaker folders (signer, zoe); name the one to use (style add --speaker NAME; synthesize "
+                            "--style-speaker NAME)");
   const std::string unnamed_log = ::testing::internal::GetCapturedStderr();
   EXPECT_EQ(unnamed_log.find("raw ingest"), std::string::npos) << unnamed_log;
   for (const char* bad : {"a/b", "..", "."})
