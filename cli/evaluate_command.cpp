@@ -327,7 +327,10 @@ int run_evaluate(const EvaluateArgs& a) {
     if (!charts.problem.empty()) j["charts_problem"] = charts.problem;
     std::cout << json_text(j) << "\n";
   } else {
-    std::cout << headline(report, a.out);
+    if (keep_earlier)
+      std::cout << "no pair evaluated: the earlier report " << (fs::path(a.out) / "report.md").string() << " is not this run's\n";
+    else
+      std::cout << headline(report, a.out);
   }
   return ok ? kExitOk : kExitFailures;
 }

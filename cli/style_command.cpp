@@ -255,10 +255,11 @@ void run_query(QueryArgs a, int& exit_status) {
     for (std::size_t i = 0; i < r.matches.size(); ++i) {
       const auto& m = r.matches[i];
       if (seg)
-        std::printf("%4zu %8s  %-24s %-9s %10lld  %-24s %7zu  %s\n", i + 1, fixed(m.score).c_str(), m.speaker.c_str(),
-                    m.condition.c_str(), static_cast<long long>(m.vector_id), m.interval_id.c_str(), m.first_frame, m.split.c_str());
+        std::printf("%4zu %8s  %s %-9s %10lld  %s %7zu  %s\n", i + 1, fixed(m.score).c_str(), padded_column(m.speaker, 24).c_str(),
+                    m.condition.c_str(), static_cast<long long>(m.vector_id), padded_column(m.interval_id, 24).c_str(), m.first_frame,
+                    m.split.c_str());
       else
-        std::printf("%4zu %8s  %-24s %s\n", i + 1, fixed(m.score).c_str(), m.speaker.c_str(), m.condition.c_str());
+        std::printf("%4zu %8s  %s %s\n", i + 1, fixed(m.score).c_str(), padded_column(m.speaker, 24).c_str(), m.condition.c_str());
     }
   }
   exit_status = kExitOk;

@@ -92,7 +92,7 @@ int run_synthesize(const SynthesizeArgs& a) {
       throw CLI::ValidationError("--out", a.out + " is a file: with --pairs, --out is a folder (one .h5 per pair)");
     if (!pairs_mode && fs::is_directory(a.out, ec))
       throw CLI::ValidationError("--out", a.out + " is a folder: with --source, --out is the .h5 file to write");
-    if (const std::string ext = fs::path(a.out).extension().string(); !pairs_mode && ext != ".h5" && ext != ".hdf5")
+    if (const std::string ext = to_lower_ascii(fs::path(a.out).extension().string()); !pairs_mode && ext != ".h5" && ext != ".hdf5")
       throw CLI::ValidationError("--out", a.out + ": synthesize writes a PATS interval file (HDF5): name it .h5 (`render` draws it as an mp4)");
   }
 

@@ -158,8 +158,8 @@ ChartOutcome draw_distance_charts(const json& report, const std::string& dir, co
   if (program.empty()) {
     std::string listed;
     for (const auto& s : scripts) listed += (listed.empty() ? "" : " ") + s;
-    out.problem = "gnuplot (" + gnuplot + ") was not found: no charts drawn (install it: scripts/setup.sh, Debian package gnuplot-nox; " +
-                  "then `cd " + dir + " && gnuplot " + listed + "` draws them)";
+    out.problem = "gnuplot (" + gnuplot + ") was not found: no charts drawn (install it: scripts/setup.sh, Debian package gnuplot-nox" +
+                  (scripts.empty() ? std::string(")") : "; then `cd '" + dir + "' && gnuplot " + listed + "` draws them)");
   }
   remove_distance_charts(dir);
   for (const auto& e : fs::directory_iterator(staging, ec)) fs::rename(e.path(), fs::path(dir) / e.path().filename(), ec);

@@ -203,9 +203,10 @@ namespace {
 
 // A RIFF/WAVE file that does not state its data's length: RIFF and data chunk sizes both
 // 0xFFFFFFFF ("unknown", what ffmpeg writes when its output cannot seek, a pipe), or a data size
-// of 0 with samples after it (a writer that never went back to fill it in: killed, or streaming,
-// as Python's wave module leaves its header until close). The demuxer reads such data to the end
-// of the file. Its chunks before the data are looked for in the first 64 KiB.
+// of 0 (a writer that never went back to fill it in: killed, or streaming, as Python's wave module
+// leaves its header until close). The demuxer reads such data to the end of the file, and this
+// only excuses the short last read there. Its chunks before the data are looked for in the first
+// 64 KiB.
 bool is_wav_of_unstated_length(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::vector<unsigned char> h(64 * 1024);

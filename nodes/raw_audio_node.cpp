@@ -32,7 +32,7 @@ RawAudio RawAudioNode::operator()(const RawVideoJob& job) const {
     r.seconds = audio.sample_rate > 0 ? static_cast<double>(samples.size()) / audio.sample_rate : 0.0;
     r.log_mel_400 = compute_log_mel_400(samples, audio.sample_rate);
     r.log_mel_512 = compute_log_mel_512(samples, audio.sample_rate);
-    r.speech = audio.sample_rate == kRawSpeechRate ? samples : resample_audio(samples, audio.sample_rate, kRawSpeechRate);
+    if (keep_speech_) r.speech = audio.sample_rate == kRawSpeechRate ? samples : resample_audio(samples, audio.sample_rate, kRawSpeechRate);
     if (r.log_mel_400->rows == 0) {
       r.log_mel_400.reset();
       r.log_mel_512.reset();

@@ -35,7 +35,12 @@ struct RawAudio {
 class RawAudioNode {
  public:
   static constexpr const char* kName = "raw_audio_mel";
+  // keep_speech: fill RawAudio::speech (resampled to kRawSpeechRate), for the interval's audio file.
+  explicit RawAudioNode(bool keep_speech = true) : keep_speech_(keep_speech) {}
   RawAudio operator()(const RawVideoJob& job) const;
+
+ private:
+  bool keep_speech_ = true;
 };
 
 }  // namespace zsm

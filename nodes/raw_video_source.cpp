@@ -154,6 +154,7 @@ RawVideoListing list_raw_videos(const std::string& root) {
     refuse("", v, "is in the raw folder itself, not in a speaker folder: not ingested; move it (and its keypoints) into " +
                       (fs::path(root) / "<speaker>").string() + "/");
   std::error_code probe;  // for is_directory of paths that need not exist (it sets ENOENT then)
+  std::size_t speaker_folders_with_videos = 0;  // refused or not
   std::sort(speakers.begin(), speakers.end());
   for (const auto& dir : speakers) {
     const std::string speaker = dir.filename().string();
@@ -194,6 +195,7 @@ RawVideoListing list_raw_videos(const std::string& root) {
       else if (fs::is_directory(dir / (e.path().stem().string() + "_openpose"), probe))
         not_videos.push_back(e.path());  // keypoints beside it: meant as a video
     }
+    if (!videos.empty()) ++speaker_folders_with_videos;
     std::sort(videos.begin(), videos.end());
     std::sort(not_videos.begin(), not_videos.end());
     std::map<std::string, std::vector<fs::path>> videos_by_stem;
@@ -241,7 +243,7 @@ RawVideoListing list_raw_videos(const std::string& root) {
       listing.jobs.push_back(std::move(job));
     }
   }
-  if (listing.jobs.empty() && !loose.empty())  // refused before a PATS folder is made beside it
+  if (speaker_folders_with_videos == 0 && !loose.empty())  // refused before a PATS folder is made beside it
     throw InputError(root, "holds its videos itself (" + loose.front().filename().string() + (loose.size() > 1 ? ", ..." : "") +
                                "), not in speaker folders: it looks like one speaker's folder; give the folder above it, whose "
                                "folders are the speakers (<root>/<speaker>/<video>.mp4)");

@@ -53,7 +53,10 @@ std::size_t remove_stale_raw_intervals(const std::string& pats_out, const std::s
     for (const auto& speaker : fs::directory_iterator(folder, ec)) {
       if (!speaker.is_directory()) continue;
       for (const auto& f : fs::directory_iterator(speaker.path(), ec)) {
-        if (!f.is_regular_file() || !is_raw_interval_file(f.path(), ext) || written.count(f.path().string())) continue;
+        // A killed run's partial file (<id><ext>.tmp) goes too.
+        const std::string name = f.path().filename().string();
+        const bool partial = name.ends_with(".tmp") && is_raw_interval_file(f.path().parent_path() / name.substr(0, name.size() - 4), ext);
+        if (!f.is_regular_file() || (!partial && !is_raw_interval_file(f.path(), ext)) || written.count(f.path().string())) continue;
         std::error_code rm;
         if (fs::remove(f.path(), rm)) {
           ++removed;
@@ -90,9 +93,15 @@ void claim_pats_out(const std::string& raw_root, const std::string& pats_out) {
   if (root == out || fs::equivalent(raw_root, pats_out, ec))
     throw PatsOutRefused(pats_out, "is the raw folder itself: give --pats-out another folder (the default is " +
                                        default_raw_pats_out(raw_root) + ")");
-  if (out.size() > root.size() && out.compare(0, root.size(), root) == 0 && out[root.size()] == '/')
+  const auto inside = [](const std::string& inner, const std::string& outer) {
+    return inner.size() > outer.size() && inner.compare(0, outer.size(), outer) == 0 && (outer == "/" || inner[outer.size()] == '/');
+  };
+  if (inside(out, root))
     throw PatsOutRefused(pats_out, "is inside the raw folder " + root + ": a rerun would read it as a speaker folder there (or its files " +
                                        "as a speaker's); give --pats-out a folder outside it (the default is " +
+                                       default_raw_pats_out(raw_root) + ")");
+  if (inside(root, out))  // its raw/<speaker>_cropped/ speech files and pruning would reach into the raw folder
+    throw PatsOutRefused(pats_out, "holds the raw folder " + root + ": give --pats-out a folder beside it, not above it (the default is " +
                                        default_raw_pats_out(raw_root) + ")");
   const fs::path marker = fs::path(pats_out) / kRawSourceMarker;
   std::string source;
@@ -186,7 +195,7 @@ RawIngestReport run_raw_ingest(const RawIngestOptions& options) {
   RawPoseOptions pose_options;
   pose_options.max_gap_seconds = options.max_gap_seconds;
   pose_options.max_unreadable_share = options.max_unreadable_share;
-  const RawAudioNode audio_body;
+  const RawAudioNode audio_body(options.write_speech);
   const RawPoseNode pose_body(pose_options);
   const RawTextNode text_body;
   const RawIntervalAssemblyNode assembly_body;

@@ -176,6 +176,9 @@ SpeakerFolderSegments read_speaker_folder_segments(const std::string& dir, const
     }
     if (!is_single_path_component(name))
       throw InputError(dir, "--speaker \"" + name + "\" is not a speaker folder's name (a name, no / or ..)");
+    if (is_hidden_file_name(name))
+      throw InputError(dir, "the speaker folder's name \"" + name + "\" starts with a dot, which the folder listings skip as hidden "
+                            "(macOS' ._ files, .Trashes): rename it");
     raw_root = scratch.path() / "raw";
     fs::create_directories(raw_root);
     fs::create_directory_symlink(linked, raw_root / name);

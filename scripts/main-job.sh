@@ -101,8 +101,16 @@ fi
 if [ "$(wc -l < "$PAIRS")" -le 1 ]; then
   echo "$SOURCE,$UNSEEN,unseen" >> "$PAIRS"
 fi
-"$BIN" study --db "$OUT/catalog.db" --bank "$BANK" --model "$MODEL" --pairs "$PAIRS" --out "$OUT/study" \
-  --seed 1 --per-session 3 --canvas 480x360 --threads "$THREADS"
+# Its stimuli play the speech: a corpus without audio files (synth-corpus --no-audio-files) gets no
+# kit, said here, rather than a kit of silent stimuli (which study calls a problem, exit 1).
+KIT="study kit $OUT/study/kit/index.html (key $OUT/study/key.csv)"
+if compgen -G "$OUT/corpus/raw/*_cropped/*" > /dev/null; then
+  "$BIN" study --db "$OUT/catalog.db" --bank "$BANK" --model "$MODEL" --pairs "$PAIRS" --out "$OUT/study" \
+    --seed 1 --per-session 3 --canvas 480x360 --threads "$THREADS"
+else
+  KIT="no study kit (the corpus has no audio files)"
+  echo "main job: $OUT/corpus has no audio files (raw/<speaker>_cropped/): no study kit, whose stimuli play the speech" >&2
+fi
 
 # The paper's objective evaluation (section 4.1) on the corpus' own pairs, against its
 # counterfactuals; ends with its headline table.
@@ -113,4 +121,4 @@ fi
 "$BIN" corpus-floor --corpus "$OUT/corpus" --draws 256
 echo "main job done: corpus $OUT/corpus, catalog $OUT/catalog.db, model $MODEL, style bank $BANK" \
   "(map $OUT/bank-map.png), transfer $OUT/synthesized/${SOURCE}_in_${UNSEEN}.h5 and .mp4," \
-  "study kit $OUT/study/kit/index.html (key $OUT/study/key.csv), evaluation $OUT/evaluation/report.md"
+  "$KIT, evaluation $OUT/evaluation/report.md"

@@ -364,11 +364,14 @@ Catalog Catalog::open(const std::string& db_path) {
     // Read again under the write lock: another process opening the same catalog (two ingests
     // started at once on a new --db) may have created or migrated it since the read above.
     const auto locked = db.query_int("PRAGMA user_version");
+    if (locked > kCatalogSchemaVersion)  // a newer build migrated it meanwhile: not downgraded
+      throw InputError(db_path, "catalog schema version " + std::to_string(locked) + " is newer than this zsm-pipeline understands (" +
+                                    std::to_string(kCatalogSchemaVersion) + "); use a newer build");
     if (locked < 1) db.exec(kSchemaV1);
     if (locked < 2) migrate_to_version_2(db, db_path);
     if (locked < 3) migrate_to_version_3(db);
     if (locked < 4) db.exec(kSchemaV4Columns);
-    db.exec("PRAGMA user_version = " + std::to_string(kCatalogSchemaVersion));
+    if (locked < kCatalogSchemaVersion) db.exec("PRAGMA user_version = " + std::to_string(kCatalogSchemaVersion));
     db.prepare("INSERT OR REPLACE INTO meta(key, value) VALUES ('schema_version', ?)")
         .bind(1, std::to_string(kCatalogSchemaVersion))
         .run();

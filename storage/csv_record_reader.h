@@ -5,7 +5,7 @@
 // field, or a # comment, is text. A UTF-8 byte-order mark at the start (Excel, pandas'
 // "utf-8-sig") is dropped, UTF-16 with a byte-order mark (a spreadsheet's "Unicode text", Python's
 // encode('utf-16')) is read as the UTF-8 it stands for, and lines end in LF, CRLF or a lone CR (Excel's
-// "CSV (Macintosh)"). A quoted field never closed before the end
+// "CSV (Macintosh)"); a line break inside a quoted field, whichever of the three, reads as '\n'. A quoted field never closed before the end
 // of the file ends its record at its own line, so that it costs that row, not every row after it.
 #include <cstddef>
 #include <istream>

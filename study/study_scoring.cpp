@@ -143,7 +143,8 @@ StudyScores score_study(const std::vector<StudyStimulus>& key, const std::vector
       s.problems.push_back(r.where + ": stimulus " + r.stimulus + " is not in the key (another study's answers?)");
       continue;
     }
-    if (!r.session.empty() && r.session != std::to_string(it->second->session)) {
+    // A key without sessions (its column is optional: 0) checks none.
+    if (it->second->session > 0 && !r.session.empty() && r.session != std::to_string(it->second->session)) {
       s.problems.push_back(r.where + ": stimulus " + r.stimulus + " is in session " + std::to_string(it->second->session) +
                            " of the key, not " + r.session + ": left out (another study's answers, or an edited file?)");
       continue;

@@ -123,6 +123,9 @@ TEST_F(CatalogPathsE2e, MainJobScriptWithItsDefaultRelativeOut) {
   const fs::path other = dir() / "tiny_other.json";
   write_small_model_config(other.string(), 16, 32, 1);  // another train_hop: another config
   out.clear();
+  // And the corpus' audio files gone (as synth-corpus --no-audio-files makes it): the job goes on
+  // without a study kit, and says so.
+  fs::remove_all(fresh / "out" / "corpus" / "raw");
   const std::string other_env = "ZSM_BIN=" + binary_path() + " ZSM_THREADS=1 ZSM_SYNTH_ARGS='" + kSmallCorpus +
                                 "' ZSM_TRAIN_ARGS='--config " + other.string() + "'";
   ASSERT_EQ(run_command("cd " + fresh.string() + " && " + other_env + " bash " + (fs::path(source_dir()) / "scripts" / "main-job.sh").string(),
@@ -132,6 +135,8 @@ TEST_F(CatalogPathsE2e, MainJobScriptWithItsDefaultRelativeOut) {
   EXPECT_NE(out.find("main job: out/model.zsm was trained with another config (above); kept as out/model.before-"), std::string::npos)
       << out;
   EXPECT_NE(out.find("main job done"), std::string::npos) << out;
+  EXPECT_NE(out.find("main job: out/corpus has no audio files (raw/<speaker>_cropped/): no study kit"), std::string::npos) << out;
+  EXPECT_NE(out.find("no study kit (the corpus has no audio files), evaluation out/evaluation/report.md"), std::string::npos) << out;
   std::size_t aside = 0;
   for (const auto& e : fs::directory_iterator(fresh / "out"))
     aside += e.path().filename().string().rfind("model.before-", 0) == 0 && e.path().extension() == ".zsm";

@@ -281,6 +281,8 @@ TEST_F(EvaluateE2e, BadPairsAreReportedOneByOneAndTheRestEvaluated) {
   EXPECT_EQ(evaluate("--bank " + bank() + " --pairs " + all_bad.string() + " --out " + out_dir.string() + " --baselines none", &out), 1)
       << out;
   EXPECT_NE(out.find("the earlier report in " + out_dir.string() + " is left as it was"), std::string::npos) << out;
+  EXPECT_NE(out.find("no pair evaluated: the earlier report " + (out_dir / "report.md").string() + " is not this run's"), std::string::npos)
+      << out;  // stdout: no headline of the earlier report passed off as this run's
   EXPECT_EQ(slurp(out_dir / "report.json"), earlier_report);
   EXPECT_EQ(slurp(out_dir / "report.md"), earlier_md);
   EXPECT_TRUE(fs::exists(out_dir / "figure5_seen.png"));

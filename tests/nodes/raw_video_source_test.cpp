@@ -216,6 +216,17 @@ TEST(RawVideoSource, AFolderWithoutVideosIsAnInputError) {
               std::string::npos)
         << e.what();
   }
+  // A loose video beside a speaker folder whose videos are all refused is not that: each is said.
+  {
+    TempDir other;
+    write_text_file(other / "a.mp4", "x");
+    fs::create_directories(other / "bob");
+    write_text_file(other / "bob" / "talk.mp4", "x");
+    write_text_file(other / "bob" / "talk.mkv", "x");
+    const RawVideoListing l = list_raw_videos(other.str());
+    EXPECT_TRUE(l.jobs.empty());
+    EXPECT_EQ(l.refused.size(), 3u);
+  }
   EXPECT_TRUE(is_raw_video_file("A.MP4"));
   for (const char* camera : {"00012.MTS", "00012.m2ts", "VID_0001.3gp", "talk.wmv"}) EXPECT_TRUE(is_raw_video_file(camera)) << camera;
   EXPECT_FALSE(is_raw_video_file("a.words.json"));

@@ -156,11 +156,13 @@ TEST(RawIngestGraph, AudioAndTextPathOnTheGridVideo) {
   const auto& clip = find(r, "signer/clip.mp4");
   EXPECT_TRUE(clip.audio_path.empty());
   EXPECT_FALSE(fs::exists(b.out / "raw" / "signer_cropped" / (clip.interval_id + ".m4a")));
-  // The video gone, a rerun removes its speech with its interval file.
+  // The video gone, a rerun removes its speech with its interval file, and a killed run's partial one.
+  std::ofstream(grid.audio_path + ".tmp") << "a killed run's";
   fs::remove_all(b.root / "grid");
   fs::remove(b.root / "splits.csv");
   b.run();
   EXPECT_FALSE(fs::exists(grid.audio_path));
+  EXPECT_FALSE(fs::exists(grid.audio_path + ".tmp"));
   EXPECT_FALSE(fs::exists(grid.h5_path));
 
   // Text: each word from floor(start * 15) to the next word's start frame, split over its two pieces
@@ -278,6 +280,9 @@ TEST(RawIngestGraph, APatsFolderOfAnotherRawFolderOrACorpusOfItsOwnIsRefusedUnto
   }
   EXPECT_FALSE(fs::exists(a / "pats"));
   EXPECT_FALSE(fs::exists(a / "signer" / "processed"));
+  // Above it: its raw/<speaker>_cropped/ speech files would land in the raw folder's parent tree.
+  o.pats_out = tmp.str();
+  EXPECT_NE(refusal(o).find("holds the raw folder " + fs::weakly_canonical(a).string()), std::string::npos);
 
   // A folder an earlier version wrote (raw rows only, no record of its raw folder) is taken.
   fs::remove(shared / ".zsm-raw-ingest-source");

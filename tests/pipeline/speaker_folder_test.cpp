@@ -112,6 +112,11 @@ TEST(SpeakerFolder, ARawFolderReadsOnlyTheSpeakerNamedAndItsMessagesNameTheUsers
                             "--style-speaker NAME)");
   const std::string unnamed_log = ::testing::internal::GetCapturedStderr();
   EXPECT_EQ(unnamed_log.find("raw ingest"), std::string::npos) << unnamed_log;
+  // A speaker folder named with a leading dot would be skipped as hidden: said, not "no video".
+  fs::rename(root / "zoe", root / ".zoe");
+  EXPECT_NE(input_error_message([&] { read_speaker_folder_segments((root / ".zoe").string(), "", config, 10); })
+                .find("the speaker folder's name \".zoe\" starts with a dot"),
+            std::string::npos);
   for (const char* bad : {"a/b", "..", "."})
     EXPECT_NE(input_error_message([&] { read_speaker_folder_segments(root.string(), bad, config, 10); }).find("is not a speaker folder's name"),
               std::string::npos)

@@ -303,6 +303,10 @@ TEST(StudyScoring, ARowOfAnotherSessionIsLeftOutSaid) {
                                   "edited file?)");
   EXPECT_EQ(s.included, 4u);  // P5 passed its check; its one rating is the row left out
   EXPECT_NEAR(s.factors[0].mean.mean, 19.0 / 6, 1e-12);  // P1-P3's figures, as without the row (P5 adds none)
+  // A key without sessions (a hand-made one: the column is optional) checks none.
+  std::vector<StudyStimulus> no_sessions = conditions_key();
+  for (auto& k : no_sessions) k.session = 0;
+  EXPECT_TRUE(score_study(no_sessions, read_study_responses(path, problems)).problems.empty());
 }
 
 TEST(StudyScoring, StimuliWithoutAConditionAreGroupedLastOrNotAtAll) {
