@@ -4,13 +4,17 @@
 // <MODEL without extension>.losses.csv (one row per epoch).
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <iostream>
 #include <memory>
+
+#include <nlohmann/json.hpp>
 
 #include "cli/commands.h"
 #include "cli/count_validators.h"
 #include "core/error.h"
 #include "core/fixed_decimals.h"
+#include "core/json_text.h"
 #include "core/log.h"
 #include "core/text_case.h"
 #include "model/data_parallel_launch.h"
@@ -23,23 +27,52 @@ namespace {
 struct TrainArgs {
   TrainingJobOptions job;
   DataParallelFlags data_parallel;
+  bool json = false;
 };
+
+// A figure, or null (JSON) / "-" (text) where it was not measured (no dev segments: NaN).
+nlohmann::json figure_json(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
 int run_train(TrainArgs& args) {
   args.job.data_parallel = resolve_data_parallel_options(args.data_parallel);
   const TrainingJobResult r = run_training_job(args.job);
   if (!r.wrote_outputs) return r.skipped_intervals.empty() ? kExitOk : kExitFailures;  // a data-parallel rank other than 0
-  const auto fmt = [](double v, int digits) { return fixed_decimals(v, digits); };
-  log_info("train: done in " + fmt(r.seconds, 1) + " s; dev L1 " + fmt(r.dev_l1, 3) + " (pose/normalize px) vs mean-pose baseline " +
-           fmt(r.mean_pose_dev_l1, 3) + ", motion " + fmt(r.dev_motion_ratio, 3) + "x the data's (acceleration " +
-           fmt(r.dev_acceleration_ratio, 3) + "x, jerk " + fmt(r.dev_jerk_ratio, 3) + "x); fader probe R^2 of the speaker style from h_content " + fmt(r.fader_r2_content, 3) +
-           ", from h_style " + fmt(r.fader_r2_style, 3) + " (" + counted(r.fader_probe_segments, "segment") + ")");
+  const auto fmt = [](double v, int digits) { return std::isfinite(v) ? fixed_decimals(v, digits) : std::string("-"); };
+  const bool dev = std::isfinite(r.dev_l1);
+  const std::string probe = "fader probe R^2 of the speaker style from h_content " + fmt(r.fader_r2_content, 3) + ", from h_style " +
+                            fmt(r.fader_r2_style, 3) + " (" + counted(r.fader_probe_segments, "segment") +
+                            (dev ? ")" : ", the training segments it was fitted on: no dev segments)");
+  log_info("train: done in " + fmt(r.seconds, 1) + " s; " +
+           (dev ? "dev L1 " + fmt(r.dev_l1, 3) + " (pose/normalize px) vs mean-pose baseline " + fmt(r.mean_pose_dev_l1, 3) + ", motion " +
+                      fmt(r.dev_motion_ratio, 3) + "x the data's (acceleration " + fmt(r.dev_acceleration_ratio, 3) + "x, jerk " +
+                      fmt(r.dev_jerk_ratio, 3) + "x); "
+                : std::string("no dev segments: dev L1 and motion not measured; ")) +
+           probe);
   log_info("train: wrote " + r.model + " (content hash " + r.hash + ") and " + r.losses_csv);
+  const bool ok = r.skipped_intervals.empty();
+  if (args.json) {
+    std::cout << json_text(nlohmann::json{{"ok", ok},
+                                          {"model", r.model},
+                                          {"hash", r.hash},
+                                          {"dev_l1", figure_json(r.dev_l1)},
+                                          {"mean_pose_dev_l1", figure_json(r.mean_pose_dev_l1)},
+                                          {"dev_motion_ratio", figure_json(r.dev_motion_ratio)},
+                                          {"dev_acceleration_ratio", figure_json(r.dev_acceleration_ratio)},
+                                          {"dev_jerk_ratio", figure_json(r.dev_jerk_ratio)},
+                                          {"fader_r2_content", figure_json(r.fader_r2_content)},
+                                          {"fader_r2_style", figure_json(r.fader_r2_style)},
+                                          {"fader_probe_segments", r.fader_probe_segments},
+                                          {"seconds", r.seconds},
+                                          {"losses", r.losses_csv},
+                                          {"skipped_intervals", r.skipped_intervals}})
+              << std::endl;
+    return ok ? kExitOk : kExitFailures;
+  }
   std::cout << "model " << r.model << "\nhash " << r.hash << "\ndev_l1 " << fmt(r.dev_l1, 4) << "\nmean_pose_dev_l1 "
             << fmt(r.mean_pose_dev_l1, 4) << "\ndev_motion_ratio " << fmt(r.dev_motion_ratio, 4) << "\ndev_acceleration_ratio "
             << fmt(r.dev_acceleration_ratio, 4) << "\ndev_jerk_ratio " << fmt(r.dev_jerk_ratio, 4) << "\nfader_r2_content " << fmt(r.fader_r2_content, 4) << "\nfader_r2_style "
             << fmt(r.fader_r2_style, 4) << "\nseconds " << fmt(r.seconds, 1) << "\nlosses " << r.losses_csv << "\n";
-  return r.skipped_intervals.empty() ? kExitOk : kExitFailures;
+  return ok ? kExitOk : kExitFailures;
 }
 
 }  // namespace
@@ -81,6 +114,7 @@ void add_train_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--dist-timeout", dp->timeout_seconds,
                   "Data-parallel: seconds to wait for the ranks to join, and for any collective (a rank that exits fails the others at once)")
       ->capture_default_str();
+  cmd->add_flag("--json", all_args->json, "Print one JSON object on stdout (its figures null where not measured)");
   cmd->callback([all_args, &exit_status] { exit_status = run_train(*all_args); });
 }
 

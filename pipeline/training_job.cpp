@@ -229,9 +229,9 @@ TrainingJobResult run_training_job(const TrainingJobOptions& a) {
   const double baseline = trainer.mean_pose_dev_l1();
   const std::size_t spe = trainer.steps_per_epoch();
   log_info("train: config " + config.name + ", " + std::to_string(trainer.train_segments()) + " training segments, " +
-           std::to_string(trainer.dev_segments()) + " dev segments, " + std::to_string(spe) + " steps per epoch, " +
-           std::to_string(config.epochs) + " epochs; style from " + style_modalities_to_string(modalities) +
-           "; mean-pose baseline dev L1 " + fixed_decimals(baseline, 3));
+           std::to_string(trainer.dev_segments()) + " dev segments, " + counted(spe, "step") + " per epoch, " +
+           counted(static_cast<std::size_t>(config.epochs), "epoch") + "; style from " + style_modalities_to_string(modalities) +
+           (trainer.dev_segments() > 0 ? "; mean-pose baseline dev L1 " + fixed_decimals(baseline, 3) : std::string()));
   const int first_epoch = trainer.epochs_done();
   if (first_epoch >= config.epochs) log_info("train: the checkpoint already has " + std::to_string(first_epoch) + " epochs");
   double last_dev = std::nan("");
@@ -277,9 +277,12 @@ TrainingJobResult run_training_job(const TrainingJobOptions& a) {
       hash = trainer.save(a.out);
       log_info("train: epoch " + std::to_string(epoch + 1) + "/" + std::to_string(config.epochs) + " l_rec " + fixed_decimals(sum.l_rec / n, 4) +
                ", fader: discriminator R^2 " + fixed_decimals(sum.dis_r2 / n, 3) + ", L_adv " + fixed_decimals(sum.l_adv / n, 4) + " (lambda " +
-               fixed_decimals(last.lambda, 3) + "); dev L1 " + fixed_decimals(last_dev, 3) + ", dev motion " +
-               fixed_decimals(trainer.dev_motion_ratio(), 3) + "x the data's (acceleration " +
-               fixed_decimals(trainer.dev_acceleration_ratio(), 3) + "x, jerk " + fixed_decimals(trainer.dev_jerk_ratio(), 3) + "x)");
+               fixed_decimals(last.lambda, 3) + ")" +
+               (trainer.dev_segments() > 0
+                    ? "; dev L1 " + fixed_decimals(last_dev, 3) + ", dev motion " + fixed_decimals(trainer.dev_motion_ratio(), 3) +
+                          "x the data's (acceleration " + fixed_decimals(trainer.dev_acceleration_ratio(), 3) + "x, jerk " +
+                          fixed_decimals(trainer.dev_jerk_ratio(), 3) + "x)"
+                    : std::string()));
       log_debug("train: checkpoint " + hash);
     }
     bar.finish();

@@ -87,11 +87,17 @@ TEST_F(TrainE2e, TrainsWritesCheckpointAndLossCurvesThenResumes) {
   EXPECT_NE(out.find(model.string() + ": exists: --resume continues its run"), std::string::npos) << out;
   EXPECT_EQ(read_text(model), before);
 
-  rc = run_command(binary_path() + " train --db " + db() + " --threads 1 --config " + config_path() + " --out " + model.string() +
-                       " --epochs 2 --resume",
-                   &out, true);
-  ASSERT_EQ(rc, 0) << out;
+  std::string json_out;  // stdout alone: one JSON object
+  rc = run_command(binary_path() + " -q train --db " + db() + " --threads 1 --config " + config_path() + " --out " + model.string() +
+                       " --epochs 2 --resume --json",
+                   &json_out, false);
+  ASSERT_EQ(rc, 0) << json_out;
   EXPECT_EQ(count_lines(csv), 3u);
+  const auto summary = nlohmann::json::parse(json_out);
+  EXPECT_EQ(summary["ok"], true);
+  EXPECT_EQ(summary["model"], model.string());
+  EXPECT_TRUE(summary["dev_l1"].is_number()) << json_out;  // the corpus has dev intervals
+  EXPECT_EQ(summary["hash"].get<std::string>().size(), 32u);
 
   // A losses CSV of an older zsm-pipeline (no motion columns) is rewritten with today's header when
   // a run resumes, its rows' values kept under their names, the missing ones empty.
