@@ -62,11 +62,24 @@ void RenderEncodeNode::feed_audio_until(double output_seconds) {
 
 RenderEncodeStats RenderEncodeNode::finish() {
   if (audio_) feed_audio_until(writer_.video_seconds());
+  std::int64_t left = 0;  // what the audio still holds past the video's end
+  if (audio_ && !audio_done_ && rate_ > 0) {
+    const auto most = static_cast<std::int64_t>(RenderEncodeStats::kMaxCutCounted * rate_);
+    left = static_cast<std::int64_t>(buffer_.size() - buffer_pos_) - skip_;
+    while (left < most) {
+      buffer_.clear();
+      buffer_pos_ = 0;
+      if (!audio_->read(buffer_)) break;
+      left += static_cast<std::int64_t>(buffer_.size());
+    }
+    left = std::clamp<std::int64_t>(left, 0, most);
+  }
   writer_.finish();
   stats_.video_seconds = writer_.video_seconds();
   if (rate_ > 0) {
     stats_.audio_seconds = static_cast<double>(fed_) / rate_;
     stats_.audio_silence_seconds = static_cast<double>(silence_) / rate_;
+    stats_.audio_cut_seconds = static_cast<double>(left) / rate_;
   }
   return stats_;
 }

@@ -25,6 +25,10 @@ struct RenderEncodeStats {
   double video_seconds = 0;
   double audio_seconds = 0;         // audio written (source samples plus silence)
   double audio_silence_seconds = 0; // of which silence: the audio started late or ended early
+  // Audio past the video's end, cut there (counted up to kMaxCutCounted seconds: a long file is not
+  // decoded to its end to say so).
+  double audio_cut_seconds = 0;
+  static constexpr double kMaxCutCounted = 60;
 };
 
 class RenderEncodeNode {

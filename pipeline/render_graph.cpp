@@ -312,6 +312,12 @@ RenderReport run_render(const RenderOptions& o) {
                            " of silence added");
     log_warn("render: " + report.notes.back());  // the notes before encoding were logged there
   }
+  if (stats.audio_cut_seconds > 0.1) {  // less is the pose frames' rounding of the speech's end
+    report.notes.push_back("the audio goes on past the video's end: " +
+                           (stats.audio_cut_seconds >= RenderEncodeStats::kMaxCutCounted ? "at least " : std::string()) +
+                           seconds_text(stats.audio_cut_seconds) + " of it cut");
+    log_warn("render: " + report.notes.back());
+  }
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   log_info("render: wrote " + o.out + ": " + std::to_string(report.frames) + (report.frames == 1 ? " frame, " : " frames, ") +
            seconds_text(report.video_seconds) + (report.audio_source.empty() ? ", silent" : ", with audio") + ", in " +

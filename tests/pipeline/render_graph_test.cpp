@@ -539,6 +539,8 @@ TEST(RenderGraph, CanvasSideBySideGivesOnePanelPerTrackAndAnAudioFileOnThePosesC
   const Decoded d = decode_output(o.out);
   ASSERT_EQ(d.bgr.size(), 15u);
   EXPECT_NEAR(d.audio_seconds, 1.0, 1.0 / 15);
+  // The speech is 1.5 s, the poses 1 s: the rest is cut, and said.
+  EXPECT_TRUE(has_note(r, "the audio goes on past the video's end: 0.5")) << ::testing::PrintToString(r.notes);
   // Each panel has a skeleton in the middle of its canvas (box fit), in the track's colour: the
   // left panel magenta, the right one cyan; the canvas elsewhere is its light grey.
   const cv::Mat& f = d.bgr[7];
