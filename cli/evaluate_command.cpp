@@ -304,16 +304,17 @@ int run_evaluate(const EvaluateArgs& a) {
     log_error("evaluate: charts not drawn: " + charts.problem);
   }
   // Whole or not at all: a run killed here leaves the earlier report, not half of this one.
-  for (const auto& [name, text] : {std::pair{std::string("report.json"), json_text(report, 2) + "\n"},
-                                   std::pair{std::string("report.md"), report_markdown(report)}}) {
-    if (keep_earlier) break;
-    const fs::path final_path = fs::path(a.out) / name, tmp = final_path.string() + ".tmp";
-    {
-      std::ofstream f(tmp, std::ios::trunc);
-      f << text;
-      if (!f) throw InputError(tmp, "cannot be written");
+  if (!keep_earlier) {
+    for (const auto& [name, text] : {std::pair{std::string("report.json"), json_text(report, 2) + "\n"},
+                                     std::pair{std::string("report.md"), report_markdown(report)}}) {
+      const fs::path final_path = fs::path(a.out) / name, tmp = final_path.string() + ".tmp";
+      {
+        std::ofstream f(tmp, std::ios::trunc);
+        f << text;
+        if (!f) throw InputError(tmp, "cannot be written");
+      }
+      fs::rename(tmp, final_path);
     }
-    fs::rename(tmp, final_path);
   }
 
   const bool ok = failures.empty() && charts.problem.empty();

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -50,28 +51,25 @@ int run_train(TrainArgs& args) {
            probe);
   log_info("train: wrote " + r.model + " (content hash " + r.hash + ") and " + r.losses_csv);
   const bool ok = r.skipped_intervals.empty();
+  // The summary's figures, in the order the text lists them (NaN: not measured).
+  const std::pair<const char*, double> figures[] = {{"dev_l1", r.dev_l1},
+                                                    {"mean_pose_dev_l1", r.mean_pose_dev_l1},
+                                                    {"dev_motion_ratio", r.dev_motion_ratio},
+                                                    {"dev_acceleration_ratio", r.dev_acceleration_ratio},
+                                                    {"dev_jerk_ratio", r.dev_jerk_ratio},
+                                                    {"fader_r2_content", r.fader_r2_content},
+                                                    {"fader_r2_style", r.fader_r2_style}};
   if (args.json) {
-    std::cout << json_text(nlohmann::json{{"ok", ok},
-                                          {"model", r.model},
-                                          {"hash", r.hash},
-                                          {"dev_l1", figure_json(r.dev_l1)},
-                                          {"mean_pose_dev_l1", figure_json(r.mean_pose_dev_l1)},
-                                          {"dev_motion_ratio", figure_json(r.dev_motion_ratio)},
-                                          {"dev_acceleration_ratio", figure_json(r.dev_acceleration_ratio)},
-                                          {"dev_jerk_ratio", figure_json(r.dev_jerk_ratio)},
-                                          {"fader_r2_content", figure_json(r.fader_r2_content)},
-                                          {"fader_r2_style", figure_json(r.fader_r2_style)},
-                                          {"fader_probe_segments", r.fader_probe_segments},
-                                          {"seconds", r.seconds},
-                                          {"losses", r.losses_csv},
-                                          {"skipped_intervals", r.skipped_intervals}})
-              << std::endl;
-    return ok ? kExitOk : kExitFailures;
+    nlohmann::json j{{"ok", ok},          {"model", r.model},       {"hash", r.hash},
+                     {"seconds", r.seconds}, {"losses", r.losses_csv}, {"skipped_intervals", r.skipped_intervals},
+                     {"fader_probe_segments", r.fader_probe_segments}};
+    for (const auto& [name, value] : figures) j[name] = figure_json(value);
+    std::cout << json_text(j) << std::endl;
+  } else {
+    std::cout << "model " << r.model << "\nhash " << r.hash << "\n";
+    for (const auto& [name, value] : figures) std::cout << name << " " << fmt(value, 4) << "\n";
+    std::cout << "seconds " << fmt(r.seconds, 1) << "\nlosses " << r.losses_csv << "\n";
   }
-  std::cout << "model " << r.model << "\nhash " << r.hash << "\ndev_l1 " << fmt(r.dev_l1, 4) << "\nmean_pose_dev_l1 "
-            << fmt(r.mean_pose_dev_l1, 4) << "\ndev_motion_ratio " << fmt(r.dev_motion_ratio, 4) << "\ndev_acceleration_ratio "
-            << fmt(r.dev_acceleration_ratio, 4) << "\ndev_jerk_ratio " << fmt(r.dev_jerk_ratio, 4) << "\nfader_r2_content " << fmt(r.fader_r2_content, 4) << "\nfader_r2_style "
-            << fmt(r.fader_r2_style, 4) << "\nseconds " << fmt(r.seconds, 1) << "\nlosses " << r.losses_csv << "\n";
   return ok ? kExitOk : kExitFailures;
 }
 

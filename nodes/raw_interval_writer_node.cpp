@@ -67,7 +67,7 @@ RawVideoOutcome RawIntervalWriterNode::operator()(RawAssembledInterval assembled
     std::filesystem::create_directories(std::filesystem::path(path).parent_path());
     write_unless_identical(path, *assembled.interval);
     o.h5_path = path;
-    if (write_speech_ && !assembled.speech.empty()) {
+    if (!assembled.speech.empty()) {
       std::filesystem::create_directories(std::filesystem::path(audio).parent_path());
       write_audio_file(audio, assembled.speech, kRawSpeechRate);
       o.audio_path = audio;

@@ -24,14 +24,13 @@ std::string raw_interval_audio_path(const std::string& pats_out, const std::stri
 class RawIntervalWriterNode {
  public:
   static constexpr const char* kName = "raw_interval_writer";
-  // write_speech: also the interval's audio file (when the video has audio; else a stale one goes).
-  explicit RawIntervalWriterNode(std::string pats_out, bool write_speech = true)
-      : pats_out_(std::move(pats_out)), write_speech_(write_speech) {}
+  // The interval's audio file is written when the assembly carries its speech (RawAudioNode keeps
+  // it); without, a stale one goes.
+  explicit RawIntervalWriterNode(std::string pats_out) : pats_out_(std::move(pats_out)) {}
   RawVideoOutcome operator()(RawAssembledInterval assembled) const;
 
  private:
   std::string pats_out_;
-  bool write_speech_ = true;
 };
 
 }  // namespace zsm

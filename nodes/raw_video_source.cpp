@@ -113,7 +113,7 @@ std::string video_extensions_text() {
 
 bool is_raw_video_file(const std::string& filename) {
   const auto dot = filename.rfind('.');
-  if (dot == std::string::npos || dot == 0) return false;
+  if (dot == std::string::npos || is_hidden_file_name(filename)) return false;
   const std::string ext = to_lower_ascii(filename.substr(dot));
   return std::any_of(std::begin(kVideoExtensions), std::end(kVideoExtensions), [&](const char* e) { return ext == e; });
 }
@@ -180,9 +180,7 @@ RawVideoListing list_raw_videos(const std::string& root) {
         if (folder.size() > 9 && folder.compare(folder.size() - 9, 9, "_openpose") == 0) continue;  // --write_video result.avi
         std::error_code sub_ec;
         for (const auto& inner : fs::directory_iterator(e.path(), sub_ec))
-          if (inner.is_regular_file(probe) && !is_hidden_file_name(inner.path().filename().string()) &&
-              is_raw_video_file(inner.path().filename().string()))
-            too_deep.push_back(inner.path());
+          if (inner.is_regular_file(probe) && is_raw_video_file(inner.path().filename().string())) too_deep.push_back(inner.path());
         continue;
       }
       if (!e.is_regular_file()) continue;

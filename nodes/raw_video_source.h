@@ -16,7 +16,8 @@
 
 namespace zsm {
 
-// File extensions taken as videos (lower case, with the dot).
+// File extensions taken as videos (any case, with the dot); never a hidden file's name
+// (core/hidden_file.h: macOS' ._talk.mp4 is no video).
 bool is_raw_video_file(const std::string& filename);
 
 // Deterministic PATS-style interval id of a raw video: "raw" + the first 16 hex digits of the

@@ -199,7 +199,7 @@ RawIngestReport run_raw_ingest(const RawIngestOptions& options) {
   const RawPoseNode pose_body(pose_options);
   const RawTextNode text_body;
   const RawIntervalAssemblyNode assembly_body;
-  const RawIntervalWriterNode writer_body(pats_out, options.write_speech);
+  const RawIntervalWriterNode writer_body(pats_out);
 
   {
     tbb::global_control threads(tbb::global_control::max_allowed_parallelism, jobs);

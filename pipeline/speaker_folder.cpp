@@ -124,8 +124,7 @@ bool is_single_path_component(const std::string& name) {
 bool holds_videos(const fs::path& dir) {
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir, ec))
-    if (e.is_regular_file() && !is_hidden_file_name(e.path().filename().string()) && is_raw_video_file(e.path().filename().string()))
-      return true;
+    if (e.is_regular_file() && is_raw_video_file(e.path().filename().string())) return true;
   return false;
 }
 
