@@ -419,7 +419,8 @@ void add_style_command(CLI::App& app, int& exit_status) {
     add_bank_options(cmd, a->bank);
     auto* what = cmd->add_option_group("query", "What to compare with (exactly one)");
     what->add_option("--speaker", a->query.speaker, "A speaker's mean style");
-    what->add_option("--segment", a->query.segment, "A segment's vector: INTERVAL_ID:FIRST_FRAME, or a vector id (42, or #42 as styles name it)");
+    what->add_option("--segment", a->query.segment, "A segment's vector: INTERVAL_ID:FIRST_FRAME, or a vector id (42, or #42 as styles name it)")
+        ->check(CLI::Validator([](std::string& v) { return parse_segment_reference(v).problem; }, "SEGMENT"));
     what->add_option("--vector", a->vector_file, "A .npy file of one float vector of the bank's width")->check(CLI::ExistingFile);
     what->require_option(1);
     cmd->add_option("--of", a->query.segment_speaker, "With --segment: the speaker, when several hold that segment");

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 
 #include <nlohmann/json.hpp>
 
@@ -26,29 +27,43 @@ bool all_digits(const std::string& s) {
 }
 
 StyleBankVector find_segment(const StyleBank& bank, const StyleQuery& q) {
-  // A vector id, bare or as a style spec names it (#42, what synthesize --style takes).
-  const std::string id = q.segment.size() > 1 && q.segment[0] == '#' ? q.segment.substr(1) : q.segment;
-  if (all_digits(id)) {
-    if (id.size() > 18) throw InputError(bank.path(), "has no vector id " + id + " (see `style export` for the ids)");
-    auto v = bank.vector(std::stoll(id));
-    if (!v) throw InputError(bank.path(), "has no vector id " + id + " (see `style export` for the ids)");
+  const SegmentReference ref = parse_segment_reference(q.segment);
+  if (!ref.problem.empty()) throw InputError(bank.path(), "--segment: " + ref.problem);
+  constexpr std::size_t kMaxDigits = 18;  // fits int64 and size_t; no real bank's ids or frames come near
+  if (!ref.vector_id.empty()) {
+    auto v = ref.vector_id.size() > kMaxDigits ? std::nullopt : bank.vector(std::stoll(ref.vector_id));
+    if (!v) throw InputError(bank.path(), "has no vector id " + ref.vector_id + " (see `style export` for the ids)");
     return *v;
   }
-  const auto colon = q.segment.rfind(':');
-  if (colon == std::string::npos || colon == 0 || !all_digits(q.segment.substr(colon + 1)))
-    throw InputError(bank.path(), "--segment " + q.segment + ": expected INTERVAL_ID:FIRST_FRAME or a vector id (42 or #42)");
-  const std::string interval = q.segment.substr(0, colon);
-  if (q.segment.size() - colon - 1 > 18) throw InputError(bank.path(), "--segment " + q.segment + ": the first frame is too large for any interval");
-  const auto first = static_cast<std::size_t>(std::stoull(q.segment.substr(colon + 1)));
-  auto v = bank.segment_vector(interval, first, q.segment_speaker);
+  if (ref.first_frame.size() > kMaxDigits)
+    throw InputError(bank.path(), "--segment " + q.segment + ": the first frame is too large for any interval");
+  const auto first = static_cast<std::size_t>(std::stoull(ref.first_frame));
+  auto v = bank.segment_vector(ref.interval_id, first, q.segment_speaker);
   if (!v)
-    throw InputError(bank.path(), "has no segment " + interval + " starting at frame " + std::to_string(first) +
+    throw InputError(bank.path(), "has no segment " + ref.interval_id + " starting at frame " + std::to_string(first) +
                                       (q.segment_speaker.empty() ? std::string() : " of speaker " + q.segment_speaker) +
                                       " (`style export` lists the segments)");
   return *v;
 }
 
 }  // namespace
+
+SegmentReference parse_segment_reference(const std::string& text) {
+  SegmentReference ref;
+  const std::string id = text.size() > 1 && text[0] == '#' ? text.substr(1) : text;
+  if (all_digits(id)) {
+    ref.vector_id = id;
+    return ref;
+  }
+  const auto colon = text.rfind(':');
+  if (colon == std::string::npos || colon == 0 || !all_digits(text.substr(colon + 1))) {
+    ref.problem = "expected INTERVAL_ID:FIRST_FRAME or a vector id (42 or #42), got \"" + text + "\"";
+    return ref;
+  }
+  ref.interval_id = text.substr(0, colon);
+  ref.first_frame = text.substr(colon + 1);
+  return ref;
+}
 
 void require_speakers(const StyleBank& bank) {
   if (bank.speakers().empty())

@@ -41,6 +41,17 @@ struct StyleQueryResult {
   std::vector<StyleMatch> matches;  // best first; the query's own speaker (or vector) left out
 };
 
+// What --segment names, read for its form only: a bank vector id ("42", or "#42" as style specs
+// name it), or a segment "INTERVAL_ID:FIRST_FRAME". For any other text `problem` says what is
+// wrong, quoting it (and the rest is empty).
+struct SegmentReference {
+  std::string vector_id;    // digits: a vector id
+  std::string interval_id;  // else: the segment's interval and its first frame (digits)
+  std::string first_frame;
+  std::string problem;
+};
+SegmentReference parse_segment_reference(const std::string& text);
+
 // InputError naming the bank when it holds no speaker (what to run to fill it).
 void require_speakers(const StyleBank& bank);
 

@@ -37,7 +37,15 @@ bool names_a_pair_column(const std::vector<std::string>& fields) {
 }  // namespace
 
 std::string PairsCsv::layout_problem(const CsvRecord& record) const {
-  if (has_header || record.fields.size() <= 3) return "";
+  if (has_header) {
+    for (std::size_t i = header_fields; i < record.fields.size(); ++i)
+      if (!record.fields[i].empty())
+        return "has " + std::to_string(record.fields.size()) + " fields and the header names " + std::to_string(header_fields) +
+               " columns (field " + std::to_string(i + 1) + " is \"" + record.fields[i] +
+               "\"); a comma inside a field needs the field in double quotes";
+    return "";
+  }
+  if (record.fields.size() <= 3) return "";
   return "has " + std::to_string(record.fields.size()) +
          " fields; without a header row a pairs file has source_interval,target_speaker[,condition] (add a header row to carry "
          "other columns)";
@@ -83,6 +91,7 @@ PairsCsv read_pairs_csv(const std::string& path) {
       // "source" or a speaker "target_speaker").
       if (names_a_pair_column(record.fields)) {
         out.has_header = true;
+        out.header_fields = record.fields.size();
         if (const std::string repeated = repeated_pair_column(record.fields); !repeated.empty())
           throw InputError(path, where + ": " + repeated);
         out.source = find_pair_column(record.fields, kPairSourceColumns);

@@ -22,8 +22,12 @@ struct PairsCsv {
   int source = 0, target = 1, reference = -1, condition = 2, scale = -1;
   std::vector<CsvRecord> records;  // the rows after any header, fields trimmed, in file order
 
+  std::size_t header_fields = 0;  // fields of the header row (0 without one)
+
   // Why `record` is no pair whatever the command: a row of more than three fields without a
-  // header, whose columns nothing names. Empty when there is no such problem.
+  // header, or a row with a non-empty field past the header's last column (what an unquoted comma
+  // inside a field makes): columns nothing names. Empty fields past it (a trailing comma) are no
+  // problem. Empty when there is no such problem.
   std::string layout_problem(const CsvRecord& record) const;
 
   // Why `record` names no pair: its source interval or its target missing or empty, in one wording

@@ -498,6 +498,8 @@ TEST_F(StyleBankE2e, UserErrorsSayWhatAndWhereAndWriteNothing) {
   // Usage errors: exit 2.
   EXPECT_EQ(zsm("style query --bank " + bank, &out, &log), 2);
   EXPECT_EQ(zsm("style query --bank " + bank + " --speaker a --segment b:0", &out, &log), 2);
+  EXPECT_EQ(zsm("style query --bank " + bank + " --segment abc", &out, &log), 2);  // neither an id nor INTERVAL:FRAME
+  EXPECT_NE(log.find("expected INTERVAL_ID:FIRST_FRAME or a vector id (42 or #42), got \"abc\""), std::string::npos) << log;
   EXPECT_EQ(zsm("style map --bank " + bank + " --out " + path("map.jpg"), &out, &log), 2);  // the map is a PNG
   EXPECT_FALSE(fs::exists(path("map.jpg")));
   EXPECT_EQ(zsm("style query --bank " + bank + " --speaker syn_ivory --of syn_fiery", &out, &log), 2);  // --of is for --segment

@@ -154,5 +154,23 @@ TEST(StyleQueries, AVectorThatIsNotFiniteIsRefused) {
   EXPECT_EQ(query_style_bank(bank, q).matches.size(), 2u);  // the two speakers
 }
 
+// --segment's forms (what `style query` checks before opening the bank, so that a malformed one is
+// a usage error): a vector id bare or as #id, or INTERVAL_ID:FIRST_FRAME whose interval may hold
+// colons itself.
+TEST(StyleQueries, ASegmentReferenceIsAVectorIdOrAnIntervalAndFrame) {
+  EXPECT_EQ(parse_segment_reference("42").vector_id, "42");
+  EXPECT_EQ(parse_segment_reference("#42").vector_id, "42");
+  const auto seg = parse_segment_reference("speaker:take:2:128");
+  EXPECT_TRUE(seg.problem.empty());
+  EXPECT_TRUE(seg.vector_id.empty());
+  EXPECT_EQ(seg.interval_id, "speaker:take:2");
+  EXPECT_EQ(seg.first_frame, "128");
+  for (const std::string bad : {"abc", "", "#", ":12", "a:", "a:1x", "#a1"}) {
+    const auto ref = parse_segment_reference(bad);
+    EXPECT_EQ(ref.problem, "expected INTERVAL_ID:FIRST_FRAME or a vector id (42 or #42), got \"" + bad + "\"") << bad;
+    EXPECT_TRUE(ref.vector_id.empty() && ref.interval_id.empty() && ref.first_frame.empty()) << bad;
+  }
+}
+
 }  // namespace
 }  // namespace zsm

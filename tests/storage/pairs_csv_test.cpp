@@ -51,6 +51,22 @@ TEST(PairsCsv, AHeaderNamingAnyPairColumnIsFoundByNameInAnyCase) {
   EXPECT_EQ(scaled.layout_problem(scaled.records[0]), "");  // a header says what six fields are
 }
 
+// A field past the header's last column is what an unquoted comma inside a field makes (the
+// columns after it shift): that row is refused, saying so; an empty one (a trailing comma) is not.
+TEST(PairsCsv, ANonEmptyFieldPastTheHeadersColumnsIsALayoutProblem) {
+  testing::TempDir dir;
+  const auto t = read_pairs_csv(write(dir, "source_interval,target_speaker\n42,ann\n43,bob,\n44,Smith, John\n"));
+  ASSERT_EQ(t.header_fields, 2u);
+  ASSERT_EQ(t.records.size(), 3u);
+  EXPECT_EQ(t.layout_problem(t.records[0]), "");
+  EXPECT_EQ(t.layout_problem(t.records[1]), "");
+  EXPECT_EQ(t.layout_problem(t.records[2]),
+            "has 3 fields and the header names 2 columns (field 3 is \"John\"); a comma inside a field needs the field in "
+            "double quotes");
+  const auto quoted = read_pairs_csv(write(dir, "source_interval,target_speaker\n44,\"Smith, John\"\n"));
+  EXPECT_EQ(quoted.layout_problem(quoted.records[0]), "");
+}
+
 TEST(PairsCsv, WithoutAHeaderTheColumnsAreSourceTargetCondition) {
   testing::TempDir dir;
   const auto t = read_pairs_csv(write(dir, "# made by hand\n\n42,ann\n43,bob,unseen\n44,cy,seen,extra\n"));
