@@ -2,11 +2,14 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <optional>
 #include <sstream>
+#include <type_traits>
 
 #include "core/error.h"
 
@@ -129,7 +132,18 @@ void read_values(std::ifstream& in, const NpyHeader& h, std::uintmax_t file_size
   if (static_cast<std::size_t>(in.gcount()) != count * sizeof(Src))
     throw InputError(path, "is truncated (.npy data shorter than its shape says)");
   out.resize(count);
-  for (std::size_t i = 0; i < count; ++i) out[i] = static_cast<Dst>(raw[i]);
+  for (std::size_t i = 0; i < count; ++i) {
+    if constexpr (std::is_same_v<Src, double> && std::is_same_v<Dst, float>) {
+      // A finite float64 past float32's range would become an infinity (and the conversion is
+      // undefined behaviour in C++): said as what it is, not later as "not a number".
+      if (std::isfinite(raw[i]) && std::abs(raw[i]) > static_cast<double>(std::numeric_limits<float>::max())) {
+        std::ostringstream value;
+        value << raw[i];
+        throw InputError(path, "value " + std::to_string(i) + " (" + value.str() + ") is outside float32's range");
+      }
+    }
+    out[i] = static_cast<Dst>(raw[i]);
+  }
 }
 
 std::ifstream open_npy(const std::string& path, NpyHeader& header, std::uintmax_t& file_size) {

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -79,6 +80,26 @@ TEST(Npy, ReadsFloat64And1D) {
   const auto v = read_npy_float32((dir / "v.npy").string());
   EXPECT_EQ(v.rows, 3u);
   EXPECT_EQ(v.cols, 1u);
+}
+
+// A finite float64 past float32's range is refused as such (it would become an infinity, and a
+// later check would call it "not a number"); NaN and infinity themselves read as they are.
+TEST(Npy, AFloat64PastFloat32sRangeIsRefusedAsSuch) {
+  testing::TempDir dir("zsm_npy");
+  const std::string huge = (dir / "huge.npy").string();
+  write_raw_npy<double>(huge, "<f8", "(3,)", {1.0, -1e299, 2.0});
+  try {
+    read_npy_float32(huge);
+    ADD_FAILURE() << "read";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), huge);
+    EXPECT_EQ(e.problem(), "value 1 (-1e+299) is outside float32's range");
+  }
+  write_raw_npy<double>((dir / "edge.npy").string(), "<f8", "(3,)", {3.4e38, std::nan(""), -INFINITY});
+  const auto edge = read_npy_float32((dir / "edge.npy").string());
+  EXPECT_EQ(edge.values[0], 3.4e38f);
+  EXPECT_TRUE(std::isnan(edge.values[1]));
+  EXPECT_EQ(edge.values[2], -INFINITY);
 }
 
 TEST(Npy, ReadsInt64AndInt32) {
