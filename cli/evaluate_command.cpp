@@ -101,7 +101,8 @@ int run_evaluate(const EvaluateArgs& a) {
       throw CLI::ValidationError("--ablation", "\"" + spec + "\" is not NAME=MODEL (e.g. no_text=models/no_text.zsm)");
     const std::string name = spec.substr(0, eq);
     // The report keys every system by its name: a clash would put one system's results under another's.
-    static const std::set<std::string> kSystemNames = {"model", "model_no_transfer", "source", "target_mean_pose", "nearest_neighbour", "counterfactual"};
+    static const std::set<std::string> kSystemNames = {"model", "model_no_transfer", kModelSampledStyle, "source", "target_mean_pose",
+                                                       "nearest_neighbour", "counterfactual"};
     if (kSystemNames.count(name) != 0)
       throw CLI::ValidationError("--ablation", "\"" + name + "\" is the name of one of evaluate's own systems; name the ablation otherwise (e.g. no_text)");
     for (const auto& [other, path] : ablations)
@@ -219,6 +220,17 @@ int run_evaluate(const EvaluateArgs& a) {
           },
           a.batch_windows));
     }
+  }
+  // An ablation's style is the mean over evaluate's sample of the target's segments (it has no
+  // bank). So the full model is measured that way too, as model_sampled_style, and the claims that
+  // the full model beats each ablation compare those two: the same checkpoint given as an
+  // ablation scores exactly like it (the bank's vectors average other segments, about 0.1 px of L1
+  // apart on the default corpus).
+  if (model_runs && !ablations.empty()) {
+    auto styles = std::make_shared<std::map<std::string, std::vector<float>>>(speaker_styles(runner, load.target_features));
+    systems.push_back(model_pose_system(
+        std::string(kModelSampledStyle), SystemRole::reference, runner, load.source_features,
+        [&, styles](std::size_t i) { return styles->at(cases[i].target_speaker); }, a.batch_windows));
   }
   std::vector<std::unique_ptr<ZsmstmRunner>> ablation_runners;
   std::vector<std::shared_ptr<std::map<std::string, std::vector<float>>>> ablation_styles;

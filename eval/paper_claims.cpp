@@ -66,6 +66,12 @@ std::vector<PaperClaim> paper_claims(const json& report, const std::string& mode
   for (const char* m : {"wrist_velocity", "wrist_acceleration", "wrist_jerk"}) share_claim(report, model, "unseen", m, 0.33, out);
   share_claim(report, model, "unseen", "bbox_perimeter", 0.30, out);
 
+  // The full model as the ablations are measured (style from the same target segments), when there.
+  std::string full = model;
+  if (report.contains("systems"))
+    for (const auto& s : report["systems"])
+      if (s["name"] == kModelSampledStyle) full = kModelSampledStyle;
+  const std::string full_words = full == model ? "the full model's " : "the full model's (its style from the ablations' target segments) ";
   if (report.contains("systems"))
     for (const auto& s : report["systems"]) {
       if (s["role"] != "ablation") continue;
@@ -75,7 +81,7 @@ std::vector<PaperClaim> paper_claims(const json& report, const std::string& mode
           PaperClaim c;
           c.condition = cond;
           c.figure = std::string(fig == std::string("l1") ? "L1" : "PCK") + " vs ablation " + ab;
-          const json* me = find(report, {"conditions", cond, "accuracy", model, fig});
+          const json* me = find(report, {"conditions", cond, "accuracy", full, fig});
           const json* them = find(report, {"conditions", cond, "accuracy", ab, fig});
           if (me && them && (*me)["value"].is_number() && (*them)["value"].is_number()) {
             const double a = (*me)["value"].get<double>(), b = (*them)["value"].get<double>();
@@ -86,12 +92,12 @@ std::vector<PaperClaim> paper_claims(const json& report, const std::string& mode
             c.holds = lower_better ? a < b : a > b;
             c.claim = std::string(lower_better ? "< " : "> ") + num(b) + " (" + ab + ")";
             c.sentence = std::string(c.holds ? "Meets the paper's claim: " : "Falls short of the paper's claim: ") +
-                         "for " + cond + " targets the full model's " + (lower_better ? "L1 " : "PCK ") + num(a) + " is " +
+                         "for " + cond + " targets " + full_words + (lower_better ? "L1 " : "PCK ") + num(a) + " is " +
                          (c.holds ? "" : "not ") + (lower_better ? "lower" : "higher") + " than " + ab + "'s " + num(b) +
                          " (n = " + std::to_string(c.n) + " pairs).";
           } else {
             c.claim = fig == std::string("l1") ? "lower than the ablation" : "higher than the ablation";
-            c.sentence = "Not measured: no ground truth for " + std::string(cond) + " pairs of " + model + " and " + ab + ".";
+            c.sentence = "Not measured: no ground truth for " + std::string(cond) + " pairs of " + full + " and " + ab + ".";
           }
           out.push_back(c);
         }

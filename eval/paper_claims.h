@@ -5,7 +5,10 @@
 // - unseen targets: below 33 % for the wrists' velocity, acceleration and jerk, and below 30 %
 //   for the bounding-box perimeter;
 // - the full model has a lower L1 and a higher PCK against the ground truth than each ablation
-//   (Table 4), in each condition where there is ground truth.
+//   (Table 4), in each condition where there is ground truth. When the report has the system
+//   kModelSampledStyle (the full model with its style taken as the ablations take theirs, from
+//   evaluate's sample of the target's segments, not from the bank), that is the full model these
+//   claims compare, so that a checkpoint given as its own ablation ties.
 // A claim is judged on the point estimate; the interval is reported beside it. A claim whose
 // figure is missing (no pairs in that condition, no ground truth) is listed as not measured.
 // Where the report has the "counterfactual" system (the ground truth itself, eval/baseline_systems.h),
@@ -20,6 +23,8 @@
 #include <nlohmann/json.hpp>
 
 namespace zsm {
+
+inline constexpr const char* kModelSampledStyle = "model_sampled_style";
 
 struct PaperClaim {
   std::string condition;  // seen | unseen

@@ -4,6 +4,8 @@
 #include <exception>
 
 #include "core/error.h"
+#include "pose/pats_skeleton.h"
+#include "pose/pose_normalization.h"
 #include "text/word_piece_alignment.h"
 
 namespace zsm {
@@ -40,6 +42,22 @@ RawAssembledInterval RawIntervalAssemblyNode::operator()(const RawVideoParts& pa
     iv.pose_data = p.data;
     iv.pose_normalize = p.normalize;
     iv.pose_confidence = p.confidence;
+    // PATS scales pose/normalize by the right shoulder's length (pose/pose_normalization.h).
+    bool has_neck = false;
+    const auto neck_x = static_cast<std::size_t>(pats_x_column(pats_joint::kNeck)), neck_y = static_cast<std::size_t>(pats_y_column(pats_joint::kNeck));
+    for (std::size_t t = 0; t < p.data.rows && !has_neck; ++t) has_neck = p.data.at(t, neck_x) != 0 || p.data.at(t, neck_y) != 0;
+    if (has_neck) {
+      const ShoulderScaleSource shoulder = pats_shoulder_scale_source(p.data);
+      if (shoulder == ShoulderScaleSource::kNone)
+        throw InputError(job.openpose_dir, "no shoulder in any frame: pose/normalize cannot be put on PATS' scale "
+                                           "(167 / the right shoulder's distance to the neck), so these poses would not "
+                                           "compare with other speakers'");
+      if (shoulder == ShoulderScaleSource::kLeft) {
+        o.notes.push_back(job.openpose_dir + ": no right shoulder in any frame: pose/normalize is scaled by the left "
+                                             "shoulder's distance to the neck (PATS uses the right one's)");
+        iv.attributes["pose:normalize_scale"] = "the left shoulder (no right shoulder in any frame)";
+      }
+    }
     if (pose.hand_roots_from_wrists) {
       o.notes.push_back(job.openpose_dir + ": no hand keypoints in any frame (OpenPose run without --hand?): the hand roots (PATS joints " +
                         "10 and 31, which the model reads) are the body's wrists; the fingers are absent");

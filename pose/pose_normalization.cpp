@@ -9,15 +9,38 @@
 
 namespace zsm {
 
-std::vector<double> pats_shoulder_scales(const Array2D<double>& pose_data) {
-  const std::size_t T = pose_data.rows;
-  std::vector<double> scale(T, 0.0);
-  const auto rx = static_cast<std::size_t>(pats_x_column(pats_joint::kRShoulder));
-  const auto ry = static_cast<std::size_t>(pats_y_column(pats_joint::kRShoulder));
-  for (std::size_t t = 0; t < T; ++t) {
-    const double len = std::hypot(pose_data.at(t, rx), pose_data.at(t, ry));  // relative to the neck
+namespace {
+
+// 167 / length(shoulder - Neck) per frame, 0 where the shoulder is not detected (length 0).
+std::vector<double> raw_shoulder_scales(const Array2D<double>& pose_data, int shoulder) {
+  std::vector<double> scale(pose_data.rows, 0.0);
+  const auto x = static_cast<std::size_t>(pats_x_column(shoulder));
+  const auto y = static_cast<std::size_t>(pats_y_column(shoulder));
+  for (std::size_t t = 0; t < pose_data.rows; ++t) {
+    const double len = std::hypot(pose_data.at(t, x), pose_data.at(t, y));  // relative to the neck
     scale[t] = len > 1e-9 ? kPatsShoulderWidth / len : 0.0;
   }
+  return scale;
+}
+
+bool any_positive(const std::vector<double>& v) {
+  for (double x : v)
+    if (x > 0) return true;
+  return false;
+}
+
+}  // namespace
+
+ShoulderScaleSource pats_shoulder_scale_source(const Array2D<double>& pose_data) {
+  if (any_positive(raw_shoulder_scales(pose_data, pats_joint::kRShoulder))) return ShoulderScaleSource::kRight;
+  if (any_positive(raw_shoulder_scales(pose_data, pats_joint::kLShoulder))) return ShoulderScaleSource::kLeft;
+  return ShoulderScaleSource::kNone;
+}
+
+std::vector<double> pats_shoulder_scales(const Array2D<double>& pose_data) {
+  const std::size_t T = pose_data.rows;
+  std::vector<double> scale = raw_shoulder_scales(pose_data, pats_joint::kRShoulder);
+  if (!any_positive(scale)) scale = raw_shoulder_scales(pose_data, pats_joint::kLShoulder);
   // Fill undetected frames from the nearest valid one.
   int last = -1;
   for (std::size_t t = 0; t < T; ++t) {

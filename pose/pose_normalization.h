@@ -11,12 +11,17 @@ inline constexpr double kPatsShoulderWidth = 167.0;
 // pose/normalize from pose/data: every joint but 0 scaled per frame by
 // 167 / length(RShoulder - Neck); joint 0 (the neck's absolute position) left as is.
 // A frame whose shoulder length is zero (not detected) is scaled by the nearest valid frame's
-// factor, or 1 when there is none.
+// factor. When no frame has a right shoulder, the left one's length stands in for it (a speaker
+// filmed from the side, or cut at the picture's edge); when neither is in any frame, the factor is 1.
 Array2D<double> normalize_pats_pose(const Array2D<double>& pose_data);
 
-// The per-frame factors normalize_pats_pose applies: 167 / length(RShoulder - Neck) of each frame of
-// pose/data, undetected frames (length 0) filled from the nearest valid frame, 1 when none is.
+// The per-frame factors normalize_pats_pose applies (above).
 std::vector<double> pats_shoulder_scales(const Array2D<double>& pose_data);
+
+// Which shoulder those factors come from: the right one (PATS' rule), the left one (no frame has a
+// right shoulder), or none (no frame has either: the factors are 1).
+enum class ShoulderScaleSource { kRight, kLeft, kNone };
+ShoulderScaleSource pats_shoulder_scale_source(const Array2D<double>& pose_data);
 
 // The inverse for a pose that lives in another interval's frame: pose/normalize-unit poses
 // (T, 104) placed in the pixel frame of `source_pose_data` (a pose/data with at least T rows):

@@ -120,12 +120,13 @@ IntervalsCsv read_intervals_csv(const std::string& path) {
     IntervalRow row;
     row.line = line_no;
     row.interval_id = whole_number_id(trim_whitespace(get(f, "interval_id")));
-    row.speaker = get(f, "speaker");
-    row.video_link = get(f, "video_link");
-    row.video_fn = get(f, "video_fn");
+    // Spaces around a field (a CSV written with ", " between fields) are no part of a name.
+    row.speaker = trim_whitespace(get(f, "speaker"));
+    row.video_link = trim_whitespace(get(f, "video_link"));
+    row.video_fn = trim_whitespace(get(f, "video_fn"));
     row.split = to_lower_ascii(trim_whitespace(get(f, "dataset")));
-    const auto start = parse_timedelta_seconds(get(f, "start_time"));
-    const auto end = parse_timedelta_seconds(get(f, "end_time"));
+    const auto start = parse_timedelta_seconds(trim_whitespace(get(f, "start_time")));
+    const auto end = parse_timedelta_seconds(trim_whitespace(get(f, "end_time")));
     if (row.interval_id.empty() || row.speaker.empty()) {
       out.bad_rows.push_back(where + "empty interval_id or speaker");
       continue;

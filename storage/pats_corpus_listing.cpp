@@ -84,10 +84,21 @@ PatsCorpusListing list_pats_corpus(const std::string& root_text) {
   std::unordered_map<std::string, std::size_t> line_of_id;  // id -> CSV line (main CSV)
   std::set<std::string> skipped;
 
+  // Each bad row's failure names the interval and speaker when they read (a bad time or dataset),
+  // so that the interval's failure is found by its id, and a shard takes the row it owns.
   const auto bad_rows = [&](const IntervalsCsv& csv, const fs::path& path) {
-    for (const auto& bad : csv.bad_rows)
-      out.failures.push_back({"", "", path.string(), "line " + bad.substr(std::min(bad.size(), path.string().size() + 1)) +
-                                                         "; fix the row (PATS columns, times like '0 days 00:01:23.456000')"});
+    std::map<std::size_t, const IntervalRow*> refused_at;
+    for (const auto& row : csv.refused_rows) refused_at[row.line] = &row;
+    for (const auto& bad : csv.bad_rows) {
+      const std::string after_path = bad.substr(std::min(bad.size(), path.string().size() + 1));  // "<line>: <problem>"
+      const std::size_t digits = after_path.find_first_not_of("0123456789");
+      const std::size_t line = digits > 0 && digits != std::string::npos ? std::stoul(after_path.substr(0, digits)) : 0;
+      const auto refused = refused_at.find(line);
+      const std::string id = refused != refused_at.end() ? refused->second->interval_id : "";
+      const std::string speaker = refused != refused_at.end() ? refused->second->speaker : "";
+      out.failures.push_back({id, speaker, path.string(),
+                              "line " + after_path + "; fix the row (PATS columns, times like '0 days 00:01:23.456000')"});
+    }
   };
 
   // A file whose row was refused is accounted for by that row's failure, not also a file without one.

@@ -278,8 +278,8 @@ PatsValidation validate_pats_facts(const PatsImageFacts& given, std::optional<do
     }
   }
   if (csv_seconds && lengths_checkable && v.frames > 0 && std::abs(*csv_seconds - pose_seconds) > kCsvToleranceSeconds)
-    v.problems.push_back("the CSV row lasts " + seconds_text(*csv_seconds) + " but pose/data covers " +
-                         seconds_text(pose_seconds) + " (" + std::to_string(v.frames) + " frames at 15/s)");
+    v.notes.push_back("the CSV row lasts " + seconds_text(*csv_seconds) + " but pose/data covers " + seconds_text(pose_seconds) +
+                      " (" + std::to_string(v.frames) + " frames at 15/s): the file's frames are used");
 
   for (const auto& rule : kPatsKeyRules) {
     const auto it = facts.datasets.find(rule.key);

@@ -7,8 +7,8 @@
 // modality marked absent and a note "missing key text/bert".
 //
 // Checks, in order: required keys present; shapes (columns) as in docs/pats-format.md; all float
-// values finite; the CSV duration (when given) agrees with T / 15 s within kCsvToleranceSeconds;
-// the required keys together cover at least one kSegmentFrames window.
+// values finite; the required keys together cover at least one kSegmentFrames window. A CSV
+// duration (when given) that differs from T / 15 s by more than kCsvToleranceSeconds is a note.
 //
 // Lengths follow PATS' own loader (chahuja/pats data/dataUtils.py, MiniData), which never requires
 // equal lengths: each modality is read at its own rate, the same windows are cut from the start of

@@ -118,7 +118,7 @@ TEST_F(EvaluateE2e, EvaluatesTheCorpusPairsAndMatchesHandComputation) {
   const fs::path out_dir = dir_->path() / "report";
   std::string out;
   const int rc = evaluate("--bank " + bank() + " --pairs " + (corpus() / "manifests/eval_pairs.csv").string() + " --out " +
-                              out_dir.string() + " --baselines all --ablation no_text=" + no_text_model(),
+                              out_dir.string() + " --baselines all --ablation no_text=" + no_text_model() + " --ablation self=" + model(),
                           &out);
   ASSERT_EQ(rc, 0) << out;
   EXPECT_NE(out.find("model's worst share"), std::string::npos) << out;
@@ -133,7 +133,7 @@ TEST_F(EvaluateE2e, EvaluatesTheCorpusPairsAndMatchesHandComputation) {
   std::set<std::string> names;
   for (const auto& s : r["systems"]) names.insert(s["name"]);
   EXPECT_EQ(names, (std::set<std::string>{"source", "target_mean_pose", "nearest_neighbour", "counterfactual", "model",
-                                          "model_no_transfer", "no_text"}));
+                                          "model_no_transfer", "model_sampled_style", "no_text", "self"}));
   EXPECT_EQ(r["systems"].back()["role"], "ablation");
   for (const auto& s : r["systems"])
     if (s["name"] == "counterfactual") {
@@ -146,13 +146,25 @@ TEST_F(EvaluateE2e, EvaluatesTheCorpusPairsAndMatchesHandComputation) {
     if (fig.find("vs ablation no_text") == std::string::npos) continue;
     ++ablation_claims;
     EXPECT_EQ(c["measured"], true) << c.dump();
-    // The claim is judged on the two systems' figures in the same report.
+    // The claim is judged on the two systems' figures in the same report, the full model's style
+    // taken as the ablation's is (from evaluate's sample of the target's segments).
     const std::string key = fig.rfind("L1", 0) == 0 ? "l1" : "pck";
-    const double me = r["conditions"][c["condition"].get<std::string>()]["accuracy"]["model"][key]["value"];
+    const double me = r["conditions"][c["condition"].get<std::string>()]["accuracy"]["model_sampled_style"][key]["value"];
     const double them = r["conditions"][c["condition"].get<std::string>()]["accuracy"]["no_text"][key]["value"];
     EXPECT_EQ(c["holds"].get<bool>(), key == "l1" ? me < them : me > them) << c.dump();
   }
   EXPECT_EQ(ablation_claims, 4u);  // L1 and PCK, seen and unseen
+  // The model's own checkpoint as an ablation ties with the full model it is compared with: the
+  // same figures, so no claim holds against it.
+  for (const char* cond : {"seen", "unseen"})
+    for (const char* key : {"l1", "pck"})
+      EXPECT_EQ(r["conditions"][cond]["accuracy"]["self"][key]["value"].get<double>(),
+                r["conditions"][cond]["accuracy"]["model_sampled_style"][key]["value"].get<double>())
+          << cond << " " << key;
+  for (const auto& c : r["claims"])
+    if (c["figure"].get<std::string>().find("vs ablation self") != std::string::npos) {
+      EXPECT_EQ(c["holds"], false) << c.dump();
+    }
   for (const char* cond : {"seen", "unseen"}) {
     ASSERT_TRUE(r["conditions"].contains(cond)) << cond;
     const auto& g = r["conditions"][cond];

@@ -92,11 +92,16 @@ TEST(IntervalReadNode, EveryBadFileBecomesAFailureWithAReason) {
 
   // A file that cannot be stamped (storage/file_stamp's reasons: tests/storage/file_stamp_test.cpp).
   EXPECT_NE(reason_for((dir / "absent.h5").string()).find("cannot be read"), std::string::npos);
+}
 
-  // The CSV row says 100 frames; the file holds 200.
+// The CSV row says 100 frames and the file holds 200: catalogued from the file's frames, noted.
+TEST(IntervalReadNode, ACsvDurationThatDisagreesIsANote) {
+  testing::TempDir dir;
   const auto longer = (dir / "longer.h5").string();
   write_pats_interval(longer, testing::make_pats_interval(200, 6));
-  EXPECT_NE(reason_for(longer).find("the CSV row lasts"), std::string::npos);
+  const auto out = IntervalReadNode(nullptr, 10)(item_for(longer, 100));
+  ASSERT_EQ(out.kind, IntervalOutcome::Kind::kCatalogued) << out.failure.reason;
+  EXPECT_NE(out.interval.notes.find("the CSV row lasts"), std::string::npos) << out.interval.notes;
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "pose/pats_skeleton.h"
+
 namespace zsm {
 namespace {
 
@@ -53,6 +55,35 @@ TEST(RawIntervalAssemblyNode, HandRootsFromTheWristsAreNotedAndRecorded) {
   ASSERT_EQ(a.outcome.notes.size(), 1u);
   EXPECT_EQ(a.outcome.notes[0].find("/data/signer/clip_openpose: no hand keypoints in any frame"), 0u) << a.outcome.notes[0];
   EXPECT_EQ(a.interval->attributes.at("pose:hand_roots"), "the body's wrists (no hand keypoints)");
+}
+
+// PATS scales pose/normalize by the right shoulder: without one in any frame the left one is used,
+// noted; without either the video fails (its poses would be on no other speaker's scale). A pose
+// with no neck in any frame (nobody detected) is left to the PATS checks.
+TEST(RawIntervalAssemblyNode, AMissingRightShoulderIsNotedAndNoShoulderFailsTheVideo) {
+  RawVideoParts parts = parts_with_pose(6);
+  std::get<0>(parts).openpose_dir = "/data/signer/clip_openpose";
+  auto& data = std::get<2>(parts).pose->data;
+  for (std::size_t t = 0; t < data.rows; ++t) {
+    data.at(t, pats_x_column(pats_joint::kRShoulder)) = 0;
+    data.at(t, pats_y_column(pats_joint::kRShoulder)) = 0;
+  }
+  const auto left = RawIntervalAssemblyNode{}(parts);
+  ASSERT_TRUE(left.outcome.ok()) << left.outcome.reason();
+  ASSERT_EQ(left.outcome.notes.size(), 1u);
+  EXPECT_EQ(left.outcome.notes[0].find("/data/signer/clip_openpose: no right shoulder in any frame"), 0u) << left.outcome.notes[0];
+  EXPECT_EQ(left.interval->attributes.at("pose:normalize_scale"), "the left shoulder (no right shoulder in any frame)");
+
+  for (std::size_t t = 0; t < data.rows; ++t) {
+    data.at(t, pats_x_column(pats_joint::kLShoulder)) = 0;
+    data.at(t, pats_y_column(pats_joint::kLShoulder)) = 0;
+  }
+  const auto none = RawIntervalAssemblyNode{}(parts);
+  EXPECT_FALSE(none.outcome.ok());
+  EXPECT_NE(none.outcome.reason().find("/data/signer/clip_openpose: no shoulder in any frame"), std::string::npos) << none.outcome.reason();
+
+  data = Array2D<double>(6, 104, 0.0);
+  EXPECT_TRUE(RawIntervalAssemblyNode{}(parts).outcome.ok());
 }
 
 TEST(RawIntervalAssemblyNode, AlignsTextToThePoseFrames) {

@@ -23,6 +23,30 @@ TEST(PoseNormalization, ScalesRelativeJointsToShoulderWidth167AndKeepsNeck) {
   EXPECT_NEAR(norm.at(1, pats_x_column(3)), 5 * 167.0 / 50.0, 1e-9);
 }
 
+// A speaker whose right shoulder no frame shows (filmed from the side, cut at the picture's edge):
+// the left shoulder's length stands in; with neither, the factor is 1, and the source says so.
+TEST(PoseNormalization, TheLeftShoulderStandsInWhenNoFrameHasARightOne) {
+  Array2D<double> pose(2, 104, 0.0);
+  pose.at(0, 0) = 600;
+  pose.at(0, 52) = 300;
+  pose.at(0, pats_x_column(pats_joint::kLShoulder)) = 30;
+  pose.at(0, pats_y_column(pats_joint::kLShoulder)) = 40;  // |LShoulder| = 50
+  pose.at(1, pats_x_column(3)) = 5;
+  EXPECT_EQ(pats_shoulder_scale_source(pose), ShoulderScaleSource::kLeft);
+  const auto norm = normalize_pats_pose(pose);
+  EXPECT_NEAR(norm.at(1, pats_x_column(3)), 5 * 167.0 / 50.0, 1e-9);  // frame 1 from frame 0's factor
+  EXPECT_DOUBLE_EQ(norm.at(0, 0), 600);
+
+  pose.at(1, pats_x_column(pats_joint::kRShoulder)) = -100;  // one frame shows the right one: PATS' rule
+  EXPECT_EQ(pats_shoulder_scale_source(pose), ShoulderScaleSource::kRight);
+  EXPECT_NEAR(normalize_pats_pose(pose).at(1, pats_x_column(3)), 5 * 167.0 / 100.0, 1e-9);
+
+  Array2D<double> neither(2, 104, 0.0);
+  neither.at(0, pats_x_column(3)) = 5;
+  EXPECT_EQ(pats_shoulder_scale_source(neither), ShoulderScaleSource::kNone);
+  EXPECT_EQ(pats_shoulder_scales(neither), (std::vector<double>{1.0, 1.0}));
+}
+
 TEST(PoseNormalization, RelativeAbsoluteRoundTrip) {
   Array2D<double> abs(1, 104, 0.0);
   for (int j = 0; j < 52; ++j) { abs.at(0, pats_x_column(j)) = 100 + j; abs.at(0, pats_y_column(j)) = 200 - j; }

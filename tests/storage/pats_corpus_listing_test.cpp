@@ -95,7 +95,25 @@ TEST(PatsCorpusListing, BadCsvRowsAndDuplicatesAreFailures) {
   const auto l = list_pats_corpus(dir.str());
   EXPECT_EQ(l.items.size(), 1u);
   EXPECT_TRUE(has_failure(l, "1", "listed twice"));
-  EXPECT_TRUE(has_failure(l, "", "line 4: start_time or end_time is not a time"));
+  // The row's id and speaker read: its failure names them (found by id, owned by its shard).
+  EXPECT_TRUE(has_failure(l, "2", "line 4: start_time or end_time is not a time"));
+  for (const auto& f : l.failures)
+    if (f.interval_id == "2") {
+      EXPECT_EQ(f.speaker, "seth");
+    }
+}
+
+// A CSV written with ", " between fields: the spaces are no part of the speaker's name.
+TEST(PatsCorpusListing, SpacesAroundFieldsAreNoPartOfTheNames) {
+  testing::TempDir dir;
+  testing::write_pats_corpus(dir.str(), {{"1", "seth", "train", 80}});
+  std::ofstream(dir / "cmu_intervals_df.csv")
+      << "interval_id, speaker, start_time, end_time, delta_time, video_link, video_fn, dataset\n"
+      << "1, seth, 0 days 00:00:00.000000, 0 days 00:00:05.333333, x, , 1.mp4, train\n";
+  const auto l = list_pats_corpus(dir.str());
+  ASSERT_EQ(l.items.size(), 1u) << (l.failures.empty() ? std::string() : l.failures[0].reason);
+  EXPECT_EQ(l.items[0].speaker, "seth");
+  EXPECT_TRUE(l.failures.empty());
 }
 
 // A refused row (a misspelt dataset) is the file's one failure: its file is not also one without a
@@ -116,7 +134,7 @@ TEST(PatsCorpusListing, AFileWhoseRowIsRefusedOrMisplacedIsReportedOnce) {
   ASSERT_EQ(l.items.size(), 1u);
   EXPECT_EQ(l.items[0].interval_id, "2");
   ASSERT_EQ(l.failures.size(), 2u) << (l.failures.empty() ? std::string() : l.failures[0].reason);
-  EXPECT_TRUE(has_failure(l, "", "dataset 'trian' is not train, dev or test"));
+  EXPECT_TRUE(has_failure(l, "1", "dataset 'trian' is not train, dev or test"));
   EXPECT_TRUE(has_failure(l, "3", "the CSV row (line 4) has no file under speaker oliver, but processed/seth/3.h5 exists: move the file, "
                                   "or fix the row's speaker"))
       << l.failures[1].reason;

@@ -217,12 +217,18 @@ TEST(PatsValidation, AnEmptySpectrogramSaysSo) {
   EXPECT_EQ(v.covered_frames, 0u);
 }
 
-TEST(PatsValidation, CsvDurationMustAgree) {
+// Like a key's length (PATS' loader reads the file's own frames), a CSV duration that differs
+// from the pose's is a note, not a failure.
+TEST(PatsValidation, ACsvDurationThatDisagreesIsANote) {
   const auto iv = make_pats_interval(150, 9);
-  EXPECT_TRUE(validate_pats_interval(iv, 10.1).ok());
+  const auto close = validate_pats_interval(iv, 10.1);
+  EXPECT_TRUE(close.ok());
+  EXPECT_FALSE(notes_mention(close, "the CSV row lasts"));
   const auto v = validate_pats_interval(iv, 12.0);
-  EXPECT_FALSE(v.ok());
-  EXPECT_TRUE(mentions(v, "the CSV row lasts 12.00 s but pose/data covers 10.00 s")) << v.reason();
+  EXPECT_TRUE(v.ok()) << v.reason();
+  EXPECT_TRUE(notes_mention(v, "the CSV row lasts 12.00 s but pose/data covers 10.00 s (150 frames at 15/s): the file's frames are used"))
+      << joined(v.notes);
+  EXPECT_EQ(v.covered_frames, 150u);
 }
 
 TEST(PatsValidation, EmptyAndShortIntervalsFail) {
