@@ -376,8 +376,10 @@ void add_evaluate_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--speakers-manifest", args->speakers_manifest,
                   "speaker,condition CSV for pairs without a condition (default: <corpus root>/manifests/speakers.csv, then the bank)");
   cmd->add_option("--corpus-root", args->corpus_root, "Where the catalog's corpus is now, when it has moved");
-  cmd->add_option("--bootstrap", args->resamples, "Bootstrap resamples for the 95 % intervals")->capture_default_str()->check(at_least_one());
-  cmd->add_option("--seed", args->seed, "Seed of the bootstrap resamples")->capture_default_str();
+  cmd->add_option("--bootstrap", args->resamples, "Bootstrap resamples for the 95 % intervals")
+      ->capture_default_str()
+      ->check(at_least(100, "fewer resamples cannot place the ends of a 95 % interval"));
+  cmd->add_option("--seed", args->seed, "Seed of the bootstrap resamples")->capture_default_str()->check(seed_number());
   cmd->add_option("--target-segments", args->max_target_segments, "At most this many segments per target speaker")
       ->capture_default_str()
       ->check(at_least_one());

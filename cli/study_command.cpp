@@ -167,7 +167,7 @@ void add_study_command(CLI::App& app, int& exit_status) {
                   "condition; or no header and rows source_interval,target_speaker[,condition]; a corpus' "
                   "manifests/eval_pairs.csv reads as is");
   cmd->add_option("--out", args->out, "Kit folder: kit/ (index.html, videos/) for participants, key.csv and poses/ for you");
-  cmd->add_option("--seed", args->seed, "Seed of the A/B sides, the order and the attention checks")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Seed of the A/B sides, the order and the attention checks")->capture_default_str()->check(seed_number());
   cmd->add_option("--per-session", args->per_session, "Stimuli per session (0: one session of all)")->capture_default_str();
   cmd->add_option("--canvas", args->canvas, "Size of each animation (WIDTHxHEIGHT, even)")->capture_default_str();
   cmd->add_option("--corpus-root", args->corpus_root, "Where the catalog's corpus is now, when it was moved");

@@ -35,7 +35,7 @@ void add_synth_corpus_command(CLI::App& app, int& exit_status) {
   cmd->add_option("--minutes-per-speaker", opts->minutes_per_speaker, "Minutes of speech per speaker")
       ->capture_default_str()
       ->check(CLI::Range(0.05, 120.0));
-  cmd->add_option("--seed", opts->seed, "Seed of styles, content and splits")->capture_default_str();
+  cmd->add_option("--seed", opts->seed, "Seed of styles, content and splits")->capture_default_str()->check(seed_number());
   cmd->add_option("--targets-per-condition", opts->targets_per_condition,
                   "Evaluation pairs per test interval of a seen speaker: this many seen and as many unseen targets")
       ->capture_default_str()

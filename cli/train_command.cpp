@@ -93,10 +93,13 @@ void add_train_command(CLI::App& app, int& exit_status) {
       ->check(CLI::IsMember({"cpu", "cuda"}))
       ->capture_default_str();
   cmd->add_flag("--resume", args->resume, "Continue the run saved in --out (same --config), up to --epochs");
-  cmd->add_option("--style-modalities", args->style_modalities,
-                  "Modalities the style encoder reads, comma-separated subset of text,speech,pose (the paper's ablations)")
-      ->capture_default_str();
-  cmd->add_option("--seed", args->seed, "Seed of initialisation, batch order and style partners")->capture_default_str();
+  auto* modalities = cmd->add_option("--style-modalities", args->style_modalities,
+                                     "Modalities the style encoder reads, comma-separated subset of text,speech,pose (the paper's "
+                                     "ablations; with --resume, the checkpoint's)")
+                         ->capture_default_str();
+  auto* seed = cmd->add_option("--seed", args->seed, "Seed of initialisation, batch order and style partners (with --resume, the checkpoint's)")
+                   ->capture_default_str()
+                   ->check(seed_number());
   cmd->add_option("--corpus-root", args->corpus_root,
                   "Where the catalogued corpus is now, when it moved without its catalog (default: the folder ingest "
                   "recorded, else the same place relative to the catalog)");
@@ -113,7 +116,11 @@ void add_train_command(CLI::App& app, int& exit_status) {
                   "Data-parallel: seconds to wait for the ranks to join, and for any collective (a rank that exits fails the others at once)")
       ->capture_default_str();
   cmd->add_flag("--json", all_args->json, "Print one JSON object on stdout (its figures null where not measured)");
-  cmd->callback([all_args, &exit_status] { exit_status = run_train(*all_args); });
+  cmd->callback([all_args, modalities, seed, &exit_status] {
+    all_args->job.style_modalities_given = modalities->count() > 0;
+    all_args->job.seed_given = seed->count() > 0;
+    exit_status = run_train(*all_args);
+  });
 }
 
 }  // namespace zsm::cli

@@ -153,7 +153,8 @@ void ModelConfig::validate(const std::string& origin) const {
   require(style_lstm_layers > 0 && style_lstm_hidden > 0, "style_lstm_layers and style_lstm_hidden must be > 0");
   require(decoder_heads > 0 && d_model % decoder_heads == 0, "decoder_heads must divide d_model");
   require(decoder_layers > 0, "decoder_layers must be > 0");
-  require(batch_size > 0 && epochs >= 0 && train_hop > 0, "batch_size and train_hop must be > 0");
+  require(batch_size > 0 && train_hop > 0, "batch_size and train_hop must be > 0");
+  require(epochs >= 1, "epochs must be at least 1 (as train --epochs)");
   require(lr > 0 && dis_lr > 0, "lr and dis_lr must be > 0");
   require(rec_loss == "l1" || rec_loss == "smooth_l1", "rec_loss must be l1 or smooth_l1");
   require(fader_loss == "confusion" || fader_loss == "linear" || fader_loss == "paper_clamp",

@@ -215,6 +215,11 @@ StudyKitReport build_study_kit(const ZsmstmRunner& runner, const Catalog& catalo
       report.problems.push_back(where + "no interval " + row.source_id + " in the catalog");
       continue;
     }
+    // Animation A and B would both be the source speaker's own style: no transfer for a participant to judge.
+    if (src->second->speaker == row.target_speaker) {
+      report.problems.push_back(where + "the source's own speaker is the target: no style transfer to judge");
+      continue;
+    }
     std::string reference = row.reference_id;
     if (reference.empty()) reference = pick_reference_interval(all, row.target_speaker, row.source_id, src->second->frames);
     const auto ref = by_id.find(reference);

@@ -173,7 +173,24 @@ TrainingJobResult run_training_job(const TrainingJobOptions& a) {
 
   ModelConfig config = load_model_config(a.config);
   if (a.epochs >= 0) config.epochs = a.epochs;
-  const StyleModalities modalities = parse_style_modalities(a.style_modalities);
+  StyleModalities modalities = parse_style_modalities(a.style_modalities);
+  // A resumed run goes on with its own modalities and seed: others given are refused (as another
+  // --config is), not silently dropped.
+  if (a.resume && fs::exists(a.out)) {
+    const CheckpointFile file = read_checkpoint_file(a.out);
+    CheckpointInfo info;
+    parse_checkpoint_metadata(file.metadata_json, a.out, info);
+    if (a.style_modalities_given && !(modalities == info.style_modalities))
+      throw InputError(a.out, "--resume: the checkpoint's style encoder reads " + style_modalities_to_string(info.style_modalities) +
+                                  ", not " + style_modalities_to_string(modalities) +
+                                  ": resume without --style-modalities, or train a new model with another --out");
+    const auto state = nlohmann::json::parse(file.metadata_json).at("training_state");
+    const auto seed = state.at("seed").get<std::uint64_t>();
+    if (a.seed_given && a.seed != seed)
+      throw InputError(a.out, "--resume: the checkpoint was trained with --seed " + std::to_string(seed) + ", not " +
+                                  std::to_string(a.seed) + ": resume without --seed, or train a new model with another --out");
+    modalities = info.style_modalities;
+  }
 
   Catalog catalog = Catalog::open_read_only(a.db);
   if (!a.corpus_root.empty()) catalog.set_corpus_root(a.corpus_root);

@@ -29,6 +29,8 @@ struct TrainingJobOptions {
   int threads = 0;                     // libtorch threads; 0: all cores
   bool resume = false;                 // continue the run saved in `out`
   std::uint64_t seed = 1;
+  // Whether the caller gave them: --resume continues with the checkpoint's own, and refuses others.
+  bool style_modalities_given = false, seed_given = false;
   DataParallelOptions data_parallel;   // world size 1: one process, no network
 };
 

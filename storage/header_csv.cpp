@@ -16,9 +16,11 @@ std::string CsvRecord::field(int col) const {
 }
 
 int HeaderCsv::column(std::initializer_list<const char*> names) const {
-  for (const char* n : names)
+  for (const char* n : names) {
+    const std::string wanted = to_lower_ascii(n);
     for (std::size_t i = 0; i < header.size(); ++i)
-      if (header[i] == n) return static_cast<int>(i);
+      if (to_lower_ascii(header[i]) == wanted) return static_cast<int>(i);
+  }
   return -1;
 }
 

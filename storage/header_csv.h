@@ -21,7 +21,8 @@ struct CsvRecord {
 struct HeaderCsv {
   std::vector<std::string> header;
   std::vector<CsvRecord> records;
-  // The column of the first of `names` the header has; -1 when none.
+  // The column of the first of `names` the header has, in any case (a survey tool's "Participant"
+  // is participant); -1 when none.
   int column(std::initializer_list<const char*> names) const;
 };
 

@@ -192,6 +192,11 @@ StudyScores score_study(const std::vector<StudyStimulus>& key, const std::vector
       s.excluded.push_back(id + ": answered no attention check");
       continue;
     }
+    if (std::all_of(p.scores.begin(), p.scores.end(), [](const std::vector<double>& v) { return v.empty(); })) {
+      ++s.excluded_unrated;
+      s.excluded.push_back(id + ": rated no transfer stimulus (answered the attention checks only)");
+      continue;
+    }
     ++s.included;
     s.responses_used += p.scores[0].size();
     included.push_back(&p);
@@ -297,7 +302,8 @@ nlohmann::json study_scores_json(const StudyScores& s) {
                           {"factors", factors_json(c.factors)}, {"paired_t_tests", comparisons_json(c.comparisons)}});
   return {{"level", s.level},
           {"participants", {{"total", s.participants}, {"included", s.included}, {"excluded_attention", s.excluded_attention},
-                            {"excluded_no_check", s.excluded_unchecked}, {"excluded", s.excluded}}},
+                            {"excluded_no_check", s.excluded_unchecked}, {"excluded_no_rating", s.excluded_unrated},
+                            {"excluded", s.excluded}}},
           {"responses", s.responses},
           {"factors", factors_json(s.factors)},
           {"paired_t_tests", comparisons_json(s.comparisons)},
@@ -308,7 +314,8 @@ nlohmann::json study_scores_json(const StudyScores& s) {
 std::string study_scores_text(const StudyScores& s) {
   std::ostringstream out;
   out << "participants: " << s.participants << ", included " << s.included << ", excluded " << s.excluded_attention
-      << " for a failed attention check and " << s.excluded_unchecked << " for answering none\n";
+      << " for a failed attention check, " << s.excluded_unchecked << " for answering none and " << s.excluded_unrated
+      << " for rating no transfer stimulus\n";
   for (const auto& e : s.excluded) out << "  excluded " << e << "\n";
   if (s.included == 0) {  // no figures to show: no table of dashes
     out << "no participant left to score\n";

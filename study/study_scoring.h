@@ -5,7 +5,8 @@
 //
 // Attention checks (A and B the same video): passed when every answer given is 3; a check with no
 // answer at all is not answered. A participant who fails one is excluded; so is one who answered no
-// check (nothing shows they attended); both counted.
+// check (nothing shows they attended), and one who rated no transfer stimulus (answered the checks
+// only); all three counted.
 // Per factor, over the included participants: each participant's mean over their stimuli, the mean
 // of those with its Student-t confidence interval, a one-sample t-test against 3, and paired t-tests
 // between every two factors (on the participants' means; Holm-adjusted p over those of the 15
@@ -69,7 +70,7 @@ struct StudyConditionScores {
 
 struct StudyScores {
   double level = 0.95;
-  std::size_t participants = 0, included = 0, excluded_attention = 0, excluded_unchecked = 0;
+  std::size_t participants = 0, included = 0, excluded_attention = 0, excluded_unchecked = 0, excluded_unrated = 0;
   std::vector<std::string> excluded;  // "ID: failed check1-1" / "ID: answered no attention check"
   std::size_t responses = 0, responses_used = 0;
   std::vector<FactorScore> factors;   // over all stimuli, in kStudyFactors order

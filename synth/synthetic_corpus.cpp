@@ -111,11 +111,28 @@ void write_interval(const SynthCorpusOptions& o, const SpeakerStyle& style, cons
   if (o.audio_files) write_audio_file((raw / (job.id + ".mp3")).string(), sp.audio, sp.sample_rate);
 }
 
+// The speakers of an earlier synthetic corpus in `root` (its style_params.csv's first column), read
+// before this run overwrites it. Empty when there is none.
+std::set<std::string> earlier_corpus_speakers(const fs::path& root) {
+  std::set<std::string> out;
+  std::ifstream in(root / kStyleParamsFile);
+  std::string line;
+  if (!std::getline(in, line)) return out;  // the header
+  while (std::getline(in, line)) {
+    const std::string speaker = line.substr(0, line.find(','));
+    if (!speaker.empty()) out.insert(speaker);
+  }
+  return out;
+}
+
 // The files an earlier synthetic corpus in `root` left that this one did not write: interval files,
 // counterfactuals and audio/video of other ids or speakers (an earlier, larger corpus), which the
-// PATS ingest would fail as files without a row. Only synth-corpus' own folders are looked in.
+// PATS ingest would fail as files without a row. Only synth-corpus' own folders are looked in: the
+// speaker folders of this corpus' and the earlier one's speakers (`speakers`), and counterfactuals/.
+// A speaker folder a user added beside them is no file of theirs, and stays.
 std::size_t remove_stale_corpus_files(const fs::path& root, const std::vector<IntervalRecord>& records,
-                                      const std::vector<SpeakerStyle>& styles, const std::vector<EvaluationPair>& pairs) {
+                                      const std::vector<SpeakerStyle>& styles, const std::vector<EvaluationPair>& pairs,
+                                      const std::set<std::string>& speakers) {
   std::set<fs::path> written;
   for (const auto& r : records) {
     const std::string& speaker = styles[static_cast<std::size_t>(r.speaker)].name;
@@ -134,11 +151,13 @@ std::size_t remove_stale_corpus_files(const fs::path& root, const std::vector<In
     }
     if (fs::is_empty(folder, ec) && !ec) fs::remove(folder, ec);
   };
+  for (const std::string& speaker : speakers) {
+    std::error_code ec;
+    if (fs::is_directory(root / "processed" / speaker, ec)) sweep(root / "processed" / speaker, {".h5"});
+    if (fs::is_directory(root / "raw" / (speaker + "_cropped"), ec)) sweep(root / "raw" / (speaker + "_cropped"), {".mp4", ".mp3"});
+  }
   std::error_code ec;
-  for (const char* parent : {"processed", "raw"})
-    for (const auto& e : fs::directory_iterator(root / parent, ec))
-      if (e.is_directory()) sweep(e.path(), {".h5", ".mp4", ".mp3"});
-  sweep(root / "counterfactuals", {".h5"});
+  if (fs::is_directory(root / "counterfactuals", ec)) sweep(root / "counterfactuals", {".h5"});
   return removed;
 }
 
@@ -179,6 +198,14 @@ SynthCorpusReport generate_synthetic_corpus(const SynthCorpusOptions& o) {
   if (fs::exists(root / "cmu_intervals_df.csv", ec) && !fs::exists(root / kStyleParamsFile, ec))
     throw InputError(o.out_dir, "holds a PATS corpus synth-corpus did not write (cmu_intervals_df.csv without " +
                                     std::string(kStyleParamsFile) + "): give --out a folder of its own");
+  // Nor a folder with the corpus' own folders or files that no synth-corpus run wrote (a PATS
+  // download without its CSV yet): their files would be overwritten or removed as stale.
+  if (!fs::exists(root / kStyleParamsFile, ec))
+    for (const char* name : {"processed", "raw", "counterfactuals", "manifests", "counterfactuals.csv"})
+      if (fs::exists(root / name, ec))
+        throw InputError(o.out_dir, std::string("holds ") + name + " but no " + kStyleParamsFile +
+                                        ": no synthetic corpus wrote it; give --out a new or empty folder");
+  const std::set<std::string> earlier_speakers = earlier_corpus_speakers(root);
   fs::create_directories(root, ec);
   if (ec || !fs::is_directory(root))
     throw InputError(o.out_dir, "cannot create the output folder" + (ec ? ": " + ec.message() : std::string()));
@@ -330,7 +357,11 @@ SynthCorpusReport generate_synthetic_corpus(const SynthCorpusOptions& o) {
   write_text_file(root / kEvalPairsManifest, pairs_csv.str());
   write_text_file(root / kTranscriptsManifest, transcripts_csv.str());
 
-  if (!o.manifests_only) report.stale_files_removed = remove_stale_corpus_files(root, records, styles, pairs);
+  if (!o.manifests_only) {
+    std::set<std::string> speakers = earlier_speakers;
+    for (const auto& s : styles) speakers.insert(s.name);
+    report.stale_files_removed = remove_stale_corpus_files(root, records, styles, pairs, speakers);
+  }
 
   report.speakers = styles.size();
   report.unseen_speakers = static_cast<std::size_t>(std::count_if(styles.begin(), styles.end(), [](const SpeakerStyle& s) { return s.unseen; }));

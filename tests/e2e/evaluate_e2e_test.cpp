@@ -459,6 +459,16 @@ TEST_F(EvaluateE2e, BadPairsAreReportedOneByOneAndTheRestEvaluated) {
     EXPECT_NE(out.find("--ablation"), std::string::npos) << out;
     EXPECT_FALSE(fs::exists(out4 / "report.json"));
   }
+  // Too few resamples for a 95 % interval, and a seed no unsigned number is: usage errors.
+  const std::string base = binary_path() + " evaluate --db " + db() + " --model " + model() + " --bank " + bank() + " --pairs " +
+                           pairs.string() + " --out " + (dir_->path() / "few").string();
+  EXPECT_EQ(run_command(base + " --bootstrap 2", &out, true), 2) << out;
+  EXPECT_NE(out.find("--bootstrap: needs a whole number of at least 100 (fewer resamples cannot place the ends of a 95 % interval)"),
+            std::string::npos)
+      << out;
+  EXPECT_EQ(run_command(base + " --seed -1", &out, true), 2) << out;
+  EXPECT_NE(out.find("needs a whole number from 0 to 18446744073709551615, got \"-1\""), std::string::npos) << out;
+  EXPECT_FALSE(fs::exists(dir_->path() / "few"));
 }
 
 // The default synthetic corpus' evaluation pairs (data_manifests/synthetic-default/eval_pairs.csv)

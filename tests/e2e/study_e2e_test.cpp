@@ -564,7 +564,13 @@ TEST_F(StudyE2e, ScreenshotCheckFailsOnUnpaintedVideosAndUndrawnQuestions) {
 
 TEST_F(StudyE2e, BadPairsAreReportedAndNoPairAtAllIsAFailure) {
   const fs::path bad = dir() / "bad_pairs.csv";
-  std::ofstream(bad) << "source,target_speaker\n999999,nobody\n888888,nobody\n";
+  // The third pair's target is its source's own speaker: no transfer to judge (as evaluate says).
+  std::ifstream first_pairs(pairs());
+  std::string first_line;
+  std::getline(first_pairs, first_line);
+  std::getline(first_pairs, first_line);
+  const auto first = split_csv_line(first_line);  // source_interval,source_speaker,target_speaker,...
+  std::ofstream(bad) << "source,target_speaker\n999999,nobody\n888888,nobody\n" << first[0] << "," << first[1] << "\n";
   std::string out;
   EXPECT_EQ(zsm("study --db " + db() + " --bank " + bank() + " --model " + model() + " --pairs " + bad.string() + " --out " +
                     (dir() / "bad_kit").string() + " --threads 1 --json",
@@ -575,6 +581,7 @@ TEST_F(StudyE2e, BadPairsAreReportedAndNoPairAtAllIsAFailure) {
   const auto error_line = out.substr(out.find("no pair of the study could be made"));
   EXPECT_NE(error_line.find("999999"), std::string::npos) << out;
   EXPECT_NE(error_line.find("888888"), std::string::npos) << out;
+  EXPECT_NE(error_line.find("the source's own speaker is the target: no style transfer to judge"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(dir() / "bad_kit"));  // nothing written
   EXPECT_EQ(zsm("study --db " + db() + " --out x", &out), 2) << out;  // usage: --bank, --model, --pairs missing
   EXPECT_NE(out.find("--bank is required"), std::string::npos) << out;

@@ -58,6 +58,27 @@ TEST(SynthCorpusE2e, IngestCataloguesTheCorpusWithNoFailure) {
   ingest.clear();
   ASSERT_EQ(run_command(binary_path() + " -q ingest " + out + " --db " + (dir / "catalog2.db").string() + " --json", &ingest), 0) << ingest;
   EXPECT_EQ(nlohmann::json::parse(ingest).at("intervals_ok").get<std::size_t>(), smaller.at("intervals").get<std::size_t>());
+  // A speaker folder a user added beside the corpus' own is not its to remove.
+  fs::create_directories(fs::path(out) / "processed" / "mine");
+  fs::create_directories(fs::path(out) / "raw" / "mine_cropped");
+  std::ofstream(fs::path(out) / "processed" / "mine" / "1.h5") << "mine";
+  std::ofstream(fs::path(out) / "raw" / "mine_cropped" / "1.mp4") << "mine";
+  ASSERT_EQ(run_command(binary_path() + " -q synth-corpus --out " + out + " --speakers 2 --unseen 0 --minutes-per-speaker 0.1 --seed 4", &text), 0)
+      << text;
+  EXPECT_TRUE(fs::exists(fs::path(out) / "processed" / "mine" / "1.h5"));
+  EXPECT_TRUE(fs::exists(fs::path(out) / "raw" / "mine_cropped" / "1.mp4"));
+  // Nor is a folder with PATS files and no CSV yet (a download in progress): refused, kept.
+  const fs::path download = dir / "download";
+  fs::create_directories(download / "processed" / "oliver");
+  std::ofstream(download / "processed" / "oliver" / "1.h5") << "oliver";
+  text.clear();
+  EXPECT_EQ(run_command(binary_path() + " -q synth-corpus --out " + download.string() + " --speakers 2 --unseen 0 --minutes-per-speaker 0.1",
+                        &text, true),
+            1)
+      << text;
+  EXPECT_NE(text.find("holds processed but no style_params.csv: no synthetic corpus wrote it"), std::string::npos) << text;
+  EXPECT_TRUE(fs::exists(download / "processed" / "oliver" / "1.h5"));
+  EXPECT_FALSE(fs::exists(download / "style_params.csv"));
   // A PATS corpus it did not write is refused, and kept as it was.
   fs::remove(fs::path(out) / "style_params.csv");
   const auto csv_size = fs::file_size(fs::path(out) / "cmu_intervals_df.csv");

@@ -139,6 +139,18 @@ TEST_F(TrainE2e, TrainsWritesCheckpointAndLossCurvesThenResumes) {
   EXPECT_EQ(rc, 1) << out;
   EXPECT_NE(out.find(model.string()), std::string::npos) << out;
   EXPECT_NE(out.find("config"), std::string::npos) << out;
+  // So are other style modalities or another seed (they were ignored), the checkpoint kept.
+  const std::string kept = read_text(model);
+  for (const auto& [flag, message] :
+       {std::pair<std::string, std::string>{"--style-modalities text,speech", "the checkpoint's style encoder reads text,speech,pose, not text,speech"},
+        {"--seed 9", "the checkpoint was trained with --seed 3, not 9"}}) {
+    rc = run_command(binary_path() + " train --db " + db() + " --threads 1 --config " + config_path() + " --out " + model.string() +
+                         " --epochs 4 --resume " + flag,
+                     &out, true);
+    EXPECT_EQ(rc, 1) << out;
+    EXPECT_NE(out.find(model.string() + ": --resume: " + message), std::string::npos) << out;
+  }
+  EXPECT_EQ(read_text(model), kept);
 }
 
 TEST_F(TrainE2e, StyleAblationTrains) {

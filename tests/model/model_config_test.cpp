@@ -154,7 +154,9 @@ TEST(ModelConfig, AKeysAddedLaterReadAsWhatOlderFilesMeant) {
                                      {std::string("\"output_smoothing\": 9"), "output_smoothing must be 0..8 passes"},
                                      {std::string("\"output_smoothing\": -1"), "output_smoothing must be 0..8 passes"},
                                      {std::string("\"motion_lags\": 6"), "motion_lags must be 0 or more, with 2^motion_lags below"},
-                                     {std::string("\"motion_lags\": -1"), "motion_lags must be 0 or more"}}) {
+                                     {std::string("\"motion_lags\": -1"), "motion_lags must be 0 or more"},
+                                     {std::string("\"epochs\": 0"), "epochs must be at least 1"},
+                                     {std::string("\"epochs\": -1"), "epochs must be at least 1"}}) {
     std::string wrong = j;
     const std::string key = bad.substr(0, bad.find(':'));
     const auto at = wrong.find(key);

@@ -557,6 +557,30 @@ TEST(RenderGraph, CanvasSideBySideGivesOnePanelPerTrackAndAnAudioFileOnThePosesC
   EXPECT_NEAR(f.at<cv::Vec3b>(10, 300)[1], 236, 8);
 }
 
+// H.264 frames are at most 16384 px wide: a side-by-side wider than that is refused with its width,
+// before any frame is drawn; 16384 itself is rendered.
+TEST(RenderGraph, ASideBySideWiderThanH264TakesIsRefusedWithItsWidth) {
+  TempDir tmp;
+  const std::string a = write_arm_pose(tmp / "a.h5", 3);
+  RenderOptions o = options(a, "", (tmp / "wide.mp4").string());
+  o.poses = {a, a, a};
+  o.canvas = {6000, 64};
+  o.layout = RenderLayout::kSideBySide;
+  try {
+    run_render(o);
+    ADD_FAILURE() << "rendered 18000 px wide";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.path(), o.out);
+    EXPECT_NE(e.problem().find("a side-by-side of 3 panels 6000 px wide is 18000 px wide; H.264 frames are at most 16384"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(o.out));
+  o.poses = {a, a};
+  o.canvas = {8192, 64};
+  EXPECT_EQ(run_render(o).width, 16384);
+}
+
 TEST(RenderGraph, UnreadableInputsNameTheFileAndLeaveNoOutput) {
   TempDir tmp;
   const std::string video = (tmp / "src.mp4").string();

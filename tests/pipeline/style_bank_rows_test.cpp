@@ -154,6 +154,28 @@ TEST(StyleQueries, AVectorThatIsNotFiniteIsRefused) {
   EXPECT_EQ(query_style_bank(bank, q).matches.size(), 2u);  // the two speakers
 }
 
+// A vector of values whose squares underflow float (1e-42) has a direction all the same: it ranks
+// as the same vector at a usual size does, with finite scores, over speakers and over segments.
+TEST(StyleQueries, AVectorOfTinyValuesRanksAsItsDirectionDoes) {
+  testing::TempDir dir;
+  StyleBank bank = StyleBank::open((dir / "bank.db").string());
+  bank.put_speakers(kModel, {speaker("a", 3, 1), speaker("b", 3, 2)});
+  for (bool segments : {false, true}) {
+    StyleQuery usual, tiny;
+    usual.vector = {1.f, -2.f, 3.f, 0.5f};
+    for (float x : usual.vector) tiny.vector.push_back(x * 1e-42f);
+    usual.over_segments = tiny.over_segments = segments;
+    const auto a = query_style_bank(bank, usual).matches, b = query_style_bank(bank, tiny).matches;
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(a[i].speaker, b[i].speaker);
+      EXPECT_EQ(a[i].vector_id, b[i].vector_id);
+      EXPECT_TRUE(std::isfinite(b[i].score));
+      EXPECT_NEAR(a[i].score, b[i].score, 1e-3);  // 1e-42 keeps about three digits in float
+    }
+  }
+}
+
 // --segment's forms (what `style query` checks before opening the bank, so that a malformed one is
 // a usage error): a vector id bare or as #id, or INTERVAL_ID:FIRST_FRAME whose interval may hold
 // colons itself.

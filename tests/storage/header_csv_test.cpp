@@ -7,6 +7,17 @@
 namespace zsm {
 namespace {
 
+// Column names match in any case, the first name given that the header has winning.
+TEST(HeaderCsv, ColumnsAreFoundByNameInAnyCase) {
+  HeaderCsv csv;
+  csv.header = {"Timestamp", "Participant", "SESSION", "stimulus"};
+  EXPECT_EQ(csv.column({"participant"}), 1);
+  EXPECT_EQ(csv.column({"session"}), 2);
+  EXPECT_EQ(csv.column({"Stimulus"}), 3);
+  EXPECT_EQ(csv.column({"absent", "timestamp"}), 0);
+  EXPECT_EQ(csv.column({"absent"}), -1);
+}
+
 // A field is a number only when the whole of it is one, and a finite one.
 TEST(HeaderCsv, ParseFiniteDoubleTakesWholeFiniteFieldsOnly) {
   EXPECT_EQ(parse_finite_double("1.5"), 1.5);

@@ -3,6 +3,7 @@
 // condition (seen / unseen).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <fstream>
@@ -48,7 +49,9 @@ const char* kResponses =
     "P6,1,p01,7,3,,,,\n"   // not an answer
     "P6,1,zz9,3,3,,,,\n"   // not in the key
     "P7,1,check1-1,,,,,,\n"  // a check left blank is no check answered
-    "P7,1,p01,1,3,,,,\n";
+    "P7,1,p01,1,3,,,,\n"
+    "P8,1,check1-1,3,3,3,3,3,3\n"  // passed the check, rated nothing
+    "P8,1,p01,,,,,,\n";
 
 TEST(StudyScoring, OrientsAnswersTowardsTheModel) {
   EXPECT_EQ(oriented_score(5, 'B'), 5);
@@ -76,10 +79,13 @@ TEST(StudyScoring, HandMadeAnswersGiveTheKnownFigures) {
     EXPECT_EQ(more[0], header_only + ": no answers, only the header (is this the export of a finished session?)");
   }
   const StudyScores s = score_study(key(), responses);
-  EXPECT_EQ(s.participants, 6u);  // not P6: its one readable row names a stimulus not in the key
+  EXPECT_EQ(s.participants, 7u);  // not P6: its one readable row names a stimulus not in the key
   EXPECT_EQ(s.included, 3u);
   EXPECT_EQ(s.excluded_attention, 1u);
   EXPECT_EQ(s.excluded_unchecked, 2u);  // P5, P7
+  EXPECT_EQ(s.excluded_unrated, 1u);    // P8
+  EXPECT_NE(std::find(s.excluded.begin(), s.excluded.end(), "P8: rated no transfer stimulus (answered the attention checks only)"),
+            s.excluded.end());
   ASSERT_EQ(s.problems.size(), 2u);     // the repeat and the unknown stimulus
   ASSERT_EQ(s.factors.size(), 6u);
   // Overall: participants' means 4.5, 4, 5.
@@ -301,7 +307,8 @@ TEST(StudyScoring, ARowOfAnotherSessionIsLeftOutSaid) {
   ASSERT_EQ(s.problems.size(), 1u);
   EXPECT_EQ(s.problems[0], path + ": line 21: stimulus p01 is in session 1 of the key, not 2: left out (another study's answers, or an "
                                   "edited file?)");
-  EXPECT_EQ(s.included, 4u);  // P5 passed its check; its one rating is the row left out
+  EXPECT_EQ(s.included, 3u);  // P5 passed its check, but its one rating is the row left out: it rated nothing
+  EXPECT_EQ(s.excluded_unrated, 1u);
   EXPECT_NEAR(s.factors[0].mean.mean, 19.0 / 6, 1e-12);  // P1-P3's figures, as without the row (P5 adds none)
   // A key without sessions (a hand-made one: the column is optional) checks none.
   std::vector<StudyStimulus> no_sessions = conditions_key();

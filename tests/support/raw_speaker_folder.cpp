@@ -72,6 +72,8 @@ void write_synthetic_openpose(const fs::path& folder, const std::string& stem, s
       }
       body[3] = cx + dx;  // neck
       body[4] = cy;
+      body[6] = cx + dx - scale * 20;  // the right shoulder beside it (the grid put it on the neck: no shoulder width)
+      body[7] = cy;
       for (int k = 0; k < 21; ++k) {
         left.insert(left.end(), {cx + dx + scale * (40 + k), cy + scale * (30 + k), 0.6});
         right.insert(right.end(), {cx + dx - scale * (40 + k), cy + scale * (30 + k), 0.6});
