@@ -6,15 +6,19 @@
 namespace zsm {
 
 RenderEncodeNode::RenderEncodeNode(const std::string& out, const Mp4Settings& settings,
-                                   std::unique_ptr<AudioReader> audio, RenderAudioClock clock)
-    : writer_(out, settings), audio_(std::move(audio)), clock_(clock), rate_(settings.audio_sample_rate) {}
+                                   std::unique_ptr<AudioReader> audio, RenderAudioClock clock, double pose_time_origin)
+    : writer_(out, settings),
+      audio_(std::move(audio)),
+      clock_(clock),
+      pose_time_origin_(pose_time_origin),
+      rate_(settings.audio_sample_rate) {}
 
 RenderEncodeNode::~RenderEncodeNode() = default;
 
 void RenderEncodeNode::operator()(const RenderFrame& frame) {
   if (audio_ && !aligned_) {
     // The audio time at output time 0, on the audio file's clock.
-    const double at = clock_ == RenderAudioClock::kSourceContainer ? frame.source_pts : frame.pose_time;
+    const double at = clock_ == RenderAudioClock::kSourceContainer ? frame.source_pts : pose_time_origin_ + frame.pose_time;
     const auto offset = static_cast<std::int64_t>(std::llround((at - audio_->start_seconds()) * rate_));
     if (offset >= 0) {
       skip_ = offset;

@@ -17,7 +17,7 @@ namespace zsm {
 
 enum class RenderAudioClock {
   kSourceContainer,  // the audio shares the video's container clock (the video's own audio track)
-  kPoseClock,        // the audio's time 0 is pose time 0 (a separate speech file for the poses)
+  kPoseClock,        // pose time 0 is the audio file's time `pose_time_origin` (a separate speech file for the poses)
 };
 
 struct RenderEncodeStats {
@@ -35,8 +35,10 @@ class RenderEncodeNode {
  public:
   // `audio` may be null (a silent video). Creates <out>.tmp; finish() renames it to `out`, and
   // destroying the node without finish() removes it.
+  // kPoseClock: pose time 0 is the audio file's container time `pose_time_origin` (0 for a speech
+  // file; a recording's first video frame, where raw ingest's poses and features start).
   RenderEncodeNode(const std::string& out, const Mp4Settings& settings, std::unique_ptr<AudioReader> audio,
-                   RenderAudioClock clock);
+                   RenderAudioClock clock, double pose_time_origin = 0);
   ~RenderEncodeNode();
 
   void operator()(const RenderFrame& frame);
@@ -48,6 +50,7 @@ class RenderEncodeNode {
   Mp4Writer writer_;
   std::unique_ptr<AudioReader> audio_;
   RenderAudioClock clock_;
+  double pose_time_origin_ = 0;
   int rate_ = 0;
   bool aligned_ = false;
   std::int64_t skip_ = 0;           // source samples still to drop before output time 0

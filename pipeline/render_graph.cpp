@@ -142,9 +142,25 @@ RenderReport run_render(const RenderOptions& o) {
   // Audio: the file given, else the video's own track, else none.
   std::unique_ptr<AudioReader> audio;
   RenderAudioClock clock = RenderAudioClock::kPoseClock;
+  double pose_time_origin = 0;
   if (!o.audio.empty()) {
     audio = open_audio(o.audio);
     report.audio_source = o.audio;
+    // A recording with its video (the raw ingest's source, say): the poses start at its first
+    // video frame, as the raw ingest aligns their speech, not at the container's start. One frame
+    // at most is cover art, no video.
+    try {
+      const std::vector<double> frames = video_frame_times(o.audio);
+      if (frames.size() > 1) {
+        pose_time_origin = frames.front();
+        if (std::abs(pose_time_origin - audio->start_seconds()) > 0.01)
+          report.notes.push_back(o.audio + " has a video stream, whose first frame is at " + seconds_text(pose_time_origin) +
+                                 " and its audio at " + seconds_text(audio->start_seconds()) +
+                                 ": pose time 0 is that first frame (where the raw ingest starts a video's poses and speech)");
+      }
+    } catch (const InputError&) {
+      // no video stream (a speech file): its audio's time 0 is pose time 0
+    }
   } else if (!o.video.empty()) {
     try {
       audio = open_audio(o.video);
@@ -280,7 +296,7 @@ RenderReport run_render(const RenderOptions& o) {
   const auto out_dir = std::filesystem::path(o.out).parent_path();
   std::error_code ec;
   if (!out_dir.empty()) std::filesystem::create_directories(out_dir, ec);
-  RenderEncodeNode encoder(o.out, ms, std::move(audio), clock);
+  RenderEncodeNode encoder(o.out, ms, std::move(audio), clock, pose_time_origin);
   const RenderDrawNode draw_body(plan);
   std::unique_ptr<ProgressBar> progress;
   if (o.progress) progress = std::make_unique<ProgressBar>("render", expected_frames);

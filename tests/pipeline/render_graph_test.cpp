@@ -557,6 +557,42 @@ TEST(RenderGraph, CanvasSideBySideGivesOnePanelPerTrackAndAnAudioFileOnThePosesC
   EXPECT_NEAR(f.at<cv::Vec3b>(10, 300)[1], 236, 8);
 }
 
+// A recording whose video starts 0.5 s after its audio (a camera's late first frame): raw ingest
+// starts its poses and speech at the first video frame, so --audio with that recording puts pose
+// time 0 there too, and says so. Its 1 kHz beep at 3.0 s of the container is at 2.5 s of the poses.
+TEST(RenderGraph, AnAudioFileWithAVideoStreamStartsThePosesAtItsFirstVideoFrame) {
+  TempDir tmp;
+  const std::string recording = (tmp / "late.mp4").string();
+  {
+    Mp4Settings s;
+    s.width = 64;
+    s.height = 64;
+    s.fps = 15;
+    s.time_base = 90000;
+    s.audio_sample_rate = 48000;
+    Mp4Writer writer(recording, s);
+    std::vector<float> audio(static_cast<std::size_t>(4.0 * 48000), 0.0f);
+    for (std::size_t i = 3 * 48000; i < 3 * 48000 + 4800; ++i)
+      audio[i] = 0.5f * static_cast<float>(std::sin(2 * M_PI * 1000.0 * static_cast<double>(i) / 48000.0));
+    writer.add_audio(audio.data(), audio.size());
+    const Yuv420Image grey = make_yuv420_image(64, 64, kGrey);
+    for (int i = 0; i < 52; ++i) writer.add_frame(grey, 0.5 + i / 15.0, 1 / 15.0);
+    writer.finish();
+  }
+  ASSERT_NEAR(video_frame_times(recording).front(), 0.5, 1e-3);
+  RenderOptions o = options(write_arm_pose(tmp / "p.h5", 52), "", (tmp / "out.mp4").string());
+  o.canvas = {160, 120};
+  o.audio = recording;
+  const RenderReport r = run_render(o);
+  EXPECT_TRUE(has_note(r, recording + " has a video stream, whose first frame is at 0.50 s and its audio at 0.00 s: pose time 0 is that first frame"))
+      << ::testing::PrintToString(r.notes);
+  const DecodedAudio out = decode_audio(o.out);
+  std::size_t onset = 0;
+  while (onset < out.samples.size() && std::abs(out.samples[onset]) < 0.1f) ++onset;
+  ASSERT_LT(onset, out.samples.size()) << "no beep in the output";
+  EXPECT_NEAR(out.start_seconds + static_cast<double>(onset) / out.sample_rate, 2.5, 0.03);
+}
+
 // H.264 frames are at most 16384 px wide: a side-by-side wider than that is refused with its width,
 // before any frame is drawn; 16384 itself is rendered.
 TEST(RenderGraph, ASideBySideWiderThanH264TakesIsRefusedWithItsWidth) {
