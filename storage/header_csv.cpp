@@ -1,5 +1,6 @@
 #include "storage/header_csv.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -34,8 +35,14 @@ HeaderCsv read_header_csv(const std::string& path, const std::string& unreadable
   HeaderCsv csv;
   csv.header = split_csv_line(line);
   for (auto& name : csv.header) name = trim_whitespace(name);
-  while (records.next(line))
-    if (!line.empty()) csv.records.push_back({records.line(), split_csv_line(line)});
+  while (records.next(line)) {
+    if (line.empty()) continue;
+    CsvRecord record{records.line(), split_csv_line(line)};
+    // A row of empty fields (",,,,": what a spreadsheet saves for rows it once had) is a blank line.
+    if (std::all_of(record.fields.begin(), record.fields.end(), [](const std::string& f) { return trim_whitespace(f).empty(); }))
+      continue;
+    csv.records.push_back(std::move(record));
+  }
   return csv;
 }
 

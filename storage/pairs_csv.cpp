@@ -1,5 +1,6 @@
 #include "storage/pairs_csv.h"
 
+#include <algorithm>
 #include <cctype>
 #include <filesystem>
 #include <fstream>
@@ -83,6 +84,8 @@ PairsCsv read_pairs_csv(const std::string& path) {
     if (trimmed.empty() || is_comment(trimmed)) continue;
     CsvRecord record{records.line(), split_csv_line(line)};
     for (auto& f : record.fields) f = trim_whitespace(f);
+    // A row of empty fields (",,,": what a spreadsheet saves for rows it once had) is a blank line.
+    if (std::all_of(record.fields.begin(), record.fields.end(), [](const std::string& f) { return f.empty(); })) continue;
     const std::string where = "line " + std::to_string(record.line);
     if (first) {
       first = false;

@@ -1,7 +1,7 @@
 #pragma once
 // A pairs file as a table, read the same way by evaluate's PAIRS.csv (eval/evaluation_pairs_csv.h),
 // a study's --pairs (study/study_pairs.h) and synthesize --pairs (storage/synthesis_pairs_csv.h), so
-// that a file one of them reads, the others read too. Blank lines and lines starting with '#' are
+// that a file one of them reads, the others read too. Blank lines, rows of empty fields (",,,") and lines starting with '#' are
 // skipped (but not "#42...", a bank vector as a style). A first row that names one of the pair columns (storage/pair_columns.h: source_interval,
 // target_speaker, reference_interval, condition, style_scale, or their other names) is the header,
 // and the columns are found by name. Without one, the columns are

@@ -2,10 +2,25 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <limits>
+
+#include "tests/support/temp_dir.h"
 
 namespace zsm {
 namespace {
+
+// A row of empty fields (",,,,": a spreadsheet's rows it once had) is a blank line, not a record.
+TEST(HeaderCsv, RowsOfEmptyFieldsAreBlankLines) {
+  testing::TempDir dir;
+  const std::string path = (dir / "r.csv").string();
+  std::ofstream(path) << "participant,stimulus,answer\nP1,p01,3\n,,\n , ,\n\nP2,p01,\n";
+  const HeaderCsv csv = read_header_csv(path, "unreadable", "empty");
+  ASSERT_EQ(csv.records.size(), 2u);
+  EXPECT_EQ(csv.records[0].line, 2u);
+  EXPECT_EQ(csv.records[1].line, 6u);
+  EXPECT_EQ(csv.records[1].field(0), "P2");
+}
 
 // Column names match in any case, the first name given that the header has winning.
 TEST(HeaderCsv, ColumnsAreFoundByNameInAnyCase) {

@@ -88,7 +88,9 @@ TEST(PairsCsv, WithoutAHeaderTheColumnsAreSourceTargetCondition) {
 // and study, "style" for synthesize): a field past the row's end is missing, one that is there empty.
 TEST(PairsCsv, ARowWithoutItsSourceOrTargetSaysWhichAndWhetherMissingOrEmpty) {
   testing::TempDir dir;
-  const auto t = read_pairs_csv(write(dir, "42\n42,\n,ann\n , \n42,ann\n"));
+  // " , ,seen": both empty in a row that holds something; ",,," and " , " hold nothing at all
+  // (what a spreadsheet saves for rows it once had): blank lines, skipped.
+  const auto t = read_pairs_csv(write(dir, "42\n42,\n,ann\n , ,seen\n,,,\n , \n42,ann\n"));
   ASSERT_EQ(t.records.size(), 5u);
   const std::string needs = "needs a source interval and a target speaker: ";
   EXPECT_EQ(t.missing_pair_problem(t.records[0], "target speaker"), needs + "the target speaker is missing (the row has 1 field)");
