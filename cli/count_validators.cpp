@@ -26,6 +26,8 @@ CLI::Validator whole_number_in(long long low, long long high, const std::string&
 
 CLI::Validator at_least_one() { return whole_number_in(1, std::numeric_limits<long long>::max(), "a whole number of at least 1"); }
 
+CLI::Validator at_least_zero() { return whole_number_in(0, std::numeric_limits<long long>::max(), "a whole number of at least 0"); }
+
 CLI::Validator at_least(long long low, const std::string& why) {
   return whole_number_in(low, std::numeric_limits<long long>::max(), "a whole number of at least " + std::to_string(low) + " (" + why + ")");
 }

@@ -8,8 +8,9 @@ namespace zsm {
 
 inline constexpr long long kMaxThreads = 1024;
 
-// A whole number of at least 1.
+// A whole number of at least 1; of at least 0.
 CLI::Validator at_least_one();
+CLI::Validator at_least_zero();
 // A whole number of at least `low`; `why` says why fewer will not do (appended to the message).
 CLI::Validator at_least(long long low, const std::string& why);
 // A seed: a whole number from 0 to 2^64 - 1 (CLI11 reads "-1" into an unsigned as 2^64 - 1, and

@@ -27,11 +27,11 @@ void add_synth_corpus_command(CLI::App& app, int& exit_status) {
   auto opts = std::make_shared<synth::SynthCorpusOptions>();
   auto json = std::make_shared<bool>(false);
   auto no_audio = std::make_shared<bool>(false);
-  cmd->add_option("--out", opts->out_dir, "Output folder (created; existing files are overwritten)")->required();
+  cmd->add_option("--out", opts->out_dir, "Output folder: new, empty, or an earlier synthetic corpus (replaced: its files this one does not write are removed)")->required();
   cmd->add_option("--speakers", opts->speakers, "Number of speakers")->capture_default_str()->check(CLI::Range(2, 899));
   cmd->add_option("--unseen", opts->unseen, "How many of them are unseen (held out of training), chosen by the seed")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(at_least_zero());
   cmd->add_option("--minutes-per-speaker", opts->minutes_per_speaker, "Minutes of speech per speaker")
       ->capture_default_str()
       ->check(CLI::Range(0.05, 120.0));
