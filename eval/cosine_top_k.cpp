@@ -19,28 +19,31 @@ int blas_int(std::size_t n) {
   return static_cast<int>(n);
 }
 
-std::vector<float> unit(const std::vector<float>& v) {
+// Scales n floats to unit length. A vector shorter than about 3e-39 (values near 1e-42) has an
+// inverse norm past float's range: scaled in double then, not multiplied by an infinity.
+void scale_to_unit(float* p, std::size_t n) {
   double sq = 0;
-  for (const float x : v) sq += static_cast<double>(x) * x;
-  std::vector<float> out(v);
-  if (sq > 0) {
-    const auto inv = static_cast<float>(1.0 / std::sqrt(sq));
-    for (auto& x : out) x *= inv;
+  for (std::size_t i = 0; i < n; ++i) sq += static_cast<double>(p[i]) * p[i];
+  if (sq <= 0) return;
+  const double inv = 1.0 / std::sqrt(sq);
+  if (inv > static_cast<double>(std::numeric_limits<float>::max())) {
+    for (std::size_t i = 0; i < n; ++i) p[i] = static_cast<float>(static_cast<double>(p[i]) * inv);
+    return;
   }
+  const auto inv_f = static_cast<float>(inv);
+  for (std::size_t i = 0; i < n; ++i) p[i] *= inv_f;
+}
+
+std::vector<float> unit(const std::vector<float>& v) {
+  std::vector<float> out(v);
+  scale_to_unit(out.data(), out.size());
   return out;
 }
 
 }  // namespace
 
 void normalize_rows(Array2D<float>& rows) {
-  for (std::size_t r = 0; r < rows.rows; ++r) {
-    float* p = rows.row(r);
-    double sq = 0;
-    for (std::size_t c = 0; c < rows.cols; ++c) sq += static_cast<double>(p[c]) * p[c];
-    if (sq <= 0) continue;
-    const auto inv = static_cast<float>(1.0 / std::sqrt(sq));
-    for (std::size_t c = 0; c < rows.cols; ++c) p[c] *= inv;
-  }
+  for (std::size_t r = 0; r < rows.rows; ++r) scale_to_unit(rows.row(r), rows.cols);
 }
 
 std::vector<ScoredRow> cosine_top_k(const Array2D<float>& unit_rows, const std::vector<float>& query, std::size_t k) {

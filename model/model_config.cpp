@@ -154,7 +154,7 @@ void ModelConfig::validate(const std::string& origin) const {
   require(decoder_heads > 0 && d_model % decoder_heads == 0, "decoder_heads must divide d_model");
   require(decoder_layers > 0, "decoder_layers must be > 0");
   require(batch_size > 0 && train_hop > 0, "batch_size and train_hop must be > 0");
-  require(epochs >= 1, "epochs must be at least 1 (as train --epochs)");
+  require(epochs >= 0, "epochs must be 0 or more");
   require(lr > 0 && dis_lr > 0, "lr and dis_lr must be > 0");
   require(rec_loss == "l1" || rec_loss == "smooth_l1", "rec_loss must be l1 or smooth_l1");
   require(fader_loss == "confusion" || fader_loss == "linear" || fader_loss == "paper_clamp",
@@ -264,7 +264,11 @@ ModelConfig load_model_config(const std::string& name_or_path) {
   if (!in) throw InputError(name_or_path, "cannot read config file (use cpu, paper or a JSON file like configs/cpu.json)");
   std::stringstream ss;
   ss << in.rdbuf();
-  return model_config_from_json(ss.str(), name_or_path);
+  ModelConfig c = model_config_from_json(ss.str(), name_or_path);
+  // A config to train with trains (a checkpoint's own config, read by model_config_from_json, may
+  // hold the 0 of a run before this check).
+  if (c.epochs < 1) throw InputError(name_or_path, "config \"" + c.name + "\": epochs must be at least 1 (as train --epochs)");
+  return c;
 }
 
 }  // namespace zsm

@@ -146,20 +146,23 @@ RenderReport run_render(const RenderOptions& o) {
   if (!o.audio.empty()) {
     audio = open_audio(o.audio);
     report.audio_source = o.audio;
-    // A recording with its video (the raw ingest's source, say): the poses start at its first
-    // video frame, as the raw ingest aligns their speech, not at the container's start. One frame
-    // at most is cover art, no video.
-    try {
-      const std::vector<double> frames = video_frame_times(o.audio);
-      if (frames.size() > 1) {
-        pose_time_origin = frames.front();
-        if (std::abs(pose_time_origin - audio->start_seconds()) > 0.01)
-          report.notes.push_back(o.audio + " has a video stream, whose first frame is at " + seconds_text(pose_time_origin) +
-                                 " and its audio at " + seconds_text(audio->start_seconds()) +
-                                 ": pose time 0 is that first frame (where the raw ingest starts a video's poses and speech)");
+    // A recording with its video (the raw ingest's source, say), under poses on a canvas: the
+    // poses start at its first video frame, as the raw ingest aligns their speech, not at the
+    // container's start. One frame at most is cover art, no video. (Over a --video, pose time is
+    // that video's, from --pose-start, and the audio file's time 0 is pose time 0, as before.)
+    if (o.video.empty()) {
+      try {
+        const std::vector<double> frames = video_frame_times(o.audio);
+        if (frames.size() > 1) {
+          pose_time_origin = frames.front();
+          if (std::abs(pose_time_origin - audio->start_seconds()) > 0.01)
+            report.notes.push_back(o.audio + " has a video stream, whose first frame is at " + seconds_text(pose_time_origin) +
+                                   " and its audio at " + seconds_text(audio->start_seconds()) +
+                                   ": pose time 0 is that first frame (where the raw ingest starts a video's poses and speech)");
+        }
+      } catch (const InputError&) {
+        // no video stream (a speech file): its audio's time 0 is pose time 0
       }
-    } catch (const InputError&) {
-      // no video stream (a speech file): its audio's time 0 is pose time 0
     }
   } else if (!o.video.empty()) {
     try {

@@ -130,12 +130,6 @@ StyleQueryResult query_style_bank(const StyleBank& bank, const StyleQuery& q) {
       throw InputError(r.query_label, "value " + std::to_string(bad - v.begin()) + " is not a number (NaN or infinity)");
     if (std::all_of(v.begin(), v.end(), [](float x) { return x == 0.f; }))
       throw InputError(r.query_label, "is all zeros: it has no direction to compare by cosine");
-    // Values so small that their squares underflow float (1e-42 each) would give a zero norm and
-    // NaN scores: the same direction at a size float can measure (cosine does not see the size).
-    double largest = 0;
-    for (float x : v) largest = std::max(largest, std::abs(static_cast<double>(x)));
-    if (largest < 1e-15)
-      for (float& x : v) x = static_cast<float>(static_cast<double>(x) / largest);
   }
   if (!q.over_segments) {
     r.matches = nearest_speakers(bank, v, q.k, exclude_speaker, q.condition);

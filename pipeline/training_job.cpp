@@ -184,9 +184,12 @@ TrainingJobResult run_training_job(const TrainingJobOptions& a) {
       throw InputError(a.out, "--resume: the checkpoint's style encoder reads " + style_modalities_to_string(info.style_modalities) +
                                   ", not " + style_modalities_to_string(modalities) +
                                   ": resume without --style-modalities, or train a new model with another --out");
-    const auto state = nlohmann::json::parse(file.metadata_json).at("training_state");
-    const auto seed = state.at("seed").get<std::uint64_t>();
-    if (a.seed_given && a.seed != seed)
+    // parse_checkpoint_metadata has read the metadata; its seed is checked where Trainer::resume reads it.
+    const auto meta = nlohmann::json::parse(file.metadata_json);
+    const bool has_seed = meta.contains("training_state") && meta["training_state"].is_object() &&
+                          meta["training_state"].contains("seed") && meta["training_state"]["seed"].is_number_unsigned();
+    const std::uint64_t seed = has_seed ? meta["training_state"]["seed"].get<std::uint64_t>() : 0;
+    if (a.seed_given && has_seed && a.seed != seed)
       throw InputError(a.out, "--resume: the checkpoint was trained with --seed " + std::to_string(seed) + ", not " +
                                   std::to_string(a.seed) + ": resume without --seed, or train a new model with another --out");
     modalities = info.style_modalities;

@@ -1,5 +1,7 @@
 #include "storage/intervals_csv.h"
 
+#include <algorithm>
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -111,6 +113,8 @@ IntervalsCsv read_intervals_csv(const std::string& path) {
     const std::size_t line_no = records.line();
     if (line.empty()) continue;
     const auto f = split_csv_line(line);
+    // A row of empty fields (",,,,": a spreadsheet's leftover row) is a blank line.
+    if (std::all_of(f.begin(), f.end(), [](const std::string& x) { return trim_whitespace(x).empty(); })) continue;
     const auto where = path + ":" + std::to_string(line_no) + ": ";
     if (f.size() < header.size()) {
       out.bad_rows.push_back(where + "has " + std::to_string(f.size()) + " fields, the header has " +

@@ -46,8 +46,11 @@ std::string PairsCsv::layout_problem(const CsvRecord& record) const {
                "\"); a comma inside a field needs the field in double quotes";
     return "";
   }
-  if (record.fields.size() <= 3) return "";
-  return "has " + std::to_string(record.fields.size()) +
+  // Empty fields at the end (a spreadsheet's trailing commas) carry nothing.
+  std::size_t used = record.fields.size();
+  while (used > 0 && record.fields[used - 1].empty()) --used;
+  if (used <= 3) return "";
+  return "has " + std::to_string(used) +
          " fields; without a header row a pairs file has source_interval,target_speaker[,condition] (add a header row to carry "
          "other columns)";
 }

@@ -86,9 +86,13 @@ PatsCorpusListing list_pats_corpus(const std::string& root_text) {
 
   // Each bad row's failure names the interval and speaker when they read (a bad time or dataset),
   // so that the interval's failure is found by its id, and a shard takes the row it owns.
-  const auto bad_rows = [&](const IntervalsCsv& csv, const fs::path& path) {
+  // (The main CSV's rows only: a refused row of the transforms CSV may share its id with a good
+  // interval of the main one, and a name that is not UTF-8 is not put in a failure's id.)
+  const auto bad_rows = [&](const IntervalsCsv& csv, const fs::path& path, bool name_intervals) {
     std::map<std::size_t, const IntervalRow*> refused_at;
-    for (const auto& row : csv.refused_rows) refused_at[row.line] = &row;
+    if (name_intervals)
+      for (const auto& row : csv.refused_rows)
+        if (is_utf8(row.interval_id) && is_utf8(row.speaker)) refused_at[row.line] = &row;
     for (const auto& bad : csv.bad_rows) {
       const std::string after_path = bad.substr(std::min(bad.size(), path.string().size() + 1));  // "<line>: <problem>"
       const std::size_t digits = after_path.find_first_not_of("0123456789");
@@ -115,7 +119,7 @@ PatsCorpusListing list_pats_corpus(const std::string& root_text) {
   std::set<std::pair<std::string, std::string>> named_elsewhere;
 
   const IntervalsCsv main_csv = read_intervals_csv(csv_path.string());
-  bad_rows(main_csv, csv_path);
+  bad_rows(main_csv, csv_path, true);
   refused_rows_use_their_files(main_csv);
   std::set<std::pair<std::string, std::string>> main_keys;
   for (const auto& row : main_csv.rows) {
@@ -157,7 +161,7 @@ PatsCorpusListing list_pats_corpus(const std::string& root_text) {
   if (fs::exists(transforms_path)) {
     try {
       const IntervalsCsv transforms = read_intervals_csv(transforms_path.string());
-      bad_rows(transforms, transforms_path);
+      bad_rows(transforms, transforms_path, false);
       refused_rows_use_their_files(transforms);
       for (const auto& row : transforms.rows) {
         const auto key = std::make_pair(row.speaker, row.interval_id);

@@ -111,16 +111,26 @@ void write_interval(const SynthCorpusOptions& o, const SpeakerStyle& style, cons
   if (o.audio_files) write_audio_file((raw / (job.id + ".mp3")).string(), sp.audio, sp.sample_rate);
 }
 
-// The speakers of an earlier synthetic corpus in `root` (its style_params.csv's first column), read
-// before this run overwrites it. Empty when there is none.
-std::set<std::string> earlier_corpus_speakers(const fs::path& root) {
+// The speakers whose folders an unfinished run may have left: kept from the start of a run until
+// its sweep of stale files is done, so that a run killed in between still has the earlier corpus'
+// speakers when it is rerun (style_params.csv names the new ones by then).
+constexpr const char* kSweepSpeakersFile = ".synth-corpus-speakers";
+
+// A speaker name that is one folder name (no separator, not . or ..): the sweep never leaves the corpus.
+bool plain_folder_name(const std::string& name) {
+  return !name.empty() && name != "." && name != ".." && name.find_first_of("/\\") == std::string::npos;
+}
+
+// The names in the first column of a CSV with a header (style_params.csv), or one a line (the
+// sweep file). Empty when the file does not exist.
+std::set<std::string> speakers_listed(const fs::path& file, bool has_header) {
   std::set<std::string> out;
-  std::ifstream in(root / kStyleParamsFile);
+  std::ifstream in(file);
   std::string line;
-  if (!std::getline(in, line)) return out;  // the header
+  if (has_header && !std::getline(in, line)) return out;
   while (std::getline(in, line)) {
     const std::string speaker = line.substr(0, line.find(','));
-    if (!speaker.empty()) out.insert(speaker);
+    if (plain_folder_name(speaker)) out.insert(speaker);
   }
   return out;
 }
@@ -205,7 +215,10 @@ SynthCorpusReport generate_synthetic_corpus(const SynthCorpusOptions& o) {
       if (fs::exists(root / name, ec))
         throw InputError(o.out_dir, std::string("holds ") + name + " but no " + kStyleParamsFile +
                                         ": no synthetic corpus wrote it; give --out a new or empty folder");
-  const std::set<std::string> earlier_speakers = earlier_corpus_speakers(root);
+  // The earlier corpus' speakers (its style_params.csv, and an unfinished run's list), read before
+  // this run overwrites them.
+  std::set<std::string> sweep_speakers = speakers_listed(root / kStyleParamsFile, true);
+  for (const auto& s : speakers_listed(root / kSweepSpeakersFile, false)) sweep_speakers.insert(s);
   fs::create_directories(root, ec);
   if (ec || !fs::is_directory(root))
     throw InputError(o.out_dir, "cannot create the output folder" + (ec ? ": " + ec.message() : std::string()));
@@ -214,6 +227,12 @@ SynthCorpusReport generate_synthetic_corpus(const SynthCorpusOptions& o) {
   if (o.threads > 0) limit.emplace(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(o.threads));
 
   const std::vector<SpeakerStyle> styles = sample_speaker_styles(o.speakers, o.unseen, o.seed);
+  for (const auto& s : styles) sweep_speakers.insert(s.name);
+  if (!o.manifests_only) {
+    std::ostringstream list;
+    for (const auto& s : sweep_speakers) list << s << '\n';
+    write_text_file(root / kSweepSpeakersFile, list.str());
+  }
   {  // First: it marks the folder as a synthetic corpus (the guard above), so a run killed before
      // its manifests is rerun, not refused.
     std::ostringstream style_csv;
@@ -358,9 +377,8 @@ SynthCorpusReport generate_synthetic_corpus(const SynthCorpusOptions& o) {
   write_text_file(root / kTranscriptsManifest, transcripts_csv.str());
 
   if (!o.manifests_only) {
-    std::set<std::string> speakers = earlier_speakers;
-    for (const auto& s : styles) speakers.insert(s.name);
-    report.stale_files_removed = remove_stale_corpus_files(root, records, styles, pairs, speakers);
+    report.stale_files_removed = remove_stale_corpus_files(root, records, styles, pairs, sweep_speakers);
+    fs::remove(root / kSweepSpeakersFile, ec);
   }
 
   report.speakers = styles.size();

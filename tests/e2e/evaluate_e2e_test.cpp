@@ -161,10 +161,14 @@ TEST_F(EvaluateE2e, EvaluatesTheCorpusPairsAndMatchesHandComputation) {
       EXPECT_EQ(r["conditions"][cond]["accuracy"]["self"][key]["value"].get<double>(),
                 r["conditions"][cond]["accuracy"]["model_sampled_style"][key]["value"].get<double>())
           << cond << " " << key;
+  std::size_t self_claims = 0;
   for (const auto& c : r["claims"])
     if (c["figure"].get<std::string>().find("vs ablation self") != std::string::npos) {
+      ++self_claims;
+      EXPECT_EQ(c["measured"], true) << c.dump();
       EXPECT_EQ(c["holds"], false) << c.dump();
     }
+  EXPECT_EQ(self_claims, 4u);
   for (const char* cond : {"seen", "unseen"}) {
     ASSERT_TRUE(r["conditions"].contains(cond)) << cond;
     const auto& g = r["conditions"][cond];

@@ -67,6 +67,17 @@ TEST(SynthCorpusE2e, IngestCataloguesTheCorpusWithNoFailure) {
       << text;
   EXPECT_TRUE(fs::exists(fs::path(out) / "processed" / "mine" / "1.h5"));
   EXPECT_TRUE(fs::exists(fs::path(out) / "raw" / "mine_cropped" / "1.mp4"));
+  EXPECT_FALSE(fs::exists(fs::path(out) / ".synth-corpus-speakers"));  // a finished run leaves no list
+  // A run killed before its sweep leaves the list of the speakers whose folders it may have left
+  // (style_params.csv names the new ones by then): the rerun sweeps them.
+  fs::create_directories(fs::path(out) / "processed" / "syn_gone");
+  std::ofstream(fs::path(out) / "processed" / "syn_gone" / "7.h5") << "stale";
+  std::ofstream(fs::path(out) / ".synth-corpus-speakers") << "syn_gone\n../outside\n";
+  ASSERT_EQ(run_command(binary_path() + " -q synth-corpus --out " + out + " --speakers 2 --unseen 0 --minutes-per-speaker 0.1 --seed 4", &text), 0)
+      << text;
+  EXPECT_FALSE(fs::exists(fs::path(out) / "processed" / "syn_gone" / "7.h5"));
+  EXPECT_TRUE(fs::exists(fs::path(out) / "processed" / "mine" / "1.h5"));
+  EXPECT_FALSE(fs::exists(fs::path(out) / ".synth-corpus-speakers"));
   // Nor is a folder with PATS files and no CSV yet (a download in progress): refused, kept.
   const fs::path download = dir / "download";
   fs::create_directories(download / "processed" / "oliver");

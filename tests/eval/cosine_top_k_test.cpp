@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 namespace zsm {
@@ -23,6 +24,28 @@ TEST(CosineTopK, FindsTheMostSimilarRowsBestFirstWhateverTheirLength) {
   EXPECT_EQ(cosine_top_k(rows, {1, 0, 0}, 10).size(), 5u);
   EXPECT_EQ(cosine_top_k(rows, {1, 0, 0}, 10).back().row, 3u);  // opposite direction: last
   EXPECT_THROW(cosine_top_k(rows, {1, 0}, 1), std::exception);
+}
+
+// Rows and queries of values near 1e-42 (a norm whose inverse is past float's range) have a
+// direction all the same: unit rows, finite scores, the ranking of the same vectors at a usual size.
+TEST(CosineTopK, VectorsOfTinyValuesKeepTheirDirection) {
+  Array2D<float> rows(2, 3), tiny(2, 3);
+  const std::vector<std::vector<float>> v = {{1, 2, 0}, {0, 1, 3}};
+  for (std::size_t r = 0; r < 2; ++r)
+    for (std::size_t c = 0; c < 3; ++c) {
+      rows.at(r, c) = v[r][c];
+      tiny.at(r, c) = v[r][c] * 1e-42f;
+    }
+  normalize_rows(rows);
+  normalize_rows(tiny);
+  for (std::size_t i = 0; i < rows.values.size(); ++i) EXPECT_NEAR(tiny.values[i], rows.values[i], 2e-3) << i;
+  const auto usual = cosine_top_k(rows, {0, 1, 2}, 2), small = cosine_top_k(rows, {0, 1e-42f, 2e-42f}, 2);
+  ASSERT_EQ(small.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(small[i].row, usual[i].row);
+    EXPECT_TRUE(std::isfinite(small[i].score));
+    EXPECT_NEAR(small[i].score, usual[i].score, 2e-3);
+  }
 }
 
 TEST(CosineTopK, AgreesWithABruteForceScan) {

@@ -114,6 +114,13 @@ TEST(ModelConfig, ParseErrorsNameTheFileAndTheKey) {
   EXPECT_NE(message(path).find("decoder_heads"), std::string::npos) << message(path);
 
   EXPECT_NE(message((dir / "absent.json").string()).find("cannot read config"), std::string::npos);
+
+  // A config file to train with trains: "epochs": 0 would write an untrained checkpoint with exit 0.
+  std::string untrained = text;
+  untrained.replace(untrained.find("\"epochs\": 24"), std::string("\"epochs\": 24").size(), "\"epochs\": 0");
+  path = write(untrained);
+  EXPECT_NE(message(path).find("epochs must be at least 1"), std::string::npos) << message(path);
+  EXPECT_EQ(model_config_from_json(untrained, "checkpoint").epochs, 0);  // a checkpoint's own config still reads
 }
 
 // A key added after configs and checkpoints were first written reads, when a file lacks it, as
@@ -155,8 +162,7 @@ TEST(ModelConfig, AKeysAddedLaterReadAsWhatOlderFilesMeant) {
                                      {std::string("\"output_smoothing\": -1"), "output_smoothing must be 0..8 passes"},
                                      {std::string("\"motion_lags\": 6"), "motion_lags must be 0 or more, with 2^motion_lags below"},
                                      {std::string("\"motion_lags\": -1"), "motion_lags must be 0 or more"},
-                                     {std::string("\"epochs\": 0"), "epochs must be at least 1"},
-                                     {std::string("\"epochs\": -1"), "epochs must be at least 1"}}) {
+                                     {std::string("\"epochs\": -1"), "epochs must be 0 or more"}}) {
     std::string wrong = j;
     const std::string key = bad.substr(0, bad.find(':'));
     const auto at = wrong.find(key);

@@ -154,7 +154,7 @@ TEST(StyleQueries, AVectorThatIsNotFiniteIsRefused) {
   EXPECT_EQ(query_style_bank(bank, q).matches.size(), 2u);  // the two speakers
 }
 
-// A vector of values whose squares underflow float (1e-42) has a direction all the same: it ranks
+// A vector of values near 1e-42 (its inverse norm past float's range) has a direction all the same: it ranks
 // as the same vector at a usual size does, with finite scores, over speakers and over segments.
 TEST(StyleQueries, AVectorOfTinyValuesRanksAsItsDirectionDoes) {
   testing::TempDir dir;

@@ -26,7 +26,8 @@ TEST(IntervalsCsv, ATimedeltaThatIsNotFiniteIsABadRowNotAnInfiniteTime) {
   const auto path = (dir / "cmu_intervals_df.csv").string();
   std::ofstream(path) << "interval_id,speaker,start_time,end_time,dataset\n"
                          "iv-1,oliver,0 days 00:00:07.7e50000,0 days 00:00:20.250000,train\n"
-                         "iv-2,oliver,0 days 00:00:01.000000,0 days 00:00:02.000000,dev\n";
+                         "iv-2,oliver,0 days 00:00:01.000000,0 days 00:00:02.000000,dev\n"
+                         ",,,,\n";  // a spreadsheet's leftover row: a blank line
   const IntervalsCsv csv = read_intervals_csv(path);
   ASSERT_EQ(csv.rows.size(), 1u);
   EXPECT_EQ(csv.rows[0].interval_id, "iv-2");

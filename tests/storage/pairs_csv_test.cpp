@@ -69,7 +69,7 @@ TEST(PairsCsv, ANonEmptyFieldPastTheHeadersColumnsIsALayoutProblem) {
 
 TEST(PairsCsv, WithoutAHeaderTheColumnsAreSourceTargetCondition) {
   testing::TempDir dir;
-  const auto t = read_pairs_csv(write(dir, "# made by hand\n\n42,ann\n43,bob,unseen\n44,cy,seen,extra\n"));
+  const auto t = read_pairs_csv(write(dir, "# made by hand\n\n42,ann\n43,bob,unseen,,\n44,cy,seen,extra\n"));
   EXPECT_FALSE(t.has_header);
   EXPECT_EQ(t.source, 0);
   EXPECT_EQ(t.target, 1);
