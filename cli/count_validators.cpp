@@ -36,11 +36,10 @@ CLI::Validator seed_number() {
   const std::string wanted = "a whole number from 0 to 18446744073709551615";
   return CLI::Validator(
       [=](std::string& text) -> std::string {
-        errno = 0;
-        char* end = nullptr;
         const bool digits = !text.empty() && text.find_first_not_of("0123456789") == std::string::npos;
-        (void)std::strtoull(text.c_str(), &end, 10);
-        if (!digits || end == nullptr || *end != '\0' || errno == ERANGE) return "needs " + wanted + ", got \"" + text + "\"";
+        errno = 0;
+        if (digits) (void)std::strtoull(text.c_str(), nullptr, 10);  // digits only: ERANGE is the one way left to fail
+        if (!digits || errno == ERANGE) return "needs " + wanted + ", got \"" + text + "\"";
         return std::string();
       },
       "", wanted);

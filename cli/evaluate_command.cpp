@@ -226,24 +226,21 @@ int run_evaluate(const EvaluateArgs& a) {
   // the full model beats each ablation compare those two: the same checkpoint given as an
   // ablation scores exactly like it (the bank's vectors average other segments, about 0.1 px of L1
   // apart on the default corpus).
-  if (model_runs && !ablations.empty()) {
-    auto styles = std::make_shared<std::map<std::string, std::vector<float>>>(speaker_styles(runner, load.target_features));
-    systems.push_back(model_pose_system(
-        std::string(kModelSampledStyle), SystemRole::reference, runner, load.source_features,
-        [&, styles](std::size_t i) { return styles->at(cases[i].target_speaker); }, a.batch_windows));
-  }
+  // A system of `r` whose target styles are the means over evaluate's sample of the targets' segments.
+  const auto sampled_style_system = [&](const std::string& name, SystemRole role, const ZsmstmRunner& r) {
+    auto styles = std::make_shared<std::map<std::string, std::vector<float>>>(speaker_styles(r, load.target_features));
+    return model_pose_system(
+        name, role, r, load.source_features, [&, styles](std::size_t i) { return styles->at(cases[i].target_speaker); }, a.batch_windows);
+  };
+  if (model_runs && !ablations.empty()) systems.push_back(sampled_style_system(kModelSampledStyle, SystemRole::reference, runner));
   std::vector<std::unique_ptr<ZsmstmRunner>> ablation_runners;
-  std::vector<std::shared_ptr<std::map<std::string, std::vector<float>>>> ablation_styles;
   for (const auto& [name, path] : ablations) {
     ablation_runners.push_back(std::make_unique<ZsmstmRunner>(path));
     const ZsmstmRunner& r = *ablation_runners.back();
     if (r.info().joints != info.joints)
       throw InputError(path, "the ablation " + name + " has another joint subset than the model");
-    auto styles = std::make_shared<std::map<std::string, std::vector<float>>>(speaker_styles(r, load.target_features));
     log_info("evaluate: ablation " + name + " (" + path + ", style from " + style_modalities_to_string(r.info().style_modalities) + ")");
-    systems.push_back(model_pose_system(
-        name, SystemRole::ablation, r, load.source_features,
-        [&, styles](std::size_t i) { return styles->at(cases[i].target_speaker); }, a.batch_windows));
+    systems.push_back(sampled_style_system(name, SystemRole::ablation, r));
   }
 
   fs::create_directories(a.out);

@@ -144,6 +144,8 @@ void parse_checkpoint_metadata(const std::string& metadata_json, const std::stri
       throw InputError(path, "checkpoint metadata is invalid: training_state steps and epochs must be non-negative integers");
     info.steps = steps.get<std::int64_t>();
     info.epochs = epochs.get<int>();
+    const auto& state = j.at("training_state");
+    if (state.contains("seed") && state.at("seed").is_number_unsigned()) info.seed = state.at("seed").get<std::uint64_t>();
     info.metadata_json = metadata_json;
   } catch (const InputError&) {
     throw;

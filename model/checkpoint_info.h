@@ -11,6 +11,7 @@
 // state. The content hash is what every later output (style bank, synthesis, evaluation) names.
 // Torch-free: reading the metadata does not need libtorch.
 #include <cstdint>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -33,6 +34,7 @@ struct CheckpointInfo {
   std::string metadata_json;  // the whole metadata object (manifest, training state, ...)
   std::int64_t steps = 0;     // training steps done
   int epochs = 0;             // epochs done
+  std::optional<std::uint64_t> seed;  // the training seed (training_state), when it is an unsigned integer
 };
 
 // Reads and verifies a checkpoint (InputError naming the file: missing, not a checkpoint, other

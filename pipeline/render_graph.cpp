@@ -230,12 +230,11 @@ RenderReport run_render(const RenderOptions& o) {
   po.blind = o.blind;
   // libx264 takes frames up to 16384 pixels wide: a side-by-side of many panels of a wide
   // picture is said before anything is decoded, not left to the encoder's "invalid width".
-  if (o.layout == RenderLayout::kSideBySide &&
-      static_cast<long long>(drawn.width) * static_cast<long long>(tracks.size()) > kMaxEncodedWidth)
+  const long long side_by_side_width = static_cast<long long>(drawn.width) * static_cast<long long>(tracks.size());
+  if (o.layout == RenderLayout::kSideBySide && side_by_side_width > kMaxEncodedWidth)
     throw InputError(o.out, "a side-by-side of " + std::to_string(tracks.size()) + " panels " + std::to_string(drawn.width) +
-                                " px wide is " + std::to_string(static_cast<long long>(drawn.width) * static_cast<long long>(tracks.size())) +
-                                " px wide; H.264 frames are at most " + std::to_string(kMaxEncodedWidth) +
-                                " (fewer --poses, a smaller --canvas, or --layout overlay)");
+                                " px wide is " + std::to_string(side_by_side_width) + " px wide; H.264 frames are at most " +
+                                std::to_string(kMaxEncodedWidth) + " (fewer --poses, a smaller --canvas, or --layout overlay)");
   OverlayPlan plan = make_overlay_plan(tracks, po);
   for (auto& t : plan.tracks) t.style.offset -= cropped_first;
   if (plan.box_outliers > 0)

@@ -177,20 +177,13 @@ TrainingJobResult run_training_job(const TrainingJobOptions& a) {
   // A resumed run goes on with its own modalities and seed: others given are refused (as another
   // --config is), not silently dropped.
   if (a.resume && fs::exists(a.out)) {
-    const CheckpointFile file = read_checkpoint_file(a.out);
-    CheckpointInfo info;
-    parse_checkpoint_metadata(file.metadata_json, a.out, info);
+    const CheckpointInfo info = read_checkpoint_info(a.out);
     if (a.style_modalities_given && !(modalities == info.style_modalities))
       throw InputError(a.out, "--resume: the checkpoint's style encoder reads " + style_modalities_to_string(info.style_modalities) +
                                   ", not " + style_modalities_to_string(modalities) +
                                   ": resume without --style-modalities, or train a new model with another --out");
-    // parse_checkpoint_metadata has read the metadata; its seed is checked where Trainer::resume reads it.
-    const auto meta = nlohmann::json::parse(file.metadata_json);
-    const bool has_seed = meta.contains("training_state") && meta["training_state"].is_object() &&
-                          meta["training_state"].contains("seed") && meta["training_state"]["seed"].is_number_unsigned();
-    const std::uint64_t seed = has_seed ? meta["training_state"]["seed"].get<std::uint64_t>() : 0;
-    if (a.seed_given && has_seed && a.seed != seed)
-      throw InputError(a.out, "--resume: the checkpoint was trained with --seed " + std::to_string(seed) + ", not " +
+    if (a.seed_given && info.seed && a.seed != *info.seed)
+      throw InputError(a.out, "--resume: the checkpoint was trained with --seed " + std::to_string(*info.seed) + ", not " +
                                   std::to_string(a.seed) + ": resume without --seed, or train a new model with another --out");
     modalities = info.style_modalities;
   }

@@ -117,6 +117,7 @@ IntervalsCsv read_intervals_csv(const std::string& path) {
     if (std::all_of(f.begin(), f.end(), [](const std::string& x) { return trim_whitespace(x).empty(); })) continue;
     const auto where = path + ":" + std::to_string(line_no) + ": ";
     if (f.size() < header.size()) {
+      out.bad_row_lines.push_back(line_no);
       out.bad_rows.push_back(where + "has " + std::to_string(f.size()) + " fields, the header has " +
                              std::to_string(header.size()));
       continue;
@@ -132,10 +133,12 @@ IntervalsCsv read_intervals_csv(const std::string& path) {
     const auto start = parse_timedelta_seconds(trim_whitespace(get(f, "start_time")));
     const auto end = parse_timedelta_seconds(trim_whitespace(get(f, "end_time")));
     if (row.interval_id.empty() || row.speaker.empty()) {
+      out.bad_row_lines.push_back(line_no);
       out.bad_rows.push_back(where + "empty interval_id or speaker");
       continue;
     }
     const auto refuse = [&](const std::string& problem) {
+      out.bad_row_lines.push_back(line_no);
       out.bad_rows.push_back(where + problem);
       out.refused_rows.push_back(row);
     };

@@ -23,8 +23,9 @@ struct IntervalRow {
 
 struct IntervalsCsv {
   std::vector<IntervalRow> rows;
-  // Rows that could not be parsed: "<file>:<line>: <problem>".
+  // Rows that could not be parsed: "<file>:<line>: <problem>", and each one's line.
   std::vector<std::string> bad_rows;
+  std::vector<std::size_t> bad_row_lines;
   // Of those, the ones whose interval_id and speaker did read (a bad dataset or time, a name that
   // is not UTF-8): what they name, so that their file is not also called a file without a row.
   std::vector<IntervalRow> refused_rows;

@@ -93,11 +93,10 @@ PatsCorpusListing list_pats_corpus(const std::string& root_text) {
     if (name_intervals)
       for (const auto& row : csv.refused_rows)
         if (is_utf8(row.interval_id) && is_utf8(row.speaker)) refused_at[row.line] = &row;
-    for (const auto& bad : csv.bad_rows) {
+    for (std::size_t i = 0; i < csv.bad_rows.size(); ++i) {
+      const std::string& bad = csv.bad_rows[i];
       const std::string after_path = bad.substr(std::min(bad.size(), path.string().size() + 1));  // "<line>: <problem>"
-      const std::size_t digits = after_path.find_first_not_of("0123456789");
-      const std::size_t line = digits > 0 && digits != std::string::npos ? std::stoul(after_path.substr(0, digits)) : 0;
-      const auto refused = refused_at.find(line);
+      const auto refused = refused_at.find(csv.bad_row_lines[i]);
       const std::string id = refused != refused_at.end() ? refused->second->interval_id : "";
       const std::string speaker = refused != refused_at.end() ? refused->second->speaker : "";
       out.failures.push_back({id, speaker, path.string(),
